@@ -1,0 +1,105 @@
+cmake_minimum_required(VERSION 3.20)
+project(grft VERSION 0.1.0
+  DESCRIPTION "Granular resistive force theory: drag and lift on bodies in dry granular media"
+  LANGUAGES C CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(GRFT_IS_TOP_LEVEL OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(GRFT_IS_TOP_LEVEL ON)
+endif()
+option(GRFT_BUILD_TESTS "Build the Catch2 test suite" ${GRFT_IS_TOP_LEVEL})
+option(GRFT_BUILD_CLI "Build the grft command (needs CLI11, nlohmann-json, CGAL)" ON)
+option(GRFT_BUILD_EXAMPLES "Build the examples" ${GRFT_IS_TOP_LEVEL})
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(GSL 2.5 REQUIRED)
+
+# Warnings for our own targets only.
+add_library(grft_warnings INTERFACE)
+target_compile_options(grft_warnings INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
+
+# ---------------------------------------------------------------- grft::core
+add_library(grft_core
+  src/error.cpp
+  src/io.cpp
+  src/plate_table.cpp
+  src/wedge_model.cpp
+  src/li2013.cpp
+  src/section.cpp
+  src/integrate2d.cpp
+  src/reference2d.cpp
+  src/gsl_support.cpp)
+add_library(grft::core ALIAS grft_core)
+set_target_properties(grft_core PROPERTIES OUTPUT_NAME grft_core EXPORT_NAME core)
+target_include_directories(grft_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(grft_core PUBLIC Eigen3::Eigen PRIVATE GSL::gsl $<BUILD_INTERFACE:grft_warnings>)
+target_compile_definitions(grft_core PRIVATE GRFT_VERSION="${PROJECT_VERSION}")
+# math-errno off lets sqrt vectorise; no -ffast-math (it changes results near discontinuities).
+target_compile_options(grft_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
+
+# ---------------------------------------------------------------- grft::mesh (the only CGAL user)
+find_package(CGAL 5.0 QUIET)
+if(CGAL_FOUND)
+  add_library(grft_mesh src/mesh/polygon_file.cpp)
+  add_library(grft::mesh ALIAS grft_mesh)
+  set_target_properties(grft_mesh PROPERTIES OUTPUT_NAME grft_mesh EXPORT_NAME mesh)
+  target_link_libraries(grft_mesh PUBLIC grft_core PRIVATE CGAL::CGAL $<BUILD_INTERFACE:grft_warnings>)
+  set(GRFT_HAVE_MESH ON)
+else()
+  message(WARNING "CGAL not found: grft::mesh and the grft command are not built")
+  set(GRFT_HAVE_MESH OFF)
+endif()
+
+# ---------------------------------------------------------------- the grft command
+if(GRFT_BUILD_CLI AND GRFT_HAVE_MESH)
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3.9 REQUIRED)
+  add_executable(grft src/cli/main.cpp src/cli/commands.cpp)
+  target_link_libraries(grft PRIVATE grft_mesh CLI11::CLI11 nlohmann_json::nlohmann_json grft_warnings)
+  target_compile_definitions(grft PRIVATE GRFT_VERSION="${PROJECT_VERSION}"
+    GRFT_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/grft")
+  install(TARGETS grft RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# ---------------------------------------------------------------- install + package config
+set(_grft_targets grft_core)
+if(GRFT_HAVE_MESH)
+  list(APPEND _grft_targets grft_mesh)
+endif()
+install(TARGETS ${_grft_targets} EXPORT grftTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/grft DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/grft)
+install(EXPORT grftTargets NAMESPACE grft:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/grft)
+configure_package_config_file(cmake/grftConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/grftConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/grft)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/grftConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/grftConfig.cmake ${PROJECT_BINARY_DIR}/grftConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/grft)
+
+if(GRFT_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(GRFT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
