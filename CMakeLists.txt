@@ -41,7 +41,9 @@ add_library(grft_core
   src/section.cpp
   src/integrate2d.cpp
   src/reference2d.cpp
-  src/gsl_support.cpp)
+  src/gsl_support.cpp
+  src/interp.cpp
+  src/medium.cpp)
 add_library(grft::core ALIAS grft_core)
 set_target_properties(grft_core PROPERTIES OUTPUT_NAME grft_core EXPORT_NAME core)
 target_include_directories(grft_core PUBLIC

@@ -1,0 +1,76 @@
+#include "grft/io.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "grft/error.hpp"
+
+namespace grft {
+
+void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer) {
+  std::string tmpl = path + ".tmp.XXXXXX";
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0)
+    throw Error("cannot create a temporary file beside '" + path + "': " + std::strerror(errno));
+  ::close(fd);
+  const std::string tmp = tmpl;
+  try {
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      if (!out) throw Error("cannot open '" + tmp + "' for writing");
+      writer(out);
+      out.flush();
+      if (!out) throw Error("writing '" + path + "' failed (disk full or I/O error)");
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+      throw Error("cannot rename '" + tmp + "' to '" + path + "': " + std::strerror(errno));
+  } catch (...) {
+    std::remove(tmp.c_str());
+    throw;
+  }
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot open '" + path + "' for reading");
+  std::ostringstream s;
+  s << in.rdbuf();
+  if (in.bad()) throw InputError("error while reading '" + path + "'");
+  return s.str();
+}
+
+std::string format_double(double x) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
+}
+
+std::string trim(const std::string& s) {
+  const char* ws = " \t\r\n\v\f";
+  const auto b = s.find_first_not_of(ws);
+  if (b == std::string::npos) return {};
+  const auto e = s.find_last_not_of(ws);
+  return s.substr(b, e - b + 1);
+}
+
+bool parse_double(const std::string& s, double& out) {
+  const std::string t = trim(s);
+  if (t.empty()) return false;
+  // strtod accepts hex floats, inf and nan; from_chars on GCC 12 does not accept a leading '+'.
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (end != t.c_str() + t.size()) return false;
+  if (errno == ERANGE && (v == HUGE_VAL || v == -HUGE_VAL)) return false;
+  out = v;
+  return true;
+}
+
+}  // namespace grft
