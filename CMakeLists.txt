@@ -71,7 +71,7 @@ endif()
 if(GRFT_BUILD_CLI AND GRFT_HAVE_MESH)
   find_package(CLI11 REQUIRED)
   find_package(nlohmann_json 3.9 REQUIRED)
-  add_executable(grft src/cli/main.cpp src/cli/commands.cpp)
+  add_executable(grft src/cli/main.cpp)
   target_link_libraries(grft PRIVATE grft_mesh CLI11::CLI11 nlohmann_json::nlohmann_json grft_warnings)
   target_compile_definitions(grft PRIVATE GRFT_VERSION="${PROJECT_VERSION}"
     GRFT_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/grft")

@@ -1,8 +1,16 @@
 #include "grft/medium.hpp"
 
+#include "grft/angles.hpp"
 #include "grft/io.hpp"
 
 namespace grft {
+
+std::vector<double> kinks(const Medium2D& m) {
+  std::vector<double> out;
+  if (const auto* t = std::get_if<PlateTable>(&m))
+    for (const auto& r : t->rows()) out.push_back(deg2rad(r.alpha_deg));
+  return out;
+}
 
 std::string describe(const Medium2D& m) {
   if (const auto* t = std::get_if<PlateTable>(&m)) {

@@ -69,6 +69,7 @@ struct PlateTable::Impl {
   TableMetadata meta;
   double depth = 0;
   bool has_errors = false;
+  bool signed_sigma = false;  // source li2013: sigma may be negative
   std::unique_ptr<detail::SteffenInterp> sigma, tau;
 };
 
@@ -81,6 +82,9 @@ PlateTable::PlateTable(std::vector<PlateRow> rows, TableMetadata meta) {
     throw InputError("plate table has " + std::to_string(rows.size()) +
                      " rows; the Steffen interpolant needs at least 3 (0 to 180 degrees)");
   const bool errs = std::isfinite(rows[0].sigma_err_Pa) || std::isfinite(rows[0].tau_err_Pa);
+  // Li 2013 treats a plate as two-sided: on an upward-facing leading face (alpha > ~140 deg) it
+  // pushes up, which is sigma < 0 in the one-sided convention. Only such tables may go negative.
+  const bool signed_sigma = meta.has("source") && meta.get("source") == "li2013";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const PlateRow& r = rows[i];
     if (!std::isfinite(r.alpha_deg)) fail(i, "alpha_deg is not a finite number");
@@ -88,7 +92,7 @@ PlateTable::PlateTable(std::vector<PlateRow> rows, TableMetadata meta) {
     if (!std::isfinite(r.tau_Pa)) fail(i, "tau_Pa is not a finite number");
     if (r.alpha_deg < 0.0 || r.alpha_deg > 180.0)
       fail(i, "alpha_deg " + format_double(r.alpha_deg) + " is outside [0, 180]");
-    if (r.sigma_Pa < 0.0)
+    if (r.sigma_Pa < 0.0 && !signed_sigma)
       fail(i, "sigma_Pa " + format_double(r.sigma_Pa) +
                   " is negative; normal stress on the leading face must be >= 0");
     if (i > 0 && !(r.alpha_deg > rows[i - 1].alpha_deg))
@@ -132,6 +136,7 @@ PlateTable::PlateTable(std::vector<PlateRow> rows, TableMetadata meta) {
   impl->meta = std::move(meta);
   impl->depth = d;
   impl->has_errors = errs;
+  impl->signed_sigma = signed_sigma;
   impl_ = std::move(impl);
 }
 
@@ -222,7 +227,8 @@ double PlateTable::check_alpha(double alpha) const {
 
 double PlateTable::sigma(double alpha) const {
   // Steffen never overshoots, so sigma >= 0 between non-negative rows; max() only guards -0.
-  return std::max(0.0, (*impl_->sigma)(check_alpha(alpha)));
+  const double s = (*impl_->sigma)(check_alpha(alpha));
+  return impl_->signed_sigma ? s : std::max(0.0, s);
 }
 double PlateTable::tau(double alpha) const { return (*impl_->tau)(check_alpha(alpha)); }
 double PlateTable::fx(double alpha) const {
@@ -233,14 +239,14 @@ double PlateTable::fz(double alpha) const {
 }
 double PlateTable::mu_eff(double alpha) const {
   const double s = sigma(alpha);
-  if (!(s > 0.0))
+  if (s == 0.0)
     throw DomainError("mu_eff = tau/sigma is undefined at alpha = " + format_double(rad2deg(alpha)) +
                       " deg where sigma = 0");
   return tau(alpha) / s;
 }
 std::array<double, 2> PlateTable::horizontal_per_depth(double alpha) const {
   const double a = check_alpha(alpha);
-  const double s = std::max(0.0, (*impl_->sigma)(a)), t = (*impl_->tau)(a);
+  const double s = sigma(a), t = (*impl_->tau)(a);
   const double sa = std::sin(a), ca = std::cos(a);
   return {(-s * sa + t * ca) / impl_->depth, (s * ca + t * sa) / impl_->depth};
 }

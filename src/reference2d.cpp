@@ -80,44 +80,72 @@ Wrench2D integrate_reference(const Medium2D& medium, const CrossSection& section
       gsl_integration_workspace_alloc(q.limit), gsl_integration_workspace_free);
   std::unique_ptr<gsl_root_fsolver, void (*)(gsl_root_fsolver*)> solver(
       gsl_root_fsolver_alloc(gsl_root_fsolver_brent), gsl_root_fsolver_free);
+  const std::vector<double> kink_list = kinks(medium);
   Wrench2D w;
   w.point = p;
   for (const Piece& piece : section.pieces()) {
     const Param par = param_of(piece);
-    // Sign functions whose roots split the piece: submersion and leading status.
+    // Split the piece where it crosses the free surface (which 0), where its normal turns
+    // leading (which 1) and where its plate angle passes a kink of the medium (which 2).
     struct SignCtx {
       const Param* par;
       Vector2d offset;
-      double h, tol;
+      double h, tol, kink;
       int which;
     };
     const auto sign_fn = [](double t, void* c) {
       const auto* s = static_cast<const SignCtx*>(c);
       if (s->which == 0) return s->h - (s->par->r(t) + s->offset).y();
       const Vector2d d = s->par->dr(t);
-      return d.y() / d.norm() - s->tol;
+      const double nx = d.y() / d.norm();
+      if (s->which == 1) return nx - s->tol;
+      return std::atan2(nx, d.x() / d.norm()) - s->kink;  // alpha = atan2(n_x, -n_z), n_z = -d_x/|d|
+    };
+    const auto root = [&](SignCtx ctx, double a, double b) {
+      gsl_function F{+sign_fn, &ctx};
+      detail::gsl_check(gsl_root_fsolver_set(solver.get(), &F, a, b), "reference split bracket");
+      for (int it = 0; it < 200; ++it) {
+        detail::gsl_check(gsl_root_fsolver_iterate(solver.get()), "reference split iteration");
+        if (gsl_root_test_interval(gsl_root_fsolver_x_lower(solver.get()), gsl_root_fsolver_x_upper(solver.get()),
+                                   1e-15, 0.0) == GSL_SUCCESS)
+          break;
+      }
+      return gsl_root_fsolver_root(solver.get());
     };
     std::vector<double> cuts{par.t0, par.t1};
+    const auto t_at = [&](int i) { return par.t0 + (par.t1 - par.t0) * i / q.scan_points; };
     for (int which = 0; which < 2; ++which) {
-      SignCtx ctx{&par, ref, h, tol, which};
-      gsl_function F{+sign_fn, &ctx};
-      double tp = par.t0, fp = sign_fn(tp, &ctx);
+      const SignCtx ctx{&par, ref, h, tol, 0.0, which};
+      double tp = par.t0, fp = sign_fn(tp, const_cast<SignCtx*>(&ctx));
       for (int i = 1; i <= q.scan_points; ++i) {
-        const double t = par.t0 + (par.t1 - par.t0) * i / q.scan_points;
-        const double f = sign_fn(t, &ctx);
+        const double t = t_at(i), f = sign_fn(t, const_cast<SignCtx*>(&ctx));
         if (f == 0.0) cuts.push_back(t);
-        else if (fp != 0.0 && (f > 0.0) != (fp > 0.0)) {
-          detail::gsl_check(gsl_root_fsolver_set(solver.get(), &F, tp, t), "reference split bracket");
-          for (int it = 0; it < 200; ++it) {
-            detail::gsl_check(gsl_root_fsolver_iterate(solver.get()), "reference split iteration");
-            if (gsl_root_test_interval(gsl_root_fsolver_x_lower(solver.get()), gsl_root_fsolver_x_upper(solver.get()),
-                                       1e-15, 0.0) == GSL_SUCCESS)
-              break;
-          }
-          cuts.push_back(gsl_root_fsolver_root(solver.get()));
-        }
+        else if (fp != 0.0 && (f > 0.0) != (fp > 0.0)) cuts.push_back(root(ctx, tp, t));
         tp = t;
         fp = f;
+      }
+    }
+    if (!kink_list.empty()) {
+      SignCtx ctx{&par, ref, h, tol, 0.0, 2};
+      double tp = par.t0, ap = sign_fn(tp, &ctx);
+      bool lp = sign_fn(tp, &(ctx.which = 1, ctx)) > 0.0;
+      for (int i = 1; i <= q.scan_points; ++i) {
+        const double t = t_at(i);
+        ctx.which = 2;
+        const double a = sign_fn(t, &ctx);
+        ctx.which = 1;
+        const bool l = sign_fn(t, &ctx) > 0.0;
+        if (l && lp && a != ap) {  // alpha is continuous while leading; find kinks strictly between
+          const double lo = std::min(a, ap), hi = std::max(a, ap);
+          for (auto it = std::upper_bound(kink_list.begin(), kink_list.end(), lo);
+               it != kink_list.end() && *it < hi; ++it) {
+            SignCtx k{&par, ref, h, tol, *it, 2};
+            cuts.push_back(root(k, tp, t));
+          }
+        }
+        tp = t;
+        ap = a;
+        lp = l;
       }
     }
     std::sort(cuts.begin(), cuts.end());

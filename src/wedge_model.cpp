@@ -158,7 +158,10 @@ std::string WedgeModel::validity_report() const {
   return s.str();
 }
 
-double WedgeModel::weight(double alpha) const { return p_.c_N * std::sin(alpha); }
+double WedgeModel::weight(double alpha) const {
+  // sin(pi - a) for a > pi/2 makes W exactly 0 at 180 degrees (sin(pi) rounds to 1.2e-16).
+  return p_.c_N * std::sin(alpha <= kPi / 2 ? alpha : kPi - alpha);
+}
 
 double WedgeModel::mu_eff(double alpha) const { return mu_(alpha); }
 

@@ -14,6 +14,8 @@
 /// f_x = -zeta alpha_x, f_z = zeta alpha_z.
 #include <array>
 
+#include "grft/plate_table.hpp"
+
 namespace grft {
 
 struct Li2013Coefficients {
@@ -39,6 +41,10 @@ class Li2013 {
   /// Stress per unit depth (N/m^3) in grft's frame, (f_x, f_z), on a leading element with
   /// plate angle alpha in [0, pi], moving horizontally along +x.
   std::array<double, 2> horizontal_per_depth(double alpha) const;
+
+  /// Samples the horizontal-motion law into a plate table at reference depth d (source
+  /// li2013): sigma = -f . n, tau = f . t with f = (f_x, f_z) * d, every step_deg degrees.
+  PlateTable to_table(double depth_m, double step_deg = 1.0) const;
 
   double zeta() const { return zeta_; }
   const Li2013Coefficients& coefficients() const { return c_; }

@@ -55,7 +55,8 @@ class PlateTable {
  public:
   /// Validates and builds. Throws InputError naming the row (1-based) and the problem: fewer
   /// than 3 rows, alpha not strictly increasing, first row not at 0 or last not at 180 degrees,
-  /// non-finite values, negative sigma or negative errors, errors given for some rows only,
+  /// non-finite values, negative sigma (allowed only for source li2013, whose two-sided plate
+  /// law gives sigma < 0 on upward-facing leading faces) or negative errors, errors given for some rows only,
   /// missing depth_m or source, depth_m not a positive number.
   PlateTable(std::vector<PlateRow> rows, TableMetadata meta);
 

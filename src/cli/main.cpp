@@ -1,0 +1,460 @@
+// The grft command: force, sweep-depth, rods (the paper's demo) and table.
+// Every error is one line on stderr, "grft: error: ...", with exit status 2 for bad usage and
+// 1 for a failure while running; nothing is written to an output file that is not complete.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "grft/grft.hpp"
+#include "grft/mesh/polygon_file.hpp"
+
+namespace {
+
+using namespace grft;
+using Eigen::Vector2d;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ------------------------------------------------------------------------------ shapes
+struct ShapeOptions {
+  std::string shape = "cylinder";
+  double diameter = kNaN, side = kNaN, width = kNaN, thickness = kNaN, angle_deg = kNaN, height = kNaN;
+  std::string polygon;
+  double scale = 1.0;
+  bool flip = false;
+  int resolution = 256;
+  std::vector<std::pair<std::string, CLI::Option*>> given;  // size options, to tell "absent" from NaN
+  bool has(const std::string& name) const {
+    for (const auto& g : given)
+      if (g.first == name && g.second->count() > 0) return true;
+    return false;
+  }
+};
+
+void add_shape_options(CLI::App* app, ShapeOptions& o) {
+  app->add_option("--shape", o.shape, "cylinder | square | half-cylinder | plate | ellipse | polygon")
+      ->check(CLI::IsMember({"cylinder", "square", "half-cylinder", "plate", "ellipse", "polygon"}))
+      ->capture_default_str();
+  // force and sweep-depth share one ShapeOptions: keep both subcommands' options.
+  o.given.insert(o.given.end(), {
+      {"--diameter", app->add_option("--diameter", o.diameter, "cylinder, half-cylinder: diameter (m)")},
+      {"--side", app->add_option("--side", o.side, "square: side (m)")},
+      {"--width", app->add_option("--width", o.width, "plate: width in the plane of motion (m); ellipse: extent along x (m)")},
+      {"--height", app->add_option("--height", o.height, "ellipse: extent along z (m)")},
+      {"--thickness", app->add_option("--thickness", o.thickness, "plate: thickness (m), 0 allowed (default 0)")},
+      {"--angle", app->add_option("--angle", o.angle_deg, "plate: tangent angle alpha from the motion, [0, 180] (deg)")}});
+  app->add_option("--polygon", o.polygon, "polygon: file of 'x z' vertex lines (m)");
+  app->add_option("--scale", o.scale, "polygon: factor applied to the file's coordinates (1e-3 for mm)")
+      ->capture_default_str();
+  app->add_flag("--flip", o.flip, "half-cylinder: curved side down (default: up, as in the paper)");
+  app->add_option("--resolution", o.resolution, "segments per full turn of a curved outline (>= 3)")
+      ->capture_default_str();
+}
+
+// Refuses options that do not belong to the chosen shape and requires those that do.
+CrossSection build_shape(const ShapeOptions& o) {
+  struct Opt {
+    const char* name;
+    double value;
+  };
+  const Opt all[] = {{"--diameter", o.diameter}, {"--side", o.side},   {"--width", o.width},
+                     {"--height", o.height},     {"--thickness", o.thickness}, {"--angle", o.angle_deg}};
+  const auto uses = [&](std::initializer_list<const char*> names) {
+    for (const auto& a : all) {
+      bool mine = false;
+      for (const char* n : names) mine = mine || std::string(n) == a.name;
+      if (!mine && o.has(a.name))
+        throw InputError(std::string(a.name) + " does not apply to --shape " + o.shape);
+    }
+  };
+  const auto need = [&](double v, const char* name) {
+    if (!o.has(name)) throw InputError("--shape " + o.shape + " needs " + name);
+    require_positive(v, name);
+    return v;
+  };
+  if (o.shape != "polygon" && !o.polygon.empty()) throw InputError("--polygon needs --shape polygon");
+  if (o.shape != "half-cylinder" && o.flip) throw InputError("--flip applies to --shape half-cylinder only");
+  if (o.shape == "cylinder") {
+    uses({"--diameter"});
+    return CrossSection::cylinder(need(o.diameter, "--diameter"));
+  }
+  if (o.shape == "square") {
+    uses({"--side"});
+    return CrossSection::square(need(o.side, "--side"));
+  }
+  if (o.shape == "half-cylinder") {
+    uses({"--diameter"});
+    return CrossSection::half_cylinder(need(o.diameter, "--diameter"), !o.flip);
+  }
+  if (o.shape == "ellipse") {
+    uses({"--width", "--height"});
+    return CrossSection::ellipse(need(o.width, "--width"), need(o.height, "--height"));
+  }
+  if (o.shape == "plate") {
+    uses({"--width", "--thickness", "--angle"});
+    const double t = o.has("--thickness") ? o.thickness : 0.0;
+    require_non_negative(t, "--thickness");
+    if (!o.has("--angle")) throw InputError("--shape plate needs --angle (degrees)");
+    require_finite(o.angle_deg, "--angle");
+    require(o.angle_deg >= 0 && o.angle_deg <= 180, "--angle must be in [0, 180] degrees, got " + format_double(o.angle_deg));
+    return CrossSection::plate(need(o.width, "--width"), t, deg2rad(o.angle_deg));
+  }
+  uses({});
+  if (o.polygon.empty()) throw InputError("--shape polygon needs --polygon FILE");
+  require_positive(o.scale, "--scale");
+  return mesh::read_polygon_file(o.polygon, o.scale);
+}
+
+nlohmann::json shape_json(const ShapeOptions& o) {
+  nlohmann::json j{{"shape", o.shape}, {"resolution", o.resolution}};
+  const std::pair<const char*, double> vals[] = {{"diameter", o.diameter}, {"side", o.side},
+                                                 {"width", o.width},       {"height", o.height},
+                                                 {"thickness", o.thickness}, {"angle_deg", o.angle_deg}};
+  for (const auto& [k, v] : vals)
+    if (o.has(std::string("--") + (std::string(k) == "angle_deg" ? "angle" : k))) j[k] = v;
+  if (!o.polygon.empty()) {
+    j["polygon"] = o.polygon;
+    j["scale"] = o.scale;
+  }
+  if (o.flip) j["flip"] = true;
+  return j;
+}
+
+// ------------------------------------------------------------------------------ media
+struct ModelOptions {
+  std::string model = "wedge";
+  double zeta = Li2013::kZetaGlassBeads;
+};
+
+void add_model_options(CLI::App* app, ModelOptions& o) {
+  app->add_option("--model", o.model,
+                  "wedge (the paper's wedge model, its parameters) | li2013 | FILE.csv (a plate table)")
+      ->capture_default_str();
+  app->add_option("--zeta", o.zeta, "li2013: medium scale zeta (N/m^3; 0.33e6 = 0.33 N/cm^3, glass beads)")
+      ->capture_default_str();
+}
+
+Medium2D build_medium(const ModelOptions& o) {
+  if (o.model == "wedge") return WedgeModel(WedgeParameters::ding2011()).to_table(1.0);
+  if (o.model == "li2013") {
+    require_positive(o.zeta, "--zeta");
+    return Li2013(o.zeta);
+  }
+  return PlateTable::read_csv(o.model);
+}
+
+// ------------------------------------------------------------------------------ placement
+struct PlaceOptions {
+  double length = 0.10, depth = kNaN, surface = 0.0, x = 0.0;
+};
+
+void add_place_options(CLI::App* app, PlaceOptions& o, bool with_depth) {
+  app->add_option("--length", o.length, "extrusion length l along y (m)")->capture_default_str();
+  if (with_depth)
+    app->add_option("--depth", o.depth, "depth of the shape's centre below the free surface (m); < 0 is above")
+        ->required();
+  app->add_option("--surface", o.surface, "height h of the free surface (m)")->capture_default_str();
+}
+
+Placement2D placement(const PlaceOptions& o, double depth) {
+  require_positive(o.length, "--length");
+  require_finite(depth, "--depth");
+  require_finite(o.surface, "--surface");
+  return Placement2D{depth, o.length, o.surface, 0.0};
+}
+
+Wrench2D evaluate(const Medium2D& m, const CrossSection& cs, const Placement2D& p, int resolution, bool reference,
+                  std::vector<EdgeForce>* edges = nullptr) {
+  if (reference) return integrate_reference(m, cs, p);
+  return integrate(m, cs.discretise(resolution), p, {}, edges);
+}
+
+std::string fmt(double x, int prec = 6) {
+  std::ostringstream s;
+  s.precision(prec);
+  s << x;
+  return s.str();
+}
+
+// ------------------------------------------------------------------------------ commands
+int cmd_force(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions& po, bool reference, bool json,
+              const std::string& edges_out) {
+  const CrossSection cs = build_shape(so);
+  const Medium2D medium = build_medium(mo);
+  const Placement2D p = placement(po, po.depth);
+  if (reference && !edges_out.empty()) throw InputError("--edges needs the mesh sum; drop --reference");
+  std::vector<EdgeForce> edges;
+  const Wrench2D w = evaluate(medium, cs, p, so.resolution, reference, edges_out.empty() ? nullptr : &edges);
+  if (!edges_out.empty()) {
+    write_file_atomic(edges_out, [&](std::ostream& o) {
+      o << "# per-edge forces; torque about (" << format_double(w.point.x()) << ", " << format_double(w.point.y())
+        << ")\nax_m,az_m,bx_m,bz_m,leading,alpha_deg,submerged_m,Fx_N,Fz_N,My_Nm\n";
+      for (const auto& e : edges)
+        o << format_double(e.a.x()) << ',' << format_double(e.a.y()) << ',' << format_double(e.b.x()) << ','
+          << format_double(e.b.y()) << ',' << (e.leading ? 1 : 0) << ','
+          << (e.leading ? format_double(rad2deg(e.alpha)) : std::string("nan")) << ',' << format_double(e.submerged)
+          << ',' << format_double(e.Fx) << ',' << format_double(e.Fz) << ',' << format_double(e.My) << '\n';
+    });
+  }
+  if (json) {
+    nlohmann::json j;
+    j["Fx"] = w.Fx;
+    j["Fz"] = w.Fz;
+    j["My"] = w.My;
+    j["units"] = {{"Fx", "N"}, {"Fz", "N"}, {"My", "N m"}};
+    j["moment_point"] = {w.point.x(), w.point.y()};
+    j["method"] = reference ? "quadrature" : "mesh";
+    nlohmann::json in = shape_json(so);
+    in["model"] = mo.model;
+    if (mo.model == "li2013") in["zeta"] = mo.zeta;
+    in["medium"] = describe(medium);
+    in["depth"] = p.depth;
+    in["length"] = p.length;
+    in["surface"] = p.surface_z;
+    j["inputs"] = in;
+    std::cout << j.dump(2) << '\n';
+  } else {
+    std::cout << cs.name() << ", " << describe(medium) << ", centre " << fmt(p.depth) << " m deep, length "
+              << fmt(p.length) << " m (" << (reference ? "quadrature reference" : "mesh sum") << ")\n"
+              << "Fx = " << fmt(w.Fx) << " N\nFz = " << fmt(w.Fz) << " N\nMy = " << fmt(w.My)
+              << " N m (about the centre)\n";
+  }
+  return 0;
+}
+
+std::vector<double> depth_list(double from, double to, double step, const std::vector<double>& list) {
+  if (!list.empty()) {
+    for (double d : list) require_finite(d, "--depths");
+    return list;
+  }
+  require_finite(from, "--from");
+  require_finite(to, "--to");
+  require_positive(step, "--step");
+  require(to >= from, "--to must be >= --from");
+  const double n = std::floor((to - from) / step + 1e-9);
+  require(n <= 1e6, "--from/--to/--step give more than a million depths");
+  std::vector<double> out;
+  for (long i = 0; i <= static_cast<long>(n); ++i) out.push_back(from + step * static_cast<double>(i));
+  return out;
+}
+
+int cmd_sweep(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions& po, bool reference,
+              const std::vector<double>& depths, const std::string& out) {
+  const CrossSection cs = build_shape(so);
+  const Medium2D medium = build_medium(mo);
+  std::ostringstream s;
+  s << "# shape: " << cs.name() << "\n# medium: " << describe(medium) << "\n# length_m: " << format_double(po.length)
+    << "\n# method: " << (reference ? "quadrature" : "mesh, resolution " + std::to_string(so.resolution))
+    << "\n# My about the centre\ndepth_m,Fx_N,Fz_N,My_Nm\n";
+  for (double d : depths) {
+    const Wrench2D w = evaluate(medium, cs, placement(po, d), so.resolution, reference);
+    s << format_double(d) << ',' << format_double(w.Fx) << ',' << format_double(w.Fz) << ',' << format_double(w.My)
+      << '\n';
+  }
+  if (out.empty()) std::cout << s.str();
+  else write_file_atomic(out, [&](std::ostream& o) { o << s.str(); });
+  return 0;
+}
+
+int cmd_rods(const ModelOptions& mo, double size, double length, double depth, int resolution) {
+  require_positive(size, "--size");
+  require_positive(length, "--length");
+  require_finite(depth, "--depth");
+  const Medium2D medium = build_medium(mo);
+  const CrossSection rods[] = {CrossSection::cylinder(size), CrossSection::square(size),
+                               CrossSection::half_cylinder(size, true)};
+  const char* labels[] = {"cylinder", "square rod", "half cylinder (curved side up)"};
+  std::printf("grft %s: the three rods of Ding, Gravish & Goldman (PRL 2011), dragged along +x\n", GRFT_VERSION);
+  std::printf("medium: %s\n", describe(medium).c_str());
+  std::printf("cross-section %.4g m, length %.4g m, %d segments per turn\n\n", size, length, resolution);
+  std::printf("At centre depth %.4g m:\n  %-32s %10s %10s %10s\n", depth, "shape", "drag Fx(N)", "lift Fz(N)",
+              "My (N m)");
+  double lift[3];
+  for (int i = 0; i < 3; ++i) {
+    const Wrench2D w = integrate(medium, rods[i].discretise(resolution), Placement2D{depth, length});
+    lift[i] = w.Fz;
+    std::printf("  %-32s %10.4f %10.4f %10.5f\n", labels[i], w.Fx, w.Fz, w.My);
+  }
+  const bool order = lift[0] > lift[1] && lift[1] > 0 && 0 > lift[2];
+  std::printf("  lift order cylinder > square > 0 > half cylinder (the paper's): %s\n\n", order ? "yes" : "NO");
+  std::printf("Lift Fz (N) against depth of centre:\n  %9s %10s %10s %10s\n", "depth (m)", "cylinder", "square",
+              "half cyl");
+  for (int k = 0; k <= 8; ++k) {
+    const double d = size / 2 + (2 * depth - size / 2) * k / 8.0;
+    std::printf("  %9.4f", d);
+    for (const auto& r : rods) std::printf(" %10.4f", integrate(medium, r.discretise(resolution), Placement2D{d, length}).Fz);
+    std::printf("\n");
+  }
+  return 0;
+}
+
+void print_table_summary(const PlateTable& t, const std::string& name) {
+  std::cout << name << ": valid plate table, " << t.rows().size() << " rows, d = " << format_double(t.depth())
+            << " m, source " << t.metadata().get("source") << (t.has_errors() ? ", with error columns" : "") << '\n';
+  for (const auto& kv : t.metadata().entries()) std::cout << "  " << kv.first << ": " << kv.second << '\n';
+  std::printf("  %9s %12s %12s %12s %12s %9s\n", "alpha_deg", "sigma_Pa", "tau_Pa", "fx_Pa", "fz_Pa", "tau/sigma");
+  for (int a = 0; a <= 180; a += 15) {
+    const double r = deg2rad(a), s = t.sigma(r);
+    std::printf("  %9d %12.2f %12.2f %12.2f %12.2f %9s\n", a, s, t.tau(r), t.fx(r), t.fz(r),
+                s != 0.0 ? fmt(t.tau(r) / s, 4).c_str() : "-");
+  }
+}
+
+PlateTable resample(const PlateTable& t, double step_deg) {
+  require_positive(step_deg, "--step");
+  const long n = std::lround(180.0 / step_deg);
+  require(n >= 2 && std::abs(180.0 / step_deg - static_cast<double>(n)) < 1e-9 * static_cast<double>(n),
+          "--step must divide 180 degrees into at least 2 whole steps");
+  std::vector<PlateRow> rows;
+  for (long i = 0; i <= n; ++i) {
+    const double a = 180.0 * static_cast<double>(i) / static_cast<double>(n);
+    rows.push_back({a, t.sigma(deg2rad(a)), t.tau(deg2rad(a)), kNaN, kNaN});
+  }
+  TableMetadata m = t.metadata();
+  m.set("resampled", "Steffen interpolation every " + format_double(step_deg) + " deg by grft table convert");
+  return PlateTable(std::move(rows), std::move(m));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"grft: granular resistive force theory. Drag and lift on intruders moving through dry granular "
+               "media, by the plate-element method of Ding, Gravish & Goldman (PRL 2011). SI units (m, N, Pa); "
+               "angles in degrees on the command line. Motion is horizontal along +x; z is up; the free surface "
+               "is z = --surface."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("grft ") + GRFT_VERSION);
+
+  ShapeOptions so;
+  ModelOptions mo;
+  PlaceOptions po;
+  bool reference = false, json = false;
+  std::string edges_out, out;
+
+  auto* force = app.add_subcommand("force", "Force and torque on one long intruder at one depth");
+  add_shape_options(force, so);
+  add_model_options(force, mo);
+  add_place_options(force, po, true);
+  force->add_flag("--reference", reference, "integrate the exact outline by adaptive quadrature instead of the mesh");
+  force->add_flag("--json", json, "print a JSON object {Fx, Fz, My, ..., inputs}");
+  force->add_option("--edges", edges_out, "write per-edge contributions to this CSV file");
+
+  double from = kNaN, to = kNaN, step = kNaN;
+  std::vector<double> depths;
+  auto* sweep = app.add_subcommand("sweep-depth", "Force against depth of the centre, as CSV");
+  add_shape_options(sweep, so);
+  add_model_options(sweep, mo);
+  add_place_options(sweep, po, false);
+  sweep->add_option("--from", from, "first depth (m)");
+  sweep->add_option("--to", to, "last depth (m)");
+  sweep->add_option("--step", step, "depth step (m)");
+  sweep->add_option("--depths", depths, "explicit list of depths (m), instead of --from/--to/--step")->delimiter(',');
+  sweep->add_flag("--reference", reference, "use the quadrature reference instead of the mesh");
+  sweep->add_option("-o,--output", out, "write the CSV here (default: standard output)");
+
+  double size = 0.0254, rlength = 0.10, rdepth = 0.04;
+  int rres = 256;
+  auto* rods = app.add_subcommand("rods", "The paper's three rods: drag and lift, and lift against depth");
+  add_model_options(rods, mo);
+  rods->add_option("--size", size, "cross-section diameter / side (m)")->capture_default_str();
+  rods->add_option("--length", rlength, "rod length (m)")->capture_default_str();
+  rods->add_option("--depth", rdepth, "depth of the centre (m)")->capture_default_str();
+  rods->add_option("--resolution", rres, "segments per full turn")->capture_default_str();
+
+  auto* table = app.add_subcommand("table", "Show, check, convert and generate plate stress tables");
+  table->require_subcommand(1);
+  std::string tin, tout;
+  double tstep = 1.0;
+  auto* tshow = table->add_subcommand("show", "Check a table and print its metadata and a summary");
+  tshow->add_option("file", tin, "table CSV")->required();
+  auto* tcheck = table->add_subcommand("check", "Check a table; exit 0 if valid, else print the problem");
+  tcheck->add_option("file", tin, "table CSV")->required();
+  auto* tconv = table->add_subcommand("convert", "Resample a table onto a uniform alpha grid and rewrite it");
+  tconv->add_option("file", tin, "input table CSV")->required();
+  tconv->add_option("-o,--output", tout, "output CSV")->required();
+  tconv->add_option("--step", tstep, "alpha step (deg)")->capture_default_str();
+  WedgeParameters wp = WedgeParameters::ding2011();
+  double w_psi = 44, w_rep = 13, w_vp = 97;
+  auto* twedge = table->add_subcommand("wedge", "Generate a table from the paper's wedge model");
+  twedge->add_option("-o,--output", tout, "output CSV")->required();
+  twedge->add_option("--step", tstep, "alpha step (deg)")->capture_default_str();
+  twedge->add_option("--c", wp.c_N, "weight scale c in W = c sin(alpha) (N)")->capture_default_str();
+  twedge->add_option("--flow-angle", w_psi, "mean flow angle psi (deg)")->capture_default_str();
+  twedge->add_option("--repose-angle", w_rep, "angle of repose, the paper's gamma (deg)")->capture_default_str();
+  twedge->add_option("--alpha-vp", w_vp, "virtual-plane angle alpha_vp (deg)")->capture_default_str();
+  twedge->add_option("--plate-length", wp.plate_length_m, "plate length l (m)")->capture_default_str();
+  twedge->add_option("--plate-width", wp.plate_width_m, "plate width w (m)")->capture_default_str();
+  twedge->add_option("--depth", wp.depth_m, "reference depth d of the table (m)")->capture_default_str();
+  twedge->add_option("--mu-pi", wp.mu_pi, "particle-intruder friction for the default mu_eff curve")
+      ->capture_default_str();
+  double li_zeta = Li2013::kZetaGlassBeads, li_depth = 0.04;
+  auto* tli = table->add_subcommand("li2013", "Generate a table from Li et al. 2013 (horizontal motion)");
+  tli->add_option("-o,--output", tout, "output CSV")->required();
+  tli->add_option("--step", tstep, "alpha step (deg)")->capture_default_str();
+  tli->add_option("--zeta", li_zeta, "medium scale zeta (N/m^3)")->capture_default_str();
+  tli->add_option("--depth", li_depth, "reference depth d of the table (m)")->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string msg = e.what();
+    for (char& c : msg)
+      if (c == '\n') c = ' ';
+    std::cerr << "grft: error: " << msg << " (see grft --help)\n";
+    return 2;
+  }
+
+  try {
+    if (*force) return cmd_force(so, mo, po, reference, json, edges_out);
+    if (*sweep) return cmd_sweep(so, mo, po, reference, depth_list(from, to, step, depths), out);
+    if (*rods) return cmd_rods(mo, size, rlength, rdepth, rres);
+    if (*tshow) {
+      print_table_summary(PlateTable::read_csv(tin), tin);
+      return 0;
+    }
+    if (*tcheck) {
+      const PlateTable t = PlateTable::read_csv(tin);
+      std::cout << tin << ": ok (" << t.rows().size() << " rows, source " << t.metadata().get("source") << ")\n";
+      return 0;
+    }
+    if (*tconv) {
+      resample(PlateTable::read_csv(tin), tstep).write_csv(tout);
+      std::cout << "wrote " << tout << '\n';
+      return 0;
+    }
+    if (*twedge) {
+      for (auto [v, n] : {std::pair{w_psi, "--flow-angle"}, {w_rep, "--repose-angle"}, {w_vp, "--alpha-vp"}})
+        require_finite(v, n);
+      wp.flow_angle = deg2rad(w_psi);
+      wp.repose_angle = deg2rad(w_rep);
+      wp.alpha_vp = deg2rad(w_vp);
+      const WedgeModel model(wp);
+      std::cerr << model.validity_report() << '\n';
+      model.to_table(tstep).write_csv(tout);
+      std::cout << "wrote " << tout << '\n';
+      return 0;
+    }
+    if (*tli) {
+      Li2013(li_zeta).to_table(li_depth, tstep).write_csv(tout);
+      std::cout << "wrote " << tout << '\n';
+      return 0;
+    }
+  } catch (const InputError& e) {
+    std::cerr << "grft: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "grft: error: " << e.what() << '\n';
+    return 1;
+  }
+  return 2;
+}
