@@ -1,1 +1,37 @@
-find_package(Catch2 REQUIRED)
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(grft_test_main OBJECT test_main.cpp)
+target_link_libraries(grft_test_main PUBLIC Catch2::Catch2)
+
+# Unit tests mirror include/grft/.
+add_executable(grft_tests
+  test_io.cpp test_plate_table.cpp test_wedge_model.cpp test_li2013.cpp test_section.cpp
+  test_integrate2d.cpp test_reference2d.cpp)
+target_link_libraries(grft_tests PRIVATE grft::core grft_test_main grft_warnings)
+target_compile_definitions(grft_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+catch_discover_tests(grft_tests TEST_PREFIX "core: ")
+
+if(TARGET grft_mesh)
+  add_executable(grft_mesh_tests mesh/test_polygon_file.cpp)
+  target_link_libraries(grft_mesh_tests PRIVATE grft::mesh grft_test_main grft_warnings)
+  target_include_directories(grft_mesh_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(grft_mesh_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catch_discover_tests(grft_mesh_tests TEST_PREFIX "mesh: ")
+endif()
+
+if(TARGET grft)
+  add_executable(grft_cli_tests cli/test_cli.cpp)
+  target_link_libraries(grft_cli_tests PRIVATE grft::core grft_test_main nlohmann_json::nlohmann_json grft_warnings)
+  target_include_directories(grft_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(grft_cli_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GRFT_CLI="$<TARGET_FILE:grft>" GRFT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+  add_dependencies(grft_cli_tests grft)
+  catch_discover_tests(grft_cli_tests TEST_PREFIX "cli: ")
+endif()
+
+# An outside project finds the installed package and links grft::core.
+add_test(NAME "package: find_package(grft) from an installed tree"
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
+set_tests_properties("package: find_package(grft) from an installed tree" PROPERTIES TIMEOUT 300)

@@ -398,6 +398,13 @@ int main(int argc, char** argv) {
   tli->add_option("--zeta", li_zeta, "medium scale zeta (N/m^3)")->capture_default_str();
   tli->add_option("--depth", li_depth, "reference depth d of the table (m)")->capture_default_str();
 
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string c = argv[1];
+    if (c != "force" && c != "sweep-depth" && c != "rods" && c != "table") {
+      std::cerr << "grft: error: unknown command '" << c << "'; expected force, sweep-depth, rods or table (see grft --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -34,6 +34,10 @@ CrossSection checked_polygon(const std::vector<Eigen::Vector2d>& v, const std::s
     throw InputError(name + ": polygon has " + std::to_string(u.size()) + " distinct vertices; at least 3 are needed");
   CGAL::Polygon_2<K> poly;
   for (const auto& p : u) poly.push_back(K::Point_2(p.x(), p.y()));
+  bool all_collinear = true;
+  for (std::size_t i = 2; i < u.size() && all_collinear; ++i)
+    all_collinear = CGAL::collinear(poly[0], poly[1], poly[static_cast<int>(i)]);
+  if (all_collinear) throw InputError(name + ": polygon has zero area (all vertices on one line)");
   if (!poly.is_simple())
     throw InputError(name + ": polygon outline intersects itself (not simple); expected one closed, non-crossing loop");
   if (poly.orientation() == CGAL::COLLINEAR)

@@ -1,0 +1,151 @@
+// Runs the grft command as a user would and compares with direct library calls.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <vector>
+#include <sys/wait.h>
+
+#include "grft/grft.hpp"
+#include "test_common.hpp"
+
+using namespace grft;
+using Catch::Contains;
+
+namespace {
+struct Run {
+  int status;
+  std::string out;  // stdout and stderr together
+};
+Run run(const std::string& args) {
+  const std::string cmd = std::string(GRFT_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p);
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+}  // namespace
+
+TEST_CASE("force --json matches the library", "[cli]") {
+  const Run r = run("force --shape cylinder --diameter 0.0254 --length 0.1 --depth 0.04 --json");
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const Medium2D m = WedgeModel().to_table(1.0);
+  const Wrench2D w = integrate(m, CrossSection::cylinder(0.0254).discretise(256), {0.04, 0.1});
+  CHECK(j.at("Fx").get<double>() == w.Fx);
+  CHECK(j.at("Fz").get<double>() == w.Fz);
+  CHECK(j.at("My").get<double>() == w.My);
+  CHECK(j.at("inputs").at("shape") == "cylinder");
+  CHECK(j.at("inputs").at("depth").get<double>() == 0.04);
+  CHECK(j.at("inputs").at("diameter").get<double>() == 0.0254);
+}
+
+TEST_CASE("--reference and the mesh agree, and a shipped table and 'wedge' are the same", "[cli]") {
+  const auto fz = [](const std::string& a) { return nlohmann::json::parse(run(a).out).at("Fz").get<double>(); };
+  const std::string base = "force --shape half-cylinder --diameter 0.0254 --depth 0.03 --json";
+  const double ref = fz(base + " --reference"), mesh = fz(base + " --resolution 2048");
+  CHECK(mesh == Approx(ref).epsilon(1e-5));
+  CHECK(fz(base + " --model " + test::source_path("data/tables/wedge_ding2011.csv")) == fz(base));
+  CHECK(fz(base + " --model li2013") != fz(base));
+}
+
+TEST_CASE("every shape runs", "[cli]") {
+  for (const std::string& a : std::vector<std::string>{"--shape square --side 0.02", "--shape plate --width 0.02 --angle 45",
+                              "--shape plate --width 0.02 --thickness 0.001 --angle 120",
+                              "--shape ellipse --width 0.03 --height 0.01", "--shape half-cylinder --diameter 0.02 --flip",
+                              "--shape polygon --polygon " + test::source_path("data/shapes/wedge_nose.txt")}) {
+    INFO(a);
+    const Run r = run("force " + a + " --depth 0.05 --json");
+    CHECK(r.status == 0);
+    CHECK(nlohmann::json::parse(r.out).at("Fx").get<double>() < 0.0);
+  }
+}
+
+TEST_CASE("sweep-depth writes a CSV that matches force", "[cli]") {
+  const std::string out = std::string(GRFT_TEST_TMP) + "/sweep.csv";
+  std::remove(out.c_str());
+  const Run r = run("sweep-depth --shape square --side 0.0254 --from 0 --to 0.08 --step 0.02 -o " + out);
+  REQUIRE(r.status == 0);
+  const std::string csv = read_file(out);
+  CHECK(csv.find("depth_m,Fx_N,Fz_N,My_Nm\n") != std::string::npos);
+  const auto j = nlohmann::json::parse(run("force --shape square --side 0.0254 --depth 0.04 --json").out);
+  CHECK(csv.find("\n0.04," + format_double(j.at("Fx").get<double>()) + ",") != std::string::npos);
+  CHECK(lines(csv) == 5 + 1 + 5);  // metadata, header, 5 depths
+}
+
+TEST_CASE("table wedge writes the shipped table, and show and check accept it", "[cli]") {
+  const std::string out = std::string(GRFT_TEST_TMP) + "/wedge.csv";
+  REQUIRE(run("table wedge -o " + out).status == 0);
+  CHECK(read_file(out) == read_file(test::source_path("data/tables/wedge_ding2011.csv")));
+  CHECK(run("table check " + out).status == 0);
+  const Run show = run("table show " + out);
+  CHECK(show.status == 0);
+  CHECK_THAT(show.out, Contains("alpha_vp_deg: 97"));
+  const std::string conv = std::string(GRFT_TEST_TMP) + "/wedge5.csv";
+  REQUIRE(run("table convert " + out + " --step 5 -o " + conv).status == 0);
+  CHECK(PlateTable::read_csv(conv).rows().size() == 37);
+  const std::string li = std::string(GRFT_TEST_TMP) + "/li.csv";
+  REQUIRE(run("table li2013 -o " + li).status == 0);
+  CHECK(PlateTable::read_csv(li).metadata().get("source") == "li2013");
+  // A singular wedge parameter set is refused and writes nothing.
+  const std::string bad = std::string(GRFT_TEST_TMP) + "/bad_wedge.csv";
+  std::remove(bad.c_str());
+  const Run b = run("table wedge --repose-angle 20 -o " + bad);
+  CHECK(b.status == 1);
+  CHECK_THAT(b.out, Contains("cannot tabulate"));
+  CHECK_FALSE(std::ifstream(bad).good());
+}
+
+TEST_CASE("bad input gives one line naming the culprit and a non-zero exit", "[cli][errors]") {
+  struct Case {
+    std::string args, expect;
+  };
+  const std::string bad_table = std::string(GRFT_TEST_TMP) + "/bad_table.csv";
+  write_file_atomic(bad_table, [](std::ostream& o) { o << "# depth_m: 0.04\n# source: file\nalpha_deg,sigma_Pa,tau_Pa\n0,1,0\n90,-1,0\n180,0,0\n"; });
+  const Case cases[] = {
+      {"force --shape cylinder --diameter -1 --depth 0.04", "--diameter must be > 0"},
+      {"force --shape cylinder --diameter nan --depth 0.04", "--diameter must be a finite number"},
+      {"force --shape cylinder --diameter 0.02 --depth inf", "--depth must be a finite number"},
+      {"force --shape cylinder --diameter 0.02 --depth 0.04 --length 0", "--length must be > 0"},
+      {"force --shape cylinder --depth 0.04", "needs --diameter"},
+      {"force --shape cylinder --side 0.02 --diameter 0.02 --depth 0.04", "--side does not apply"},
+      {"force --shape blob --depth 0.04", "--shape: blob not in"},
+      {"force --shape cylinder --diameter 0.02", "--depth is required"},
+      {"force --shape cylinder --diameter 0.02 --depth 0.04 --frobnicate", "--frobnicate"},
+      {"force --shape cylinder --diameter abc --depth 0.04", "--diameter"},
+      {"force --shape plate --width 0.02 --angle 200 --depth 0.04", "--angle must be in [0, 180]"},
+      {"force --shape polygon --polygon /nonexistent.txt --depth 0.04", "cannot open '/nonexistent.txt'"},
+      {"force --shape cylinder --diameter 0.02 --depth 0.04 --model /nonexistent.csv", "cannot open '/nonexistent.csv'"},
+      {"force --shape cylinder --diameter 0.02 --depth 0.04 --model " + bad_table, "row 2: sigma_Pa -1 is negative"},
+      {"force --shape cylinder --diameter 0.02 --depth 0.04 --resolution 2", "at least 3 segments"},
+      {"sweep-depth --shape square --side 0.02 --from 0.1 --to 0 --step 0.01", "--to must be >= --from"},
+      {"table check " + bad_table, "row 2"},
+      {"nonsense", "nonsense"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.args);
+    const Run r = run(c.args);
+    CHECK(r.status != 0);
+    CHECK_THAT(r.out, Contains("grft: error:") && Contains(c.expect));
+    CHECK(lines(r.out) == 1);
+  }
+}
+
+TEST_CASE("help names every subcommand and option", "[cli]") {
+  const Run h = run("--help");
+  CHECK(h.status == 0);
+  for (const char* s : {"force", "sweep-depth", "rods", "table"}) CHECK_THAT(h.out, Contains(s));
+  const Run f = run("force --help");
+  for (const char* s : {"--shape", "--diameter", "--side", "--width", "--thickness", "--angle", "--length", "--depth",
+                        "--model", "--resolution", "--reference", "--json"})
+    CHECK_THAT(f.out, Contains(s));
+  CHECK(run("table --help").status == 0);
+  CHECK_THAT(run("--version").out, Contains("grft"));
+}

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.20)
+project(grft_consumer CXX)
+find_package(grft REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE grft::core)

@@ -1,0 +1,19 @@
+#pragma once
+// Shared test helpers: data paths and named tolerances.
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace grft::test {
+
+inline std::string source_path(const std::string& rel) { return std::string(GRFT_SOURCE_DIR) + "/" + rel; }
+
+/// Relative agreement of a sum of at most a few thousand rounded terms: ~1e3 ulps.
+inline constexpr double kSumTol = 1e3 * std::numeric_limits<double>::epsilon();
+
+/// |a - b| <= rel * max(|a|, |b|, floor)
+inline bool near(double a, double b, double rel, double floor = 0.0) {
+  return std::abs(a - b) <= rel * std::max({std::abs(a), std::abs(b), floor});
+}
+
+}  // namespace grft::test
