@@ -47,7 +47,7 @@ TEST_CASE("force --json matches the library", "[cli]") {
   CHECK(j.at("inputs").at("diameter").get<double>() == 0.0254);
 }
 
-TEST_CASE("--reference and the mesh agree, and a shipped table and 'wedge' are the same", "[cli]") {
+TEST_CASE("the mesh sum and --reference agree, and a shipped table and 'wedge' are the same", "[cli]") {
   const auto fz = [](const std::string& a) { return nlohmann::json::parse(run(a).out).at("Fz").get<double>(); };
   const std::string base = "force --shape half-cylinder --diameter 0.0254 --depth 0.03 --json";
   const double ref = fz(base + " --reference"), mesh = fz(base + " --resolution 2048");
