@@ -14,6 +14,7 @@ endif()
 option(GRFT_BUILD_TESTS "Build the Catch2 test suite" ${GRFT_IS_TOP_LEVEL})
 option(GRFT_BUILD_CLI "Build the grft command (needs CLI11, nlohmann-json, CGAL)" ON)
 option(GRFT_BUILD_EXAMPLES "Build the examples" ${GRFT_IS_TOP_LEVEL})
+option(GRFT_BUILD_BENCH "Build the benchmarks in bench/" ${GRFT_IS_TOP_LEVEL})
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -100,6 +101,9 @@ install(FILES ${PROJECT_BINARY_DIR}/grftConfig.cmake ${PROJECT_BINARY_DIR}/grftC
 
 if(GRFT_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(GRFT_BUILD_BENCH)
+  add_subdirectory(bench)
 endif()
 if(GRFT_BUILD_TESTS)
   enable_testing()

@@ -82,9 +82,11 @@ Wrench2D Wrench2D::about(const Vector2d& q) const {
 Wrench2D integrate(const Medium2D& medium, const Polygon2& body, const Placement2D& where,
                    const Options2D& opt, std::vector<EdgeForce>* edges) {
   check_placement(where);
-  require(body.vertices.size() >= 2, "polygon needs at least 2 vertices, got " + std::to_string(body.vertices.size()));
+  // Messages are built only on failure: this runs once per call, on every vertex.
+  if (body.vertices.size() < 2)
+    throw InputError("polygon needs at least 2 vertices, got " + std::to_string(body.vertices.size()));
   for (std::size_t i = 0; i < body.vertices.size(); ++i)
-    require(body.vertices[i].allFinite(), "polygon vertex " + std::to_string(i + 1) + " is not finite");
+    if (!body.vertices[i].allFinite()) throw InputError("polygon vertex " + std::to_string(i + 1) + " is not finite");
   if (opt.moment_point) require(opt.moment_point->allFinite(), "moment point must be finite");
   require(std::isfinite(opt.grazing_tolerance) && opt.grazing_tolerance >= 0.0,
           "grazing tolerance must be a finite number >= 0");

@@ -1,8 +1,11 @@
 #include "interp.hpp"
 
+#include <gsl/gsl_errno.h>
 #include <gsl/gsl_interp.h>
 
-#include <gsl/gsl_errno.h>
+#include <algorithm>
+#include <cmath>
+#include <memory>
 
 #include "grft/error.hpp"
 #include "gsl_support.hpp"
@@ -10,25 +13,43 @@
 namespace grft::detail {
 
 SteffenInterp::SteffenInterp(std::vector<double> x, std::vector<double> y)
-    : x_(std::move(x)), y_(std::move(y)) {
+    : x_(std::move(x)), y_(std::move(y)), m_(x_.size()) {
   gsl_quiet();
-  interp_ = gsl_interp_alloc(gsl_interp_steffen, x_.size());
-  if (!interp_) throw NumericalError("gsl_interp_alloc(steffen) failed: need >= 3 nodes");
-  const int st = gsl_interp_init(interp_, x_.data(), y_.data(), x_.size());
-  if (st != GSL_SUCCESS) {
-    gsl_interp_free(interp_);
-    gsl_check(st, "gsl_interp_init(steffen)");
+  if (x_.size() < 3 || x_.size() != y_.size()) throw NumericalError("Steffen interpolation needs >= 3 nodes");
+  std::unique_ptr<gsl_interp, void (*)(gsl_interp*)> in(gsl_interp_alloc(gsl_interp_steffen, x_.size()),
+                                                         gsl_interp_free);
+  if (!in) throw NumericalError("gsl_interp_alloc(steffen) failed");
+  gsl_check(gsl_interp_init(in.get(), x_.data(), y_.data(), x_.size()), "gsl_interp_init(steffen)");
+  for (std::size_t i = 0; i < x_.size(); ++i) {
+    double d = 0;
+    gsl_check(gsl_interp_eval_deriv_e(in.get(), x_.data(), y_.data(), x_[i], nullptr, &d), "Steffen slope");
+    m_[i] = d;
   }
+  const double h = (x_.back() - x_.front()) / static_cast<double>(x_.size() - 1);
+  uniform_ = true;
+  for (std::size_t i = 0; i < x_.size() && uniform_; ++i)
+    uniform_ = std::abs(x_[i] - (x_.front() + h * static_cast<double>(i))) <= 1e-12 * (std::abs(x_.back()) + h);
+  inv_h_ = 1.0 / h;
 }
-
-SteffenInterp::~SteffenInterp() { gsl_interp_free(interp_); }
 
 double SteffenInterp::operator()(double x) const {
-  return gsl_interp_eval(interp_, x_.data(), y_.data(), x, nullptr);
-}
-
-double SteffenInterp::derivative(double x) const {
-  return gsl_interp_eval_deriv(interp_, x_.data(), y_.data(), x, nullptr);
+  const std::size_t n = x_.size();
+  x = std::min(std::max(x, x_.front()), x_.back());
+  std::size_t i;
+  if (uniform_) {
+    i = static_cast<std::size_t>((x - x_.front()) * inv_h_);
+    if (i > n - 2) i = n - 2;
+    // Rounding can put x just across a node: step to the interval that holds it.
+    if (x < x_[i] && i > 0) --i;
+    else if (x > x_[i + 1] && i + 2 < n) ++i;
+  } else {
+    i = static_cast<std::size_t>(std::upper_bound(x_.begin(), x_.end(), x) - x_.begin());
+    i = i == 0 ? 0 : std::min(i - 1, n - 2);
+  }
+  const double h = x_[i + 1] - x_[i], t = (x - x_[i]) / h;
+  const double t2 = t * t, t3 = t2 * t;
+  return (2 * t3 - 3 * t2 + 1) * y_[i] + (t3 - 2 * t2 + t) * h * m_[i] + (-2 * t3 + 3 * t2) * y_[i + 1] +
+         (t3 - t2) * h * m_[i + 1];
 }
 
 }  // namespace grft::detail

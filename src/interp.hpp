@@ -1,30 +1,28 @@
 #pragma once
-// Private: a 1D monotone interpolant (GSL's Steffen method) owning copies of its nodes.
-#include <memory>
+// Private: a 1D monotone interpolant (Steffen's method) owning copies of its nodes.
 #include <vector>
-
-#include <gsl/gsl_interp.h>
 
 namespace grft::detail {
 
 /// Steffen's (1990) monotone piecewise cubic through (x_i, y_i): C1, never overshoots the
 /// data (each piece stays between its two end values), exact at the nodes. Needs >= 3 nodes
-/// with strictly increasing x. Evaluation outside [x_0, x_{n-1}] is the caller's to prevent.
-/// Thread-safe to evaluate concurrently (no shared accelerator).
+/// with strictly increasing x. GSL (gsl_interp_steffen) builds it once; the node slopes it
+/// yields define each piece as a cubic Hermite polynomial, which is the same cubic, so
+/// evaluation needs no GSL call, no allocation, and is O(1) on uniformly spaced nodes
+/// (binary search otherwise). Thread-safe. Evaluation clamps x into [x_0, x_{n-1}]; callers
+/// range-check first.
 class SteffenInterp {
  public:
   SteffenInterp(std::vector<double> x, std::vector<double> y);
-  SteffenInterp(const SteffenInterp&) = delete;
-  SteffenInterp& operator=(const SteffenInterp&) = delete;
-  ~SteffenInterp();
   double operator()(double x) const;
-  double derivative(double x) const;
   double x_min() const { return x_.front(); }
   double x_max() const { return x_.back(); }
+  const std::vector<double>& slopes() const { return m_; }
 
  private:
-  std::vector<double> x_, y_;
-  gsl_interp* interp_ = nullptr;
+  std::vector<double> x_, y_, m_;
+  bool uniform_ = false;
+  double inv_h_ = 0;  // 1 / spacing when uniform
 };
 
 }  // namespace grft::detail

@@ -1,0 +1,2 @@
+add_executable(grft_bench_convergence_2d convergence_2d.cpp)
+target_link_libraries(grft_bench_convergence_2d PRIVATE grft::core)
