@@ -46,10 +46,12 @@ double SteffenInterp::operator()(double x) const {
     i = static_cast<std::size_t>(std::upper_bound(x_.begin(), x_.end(), x) - x_.begin());
     i = i == 0 ? 0 : std::min(i - 1, n - 2);
   }
-  const double h = x_[i + 1] - x_[i], t = (x - x_[i]) / h;
-  const double t2 = t * t, t3 = t2 * t;
-  return (2 * t3 - 3 * t2 + 1) * y_[i] + (t3 - 2 * t2 + t) * h * m_[i] + (-2 * t3 + 3 * t2) * y_[i + 1] +
-         (t3 - t2) * h * m_[i + 1];
+  const double h = x_[i + 1] - x_[i], t = (x - x_[i]) / h, u = 1.0 - t;
+  const double y0 = y_[i], y1 = y_[i + 1];
+  // Hermite form y0 + (y1 - y0) s(t) + h (m0 t u^2 - m1 t^2 u): exactly constant on a flat piece.
+  const double p = y0 + (y1 - y0) * (t * t * (3.0 - 2.0 * t)) + h * t * u * (m_[i] * u - m_[i + 1] * t);
+  // Steffen's pieces stay between their end values; the clamp only removes rounding excursions.
+  return std::min(std::max(p, std::min(y0, y1)), std::max(y0, y1));
 }
 
 }  // namespace grft::detail

@@ -41,7 +41,6 @@ TEST_CASE("force --json matches the library", "[cli]") {
   const Wrench2D w = integrate(m, CrossSection::cylinder(0.0254).discretise(256), {0.04, 0.1});
   CHECK(j.at("Fx").get<double>() == w.Fx);
   CHECK(j.at("Fz").get<double>() == w.Fz);
-  INFO(format_double(w.My) << " vs " << j.at("My").dump());
   CHECK(j.at("My").get<double>() == w.My);
   CHECK(j.at("inputs").at("shape") == "cylinder");
   CHECK(j.at("inputs").at("depth").get<double>() == 0.04);
