@@ -48,6 +48,7 @@ double SteffenInterp::operator()(double x) const {
   }
   const double h = x_[i + 1] - x_[i], t = (x - x_[i]) / h, u = 1.0 - t;
   const double y0 = y_[i], y1 = y_[i + 1];
+  if (t >= 1.0) return y1;
   // Hermite form y0 + (y1 - y0) s(t) + h (m0 t u^2 - m1 t^2 u): exactly constant on a flat piece.
   const double p = y0 + (y1 - y0) * (t * t * (3.0 - 2.0 * t)) + h * t * u * (m_[i] * u - m_[i + 1] * t);
   // Steffen's pieces stay between their end values; the clamp only removes rounding excursions.

@@ -27,7 +27,8 @@ TEST_CASE("Steffen interpolant: Hermite evaluation equals gsl_interp_eval", "[in
       // Same cubic in another algebraic form: agreement to a few ulps of the data's scale.
       REQUIRE(f(t) == Approx(gsl_interp_eval(g, x.data(), y.data(), t, nullptr)).margin(1e-14));
     }
-    for (std::size_t i = 0; i < x.size(); ++i) REQUIRE(f(x[i]) == y[i]);
+    // At the nodes: the data, to rounding of t = (x - x_i)/h.
+    for (std::size_t i = 0; i < x.size(); ++i) REQUIRE(f(x[i]) == Approx(y[i]).margin(4e-16));
     gsl_interp_free(g);
   }
 }
