@@ -150,6 +150,7 @@ Medium2D build_medium(const ModelOptions& o) {
 // ------------------------------------------------------------------------------ placement
 struct PlaceOptions {
   double length = 0.10, depth = kNaN, surface = 0.0, x = 0.0;
+  std::vector<double> about;  // world (x, z) of the torque point; empty: the shape's centre
 };
 
 void add_place_options(CLI::App* app, PlaceOptions& o, bool with_depth) {
@@ -158,6 +159,19 @@ void add_place_options(CLI::App* app, PlaceOptions& o, bool with_depth) {
     app->add_option("--depth", o.depth, "depth of the shape's centre below the free surface (m); < 0 is above")
         ->required();
   app->add_option("--surface", o.surface, "height h of the free surface (m)")->capture_default_str();
+  app->add_option("--about", o.about, "X,Z: world point for the torque M_y (m); default the shape's centre")
+      ->expected(2)
+      ->delimiter(',');
+}
+
+Options2D moment_options(const PlaceOptions& o) {
+  Options2D opt;
+  if (!o.about.empty()) {
+    require_finite(o.about[0], "--about x");
+    require_finite(o.about[1], "--about z");
+    opt.moment_point = Vector2d(o.about[0], o.about[1]);
+  }
+  return opt;
 }
 
 Placement2D placement(const PlaceOptions& o, double depth) {
@@ -167,10 +181,10 @@ Placement2D placement(const PlaceOptions& o, double depth) {
   return Placement2D{depth, o.length, o.surface, 0.0};
 }
 
-Wrench2D evaluate(const Medium2D& m, const CrossSection& cs, const Placement2D& p, int resolution, bool reference,
-                  std::vector<EdgeForce>* edges = nullptr) {
-  if (reference) return integrate_reference(m, cs, p);
-  return integrate(m, cs.discretise(resolution), p, {}, edges);
+Wrench2D evaluate(const Medium2D& m, const CrossSection& cs, const Placement2D& p, const Options2D& opt, int resolution,
+                  bool reference, std::vector<EdgeForce>* edges = nullptr) {
+  if (reference) return integrate_reference(m, cs, p, opt);
+  return integrate(m, cs.discretise(resolution), p, opt, edges);
 }
 
 std::string fmt(double x, int prec = 6) {
@@ -188,7 +202,8 @@ int cmd_force(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions
   const Placement2D p = placement(po, po.depth);
   if (reference && !edges_out.empty()) throw InputError("--edges needs the mesh sum; drop --reference");
   std::vector<EdgeForce> edges;
-  const Wrench2D w = evaluate(medium, cs, p, so.resolution, reference, edges_out.empty() ? nullptr : &edges);
+  const Wrench2D w =
+      evaluate(medium, cs, p, moment_options(po), so.resolution, reference, edges_out.empty() ? nullptr : &edges);
   if (!edges_out.empty()) {
     write_file_atomic(edges_out, [&](std::ostream& o) {
       o << "# per-edge forces; torque about (" << format_double(w.point.x()) << ", " << format_double(w.point.y())
@@ -221,7 +236,7 @@ int cmd_force(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions
     std::cout << cs.name() << ", " << describe(medium) << ", centre " << fmt(p.depth) << " m deep, length "
               << fmt(p.length) << " m (" << (reference ? "quadrature reference" : "mesh sum") << ")\n"
               << "Fx = " << fmt(w.Fx) << " N\nFz = " << fmt(w.Fz) << " N\nMy = " << fmt(w.My)
-              << " N m (about the centre)\n";
+              << " N m about (x, z) = (" << fmt(w.point.x()) << ", " << fmt(w.point.y()) << ") m\n";
   }
   return 0;
 }
@@ -249,9 +264,10 @@ int cmd_sweep(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions
   std::ostringstream s;
   s << "# shape: " << cs.name() << "\n# medium: " << describe(medium) << "\n# length_m: " << format_double(po.length)
     << "\n# method: " << (reference ? "quadrature" : "mesh, resolution " + std::to_string(so.resolution))
-    << "\n# My about the centre\ndepth_m,Fx_N,Fz_N,My_Nm\n";
+    << "\n# My about " << (po.about.empty() ? std::string("the centre at each depth") : "(" + format_double(po.about[0]) + ", " + format_double(po.about[1]) + ")")
+    << "\ndepth_m,Fx_N,Fz_N,My_Nm\n";
   for (double d : depths) {
-    const Wrench2D w = evaluate(medium, cs, placement(po, d), so.resolution, reference);
+    const Wrench2D w = evaluate(medium, cs, placement(po, d), moment_options(po), so.resolution, reference);
     s << format_double(d) << ',' << format_double(w.Fx) << ',' << format_double(w.Fz) << ',' << format_double(w.My)
       << '\n';
   }

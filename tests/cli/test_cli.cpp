@@ -56,6 +56,19 @@ TEST_CASE("the mesh sum and --reference agree, and a shipped table and 'wedge' a
   CHECK(fz(base + " --model li2013") != fz(base));
 }
 
+TEST_CASE("the --about option moves the torque point by the r x F rule", "[cli]") {
+  const auto j0 = nlohmann::json::parse(run("force --shape square --side 0.02 --depth 0.03 --json").out);
+  const auto j1 = nlohmann::json::parse(run("force --shape square --side 0.02 --depth 0.03 --about 0.1,0.02 --json").out);
+  Wrench2D w;
+  w.Fx = j0.at("Fx").get<double>();
+  w.Fz = j0.at("Fz").get<double>();
+  w.My = j0.at("My").get<double>();
+  w.point = Eigen::Vector2d(j0.at("moment_point")[0].get<double>(), j0.at("moment_point")[1].get<double>());
+  CHECK(w.point.y() == Approx(-0.03));
+  CHECK(j1.at("My").get<double>() == Approx(w.about(Eigen::Vector2d(0.1, 0.02)).My).epsilon(1e-12));
+  CHECK(run("force --shape square --side 0.02 --depth 0.03 --about 0.1").status != 0);
+}
+
 TEST_CASE("every shape runs", "[cli]") {
   for (const std::string& a : std::vector<std::string>{"--shape square --side 0.02", "--shape plate --width 0.02 --angle 45",
                               "--shape plate --width 0.02 --thickness 0.001 --angle 120",
