@@ -26,6 +26,8 @@ include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GSL 2.5 REQUIRED)
+find_package(TBB REQUIRED)
+option(GRFT_NATIVE "Compile for this machine's CPU (-march=native): faster kernels, non-portable binaries" OFF)
 
 # Warnings for our own targets only.
 add_library(grft_warnings INTERFACE)
@@ -44,16 +46,27 @@ add_library(grft_core
   src/reference2d.cpp
   src/gsl_support.cpp
   src/interp.cpp
-  src/medium.cpp)
+  src/medium.cpp
+  src/trimesh.cpp
+  src/surface.cpp
+  src/medium3d.cpp
+  src/evaluator.cpp)
 add_library(grft::core ALIAS grft_core)
 set_target_properties(grft_core PROPERTIES OUTPUT_NAME grft_core EXPORT_NAME core)
 target_include_directories(grft_core PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(grft_core PUBLIC Eigen3::Eigen PRIVATE GSL::gsl $<BUILD_INTERFACE:grft_warnings>)
+target_link_libraries(grft_core PUBLIC Eigen3::Eigen PRIVATE GSL::gsl TBB::tbb $<BUILD_INTERFACE:grft_warnings>)
 target_compile_definitions(grft_core PRIVATE GRFT_VERSION="${PROJECT_VERSION}")
 # math-errno off lets sqrt vectorise; no -ffast-math (it changes results near discontinuities).
-target_compile_options(grft_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
+# -fopenmp-simd honours `omp simd reduction` in the evaluator without -ffast-math.
+target_compile_options(grft_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -fopenmp-simd>)
+# The evaluator: -O3, and -fno-trapping-math so GCC may if-convert guarded divisions and
+# square roots (it changes no result, only FP-exception semantics, which grft does not use).
+set_source_files_properties(src/evaluator.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>;-fno-trapping-math")
+if(GRFT_NATIVE)
+  target_compile_options(grft_core PRIVATE -march=native)
+endif()
 
 # ---------------------------------------------------------------- grft::mesh (the only CGAL user)
 find_package(CGAL 5.0 QUIET)

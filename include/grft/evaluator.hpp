@@ -1,0 +1,99 @@
+#pragma once
+/// \file evaluator.hpp
+/// The real-time hot path: an evaluator built once from a shared immutable Surface and a
+/// Medium3D; evaluate() allocates nothing, throws nothing, and calls no GSL or CGAL.
+///
+/// Frames and names (Drake style): X_WB = (R_WB, p_WB) is the body's pose in the world W;
+/// v_WB, w_WB are the linear velocity of the body origin Bo and the angular velocity, both in
+/// W. Each element's velocity is v_WB + w_WB x (c_W - p_WB) at its centroid. z is up; the free
+/// surface is z = surface_z; depth = surface_z - z; elements above it feel nothing.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "grft/medium3d.hpp"
+#include "grft/surface.hpp"
+
+namespace grft {
+
+struct Pose {
+  Eigen::Matrix3d R_WB = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+};
+
+struct Twist {
+  Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();  ///< velocity of the body origin (m/s), world
+  Eigen::Vector3d w_WB = Eigen::Vector3d::Zero();  ///< angular velocity (rad/s), world
+};
+
+/// Status bits of one evaluation (never an exception on the hot path).
+enum EvalFlags : std::uint32_t {
+  kEvalOk = 0,
+  kNonFiniteInput = 1u << 0,   ///< pose, twist or surface height not finite: the wrench is zero
+  kOutsideModel = 1u << 1,     ///< some leading elements moved vertically under a horizontal-only law
+  kSpeedBelowFloor = 1u << 2,  ///< some elements were (nearly) at rest and felt nothing
+};
+
+/// Net force F (N) and torque M (N m) about `point`, in the world frame.
+struct Wrench3D {
+  Eigen::Vector3d F = Eigen::Vector3d::Zero();
+  Eigen::Vector3d M = Eigen::Vector3d::Zero();
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  std::uint32_t flags = kEvalOk;
+  int leading = 0;        ///< elements that were leading and (at least partly) submerged
+  int clipped = 0;        ///< elements cut by the free surface
+  int outside_model = 0;  ///< leading, submerged elements outside a horizontal-only law
+  /// The same wrench about q: M_q = M_p + (p - q) x F.
+  Wrench3D about(const Eigen::Vector3d& q) const;
+};
+
+struct EvalOptions {
+  double surface_z = 0.0;
+  /// World point for the torque; default the body origin p_WB.
+  std::optional<Eigen::Vector3d> moment_point;
+  /// Elements whose local speed is at or below this (m/s) feel nothing: the RFT stress depends
+  /// on the direction of motion only, which is undefined at rest. Named regularisation.
+  double speed_floor = 1e-9;
+};
+
+class Evaluator {
+ public:
+  /// Per-thread scratch, sized for one evaluator's surface. Optional per-element output.
+  class Workspace {
+   public:
+    /// Per-element world force (N) of the last evaluate() call (zero for inactive elements).
+    const std::vector<double>& fx() const { return fx_; }
+    const std::vector<double>& fy() const { return fy_; }
+    const std::vector<double>& fz() const { return fz_; }
+    bool stores_elements() const { return store_; }
+
+   private:
+    friend class Evaluator;
+    std::vector<double> depth_, fx_, fy_, fz_;
+    bool store_ = false;
+  };
+
+  Evaluator(std::shared_ptr<const Surface> surface, Medium3D medium);
+
+  /// Scratch for one thread; store_elements keeps per-element forces (for VTK output).
+  Workspace make_workspace(bool store_elements = false) const;
+
+  /// The wrench on the body. noexcept; no allocation; inputs that are not finite give a zero
+  /// wrench with kNonFiniteInput set.
+  Wrench3D evaluate(const Pose& X_WB, const Twist& V_WB, const EvalOptions& opt, Workspace& ws) const noexcept;
+
+  /// Many states at once (a trajectory, or several bodies sharing this surface), on all cores
+  /// (TBB). out must have room for n wrenches.
+  void evaluate_batch(const Pose* X, const Twist* V, std::size_t n, const EvalOptions& opt, Wrench3D* out) const;
+
+  const Surface& surface() const { return *surface_; }
+  const Medium3D& medium() const { return medium_; }
+
+ private:
+  std::shared_ptr<const Surface> surface_;
+  Medium3D medium_;
+};
+
+}  // namespace grft

@@ -1,0 +1,237 @@
+#pragma once
+/// \file medium3d.hpp
+/// 3D resistive laws: the stress per unit depth (N/m^3) on a small leading element with unit
+/// outward normal n and unit local velocity direction v (world frame, z up). Each law is a
+/// concrete type with an inline, branch-light, trigonometry-free `stress()` so the evaluator's
+/// loop vectorises; `Medium3D` is the std::variant visited once per evaluation.
+///
+/// Angle conventions of every published model are mapped in this file only; docs/model.md
+/// section 8 states them.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <variant>
+#include <vector>
+
+#include "grft/li2013.hpp"
+#include "grft/plate_table.hpp"
+
+#if defined(__GNUC__)
+#define GRFT_ALWAYS_INLINE __attribute__((always_inline)) inline
+#else
+#define GRFT_ALWAYS_INLINE inline
+#endif
+
+namespace grft {
+
+/// n . v tolerance for the leading test (see docs/model.md): strict laws need n . v > tol,
+/// inclusive laws n . v >= -tol.
+inline constexpr double kLeadTolerance = 64 * 2.220446049250313e-16;
+
+/// A stress per unit depth (N/m^3), world frame; returned by value so the evaluator's
+/// vectorised loop keeps it in registers.
+struct Stress3 {
+  double x, y, z;
+};
+
+/// The paper's plate table for horizontal motion. Projection rule: the plane of motion is
+/// spanned by u (the unit horizontal velocity) and z; the element's normal is split into its
+/// in-plane part n_in = (n . u) u + n_z z and the part along u x z. The element acts as a plate
+/// of area A |n_in| at the angle alpha of n_in (sin a = n.u / |n_in|, cos a = -n_z / |n_in|):
+///   k = |n_in| (k_fwd(alpha) u + k_z(alpha) z),   (k_fwd, k_z) = table's (f_x, f_z) / d.
+/// Exact for long rods (n in the plane); faces whose normal lies along u x z feel nothing. The
+/// vertical velocity component is outside the table's scope: the evaluator counts elements
+/// that have one (Wrench3D::outside_model).
+/// Lookup without trigonometry: k is resampled from the table's Steffen interpolant onto a
+/// uniform grid in the "diamond angle" p = s/(s + |c|) (c >= 0) or 2 - s/(s + |c|) (c < 0),
+/// a monotone, rational function of alpha with bounded derivative, and interpolated linearly.
+class PlateTable3D {
+ public:
+  static constexpr bool inclusive = false;
+  static constexpr bool horizontal_only = true;
+  explicit PlateTable3D(const PlateTable& table, int grid = 2049);
+  const PlateTable& table() const { return table_; }
+
+  GRFT_ALWAYS_INLINE Stress3 stress(double nx, double ny, double nz, double vx, double vy, double vz) const {
+    (void)vz;
+    const double uh2 = vx * vx + vy * vy;
+    const double inv_uh = uh2 > 1e-300 ? 1.0 / std::sqrt(uh2) : 0.0;
+    const double ux = vx * inv_uh, uy = vy * inv_uh;
+    const double a = nx * ux + ny * uy, m = std::sqrt(a * a + nz * nz);
+    // s = sin a = a/m, c = cos a = -nz/m, so q = s/(s + |c|) = a/(a + |nz|): no 1/m needed.
+    const double ap = std::max(a, 0.0), den = ap + std::abs(nz);
+    const double q = den > 0.0 ? ap / den : 0.0;
+    const double p = nz <= 0.0 ? q : 2.0 - q;
+    const double t = p * scale_;
+    const int i = std::min(static_cast<int>(t), last_);
+    const double f = t - i;
+    const double kf = kf_[i] + f * (kf_[i + 1] - kf_[i]);
+    const double kzv = kz_[i] + f * (kz_[i + 1] - kz_[i]);
+    return {m * kf * ux, m * kf * uy, m * kzv};
+  }
+
+  /// The exact law (Steffen interpolation, trigonometry) for tests and references.
+  std::array<double, 3> stress_exact(const double* n, const double* v) const;
+
+ private:
+  PlateTable table_;
+  std::vector<double> kf_, kz_;
+  double scale_;
+  int last_;
+};
+
+/// Li, Zhang & Goldman 2013 in 3D by the decomposition of Treers, Cao & Stuart (RA-L 2021):
+/// e2 = unit horizontal part of n (of v if n is vertical, x if both are), e1 = e2 x z;
+/// v = v1 e1 + v23; beta = atan2(n_z, n . e2) + pi/2, gamma = -atan2(v23_z, v23 . e2);
+///   k = zeta [ -f1(|v1|) alpha_y sgn(v . e1) e1 - f23(|v23|) alpha_x e2 + f23(|v23|) alpha_z z ]
+/// with Li's alpha_x, alpha_z at (beta, gamma), alpha_y = alpha_x(0, 0) (the simplest form in
+/// Treers' code), and the speed-fraction fits f1(x) = c1 (tanh(c2 x - c3) + tanh c3) / c4,
+/// f23(x) = c1 (atanh(c2 x - c3) + atanh c3) / c4 (constants from the authors' code; both are
+/// 0 at x = 0 and 1 at x = 1), tabulated on [0, 1]. Sines and cosines of beta and gamma come
+/// from vector components; 2 beta terms from double-angle identities.
+class Li3D {
+ public:
+  static constexpr bool inclusive = false;
+  static constexpr bool horizontal_only = false;
+  explicit Li3D(const Li2013& law = Li2013(), int grid = 1025);
+  const Li2013& law() const { return law_; }
+  static double f1_exact(double x);
+  static double f23_exact(double x);
+
+  GRFT_ALWAYS_INLINE Stress3 stress(double nx, double ny, double nz, double vx, double vy, double vz) const {
+    const double nh = std::sqrt(nx * nx + ny * ny), vh = std::sqrt(vx * vx + vy * vy);
+    const bool use_n = nh > 1e-12, use_v = vh > 1e-12;
+    const double e2x = use_n ? nx / (use_n ? nh : 1.0) : (use_v ? vx / (use_v ? vh : 1.0) : 1.0);
+    const double e2y = use_n ? ny / (use_n ? nh : 1.0) : (use_v ? vy / (use_v ? vh : 1.0) : 0.0);
+    const double e1x = e2y, e1y = -e2x;  // e2 x z
+    const double s1 = vx * e1x + vy * e1y;
+    const double v2 = vx * e2x + vy * e2y, v3 = vz;
+    const double v23 = std::sqrt(v2 * v2 + v3 * v3);
+    // beta
+    const double ne2 = nx * e2x + ny * e2y, l = std::sqrt(ne2 * ne2 + nz * nz);
+    const double il = l > 1e-300 ? 1.0 / l : 0.0;
+    const double cb = -nz * il, sb = ne2 * il;
+    const double c2b = cb * cb - sb * sb;
+    double s2b = 2.0 * sb * cb;
+    // gamma, folded into [-pi/2, pi/2]
+    const double iv = v23 > 1e-300 ? 1.0 / v23 : 0.0;
+    double cg = v23 > 1e-300 ? v2 * iv : 1.0;
+    const double sg = -v3 * iv;
+    const double sx = cg < 0.0 ? -1.0 : 1.0;
+    s2b *= sx;
+    cg *= sx;
+    const Li2013Coefficients& C = law_.coefficients();
+    const double az = C.A00 + C.A10 * c2b + C.B11 * (s2b * cg + c2b * sg) + C.B01 * sg + C.Bm11 * (sg * c2b - cg * s2b);
+    const double ax = sx * (C.C11 * (c2b * cg - s2b * sg) + C.C01 * cg + C.Cm11 * (cg * c2b + sg * s2b) + C.D10 * s2b);
+    const double f1 = lookup(f1_, std::abs(s1)), f23 = lookup(f23_, v23);
+    const double side = -f1 * alpha_y_ * (s1 > 0.0 ? 1.0 : (s1 < 0.0 ? -1.0 : 0.0));
+    const double z = law_.zeta();
+    return {z * (side * e1x - f23 * ax * e2x), z * (side * e1y - f23 * ax * e2y), z * f23 * az};
+  }
+
+ private:
+  GRFT_ALWAYS_INLINE double lookup(const std::vector<double>& tab, double x) const {
+    const double t = std::min(std::max(x, 0.0), 1.0) * grid_last_;
+    const int i = std::min(static_cast<int>(t), static_cast<int>(grid_last_) - 1);
+    const double f = t - i;
+    return tab[i] + f * (tab[i + 1] - tab[i]);
+  }
+  Li2013 law_;
+  double alpha_y_;
+  std::vector<double> f1_, f23_;
+  double grid_last_;
+};
+
+/// The 3D-RFT fitting coefficients c_ik (rows f1, f2, f3; 20 basis terms), full precision, from
+/// the coefficient file of the authors' public code (data/coefficients/rft3d_agarwal2023.csv
+/// holds the same numbers; a test compares them). Compile-time constants, so the hot loop
+/// folds them into its instructions.
+inline constexpr double kRft3dCoefficients[3][20] = {
+    {0.002123192306939401, -0.023201508956760618, -0.20890444686569043, -0.43083019548424073, -0.0025905720897216183, 0.48871996725035843, -0.004153765501704979, 0.07204047477136431, -0.02750272692397948, -0.08772479978683757, 0.01991927818687973, -0.4596064048809315, 0.4079942054044816, -0.10107457848281104, -0.06576095583505773, 0.05664371908983151, -0.09269480045038304, 0.018916364116861817, 0.010333887597873669, 0.15119857390749405},
+    {-0.0679594064623221, -0.10941093979819795, 0.04724848345105701, -0.06913545257893848, -0.05834511075478552, -0.6587987548484134, -0.11984566565210929, -0.25738559813516015, -0.268340015606591, 0.026915095620397518, -0.007361194757089565, 0.637579095574244, 0.08996495944668581, 0.2106858902191945, 0.04747649858624, 0.20406197478168972, 0.18519256440350132, 0.049343624663323156, 0.13526922711021896, -0.3320721573094096},
+    {-0.026339162339746803, -0.03436340480204988, 0.4525585746353644, 0.008348121200407784, 0.025525966952465715, -1.3128956227904747, -0.05531653282724804, 0.06790444851972222, -0.16403935160359076, 0.022868662385390336, 0.029265972605470886, 0.9540635879661364, -0.0013060591344465824, -0.11027977658464083, 0.01486657913188451, -0.027300984541336525, 0.10910885369039325, -0.04097218375952962, 0.07880471469154703, -0.2751911912067915},
+};
+
+/// Medium parameters of the 3D-RFT (Agarwal et al. 2023).
+struct Rft3DParameters {
+  double bulk_density = 1530.0;  ///< rho_c (kg/m^3); default the paper's effective density
+  double mu_internal = 0.36;     ///< internal friction (tan 20 deg, glass beads, paper fn. 3)
+  double mu_surface = 0.27;      ///< intruder-medium friction (the paper's mu_pi)
+  double gravity = 9.81;         ///< g (m/s^2)
+};
+
+/// Agarwal, Goldman & Kamrin, PNAS 2023 (3D-RFT). Local frame: r = unit horizontal part of v
+/// (of n if v is vertical, x if both are), theta = z x r. Angles, from vector components:
+///   cos beta = |n_z|, sin beta = s |n_h| with s = -1 if (n.r >= 0) == (n_z >= 0) else +1
+///   (the published quadrant rule), cos gamma = |v_h|, sin gamma = -v_z,
+///   cos psi = n.r / |n_h|, sin psi = n.theta / |n_h|.
+/// Tie-break at n_z = 0 (a sphere's equator, a box's sides), where the quadrant rule jumps:
+/// |n_z| <= 1e-12 counts as n_z = +0, so rounding noise cannot flip the element's force.
+/// alpha_gen from the 20-term basis; the surface friction cap limits the tangential part to
+/// mu_surface times the normal part; the stress is xi_n alpha, xi_n = rho_c g (894 mu^3 -
+/// 386 mu^2 + 89 mu) with mu the internal friction. Leading elements: n . v >= 0 (the paper's
+/// rule, inclusive: faces parallel to the motion count).
+class Rft3D {
+ public:
+  static constexpr bool inclusive = true;
+  static constexpr bool horizontal_only = false;
+  using Parameters = Rft3DParameters;
+  explicit Rft3D(const Parameters& p = Parameters());
+  const Parameters& parameters() const { return p_; }
+  double xi_n() const { return xi_n_; }
+  /// The published coefficients c_ik, i = f1..f3, k = 1..20 (full precision).
+  static const double (&coefficients())[3][20];
+  /// alpha_gen (before cap and xi_n) in the (r, theta, z) frame at angles (beta, gamma, psi):
+  /// the published definition with trigonometry, for tests.
+  static std::array<double, 3> generic(double beta, double gamma, double psi);
+
+  GRFT_ALWAYS_INLINE Stress3 stress(double nx, double ny, double nz, double vx, double vy, double vz) const {
+    const double vh = std::sqrt(vx * vx + vy * vy), nh = std::sqrt(nx * nx + ny * ny);
+    const bool use_v = vh > 1e-12, use_n = nh > 1e-12;
+    const double rx = use_v ? vx / (use_v ? vh : 1.0) : (use_n ? nx / (use_n ? nh : 1.0) : 1.0);
+    const double ry = use_v ? vy / (use_v ? vh : 1.0) : (use_n ? ny / (use_n ? nh : 1.0) : 0.0);
+    const double tx = -ry, ty = rx;  // z x r
+    const double nr0 = nx * rx + ny * ry, nt = nx * tx + ny * ty;
+    const double nr = std::abs(nr0) <= 1e-12 ? 0.0 : nr0;  // same tie-break as n_z
+    const double nze = std::abs(nz) <= 1e-12 ? 0.0 : nz;
+    // s = -1 when n.r and n_z have the same sign (>= 0 counts as +), else +1; written with
+    // doubles, since a comparison of two bools makes GCC pick a byte-wide vector type.
+    const double s = -(nr >= 0.0 ? 1.0 : -1.0) * (nze >= 0.0 ? 1.0 : -1.0);
+    const double cb = std::abs(nze), sb = s * nh;
+    const double inh = use_n ? 1.0 / (use_n ? nh : 1.0) : 0.0;
+    const double cp = use_n ? nr * inh : 1.0, sp = nt * inh;
+    const double cg = vh, sg = -vz;
+    const double x1 = sg, x2 = cb, x3 = cp * cg * sb + sg * cb;
+    const double f1 = poly20<0>(x1, x2, x3), f2 = poly20<1>(x1, x2, x3), f3 = poly20<2>(x1, x2, x3);
+    const double ar = f1 * sb * cp + f2 * cg, at = f1 * sb * sp, az = -f1 * cb - f2 * sg - f3;
+    // back to world: r, theta horizontal
+    const double gx = ar * rx + at * tx, gy = ar * ry + at * ty, gz = az;
+    // friction cap
+    const double an = gx * nx + gy * ny + gz * nz;
+    const double tgx = gx - an * nx, tgy = gy - an * ny, tgz = gz - an * nz;
+    const double at_norm = std::sqrt(tgx * tgx + tgy * tgy + tgz * tgz);
+    const double cap = at_norm > p_.mu_surface * std::abs(an) ? p_.mu_surface * std::abs(an) / at_norm : 1.0;
+    return {xi_n_ * (an * nx + cap * tgx), xi_n_ * (an * ny + cap * tgy), xi_n_ * (an * nz + cap * tgz)};
+  }
+
+ private:
+  // f_i = sum_k c_ik T_k written as short independent sums (long left-to-right sums stall).
+  template <int Row>
+  GRFT_ALWAYS_INLINE static double poly20(double x1, double x2, double x3) {
+    constexpr const double* k = kRft3dCoefficients[Row];
+    const double x11 = x1 * x1, x22 = x2 * x2, x33 = x3 * x3;
+    const double s0 = k[0] + k[1] * x1 + k[2] * x2 + k[3] * x3 + k[4] * x11;
+    const double s1 = k[5] * x22 + k[6] * x33 + k[7] * (x1 * x2) + k[8] * (x2 * x3) + k[9] * (x3 * x1);
+    const double s2 =
+        k[10] * (x11 * x1) + k[11] * (x22 * x2) + k[12] * (x33 * x3) + k[13] * (x1 * x22) + k[14] * (x2 * x11);
+    const double s3 =
+        k[15] * (x2 * x33) + k[16] * (x3 * x22) + k[17] * (x3 * x11) + k[18] * (x1 * x33) + k[19] * (x1 * x2 * x3);
+    return (s0 + s1) + (s2 + s3);
+  }
+  Parameters p_;
+  double xi_n_;
+};
+
+using Medium3D = std::variant<PlateTable3D, Li3D, Rft3D>;
+
+}  // namespace grft

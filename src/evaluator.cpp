@@ -1,0 +1,263 @@
+#include "grft/evaluator.hpp"
+
+#include <Eigen/Geometry>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+#include "grft/error.hpp"
+
+namespace grft {
+
+using Eigen::Vector3d;
+
+Wrench3D Wrench3D::about(const Vector3d& q) const {
+  Wrench3D w = *this;
+  w.M = M + (point - q).cross(F);
+  w.point = q;
+  return w;
+}
+
+Evaluator::Evaluator(std::shared_ptr<const Surface> surface, Medium3D medium)
+    : surface_(std::move(surface)), medium_(std::move(medium)) {
+  require(surface_ != nullptr && surface_->size() > 0, "evaluator needs a non-empty surface");
+}
+
+Evaluator::Workspace Evaluator::make_workspace(bool store_elements) const {
+  Workspace ws;
+  const std::size_t n = surface_->size();
+  ws.depth_.assign(n, 0.0);
+  ws.store_ = store_elements;
+  if (store_elements) {
+    ws.fx_.assign(n, 0.0);
+    ws.fy_.assign(n, 0.0);
+    ws.fz_.assign(n, 0.0);
+  }
+  return ws;
+}
+
+namespace {
+
+struct Frame {
+  double R[9];  // row-major R_WB
+  double p[3], v[3], w[3], q[3];
+  double h, floor2;
+};
+
+struct Sums {
+  double F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
+  int leading = 0, clipped = 0, outside = 0, slow = 0;
+};
+
+// One crossing element, exactly: clip its world triangle at depth 0, integrate depth over the
+// submerged polygon (fan of triangles, each A * mean vertex depth: exact for linear depth).
+template <class Law>
+void clip_element(const Surface& S, const Law& law, const Frame& f, std::size_t i, Sums& s, double* fx, double* fy,
+                  double* fz) {
+  const double* R = f.R;
+  double P[3][3], d[3];
+  for (int k = 0; k < 3; ++k) {
+    double x, y, z;
+    S.vertex(i, k, x, y, z);
+    P[k][0] = R[0] * x + R[1] * y + R[2] * z + f.p[0];
+    P[k][1] = R[3] * x + R[4] * y + R[5] * z + f.p[1];
+    P[k][2] = R[6] * x + R[7] * y + R[8] * z + f.p[2];
+    d[k] = f.h - P[k][2];
+  }
+  // Sutherland-Hodgman against depth >= 0: at most 4 vertices.
+  double Q[4][3], dq[4];
+  int m = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int k1 = (k + 1) % 3;
+    if (d[k] >= 0) {
+      for (int c = 0; c < 3; ++c) Q[m][c] = P[k][c];
+      dq[m++] = d[k];
+    }
+    if ((d[k] >= 0) != (d[k1] >= 0)) {
+      const double t = d[k] / (d[k] - d[k1]);
+      for (int c = 0; c < 3; ++c) Q[m][c] = P[k][c] + t * (P[k1][c] - P[k][c]);
+      dq[m++] = 0.0;
+    }
+  }
+  if (m < 3) return;
+  const double nx = R[0] * S.nx()[i] + R[1] * S.ny()[i] + R[2] * S.nz()[i];
+  const double ny = R[3] * S.nx()[i] + R[4] * S.ny()[i] + R[5] * S.nz()[i];
+  const double nz = R[6] * S.nx()[i] + R[7] * S.ny()[i] + R[8] * S.nz()[i];
+  const double cx = R[0] * S.cx()[i] + R[1] * S.cy()[i] + R[2] * S.cz()[i] + f.p[0];
+  const double cy = R[3] * S.cx()[i] + R[4] * S.cy()[i] + R[5] * S.cz()[i] + f.p[1];
+  const double cz = R[6] * S.cx()[i] + R[7] * S.cy()[i] + R[8] * S.cz()[i] + f.p[2];
+  const double rx = cx - f.p[0], ry = cy - f.p[1], rz = cz - f.p[2];
+  const double ux = f.v[0] + f.w[1] * rz - f.w[2] * ry;
+  const double uy = f.v[1] + f.w[2] * rx - f.w[0] * rz;
+  const double uz = f.v[2] + f.w[0] * ry - f.w[1] * rx;
+  const double sp2 = ux * ux + uy * uy + uz * uz;
+  if (!(sp2 > f.floor2)) {
+    ++s.slow;
+    return;
+  }
+  const double is = 1.0 / std::sqrt(sp2);
+  const double vx = ux * is, vy = uy * is, vz = uz * is;
+  const double ndv = nx * vx + ny * vy + nz * vz;
+  const bool lead = Law::inclusive ? ndv >= -kLeadTolerance : ndv > kLeadTolerance;
+  if (!lead) return;
+  const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
+  const double kx = k.x, ky = k.y, kz = k.z;
+  double ex = 0, ey = 0, ez = 0;
+  for (int t = 1; t + 1 < m; ++t) {
+    const double a[3] = {Q[t][0] - Q[0][0], Q[t][1] - Q[0][1], Q[t][2] - Q[0][2]};
+    const double b[3] = {Q[t + 1][0] - Q[0][0], Q[t + 1][1] - Q[0][1], Q[t + 1][2] - Q[0][2]};
+    const double cr[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    const double At = 0.5 * std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+    const double wgt = At * (dq[0] + dq[t] + dq[t + 1]) / 3.0;
+    const double Fx = wgt * kx, Fy = wgt * ky, Fz = wgt * kz;
+    const double gx = (Q[0][0] + Q[t][0] + Q[t + 1][0]) / 3.0 - f.q[0];
+    const double gy = (Q[0][1] + Q[t][1] + Q[t + 1][1]) / 3.0 - f.q[1];
+    const double gz = (Q[0][2] + Q[t][2] + Q[t + 1][2]) / 3.0 - f.q[2];
+    s.F[0] += Fx;
+    s.F[1] += Fy;
+    s.F[2] += Fz;
+    s.M[0] += gy * Fz - gz * Fy;
+    s.M[1] += gz * Fx - gx * Fz;
+    s.M[2] += gx * Fy - gy * Fx;
+    ex += Fx, ey += Fy, ez += Fz;
+  }
+  ++s.leading;
+  ++s.clipped;
+  if (Law::horizontal_only && std::abs(vz) > 1e-9) ++s.outside;
+  if (fx) fx[i] = ex, fy[i] = ey, fz[i] = ez;
+}
+
+template <class Law, bool Rotating, bool Store>
+void sweep(const Surface& S, const Law& law, const Frame& f, Evaluator::Workspace& ws, double* depth, double* fxo,
+           double* fyo, double* fzo, Sums& out) {
+  const std::size_t n = S.size();
+  const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
+  const double *Aa = S.area(), *rho = S.radius();
+  const double R0 = f.R[0], R1 = f.R[1], R2 = f.R[2], R3 = f.R[3], R4 = f.R[4], R5 = f.R[5], R6 = f.R[6],
+               R7 = f.R[7], R8 = f.R[8];
+  const double px = f.p[0], py = f.p[1], pz = f.p[2], h = f.h, floor2 = f.floor2;
+  const double qx = f.q[0], qy = f.q[1], qz = f.q[2];
+  const double v0 = f.v[0], v1 = f.v[1], v2 = f.v[2], w0 = f.w[0], w1 = f.w[1], w2 = f.w[2];
+  double Fx = 0, Fy = 0, Fz = 0, Mx = 0, My = 0, Mz = 0;
+  int lead_n = 0, outside_n = 0, slow_n = 0;
+  (void)ws;
+#pragma omp simd reduction(+ : Fx, Fy, Fz, Mx, My, Mz, lead_n, outside_n, slow_n)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double bx = nxa[i], by = nya[i], bz = nza[i];
+    const double nx = R0 * bx + R1 * by + R2 * bz, ny = R3 * bx + R4 * by + R5 * bz, nz = R6 * bx + R7 * by + R8 * bz;
+    const double ax = cxa[i], ay = cya[i], az = cza[i];
+    const double rx = R0 * ax + R1 * ay + R2 * az, ry = R3 * ax + R4 * ay + R5 * az, rz = R6 * ax + R7 * ay + R8 * az;
+    const double d = h - (rz + pz);
+    depth[i] = d;
+    double ux = v0, uy = v1, uz = v2;
+    if (Rotating) {
+      ux += w1 * rz - w2 * ry;
+      uy += w2 * rx - w0 * rz;
+      uz += w0 * ry - w1 * rx;
+    }
+    const double sp2 = ux * ux + uy * uy + uz * uz;
+    const bool moving = sp2 > floor2;
+    const double is = moving ? 1.0 / std::sqrt(moving ? sp2 : 1.0) : 0.0;
+    const double vx = ux * is, vy = uy * is, vz = uz * is;
+    const double ndv = nx * vx + ny * vy + nz * vz;
+    const bool lead = moving && (Law::inclusive ? ndv >= -kLeadTolerance : ndv > kLeadTolerance);
+    const bool full = d >= rho[i];
+    const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
+    const bool on = lead && full;
+    const double wgt = Aa[i] * d;
+    const double fx = on ? wgt * k.x : 0.0, fy = on ? wgt * k.y : 0.0, fz = on ? wgt * k.z : 0.0;
+    const double gx = rx + px - qx, gy = ry + py - qy, gz = rz + pz - qz;
+    Fx += fx;
+    Fy += fy;
+    Fz += fz;
+    Mx += gy * fz - gz * fy;
+    My += gz * fx - gx * fz;
+    Mz += gx * fy - gy * fx;
+    lead_n += on ? 1 : 0;
+    slow_n += (!moving && d > -rho[i]) ? 1 : 0;
+    if (Law::horizontal_only) outside_n += (on && std::abs(vz) > 1e-9) ? 1 : 0;
+    if (Store) {
+      fxo[i] = fx;
+      fyo[i] = fy;
+      fzo[i] = fz;
+    }
+  }
+  out.F[0] += Fx;
+  out.F[1] += Fy;
+  out.F[2] += Fz;
+  out.M[0] += Mx;
+  out.M[1] += My;
+  out.M[2] += Mz;
+  out.leading += lead_n;
+  out.outside += outside_n;
+  out.slow += slow_n;
+  // Elements cut by the free surface (|depth| < rho): exact clip, scalar and rare.
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::abs(depth[i]) < rho[i]) clip_element(S, law, f, i, out, fxo, fyo, fzo);
+}
+
+bool finite3(const Vector3d& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+
+}  // namespace
+
+Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& opt, Workspace& ws) const noexcept {
+  Wrench3D w;
+  const Vector3d q = opt.moment_point.value_or(X.p_WB);
+  w.point = q;
+  bool ok = std::isfinite(opt.surface_z) && finite3(X.p_WB) && finite3(V.v_WB) && finite3(V.w_WB) && finite3(q) &&
+            std::isfinite(opt.speed_floor) && X.R_WB.allFinite() && ws.depth_.size() == surface_->size();
+  if (!ok) {
+    w.flags |= kNonFiniteInput;
+    return w;
+  }
+  Frame f;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) f.R[3 * r + c] = X.R_WB(r, c);
+  for (int k = 0; k < 3; ++k) {
+    f.p[k] = X.p_WB[k];
+    f.v[k] = V.v_WB[k];
+    f.w[k] = V.w_WB[k];
+    f.q[k] = q[k];
+  }
+  f.h = opt.surface_z;
+  f.floor2 = opt.speed_floor * opt.speed_floor;
+  const bool rotating = V.w_WB.squaredNorm() > 0.0;
+  const bool store = ws.store_;
+  double* fx = store ? ws.fx_.data() : nullptr;
+  double* fy = store ? ws.fy_.data() : nullptr;
+  double* fz = store ? ws.fz_.data() : nullptr;
+  Sums s;
+  std::visit(
+      [&](const auto& law) {
+        using L = std::decay_t<decltype(law)>;
+        if (rotating) {
+          if (store) sweep<L, true, true>(*surface_, law, f, ws, ws.depth_.data(), fx, fy, fz, s);
+          else sweep<L, true, false>(*surface_, law, f, ws, ws.depth_.data(), nullptr, nullptr, nullptr, s);
+        } else {
+          if (store) sweep<L, false, true>(*surface_, law, f, ws, ws.depth_.data(), fx, fy, fz, s);
+          else sweep<L, false, false>(*surface_, law, f, ws, ws.depth_.data(), nullptr, nullptr, nullptr, s);
+        }
+      },
+      medium_);
+  w.F = Vector3d(s.F[0], s.F[1], s.F[2]);
+  w.M = Vector3d(s.M[0], s.M[1], s.M[2]);
+  w.leading = s.leading;
+  w.clipped = s.clipped;
+  w.outside_model = s.outside;
+  if (s.outside) w.flags |= kOutsideModel;
+  if (s.slow) w.flags |= kSpeedBelowFloor;
+  return w;
+}
+
+void Evaluator::evaluate_batch(const Pose* X, const Twist* V, std::size_t n, const EvalOptions& opt,
+                               Wrench3D* out) const {
+  tbb::enumerable_thread_specific<Workspace> scratch([this] { return make_workspace(false); });
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
+    Workspace& ws = scratch.local();
+    for (std::size_t i = r.begin(); i != r.end(); ++i) out[i] = evaluate(X[i], V[i], opt, ws);
+  });
+}
+
+}  // namespace grft

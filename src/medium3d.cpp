@@ -1,0 +1,92 @@
+#include "grft/medium3d.hpp"
+
+#include "grft/angles.hpp"
+#include "grft/error.hpp"
+
+namespace grft {
+
+// ------------------------------------------------------------------ plate table, 3D
+PlateTable3D::PlateTable3D(const PlateTable& table, int grid) : table_(table) {
+  require(grid >= 16, "3D table grid must have at least 16 nodes");
+  kf_.resize(grid);
+  kz_.resize(grid);
+  for (int i = 0; i < grid; ++i) {
+    const double p = 2.0 * i / (grid - 1);
+    // invert the diamond angle: p <= 1: q = p, tan(alpha) = q / (1 - q); p > 1: mirrored
+    const double q = p <= 1.0 ? p : 2.0 - p;
+    const double a0 = std::atan2(q, 1.0 - q);
+    const double alpha = p <= 1.0 ? a0 : kPi - a0;
+    const auto k = table.horizontal_per_depth(alpha);
+    kf_[i] = k[0];
+    kz_[i] = k[1];
+  }
+  scale_ = (grid - 1) / 2.0;
+  last_ = grid - 2;
+}
+
+std::array<double, 3> PlateTable3D::stress_exact(const double* n, const double* v) const {
+  const double uh = std::hypot(v[0], v[1]);
+  if (!(uh > 0)) return {0, 0, 0};
+  const double ux = v[0] / uh, uy = v[1] / uh;
+  const double a = n[0] * ux + n[1] * uy, m = std::hypot(a, n[2]);
+  if (!(m > 0) || a < 0) return {0, 0, 0};
+  const double alpha = std::atan2(a / m, -n[2] / m);
+  const auto k = table_.horizontal_per_depth(alpha);
+  return {m * k[0] * ux, m * k[0] * uy, m * k[1]};
+}
+
+// ------------------------------------------------------------------ Li 2013 via Treers 2021
+namespace {
+// Speed-fraction fits of Treers, Cao & Stuart (2021), from the authors' public code.
+constexpr double kF1[4] = {0.440850096954369, 3.62263982880971, 1.60910808139526, 0.832324700111401};
+constexpr double kF23[4] = {1.99392673405210, 1.61146827229181, 0.973746396532650, 5.81083560370960};
+}  // namespace
+
+double Li3D::f1_exact(double x) { return kF1[0] * (std::tanh(kF1[1] * x - kF1[2]) + std::tanh(kF1[2])) / kF1[3]; }
+double Li3D::f23_exact(double x) {
+  return kF23[0] * (std::atanh(kF23[1] * x - kF23[2]) + std::atanh(kF23[2])) / kF23[3];
+}
+
+Li3D::Li3D(const Li2013& law, int grid) : law_(law) {
+  require(grid >= 16, "Li 3D speed-fraction grid must have at least 16 nodes");
+  const Li2013 unit(1.0, law.coefficients());
+  alpha_y_ = unit.generic(0.0, 0.0)[0];
+  f1_.resize(grid);
+  f23_.resize(grid);
+  for (int i = 0; i < grid; ++i) {
+    const double x = double(i) / (grid - 1);
+    f1_[i] = f1_exact(x);
+    f23_[i] = f23_exact(x);
+  }
+  grid_last_ = grid - 1;
+}
+
+// ------------------------------------------------------------------ 3D-RFT
+
+const double (&Rft3D::coefficients())[3][20] { return kRft3dCoefficients; }
+
+Rft3D::Rft3D(const Parameters& p) : p_(p) {
+
+  require_positive(p.bulk_density, "3D-RFT bulk density");
+  require_positive(p.mu_internal, "3D-RFT internal friction");
+  require_non_negative(p.mu_surface, "3D-RFT surface friction");
+  require_positive(p.gravity, "gravity");
+  const double mu = p.mu_internal;
+  xi_n_ = p.bulk_density * p.gravity * (894 * mu * mu * mu - 386 * mu * mu + 89 * mu);
+  require(xi_n_ > 0, "3D-RFT xi_n must be positive for the given internal friction");
+}
+
+std::array<double, 3> Rft3D::generic(double beta, double gamma, double psi) {
+  const double x1 = std::sin(gamma), x2 = std::cos(beta);
+  const double x3 = std::cos(psi) * std::cos(gamma) * std::sin(beta) + std::sin(gamma) * std::cos(beta);
+  const double T[20] = {1, x1, x2, x3, x1 * x1, x2 * x2, x3 * x3, x1 * x2, x2 * x3, x3 * x1, x1 * x1 * x1,
+                        x2 * x2 * x2, x3 * x3 * x3, x1 * x2 * x2, x2 * x1 * x1, x2 * x3 * x3, x3 * x2 * x2,
+                        x3 * x1 * x1, x1 * x3 * x3, x1 * x2 * x3};
+  double f[3] = {0, 0, 0};
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 20; ++k) f[i] += kRft3dCoefficients[i][k] * T[k];
+  return {f[0] * std::sin(beta) * std::cos(psi) + f[1] * std::cos(gamma), f[0] * std::sin(beta) * std::sin(psi),
+          -f[0] * std::cos(beta) - f[1] * std::sin(gamma) - f[2]};
+}
+
+}  // namespace grft
