@@ -65,7 +65,8 @@ target_compile_options(grft_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-mat
 # square roots (it changes no result, only FP-exception semantics, which grft does not use).
 set_source_files_properties(src/evaluator.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>;-fno-trapping-math")
 if(GRFT_NATIVE)
-  target_compile_options(grft_core PRIVATE -march=native)
+  # Only the hot kernel: the rest of the library (tables, quadrature) stays bit-reproducible.
+  set_property(SOURCE src/evaluator.cpp APPEND PROPERTY COMPILE_OPTIONS -march=native)
 endif()
 
 # ---------------------------------------------------------------- grft::mesh (the only CGAL user)

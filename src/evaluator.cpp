@@ -110,17 +110,22 @@ void clip_element(const Surface& S, const Law& law, const Frame& f, std::size_t 
     const double b[3] = {Q[t + 1][0] - Q[0][0], Q[t + 1][1] - Q[0][1], Q[t + 1][2] - Q[0][2]};
     const double cr[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
     const double At = 0.5 * std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
-    const double wgt = At * (dq[0] + dq[t] + dq[t + 1]) / 3.0;
+    const double d0 = dq[0], d1 = dq[t], d2 = dq[t + 1], ds = d0 + d1 + d2;
+    const double wgt = At * ds / 3.0;
     const double Fx = wgt * kx, Fy = wgt * ky, Fz = wgt * kz;
-    const double gx = (Q[0][0] + Q[t][0] + Q[t + 1][0]) / 3.0 - f.q[0];
-    const double gy = (Q[0][1] + Q[t][1] + Q[t + 1][1]) / 3.0 - f.q[1];
-    const double gz = (Q[0][2] + Q[t][2] + Q[t + 1][2]) / 3.0 - f.q[2];
+    // Exact lever arm of the depth-weighted load: int (r - q) d dA = A/12 [sum r_i d_i + sum r_i sum d_i]
+    // (linear d over a triangle), divided by int d dA = A ds / 3.
+    double g[3];
+    for (int c = 0; c < 3; ++c) {
+      const double r0 = Q[0][c] - f.q[c], r1 = Q[t][c] - f.q[c], r2 = Q[t + 1][c] - f.q[c];
+      g[c] = ds > 0.0 ? (r0 * d0 + r1 * d1 + r2 * d2 + (r0 + r1 + r2) * ds) / (4.0 * ds) : (r0 + r1 + r2) / 3.0;
+    }
     s.F[0] += Fx;
     s.F[1] += Fy;
     s.F[2] += Fz;
-    s.M[0] += gy * Fz - gz * Fy;
-    s.M[1] += gz * Fx - gx * Fz;
-    s.M[2] += gx * Fy - gy * Fx;
+    s.M[0] += g[1] * Fz - g[2] * Fy;
+    s.M[1] += g[2] * Fx - g[0] * Fz;
+    s.M[2] += g[0] * Fy - g[1] * Fx;
     ex += Fx, ey += Fy, ez += Fz;
   }
   ++s.leading;
@@ -135,6 +140,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, Evaluator::Workspac
   const std::size_t n = S.size();
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
   const double *Aa = S.area(), *rho = S.radius();
+  const double *Jxx = S.jxx(), *Jyy = S.jyy(), *Jzz = S.jzz(), *Jxy = S.jxy(), *Jyz = S.jyz(), *Jzx = S.jzx();
   const double R0 = f.R[0], R1 = f.R[1], R2 = f.R[2], R3 = f.R[3], R4 = f.R[4], R5 = f.R[5], R6 = f.R[6],
                R7 = f.R[7], R8 = f.R[8];
   const double px = f.p[0], py = f.p[1], pz = f.p[2], h = f.h, floor2 = f.floor2;
@@ -168,13 +174,20 @@ void sweep(const Surface& S, const Law& law, const Frame& f, Evaluator::Workspac
     const bool on = lead && full;
     const double wgt = Aa[i] * d;
     const double fx = on ? wgt * k.x : 0.0, fy = on ? wgt * k.y : 0.0, fz = on ? wgt * k.z : 0.0;
-    const double gx = rx + px - qx, gy = ry + py - qy, gz = rz + pz - qz;
+    // Lever arm of the depth-weighted load: int (r - q) d dA = A d (c - q) - R J_B R^T z_hat.
+    const double jx = Jxx[i] * R6 + Jxy[i] * R7 + Jzx[i] * R8;
+    const double jy = Jxy[i] * R6 + Jyy[i] * R7 + Jyz[i] * R8;
+    const double jz = Jzx[i] * R6 + Jyz[i] * R7 + Jzz[i] * R8;
+    const double Jwx = R0 * jx + R1 * jy + R2 * jz, Jwy = R3 * jx + R4 * jy + R5 * jz, Jwz = R6 * jx + R7 * jy + R8 * jz;
+    const double mx = on ? wgt * (rx + px - qx) - Jwx : 0.0;
+    const double my = on ? wgt * (ry + py - qy) - Jwy : 0.0;
+    const double mz = on ? wgt * (rz + pz - qz) - Jwz : 0.0;
     Fx += fx;
     Fy += fy;
     Fz += fz;
-    Mx += gy * fz - gz * fy;
-    My += gz * fx - gx * fz;
-    Mz += gx * fy - gy * fx;
+    Mx += my * k.z - mz * k.y;
+    My += mz * k.x - mx * k.z;
+    Mz += mx * k.y - my * k.x;
     lead_n += on ? 1 : 0;
     slow_n += (!moving && d > -rho[i]) ? 1 : 0;
     if (Law::horizontal_only) outside_n += (on && std::abs(vz) > 1e-9) ? 1 : 0;

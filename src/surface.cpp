@@ -39,6 +39,11 @@ Surface::Surface(const TriMesh& mesh) {
     area_.push_back(0.5 * a2);
     rho_.push_back(std::max({(a - cen).norm(), (b - cen).norm(), (c - cen).norm()}));
     for (const auto* p : {&a, &b, &c}) v_.insert(v_.end(), {p->x(), p->y(), p->z()});
+    Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
+    for (const auto* p : {&a, &b, &c}) J += (*p - cen) * (*p - cen).transpose();
+    J *= 0.5 * a2 / 12.0;
+    const double js[6] = {J(0, 0), J(1, 1), J(2, 2), J(0, 1), J(1, 2), J(2, 0)};
+    for (int k = 0; k < 6; ++k) j_[k].push_back(js[k]);
   }
   require(!area_.empty(), "mesh has only zero-area faces");
 }

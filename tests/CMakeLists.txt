@@ -7,11 +7,17 @@ target_link_libraries(grft_test_main PUBLIC Catch2::Catch2)
 # Unit tests mirror include/grft/.
 add_executable(grft_tests
   test_io.cpp test_plate_table.cpp test_wedge_model.cpp test_li2013.cpp test_section.cpp
-  test_integrate2d.cpp test_reference2d.cpp test_interp.cpp)
+  test_integrate2d.cpp test_reference2d.cpp test_interp.cpp
+  test_trimesh.cpp test_medium3d.cpp test_evaluator.cpp)
 target_link_libraries(grft_tests PRIVATE grft::core grft_test_main grft_warnings GSL::gsl)
 target_include_directories(grft_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(grft_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(grft_tests TEST_PREFIX "core: ")
+
+# Its own binary: it replaces the global operator new to count allocations.
+add_executable(grft_noalloc_tests test_noalloc.cpp)
+target_link_libraries(grft_noalloc_tests PRIVATE grft::core grft_test_main)
+catch_discover_tests(grft_noalloc_tests TEST_PREFIX "core: ")
 
 if(TARGET grft_mesh)
   add_executable(grft_mesh_tests mesh/test_polygon_file.cpp)

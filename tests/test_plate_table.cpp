@@ -120,7 +120,15 @@ TEST_CASE("plate table: Li 2013 tables may carry negative sigma, others may not"
 }
 
 TEST_CASE("plate table: the shipped wedge table is exactly the wedge model's output", "[plate_table][data]") {
-  const std::string shipped = read_file(test::source_path("data/tables/wedge_ding2011.csv"));
-  CHECK(shipped == WedgeModel(WedgeParameters::ding2011()).to_table(1.0).to_csv());
-  CHECK_NOTHROW(PlateTable::read_csv(test::source_path("data/tables/wedge_ding2011.csv")));
+  // Same metadata exactly; the same numbers to rounding (libm's sin/atan may differ in the
+  // last bit between machines, so bytes are not compared).
+  const PlateTable shipped = PlateTable::read_csv(test::source_path("data/tables/wedge_ding2011.csv"));
+  const PlateTable fresh = WedgeModel(WedgeParameters::ding2011()).to_table(1.0);
+  CHECK(shipped.metadata().entries() == fresh.metadata().entries());
+  REQUIRE(shipped.rows().size() == fresh.rows().size());
+  for (std::size_t i = 0; i < fresh.rows().size(); ++i) {
+    CHECK(shipped.rows()[i].alpha_deg == fresh.rows()[i].alpha_deg);
+    CHECK(shipped.rows()[i].sigma_Pa == Approx(fresh.rows()[i].sigma_Pa).epsilon(1e-13).margin(1e-9));
+    CHECK(shipped.rows()[i].tau_Pa == Approx(fresh.rows()[i].tau_Pa).epsilon(1e-13).margin(1e-9));
+  }
 }

@@ -30,6 +30,15 @@ class Surface {
   const double* nz() const { return nz_.data(); }
   const double* area() const { return area_.data(); }
   const double* radius() const { return rho_.data(); }
+  /// Second moment of area about the centroid, J = int (r - c)(r - c)^T dA = A/12 sum e_i e_i^T
+  /// (e_i = vertex - centroid), body frame, components xx, yy, zz, xy, yz, zx. With depth
+  /// linear over the element, int r depth dA = c int depth dA - J z_hat: the exact lever arm.
+  const double* jxx() const { return j_[0].data(); }
+  const double* jyy() const { return j_[1].data(); }
+  const double* jzz() const { return j_[2].data(); }
+  const double* jxy() const { return j_[3].data(); }
+  const double* jyz() const { return j_[4].data(); }
+  const double* jzx() const { return j_[5].data(); }
   /// Vertex k (0..2) of element i, body frame.
   void vertex(std::size_t i, int k, double& x, double& y, double& z) const {
     x = v_[9 * i + 3 * k];
@@ -39,6 +48,7 @@ class Surface {
 
  private:
   std::vector<double> cx_, cy_, cz_, nx_, ny_, nz_, area_, rho_, v_;
+  std::vector<double> j_[6];
   std::size_t dropped_ = 0;
 };
 

@@ -96,7 +96,11 @@ TEST_CASE("sweep-depth writes a CSV that matches force", "[cli]") {
 TEST_CASE("table wedge writes the shipped table, and show and check accept it", "[cli]") {
   const std::string out = std::string(GRFT_TEST_TMP) + "/wedge.csv";
   REQUIRE(run("table wedge -o " + out).status == 0);
-  CHECK(read_file(out) == read_file(test::source_path("data/tables/wedge_ding2011.csv")));
+  const PlateTable fresh = PlateTable::read_csv(out);
+  const PlateTable shipped = PlateTable::read_csv(test::source_path("data/tables/wedge_ding2011.csv"));
+  CHECK(fresh.metadata().entries() == shipped.metadata().entries());
+  for (std::size_t i = 0; i < fresh.rows().size(); ++i)
+    CHECK(fresh.rows()[i].sigma_Pa == Approx(shipped.rows()[i].sigma_Pa).epsilon(1e-13).margin(1e-9));
   CHECK(run("table check " + out).status == 0);
   const Run show = run("table show " + out);
   CHECK(show.status == 0);

@@ -1,0 +1,291 @@
+#include <catch2/catch.hpp>
+
+#include <Eigen/Geometry>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_integration.h>
+#include <random>
+
+#include "grft/angles.hpp"
+#include "grft/evaluator.hpp"
+#include "grft/integrate2d.hpp"
+#include "grft/wedge_model.hpp"
+#include "test_common.hpp"
+
+using namespace grft;
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+namespace P = grft::primitives;
+
+namespace {
+const PlateTable& wedge() {
+  static const PlateTable t = WedgeModel().to_table(1.0);
+  return t;
+}
+Wrench3D run(const TriMesh& m, const Medium3D& med, const Pose& X, const Twist& V, EvalOptions o = {}) {
+  const Evaluator ev(std::make_shared<const Surface>(m), med);
+  auto ws = ev.make_workspace();
+  return ev.evaluate(X, V, o, ws);
+}
+Pose at(double x, double y, double z, const Matrix3d& R = Matrix3d::Identity()) {
+  Pose p;
+  p.R_WB = R;
+  p.p_WB = Vector3d(x, y, z);
+  return p;
+}
+Twist moving(const Vector3d& v, const Vector3d& w = Vector3d::Zero()) {
+  Twist t;
+  t.v_WB = v;
+  t.w_WB = w;
+  return t;
+}
+Matrix3d yaw(double a) { return Eigen::AngleAxisd(a, Vector3d::UnitZ()).toRotationMatrix(); }
+}  // namespace
+
+TEST_CASE("3D: a long rod meshed in 3D gives the 2D engine's result times its length", "[evaluator][2d3d]") {
+  const double D = 0.0254, L = 0.1, depth = 0.04;
+  for (const auto& cs : {CrossSection::cylinder(D), CrossSection::square(D), CrossSection::half_cylinder(D)}) {
+    INFO(cs.name());
+    const TriMesh m = P::extrude(cs, L, 128, 4);
+    const Wrench2D w2 = integrate(wedge(), cs.discretise(128), {depth, L});
+    // Table law: end caps (n = +-y) feel nothing by the projection rule, so the match is exact
+    // up to the 3D table's resampling (<= 1e-5 relative).
+    const Wrench3D w3 = run(m, PlateTable3D(wedge()), at(0, 0, -depth), moving({0.1, 0, 0}));
+    CHECK(w3.F.x() == Approx(w2.Fx).epsilon(1e-5));
+    CHECK(w3.F.z() == Approx(w2.Fz).epsilon(1e-5));
+    CHECK(std::abs(w3.F.y()) < 1e-12 * std::abs(w2.Fx));
+    // Li via Treers: the caps (n = +-y) have n . v = 0 and do not lead under the strict rule,
+    // so again the 2D law times L; the residual is f23(1) = 1 from a 1025-node table.
+    const Li2013 li2;
+    const Wrench2D l2 = integrate(li2, cs.discretise(128), {depth, L});
+    const Wrench3D l3 = run(m, Li3D(li2), at(0, 0, -depth), moving({0.1, 0, 0}));
+    CHECK(l3.F.x() == Approx(l2.Fx).epsilon(2e-6));
+    CHECK(l3.F.z() == Approx(l2.Fz).epsilon(2e-6));
+    // Both engines take the exact depth-weighted lever arm: the torques agree to resampling.
+    const Wrench3D t3 = run(m, PlateTable3D(wedge()), at(0, 0, -depth), moving({0.1, 0, 0}));
+    CHECK(std::abs(t3.M.y() - w2.My) < 1e-5 * std::abs(w2.Fx) * D);
+  }
+}
+
+TEST_CASE("3D: horizontal shifts and turns about the vertical move the wrench with the body", "[evaluator][invariance]") {
+  const TriMesh m = P::cone(0.02, 0.05, 48, 6);
+  Matrix3d tilt = (Eigen::AngleAxisd(0.4, Vector3d::UnitX()) * Eigen::AngleAxisd(-0.3, Vector3d::UnitY())).toRotationMatrix();
+  const Medium3D media[] = {PlateTable3D(wedge()), Li3D(), Rft3D()};
+  std::mt19937 g(2);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const auto& med : media) {
+    const Vector3d v0(0.1, 0.03, 0.0), w0(0, 0, 0.8);
+    const Wrench3D ref = run(m, med, at(0, 0, -0.01, tilt), moving(v0, w0));
+    for (int k = 0; k < 5; ++k) {
+      const Matrix3d Y = yaw(kPi * u(g));
+      const Vector3d shift(u(g), u(g), 0);
+      const Wrench3D w = run(m, med, at(shift.x(), shift.y(), -0.01, Y * tilt), moving(Y * v0, Y * w0));
+      const double scale = ref.F.norm();
+      CHECK((w.F - Y * ref.F).norm() <= 1e-9 * scale);
+      CHECK((w.M - Y * ref.M).norm() <= 1e-9 * scale * 0.05);
+      CHECK(w.leading == ref.leading);
+    }
+  }
+}
+
+TEST_CASE("3D: mirror across the vertical plane of motion flips F_y, M_x, M_z only", "[evaluator][invariance]") {
+  TriMesh m = P::ellipsoid(0.03, 0.015, 0.01, 48, 24);
+  const Matrix3d R = (Eigen::AngleAxisd(0.5, Vector3d::UnitZ()) * Eigen::AngleAxisd(0.3, Vector3d::UnitX())).toRotationMatrix();
+  for (auto& v : m.vertices) v = R * v;
+  TriMesh mm = m;  // mirror y -> -y; reverse faces to stay outward
+  for (auto& v : mm.vertices) v.y() = -v.y();
+  for (auto& f : mm.faces) std::swap(f[1], f[2]);
+  for (const Medium3D& med : {Medium3D(PlateTable3D(wedge())), Medium3D(Li3D()), Medium3D(Rft3D())}) {
+    const Wrench3D a = run(m, med, at(0, 0, -0.005), moving({0.1, 0, 0}));
+    const Wrench3D b = run(mm, med, at(0, 0, -0.005), moving({0.1, 0, 0}));
+    const double s = a.F.norm();
+    CHECK(b.F.x() == Approx(a.F.x()).epsilon(1e-12));
+    CHECK(b.F.y() == Approx(-a.F.y()).margin(1e-12 * s));
+    CHECK(b.F.z() == Approx(a.F.z()).epsilon(1e-12));
+    CHECK(b.M.x() == Approx(-a.M.x()).margin(1e-12 * s));
+    CHECK(b.M.y() == Approx(a.M.y()).margin(1e-12 * s));
+    CHECK(b.M.z() == Approx(-a.M.z()).margin(1e-12 * s));
+    // The table law acts in the plane of motion only (F_y = 0 by its projection rule); the
+    // others feel the body's asymmetry, so the check is not trivially satisfied.
+    if (!std::holds_alternative<PlateTable3D>(med)) CHECK(std::abs(a.F.y()) > 1e-6 * s);
+    CHECK(std::abs(a.M.z()) > 1e-9 * s);
+  }
+}
+
+namespace {
+// Half-submerged sphere (centre on the surface) moving along +x, integrated over the exact
+// sphere: n = (cos phi, sin phi cos psi, sin phi sin psi), phi in [0, pi/2] (leading),
+// psi in [pi, 2 pi] (submerged), depth = -R sin phi sin psi, dA = R^2 sin phi.
+template <class Law>
+Vector3d sphere_reference(const Law& law, double R) {
+  gsl_set_error_handler_off();
+  struct Ctx {
+    const Law* law;
+    double R, phi;
+    int comp;
+  };
+  gsl_integration_workspace* wo = gsl_integration_workspace_alloc(1000);
+  gsl_integration_workspace* wi = gsl_integration_workspace_alloc(1000);
+  Vector3d out;
+  for (int c = 0; c < 3; ++c) {
+    struct Outer {
+      const Law* law;
+      double R;
+      int comp;
+      gsl_integration_workspace* wi;
+    } o{&law, R, c, wi};
+    gsl_function F;
+    F.params = &o;
+    F.function = [](double phi, void* p) {
+      auto* op = static_cast<Outer*>(p);
+      Ctx ctx{op->law, op->R, phi, op->comp};
+      gsl_function G;
+      G.params = &ctx;
+      G.function = [](double psi, void* q) {
+        auto* cx = static_cast<Ctx*>(q);
+        const double nx = std::cos(cx->phi), ny = std::sin(cx->phi) * std::cos(psi), nz = std::sin(cx->phi) * std::sin(psi);
+        const Stress3 k = cx->law->stress(nx, ny, nz, 1, 0, 0);
+        const double w = -cx->R * nz * cx->R * cx->R * std::sin(cx->phi);
+        return w * (cx->comp == 0 ? k.x : cx->comp == 1 ? k.y : k.z);
+      };
+      double r, e;
+      // The laws have kinks (friction cap, tabulated speed fractions): 1e-9 relative is
+      // reachable; F_y cancels to ~0, hence the absolute floor of 1e-11 N.
+      const int st = gsl_integration_qags(&G, kPi, 2 * kPi, 1e-11, 1e-9, 1000, op->wi, &r, &e);
+      // The laws' kinks (friction cap, linear tables of the speed fractions) and Li's frame
+      // e2 turning fast near the rim n_x -> 0 can make GSL report roundoff (GSL_EROUND);
+      // accept it with an error estimate up to 1e-4 of this inner integral (a thin strip of
+      // the outer one), refuse anything else.
+      return (st == GSL_SUCCESS || (st == GSL_EROUND && e <= 1e-4 * std::abs(r) + 1e-11)) ? r : std::nan("");
+    };
+    double r, e;
+    const int st = gsl_integration_qags(&F, 0, kPi / 2, 1e-11, 1e-9, 1000, wo, &r, &e);
+    out[c] = (st == GSL_SUCCESS || (st == GSL_EROUND && e <= 1e-5 * std::abs(r) + 1e-11)) ? r : std::nan("");
+  }
+  gsl_integration_workspace_free(wo);
+  gsl_integration_workspace_free(wi);
+  return out;
+}
+}  // namespace
+
+TEST_CASE("3D: a half-submerged sphere converges to quadrature over the exact sphere", "[evaluator][convergence]") {
+  const double R = 0.02;
+  const Rft3D rft;
+  const Li3D li;
+  const Vector3d ref_rft = sphere_reference(rft, R), ref_li = sphere_reference(li, R);
+  REQUIRE(ref_rft.allFinite());
+  REQUIRE(ref_li.allFinite());
+  double prev_rft = 1, prev_li = 1;
+  for (int seg : {32, 64, 128}) {
+    const TriMesh m = P::sphere(R, seg, seg / 2 + 1);
+    const Wrench3D a = run(m, rft, at(0, 0, 0), moving({0.1, 0, 0}));
+    const Wrench3D b = run(m, li, at(0, 0, 0), moving({0.1, 0, 0}));
+    const double ea = (a.F - ref_rft).norm() / ref_rft.norm(), eb = (b.F - ref_li).norm() / ref_li.norm();
+    INFO("segments " << seg << ": rel. error 3D-RFT " << ea << ", Li " << eb);
+    // Second-order: the error falls about 4x per doubling; 2.5x is the floor allowed here.
+    CHECK(ea < prev_rft / 2.5);
+    CHECK(eb < prev_li / 2.5);
+    prev_rft = ea;
+    prev_li = eb;
+  }
+  CHECK(prev_rft < 2e-3);
+  CHECK(prev_li < 2e-3);
+}
+
+TEST_CASE("3D: a box crossing the free surface against a hand-computed case", "[evaluator][clipping]") {
+  // Box lx x ly x lz, centre on the surface, moving +x, table law: only the front face leads;
+  // its submerged half feels k(90) ly int_0^{lz/2} depth dz = k ly (lz/2)^2 / 2. The coarse
+  // cell makes the face's triangles cross the surface, so the clip path is what is tested.
+  const double lx = 0.03, ly = 0.1, lz = 0.02;
+  const auto k = wedge().horizontal_per_depth(kPi / 2);
+  for (double cell : {1.0, 0.0071}) {
+    const Wrench3D w = run(P::box(lx, ly, lz, cell), PlateTable3D(wedge()), at(0, 0, 0), moving({0.2, 0, 0}));
+    INFO("cell " << cell);
+    CHECK(w.F.x() == Approx(k[0] * ly * lz * lz / 8).epsilon(1e-5));
+    CHECK(w.F.z() == Approx(k[1] * ly * lz * lz / 8).epsilon(1e-5));
+    CHECK(w.clipped > 0);
+    // Torque about the centre: the face's load grows linearly with depth over [0, lz/2], so it
+    // acts at x = lx/2, z = -lz/3. Clipped and whole elements both carry the exact
+    // depth-weighted lever arm, so the torque is exact at any cell size.
+    const double My = (-lz / 3) * w.F.x() - (lx / 2) * w.F.z();
+    CHECK(w.M.y() == Approx(My).epsilon(1e-5));
+  }
+  // Resting on the surface from above, or above it: nothing.
+  CHECK(run(P::box(lx, ly, lz, 0.01), Rft3D(), at(0, 0, lz / 2), moving({0.2, 0, 0})).F.norm() == 0.0);
+  CHECK(run(P::box(lx, ly, lz, 0.01), Rft3D(), at(0, 0, 1.0), moving({0.2, 0, 0})).F.norm() == 0.0);
+}
+
+TEST_CASE("3D: the leading rule per model: faces parallel to the motion", "[evaluator][convention]") {
+  // A submerged box moving along x: under the strict rule (table, Li) only the front face
+  // leads; under 3D-RFT's inclusive rule (n . v >= 0) the four side faces count too.
+  const TriMesh m = P::box(0.04, 0.04, 0.04, 1.0);  // 2 triangles per face
+  const Wrench3D t = run(m, PlateTable3D(wedge()), at(0, 0, -0.1), moving({0.1, 0, 0}));
+  const Wrench3D r = run(m, Rft3D(), at(0, 0, -0.1), moving({0.1, 0, 0}));
+  CHECK(t.leading == 2);
+  CHECK(r.leading == 10);
+}
+
+TEST_CASE("3D: rotation gives each element its own velocity", "[evaluator][motion]") {
+  // A vertical paddle spinning about the vertical axis through its centre: the two halves
+  // push opposite ways, so the horizontal force cancels and the torque resists the spin (the
+  // lift of the two halves adds up: F_z does not cancel).
+  const TriMesh m = P::box(0.002, 0.06, 0.03, 0.005);
+  for (const Medium3D& med : {Medium3D(Li3D()), Medium3D(Rft3D())}) {
+    const Wrench3D w = run(m, med, at(0, 0, -0.05), moving({0, 0, 0}, {0, 0, 2.0}));
+    CHECK(std::hypot(w.F.x(), w.F.y()) < 1e-9 * std::abs(w.M.z()) / 0.03);
+    CHECK(w.M.z() < 0);
+    CHECK(w.leading > 0);
+  }
+}
+
+TEST_CASE("3D: degenerate states are flagged, never thrown or NaN", "[evaluator][errors]") {
+  const Evaluator ev(std::make_shared<const Surface>(P::sphere(0.01, 16, 9)), Rft3D());
+  auto ws = ev.make_workspace();
+  Twist V = moving({0.1, 0, 0});
+  Pose X = at(0, 0, -0.02);
+  X.p_WB.x() = std::nan("");
+  Wrench3D w = ev.evaluate(X, V, {}, ws);
+  CHECK((w.flags & kNonFiniteInput));
+  CHECK(w.F.norm() == 0.0);
+  // At rest: the direction of motion is undefined; by the named regularisation, no force.
+  w = ev.evaluate(at(0, 0, -0.02), moving({0, 0, 0}), {}, ws);
+  CHECK((w.flags & kSpeedBelowFloor));
+  CHECK(w.F.norm() == 0.0);
+  // Just above the floor the force is the full quasi-static force (speed-independent).
+  const Wrench3D slow = ev.evaluate(at(0, 0, -0.02), moving({2e-9, 0, 0}), {}, ws);
+  const Wrench3D fast = ev.evaluate(at(0, 0, -0.02), moving({2.0, 0, 0}), {}, ws);
+  CHECK((slow.F - fast.F).norm() <= 1e-12 * fast.F.norm());
+  // A horizontal-only law moved vertically says so.
+  const Evaluator et(std::make_shared<const Surface>(P::sphere(0.01, 16, 9)), PlateTable3D(wedge()));
+  auto wt = et.make_workspace();
+  CHECK((et.evaluate(at(0, 0, -0.02), moving({0.1, 0, -0.05}), {}, wt).flags & kOutsideModel));
+  CHECK_FALSE((et.evaluate(at(0, 0, -0.02), moving({0.1, 0, 0}), {}, wt).flags & kOutsideModel));
+}
+
+TEST_CASE("3D: torque about another point, per-element output and batch agree", "[evaluator]") {
+  const Evaluator ev(std::make_shared<const Surface>(P::ellipsoid(0.03, 0.02, 0.01, 32, 17)), Li3D());
+  auto ws = ev.make_workspace(true);
+  const Pose X = at(0.1, 0.2, -0.005, yaw(0.3));
+  const Twist V = moving({0.1, 0.02, -0.01}, {0.3, -0.2, 1.0});
+  const Wrench3D w = ev.evaluate(X, V, {}, ws);
+  EvalOptions o;
+  o.moment_point = Vector3d(1, -2, 0.5);
+  auto ws2 = ev.make_workspace();
+  const Wrench3D q = ev.evaluate(X, V, o, ws2);
+  CHECK((q.M - w.about(*o.moment_point).M).norm() <= 1e-12 * w.F.norm() * 3);
+  Vector3d sum(0, 0, 0);
+  for (std::size_t i = 0; i < ev.surface().size(); ++i) sum += Vector3d(ws.fx()[i], ws.fy()[i], ws.fz()[i]);
+  CHECK((sum - w.F).norm() <= 1e-12 * w.F.norm());
+  std::vector<Pose> Xs(37);
+  std::vector<Twist> Vs(37);
+  for (int i = 0; i < 37; ++i) {
+    Xs[i] = at(0.01 * i, 0, -0.004 + 1e-4 * i, yaw(0.1 * i));
+    Vs[i] = moving({0.1, 0.01 * i, 0}, {0, 0, 0.1 * i});
+  }
+  std::vector<Wrench3D> out(37);
+  ev.evaluate_batch(Xs.data(), Vs.data(), 37, {}, out.data());
+  for (int i = 0; i < 37; ++i) {
+    const Wrench3D s = ev.evaluate(Xs[i], Vs[i], {}, ws2);
+    CHECK(out[i].F == s.F);
+    CHECK(out[i].M == s.M);
+  }
+}

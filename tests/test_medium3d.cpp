@@ -1,0 +1,172 @@
+#include <catch2/catch.hpp>
+
+#include <Eigen/Geometry>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "grft/angles.hpp"
+#include "grft/io.hpp"
+#include "grft/medium3d.hpp"
+#include "grft/wedge_model.hpp"
+#include "test_common.hpp"
+
+using namespace grft;
+using Eigen::Vector3d;
+
+namespace {
+template <class Law>
+Vector3d eval(const Law& law, const Vector3d& n, const Vector3d& v) {
+  const Stress3 k = law.stress(n.x(), n.y(), n.z(), v.x(), v.y(), v.z());
+  return {k.x, k.y, k.z};
+}
+Vector3d random_unit(std::mt19937& g) {
+  std::normal_distribution<double> d;
+  Vector3d v(d(g), d(g), d(g));
+  return v.normalized();
+}
+}  // namespace
+
+TEST_CASE("3D-RFT: published generic values", "[medium3d][rft3d]") {
+  // The sheet gives 6 decimals: compare to 1e-6.
+  struct Case {
+    double b, g, p, r, t, z;
+  };
+  const Case cases[] = {{0, kPi / 2, 0, 0, 0, 0.875761},
+                        {kPi / 2, 0, 0, -0.191842, 0, 0.074614},
+                        {kPi / 4, kPi / 4, kPi / 4, -0.382556, -0.108201, 0.634836}};
+  for (const auto& c : cases) {
+    const auto a = Rft3D::generic(c.b, c.g, c.p);
+    CHECK(a[0] == Approx(c.r).margin(1e-6));
+    CHECK(a[1] == Approx(c.t).margin(1e-6));
+    CHECK(a[2] == Approx(c.z).margin(1e-6));
+  }
+  const auto m = Rft3D::generic(-kPi / 2, 0, 0);  // the other side of the quadrant jump
+  CHECK(m[0] == Approx(-0.229).margin(1e-3));
+  CHECK(m[2] == Approx(0.089).margin(1e-3));
+}
+
+TEST_CASE("3D-RFT: the shipped coefficient file equals the compiled-in table", "[medium3d][rft3d][data]") {
+  std::istringstream in(read_file(test::source_path("data/coefficients/rft3d_agarwal2023.csv")));
+  std::string line;
+  int row = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || !std::isdigit(static_cast<unsigned char>(line[0]))) continue;
+    std::istringstream ls(line);
+    std::string cell;
+    std::getline(ls, cell, ',');
+    for (int k = 0; k < 20; ++k) {
+      std::getline(ls, cell, ',');
+      double v = 0;
+      REQUIRE(parse_double(cell, v));
+      CHECK(v == kRft3dCoefficients[row][k]);
+    }
+    ++row;
+  }
+  CHECK(row == 3);
+}
+
+TEST_CASE("3D-RFT: the trig-free kernel equals the published angle rules", "[medium3d][rft3d]") {
+  // Independent implementation of the sheet's definitions with acos/atan2, then the cap.
+  const Rft3D law;
+  const double mu = law.parameters().mu_surface, xi = law.xi_n();
+  std::mt19937 g(11);
+  for (int k = 0; k < 2000; ++k) {
+    const Vector3d n = random_unit(g), v = random_unit(g);
+    const Vector3d zh(0, 0, 1);
+    Vector3d r(v.x(), v.y(), 0);
+    r.normalize();
+    const Vector3d th = zh.cross(r);
+    const double nr = n.dot(r), nz = n.z();
+    double beta;
+    if (nr >= 0 && nz >= 0) beta = -std::acos(nz);
+    else if (nr >= 0) beta = kPi - std::acos(nz);
+    else if (nz >= 0) beta = std::acos(nz);
+    else beta = -kPi + std::acos(nz);
+    double gamma = std::acos(std::min(1.0, v.dot(r)));
+    if (v.z() > 0) gamma = -gamma;
+    const double psi = std::atan2(n.dot(th), n.dot(r));
+    const auto a = Rft3D::generic(beta, gamma, psi);
+    const Vector3d ag = a[0] * r + a[1] * th + a[2] * zh;
+    const Vector3d an = ag.dot(n) * n, at = ag - an;
+    const double cap = at.norm() > 0 ? std::min(mu * an.norm() / at.norm(), 1.0) : 1.0;
+    const Vector3d expect = xi * (an + cap * at);
+    INFO("n " << n.transpose() << " v " << v.transpose());
+    REQUIRE((eval(law, n, v) - expect).norm() <= 1e-12 * xi);
+  }
+  CHECK(law.xi_n() == Approx(1530 * 9.81 * (894 * 0.36 * 0.36 * 0.36 - 386 * 0.36 * 0.36 + 89 * 0.36)));
+}
+
+TEST_CASE("3D-RFT: tie-break at n_z = 0 makes rounding noise harmless", "[medium3d][rft3d]") {
+  const Rft3D law;
+  const Vector3d v(1, 0, 0);
+  const Vector3d a = eval(law, Vector3d(1, 0, 0), v), b = eval(law, Vector3d(1, 0, -1e-17).normalized(), v),
+                 c = eval(law, Vector3d(1, 0, 1e-17).normalized(), v);
+  CHECK((a - b).norm() <= 1e-12 * a.norm());
+  CHECK((a - c).norm() <= 1e-12 * a.norm());
+  CHECK(a.x() < 0);  // vertical plate moving along +x: drag against the motion
+}
+
+TEST_CASE("Li 2013 in 3D reduces to the 2D law in the plane of motion", "[medium3d][li2013]") {
+  const Li2013 li2;
+  const Li3D li(li2);
+  CHECK(Li3D::f1_exact(0.0) == Approx(0.0).margin(1e-12));
+  CHECK(Li3D::f1_exact(1.0) == Approx(1.0).epsilon(1e-6));
+  CHECK(Li3D::f23_exact(0.0) == Approx(0.0).margin(1e-12));
+  CHECK(Li3D::f23_exact(1.0) == Approx(1.0).epsilon(1e-6));
+  for (int i = 1; i < 180; ++i) {
+    const double a = deg2rad(i);
+    const Vector3d n(std::sin(a), 0, -std::cos(a));
+    const Vector3d k = eval(li, n, Vector3d(1, 0, 0));
+    const auto k2 = li2.horizontal_per_depth(a);
+    // f23(1) from a 1025-node table: within 1e-6 of 1.
+    CHECK(k.x() == Approx(k2[0]).epsilon(2e-6));
+    CHECK(k.z() == Approx(k2[1]).epsilon(2e-6));
+    CHECK(k.y() == Approx(0.0).margin(1e-9 * li2.zeta()));
+  }
+  // Moving the other way, the mirrored element feels the mirrored force.
+  const Vector3d n(std::sin(0.7), 0, -std::cos(0.7)), m(-n.x(), 0, n.z());
+  const Vector3d f = eval(li, n, Vector3d(1, 0, 0)), fm = eval(li, m, Vector3d(-1, 0, 0));
+  CHECK(fm.x() == Approx(-f.x()));
+  CHECK(fm.z() == Approx(f.z()));
+}
+
+TEST_CASE("plate table in 3D: projection rule and resampling error", "[medium3d][table]") {
+  const PlateTable t = WedgeModel().to_table(1.0);
+  const PlateTable3D law(t);
+  std::mt19937 g(5);
+  const Vector3d v = Vector3d(1, 0.4, 0).normalized();
+  double worst = 0;
+  for (int k = 0; k < 5000; ++k) {
+    Vector3d n = random_unit(g);
+    if (n.dot(v) <= 0) n = -n;
+    const auto e = law.stress_exact(n.data(), v.data());
+    const Vector3d ex(e[0], e[1], e[2]);
+    worst = std::max(worst, (eval(law, n, v) - ex).norm() / (std::abs(t.sigma(kPi / 2)) / t.depth()));
+  }
+  // Linear interpolation on 2049 nodes of the diamond angle: error ~ (dp)^2 |k''| / 8, largest
+  // where sigma rises steeply from 0 near alpha = 0 (measured 9.2e-5 of the 90-degree stress).
+  CHECK(worst < 2e-4);
+  // Normal along u x z (a rod's end cap): nothing. In-plane: the 2D law.
+  const Vector3d side = Vector3d(0, 0, 1).cross(v);
+  CHECK(eval(law, side, v).norm() == 0.0);
+  const auto k2 = t.horizontal_per_depth(deg2rad(30));
+  const Vector3d k = eval(law, Vector3d(std::sin(deg2rad(30)), 0, -std::cos(deg2rad(30))), Vector3d(1, 0, 0));
+  CHECK(k.x() == Approx(k2[0]).epsilon(1e-5));
+  CHECK(k.z() == Approx(k2[1]).epsilon(1e-5));
+}
+
+TEST_CASE("every 3D law: a vertical plate moving horizontally feels drag against the motion", "[medium3d][convention]") {
+  const PlateTable3D table(WedgeModel().to_table(1.0));
+  const Li3D li;
+  const Rft3D rft;
+  for (double yaw : {0.0, 0.7, 2.0, -2.9}) {
+    const Vector3d v(std::cos(yaw), std::sin(yaw), 0);
+    CHECK(eval(table, v, v).dot(v) < 0);
+    CHECK(eval(li, v, v).dot(v) < 0);
+    CHECK(eval(rft, v, v).dot(v) < 0);
+  }
+  // Pushed straight down, a horizontal plate is pushed up (Li, 3D-RFT).
+  CHECK(eval(li, Vector3d(0, 0, -1), Vector3d(0, 0, -1)).z() > 0);
+  CHECK(eval(rft, Vector3d(0, 0, -1), Vector3d(0, 0, -1)).z() > 0);
+}
