@@ -20,10 +20,11 @@ target_link_libraries(grft_noalloc_tests PRIVATE grft::core grft_test_main)
 catch_discover_tests(grft_noalloc_tests TEST_PREFIX "core: ")
 
 if(TARGET grft_mesh)
-  add_executable(grft_mesh_tests mesh/test_polygon_file.cpp)
+  add_executable(grft_mesh_tests mesh/test_polygon_file.cpp mesh/test_mesh_io.cpp)
   target_link_libraries(grft_mesh_tests PRIVATE grft::mesh grft_test_main grft_warnings)
   target_include_directories(grft_mesh_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_compile_definitions(grft_mesh_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(grft_mesh_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    GRFT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
   catch_discover_tests(grft_mesh_tests TEST_PREFIX "mesh: ")
 endif()
 

@@ -1,0 +1,43 @@
+#pragma once
+/// \file mesh/mesh_io.hpp
+/// Reading, checking, repairing and remeshing 3D surface meshes (grft::mesh, CGAL inside).
+#include <string>
+
+#include "grft/trimesh.hpp"
+
+namespace grft::mesh {
+
+struct MeshLoadOptions {
+  double scale = 1.0;         ///< multiplies every coordinate (1e-3 for a millimetre file)
+  double remesh_size = 0.0;   ///< > 0: isotropic remeshing to this target edge length (m)
+  int remesh_iterations = 3;
+};
+
+/// What was found and what was repaired.
+struct MeshReport {
+  std::string format;              ///< stl, obj, off, ply
+  std::size_t points_read = 0, polygons_read = 0;
+  std::size_t duplicate_points_merged = 0;  ///< by CGAL's polygon-soup repair
+  std::size_t polygons_removed = 0;         ///< degenerate or duplicate polygons dropped by the repair
+  bool reoriented = false;                  ///< faces were not consistently oriented; fixed
+  bool non_manifold_split = false;          ///< non-manifold vertices were duplicated to orient
+  bool flipped_outward = false;             ///< the closed surface pointed inward; reversed
+  std::size_t degenerate_faces = 0;         ///< zero-area triangles left (carry no force)
+  bool remeshed = false;
+  std::size_t vertices = 0, faces = 0;      ///< of the result
+  double area = 0, volume = 0;              ///< of the result (m^2, m^3)
+  std::string summary() const;              ///< several lines, for `grft mesh check`
+};
+
+/// Reads STL (ASCII or binary), OBJ, OFF or PLY by extension; repairs the polygon soup (merges
+/// duplicate points, drops degenerate and duplicate polygons), orients it consistently,
+/// triangulates, checks, orients outward and optionally remeshes. Throws InputError, naming the
+/// file, for: an unreadable or empty file, garbage, non-finite coordinates, a surface that is
+/// open (n border edges) or self-intersecting (n pairs of faces), or a scale that is not > 0.
+TriMesh load_mesh(const std::string& path, const MeshLoadOptions& opt = {}, MeshReport* report = nullptr);
+
+/// Checks (and repairs) an in-memory mesh the same way.
+TriMesh check_mesh(const TriMesh& in, const std::string& name, const MeshLoadOptions& opt = {},
+                   MeshReport* report = nullptr);
+
+}  // namespace grft::mesh

@@ -1,0 +1,174 @@
+// The only translation unit that includes CGAL's polygon-mesh processing.
+#include "grft/mesh/mesh_io.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Polygon_mesh_processing/shape_predicates.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "grft/error.hpp"
+#include "grft/io.hpp"
+
+namespace grft::mesh {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+using Mesh = CGAL::Surface_mesh<Point>;
+
+std::string MeshReport::summary() const {
+  std::ostringstream s;
+  s << "format " << format << ": " << points_read << " points, " << polygons_read << " polygons read\n";
+  if (duplicate_points_merged) s << "repaired: " << duplicate_points_merged << " duplicate points merged\n";
+  if (polygons_removed) s << "repaired: " << polygons_removed << " degenerate or duplicate polygons removed\n";
+  if (non_manifold_split) s << "repaired: non-manifold vertices duplicated so the surface could be oriented\n";
+  if (reoriented) s << "repaired: inconsistently oriented faces turned to agree\n";
+  if (flipped_outward) s << "repaired: the surface pointed inward; all faces reversed\n";
+  if (degenerate_faces) s << "note: " << degenerate_faces << " zero-area triangles (they carry no force)\n";
+  if (remeshed) s << "remeshed isotropically\n";
+  s << "result: closed, manifold, outward, not self-intersecting; " << vertices << " vertices, " << faces
+    << " triangles, area " << area << " m^2, volume " << volume << " m^3";
+  return s.str();
+}
+
+namespace {
+
+TriMesh finish(std::vector<Point> points, std::vector<std::vector<std::size_t>> polys, const std::string& name,
+               const MeshLoadOptions& opt, MeshReport& rep) {
+  require_positive(opt.scale, "mesh scale");
+  rep.points_read = points.size();
+  rep.polygons_read = polys.size();
+  if (points.empty() || polys.empty()) throw InputError(name + ": the mesh is empty (no points or no faces)");
+  std::size_t bad = 0;
+  for (const auto& p : points)
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) ++bad;
+  if (bad) throw InputError(name + ": " + std::to_string(bad) + " points have non-finite (NaN or infinite) coordinates");
+  for (const auto& poly : polys)
+    for (std::size_t i : poly)
+      if (i >= points.size()) throw InputError(name + ": a face refers to point " + std::to_string(i) + " of " + std::to_string(points.size()));
+  if (opt.scale != 1.0)
+    for (auto& p : points) p = Point(p.x() * opt.scale, p.y() * opt.scale, p.z() * opt.scale);
+
+  PMP::repair_polygon_soup(points, polys);
+  rep.duplicate_points_merged = rep.points_read - std::min(rep.points_read, points.size());
+  rep.polygons_removed = rep.polygons_read - std::min(rep.polygons_read, polys.size());
+  if (polys.empty()) throw InputError(name + ": no valid faces remain after removing degenerate polygons");
+  const std::size_t before = points.size();
+  const std::vector<std::vector<std::size_t>> polys_before = polys;
+  rep.non_manifold_split = !PMP::orient_polygon_soup(points, polys);
+  rep.non_manifold_split = rep.non_manifold_split || points.size() != before;
+  rep.reoriented = false;
+  for (std::size_t i = 0; i < polys.size() && i < polys_before.size() && !rep.reoriented; ++i)
+    rep.reoriented = polys[i] != polys_before[i];
+
+  Mesh m;
+  PMP::polygon_soup_to_polygon_mesh(points, polys, m);
+  if (!CGAL::is_triangle_mesh(m)) PMP::triangulate_faces(m);
+  std::size_t border = 0;
+  for (auto h : m.halfedges())
+    if (m.is_border(h)) ++border;
+  if (border)
+    throw InputError(name + ": the surface is open (" + std::to_string(border) +
+                     " border edges); RFT needs a closed surface around the body");
+  std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
+  PMP::self_intersections(m, std::back_inserter(pairs));
+  if (!pairs.empty())
+    throw InputError(name + ": the surface intersects itself (" + std::to_string(pairs.size()) +
+                     " pairs of faces); repair it in a mesh editor");
+  if (!PMP::is_outward_oriented(m)) {
+    PMP::reverse_face_orientations(m);
+    rep.flipped_outward = true;
+  }
+  if (opt.remesh_size > 0.0) {
+    require_finite(opt.remesh_size, "remesh size");
+    PMP::isotropic_remeshing(faces(m), opt.remesh_size, m, CGAL::parameters::number_of_iterations(opt.remesh_iterations));
+    m.collect_garbage();
+    rep.remeshed = true;
+  }
+  for (auto f : m.faces())
+    if (PMP::is_degenerate_triangle_face(f, m)) ++rep.degenerate_faces;
+  TriMesh out;
+  std::vector<int> index(m.number_of_vertices() + m.number_of_removed_vertices(), -1);
+  for (auto v : m.vertices()) {
+    index[v.idx()] = static_cast<int>(out.vertices.size());
+    const Point& p = m.point(v);
+    out.vertices.emplace_back(p.x(), p.y(), p.z());
+  }
+  for (auto f : m.faces()) {
+    std::array<int, 3> t{};
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m)) t[k++] = index[v.idx()];
+    out.faces.push_back(t);
+  }
+  rep.vertices = out.vertices.size();
+  rep.faces = out.faces.size();
+  rep.area = out.area();
+  rep.volume = out.volume();
+  return out;
+}
+
+std::string extension(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  std::string e = dot == std::string::npos ? "" : path.substr(dot + 1);
+  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return e;
+}
+
+}  // namespace
+
+TriMesh load_mesh(const std::string& path, const MeshLoadOptions& opt, MeshReport* report) {
+  MeshReport rep;
+  rep.format = extension(path);
+  if (rep.format != "stl" && rep.format != "obj" && rep.format != "off" && rep.format != "ply")
+    throw InputError(path + ": unknown mesh format '" + rep.format + "'; expected .stl, .obj, .off or .ply");
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw InputError("cannot open '" + path + "' for reading");
+    probe.seekg(0, std::ios::end);
+    if (probe.tellg() <= 0) throw InputError(path + ": the file is empty");
+  }
+  std::vector<Point> points;
+  std::vector<std::vector<std::size_t>> polys;
+  bool ok = false;
+  try {
+    ok = CGAL::IO::read_polygon_soup(path, points, polys, CGAL::parameters::verbose(false));
+  } catch (const std::exception& e) {
+    throw InputError(path + ": not a valid " + rep.format + " file (" + e.what() + ")");
+  }
+  if (!ok) throw InputError(path + ": not a valid " + rep.format + " file (the reader stopped)");
+  TriMesh out = finish(std::move(points), std::move(polys), path, opt, rep);
+  if (report) *report = rep;
+  return out;
+}
+
+TriMesh check_mesh(const TriMesh& in, const std::string& name, const MeshLoadOptions& opt, MeshReport* report) {
+  MeshReport rep;
+  rep.format = "memory";
+  std::vector<Point> points;
+  for (const auto& v : in.vertices) points.emplace_back(v.x(), v.y(), v.z());
+  std::vector<std::vector<std::size_t>> polys;
+  for (const auto& f : in.faces) {
+    for (int i : f)
+      if (i < 0) throw InputError(name + ": a face refers to a negative vertex index");
+    polys.push_back({static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]), static_cast<std::size_t>(f[2])});
+  }
+  TriMesh out = finish(std::move(points), std::move(polys), name, opt, rep);
+  if (report) *report = rep;
+  return out;
+}
+
+}  // namespace grft::mesh

@@ -1,0 +1,181 @@
+#include <catch2/catch.hpp>
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+
+#include "grft/error.hpp"
+#include "grft/evaluator.hpp"
+#include "grft/mesh/mesh_io.hpp"
+#include "grft/trimesh.hpp"
+
+using namespace grft;
+using Catch::Contains;
+
+namespace {
+const std::string kDir = GRFT_TEST_TMP;
+
+// A 1 cm cube as 12 outward triangles (8 shared points).
+TriMesh cube() {
+  TriMesh m = primitives::box(0.01, 0.01, 0.01, 1.0);
+  return m;
+}
+
+void write_text(const std::string& path, const std::string& s) {
+  std::ofstream(path, std::ios::binary) << s;
+}
+
+std::string ascii_stl(const TriMesh& m) {
+  std::string s = "solid cube\n";
+  for (const auto& f : m.faces) {
+    s += " facet normal 0 0 0\n  outer loop\n";
+    for (int k = 0; k < 3; ++k) {
+      const auto& v = m.vertices[f[k]];
+      s += "   vertex " + std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+    }
+    s += "  endloop\n endfacet\n";
+  }
+  return s + "endsolid cube\n";
+}
+
+void binary_stl(const std::string& path, const TriMesh& m) {
+  std::ofstream o(path, std::ios::binary);
+  char header[80] = "grft test binary stl";
+  o.write(header, 80);
+  const std::uint32_t n = static_cast<std::uint32_t>(m.faces.size());
+  o.write(reinterpret_cast<const char*>(&n), 4);
+  for (const auto& f : m.faces) {
+    float buf[12] = {0, 0, 0};
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) buf[3 + 3 * k + c] = static_cast<float>(m.vertices[f[k]][c]);
+    o.write(reinterpret_cast<const char*>(buf), 48);
+    const std::uint16_t attr = 0;
+    o.write(reinterpret_cast<const char*>(&attr), 2);
+  }
+}
+
+std::string off(const TriMesh& m) {
+  std::string s = "OFF\n" + std::to_string(m.vertices.size()) + " " + std::to_string(m.faces.size()) + " 0\n";
+  for (const auto& v : m.vertices) s += std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+  for (const auto& f : m.faces) s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
+  return s;
+}
+
+std::string obj(const TriMesh& m) {
+  std::string s;
+  for (const auto& v : m.vertices) s += "v " + std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+  for (const auto& f : m.faces) s += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
+  return s;
+}
+
+std::string ply(const TriMesh& m) {
+  std::string s = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(m.vertices.size()) +
+                  "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(m.faces.size()) +
+                  "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& v : m.vertices) s += std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+  for (const auto& f : m.faces) s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
+  return s;
+}
+}  // namespace
+
+TEST_CASE("meshes: each format reads a cube, merged and outward", "[mesh][io]") {
+  const TriMesh c = cube();
+  write_text(kDir + "/cube_ascii.stl", ascii_stl(c));
+  binary_stl(kDir + "/cube_binary.stl", c);
+  write_text(kDir + "/cube.off", off(c));
+  write_text(kDir + "/cube.obj", obj(c));
+  write_text(kDir + "/cube.ply", ply(c));
+  for (const char* f : {"cube_ascii.stl", "cube_binary.stl", "cube.off", "cube.obj", "cube.ply"}) {
+    INFO(f);
+    mesh::MeshReport rep;
+    const TriMesh m = mesh::load_mesh(kDir + "/" + f, {}, &rep);
+    CHECK(m.faces.size() == 12);
+    CHECK(m.volume() == Approx(1e-6).epsilon(1e-5));  // binary STL stores floats
+    CHECK(rep.summary().find("closed, manifold, outward") != std::string::npos);
+  }
+  // STL repeats each corner once per facet; CGAL's STL reader merges equal points, so the
+  // result has the cube's 8 corners.
+  mesh::MeshReport rep;
+  mesh::load_mesh(kDir + "/cube_ascii.stl", {}, &rep);
+  CHECK(rep.vertices == 8);
+  // Points repeated in an OFF file are merged by the soup repair, and reported.
+  TriMesh dup = c;
+  const int extra = static_cast<int>(dup.vertices.size());
+  dup.vertices.push_back(dup.vertices[dup.faces[0][0]]);
+  dup.faces[0][0] = extra;
+  write_text(kDir + "/cube_dup.off", off(dup));
+  mesh::load_mesh(kDir + "/cube_dup.off", {}, &rep);
+  CHECK(rep.duplicate_points_merged == 1);
+  CHECK(rep.vertices == 8);
+  // Millimetre files: the scale option.
+  TriMesh mm = c;
+  for (auto& v : mm.vertices) v *= 1000.0;
+  write_text(kDir + "/cube_mm.off", off(mm));
+  mesh::MeshLoadOptions o;
+  o.scale = 1e-3;
+  CHECK(mesh::load_mesh(kDir + "/cube_mm.off", o).volume() == Approx(1e-6).epsilon(1e-9));
+}
+
+TEST_CASE("meshes: inward and inconsistent orientation are repaired and reported", "[mesh][io]") {
+  TriMesh in = cube();
+  for (auto& f : in.faces) std::swap(f[1], f[2]);
+  mesh::MeshReport rep;
+  TriMesh m = mesh::check_mesh(in, "inward");
+  m = mesh::check_mesh(in, "inward", {}, &rep);
+  CHECK(rep.flipped_outward);
+  CHECK(m.volume() == Approx(1e-6));
+  TriMesh mixed = cube();
+  std::swap(mixed.faces[3][1], mixed.faces[3][2]);
+  m = mesh::check_mesh(mixed, "mixed", {}, &rep);
+  CHECK(rep.reoriented);
+  CHECK(m.volume() == Approx(1e-6));
+}
+
+TEST_CASE("meshes: each broken class gets its own clear error", "[mesh][io][errors]") {
+  TriMesh open = cube();
+  open.faces.pop_back();
+  CHECK_THROWS_WITH(mesh::check_mesh(open, "open"), Contains("open") && Contains("border edges"));
+  TriMesh two = cube();  // two overlapping cubes in one surface
+  TriMesh shifted = cube();
+  const int base = static_cast<int>(two.vertices.size());
+  for (auto& v : shifted.vertices) two.vertices.push_back(v + Eigen::Vector3d(0.004, 0.003, 0.002));
+  for (auto f : shifted.faces) two.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+  CHECK_THROWS_WITH(mesh::check_mesh(two, "two"), Contains("intersects itself") && Contains("pairs of faces"));
+  TriMesh nan = cube();
+  nan.vertices[0].x() = std::nan("");
+  CHECK_THROWS_WITH(mesh::check_mesh(nan, "nan"), Contains("1 points have non-finite"));
+  CHECK_THROWS_WITH(mesh::check_mesh(TriMesh{}, "empty"), Contains("empty"));
+  TriMesh degenerate = cube();
+  degenerate.faces.push_back({0, 0, 1});  // a repeated index: removed by the soup repair
+  mesh::MeshReport rep;
+  CHECK(mesh::check_mesh(degenerate, "degenerate", {}, &rep).faces.size() == 12);
+  CHECK(rep.polygons_removed == 1);
+  write_text(kDir + "/empty.stl", "");
+  CHECK_THROWS_WITH(mesh::load_mesh(kDir + "/empty.stl"), Contains("empty"));
+  write_text(kDir + "/garbage.off", std::string("\x7f\x45\x4c\x46\x02\x01 not a mesh at all \xff\xfe", 28));
+  CHECK_THROWS_WITH(mesh::load_mesh(kDir + "/garbage.off"), Contains("not a valid off file"));
+  write_text(kDir + "/garbage.stl", "solid x\n facet normal 0 0 0\n outer loop\n vertex 1 2\n");
+  CHECK_THROWS_AS(mesh::load_mesh(kDir + "/garbage.stl"), InputError);
+  CHECK_THROWS_WITH(mesh::load_mesh(kDir + "/cube.xyz"), Contains("unknown mesh format"));
+  CHECK_THROWS_WITH(mesh::load_mesh(kDir + "/does_not_exist.stl"), Contains("cannot open"));
+}
+
+TEST_CASE("meshes: isotropic remeshing keeps the shape and the force", "[mesh][remesh]") {
+  const TriMesh sphere = primitives::sphere(0.02, 24, 13);
+  mesh::MeshLoadOptions o;
+  o.remesh_size = 0.002;
+  mesh::MeshReport rep;
+  const TriMesh r = mesh::check_mesh(sphere, "sphere", o, &rep);
+  CHECK(rep.remeshed);
+  CHECK(r.faces.size() > sphere.faces.size());
+  CHECK(r.volume() == Approx(sphere.volume()).epsilon(0.02));
+  // Remeshing a coarse inscribed sphere keeps its facets' geometry: forces agree to a few %.
+  const Evaluator a(std::make_shared<const Surface>(sphere), Rft3D()), b(std::make_shared<const Surface>(r), Rft3D());
+  auto wa = a.make_workspace(), wb = b.make_workspace();
+  Pose X;
+  X.p_WB.z() = -0.05;
+  Twist V;
+  V.v_WB.x() = 0.1;
+  const Wrench3D fa = a.evaluate(X, V, {}, wa), fb = b.evaluate(X, V, {}, wb);
+  CHECK(fb.F.x() == Approx(fa.F.x()).epsilon(0.05));
+}
