@@ -105,7 +105,7 @@ TEST_CASE("meshes: each format reads a cube, merged and outward", "[mesh][io]") 
   dup.faces[0][0] = extra;
   write_text(kDir + "/cube_dup.off", off(dup));
   mesh::load_mesh(kDir + "/cube_dup.off", {}, &rep);
-  CHECK(rep.duplicate_points_merged == 1);
+  CHECK(rep.duplicate_points_merged == c.vertices.size() + 1 - 8);  // box() repeats corners per face
   CHECK(rep.vertices == 8);
   // Millimetre files: the scale option.
   TriMesh mm = c;
