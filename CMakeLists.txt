@@ -50,7 +50,8 @@ add_library(grft_core
   src/trimesh.cpp
   src/surface.cpp
   src/medium3d.cpp
-  src/evaluator.cpp)
+  src/evaluator.cpp
+  src/vtk.cpp)
 add_library(grft::core ALIAS grft_core)
 set_target_properties(grft_core PROPERTIES OUTPUT_NAME grft_core EXPORT_NAME core)
 target_include_directories(grft_core PUBLIC

@@ -15,3 +15,4 @@
 #include "grft/surface.hpp"
 #include "grft/trimesh.hpp"
 #include "grft/wedge_model.hpp"
+#include "grft/vtk.hpp"

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -11,6 +12,7 @@
 #include <sstream>
 
 #include "grft/grft.hpp"
+#include "grft/mesh/mesh_io.hpp"
 #include "grft/mesh/polygon_file.hpp"
 
 namespace {
@@ -156,17 +158,17 @@ struct PlaceOptions {
 void add_place_options(CLI::App* app, PlaceOptions& o, bool with_depth) {
   app->add_option("--length", o.length, "extrusion length l along y (m)")->capture_default_str();
   if (with_depth)
-    app->add_option("--depth", o.depth, "depth of the shape's centre below the free surface (m); < 0 is above")
-        ->required();
+    app->add_option("--depth", o.depth, "depth of the shape's centre below the free surface (m); < 0 is above");
   app->add_option("--surface", o.surface, "height h of the free surface (m)")->capture_default_str();
-  app->add_option("--about", o.about, "X,Z: world point for the torque M_y (m); default the shape's centre")
-      ->expected(2)
+  app->add_option("--about", o.about, "X,Z (2D) or X,Y,Z (3D): world point for the torque (m); default the centre")
+      ->expected(2, 3)
       ->delimiter(',');
 }
 
 Options2D moment_options(const PlaceOptions& o) {
   Options2D opt;
   if (!o.about.empty()) {
+    if (o.about.size() != 2) throw InputError("--about takes X,Z for a 2D shape");
     require_finite(o.about[0], "--about x");
     require_finite(o.about[1], "--about z");
     opt.moment_point = Vector2d(o.about[0], o.about[1]);
@@ -197,6 +199,7 @@ std::string fmt(double x, int prec = 6) {
 // ------------------------------------------------------------------------------ commands
 int cmd_force(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions& po, bool reference, bool json,
               const std::string& edges_out) {
+  if (std::isnan(po.depth)) throw InputError("--depth is required for a 2D shape (or give --mesh/--body for 3D)");
   const CrossSection cs = build_shape(so);
   const Medium2D medium = build_medium(mo);
   const Placement2D p = placement(po, po.depth);
@@ -335,6 +338,164 @@ PlateTable resample(const PlateTable& t, double step_deg) {
   return PlateTable(std::move(rows), std::move(m));
 }
 
+
+// ------------------------------------------------------------------------------ 3D bodies
+struct Body3DOptions {
+  std::string mesh, body;
+  double mesh_scale = 1.0, remesh = 0.0;
+  double radius = kNaN, diameter = kNaN, length = kNaN, height = kNaN;
+  std::vector<double> size, axes, pose, velocity{0.1, 0.0, 0.0}, omega{0.0, 0.0, 0.0};
+  int segments = 64;
+  double cell = kNaN;
+  std::string table;
+  double rft_density = 1530.0, rft_mu = 0.36, rft_mu_surface = 0.27;
+  std::string vtk;
+  bool active() const { return !mesh.empty() || !body.empty(); }
+};
+
+void add_body_options(CLI::App* app, Body3DOptions& o) {
+  app->add_option("--mesh", o.mesh, "3D: body surface from an STL, OBJ, OFF or PLY file");
+  app->add_option("--mesh-scale", o.mesh_scale, "3D: factor on the file's coordinates (1e-3 for mm)")->capture_default_str();
+  app->add_option("--remesh", o.remesh, "3D: remesh isotropically to this edge length (m)");
+  app->add_option("--body", o.body, "3D primitive: sphere | box | cylinder | half-cylinder | cone | ellipsoid")
+      ->check(CLI::IsMember({"sphere", "box", "cylinder", "half-cylinder", "cone", "ellipsoid"}));
+  app->add_option("--radius", o.radius, "3D: sphere or cone radius (m)");
+  app->add_option("--body-diameter", o.diameter, "3D: cylinder or half-cylinder diameter (m)");
+  app->add_option("--body-length", o.length, "3D: cylinder or half-cylinder length along y (m)");
+  app->add_option("--body-height", o.height, "3D: cone height (m)");
+  app->add_option("--size", o.size, "3D: box size LX,LY,LZ (m)")->expected(3)->delimiter(',');
+  app->add_option("--axes", o.axes, "3D: ellipsoid semi-axes A,B,C (m)")->expected(3)->delimiter(',');
+  app->add_option("--segments", o.segments, "3D: segments around curved primitives")->capture_default_str();
+  app->add_option("--cell", o.cell, "3D: box cell size (m; default a tenth of the smallest side)");
+  app->add_option("--pose", o.pose, "3D: X,Y,Z[,ROLL,PITCH,YAW] of the body origin (m, deg; z up, surface at --surface)")
+      ->expected(3, 6)
+      ->delimiter(',');
+  app->add_option("--velocity", o.velocity, "3D: VX,VY,VZ of the body origin (m/s)")->expected(3)->delimiter(',')->capture_default_str();
+  app->add_option("--omega", o.omega, "3D: WX,WY,WZ angular velocity (rad/s)")->expected(3)->delimiter(',')->capture_default_str();
+  app->add_option("--table", o.table, "3D --model table: plate table CSV (default: the wedge model)");
+  app->add_option("--rft-density", o.rft_density, "3D --model rft3d: bulk density rho_c (kg/m^3)")->capture_default_str();
+  app->add_option("--rft-mu", o.rft_mu, "3D --model rft3d: internal friction mu")->capture_default_str();
+  app->add_option("--rft-mu-surface", o.rft_mu_surface, "3D --model rft3d: surface friction cap")->capture_default_str();
+  app->add_option("--vtk", o.vtk, "3D: write the surface with per-element forces (legacy VTK) here");
+}
+
+TriMesh build_body(const Body3DOptions& o, mesh::MeshReport* rep) {
+  if (!o.mesh.empty() && !o.body.empty()) throw InputError("give --mesh or --body, not both");
+  mesh::MeshLoadOptions mo;
+  mo.scale = o.mesh_scale;
+  mo.remesh_size = o.remesh;
+  require_non_negative(o.remesh, "--remesh");
+  if (!o.mesh.empty()) return mesh::load_mesh(o.mesh, mo, rep);
+  const auto need = [](double v, const char* n) {
+    if (std::isnan(v)) throw InputError("--body needs " + std::string(n));
+    require_positive(v, n);
+    return v;
+  };
+  require(o.segments >= 3, "--segments must be at least 3");
+  TriMesh m;
+  if (o.body == "sphere") m = primitives::sphere(need(o.radius, "--radius"), o.segments, o.segments / 2 + 1);
+  else if (o.body == "cylinder")
+    m = primitives::cylinder(need(o.diameter, "--body-diameter"), need(o.length, "--body-length"), o.segments);
+  else if (o.body == "half-cylinder")
+    m = primitives::half_cylinder(need(o.diameter, "--body-diameter"), need(o.length, "--body-length"), o.segments);
+  else if (o.body == "cone") m = primitives::cone(need(o.radius, "--radius"), need(o.height, "--body-height"), o.segments);
+  else if (o.body == "ellipsoid") {
+    if (o.axes.size() != 3) throw InputError("--body ellipsoid needs --axes A,B,C");
+    m = primitives::ellipsoid(need(o.axes[0], "--axes A"), need(o.axes[1], "--axes B"), need(o.axes[2], "--axes C"),
+                              o.segments, o.segments / 2 + 1);
+  } else {
+    if (o.size.size() != 3) throw InputError("--body box needs --size LX,LY,LZ");
+    for (double v : o.size) require_positive(v, "--size");
+    const double cell = std::isnan(o.cell) ? std::min({o.size[0], o.size[1], o.size[2]}) / 10 : o.cell;
+    require_positive(cell, "--cell");
+    m = primitives::box(o.size[0], o.size[1], o.size[2], cell);
+  }
+  if (o.remesh > 0) return mesh::check_mesh(m, o.body, mo, rep);
+  return m;
+}
+
+Medium3D build_medium3d(const ModelOptions& mo, const Body3DOptions& o) {
+  if (mo.model == "table" || mo.model == "wedge")
+    return PlateTable3D(o.table.empty() ? WedgeModel().to_table(1.0) : PlateTable::read_csv(o.table));
+  if (mo.model == "li2013") {
+    require_positive(mo.zeta, "--zeta");
+    return Li3D(Li2013(mo.zeta));
+  }
+  if (mo.model == "rft3d") {
+    Rft3D::Parameters p;
+    p.bulk_density = o.rft_density;
+    p.mu_internal = o.rft_mu;
+    p.mu_surface = o.rft_mu_surface;
+    return Rft3D(p);
+  }
+  if (mo.model.size() > 4 && mo.model.substr(mo.model.size() - 4) == ".csv") return PlateTable3D(PlateTable::read_csv(mo.model));
+  throw InputError("--model '" + mo.model + "' in 3D: expected table, wedge, li2013, rft3d or a table FILE.csv");
+}
+
+Pose pose_from(const std::vector<double>& v, double depth, double surface) {
+  Pose X;
+  for (double x : v) require_finite(x, "--pose");
+  if (v.empty()) {
+    if (std::isnan(depth)) throw InputError("3D needs --pose X,Y,Z (or --depth for the body origin)");
+    require_finite(depth, "--depth");
+    X.p_WB = Eigen::Vector3d(0, 0, surface - depth);
+    return X;
+  }
+  require(v.size() == 3 || v.size() == 6, "--pose takes X,Y,Z or X,Y,Z,ROLL,PITCH,YAW");
+  X.p_WB = Eigen::Vector3d(v[0], v[1], v[2]);
+  if (v.size() == 6)
+    X.R_WB = (Eigen::AngleAxisd(deg2rad(v[5]), Eigen::Vector3d::UnitZ()) *
+              Eigen::AngleAxisd(deg2rad(v[4]), Eigen::Vector3d::UnitY()) *
+              Eigen::AngleAxisd(deg2rad(v[3]), Eigen::Vector3d::UnitX()))
+                 .toRotationMatrix();
+  return X;
+}
+
+int cmd_force3d(const Body3DOptions& o, const ModelOptions& mo, const PlaceOptions& po, bool json) {
+  mesh::MeshReport rep;
+  const TriMesh m = build_body(o, &rep);
+  const Evaluator ev(std::make_shared<const Surface>(m), build_medium3d(mo, o));
+  require_finite(po.surface, "--surface");
+  const Pose X = pose_from(o.pose, po.depth, po.surface);
+  Twist V;
+  for (double x : o.velocity) require_finite(x, "--velocity");
+  for (double x : o.omega) require_finite(x, "--omega");
+  V.v_WB = Eigen::Vector3d(o.velocity[0], o.velocity[1], o.velocity[2]);
+  V.w_WB = Eigen::Vector3d(o.omega[0], o.omega[1], o.omega[2]);
+  EvalOptions eo;
+  eo.surface_z = po.surface;
+  if (!po.about.empty()) {
+    if (po.about.size() != 3) throw InputError("3D --about takes X,Y,Z");
+    eo.moment_point = Eigen::Vector3d(po.about[0], po.about[1], po.about[2]);
+  }
+  auto ws = ev.make_workspace(!o.vtk.empty());
+  const Wrench3D w = ev.evaluate(X, V, eo, ws);
+  if (w.flags & kOutsideModel)
+    throw DomainError("the plate-table model covers horizontal motion only, but " + std::to_string(w.outside_model) +
+                      " leading elements move vertically; use --model li2013 or rft3d");
+  if (!o.vtk.empty()) write_vtk(o.vtk, ev, X, ws, po.surface);
+  if (json) {
+    nlohmann::json j{{"Fx", w.F.x()}, {"Fy", w.F.y()}, {"Fz", w.F.z()}, {"Mx", w.M.x()}, {"My", w.M.y()}, {"Mz", w.M.z()}};
+    j["units"] = {{"F", "N"}, {"M", "N m"}};
+    j["moment_point"] = {w.point.x(), w.point.y(), w.point.z()};
+    j["elements"] = ev.surface().size();
+    j["leading"] = w.leading;
+    j["clipped"] = w.clipped;
+    j["speed_below_floor"] = (w.flags & kSpeedBelowFloor) != 0;
+    j["inputs"] = {{"mesh", o.mesh}, {"body", o.body}, {"model", mo.model}, {"pose", o.pose},
+                   {"velocity", o.velocity}, {"omega", o.omega}, {"surface", po.surface}};
+    std::cout << j.dump(2) << '\n';
+  } else {
+    std::cout << (o.mesh.empty() ? "body " + o.body : "mesh " + o.mesh) << ", " << ev.surface().size()
+              << " elements, " << w.leading << " leading and submerged (" << w.clipped << " cut by the surface)\n"
+              << "F = (" << fmt(w.F.x()) << ", " << fmt(w.F.y()) << ", " << fmt(w.F.z()) << ") N\n"
+              << "M = (" << fmt(w.M.x()) << ", " << fmt(w.M.y()) << ", " << fmt(w.M.z()) << ") N m about ("
+              << fmt(w.point.x()) << ", " << fmt(w.point.y()) << ", " << fmt(w.point.z()) << ") m\n";
+    if (w.flags & kSpeedBelowFloor) std::cout << "note: some elements were at rest and felt nothing\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -355,6 +516,8 @@ int main(int argc, char** argv) {
   add_shape_options(force, so);
   add_model_options(force, mo);
   add_place_options(force, po, true);
+  Body3DOptions bo;
+  add_body_options(force, bo);
   force->add_flag("--reference", reference, "integrate the exact outline by adaptive quadrature instead of the mesh");
   force->add_flag("--json", json, "print a JSON object {Fx, Fz, My, ..., inputs}");
   force->add_option("--edges", edges_out, "write per-edge contributions to this CSV file");
@@ -380,6 +543,15 @@ int main(int argc, char** argv) {
   rods->add_option("--length", rlength, "rod length (m)")->capture_default_str();
   rods->add_option("--depth", rdepth, "depth of the centre (m)")->capture_default_str();
   rods->add_option("--resolution", rres, "segments per full turn")->capture_default_str();
+
+  auto* meshcmd = app.add_subcommand("mesh", "Check 3D surface meshes");
+  meshcmd->require_subcommand(1);
+  std::string mfile;
+  double mscale = 1.0, mremesh = 0.0;
+  auto* mcheck = meshcmd->add_subcommand("check", "Read, check and repair a mesh; print the report");
+  mcheck->add_option("file", mfile, "STL, OBJ, OFF or PLY file")->required();
+  mcheck->add_option("--scale", mscale, "factor on the coordinates (1e-3 for mm)")->capture_default_str();
+  mcheck->add_option("--remesh", mremesh, "remesh to this target edge length (m)");
 
   auto* table = app.add_subcommand("table", "Show, check, convert and generate plate stress tables");
   table->require_subcommand(1);
@@ -416,8 +588,8 @@ int main(int argc, char** argv) {
 
   if (argc > 1 && argv[1][0] != '-') {
     const std::string c = argv[1];
-    if (c != "force" && c != "sweep-depth" && c != "rods" && c != "table") {
-      std::cerr << "grft: error: unknown command '" << c << "'; expected force, sweep-depth, rods or table (see grft --help)\n";
+    if (c != "force" && c != "sweep-depth" && c != "rods" && c != "table" && c != "mesh") {
+      std::cerr << "grft: error: unknown command '" << c << "'; expected force, sweep-depth, rods, table or mesh (see grft --help)\n";
       return 2;
     }
   }
@@ -438,7 +610,25 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*force) return cmd_force(so, mo, po, reference, json, edges_out);
+    if (*force) {
+      if (bo.active()) {
+        for (const auto& g : so.given)
+          if (g.second->count() > 0) throw InputError(g.first + " is a 2D shape option; it does not apply to --mesh/--body");
+        if (reference || !edges_out.empty()) throw InputError("--reference and --edges are 2D options");
+        return cmd_force3d(bo, mo, po, json);
+      }
+      if (!bo.vtk.empty()) throw InputError("--vtk needs a 3D body (--mesh or --body)");
+      return cmd_force(so, mo, po, reference, json, edges_out);
+    }
+    if (*mcheck) {
+      mesh::MeshLoadOptions mopt;
+      mopt.scale = mscale;
+      mopt.remesh_size = mremesh;
+      mesh::MeshReport rep;
+      mesh::load_mesh(mfile, mopt, &rep);
+      std::cout << mfile << ":\n" << rep.summary() << '\n';
+      return 0;
+    }
     if (*sweep) return cmd_sweep(so, mo, po, reference, depth_list(from, to, step, depths), out);
     if (*rods) return cmd_rods(mo, size, rlength, rdepth, rres);
     if (*tshow) {

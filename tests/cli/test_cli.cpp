@@ -166,3 +166,57 @@ TEST_CASE("help names every subcommand and option", "[cli]") {
   CHECK(run("table --help").status == 0);
   CHECK_THAT(run("--version").out, Contains("grft"));
 }
+
+TEST_CASE("3D force --json has the six wrench keys and matches the library", "[cli][3d]") {
+  const Run r = run("force --body sphere --radius 0.02 --segments 48 --pose 0.1,0.2,-0.01 --velocity 0.1,0.05,0 "
+                    "--model rft3d --json");
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  const Evaluator ev(std::make_shared<const Surface>(primitives::sphere(0.02, 48, 25)), Rft3D());
+  auto ws = ev.make_workspace();
+  Pose X;
+  X.p_WB = Eigen::Vector3d(0.1, 0.2, -0.01);
+  Twist V;
+  V.v_WB = Eigen::Vector3d(0.1, 0.05, 0);
+  const Wrench3D w = ev.evaluate(X, V, {}, ws);
+  for (const char* k : {"Fx", "Fy", "Fz", "Mx", "My", "Mz"}) CHECK(j.contains(k));
+  CHECK(j.at("Fx").get<double>() == Approx(w.F.x()).epsilon(1e-12));
+  CHECK(j.at("Fz").get<double>() == Approx(w.F.z()).epsilon(1e-12));
+  CHECK(j.at("Mz").get<double>() == Approx(w.M.z()).epsilon(1e-9).margin(1e-15));
+  CHECK(j.at("elements").get<int>() == static_cast<int>(ev.surface().size()));
+  CHECK(j.at("clipped").get<int>() > 0);
+}
+
+TEST_CASE("3D: vtk output, mesh check, and refusals", "[cli][3d][errors]") {
+  const std::string vtk = std::string(GRFT_TEST_TMP) + "/box.vtk";
+  std::remove(vtk.c_str());
+  REQUIRE(run("force --body box --size 0.1,0.05,0.02 --depth 0.05 --model li2013 --vtk " + vtk).status == 0);
+  const std::string v = read_file(vtk);
+  CHECK_THAT(v, Contains("DATASET POLYDATA") && Contains("CELL_DATA") && Contains("VECTORS force double"));
+  // A table model moved vertically is refused with the reason, and no VTK is written.
+  std::remove(vtk.c_str());
+  const Run t = run("force --body sphere --radius 0.02 --depth 0.05 --velocity 0.1,0,0.05 --vtk " + vtk);
+  CHECK(t.status == 1);
+  CHECK_THAT(t.out, Contains("horizontal motion only"));
+  CHECK_FALSE(std::ifstream(vtk).good());
+  const std::string off = std::string(GRFT_TEST_TMP) + "/tet.off";
+  write_file_atomic(off, [](std::ostream& o) { o << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"; });
+  const Run c = run("mesh check " + off);
+  CHECK(c.status == 0);
+  CHECK_THAT(c.out, Contains("closed, manifold, outward"));
+  const std::string open = std::string(GRFT_TEST_TMP) + "/open.off";
+  write_file_atomic(open, [](std::ostream& o) { o << "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n"; });
+  const Run b = run("mesh check " + open);
+  CHECK(b.status == 2);
+  CHECK_THAT(b.out, Contains("open") && Contains("border edges"));
+  CHECK(lines(b.out) == 1);
+  for (const std::string a : {"force --body sphere --depth 0.05", "force --body box --size 1,2 --depth 0.1",
+                              "force --body sphere --radius 0.01 --pose 0,0", "force --body sphere --radius 0.01 --depth 0.1 --model nope",
+                              "force --mesh /nonexistent.stl --depth 0.1", "force --body sphere --radius 0.01 --depth 0.1 --velocity 1,nan,0"}) {
+    INFO(a);
+    const Run e = run(a);
+    CHECK(e.status != 0);
+    CHECK_THAT(e.out, Contains("grft: error:"));
+    CHECK(lines(e.out) == 1);
+  }
+}

@@ -1,0 +1,50 @@
+#include "grft/vtk.hpp"
+
+#include <ostream>
+
+#include "grft/error.hpp"
+#include "grft/io.hpp"
+
+namespace grft {
+
+void write_vtk(const std::string& path, const Evaluator& ev, const Pose& X, const Evaluator::Workspace& ws,
+               double surface_z) {
+  require(ws.stores_elements(), "write_vtk needs a workspace that stores per-element forces (make_workspace(true))");
+  const Surface& S = ev.surface();
+  const std::size_t n = S.size();
+  write_file_atomic(path, [&](std::ostream& o) {
+    o.precision(9);
+    o << "# vtk DataFile Version 3.0\ngrft surface forces\nASCII\nDATASET POLYDATA\nPOINTS " << 3 * n << " double\n";
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < 3; ++k) {
+        double x, y, z;
+        S.vertex(i, k, x, y, z);
+        const Eigen::Vector3d p = X.R_WB * Eigen::Vector3d(x, y, z) + X.p_WB;
+        o << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+      }
+    o << "POLYGONS " << n << ' ' << 4 * n << '\n';
+    for (std::size_t i = 0; i < n; ++i) o << "3 " << 3 * i << ' ' << 3 * i + 1 << ' ' << 3 * i + 2 << '\n';
+    o << "CELL_DATA " << n << "\nVECTORS force double\n";
+    for (std::size_t i = 0; i < n; ++i) o << ws.fx()[i] << ' ' << ws.fy()[i] << ' ' << ws.fz()[i] << '\n';
+    o << "VECTORS stress double\n";
+    for (std::size_t i = 0; i < n; ++i) {
+      const double a = S.area()[i];
+      o << ws.fx()[i] / a << ' ' << ws.fy()[i] / a << ' ' << ws.fz()[i] / a << '\n';
+    }
+    o << "NORMALS normal double\n";
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d nn = X.R_WB * Eigen::Vector3d(S.nx()[i], S.ny()[i], S.nz()[i]);
+      o << nn.x() << ' ' << nn.y() << ' ' << nn.z() << '\n';
+    }
+    o << "SCALARS depth double 1\nLOOKUP_TABLE default\n";
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d c = X.R_WB * Eigen::Vector3d(S.cx()[i], S.cy()[i], S.cz()[i]) + X.p_WB;
+      o << surface_z - c.z() << '\n';
+    }
+    o << "SCALARS active int 1\nLOOKUP_TABLE default\n";
+    for (std::size_t i = 0; i < n; ++i)
+      o << ((ws.fx()[i] != 0.0 || ws.fy()[i] != 0.0 || ws.fz()[i] != 0.0) ? 1 : 0) << '\n';
+  });
+}
+
+}  // namespace grft
