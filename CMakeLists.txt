@@ -78,6 +78,11 @@ if(CGAL_FOUND)
   set_target_properties(grft_mesh PROPERTIES OUTPUT_NAME grft_mesh EXPORT_NAME mesh)
   target_link_libraries(grft_mesh PUBLIC grft_core PRIVATE CGAL::CGAL $<BUILD_INTERFACE:grft_warnings>)
   set(GRFT_HAVE_MESH ON)
+  # The C API (grft_c.h) for controllers that are not C++.
+  add_library(grft_c src/c_api.cpp)
+  add_library(grft::c ALIAS grft_c)
+  set_target_properties(grft_c PROPERTIES OUTPUT_NAME grft_c EXPORT_NAME c)
+  target_link_libraries(grft_c PUBLIC grft_mesh PRIVATE $<BUILD_INTERFACE:grft_warnings>)
 else()
   message(WARNING "CGAL not found: grft::mesh and the grft command are not built")
   set(GRFT_HAVE_MESH OFF)
@@ -97,7 +102,7 @@ endif()
 # ---------------------------------------------------------------- install + package config
 set(_grft_targets grft_core)
 if(GRFT_HAVE_MESH)
-  list(APPEND _grft_targets grft_mesh)
+  list(APPEND _grft_targets grft_mesh grft_c)
 endif()
 install(TARGETS ${_grft_targets} EXPORT grftTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
