@@ -147,9 +147,9 @@ void sweep(const Surface& S, const Law& law, const Frame& f, Evaluator::Workspac
   const double qx = f.q[0], qy = f.q[1], qz = f.q[2];
   const double v0 = f.v[0], v1 = f.v[1], v2 = f.v[2], w0 = f.w[0], w1 = f.w[1], w2 = f.w[2];
   double Fx = 0, Fy = 0, Fz = 0, Mx = 0, My = 0, Mz = 0;
-  int lead_n = 0, outside_n = 0, slow_n = 0;
+  int lead_n = 0, outside_n = 0, slow_n = 0, cross_n = 0;
   (void)ws;
-#pragma omp simd reduction(+ : Fx, Fy, Fz, Mx, My, Mz, lead_n, outside_n, slow_n)
+#pragma omp simd reduction(+ : Fx, Fy, Fz, Mx, My, Mz, lead_n, outside_n, slow_n, cross_n)
   for (std::size_t i = 0; i < n; ++i) {
     const double bx = nxa[i], by = nya[i], bz = nza[i];
     const double nx = R0 * bx + R1 * by + R2 * bz, ny = R3 * bx + R4 * by + R5 * bz, nz = R6 * bx + R7 * by + R8 * bz;
@@ -189,6 +189,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, Evaluator::Workspac
     My += mz * k.x - mx * k.z;
     Mz += mx * k.y - my * k.x;
     lead_n += on ? 1 : 0;
+    cross_n += std::abs(d) < rho[i] ? 1 : 0;
     slow_n += (!moving && d > -rho[i]) ? 1 : 0;
     if (Law::horizontal_only) outside_n += (on && std::abs(vz) > 1e-9) ? 1 : 0;
     if (Store) {
@@ -206,9 +207,11 @@ void sweep(const Surface& S, const Law& law, const Frame& f, Evaluator::Workspac
   out.leading += lead_n;
   out.outside += outside_n;
   out.slow += slow_n;
-  // Elements cut by the free surface (|depth| < rho): exact clip, scalar and rare.
-  for (std::size_t i = 0; i < n; ++i)
-    if (std::abs(depth[i]) < rho[i]) clip_element(S, law, f, i, out, fxo, fyo, fzo);
+  // Elements cut by the free surface (|depth| < rho): exact clip, scalar and rare; the scan is
+  // skipped when the body does not reach the surface.
+  if (cross_n > 0)
+    for (std::size_t i = 0; i < n; ++i)
+      if (std::abs(depth[i]) < rho[i]) clip_element(S, law, f, i, out, fxo, fyo, fzo);
 }
 
 bool finite3(const Vector3d& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }

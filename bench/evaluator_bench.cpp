@@ -1,0 +1,108 @@
+// Hot-path speed: a 10,000-element sphere (r = 2 cm), centre on the free surface (half
+// submerged), moving horizontally, one core, double precision. For each model: grft's
+// evaluator against a straightforward per-element-trigonometry version of the same law,
+// timed in the same run; time per element is reported as the counter "per_element".
+// Also the batch call (64 states) on 1 and 2 threads.
+//   build/release/bench/grft_bench_evaluator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+#include <tbb/global_control.h>
+
+#include <cstdio>
+
+#include "straightforward.hpp"
+
+namespace {
+using namespace grft;
+
+const std::shared_ptr<const Surface>& sphere() {
+  static const auto s = std::make_shared<const Surface>(primitives::sphere(0.02, 100, 51));
+  return s;
+}
+const PlateTable& table() {
+  static const PlateTable t = WedgeModel().to_table(1.0);
+  return t;
+}
+Medium3D medium(int m) {
+  if (m == 0) return PlateTable3D(table());
+  if (m == 1) return Li3D();
+  return Rft3D();
+}
+void per_element(benchmark::State& st) {
+  st.counters["per_element"] = benchmark::Counter(static_cast<double>(sphere()->size()),
+                                                  benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void BM_grft(benchmark::State& st) {
+  const Evaluator ev(sphere(), medium(static_cast<int>(st.range(0))));
+  auto ws = ev.make_workspace();
+  Pose X;
+  Twist V;
+  V.v_WB = Eigen::Vector3d(0.1, 0.0, 0.0);
+  for (auto _ : st) benchmark::DoNotOptimize(ev.evaluate(X, V, {}, ws));
+  per_element(st);
+}
+
+void BM_straightforward(benchmark::State& st) {
+  const auto els = bench::elements_of(*sphere());
+  const double p[3] = {0, 0, 0}, v[3] = {0.1, 0, 0};
+  const int m = static_cast<int>(st.range(0));
+  const bench::TableNaive tn{&table()};
+  const bench::LiNaive ln;
+  const bench::RftNaive rn;
+  for (auto _ : st) {
+    Eigen::Vector3d F = m == 0 ? bench::drag(els, p, v, tn) : m == 1 ? bench::drag(els, p, v, ln) : bench::drag(els, p, v, rn);
+    benchmark::DoNotOptimize(F);
+  }
+  per_element(st);
+}
+
+void BM_batch(benchmark::State& st) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(st.range(0)));
+  const Evaluator ev(sphere(), Rft3D());
+  std::vector<Pose> X(64);
+  std::vector<Twist> V(64);
+  for (int i = 0; i < 64; ++i) {
+    X[i].p_WB.z() = -0.001 * (i % 10);
+    V[i].v_WB = Eigen::Vector3d(0.1, 0.001 * i, 0);
+  }
+  std::vector<Wrench3D> out(64);
+  for (auto _ : st) {
+    ev.evaluate_batch(X.data(), V.data(), 64, {}, out.data());
+    benchmark::DoNotOptimize(out.data());
+  }
+  st.counters["per_element"] = benchmark::Counter(64.0 * static_cast<double>(sphere()->size()),
+                                                  benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+// Agreement of the two versions (printed once): the fast kernels' resampling and the exact
+// clipping at the surface against the straightforward centroid-depth sum.
+void report_agreement() {
+  const auto els = bench::elements_of(*sphere());
+  const double p[3] = {0, 0, -0.03}, v[3] = {0.1, 0, 0};  // fully submerged: same element set
+  Pose X;
+  X.p_WB.z() = -0.03;
+  Twist V;
+  V.v_WB = Eigen::Vector3d(0.1, 0, 0);
+  const char* names[] = {"table", "li2013", "rft3d"};
+  for (int m = 0; m < 3; ++m) {
+    const Evaluator ev(sphere(), medium(m));
+    auto ws = ev.make_workspace();
+    const Eigen::Vector3d a = ev.evaluate(X, V, {}, ws).F;
+    const Eigen::Vector3d b = m == 0 ? bench::drag(els, p, v, bench::TableNaive{&table()})
+                              : m == 1 ? bench::drag(els, p, v, bench::LiNaive())
+                                       : bench::drag(els, p, v, bench::RftNaive());
+    std::printf("# %s: |F_grft - F_straightforward| / |F| = %.2e (sphere fully submerged)\n", names[m], (a - b).norm() / b.norm());
+  }
+}
+}  // namespace
+
+BENCHMARK(BM_grft)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
+BENCHMARK(BM_straightforward)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
+BENCHMARK(BM_batch)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime();
+
+int main(int argc, char** argv) {
+  report_agreement();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+}
