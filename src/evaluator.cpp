@@ -5,7 +5,10 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "grft/error.hpp"
 
@@ -29,6 +32,9 @@ Evaluator::Workspace Evaluator::make_workspace(bool store_elements) const {
   Workspace ws;
   const std::size_t n = surface_->size();
   ws.depth_.assign(n, 0.0);
+  ws.candidate_.assign(n, 0);
+  ws.run_begin_.assign(n / 2 + 1, 0);
+  ws.run_end_.assign(n / 2 + 1, 0);
   ws.store_ = store_elements;
   if (store_elements) {
     ws.fx_.assign(n, 0.0);
@@ -134,10 +140,28 @@ void clip_element(const Surface& S, const Law& law, const Frame& f, std::size_t 
   if (fx) fx[i] = ex, fy[i] = ey, fz[i] = ez;
 }
 
-template <class Law, bool Rotating, bool Store>
-void sweep(const Surface& S, const Law& law, const Frame& f, Evaluator::Workspace& ws, double* depth, double* fxo,
-           double* fyo, double* fzo, Sums& out) {
+// Pass 1: which elements can carry force. Cheap and vectorised: the centroid's depth, and for a
+// pure translation the leading test in the body frame (n_B . R^T v_hat, the same number as
+// n_W . v_hat). A candidate is (partly) submerged and, when translating, leading.
+template <bool Inclusive, bool Rotating>
+void classify(const Surface& S, const Frame& f, const double* u_B, unsigned char* cand) {
   const std::size_t n = S.size();
+  const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
+  const double* rho = S.radius();
+  const double R6 = f.R[6], R7 = f.R[7], R8 = f.R[8], zc = f.h - f.p[2];
+  const double u0 = u_B[0], u1 = u_B[1], u2 = u_B[2];
+#pragma omp simd
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = zc - (R6 * cxa[i] + R7 * cya[i] + R8 * cza[i]);
+    const double ndv = nxa[i] * u0 + nya[i] * u1 + nza[i] * u2;
+    const bool lead = Rotating || (Inclusive ? ndv >= -2 * kLeadTolerance : ndv > 0.5 * kLeadTolerance);
+    cand[i] = (d > -rho[i] && lead) ? 1 : 0;
+  }
+}
+
+template <class Law, bool Rotating, bool Store>
+void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, std::size_t end, double* depth,
+           double* fxo, double* fyo, double* fzo, Sums& out) {
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
   const double *Aa = S.area(), *rho = S.radius();
   const double *Jxx = S.jxx(), *Jyy = S.jyy(), *Jzz = S.jzz(), *Jxy = S.jxy(), *Jyz = S.jyz(), *Jzx = S.jzx();
@@ -148,9 +172,8 @@ void sweep(const Surface& S, const Law& law, const Frame& f, Evaluator::Workspac
   const double v0 = f.v[0], v1 = f.v[1], v2 = f.v[2], w0 = f.w[0], w1 = f.w[1], w2 = f.w[2];
   double Fx = 0, Fy = 0, Fz = 0, Mx = 0, My = 0, Mz = 0;
   int lead_n = 0, outside_n = 0, slow_n = 0, cross_n = 0;
-  (void)ws;
 #pragma omp simd reduction(+ : Fx, Fy, Fz, Mx, My, Mz, lead_n, outside_n, slow_n, cross_n)
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     const double bx = nxa[i], by = nya[i], bz = nza[i];
     const double nx = R0 * bx + R1 * by + R2 * bz, ny = R3 * bx + R4 * by + R5 * bz, nz = R6 * bx + R7 * by + R8 * bz;
     const double ax = cxa[i], ay = cya[i], az = cza[i];
@@ -210,7 +233,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, Evaluator::Workspac
   // Elements cut by the free surface (|depth| < rho): exact clip, scalar and rare; the scan is
   // skipped when the body does not reach the surface.
   if (cross_n > 0)
-    for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t i = begin; i < end; ++i)
       if (std::abs(depth[i]) < rho[i]) clip_element(S, law, f, i, out, fxo, fyo, fzo);
 }
 
@@ -244,16 +267,51 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   double* fx = store ? ws.fx_.data() : nullptr;
   double* fy = store ? ws.fy_.data() : nullptr;
   double* fz = store ? ws.fz_.data() : nullptr;
+  if (store) {
+    std::fill(ws.fx_.begin(), ws.fx_.end(), 0.0);
+    std::fill(ws.fy_.begin(), ws.fy_.end(), 0.0);
+    std::fill(ws.fz_.begin(), ws.fz_.end(), 0.0);
+  }
+  // Body-frame direction of motion for the translation-only leading test.
+  double u_B[3] = {0, 0, 0};
+  const double vv = V.v_WB.norm();
+  if (vv > 0.0)
+    for (int k = 0; k < 3; ++k) u_B[k] = (X.R_WB(0, k) * V.v_WB[0] + X.R_WB(1, k) * V.v_WB[1] + X.R_WB(2, k) * V.v_WB[2]) / vv;
   Sums s;
   std::visit(
       [&](const auto& law) {
         using L = std::decay_t<decltype(law)>;
-        if (rotating) {
-          if (store) sweep<L, true, true>(*surface_, law, f, ws, ws.depth_.data(), fx, fy, fz, s);
-          else sweep<L, true, false>(*surface_, law, f, ws, ws.depth_.data(), nullptr, nullptr, nullptr, s);
-        } else {
-          if (store) sweep<L, false, true>(*surface_, law, f, ws, ws.depth_.data(), fx, fy, fz, s);
-          else sweep<L, false, false>(*surface_, law, f, ws, ws.depth_.data(), nullptr, nullptr, nullptr, s);
+        unsigned char* cand = ws.candidate_.data();
+        if (rotating) classify<L::inclusive, true>(*surface_, f, u_B, cand);
+        else classify<L::inclusive, false>(*surface_, f, u_B, cand);
+        // Runs of consecutive candidates; the full kernel runs on those only (about a quarter
+        // of a half-submerged body moving horizontally). Gaps are skipped 8 bytes at a time.
+        const std::size_t n = surface_->size();
+        std::size_t runs = 0, i = 0;
+        while (i < n) {
+          while (i + 8 <= n) {
+            std::uint64_t bits;
+            std::memcpy(&bits, cand + i, 8);
+            if (bits != 0) break;
+            i += 8;
+          }
+          while (i < n && !cand[i]) ++i;
+          if (i == n) break;
+          const std::size_t b0 = i;
+          while (i < n && cand[i]) ++i;
+          ws.run_begin_[runs] = b0;
+          ws.run_end_[runs] = i;
+          ++runs;
+        }
+        for (std::size_t r = 0; r < runs; ++r) {
+          const std::size_t b = ws.run_begin_[r], e = ws.run_end_[r];
+          if (rotating) {
+            if (store) sweep<L, true, true>(*surface_, law, f, b, e, ws.depth_.data(), fx, fy, fz, s);
+            else sweep<L, true, false>(*surface_, law, f, b, e, ws.depth_.data(), nullptr, nullptr, nullptr, s);
+          } else {
+            if (store) sweep<L, false, true>(*surface_, law, f, b, e, ws.depth_.data(), fx, fy, fz, s);
+            else sweep<L, false, false>(*surface_, law, f, b, e, ws.depth_.data(), nullptr, nullptr, nullptr, s);
+          }
         }
       },
       medium_);
@@ -263,7 +321,9 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   w.clipped = s.clipped;
   w.outside_model = s.outside;
   if (s.outside) w.flags |= kOutsideModel;
-  if (s.slow) w.flags |= kSpeedBelowFloor;
+  // At rest (translation below the floor, no rotation) nothing moves; strict laws then have no
+  // candidates at all, so say it here rather than per element.
+  if (s.slow || (!rotating && !(vv > opt.speed_floor))) w.flags |= kSpeedBelowFloor;
   return w;
 }
 

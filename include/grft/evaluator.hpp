@@ -72,6 +72,8 @@ class Evaluator {
    private:
     friend class Evaluator;
     std::vector<double> depth_, fx_, fy_, fz_;
+    std::vector<unsigned char> candidate_;      // pass 1: may carry force
+    std::vector<std::size_t> run_begin_, run_end_;  // runs of consecutive candidates
     bool store_ = false;
   };
 
