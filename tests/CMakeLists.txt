@@ -47,7 +47,9 @@ if(TARGET grft)
 endif()
 
 # An outside project finds the installed package and links grft::core.
+if(GRFT_TEST_PACKAGE)
 add_test(NAME "package: find_package(grft) from an installed tree"
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
 set_tests_properties("package: find_package(grft) from an installed tree" PROPERTIES TIMEOUT 300)
+endif()

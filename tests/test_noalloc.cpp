@@ -12,6 +12,14 @@
 namespace {
 std::atomic<long> g_news{0};
 }
+// Under AddressSanitizer the runtime owns operator new; replacing it there trips ASan's
+// alloc-dealloc checks. The count is proven in the release run; ASan still runs Eigen's check.
+#if defined(__SANITIZE_ADDRESS__)
+#define GRFT_COUNT_NEW 0
+#else
+#define GRFT_COUNT_NEW 1
+#endif
+#if GRFT_COUNT_NEW
 void* operator new(std::size_t n) {
   ++g_news;
   if (void* p = std::malloc(n ? n : 1)) return p;
@@ -22,6 +30,7 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 using namespace grft;
 

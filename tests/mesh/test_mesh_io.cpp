@@ -152,7 +152,8 @@ TEST_CASE("meshes: each broken class gets its own clear error", "[mesh][io][erro
   CHECK(rep.polygons_removed == 1);
   write_text(kDir + "/empty.stl", "");
   CHECK_THROWS_WITH(mesh::load_mesh(kDir + "/empty.stl"), Contains("empty"));
-  write_text(kDir + "/garbage.off", std::string("\x7f\x45\x4c\x46\x02\x01 not a mesh at all \xff\xfe", 28));
+  static const char garbage[] = "\x7f\x45\x4c\x46\x02\x01 not a mesh at all \xff\xfe";
+  write_text(kDir + "/garbage.off", std::string(garbage, sizeof garbage - 1));
   CHECK_THROWS_WITH(mesh::load_mesh(kDir + "/garbage.off"), Contains("not a valid off file"));
   write_text(kDir + "/garbage.stl", "solid x\n facet normal 0 0 0\n outer loop\n vertex 1 2\n");
   CHECK_THROWS_AS(mesh::load_mesh(kDir + "/garbage.stl"), InputError);

@@ -38,7 +38,8 @@ TEST_CASE("polygon files: broken outlines are refused with the reason", "[mesh][
   CHECK_THROWS_WITH(check("0 0\n1 x\n2 2\n"), Contains("p.txt:2") && Contains("not a pair of numbers"));
   CHECK_THROWS_WITH(check("0 0\n1 nan\n2 2\n"), Contains("p.txt:2") && Contains("finite"));
   CHECK_THROWS_WITH(check("# nothing\n\n"), Contains("no vertices"));
-  CHECK_THROWS_WITH(check(std::string("\x01\x02\xff garbage\n", 14)), Contains("p.txt:1"));
+  static const char garbage[] = "\x01\x02\xff garbage\n";
+  CHECK_THROWS_WITH(check(std::string(garbage, sizeof garbage - 1)), Contains("p.txt:1"));
   CHECK_THROWS_AS(mesh::read_polygon_file("/nonexistent/poly.txt"), InputError);
   CHECK_THROWS_WITH(mesh::parse_polygon_text("0 0\n", "p.txt", -1.0), Contains("scale"));
 }
