@@ -251,6 +251,12 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
     w.flags |= kNonFiniteInput;
     return w;
   }
+  // A controller may pass a drifted or garbage matrix: the laws assume unit normals.
+  const Eigen::Matrix3d RtR = X.R_WB.transpose() * X.R_WB;
+  if (!((RtR - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= 1e-6) || !(X.R_WB.determinant() > 0.0)) {
+    w.flags |= kBadRotation;
+    return w;
+  }
   Frame f;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) f.R[3 * r + c] = X.R_WB(r, c);
@@ -317,6 +323,12 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
       medium_);
   w.F = Vector3d(s.F[0], s.F[1], s.F[2]);
   w.M = Vector3d(s.M[0], s.M[1], s.M[2]);
+  if (!finite3(w.F) || !finite3(w.M)) {
+    w.F.setZero();
+    w.M.setZero();
+    w.flags |= kOverflow;
+    return w;
+  }
   w.leading = s.leading;
   w.clipped = s.clipped;
   w.outside_model = s.outside;

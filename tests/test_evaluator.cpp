@@ -254,6 +254,17 @@ TEST_CASE("3D: degenerate states are flagged, never thrown or NaN", "[evaluator]
   const Wrench3D slow = ev.evaluate(at(0, 0, -0.02), moving({2e-9, 0, 0}), {}, ws);
   const Wrench3D fast = ev.evaluate(at(0, 0, -0.02), moving({2.0, 0, 0}), {}, ws);
   CHECK((slow.F - fast.F).norm() <= 1e-12 * fast.F.norm());
+  // A matrix that is not a rotation (scaled, or a reflection) is refused, not used.
+  Pose S = at(0, 0, -0.02);
+  S.R_WB *= 1.01;
+  CHECK((ev.evaluate(S, moving({0.1, 0, 0}), {}, ws).flags & kBadRotation));
+  S.R_WB = Eigen::Matrix3d::Identity();
+  S.R_WB(2, 2) = -1;
+  CHECK((ev.evaluate(S, moving({0.1, 0, 0}), {}, ws).flags & kBadRotation));
+  // Finite but enormous values overflow: a zero wrench, flagged, never inf or NaN.
+  const Wrench3D big = ev.evaluate(at(0, 0, -1e300), moving({0.1, 0, 0}), {}, ws);
+  CHECK((big.flags & kOverflow));
+  CHECK(big.F.norm() == 0.0);
   // A horizontal-only law moved vertically says so.
   const Evaluator et(std::make_shared<const Surface>(P::sphere(0.01, 16, 9)), PlateTable3D(wedge()));
   auto wt = et.make_workspace();

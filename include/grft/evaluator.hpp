@@ -34,6 +34,8 @@ enum EvalFlags : std::uint32_t {
   kNonFiniteInput = 1u << 0,   ///< pose, twist or surface height not finite: the wrench is zero
   kOutsideModel = 1u << 1,     ///< some leading elements moved vertically under a horizontal-only law
   kSpeedBelowFloor = 1u << 2,  ///< some elements were (nearly) at rest and felt nothing
+  kBadRotation = 1u << 3,      ///< R_WB is not a rotation (|R^T R - I| > 1e-6 or det < 0): zero wrench
+  kOverflow = 1u << 4,         ///< finite inputs gave a non-finite sum (values near 1e308): zero wrench
 };
 
 /// Net force F (N) and torque M (N m) about `point`, in the world frame.

@@ -17,7 +17,13 @@ extern "C" {
 enum grft_model { GRFT_MODEL_TABLE = 0, GRFT_MODEL_LI2013 = 1, GRFT_MODEL_RFT3D = 2 };
 
 /* Status bits returned by grft_evaluate (0 = ok); they match grft::EvalFlags. */
-enum grft_status { GRFT_NONFINITE_INPUT = 1, GRFT_OUTSIDE_MODEL = 2, GRFT_SPEED_BELOW_FLOOR = 4 };
+enum grft_status {
+  GRFT_NONFINITE_INPUT = 1,
+  GRFT_OUTSIDE_MODEL = 2,
+  GRFT_SPEED_BELOW_FLOOR = 4,
+  GRFT_BAD_ROTATION = 8,
+  GRFT_OVERFLOW = 16
+};
 
 typedef struct grft_medium_params {
   int model;               /* enum grft_model */
