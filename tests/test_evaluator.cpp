@@ -262,7 +262,7 @@ TEST_CASE("3D: degenerate states are flagged, never thrown or NaN", "[evaluator]
   S.R_WB(2, 2) = -1;
   CHECK((ev.evaluate(S, moving({0.1, 0, 0}), {}, ws).flags & kBadRotation));
   // Finite but enormous values overflow: a zero wrench, flagged, never inf or NaN.
-  const Wrench3D big = ev.evaluate(at(0, 0, -1e300), moving({0.1, 0, 0}), {}, ws);
+  const Wrench3D big = ev.evaluate(at(0, 0, -1.7e308), moving({0.1, 0, 0}), {}, ws);
   CHECK((big.flags & kOverflow));
   CHECK(big.F.norm() == 0.0);
   // A horizontal-only law moved vertically says so.
