@@ -133,6 +133,8 @@ std::pair<Vector2d, Vector2d> CrossSection::bounds() const {
 Polygon2 CrossSection::discretise(int segments_per_turn) const {
   require(segments_per_turn >= 3, "resolution must be at least 3 segments per turn, got " +
                                       std::to_string(segments_per_turn));
+  require(segments_per_turn <= 10000000, "resolution must be at most 1e7 segments per turn, got " +
+                                             std::to_string(segments_per_turn));
   Polygon2 poly;
   for (const auto& p : pieces_) {
     if (const auto* s = std::get_if<Segment>(&p)) {

@@ -6,6 +6,7 @@
 
 #include "grft/angles.hpp"
 #include "grft/error.hpp"
+#include "grft/io.hpp"
 
 namespace grft {
 
@@ -28,6 +29,10 @@ namespace primitives {
 namespace {
 void need_count(int n, int min, const char* what) {
   require(n >= min, std::string(what) + " must be at least " + std::to_string(min) + ", got " + std::to_string(n));
+}
+void need_size(double elements, const char* what) {
+  require(elements <= kMaxElements, std::string(what) + " would make " + format_double(elements) +
+                                        " triangles; the limit is 1e7 (use a coarser resolution)");
 }
 
 // Quad (a, b, c, d) counter-clockwise from outside -> two triangles.
@@ -78,6 +83,7 @@ TriMesh ellipsoid(double a, double b, double c, int segments, int rings) {
   require_positive(c, "ellipsoid c");
   need_count(segments, 3, "sphere segments");
   need_count(rings, 2, "sphere rings");
+  need_size(2.0 * segments * rings, "this sphere");
   TriMesh m;
   m.vertices.emplace_back(0, 0, -c);  // south pole
   for (int i = 1; i < rings; ++i) {
@@ -107,6 +113,8 @@ TriMesh box(double lx, double ly, double lz, double cell) {
   require_positive(ly, "box ly");
   require_positive(lz, "box lz");
   require_positive(cell, "box cell size");
+  const auto cells = [&](double a) { return std::max(1.0, std::ceil(a / cell)); };
+  need_size(4.0 * (cells(lx) * cells(ly) + cells(ly) * cells(lz) + cells(lz) * cells(lx)), "this box");
   TriMesh m;
   const Vector3d h(lx / 2, ly / 2, lz / 2);
   // Each face: origin corner o, edge vectors u, v with u x v outward.
@@ -135,6 +143,7 @@ TriMesh box(double lx, double ly, double lz, double cell) {
 TriMesh extrude(const CrossSection& section, double length, int segments_per_turn, int along) {
   require_positive(length, "extrusion length");
   need_count(along, 1, "extrusion segments along the length");
+  need_size(2.0 * segments_per_turn * (along + 1), "this extrusion");
   const Polygon2 poly = section.discretise(segments_per_turn);
   const int n = static_cast<int>(poly.vertices.size());
   require(n >= 3 && section.area() > 0.0, "extrusion needs a cross-section with area (a zero-thickness plate cannot be extruded)");
@@ -173,6 +182,7 @@ TriMesh cone(double r, double h, int segments, int rings) {
   require_positive(h, "cone height");
   need_count(segments, 3, "cone segments");
   need_count(rings, 1, "cone rings");
+  need_size(2.0 * segments * (rings + 1), "this cone");
   TriMesh m;
   m.vertices.emplace_back(0, 0, -h / 2);  // base centre
   for (int i = 0; i < rings; ++i) {        // rings from the base rim up toward the apex

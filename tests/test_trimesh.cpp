@@ -46,4 +46,8 @@ TEST_CASE("surface: element arrays, dropped faces and refusals", "[surface][erro
   CHECK_THROWS_WITH(Surface(TriMesh{}), Catch::Contains("no faces"));
   CHECK_THROWS_AS(P::sphere(-1, 10, 10), InputError);
   CHECK_THROWS_AS(P::sphere(1, 2, 10), InputError);
+  // Absurd resolutions are refused before any allocation.
+  CHECK_THROWS_WITH(P::sphere(1, 100000, 100000), Catch::Contains("limit is 1e7"));
+  CHECK_THROWS_WITH(P::box(1, 1, 1, 1e-5), Catch::Contains("limit is 1e7"));
+  CHECK_THROWS_WITH(CrossSection::cylinder(1).discretise(2000000000), Catch::Contains("at most 1e7"));
 }

@@ -19,6 +19,10 @@ struct TriMesh {
   double area() const;
 };
 
+/// Largest element count a primitive or a discretisation may produce (about 2 GB of element
+/// arrays); asking for more is an InputError, not an out-of-memory crash.
+inline constexpr double kMaxElements = 1e7;
+
 /// Primitives. Resolution arguments are segment counts (>= 3 around, >= 1 along).
 namespace primitives {
 /// Sphere of radius r: `segments` around the z axis, `rings` from pole to pole (UV sphere,
