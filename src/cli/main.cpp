@@ -498,7 +498,11 @@ int cmd_force3d(const Body3DOptions& o, const ModelOptions& mo, const PlaceOptio
 
 }  // namespace
 
-int main(int argc, char** argv) {
+// The fuzz harness (fuzz/fuzz_cli.cpp) compiles this file with GRFT_CLI_ENTRY renamed.
+#ifndef GRFT_CLI_ENTRY
+#define GRFT_CLI_ENTRY main
+#endif
+int GRFT_CLI_ENTRY(int argc, char** argv) {
   CLI::App app{"grft: granular resistive force theory. Drag and lift on intruders moving through dry granular "
                "media, by the plate-element method of Ding, Gravish & Goldman (PRL 2011). SI units (m, N, Pa); "
                "angles in degrees on the command line. Motion is horizontal along +x; z is up; the free surface "

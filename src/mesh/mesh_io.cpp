@@ -18,6 +18,7 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "grft/error.hpp"
@@ -121,6 +122,50 @@ TriMesh finish(std::vector<Point> points, std::vector<std::vector<std::size_t>> 
   return out;
 }
 
+// CGAL's OFF scanner converts a negative polygon size or index to an unsigned type (undefined
+// behaviour, found by fuzzing: fuzz/corpus/mesh_off/regression-negative-size). Check the
+// ASCII OFF structure first: header, counts, then every face line "k i1 ... ik" with k >= 3 and
+// 0 <= i < nv. Binary OFF is left to CGAL.
+void prevalidate_off(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::istringstream s(text);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(s, line);) {
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.erase(hash);
+    if (line.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(line);
+  }
+  const auto bad = [&](const std::string& what) { throw InputError(path + ": not a valid off file (" + what + ")"); };
+  if (lines.empty()) bad("no header");
+  std::istringstream h(lines[0]);
+  std::string magic;
+  h >> magic;
+  if (magic.find("OFF") == std::string::npos) bad("the first line must be OFF");
+  if (magic.find("BINARY") != std::string::npos || lines[0].find("BINARY") != std::string::npos) return;
+  long long nv = -1, nf = -1, ne = 0;
+  std::size_t next = 1;
+  if (!(h >> nv)) {
+    if (lines.size() < 2) bad("no counts line");
+    std::istringstream c(lines[1]);
+    c >> nv >> nf >> ne;
+    next = 2;
+  } else {
+    h >> nf >> ne;
+  }
+  if (nv < 0 || nf < 0 || nv > 100000000 || nf > 100000000) bad("vertex or face count missing, negative or above 1e8");
+  if (lines.size() < next + static_cast<std::size_t>(nv) + static_cast<std::size_t>(nf)) bad("fewer lines than the counts announce");
+  for (long long f = 0; f < nf; ++f) {
+    std::istringstream fl(lines[next + static_cast<std::size_t>(nv + f)]);
+    long long k = -1;
+    if (!(fl >> k) || k < 3 || k > 1000) bad("face " + std::to_string(f) + " has no valid vertex count");
+    for (long long j = 0; j < k; ++j) {
+      long long idx = -1;
+      if (!(fl >> idx) || idx < 0 || idx >= nv) bad("face " + std::to_string(f) + " has an index outside 0.." + std::to_string(nv - 1));
+    }
+  }
+}
+
 std::string extension(const std::string& path) {
   const auto dot = path.find_last_of('.');
   std::string e = dot == std::string::npos ? "" : path.substr(dot + 1);
@@ -141,6 +186,7 @@ TriMesh load_mesh(const std::string& path, const MeshLoadOptions& opt, MeshRepor
     probe.seekg(0, std::ios::end);
     if (probe.tellg() <= 0) throw InputError(path + ": the file is empty");
   }
+  if (rep.format == "off") prevalidate_off(path);
   std::vector<Point> points;
   std::vector<std::vector<std::size_t>> polys;
   bool ok = false;
