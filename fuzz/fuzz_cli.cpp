@@ -16,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const bool ready = [] {
     char dir[] = "/tmp/grft_fuzz_cli_XXXXXX";
     if (!mkdtemp(dir) || chdir(dir) != 0) std::abort();
-    if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) std::abort();
+    if (!std::freopen("/dev/null", "w", stdout)) std::abort();  // stderr stays: sanitizer reports go there
     return true;
   }();
   (void)ready;

@@ -16,7 +16,9 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -122,10 +124,11 @@ TriMesh finish(std::vector<Point> points, std::vector<std::vector<std::size_t>> 
   return out;
 }
 
-// CGAL's OFF scanner converts a negative polygon size or index to an unsigned type (undefined
-// behaviour, found by fuzzing: fuzz/corpus/mesh_off/regression-negative-size). Check the
-// ASCII OFF structure first: header, counts, then every face line "k i1 ... ik" with k >= 3 and
-// 0 <= i < nv. Binary OFF is left to CGAL.
+// CGAL 5.5's OFF scanner has undefined behaviour on malformed input, found by fuzzing (a
+// negative polygon size, a garbled keyword, texture coordinates: fuzz/corpus/mesh_off/
+// regression-*). grft therefore reads only plain ASCII OFF and checks its whole structure
+// first: the keyword OFF, the counts, vertex lines of exactly 3 numbers and face lines of exactly
+// k + 1 integers (k >= 3, 0 <= index < nv). Colours, normals, textures and binary OFF are refused.
 void prevalidate_off(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -141,8 +144,8 @@ void prevalidate_off(const std::string& path) {
   std::istringstream h(lines[0]);
   std::string magic;
   h >> magic;
-  if (magic.find("OFF") == std::string::npos) bad("the first line must be OFF");
-  if (magic.find("BINARY") != std::string::npos || lines[0].find("BINARY") != std::string::npos) return;
+  if (magic != "OFF")
+    bad("grft reads plain ASCII OFF; the first word must be OFF, got '" + magic.substr(0, 20) + "' (convert COFF/NOFF/binary files to plain OFF, STL or PLY)");
   long long nv = -1, nf = -1, ne = 0;
   std::size_t next = 1;
   if (!(h >> nv)) {
@@ -155,13 +158,33 @@ void prevalidate_off(const std::string& path) {
   }
   if (nv < 0 || nf < 0 || nv > 100000000 || nf > 100000000) bad("vertex or face count missing, negative or above 1e8");
   if (lines.size() < next + static_cast<std::size_t>(nv) + static_cast<std::size_t>(nf)) bad("fewer lines than the counts announce");
+  const auto tokens = [](const std::string& line) {
+    std::istringstream ts(line);
+    std::vector<std::string> t;
+    for (std::string w; ts >> w;) t.push_back(w);
+    return t;
+  };
+  for (long long v = 0; v < nv; ++v) {
+    const auto t = tokens(lines[next + static_cast<std::size_t>(v)]);
+    double x = 0;
+    if (t.size() != 3 || !parse_double(t[0], x) || !parse_double(t[1], x) || !parse_double(t[2], x))
+      bad("vertex " + std::to_string(v) + " must be a line of 3 numbers");
+  }
   for (long long f = 0; f < nf; ++f) {
-    std::istringstream fl(lines[next + static_cast<std::size_t>(nv + f)]);
+    const auto t = tokens(lines[next + static_cast<std::size_t>(nv + f)]);
+    const auto as_int = [](const std::string& w, long long& out) {
+      char* end = nullptr;
+      errno = 0;
+      out = std::strtoll(w.c_str(), &end, 10);
+      return errno == 0 && end != w.c_str() && *end == '\0';
+    };
     long long k = -1;
-    if (!(fl >> k) || k < 3 || k > 1000) bad("face " + std::to_string(f) + " has no valid vertex count");
-    for (long long j = 0; j < k; ++j) {
+    if (t.empty() || !as_int(t[0], k) || k < 3 || k > 1000 || static_cast<long long>(t.size()) != k + 1)
+      bad("face " + std::to_string(f) + " must be a line 'k i1 ... ik' with k >= 3 and nothing after");
+    for (long long j = 1; j <= k; ++j) {
       long long idx = -1;
-      if (!(fl >> idx) || idx < 0 || idx >= nv) bad("face " + std::to_string(f) + " has an index outside 0.." + std::to_string(nv - 1));
+      if (!as_int(t[static_cast<std::size_t>(j)], idx) || idx < 0 || idx >= nv)
+        bad("face " + std::to_string(f) + " has an index outside 0.." + std::to_string(nv - 1));
     }
   }
 }
