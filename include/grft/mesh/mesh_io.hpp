@@ -29,7 +29,9 @@ struct MeshReport {
   std::string summary() const;              ///< several lines, for `grft mesh check`
 };
 
-/// Reads STL (ASCII or binary), OBJ, OFF or PLY by extension; repairs the polygon soup (merges
+/// Reads STL (ASCII or binary), OBJ, OFF or PLY by extension (OFF: plain ASCII only, checked
+/// line by line before CGAL reads it, since CGAL 5.5's OFF scanner misbehaves on malformed
+/// colour, texture and index data); repairs the polygon soup (merges
 /// duplicate points, drops degenerate and duplicate polygons), orients it consistently,
 /// triangulates, checks, orients outward and optionally remeshes. Throws InputError, naming the
 /// file, for: an unreadable or empty file, garbage, non-finite coordinates, a surface that is
