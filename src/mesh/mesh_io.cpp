@@ -125,67 +125,69 @@ TriMesh finish(std::vector<Point> points, std::vector<std::vector<std::size_t>> 
 }
 
 // CGAL 5.5's OFF scanner has undefined behaviour on malformed input, found by fuzzing (a
-// negative polygon size, a garbled keyword, texture coordinates: fuzz/corpus/mesh_off/
-// regression-*). grft therefore reads only plain ASCII OFF and checks its whole structure
-// first: the keyword OFF, the counts, vertex lines of exactly 3 numbers and face lines of exactly
-// k + 1 integers (k >= 3, 0 <= index < nv). Colours, normals, textures and binary OFF are refused.
-void prevalidate_off(const std::string& path) {
+// negative polygon size, a garbled keyword, texture coordinates, a '#' inside the header:
+// fuzz/corpus/mesh_off/regression-*). grft therefore reads OFF itself: plain ASCII only, the
+// keyword OFF alone on its line or followed by the counts, '#' comments on their own lines,
+// vertex lines of exactly 3 numbers, face lines of exactly k + 1 integers (k >= 3,
+// 0 <= index < nv). Colours, normals, textures and binary OFF are refused.
+void read_off(const std::string& path, std::vector<Point>& points, std::vector<std::vector<std::size_t>>& polys) {
   std::ifstream in(path, std::ios::binary);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::istringstream s(text);
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(s, line);) {
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.erase(hash);
-    if (line.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(line);
-  }
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const auto bad = [&](const std::string& what) { throw InputError(path + ": not a valid off file (" + what + ")"); };
-  if (lines.empty()) bad("no header");
-  std::istringstream h(lines[0]);
-  std::string magic;
-  h >> magic;
-  if (magic != "OFF")
-    bad("grft reads plain ASCII OFF; the first word must be OFF, got '" + magic.substr(0, 20) + "' (convert COFF/NOFF/binary files to plain OFF, STL or PLY)");
-  long long nv = -1, nf = -1, ne = 0;
-  std::size_t next = 1;
-  if (!(h >> nv)) {
-    if (lines.size() < 2) bad("no counts line");
-    std::istringstream c(lines[1]);
-    c >> nv >> nf >> ne;
-    next = 2;
-  } else {
-    h >> nf >> ne;
-  }
-  if (nv < 0 || nf < 0 || nv > 100000000 || nf > 100000000) bad("vertex or face count missing, negative or above 1e8");
-  if (lines.size() < next + static_cast<std::size_t>(nv) + static_cast<std::size_t>(nf)) bad("fewer lines than the counts announce");
-  const auto tokens = [](const std::string& line) {
+  if (text.find('\0') != std::string::npos) bad("it contains NUL bytes; grft reads plain ASCII OFF");
+  std::istringstream s(text);
+  std::vector<std::vector<std::string>> lines;
+  for (std::string line; std::getline(s, line);) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    if (line.find('#') != std::string::npos) bad("a '#' comment must stand on its own line");
     std::istringstream ts(line);
     std::vector<std::string> t;
     for (std::string w; ts >> w;) t.push_back(w);
-    return t;
+    lines.push_back(std::move(t));
+  }
+  if (lines.empty() || lines[0][0] != "OFF")
+    bad("grft reads plain ASCII OFF; the first word must be OFF (convert COFF/NOFF/binary files to plain OFF, STL or PLY)");
+  const auto as_int = [](const std::string& w, long long& out) {
+    char* end = nullptr;
+    errno = 0;
+    out = std::strtoll(w.c_str(), &end, 10);
+    return errno == 0 && end != w.c_str() && *end == '\0';
   };
+  std::vector<std::string> counts(lines[0].begin() + 1, lines[0].end());
+  std::size_t next = 1;
+  if (counts.empty()) {
+    if (lines.size() < 2) bad("no counts line");
+    counts = lines[1];
+    next = 2;
+  }
+  long long nv = -1, nf = -1, ne = 0;
+  if (counts.size() != 3 || !as_int(counts[0], nv) || !as_int(counts[1], nf) || !as_int(counts[2], ne))
+    bad("the counts line must be 'vertices faces edges'");
+  if (nv <= 0 || nf <= 0 || nv > 100000000 || nf > 100000000) bad("vertex and face counts must be in 1..1e8");
+  if (lines.size() < next + static_cast<std::size_t>(nv) + static_cast<std::size_t>(nf))
+    bad("fewer lines than the counts announce");
+  points.reserve(static_cast<std::size_t>(nv));
   for (long long v = 0; v < nv; ++v) {
-    const auto t = tokens(lines[next + static_cast<std::size_t>(v)]);
-    double x = 0;
-    if (t.size() != 3 || !parse_double(t[0], x) || !parse_double(t[1], x) || !parse_double(t[2], x))
+    const auto& t = lines[next + static_cast<std::size_t>(v)];
+    double c[3] = {0, 0, 0};
+    if (t.size() != 3 || !parse_double(t[0], c[0]) || !parse_double(t[1], c[1]) || !parse_double(t[2], c[2]))
       bad("vertex " + std::to_string(v) + " must be a line of 3 numbers");
+    points.emplace_back(c[0], c[1], c[2]);
   }
   for (long long f = 0; f < nf; ++f) {
-    const auto t = tokens(lines[next + static_cast<std::size_t>(nv + f)]);
-    const auto as_int = [](const std::string& w, long long& out) {
-      char* end = nullptr;
-      errno = 0;
-      out = std::strtoll(w.c_str(), &end, 10);
-      return errno == 0 && end != w.c_str() && *end == '\0';
-    };
+    const auto& t = lines[next + static_cast<std::size_t>(nv + f)];
     long long k = -1;
     if (t.empty() || !as_int(t[0], k) || k < 3 || k > 1000 || static_cast<long long>(t.size()) != k + 1)
       bad("face " + std::to_string(f) + " must be a line 'k i1 ... ik' with k >= 3 and nothing after");
+    std::vector<std::size_t> poly;
     for (long long j = 1; j <= k; ++j) {
       long long idx = -1;
       if (!as_int(t[static_cast<std::size_t>(j)], idx) || idx < 0 || idx >= nv)
         bad("face " + std::to_string(f) + " has an index outside 0.." + std::to_string(nv - 1));
+      poly.push_back(static_cast<std::size_t>(idx));
     }
+    polys.push_back(std::move(poly));
   }
 }
 
@@ -209,16 +211,19 @@ TriMesh load_mesh(const std::string& path, const MeshLoadOptions& opt, MeshRepor
     probe.seekg(0, std::ios::end);
     if (probe.tellg() <= 0) throw InputError(path + ": the file is empty");
   }
-  if (rep.format == "off") prevalidate_off(path);
   std::vector<Point> points;
   std::vector<std::vector<std::size_t>> polys;
-  bool ok = false;
-  try {
-    ok = CGAL::IO::read_polygon_soup(path, points, polys, CGAL::parameters::verbose(false));
-  } catch (const std::exception& e) {
-    throw InputError(path + ": not a valid " + rep.format + " file (" + e.what() + ")");
+  if (rep.format == "off") {
+    read_off(path, points, polys);
+  } else {
+    bool ok = false;
+    try {
+      ok = CGAL::IO::read_polygon_soup(path, points, polys, CGAL::parameters::verbose(false));
+    } catch (const std::exception& e) {
+      throw InputError(path + ": not a valid " + rep.format + " file (" + e.what() + ")");
+    }
+    if (!ok) throw InputError(path + ": not a valid " + rep.format + " file (the reader stopped)");
   }
-  if (!ok) throw InputError(path + ": not a valid " + rep.format + " file (the reader stopped)");
   TriMesh out = finish(std::move(points), std::move(polys), path, opt, rep);
   if (report) *report = rep;
   return out;
