@@ -144,7 +144,7 @@ void read_off(const std::string& path, std::vector<Point>& points, std::vector<s
     std::istringstream ts(line);
     std::vector<std::string> t;
     for (std::string w; ts >> w;) t.push_back(w);
-    lines.push_back(std::move(t));
+    if (!t.empty()) lines.push_back(std::move(t));  // \f or \v only: blank as well (fuzz find)
   }
   if (lines.empty() || lines[0][0] != "OFF")
     bad("grft reads plain ASCII OFF; the first word must be OFF (convert COFF/NOFF/binary files to plain OFF, STL or PLY)");
