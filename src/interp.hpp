@@ -17,7 +17,6 @@ class SteffenInterp {
   double operator()(double x) const;
   double x_min() const { return x_.front(); }
   double x_max() const { return x_.back(); }
-  const std::vector<double>& slopes() const { return m_; }
 
  private:
   std::vector<double> x_, y_, m_;
