@@ -45,6 +45,7 @@ add_library(grft_core
   src/li2013.cpp
   src/section.cpp
   src/integrate2d.cpp
+  src/adaptive2d.cpp
   src/reference2d.cpp
   src/gsl_support.cpp
   src/interp.cpp

@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 
+#include "grft/adaptive2d.hpp"
 #include "grft/grft.hpp"
 #include "grft/mesh/mesh_io.hpp"
 #include "grft/mesh/polygon_file.hpp"
@@ -183,9 +184,20 @@ Placement2D placement(const PlaceOptions& o, double depth) {
   return Placement2D{depth, o.length, o.surface, 0.0};
 }
 
+double g_tolerance = 0.0;  // --tolerance: > 0 picks the resolution (docs/model.md, adaptive2d.hpp)
+AdaptiveResult2D g_last;   // the last adaptive result, for reporting
+
 Wrench2D evaluate(const Medium2D& m, const CrossSection& cs, const Placement2D& p, const Options2D& opt, int resolution,
                   bool reference, std::vector<EdgeForce>* edges = nullptr) {
   if (reference) return integrate_reference(m, cs, p, opt);
+  if (g_tolerance > 0.0) {
+    g_last = integrate_to_tolerance(m, cs, p, g_tolerance, opt);
+    if (!g_last.converged)
+      throw NumericalError("--tolerance " + format_double(g_tolerance) + " not reached up to 2^20 segments per turn (estimate " +
+                           format_double(g_last.error_estimate) + ")");
+    if (edges) return integrate(m, cs.discretise(std::max(3, g_last.segments)), p, opt, edges);
+    return g_last.wrench;
+  }
   return integrate(m, cs.discretise(resolution), p, opt, edges);
 }
 
@@ -226,6 +238,10 @@ int cmd_force(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions
     j["units"] = {{"Fx", "N"}, {"Fz", "N"}, {"My", "N m"}};
     j["moment_point"] = {w.point.x(), w.point.y()};
     j["method"] = reference ? "quadrature" : "mesh";
+    if (g_tolerance > 0.0 && !reference) {
+      j["segments"] = g_last.segments;
+      j["error_estimate"] = g_last.error_estimate;
+    }
     nlohmann::json in = shape_json(so);
     in["model"] = mo.model;
     if (mo.model == "li2013") in["zeta"] = mo.zeta;
@@ -238,6 +254,10 @@ int cmd_force(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions
   } else {
     std::cout << cs.name() << ", " << describe(medium) << ", centre " << fmt(p.depth) << " m deep, length "
               << fmt(p.length) << " m (" << (reference ? "quadrature reference" : "mesh sum") << ")\n"
+              << (g_tolerance > 0.0 && !reference
+                      ? "resolution " + std::to_string(g_last.segments) + " segments per turn, estimated error of |F| " +
+                            fmt(g_last.error_estimate, 3) + "\n"
+                      : std::string())
               << "Fx = " << fmt(w.Fx) << " N\nFz = " << fmt(w.Fz) << " N\nMy = " << fmt(w.My)
               << " N m about (x, z) = (" << fmt(w.point.x()) << ", " << fmt(w.point.y()) << ") m\n";
   }
@@ -524,6 +544,9 @@ int GRFT_CLI_ENTRY(int argc, char** argv) {
   add_body_options(force, bo);
   force->add_flag("--reference", reference, "integrate the exact outline by adaptive quadrature instead of the mesh");
   force->add_flag("--json", json, "print a JSON object {Fx, Fz, My, ..., inputs}");
+  double tolerance = 0.0;
+  force->add_option("--tolerance", tolerance,
+                    "2D: pick the cheapest resolution whose estimated relative error of |F| is below this");
   force->add_option("--edges", edges_out, "write per-edge contributions to this CSV file");
 
   double from = kNaN, to = kNaN, step = kNaN;
@@ -537,6 +560,7 @@ int GRFT_CLI_ENTRY(int argc, char** argv) {
   sweep->add_option("--step", step, "depth step (m)");
   sweep->add_option("--depths", depths, "explicit list of depths (m), instead of --from/--to/--step")->delimiter(',');
   sweep->add_flag("--reference", reference, "use the quadrature reference instead of the mesh");
+  sweep->add_option("--tolerance", tolerance, "pick the resolution per depth for this relative error of |F|");
   sweep->add_option("-o,--output", out, "write the CSV here (default: standard output)");
 
   double size = 0.0254, rlength = 0.10, rdepth = 0.04;
@@ -614,6 +638,12 @@ int GRFT_CLI_ENTRY(int argc, char** argv) {
   }
 
   try {
+    if (tolerance != 0.0) {
+      require_positive(tolerance, "--tolerance");
+      require(tolerance < 1.0, "--tolerance must be below 1 (a relative error)");
+      if (reference) throw InputError("--tolerance and --reference exclude each other");
+      g_tolerance = tolerance;
+    }
     if (*force) {
       if (bo.active()) {
         for (const auto& g : so.given)

@@ -220,3 +220,18 @@ TEST_CASE("3D: vtk output, mesh check, and refusals", "[cli][3d][errors]") {
     CHECK(lines(e.out) == 1);
   }
 }
+
+TEST_CASE("the --tolerance option picks a resolution whose estimate meets the target", "[cli][tolerance]") {
+  const auto j = nlohmann::json::parse(
+      run("force --shape half-cylinder --diameter 0.0254 --depth 0.04 --tolerance 1e-4 --json").out);
+  CHECK(j.at("error_estimate").get<double>() <= 1e-4);
+  const int n = j.at("segments").get<int>();
+  CHECK(n >= 64);
+  const auto ref = nlohmann::json::parse(run("force --shape half-cylinder --diameter 0.0254 --depth 0.04 --reference --json").out);
+  const double err = std::hypot(j.at("Fx").get<double>() - ref.at("Fx").get<double>(),
+                                j.at("Fz").get<double>() - ref.at("Fz").get<double>()) /
+                     std::hypot(ref.at("Fx").get<double>(), ref.at("Fz").get<double>());
+  CHECK(err <= 1e-4);
+  CHECK(run("force --shape cylinder --diameter 0.02 --depth 0.04 --tolerance -1").status == 2);
+  CHECK(run("force --shape cylinder --diameter 0.02 --depth 0.04 --tolerance 1e-3 --reference").status == 2);
+}
