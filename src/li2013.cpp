@@ -53,13 +53,9 @@ std::array<double, 2> Li2013::horizontal_per_depth(double alpha) const {
 
 PlateTable Li2013::to_table(double depth_m, double step_deg) const {
   require_positive(depth_m, "Li 2013 table depth_m");
-  require_positive(step_deg, "Li 2013 table step_deg");
-  const long n = std::lround(180.0 / step_deg);
-  require(n >= 2 && std::abs(180.0 / step_deg - static_cast<double>(n)) < 1e-9 * static_cast<double>(n),
-          "Li 2013 table step_deg " + format_double(step_deg) + " must divide 180 into at least 2 whole steps");
   std::vector<PlateRow> rows;
-  for (long i = 0; i <= n; ++i) {
-    const double a_deg = 180.0 * static_cast<double>(i) / static_cast<double>(n), a = deg2rad(a_deg);
+  for (const double a_deg : alpha_grid_deg(step_deg, "Li 2013 table step_deg")) {
+    const double a = deg2rad(a_deg);
     const auto k = horizontal_per_depth(a);
     const double fx = k[0] * depth_m, fz = k[1] * depth_m, sa = std::sin(a), ca = std::cos(a);
     rows.push_back({a_deg, -fx * sa + fz * ca, fx * ca + fz * sa, std::nan(""), std::nan("")});

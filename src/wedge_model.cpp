@@ -191,16 +191,11 @@ double WedgeModel::sigma(double alpha) const {
 double WedgeModel::tau(double alpha) const { return mu_(alpha) * sigma(alpha); }
 
 PlateTable WedgeModel::to_table(double step_deg) const {
-  require_positive(step_deg, "wedge table step_deg");
-  const double nd = 180.0 / step_deg;
-  const long n = std::lround(nd);
-  require(n >= 2 && std::abs(nd - static_cast<double>(n)) < 1e-9 * nd,
-          "wedge table step_deg " + format_double(step_deg) + " must divide 180 into at least 2 whole steps");
+  const std::vector<double> grid = alpha_grid_deg(step_deg, "wedge table step_deg");
   if (!invalid_.empty()) throw DomainError("cannot tabulate: " + validity_report());
   std::vector<PlateRow> rows;
   const double nan = std::nan("");
-  for (long i = 0; i <= n; ++i) {
-    const double a_deg = 180.0 * static_cast<double>(i) / static_cast<double>(n);
+  for (const double a_deg : grid) {
     const double a = deg2rad(a_deg);
     rows.push_back({a_deg, sigma(a), tau(a), nan, nan});
   }

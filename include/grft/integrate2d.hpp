@@ -4,21 +4,15 @@
 /// (Ding et al. 2011, Fig. 4a): F = l * sum over leading, submerged edges of
 /// k(alpha) * integral of depth ds, with k the medium's stress per unit depth.
 #include <Eigen/Core>
-#include <limits>
 #include <optional>
 #include <vector>
 
+#include "grft/leading.hpp"
 #include "grft/medium.hpp"
 #include "grft/section.hpp"
 
 namespace grft {
 
-/// An element is leading when its outward normal n satisfies n . v_hat > grazing_tolerance,
-/// v_hat = +x. Elements exactly parallel to the motion (n . v_hat = 0: the top and bottom of a
-/// square rod) do not count, following the seed paper ("surfaces parallel to the direction of
-/// motion contribute little"); the small positive tolerance keeps rounding noise from an exact
-/// axis-aligned face (|n_x| ~ 1e-17) from switching such a face on. See docs/model.md.
-inline constexpr double kGrazingTolerance = 64 * std::numeric_limits<double>::epsilon();
 
 /// Where the body is. The free surface is z = surface_z; depth is surface_z - z.
 struct Placement2D {

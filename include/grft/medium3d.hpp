@@ -13,6 +13,7 @@
 #include <variant>
 #include <vector>
 
+#include "grft/leading.hpp"
 #include "grft/li2013.hpp"
 #include "grft/plate_table.hpp"
 
@@ -24,9 +25,9 @@
 
 namespace grft {
 
-/// n . v tolerance for the leading test (see docs/model.md): strict laws need n . v > tol,
-/// inclusive laws n . v >= -tol.
-inline constexpr double kLeadTolerance = 64 * 2.220446049250313e-16;
+/// n . v tolerance for the leading test (docs/model.md): strict laws need n . v > tol, inclusive
+/// laws n . v >= -tol. The same number as the 2D engine's kGrazingTolerance.
+inline constexpr double kLeadTolerance = kGrazingTolerance;
 
 /// A stress per unit depth (N/m^3), world frame; returned by value so the evaluator's
 /// vectorised loop keeps it in registers.

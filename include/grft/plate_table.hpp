@@ -33,6 +33,10 @@ class TableMetadata {
   std::vector<std::pair<std::string, std::string>> entries_;
 };
 
+/// The angles 0, step, ..., 180 degrees (exactly 180 i / n) of a uniform table. Throws
+/// InputError naming `what` unless step_deg > 0 divides 180 into at least 2 whole steps.
+std::vector<double> alpha_grid_deg(double step_deg, const std::string& what);
+
 /// One tabulated angle. Stresses in Pa at the table's reference depth; the errors are one
 /// standard error (NaN where the source gives none).
 struct PlateRow {

@@ -152,7 +152,7 @@ Medium2D build_medium(const ModelOptions& o) {
 
 // ------------------------------------------------------------------------------ placement
 struct PlaceOptions {
-  double length = 0.10, depth = kNaN, surface = 0.0, x = 0.0;
+  double length = 0.10, depth = kNaN, surface = 0.0;
   std::vector<double> about;  // world (x, z) of the torque point; empty: the shape's centre
 };
 
@@ -184,21 +184,27 @@ Placement2D placement(const PlaceOptions& o, double depth) {
   return Placement2D{depth, o.length, o.surface, 0.0};
 }
 
-double g_tolerance = 0.0;  // --tolerance: > 0 picks the resolution (docs/model.md, adaptive2d.hpp)
-AdaptiveResult2D g_last;   // the last adaptive result, for reporting
+// How a 2D force is computed: mesh at a fixed resolution, mesh at the resolution an error target
+// picks (--tolerance > 0; `adaptive` receives what was chosen), or the quadrature reference.
+struct Method {
+  int resolution = 256;
+  bool reference = false;
+  double tolerance = 0.0;
+};
 
-Wrench2D evaluate(const Medium2D& m, const CrossSection& cs, const Placement2D& p, const Options2D& opt, int resolution,
-                  bool reference, std::vector<EdgeForce>* edges = nullptr) {
-  if (reference) return integrate_reference(m, cs, p, opt);
-  if (g_tolerance > 0.0) {
-    g_last = integrate_to_tolerance(m, cs, p, g_tolerance, opt);
-    if (!g_last.converged)
-      throw NumericalError("--tolerance " + format_double(g_tolerance) + " not reached up to 2^20 segments per turn (estimate " +
-                           format_double(g_last.error_estimate) + ")");
-    if (edges) return integrate(m, cs.discretise(std::max(3, g_last.segments)), p, opt, edges);
-    return g_last.wrench;
+Wrench2D evaluate(const Medium2D& m, const CrossSection& cs, const Placement2D& p, const Options2D& opt,
+                  const Method& how, AdaptiveResult2D* adaptive = nullptr, std::vector<EdgeForce>* edges = nullptr) {
+  if (how.reference) return integrate_reference(m, cs, p, opt);
+  if (how.tolerance > 0.0) {
+    const AdaptiveResult2D a = integrate_to_tolerance(m, cs, p, how.tolerance, opt);
+    if (!a.converged)
+      throw NumericalError("--tolerance " + format_double(how.tolerance) + " not reached up to 2^20 segments per turn (estimate " +
+                           format_double(a.error_estimate) + ")");
+    if (adaptive) *adaptive = a;
+    if (edges) return integrate(m, cs.discretise(std::max(3, a.segments)), p, opt, edges);
+    return a.wrench;
   }
-  return integrate(m, cs.discretise(resolution), p, opt, edges);
+  return integrate(m, cs.discretise(how.resolution), p, opt, edges);
 }
 
 std::string fmt(double x, int prec = 6) {
@@ -209,16 +215,17 @@ std::string fmt(double x, int prec = 6) {
 }
 
 // ------------------------------------------------------------------------------ commands
-int cmd_force(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions& po, bool reference, bool json,
+int cmd_force(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions& po, const Method& how, bool json,
               const std::string& edges_out) {
+  const bool reference = how.reference;
   if (std::isnan(po.depth)) throw InputError("--depth is required for a 2D shape (or give --mesh/--body for 3D)");
   const CrossSection cs = build_shape(so);
   const Medium2D medium = build_medium(mo);
   const Placement2D p = placement(po, po.depth);
   if (reference && !edges_out.empty()) throw InputError("--edges needs the mesh sum; drop --reference");
   std::vector<EdgeForce> edges;
-  const Wrench2D w =
-      evaluate(medium, cs, p, moment_options(po), so.resolution, reference, edges_out.empty() ? nullptr : &edges);
+  AdaptiveResult2D chosen;
+  const Wrench2D w = evaluate(medium, cs, p, moment_options(po), how, &chosen, edges_out.empty() ? nullptr : &edges);
   if (!edges_out.empty()) {
     write_file_atomic(edges_out, [&](std::ostream& o) {
       o << "# per-edge forces; torque about (" << format_double(w.point.x()) << ", " << format_double(w.point.y())
@@ -238,9 +245,9 @@ int cmd_force(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions
     j["units"] = {{"Fx", "N"}, {"Fz", "N"}, {"My", "N m"}};
     j["moment_point"] = {w.point.x(), w.point.y()};
     j["method"] = reference ? "quadrature" : "mesh";
-    if (g_tolerance > 0.0 && !reference) {
-      j["segments"] = g_last.segments;
-      j["error_estimate"] = g_last.error_estimate;
+    if (how.tolerance > 0.0) {
+      j["segments"] = chosen.segments;
+      j["error_estimate"] = chosen.error_estimate;
     }
     nlohmann::json in = shape_json(so);
     in["model"] = mo.model;
@@ -254,9 +261,9 @@ int cmd_force(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions
   } else {
     std::cout << cs.name() << ", " << describe(medium) << ", centre " << fmt(p.depth) << " m deep, length "
               << fmt(p.length) << " m (" << (reference ? "quadrature reference" : "mesh sum") << ")\n"
-              << (g_tolerance > 0.0 && !reference
-                      ? "resolution " + std::to_string(g_last.segments) + " segments per turn, estimated error of |F| " +
-                            fmt(g_last.error_estimate, 3) + "\n"
+              << (how.tolerance > 0.0
+                      ? "resolution " + std::to_string(chosen.segments) + " segments per turn, estimated error of |F| " +
+                            fmt(chosen.error_estimate, 3) + "\n"
                       : std::string())
               << "Fx = " << fmt(w.Fx) << " N\nFz = " << fmt(w.Fz) << " N\nMy = " << fmt(w.My)
               << " N m about (x, z) = (" << fmt(w.point.x()) << ", " << fmt(w.point.y()) << ") m\n";
@@ -280,8 +287,9 @@ std::vector<double> depth_list(double from, double to, double step, const std::v
   return out;
 }
 
-int cmd_sweep(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions& po, bool reference,
+int cmd_sweep(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions& po, const Method& how,
               const std::vector<double>& depths, const std::string& out) {
+  const bool reference = how.reference;
   const CrossSection cs = build_shape(so);
   const Medium2D medium = build_medium(mo);
   std::ostringstream s;
@@ -290,7 +298,7 @@ int cmd_sweep(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions
     << "\n# My about " << (po.about.empty() ? std::string("the centre at each depth") : "(" + format_double(po.about[0]) + ", " + format_double(po.about[1]) + ")")
     << "\ndepth_m,Fx_N,Fz_N,My_Nm\n";
   for (double d : depths) {
-    const Wrench2D w = evaluate(medium, cs, placement(po, d), moment_options(po), so.resolution, reference);
+    const Wrench2D w = evaluate(medium, cs, placement(po, d), moment_options(po), how);
     s << format_double(d) << ',' << format_double(w.Fx) << ',' << format_double(w.Fz) << ',' << format_double(w.My)
       << '\n';
   }
@@ -344,13 +352,8 @@ void print_table_summary(const PlateTable& t, const std::string& name) {
 }
 
 PlateTable resample(const PlateTable& t, double step_deg) {
-  require_positive(step_deg, "--step");
-  const long n = std::lround(180.0 / step_deg);
-  require(n >= 2 && std::abs(180.0 / step_deg - static_cast<double>(n)) < 1e-9 * static_cast<double>(n),
-          "--step must divide 180 degrees into at least 2 whole steps");
   std::vector<PlateRow> rows;
-  for (long i = 0; i <= n; ++i) {
-    const double a = 180.0 * static_cast<double>(i) / static_cast<double>(n);
+  for (const double a : alpha_grid_deg(step_deg, "--step")) {
     rows.push_back({a, t.sigma(deg2rad(a)), t.tau(deg2rad(a)), kNaN, kNaN});
   }
   TableMetadata m = t.metadata();
@@ -642,8 +645,8 @@ int GRFT_CLI_ENTRY(int argc, char** argv) {
       require_positive(tolerance, "--tolerance");
       require(tolerance < 1.0, "--tolerance must be below 1 (a relative error)");
       if (reference) throw InputError("--tolerance and --reference exclude each other");
-      g_tolerance = tolerance;
     }
+    const Method how{so.resolution, reference, tolerance};
     if (*force) {
       if (bo.active()) {
         for (const auto& g : so.given)
@@ -652,7 +655,7 @@ int GRFT_CLI_ENTRY(int argc, char** argv) {
         return cmd_force3d(bo, mo, po, json);
       }
       if (!bo.vtk.empty()) throw InputError("--vtk needs a 3D body (--mesh or --body)");
-      return cmd_force(so, mo, po, reference, json, edges_out);
+      return cmd_force(so, mo, po, how, json, edges_out);
     }
     if (*mcheck) {
       mesh::MeshLoadOptions mopt;
@@ -663,7 +666,7 @@ int GRFT_CLI_ENTRY(int argc, char** argv) {
       std::cout << mfile << ":\n" << rep.summary() << '\n';
       return 0;
     }
-    if (*sweep) return cmd_sweep(so, mo, po, reference, depth_list(from, to, step, depths), out);
+    if (*sweep) return cmd_sweep(so, mo, po, how, depth_list(from, to, step, depths), out);
     if (*rods) return cmd_rods(mo, size, rlength, rdepth, rres);
     if (*tshow) {
       print_table_summary(PlateTable::read_csv(tin), tin);
