@@ -73,6 +73,18 @@ if(GRFT_NATIVE)
   set_property(SOURCE src/evaluator.cpp APPEND PROPERTY COMPILE_OPTIONS -march=native)
 endif()
 
+# ---------------------------------------------------------------- grft::dem
+add_library(grft_dem src/dem/contact.cpp src/dem/world.cpp src/dem/stats.cpp src/dem/scene.cpp
+  src/dem/checkpoint.cpp src/dem/collision_reference.cpp)
+add_library(grft::dem ALIAS grft_dem)
+set_target_properties(grft_dem PROPERTIES OUTPUT_NAME grft_dem EXPORT_NAME dem)
+target_link_libraries(grft_dem PUBLIC grft_core PRIVATE GSL::gsl TBB::tbb $<BUILD_INTERFACE:grft_warnings>)
+target_compile_options(grft_dem PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
+set_source_files_properties(src/dem/world.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>")
+if(GRFT_NATIVE)
+  set_property(SOURCE src/dem/world.cpp APPEND PROPERTY COMPILE_OPTIONS -march=native)
+endif()
+
 # ---------------------------------------------------------------- grft::mesh (the only CGAL user)
 find_package(CGAL 5.0 QUIET)
 if(CGAL_FOUND)
@@ -103,7 +115,7 @@ if(GRFT_BUILD_CLI AND GRFT_HAVE_MESH)
 endif()
 
 # ---------------------------------------------------------------- install + package config
-set(_grft_targets grft_core)
+set(_grft_targets grft_core grft_dem)
 if(GRFT_HAVE_MESH)
   list(APPEND _grft_targets grft_mesh grft_c)
 endif()

@@ -1,0 +1,60 @@
+#pragma once
+/// \file dem/contact.hpp
+/// The paper's contact law (Ding, Gravish & Goldman, PRL 2011, "Experiment and simulation";
+/// after Lee & Herrmann 1993) and what follows from it: the Hertz collision time that sets the
+/// time step, and a binary collision integrated exactly as the DEM integrates it.
+///
+/// Normal force, with delta >= 0 the overlap and delta_dot its rate (> 0 while approaching):
+///   F_n = max(0, k delta^{3/2} + G_n delta_dot delta^{1/2})
+/// (the paper writes -G_n v_n delta^{1/2} with v_n the separation rate). The paper is silent on
+/// two points, which grft fixes here: F_n is never attractive (clamped at 0 while the grains
+/// separate fast), and the Coulomb force F_s = mu F_n opposing the slip velocity v_s at the
+/// contact point is regularised as |v_s| -> 0:
+///   F_s = -mu F_n v_s / max(|v_s|, v_reg),
+/// i.e. full Coulomb above the named slip speed v_reg and a linear (viscous) law below it, so
+/// the force is continuous and the explicit integration stays stable (its effective damping
+/// mu F_n / v_reg must be resolved by the time step). There is no tangential spring.
+
+namespace grft::dem {
+
+/// Contact-law constants (SI). Defaults are the paper's.
+struct ContactLaw {
+  double k = 2.0e6;        ///< Hertz stiffness (kg s^-2 m^-1/2)
+  double gn = 15.0;        ///< normal viscoelastic constant G_n (kg s^-1 m^-1/2)
+  double mu_pp = 0.1;      ///< particle-particle friction
+  double mu_pi = 0.27;     ///< particle-intruder friction (walls are frictionless)
+  double slip_speed = 5e-3;  ///< v_reg: Coulomb regularisation speed (m/s), see file comment
+
+  /// Throws InputError naming the parameter unless k > 0, gn >= 0, mu >= 0, slip_speed > 0.
+  void validate() const;
+};
+
+/// F_n for overlap delta (m) and overlap rate delta_dot (m/s); 0 for delta <= 0.
+double normal_force(const ContactLaw& law, double delta, double delta_dot);
+
+/// Undamped Hertz collision of effective mass m_eff (kg) at approach speed v (m/s):
+/// maximum overlap (5 m v^2 / 4 k)^{2/5} and duration 2 (delta_max / v) I, with
+/// I = int_0^1 (1 - u^{5/2})^{-1/2} du = B(2/5, 1/2) / (5/2) = 1.4716...
+struct HertzCollision {
+  double max_overlap;   ///< m
+  double duration;      ///< s
+};
+HertzCollision hertz_collision(double k, double m_eff, double v);
+
+/// Result of one head-on binary collision.
+struct CollisionResult {
+  double restitution;   ///< separation speed / approach speed
+  double duration;      ///< contact time (s)
+  double max_overlap;   ///< m
+};
+
+/// Head-on collision of effective mass m_eff approaching at v with the damped law, integrated
+/// with the DEM's own velocity-Verlet step dt (s): what the DEM does for a grain pair.
+CollisionResult collide_verlet(const ContactLaw& law, double m_eff, double v, double dt);
+
+/// The same collision integrated independently: GSL's adaptive Runge-Kutta-Prince-Dormand
+/// (8,9) on m_eff delta'' = -F_n(delta, delta') with relative and absolute error 1e-12, the
+/// separation time found by bisection. The reference the DEM's collisions are tested against.
+CollisionResult collide_ode(const ContactLaw& law, double m_eff, double v);
+
+}  // namespace grft::dem

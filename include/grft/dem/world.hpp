@@ -1,0 +1,193 @@
+#pragma once
+/// \file dem/world.hpp
+/// A small soft-sphere DEM: spheres in a box that is periodic along y (the long axis of the
+/// plate or rod), with frictionless walls at x = 0, x = lx and z = 0, gravity along -z, the
+/// paper's contact law (dem/contact.hpp), and one rigid intruder: a long prism spanning the
+/// periodic axis, moved kinematically at constant velocity in the xz plane. A plate run is
+/// then plane strain: forces per unit length are exact for a plate of any length l (times l).
+///
+/// Integration: velocity Verlet (half kick, drift, forces at the new positions and half-step
+/// velocities, half kick), as LAMMPS does for granular pairs; rotation of every grain.
+/// Neighbours: a Verlet list with a skin, built from a cell grid and rebuilt when the largest
+/// grain displacement plus the intruder's displacement since the last build exceeds half the
+/// skin; grains are re-ordered by cell at each build for locality. Forces: half list, one
+/// force buffer per thread (no atomics), reduced after the pair loop. The step allocates
+/// nothing once the lists have grown to size.
+///
+/// Every step checks the largest overlap against a bound (relative to the smaller diameter)
+/// and that positions and forces stay finite; a failed check throws SimulationError naming
+/// the check, the step and a fix.
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "grft/dem/contact.hpp"
+#include "grft/error.hpp"
+
+namespace grft {
+class CrossSection;
+}
+
+namespace grft::dem {
+
+/// A DEM check failed during a run (overlap bound, non-finite value, grain inside intruder).
+class SimulationError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// The grains: a bidisperse mixture of spheres (the paper's glass beads by default).
+struct GrainSpec {
+  double d_small = 3.0e-3;     ///< m
+  double d_large = 3.4e-3;     ///< m
+  double density = 2470.0;     ///< kg/m^3
+  double fraction_small = 0.5; ///< by number
+  void validate() const;
+  double mean_volume() const;  ///< mean grain volume (m^3) of the mixture
+  double mass(double d) const;
+};
+
+/// The box: walls at x = 0 and x = lx, floor at z = 0, periodic in y with period ly, open top.
+struct Box {
+  double lx = 0.2;
+  double ly = 0.016;
+};
+
+/// Numerical settings of a run.
+struct Numerics {
+  double impact_speed = 0.5;     ///< largest expected impact speed (m/s), sets the time step
+  double dt_safety = 40.0;       ///< dt = (Hertz collision time at impact_speed) / dt_safety
+  double skin = 0.1;             ///< Verlet skin as a fraction of the small diameter
+  double max_overlap = 0.01;     ///< bound on the overlap / small diameter; exceeded -> error
+  int threads = 1;               ///< worker threads for the force loop (>= 1)
+  void validate() const;
+};
+
+/// A long rigid prism along y: its cross-section in body coordinates (x, z), convex, made of
+/// line segments and circular arcs (grft::CrossSection builders: plate, cylinder, square,
+/// half cylinder; polygons if convex). Placed at `position` (x, z of the body origin).
+class Intruder {
+ public:
+  /// Throws InputError if the section has a non-circular arc or is not convex.
+  explicit Intruder(const CrossSection& section);
+  /// Closest point of the outline to p (body coordinates): returns the distance and writes
+  /// the unit vector from the closest point to p. For p on the outline the normal is the
+  /// outward normal.
+  double distance(const Eigen::Vector2d& p, Eigen::Vector2d& normal) const;
+  /// Whether p (body coordinates) is inside the outline (tested on the outline discretised
+  /// with 256 segments per turn; for insertion, not in the force loop).
+  bool contains(const Eigen::Vector2d& p) const;
+  /// Axis-aligned bounds of the outline in body coordinates.
+  Eigen::Vector2d lo() const { return lo_; }
+  Eigen::Vector2d hi() const { return hi_; }
+  const std::string& name() const { return name_; }
+  double area() const { return area_; }
+
+  Eigen::Vector2d position{0.0, 0.0};   ///< world (x, z) of the body origin (m)
+  Eigen::Vector2d velocity{0.0, 0.0};   ///< prescribed (m/s)
+  /// Contacts whose grain centre c satisfies (c - position) . leading_normal > 0 are counted
+  /// as the leading side (plates: the face normal (sin a, -cos a)); zero vector: all leading.
+  Eigen::Vector2d leading_normal{0.0, 0.0};
+
+ private:
+  struct Seg { Eigen::Vector2d a, b; };
+  struct Arc { Eigen::Vector2d c; double r, t0, t1; };
+  std::vector<Seg> segs_;
+  std::vector<Arc> arcs_;
+  std::vector<Eigen::Vector2d> poly_;
+  Eigen::Vector2d lo_, hi_;
+  std::string name_;
+  double area_;
+};
+
+/// Force and torque on the intruder from grains in one step (N, N m about its origin, per
+/// the slab's period ly: the whole intruder in the box).
+struct IntruderLoad {
+  Eigen::Vector2d lead{0.0, 0.0};    ///< (F_x, F_z) from contacts on the leading side
+  Eigen::Vector2d trail{0.0, 0.0};   ///< (F_x, F_z) from the rest
+  double torque_y = 0.0;
+  int contacts = 0;
+};
+
+/// The grains' state, structure of arrays. `id` is a permanent label (re-ordering permutes it).
+struct Grains {
+  std::vector<double> x, y, z, vx, vy, vz, wx, wy, wz, r, m;
+  std::vector<std::int32_t> id;
+  std::size_t size() const { return x.size(); }
+  void resize(std::size_t n);
+  void add(double px, double py, double pz, double radius, double mass);
+  void erase_if(const std::vector<char>& remove);
+};
+
+class World {
+ public:
+  World(Box box, GrainSpec spec, ContactLaw law, Numerics num, Grains grains);
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+
+  /// Advances n steps of dt. Throws SimulationError if a check fails.
+  void step(long n = 1);
+
+  /// The time step: the undamped Hertz collision time of the lightest pair at impact_speed,
+  /// over dt_safety.
+  double dt() const { return dt_; }
+  double collision_time() const { return t_collision_; }
+  double time() const { return time_; }
+  void set_time(double t) { time_ = t; }
+  long steps() const { return steps_; }
+
+  const Box& box() const { return box_; }
+  const GrainSpec& spec() const { return spec_; }
+  const ContactLaw& law() const { return law_; }
+  const Numerics& numerics() const { return num_; }
+  const Grains& grains() const { return g_; }
+  /// Mutable access invalidates the neighbour list (rebuilt at the next step).
+  Grains& grains_mut();
+
+  void set_gravity(double g) { gravity_ = g; }
+  double gravity() const { return gravity_; }
+  /// A ceiling wall at z = h (frictionless), used while preparing a bed; NaN: none.
+  void set_ceiling(double h) { ceiling_ = h; }
+
+  void set_intruder(std::unique_ptr<Intruder> intr);
+  Intruder* intruder() { return intruder_.get(); }
+  const Intruder* intruder() const { return intruder_.get(); }
+  /// The intruder's load from the last force evaluation.
+  const IntruderLoad& load() const { return load_; }
+
+  /// Kinetic energy (J): translational + rotational.
+  double kinetic_energy() const;
+  /// Potential energy (J): gravity (m g z) + elastic Hertz energy 2/5 k delta^{5/2} of every
+  /// overlap (pairs and walls).
+  double potential_energy() const;
+  /// Largest overlap / small diameter at the last force evaluation.
+  double max_overlap_ratio() const { return max_overlap_; }
+  /// Total linear momentum (kg m/s).
+  Eigen::Vector3d momentum() const;
+  /// Pairs of grains (by id, smaller first, sorted) that overlap, found through the current
+  /// Verlet list: a test compares them with a brute-force search.
+  std::vector<std::pair<std::int32_t, std::int32_t>> neighbour_pairs_by_id();
+  long rebuilds() const { return rebuilds_; }
+
+ private:
+  struct Impl;
+  Box box_;
+  GrainSpec spec_;
+  ContactLaw law_;
+  Numerics num_;
+  Grains g_;
+  std::unique_ptr<Intruder> intruder_;
+  std::unique_ptr<Impl> impl_;
+  double dt_ = 0, t_collision_ = 0, time_ = 0, gravity_ = 9.81, ceiling_;
+  long steps_ = 0, rebuilds_ = 0;
+  double max_overlap_ = 0;
+  IntruderLoad load_;
+  void rebuild();
+  void compute_forces();
+  void check_state() const;
+};
+
+}  // namespace grft::dem

@@ -1,0 +1,99 @@
+#include "grft/dem/checkpoint.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <ostream>
+#include <vector>
+
+#include "grft/io.hpp"
+
+namespace grft::dem {
+
+namespace {
+constexpr char kMagic[8] = {'G', 'R', 'F', 'T', 'D', 'E', 'M', '1'};
+constexpr std::size_t kScalars = 20;
+constexpr std::size_t kArrays = 11;
+
+template <class T>
+void put(std::string& s, const T& v) {
+  s.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+}  // namespace
+
+std::uint64_t fnv1a64(const void* data, std::size_t n, std::uint64_t h) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 1099511628211ULL;
+  }
+  return h;
+}
+
+void write_checkpoint(const std::string& path, const World& w, const BedInfo& info) {
+  const Grains& g = w.grains();
+  const std::uint64_t n = g.size();
+  std::string s(kMagic, 8);
+  put(s, n);
+  const Box& b = w.box();
+  const GrainSpec& sp = w.spec();
+  const ContactLaw& l = w.law();
+  const Numerics& nu = w.numerics();
+  const double sc[kScalars] = {b.lx, b.ly, sp.d_small, sp.d_large, sp.density, sp.fraction_small,
+                               l.k, l.gn, l.mu_pp, l.mu_pi, l.slip_speed,
+                               nu.impact_speed, nu.dt_safety, nu.skin, nu.max_overlap,
+                               w.time(), w.gravity(), info.surface_z, info.bulk_fraction,
+                               static_cast<double>(info.seed)};
+  s.append(reinterpret_cast<const char*>(sc), sizeof sc);
+  for (const auto* v : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.r, &g.m})
+    s.append(reinterpret_cast<const char*>(v->data()), v->size() * sizeof(double));
+  s.append(reinterpret_cast<const char*>(g.id.data()), g.id.size() * sizeof(std::int32_t));
+  put(s, fnv1a64(s.data(), s.size()));
+  write_file_atomic(path, [&](std::ostream& o) { o.write(s.data(), static_cast<std::streamsize>(s.size())); });
+}
+
+World read_checkpoint(const std::string& path, BedInfo& info, int threads) {
+  const std::string s = read_file(path);
+  auto fail = [&](const std::string& why) { throw InputError(path + ": not a valid grft DEM checkpoint: " + why); };
+  if (s.size() < 16 || std::memcmp(s.data(), kMagic, 7) != 0) fail("missing the GRFTDEM magic bytes");
+  if (s[7] != kMagic[7]) fail(std::string("version '") + s[7] + "' is not supported (expected 1)");
+  std::uint64_t n;
+  std::memcpy(&n, s.data() + 8, 8);
+  if (n > 100000000ULL) fail("grain count " + std::to_string(n) + " is implausible (> 1e8)");
+  const std::size_t expect = 16 + kScalars * 8 + n * (kArrays * 8 + 4) + 8;
+  if (s.size() != expect)
+    fail("size " + std::to_string(s.size()) + " bytes, expected " + std::to_string(expect) + " for " +
+         std::to_string(n) + " grains (truncated or padded)");
+  std::uint64_t stored;
+  std::memcpy(&stored, s.data() + s.size() - 8, 8);
+  if (fnv1a64(s.data(), s.size() - 8) != stored) fail("checksum mismatch (the file is corrupted)");
+  double sc[kScalars];
+  std::memcpy(sc, s.data() + 16, sizeof sc);
+  const char* p = s.data() + 16 + sizeof sc;
+  Grains g;
+  g.resize(n);
+  for (auto* v : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.r, &g.m}) {
+    std::memcpy(v->data(), p, n * 8);
+    p += n * 8;
+  }
+  std::memcpy(g.id.data(), p, n * 4);
+  for (double v : sc)
+    if (!std::isfinite(v)) fail("a parameter is not finite");
+  Box box{sc[0], sc[1]};
+  GrainSpec spec{sc[2], sc[3], sc[4], sc[5]};
+  ContactLaw law{sc[6], sc[7], sc[8], sc[9], sc[10]};
+  Numerics num{sc[11], sc[12], sc[13], sc[14], threads};
+  info.surface_z = sc[17];
+  info.bulk_fraction = sc[18];
+  info.seed = static_cast<std::uint64_t>(sc[19]);
+  try {
+    World w(box, spec, law, num, std::move(g));
+    w.set_gravity(sc[16]);
+    w.set_time(sc[15]);
+    return w;
+  } catch (const InputError& e) {
+    fail(e.what());
+  }
+  throw InputError(path);  // not reached
+}
+
+}  // namespace grft::dem

@@ -1,0 +1,407 @@
+#include "grft/dem/scene.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "grft/section.hpp"
+
+namespace grft::dem {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double rms_speed(const Grains& g) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) s += g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i];
+  return g.size() ? std::sqrt(s / g.size()) : 0.0;
+}
+
+// Volume of a sphere of radius r below the plane at signed height s from its centre.
+double cap_below(double r, double s) {
+  if (s <= -r) return 0.0;
+  if (s >= r) return 4.0 / 3.0 * kPi * r * r * r;
+  const double h = s + r;
+  return kPi * h * h * (3.0 * r - h) / 3.0;
+}
+
+// Iterated push-apart: every overlapping pair is separated along its normal by 1.2 times its
+// overlap, shared equally, Gauss-Seidel style (positions updated at once); grains are then
+// put back inside the walls. Returns the iterations used, -1 if not converged.
+int remove_overlaps(Grains& g, const Box& box, double ceiling, double tol, double& residual) {
+  const std::size_t n = g.size();
+  const double dmax = *std::max_element(g.r.begin(), g.r.end()) * 2.0;
+  const int nx = std::max(1, static_cast<int>(box.lx / dmax));
+  const int ny = std::max(3, static_cast<int>(box.ly / dmax));
+  const int nz = std::max(1, static_cast<int>(ceiling / dmax));
+  std::vector<int> head, next(n);
+  for (int it = 1; it <= 20000; ++it) {
+    head.assign(static_cast<std::size_t>(nx) * ny * nz, -1);
+    auto cell = [&](std::size_t i, int& ix, int& iy, int& iz) {
+      ix = std::clamp(static_cast<int>(g.x[i] / box.lx * nx), 0, nx - 1);
+      iy = std::clamp(static_cast<int>(g.y[i] / box.ly * ny), 0, ny - 1);
+      iz = std::clamp(static_cast<int>(g.z[i] / ceiling * nz), 0, nz - 1);
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      int ix, iy, iz;
+      cell(i, ix, iy, iz);
+      const std::size_t c = (static_cast<std::size_t>(iz) * ny + iy) * nx + ix;
+      next[i] = head[c];
+      head[c] = static_cast<int>(i);
+    }
+    double worst = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      int ix, iy, iz;
+      cell(i, ix, iy, iz);
+      for (int oz = -1; oz <= 1; ++oz)
+        for (int oy = -1; oy <= 1; ++oy)
+          for (int ox = -1; ox <= 1; ++ox) {
+            const int jx = ix + ox, jz = iz + oz;
+            if (jx < 0 || jx >= nx || jz < 0 || jz >= nz) continue;
+            const int jy = (iy + oy + ny) % ny;
+            for (int j = head[(static_cast<std::size_t>(jz) * ny + jy) * nx + jx]; j >= 0; j = next[j]) {
+              if (static_cast<std::size_t>(j) <= i) continue;
+              double dx = g.x[j] - g.x[i], dy = g.y[j] - g.y[i], dz = g.z[j] - g.z[i];
+              dy -= box.ly * std::round(dy / box.ly);
+              const double rs = g.r[i] + g.r[j];
+              const double d2 = dx * dx + dy * dy + dz * dz;
+              if (d2 >= rs * rs) continue;
+              double d = std::sqrt(d2);
+              if (d < 1e-12 * rs) { dx = rs; dy = 0; dz = 0; d = rs; }  // coincident: any direction
+              const double ov = rs - d;
+              worst = std::max(worst, ov);
+              // Gauss-Seidel: move both at once, slightly over-relaxed.
+              const double s = 0.5 * 1.2 * ov / d;
+              g.x[i] -= s * dx; g.y[i] -= s * dy; g.z[i] -= s * dz;
+              g.x[j] += s * dx; g.y[j] += s * dy; g.z[j] += s * dz;
+            }
+          }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = g.r[i];
+      if (g.x[i] < r) { worst = std::max(worst, r - g.x[i]); g.x[i] = r; }
+      if (g.x[i] > box.lx - r) { worst = std::max(worst, g.x[i] - box.lx + r); g.x[i] = box.lx - r; }
+      if (g.z[i] < r) { worst = std::max(worst, r - g.z[i]); g.z[i] = r; }
+      if (g.z[i] > ceiling - r) { worst = std::max(worst, g.z[i] - ceiling + r); g.z[i] = ceiling - r; }
+      g.y[i] -= box.ly * std::floor(g.y[i] / box.ly);
+      if (g.y[i] >= box.ly) g.y[i] -= box.ly;
+    }
+    residual = worst;
+    if (worst < tol) return it;
+  }
+  return -1;
+}
+}  // namespace
+
+void BedConfig::validate() const {
+  grains.validate();
+  law.validate();
+  numerics.validate();
+  require_positive(lx, "bed lx");
+  require_positive(ly, "bed ly");
+  require_positive(depth, "bed depth");
+  require(std::isfinite(target_fraction) && target_fraction > 0.05 && target_fraction <= 0.64,
+          "bed target_fraction must be in (0.05, 0.64]: above about 0.64 (random close packing) the "
+          "overlaps of a random placement cannot be removed");
+  require(lx >= 4 * grains.d_large && depth >= 4 * grains.d_large, "bed lx and depth must be >= 4 grain diameters");
+  require_positive(settle_speed, "bed settle_speed");
+  require_non_negative(settle_min_time, "bed settle_min_time");
+  require(std::isfinite(settle_max_time) && settle_max_time >= settle_min_time, "bed settle_max_time must be >= settle_min_time");
+}
+
+World prepare_bed(const BedConfig& cfg, BedReport& rep, const Progress& progress) {
+  cfg.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  rep = BedReport{};
+  const Box box{cfg.lx, cfg.ly};
+  const double volume = cfg.lx * cfg.ly * cfg.depth;
+  const auto n = static_cast<std::size_t>(std::llround(cfg.target_fraction * volume / cfg.grains.mean_volume()));
+  require(n >= 2 && n <= 20000000, "bed: " + std::to_string(n) + " grains is outside [2, 2e7]; check the sizes");
+  std::mt19937_64 rng(cfg.seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  Grains g;
+  g.resize(n);
+  const auto n_small = static_cast<std::size_t>(std::llround(cfg.grains.fraction_small * n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d = i < n_small ? cfg.grains.d_small : cfg.grains.d_large;
+    const double r = 0.5 * d;
+    g.x[i] = r + U(rng) * (cfg.lx - d);
+    g.y[i] = U(rng) * cfg.ly;
+    g.z[i] = r + U(rng) * (cfg.depth - d);
+    g.r[i] = r;
+    g.m[i] = cfg.grains.mass(d);
+    g.id[i] = static_cast<std::int32_t>(i);
+  }
+  if (progress) progress(0.0, "bed: " + std::to_string(n) + " grains placed at random, removing overlaps");
+  // Overlaps are removed down to kOverlapTolerance of d_small (the last few 1e-3 take tens of
+  // thousands of sweeps this close to jamming); the DEM settles the rest: at 2% the Hertz
+  // energy of a pair would give a grain at most about 1 m/s, which the damping removes.
+  constexpr double kOverlapTolerance = 0.02;
+  const double tol = kOverlapTolerance * cfg.grains.d_small;
+  rep.overlap_iterations = remove_overlaps(g, box, cfg.depth, tol, rep.overlap_residual);
+  rep.overlap_residual /= cfg.grains.d_small;
+  if (rep.overlap_iterations < 0) {
+    std::ostringstream s;
+    s << "bed: overlap removal did not converge in 20000 iterations (largest overlap " << rep.overlap_residual
+      << " of d_small); lower target_fraction (" << cfg.target_fraction << ")";
+    throw SimulationError(s.str());
+  }
+  // Settle with the overlap bound relaxed to cover the residual; the bed returned has the
+  // configured numerics.
+  Numerics relaxed = cfg.numerics;
+  relaxed.max_overlap = std::max(relaxed.max_overlap, 2.5 * kOverlapTolerance);
+  World w(box, cfg.grains, cfg.law, relaxed, std::move(g));
+  const long chunk = std::max(1L, std::lround(0.005 / w.dt()));
+  double speed = 0.0;
+  while (true) {
+    w.step(chunk);
+    speed = rms_speed(w.grains());
+    if (progress) {
+      std::ostringstream s;
+      s << "bed: settling, t = " << w.time() << " s, rms speed " << speed << " m/s (target " << cfg.settle_speed << ")";
+      progress(std::min(1.0, w.time() / cfg.settle_max_time), s.str());
+    }
+    if (w.time() >= cfg.settle_min_time && speed < cfg.settle_speed) break;
+    if (w.time() >= cfg.settle_max_time) {
+      std::ostringstream s;
+      s << "bed: not settled after " << w.time() << " s (rms speed " << speed << " m/s, target " << cfg.settle_speed
+        << "); raise settle_max_time or settle_speed";
+      throw SimulationError(s.str());
+    }
+  }
+  World settled(box, cfg.grains, cfg.law, cfg.numerics, w.grains());
+  settled.set_time(w.time());
+  w = std::move(settled);
+  rep.grains = n;
+  rep.settle_time = w.time();
+  rep.rms_speed = speed;
+  rep.surface_z = free_surface(w, rep.bulk_fraction);
+  rep.wall_seconds = seconds_since(t0);
+  return w;
+}
+
+std::vector<double> fraction_profile(const World& w, double dz, double zmax) {
+  require_positive(dz, "profile dz");
+  const auto ns = static_cast<std::size_t>(std::ceil(zmax / dz));
+  std::vector<double> vol(ns, 0.0);
+  const Grains& g = w.grains();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double r = g.r[i];
+    const long k0 = std::max(0L, static_cast<long>(std::floor((g.z[i] - r) / dz)));
+    const long k1 = std::min(static_cast<long>(ns) - 1, static_cast<long>(std::floor((g.z[i] + r) / dz)));
+    for (long k = k0; k <= k1; ++k) {
+      const double a = k * dz - g.z[i], b = (k + 1) * dz - g.z[i];
+      vol[k] += cap_below(r, b) - cap_below(r, a);
+    }
+  }
+  const double area = w.box().lx * w.box().ly;
+  for (double& v : vol) v /= area * dz;
+  return vol;
+}
+
+double free_surface(const World& w, double& bulk) {
+  const Grains& g = w.grains();
+  require(g.size() > 0, "free_surface: no grains");
+  double ztop = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) ztop = std::max(ztop, g.z[i] + g.r[i]);
+  const double dz = 0.25 * w.spec().d_small;
+  const auto prof = fraction_profile(w, dz, ztop + dz);
+  // First guess of the surface: equivalent height at fraction 0.6; bulk between 3 PD above
+  // the floor and 3 PD below that; then the half-bulk crossing from the top.
+  double vol = 0.0;
+  for (std::size_t i = 0; i < g.size(); ++i) vol += 4.0 / 3.0 * kPi * g.r[i] * g.r[i] * g.r[i];
+  const double h0 = vol / (0.6 * w.box().lx * w.box().ly);
+  const double lo = 3 * kPD, hi = h0 - 3 * kPD;
+  double s = 0.0;
+  int c = 0;
+  for (std::size_t k = 0; k < prof.size(); ++k) {
+    const double zc = (k + 0.5) * dz;
+    if (zc >= lo && zc <= hi) { s += prof[k]; ++c; }
+  }
+  require(c > 0, "free_surface: the bed is too shallow (< 6 PD) to measure a bulk fraction");
+  bulk = s / c;
+  for (std::size_t k = prof.size(); k-- > 1;) {
+    if (prof[k - 1] >= 0.5 * bulk && prof[k] < 0.5 * bulk) {
+      const double z0 = (k - 0.5) * dz, z1 = (k + 0.5) * dz;
+      return z0 + (prof[k - 1] - 0.5 * bulk) / (prof[k - 1] - prof[k]) * (z1 - z0);
+    }
+  }
+  throw SimulationError("free_surface: the fraction profile never falls to half the bulk value");
+}
+
+void DragConfig::validate() const {
+  require_positive(speed, "drag speed");
+  require(speed <= 2.0, "drag speed must be <= 2 m/s (the quasi-static regime of the paper is <= 0.4 m/s)");
+  require_positive(depth, "drag depth");
+  require_positive(travel, "drag travel");
+  require_non_negative(start_gap, "drag start_gap");
+  require_positive(sample_travel, "drag sample_travel");
+  require(travel >= 20 * sample_travel, "drag travel must cover at least 20 samples (sample_travel)");
+  require_positive(length, "drag length");
+  require_positive(flow_cell, "drag flow_cell");
+  require(flow_snapshots >= 1 && flow_snapshots <= 100, "drag flow_snapshots must be in [1, 100]");
+  require_non_negative(flow_spacing, "drag flow_spacing");
+  require_positive(effective_density, "drag effective_density");
+}
+
+World copy_world(const World& w) {
+  World c(w.box(), w.spec(), w.law(), w.numerics(), w.grains());
+  c.set_gravity(w.gravity());
+  return c;
+}
+
+namespace {
+void accumulate_flow(const World& w, const Intruder& in, FlowField& f) {
+  const Grains& g = w.grains();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const int ix = static_cast<int>(std::floor((g.x[i] - in.position.x() - f.x0) / f.cell));
+    const int iz = static_cast<int>(std::floor((g.z[i] - in.position.y() - f.z0) / f.cell));
+    if (ix < 0 || ix >= f.nx || iz < 0 || iz >= f.nz) continue;
+    const std::size_t c = static_cast<std::size_t>(iz) * f.nx + ix;
+    f.vx[c] += g.vx[i];
+    f.vz[c] += g.vz[i];
+    ++f.count[c];
+  }
+}
+}  // namespace
+
+DragResult drag(const World& bed, double surface_z, const CrossSection& section,
+                const Eigen::Vector2d& leading_normal, const DragConfig& cfg, const Progress& progress) {
+  cfg.validate();
+  const auto t0 = std::chrono::steady_clock::now();
+  World w = copy_world(bed);
+  auto intr = std::make_unique<Intruder>(section);
+  const double ly = w.box().ly;
+  intr->position = Eigen::Vector2d(cfg.start_gap - intr->lo().x(), surface_z - cfg.depth);
+  intr->velocity = Eigen::Vector2d(cfg.speed, 0.0);
+  intr->leading_normal = leading_normal;
+  require(intr->position.y() + intr->lo().y() > 2 * w.spec().d_large,
+          "drag: the intruder's bottom would be less than 2 grain diameters above the floor; deepen the bed");
+  require(intr->position.x() + intr->hi().x() + cfg.travel < w.box().lx - 2 * w.spec().d_large,
+          "drag: start_gap + intruder width + travel exceeds the bed length; lengthen the bed or shorten the travel");
+  DragResult res;
+  res.intruder = section.name();
+  // Remove grains overlapping the intruder at its start.
+  {
+    Grains& g = w.grains_mut();
+    std::vector<char> rm(g.size(), 0);
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      Eigen::Vector2d nrm;
+      const Eigen::Vector2d p(g.x[i] - intr->position.x(), g.z[i] - intr->position.y());
+      if (intr->contains(p) || intr->distance(p, nrm) < g.r[i]) { rm[i] = 1; ++res.removed; }
+    }
+    g.erase_if(rm);
+  }
+  const Intruder& in = *intr;
+  w.set_intruder(std::move(intr));
+  res.grains = w.grains().size();
+  const double scale = cfg.length / ly;
+  const long per_sample = std::max(1L, std::lround(cfg.sample_travel / cfg.speed / w.dt()));
+  const auto nsamples = static_cast<std::size_t>(std::floor(cfg.travel / (per_sample * w.dt() * cfg.speed)));
+  // Flow field grid: from one width behind to three widths ahead of the intruder, up to the surface.
+  FlowField& f = res.flow;
+  if (cfg.flow_field) {
+    f.cell = cfg.flow_cell;
+    const double wdt = in.hi().x() - in.lo().x(), hgt = in.hi().y() - in.lo().y();
+    const double span = std::max(wdt, hgt);
+    f.x0 = in.lo().x() - span;
+    f.z0 = in.lo().y() - span;
+    f.nx = static_cast<int>(std::ceil((in.hi().x() + cfg.depth * 2.5 + span - f.x0) / f.cell));
+    f.nz = static_cast<int>(std::ceil((cfg.depth + 2 * kPD - f.z0) / f.cell));
+    f.vx.assign(static_cast<std::size_t>(f.nx) * f.nz, 0.0);
+    f.vz.assign(f.vx.size(), 0.0);
+    f.count.assign(f.vx.size(), 0);
+  }
+  const long spacing = std::max(1L, std::lround(cfg.flow_spacing / cfg.speed / w.dt()));
+  const long total_steps = per_sample * static_cast<long>(nsamples);
+  const long first_snap = total_steps - spacing * (cfg.flow_snapshots - 1) - 1;
+  int snaps = 0;
+  double max_ov = 0.0;
+  const double x_start = in.position.x();
+  long done = 0;
+  for (std::size_t s = 0; s < nsamples; ++s) {
+    Eigen::Vector2d lead(0, 0), trail(0, 0);
+    for (long k = 0; k < per_sample; ++k) {
+      w.step(1);
+      ++done;
+      lead += w.load().lead;
+      trail += w.load().trail;
+      max_ov = std::max(max_ov, w.max_overlap_ratio());
+      if (cfg.flow_field && snaps < cfg.flow_snapshots && done >= first_snap && (done - first_snap) % spacing == 0) {
+        accumulate_flow(w, *w.intruder(), f);
+        ++snaps;
+      }
+    }
+    lead *= scale / per_sample;
+    trail *= scale / per_sample;
+    res.travel.push_back(w.intruder()->position.x() - x_start);
+    res.lead_fx.push_back(lead.x());
+    res.lead_fz.push_back(lead.y());
+    res.trail_fx.push_back(trail.x());
+    res.trail_fz.push_back(trail.y());
+    if (progress && (s % 20 == 0 || s + 1 == nsamples)) {
+      const double el = seconds_since(t0), frac = double(s + 1) / nsamples;
+      std::ostringstream m;
+      m.precision(3);
+      m << res.intruder << ": travel " << res.travel.back() / kPD << "/" << cfg.travel / kPD << " PD, t = " << w.time()
+        << " s, F = (" << lead.x() + trail.x() << ", " << lead.y() + trail.y() << ") N, "
+        << double(done) * w.grains().size() / el << " particle-steps/s, ETA " << el * (1 - frac) / frac << " s";
+      progress(frac, m.str());
+    }
+  }
+  res.steps = done;
+  res.max_overlap = max_ov;
+  std::vector<double> fx(nsamples), fz(nsamples);
+  for (std::size_t s = 0; s < nsamples; ++s) {
+    fx[s] = res.lead_fx[s] + res.trail_fx[s];
+    fz[s] = res.lead_fz[s] + res.trail_fz[s];
+  }
+  res.steady_from = mser_truncation(fx, 5);
+  res.fx = block_mean(fx, res.steady_from);
+  res.fz = block_mean(fz, res.steady_from);
+  res.lead_x = block_mean(res.lead_fx, res.steady_from);
+  res.lead_z = block_mean(res.lead_fz, res.steady_from);
+  res.drift = relative_drift(fx, res.steady_from);
+  if (cfg.flow_field && snaps > 0) {
+    double psi_sum = 0.0;
+    int cells = 0;
+    for (std::size_t c = 0; c < f.vx.size(); ++c) {
+      if (f.count[c] == 0) {
+        f.vx[c] = f.vz[c] = std::nan("");
+        continue;
+      }
+      f.vx[c] /= f.count[c];
+      f.vz[c] /= f.count[c];
+      if (f.vx[c] > 0.1 * cfg.speed && f.vz[c] > 0.0) {
+        ++cells;
+        psi_sum += std::atan2(f.vz[c], f.vx[c]);
+      }
+    }
+    f.area = cells * f.cell * f.cell;
+    f.weight = cfg.effective_density * w.gravity() * cfg.length * f.area;
+    f.psi = cells ? psi_sum / cells : std::nan("");
+  }
+  res.wall_seconds = seconds_since(t0);
+  res.particle_steps_per_second = double(done) * res.grains / res.wall_seconds;
+  return res;
+}
+
+PlateStress plate_stress(const DragResult& r, double alpha, double width, double length) {
+  const double sa = std::sin(alpha), ca = std::cos(alpha);
+  std::vector<double> sg(r.lead_fx.size()), ta(r.lead_fx.size());
+  for (std::size_t s = 0; s < sg.size(); ++s) {
+    const double fx = r.lead_fx[s] / (width * length), fz = r.lead_fz[s] / (width * length);
+    sg[s] = -(fx * sa - fz * ca);  // n = (sin a, -cos a)
+    ta[s] = fx * ca + fz * sa;     // t = (cos a, sin a)
+  }
+  const BlockMean bs = block_mean(sg, r.steady_from), bt = block_mean(ta, r.steady_from);
+  return {bs.mean, bs.stderr_, bt.mean, bt.stderr_};
+}
+
+}  // namespace grft::dem

@@ -1,0 +1,632 @@
+#include "grft/dem/world.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+#include "grft/section.hpp"
+
+namespace grft::dem {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+std::string pct(double x) {
+  std::ostringstream s;
+  s.precision(3);
+  s << 100.0 * x << "%";
+  return s.str();
+}
+}  // namespace
+
+// ------------------------------------------------------------------ small types
+
+void GrainSpec::validate() const {
+  require_positive(d_small, "grain d_small");
+  require_positive(d_large, "grain d_large");
+  require(d_large >= d_small, "grain d_large must be >= d_small");
+  require_positive(density, "grain density");
+  require(std::isfinite(fraction_small) && fraction_small >= 0.0 && fraction_small <= 1.0,
+          "grain fraction_small must be in [0, 1]");
+}
+
+double GrainSpec::mean_volume() const {
+  const double vs = kPi / 6.0 * d_small * d_small * d_small;
+  const double vl = kPi / 6.0 * d_large * d_large * d_large;
+  return fraction_small * vs + (1.0 - fraction_small) * vl;
+}
+
+double GrainSpec::mass(double d) const { return density * kPi / 6.0 * d * d * d; }
+
+void Numerics::validate() const {
+  require_positive(impact_speed, "numerics impact_speed");
+  require(std::isfinite(dt_safety) && dt_safety >= 5.0,
+          "numerics dt_safety must be >= 5 (steps per collision time); typical 20-50");
+  require(std::isfinite(skin) && skin > 0.0 && skin <= 1.0, "numerics skin must be in (0, 1] small diameters");
+  require(std::isfinite(max_overlap) && max_overlap > 0.0 && max_overlap < 0.5,
+          "numerics max_overlap must be in (0, 0.5) of the small diameter");
+  require(threads >= 1 && threads <= 256, "numerics threads must be in [1, 256]");
+}
+
+void Grains::resize(std::size_t n) {
+  for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &r, &m}) v->resize(n, 0.0);
+  id.resize(n, 0);
+}
+
+void Grains::add(double px, double py, double pz, double radius, double mass) {
+  const std::size_t n = size();
+  resize(n + 1);
+  x[n] = px; y[n] = py; z[n] = pz; r[n] = radius; m[n] = mass;
+  id[n] = static_cast<std::int32_t>(n);
+}
+
+void Grains::erase_if(const std::vector<char>& remove) {
+  require(remove.size() == size(), "Grains::erase_if: mask size differs from grain count");
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < size(); ++i) {
+    if (remove[i]) continue;
+    for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &r, &m}) (*v)[k] = (*v)[i];
+    id[k] = id[i];
+    ++k;
+  }
+  resize(k);
+}
+
+// ------------------------------------------------------------------ intruder geometry
+
+Intruder::Intruder(const CrossSection& section) : name_(section.name()), area_(section.area()) {
+  for (const auto& piece : section.pieces()) {
+    if (const auto* s = std::get_if<Segment>(&piece)) {
+      segs_.push_back({s->a, s->b});
+    } else {
+      const auto& e = std::get<EllipticArc>(piece);
+      require(std::abs(e.rx - e.rz) <= 1e-12 * std::max(e.rx, e.rz),
+              "DEM intruder '" + name_ + "': only circular arcs are supported (rx = rz), got rx = " +
+                  std::to_string(e.rx) + ", rz = " + std::to_string(e.rz));
+      arcs_.push_back({e.centre, e.rx, e.t0, e.t1});
+    }
+  }
+  const auto b = section.bounds();
+  lo_ = b.first;
+  hi_ = b.second;
+  // Convexity: every vertex of a fine polygon lies on the inner side of every edge.
+  poly_ = section.discretise(256).vertices;
+  const Polygon2 poly = section.discretise(64);
+  const auto& v = poly.vertices;
+  const std::size_t n = v.size();
+  const double tol = 1e-9 * (hi_ - lo_).norm();
+  for (std::size_t i = 0; i < n && n >= 3; ++i) {
+    const Eigen::Vector2d a = v[i], e = v[(i + 1) % n] - v[i];
+    const double len = e.norm();
+    if (len == 0.0) continue;
+    for (std::size_t j = 0; j < n; ++j) {
+      const Eigen::Vector2d q = v[j] - a;
+      if ((e.x() * q.y() - e.y() * q.x()) / len < -tol)
+        throw InputError("DEM intruder '" + name_ + "': the cross-section must be convex (vertex " +
+                         std::to_string(j) + " lies outside edge " + std::to_string(i) + ")");
+    }
+  }
+}
+
+bool Intruder::contains(const Eigen::Vector2d& p) const {
+  const std::size_t n = poly_.size();
+  if (n < 3) return false;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d e = poly_[(i + 1) % n] - poly_[i], q = p - poly_[i];
+    if (e.x() * q.y() - e.y() * q.x() < 0.0) return false;
+  }
+  return true;
+}
+
+double Intruder::distance(const Eigen::Vector2d& p, Eigen::Vector2d& normal) const {
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d q_best = p;
+  for (const auto& s : segs_) {
+    const Eigen::Vector2d e = s.b - s.a;
+    const double ee = e.squaredNorm();
+    double t = ee > 0.0 ? (p - s.a).dot(e) / ee : 0.0;
+    t = std::clamp(t, 0.0, 1.0);
+    const Eigen::Vector2d q = s.a + t * e;
+    const double d = (p - q).norm();
+    if (d < best) { best = d; q_best = q; }
+  }
+  for (const auto& a : arcs_) {
+    const Eigen::Vector2d rel = p - a.c;
+    double t = std::atan2(rel.y(), rel.x());
+    // Bring t into [t0, t0 + 2 pi).
+    while (t < a.t0) t += 2.0 * kPi;
+    while (t >= a.t0 + 2.0 * kPi) t -= 2.0 * kPi;
+    Eigen::Vector2d q;
+    if (t <= a.t1) {
+      q = a.c + a.r * Eigen::Vector2d(std::cos(t), std::sin(t));
+    } else {
+      const Eigen::Vector2d q0 = a.c + a.r * Eigen::Vector2d(std::cos(a.t0), std::sin(a.t0));
+      const Eigen::Vector2d q1 = a.c + a.r * Eigen::Vector2d(std::cos(a.t1), std::sin(a.t1));
+      q = (p - q0).squaredNorm() < (p - q1).squaredNorm() ? q0 : q1;
+    }
+    const double d = (p - q).norm();
+    if (d < best) { best = d; q_best = q; }
+  }
+  const Eigen::Vector2d dv = p - q_best;
+  normal = best > 0.0 ? Eigen::Vector2d(dv / best) : Eigen::Vector2d(0.0, 1.0);
+  return best;
+}
+
+// ------------------------------------------------------------------ the world
+
+struct World::Impl {
+  explicit Impl(int threads) : arena(threads), nthreads(threads) {}
+  tbb::task_arena arena;
+  int nthreads;
+  // Forces and torques at the current positions (used by the next half kick).
+  std::vector<double> fx, fy, fz, tx, ty, tz;
+  // Per-thread accumulation buffers: 6 arrays of n each.
+  std::vector<std::vector<double>> buf;
+  std::vector<double> thread_max_overlap;
+  std::vector<double> thread_max_disp, thread_sum;
+  // Verlet list (half, CSR) and the periodic image of j: dy = y[j] - y[i] + shift * ly.
+  std::vector<std::int32_t> nb_start, nb_j;
+  std::vector<std::int8_t> nb_shift;
+  std::vector<std::int32_t> ranges;  // thread t handles i in [ranges[t], ranges[t+1])
+  std::vector<double> x0, y0, z0;    // positions at the last build
+  Eigen::Vector2d intruder0{0.0, 0.0};
+  std::vector<std::int32_t> candidates;  // grains near the intruder
+  // Scratch for the build.
+  std::vector<std::int32_t> cell_of, cell_start, order;
+  std::vector<double> tmp;
+  std::vector<std::int32_t> tmp_i;
+  bool valid = false;
+
+  template <class F>
+  void for_threads(F&& f) {
+    if (nthreads == 1) {
+      f(0);
+      return;
+    }
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<int>(0, nthreads, 1),
+                        [&](const tbb::blocked_range<int>& r) {
+                          for (int t = r.begin(); t != r.end(); ++t) f(t);
+                        },
+                        tbb::static_partitioner());
+    });
+  }
+};
+
+World::World(Box box, GrainSpec spec, ContactLaw law, Numerics num, Grains grains)
+    : box_(box), spec_(spec), law_(law), num_(num), g_(std::move(grains)),
+      ceiling_(std::numeric_limits<double>::quiet_NaN()) {
+  spec_.validate();
+  law_.validate();
+  num_.validate();
+  require_positive(box_.lx, "box lx");
+  require_positive(box_.ly, "box ly");
+  const double cell = spec_.d_large + num_.skin * spec_.d_small;
+  require(box_.ly >= 3.0 * cell,
+          "box ly = " + std::to_string(box_.ly) + " m is too thin: the periodic axis needs at least 3 cells of "
+          "(d_large + skin) = " + std::to_string(3.0 * cell) + " m");
+  for (std::size_t i = 0; i < g_.size(); ++i) {
+    const bool ok = std::isfinite(g_.x[i]) && std::isfinite(g_.y[i]) && std::isfinite(g_.z[i]) &&
+                    std::isfinite(g_.vx[i]) && std::isfinite(g_.vy[i]) && std::isfinite(g_.vz[i]) &&
+                    std::isfinite(g_.wx[i]) && std::isfinite(g_.wy[i]) && std::isfinite(g_.wz[i]) &&
+                    g_.r[i] > 0.0 && g_.m[i] > 0.0 && std::isfinite(g_.r[i]) && std::isfinite(g_.m[i]);
+    require(ok, "grain " + std::to_string(i) + ": non-finite state or non-positive radius or mass");
+    require(2.0 * g_.r[i] <= spec_.d_large * (1.0 + 1e-9) && 2.0 * g_.r[i] >= spec_.d_small * (1.0 - 1e-9),
+            "grain " + std::to_string(i) + ": diameter outside [d_small, d_large] of the grain spec");
+  }
+  // The lightest pair: two small grains, m_eff = m_s / 2.
+  const double m_eff = 0.5 * spec_.mass(spec_.d_small);
+  t_collision_ = hertz_collision(law_.k, m_eff, num_.impact_speed).duration;
+  dt_ = t_collision_ / num_.dt_safety;
+  impl_ = std::make_unique<Impl>(num_.threads);
+}
+
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+Grains& World::grains_mut() {
+  impl_->valid = false;
+  return g_;
+}
+
+void World::set_intruder(std::unique_ptr<Intruder> intr) {
+  intruder_ = std::move(intr);
+  impl_->valid = false;
+}
+
+void World::rebuild() {
+  Impl& w = *impl_;
+  const std::size_t n = g_.size();
+  const double ly = box_.ly;
+  const double skin = num_.skin * spec_.d_small;
+  // Wrap y (only here: between builds the stored images stay consistent).
+  for (std::size_t i = 0; i < n; ++i) {
+    double y = g_.y[i] - ly * std::floor(g_.y[i] / ly);
+    if (y >= ly) y -= ly;
+    g_.y[i] = y;
+  }
+  double zmin = 0.0, zmax = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    zmin = std::min(zmin, g_.z[i]);
+    zmax = std::max(zmax, g_.z[i]);
+  }
+  const double cell = spec_.d_large + skin;
+  const int nx = std::max(1, static_cast<int>(box_.lx / cell));
+  const int ny = std::max(3, static_cast<int>(ly / cell));
+  const int nz = std::max(1, static_cast<int>((zmax - zmin) / cell) + 1);
+  const double sx = nx / box_.lx, sy = ny / ly, sz = 1.0 / cell;
+  auto cx = [&](double x) { return std::clamp(static_cast<int>(x * sx), 0, nx - 1); };
+  auto cy = [&](double y) { return std::clamp(static_cast<int>(y * sy), 0, ny - 1); };
+  auto cz = [&](double z) { return std::clamp(static_cast<int>((z - zmin) * sz), 0, nz - 1); };
+  const std::size_t ncell = static_cast<std::size_t>(nx) * ny * nz;
+  w.cell_of.resize(n);
+  w.cell_start.assign(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int c = (cz(g_.z[i]) * ny + cy(g_.y[i])) * nx + cx(g_.x[i]);
+    w.cell_of[i] = c;
+    ++w.cell_start[c + 1];
+  }
+  std::partial_sum(w.cell_start.begin(), w.cell_start.end(), w.cell_start.begin());
+  // Counting sort: order[k] = old index of the grain placed at k.
+  w.order.resize(n);
+  {
+    std::vector<std::int32_t>& fill = w.tmp_i;
+    fill.assign(w.cell_start.begin(), w.cell_start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) w.order[fill[w.cell_of[i]]++] = static_cast<std::int32_t>(i);
+  }
+  // Permute grain arrays and the current forces.
+  auto permute = [&](std::vector<double>& v) {
+    w.tmp.resize(n);
+    for (std::size_t k = 0; k < n; ++k) w.tmp[k] = v[w.order[k]];
+    v.swap(w.tmp);
+  };
+  for (auto* v : {&g_.x, &g_.y, &g_.z, &g_.vx, &g_.vy, &g_.vz, &g_.wx, &g_.wy, &g_.wz, &g_.r, &g_.m})
+    permute(*v);
+  if (w.fx.size() == n)
+    for (auto* v : {&w.fx, &w.fy, &w.fz, &w.tx, &w.ty, &w.tz}) permute(*v);
+  {
+    std::vector<std::int32_t> ids(n);
+    for (std::size_t k = 0; k < n; ++k) ids[k] = g_.id[w.order[k]];
+    g_.id.swap(ids);
+  }
+  // Cells in the new order.
+  for (std::size_t i = 0; i < n; ++i) w.cell_of[i] = (cz(g_.z[i]) * ny + cy(g_.y[i])) * nx + cx(g_.x[i]);
+  // Half Verlet list.
+  w.nb_start.assign(n + 1, 0);
+  w.nb_j.clear();
+  w.nb_shift.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const int c = w.cell_of[i];
+    const int ix = c % nx, iy = (c / nx) % ny, iz = c / (nx * ny);
+    const double xi = g_.x[i], yi = g_.y[i], zi = g_.z[i], ri = g_.r[i];
+    for (int oz = -1; oz <= 1; ++oz) {
+      const int jz = iz + oz;
+      if (jz < 0 || jz >= nz) continue;
+      for (int oy = -1; oy <= 1; ++oy) {
+        int jy = iy + oy;
+        std::int8_t shift = 0;
+        if (jy < 0) { jy += ny; shift = -1; }
+        if (jy >= ny) { jy -= ny; shift = 1; }
+        for (int ox = -1; ox <= 1; ++ox) {
+          const int jx = ix + ox;
+          if (jx < 0 || jx >= nx) continue;
+          const int cj = (jz * ny + jy) * nx + jx;
+          for (int k = w.cell_start[cj]; k < w.cell_start[cj + 1]; ++k) {
+            if (static_cast<std::size_t>(k) <= i) continue;
+            const double dx = g_.x[k] - xi, dy = g_.y[k] + shift * ly - yi, dz = g_.z[k] - zi;
+            const double rc = ri + g_.r[k] + skin;
+            if (dx * dx + dy * dy + dz * dz < rc * rc) {
+              w.nb_j.push_back(k);
+              w.nb_shift.push_back(shift);
+            }
+          }
+        }
+      }
+    }
+    w.nb_start[i + 1] = static_cast<std::int32_t>(w.nb_j.size());
+  }
+  // Balance the pair loop: thread t gets about 1/T of the pairs (plus a share per grain).
+  const int T = w.nthreads;
+  w.ranges.assign(T + 1, static_cast<std::int32_t>(n));
+  w.ranges[0] = 0;
+  {
+    const double total = static_cast<double>(w.nb_j.size()) + 2.0 * n;
+    int t = 1;
+    for (std::size_t i = 0; i < n && t < T; ++i) {
+      const double done = static_cast<double>(w.nb_start[i]) + 2.0 * i;
+      if (done >= total * t / T) w.ranges[t++] = static_cast<std::int32_t>(i);
+    }
+  }
+  w.x0 = g_.x;
+  w.y0 = g_.y;
+  w.z0 = g_.z;
+  // Intruder candidates.
+  w.candidates.clear();
+  if (intruder_) {
+    const double margin = 0.5 * spec_.d_large + skin;
+    const Eigen::Vector2d lo = intruder_->position + intruder_->lo() - Eigen::Vector2d::Constant(margin);
+    const Eigen::Vector2d hi = intruder_->position + intruder_->hi() + Eigen::Vector2d::Constant(margin);
+    for (std::size_t i = 0; i < n; ++i)
+      if (g_.x[i] >= lo.x() && g_.x[i] <= hi.x() && g_.z[i] >= lo.y() && g_.z[i] <= hi.y())
+        w.candidates.push_back(static_cast<std::int32_t>(i));
+    w.intruder0 = intruder_->position;
+  }
+  w.buf.resize(T);
+  for (auto& b : w.buf) b.assign(6 * n, 0.0);
+  w.thread_max_overlap.assign(T, 0.0);
+  w.thread_max_disp.assign(T, 0.0);
+  w.thread_sum.assign(T, 0.0);
+  w.valid = true;
+  ++rebuilds_;
+}
+
+void World::compute_forces() {
+  Impl& w = *impl_;
+  const std::size_t n = g_.size();
+  const double ly = box_.ly;
+  const double k = law_.k, gn = law_.gn, mu = law_.mu_pp, vreg = law_.slip_speed;
+  const double* X = g_.x.data(); const double* Y = g_.y.data(); const double* Z = g_.z.data();
+  const double* VX = g_.vx.data(); const double* VY = g_.vy.data(); const double* VZ = g_.vz.data();
+  const double* WX = g_.wx.data(); const double* WY = g_.wy.data(); const double* WZ = g_.wz.data();
+  const double* R = g_.r.data();
+  const std::int32_t* start = w.nb_start.data();
+  const std::int32_t* NJ = w.nb_j.data();
+  const std::int8_t* SH = w.nb_shift.data();
+
+  w.for_threads([&](int t) {
+    double* b = w.buf[t].data();
+    std::fill(b, b + 6 * n, 0.0);
+    double* bfx = b; double* bfy = b + n; double* bfz = b + 2 * n;
+    double* btx = b + 3 * n; double* bty = b + 4 * n; double* btz = b + 5 * n;
+    double dmax = 0.0;
+    for (std::int32_t i = w.ranges[t]; i < w.ranges[t + 1]; ++i) {
+      const double xi = X[i], yi = Y[i], zi = Z[i], ri = R[i];
+      const double vxi = VX[i], vyi = VY[i], vzi = VZ[i];
+      const double wxi = WX[i], wyi = WY[i], wzi = WZ[i];
+      double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
+      for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
+        const std::int32_t j = NJ[q];
+        const double dx = X[j] - xi, dy = Y[j] + SH[q] * ly - yi, dz = Z[j] - zi;
+        const double rs = ri + R[j];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 >= rs * rs) continue;
+        const double d = std::sqrt(d2);
+        const double delta = rs - d;
+        const double inv = 1.0 / d;
+        const double nx = dx * inv, ny = dy * inv, nz = dz * inv;  // from i to j
+        // Relative velocity of i's surface w.r.t. j's at the contact: v_i - v_j + (r_i w_i + r_j w_j) x n.
+        const double ax = ri * wxi + R[j] * WX[j], ay = ri * wyi + R[j] * WY[j], az = ri * wzi + R[j] * WZ[j];
+        const double ux = vxi - VX[j] + (ay * nz - az * ny);
+        const double uy = vyi - VY[j] + (az * nx - ax * nz);
+        const double uz = vzi - VZ[j] + (ax * ny - ay * nx);
+        const double ddot = ux * nx + uy * ny + uz * nz;  // overlap rate
+        const double s = std::sqrt(delta);
+        double fn = (k * delta + gn * ddot) * s;
+        fn = fn > 0.0 ? fn : 0.0;
+        const double tx_ = ux - ddot * nx, ty_ = uy - ddot * ny, tz_ = uz - ddot * nz;
+        const double vt = std::sqrt(tx_ * tx_ + ty_ * ty_ + tz_ * tz_);
+        const double c = mu * fn / (vt > vreg ? vt : vreg);
+        const double ftx = -c * tx_, fty = -c * ty_, ftz = -c * tz_;  // tangential force on i
+        const double Fx = -fn * nx + ftx, Fy = -fn * ny + fty, Fz = -fn * nz + ftz;
+        fxi += Fx; fyi += Fy; fzi += Fz;
+        bfx[j] -= Fx; bfy[j] -= Fy; bfz[j] -= Fz;
+        // Torque n x F_t, times r_i on i and r_j on j.
+        const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
+        txi += ri * cx; tyi += ri * cy; tzi += ri * cz;
+        btx[j] += R[j] * cx; bty[j] += R[j] * cy; btz[j] += R[j] * cz;
+        dmax = delta > dmax ? delta : dmax;
+      }
+      bfx[i] += fxi; bfy[i] += fyi; bfz[i] += fzi;
+      btx[i] += txi; bty[i] += tyi; btz[i] += tzi;
+    }
+    w.thread_max_overlap[t] = dmax;
+  });
+
+  // Reduce, add walls and gravity (frictionless walls: normal force only).
+  w.fx.resize(n); w.fy.resize(n); w.fz.resize(n); w.tx.resize(n); w.ty.resize(n); w.tz.resize(n);
+  const int T = w.nthreads;
+  const double g = gravity_, lx = box_.lx, ceil = ceiling_;
+  const bool has_ceiling = std::isfinite(ceil);
+  std::vector<double>& wall_max = w.thread_sum;  // reused as scratch for the wall overlaps
+  w.for_threads([&](int t) {
+    const std::size_t i0 = n * t / T, i1 = n * (t + 1) / T;
+    double dmax = 0.0;
+    for (std::size_t i = i0; i < i1; ++i) {
+      double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+      for (int u = 0; u < T; ++u) {
+        const double* b = w.buf[u].data();
+        fx += b[i]; fy += b[n + i]; fz += b[2 * n + i];
+        tx += b[3 * n + i]; ty += b[4 * n + i]; tz += b[5 * n + i];
+      }
+      const double x = X[i], z = Z[i], r = R[i];
+      if (x < r) { const double dl = r - x; fx += normal_force(law_, dl, -VX[i]); dmax = std::max(dmax, dl); }
+      if (x > lx - r) { const double dl = x + r - lx; fx -= normal_force(law_, dl, VX[i]); dmax = std::max(dmax, dl); }
+      if (z < r) { const double dl = r - z; fz += normal_force(law_, dl, -VZ[i]); dmax = std::max(dmax, dl); }
+      if (has_ceiling && z > ceil - r) { const double dl = z + r - ceil; fz -= normal_force(law_, dl, VZ[i]); dmax = std::max(dmax, dl); }
+      fz -= g_.m[i] * g;
+      w.fx[i] = fx; w.fy[i] = fy; w.fz[i] = fz; w.tx[i] = tx; w.ty[i] = ty; w.tz[i] = tz;
+    }
+    wall_max[t] = dmax;
+  });
+  double dmax = 0.0;
+  for (int t = 0; t < T; ++t) dmax = std::max({dmax, w.thread_max_overlap[t], wall_max[t]});
+
+  // The intruder (serial: a few hundred candidates).
+  load_ = IntruderLoad{};
+  if (intruder_) {
+    const Intruder& in = *intruder_;
+    const double mui = law_.mu_pi;
+    for (const std::int32_t i : w.candidates) {
+      const Eigen::Vector2d p(X[i] - in.position.x(), Z[i] - in.position.y());
+      Eigen::Vector2d n2;
+      const double d = in.distance(p, n2);
+      const double ri = R[i];
+      if (d >= ri) continue;
+      const double delta = ri - d;
+      dmax = std::max(dmax, delta);
+      const double nx = n2.x(), nz = n2.y();  // from the surface to the grain centre
+      // Grain surface velocity at the contact minus the intruder's: v - V + w x (-r n).
+      const double ux = VX[i] - in.velocity.x() - ri * (WY[i] * nz);
+      const double uy = VY[i] - ri * (WZ[i] * nx - WX[i] * nz);
+      const double uz = VZ[i] - in.velocity.y() + ri * (WY[i] * nx);
+      const double un = ux * nx + uz * nz;
+      const double fn = normal_force(law_, delta, -un);
+      const double tx_ = ux - un * nx, ty_ = uy, tz_ = uz - un * nz;
+      const double vt = std::sqrt(tx_ * tx_ + ty_ * ty_ + tz_ * tz_);
+      const double c = mui * fn / std::max(vt, vreg);
+      const double Fx = fn * nx - c * tx_, Fy = -c * ty_, Fz = fn * nz - c * tz_;  // on the grain
+      w.fx[i] += Fx; w.fy[i] += Fy; w.fz[i] += Fz;
+      // Torque on the grain: (-r n) x F_t.
+      const double ftx = -c * tx_, fty = -c * ty_, ftz = -c * tz_;
+      w.tx[i] += -ri * (0.0 * ftz - nz * fty);
+      w.ty[i] += -ri * (nz * ftx - nx * ftz);
+      w.tz[i] += -ri * (nx * fty - 0.0 * ftx);
+      // On the intruder: minus that, applied at the closest surface point q = p - d n.
+      const Eigen::Vector2d f(-Fx, -Fz);
+      const Eigen::Vector2d q = p - d * n2;
+      const bool lead = in.leading_normal.squaredNorm() == 0.0 || p.dot(in.leading_normal) > 0.0;
+      (lead ? load_.lead : load_.trail) += f;
+      load_.torque_y += q.y() * f.x() - q.x() * f.y();
+      ++load_.contacts;
+    }
+  }
+  max_overlap_ = dmax / spec_.d_small;
+}
+
+void World::check_state() const {
+  if (max_overlap_ > num_.max_overlap) {
+    std::ostringstream s;
+    s << "DEM check failed at step " << steps_ << " (t = " << time_ << " s): the largest overlap is "
+      << pct(max_overlap_) << " of the small diameter, above the bound " << pct(num_.max_overlap)
+      << " (numerics max_overlap). The contacts are too soft for this load or the grains collide "
+         "too fast for the time step: raise k, lower the intruder speed, or raise impact_speed / dt_safety.";
+    throw SimulationError(s.str());
+  }
+}
+
+void World::step(long nsteps) {
+  require(nsteps >= 0, "World::step: negative step count");
+  Impl& w = *impl_;
+  const std::size_t n = g_.size();
+  if (!w.valid || w.fx.size() != n) {
+    rebuild();
+    compute_forces();
+    check_state();
+  }
+  const double dt = dt_, h = 0.5 * dt_;
+  const double skin = num_.skin * spec_.d_small;
+  const int T = w.nthreads;
+  for (long s = 0; s < nsteps; ++s) {
+    // Half kick and drift; the largest displacement since the build; a finiteness sum.
+    w.for_threads([&](int t) {
+      const std::size_t i0 = n * t / T, i1 = n * (t + 1) / T;
+      double dmax2 = 0.0, sum = 0.0;
+      for (std::size_t i = i0; i < i1; ++i) {
+        const double im = 1.0 / g_.m[i];
+        const double iI = 2.5 * im / (g_.r[i] * g_.r[i]);  // solid sphere: I = 2/5 m r^2
+        g_.vx[i] += h * w.fx[i] * im; g_.vy[i] += h * w.fy[i] * im; g_.vz[i] += h * w.fz[i] * im;
+        g_.wx[i] += h * w.tx[i] * iI; g_.wy[i] += h * w.ty[i] * iI; g_.wz[i] += h * w.tz[i] * iI;
+        g_.x[i] += dt * g_.vx[i]; g_.y[i] += dt * g_.vy[i]; g_.z[i] += dt * g_.vz[i];
+        const double ex = g_.x[i] - w.x0[i], ey = g_.y[i] - w.y0[i], ez = g_.z[i] - w.z0[i];
+        const double d2 = ex * ex + ey * ey + ez * ez;
+        dmax2 = d2 > dmax2 ? d2 : dmax2;
+        sum += g_.x[i] + g_.z[i] + g_.vx[i] + g_.vy[i] + g_.vz[i] + g_.wx[i] + g_.wy[i] + g_.wz[i];
+      }
+      w.thread_max_disp[t] = dmax2;
+      w.thread_sum[t] = sum;
+    });
+    double dmax2 = 0.0, sum = 0.0;
+    for (int t = 0; t < T; ++t) {
+      dmax2 = std::max(dmax2, w.thread_max_disp[t]);
+      sum += w.thread_sum[t];
+    }
+    if (!std::isfinite(sum)) {
+      std::ostringstream m;
+      m << "DEM check failed at step " << steps_ << " (t = " << time_
+        << " s): a grain position or velocity is not finite. The integration is unstable: raise "
+           "dt_safety (smaller time step) or raise the contact law's slip_speed.";
+      throw SimulationError(m.str());
+    }
+    double intr_disp = 0.0;
+    if (intruder_) {
+      intruder_->position += dt * intruder_->velocity;
+      intr_disp = (intruder_->position - w.intruder0).norm();
+    }
+    time_ += dt;
+    ++steps_;
+    if (std::sqrt(dmax2) + intr_disp > 0.5 * skin) rebuild();
+    compute_forces();
+    check_state();
+    w.for_threads([&](int t) {
+      const std::size_t i0 = n * t / T, i1 = n * (t + 1) / T;
+      for (std::size_t i = i0; i < i1; ++i) {
+        const double im = 1.0 / g_.m[i];
+        const double iI = 2.5 * im / (g_.r[i] * g_.r[i]);
+        g_.vx[i] += h * w.fx[i] * im; g_.vy[i] += h * w.fy[i] * im; g_.vz[i] += h * w.fz[i] * im;
+        g_.wx[i] += h * w.tx[i] * iI; g_.wy[i] += h * w.ty[i] * iI; g_.wz[i] += h * w.tz[i] * iI;
+      }
+    });
+  }
+}
+
+double World::kinetic_energy() const {
+  double e = 0.0;
+  for (std::size_t i = 0; i < g_.size(); ++i) {
+    const double I = 0.4 * g_.m[i] * g_.r[i] * g_.r[i];
+    e += 0.5 * g_.m[i] * (g_.vx[i] * g_.vx[i] + g_.vy[i] * g_.vy[i] + g_.vz[i] * g_.vz[i]) +
+         0.5 * I * (g_.wx[i] * g_.wx[i] + g_.wy[i] * g_.wy[i] + g_.wz[i] * g_.wz[i]);
+  }
+  return e;
+}
+
+double World::potential_energy() const {
+  const std::size_t n = g_.size();
+  const double ly = box_.ly;
+  auto hertz = [&](double dl) { return dl > 0.0 ? 0.4 * law_.k * dl * dl * std::sqrt(dl) : 0.0; };
+  double e = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    e += g_.m[i] * gravity_ * g_.z[i];
+    e += hertz(g_.r[i] - g_.x[i]) + hertz(g_.x[i] + g_.r[i] - box_.lx) + hertz(g_.r[i] - g_.z[i]);
+    if (std::isfinite(ceiling_)) e += hertz(g_.z[i] + g_.r[i] - ceiling_);
+    for (std::size_t j = i + 1; j < n; ++j) {
+      double dy = g_.y[j] - g_.y[i];
+      dy -= ly * std::round(dy / ly);
+      const double dx = g_.x[j] - g_.x[i], dz = g_.z[j] - g_.z[i];
+      e += hertz(g_.r[i] + g_.r[j] - std::sqrt(dx * dx + dy * dy + dz * dz));
+    }
+  }
+  return e;
+}
+
+Eigen::Vector3d World::momentum() const {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < g_.size(); ++i) p += g_.m[i] * Eigen::Vector3d(g_.vx[i], g_.vy[i], g_.vz[i]);
+  return p;
+}
+
+std::vector<std::pair<std::int32_t, std::int32_t>> World::neighbour_pairs_by_id() {
+  if (!impl_->valid) rebuild();
+  std::vector<std::pair<std::int32_t, std::int32_t>> out;
+  const Impl& w = *impl_;
+  const double ly = box_.ly;
+  for (std::size_t i = 0; i < g_.size(); ++i)
+    for (std::int32_t q = w.nb_start[i]; q < w.nb_start[i + 1]; ++q) {
+      const std::int32_t j = w.nb_j[q];
+      const double dx = g_.x[j] - g_.x[i], dy = g_.y[j] + w.nb_shift[q] * ly - g_.y[i], dz = g_.z[j] - g_.z[i];
+      const double rs = g_.r[i] + g_.r[j];
+      if (dx * dx + dy * dy + dz * dz < rs * rs)
+        out.emplace_back(std::min(g_.id[i], g_.id[j]), std::max(g_.id[i], g_.id[j]));
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace grft::dem
