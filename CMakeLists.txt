@@ -75,10 +75,12 @@ endif()
 
 # ---------------------------------------------------------------- grft::dem
 add_library(grft_dem src/dem/contact.cpp src/dem/world.cpp src/dem/stats.cpp src/dem/scene.cpp
-  src/dem/checkpoint.cpp src/dem/collision_reference.cpp)
+  src/dem/checkpoint.cpp src/dem/collision_reference.cpp src/dem/sweep.cpp
+  src/dem/wedge_fit.cpp)
 add_library(grft::dem ALIAS grft_dem)
 set_target_properties(grft_dem PROPERTIES OUTPUT_NAME grft_dem EXPORT_NAME dem)
 target_link_libraries(grft_dem PUBLIC grft_core PRIVATE GSL::gsl TBB::tbb $<BUILD_INTERFACE:grft_warnings>)
+target_compile_definitions(grft_dem PRIVATE GRFT_VERSION="${PROJECT_VERSION}")
 target_compile_options(grft_dem PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 set_source_files_properties(src/dem/world.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>")
 if(GRFT_NATIVE)
@@ -107,8 +109,8 @@ endif()
 if(GRFT_BUILD_CLI AND GRFT_HAVE_MESH)
   find_package(CLI11 REQUIRED)
   find_package(nlohmann_json 3.9 REQUIRED)
-  add_executable(grft src/cli/main.cpp)
-  target_link_libraries(grft PRIVATE grft_mesh CLI11::CLI11 nlohmann_json::nlohmann_json grft_warnings)
+  add_executable(grft src/cli/main.cpp src/cli/dem_commands.cpp)
+  target_link_libraries(grft PRIVATE grft_mesh grft_dem CLI11::CLI11 nlohmann_json::nlohmann_json grft_warnings)
   target_compile_definitions(grft PRIVATE GRFT_VERSION="${PROJECT_VERSION}"
     GRFT_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/grft")
   install(TARGETS grft RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

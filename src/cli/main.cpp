@@ -11,6 +11,7 @@
 #include <limits>
 #include <sstream>
 
+#include "dem_commands.hpp"
 #include "grft/adaptive2d.hpp"
 #include "grft/grft.hpp"
 #include "grft/mesh/mesh_io.hpp"
@@ -617,10 +618,12 @@ int GRFT_CLI_ENTRY(int argc, char** argv) {
   tli->add_option("--zeta", li_zeta, "medium scale zeta (N/m^3)")->capture_default_str();
   tli->add_option("--depth", li_depth, "reference depth d of the table (m)")->capture_default_str();
 
+  grft::cli::add_dem_commands(app);
+
   if (argc > 1 && argv[1][0] != '-') {
     const std::string c = argv[1];
-    if (c != "force" && c != "sweep-depth" && c != "rods" && c != "table" && c != "mesh") {
-      std::cerr << "grft: error: unknown command '" << c << "'; expected force, sweep-depth, rods, table or mesh (see grft --help)\n";
+    if (c != "force" && c != "sweep-depth" && c != "rods" && c != "table" && c != "mesh" && c != "dem") {
+      std::cerr << "grft: error: unknown command '" << c << "'; expected force, sweep-depth, rods, table, mesh or dem (see grft --help)\n";
       return 2;
     }
   }
@@ -641,6 +644,8 @@ int GRFT_CLI_ENTRY(int argc, char** argv) {
   }
 
   try {
+    int dem_rc = 0;
+    if (grft::cli::run_dem_commands(dem_rc)) return dem_rc;
     if (tolerance != 0.0) {
       require_positive(tolerance, "--tolerance");
       require(tolerance < 1.0, "--tolerance must be below 1 (a relative error)");

@@ -1,0 +1,44 @@
+#pragma once
+/// \file dem/sweep.hpp
+/// The pipeline from grains to a plate stress table: one settled bed, a plate dragged at each
+/// angle of a grid, sigma and tau with block-average errors, written as a PlateTable CSV with
+/// full provenance, plus the up-flow weight W(alpha) and flow angle psi beside it.
+///
+/// Resumable: work lives in `<out>.parts/` (the bed checkpoint, the run's parameters, one
+/// small CSV per finished angle, each written atomically). A rerun with the same parameters
+/// keeps the finished angles and computes only the rest; with different parameters it stops
+/// and says so.
+#include <string>
+#include <vector>
+
+#include "grft/dem/scene.hpp"
+#include "grft/plate_table.hpp"
+
+namespace grft::dem {
+
+struct SweepConfig {
+  BedConfig bed;
+  DragConfig drag;
+  std::vector<double> alpha_deg;       ///< must include 0 and 180 (the table spans [0, 180])
+  double plate_width = 7.94 * kPD;
+  double plate_thickness = 0.1 * kPD;
+  std::string bed_file;                ///< optional: a prepared bed checkpoint to use
+  void validate() const;
+};
+
+/// One finished angle.
+struct SweepRow {
+  double alpha_deg;
+  PlateStress stress;
+  double weight, psi, area, drift, steady_travel, max_overlap, wall_seconds, rate;
+  std::size_t grains, removed, window;
+};
+
+/// Runs (or resumes) the sweep and writes `out` (the PlateTable CSV) and `<out>.flow.csv`
+/// (alpha_deg, W_N, psi_deg, area_m2, drift, steady_from_m, max_overlap, grains). Returns the rows.
+std::vector<SweepRow> plate_sweep(const SweepConfig& cfg, const std::string& out, const Progress& progress = {});
+
+/// The table from sweep rows with the run's provenance (source dem).
+PlateTable sweep_table(const SweepConfig& cfg, const std::vector<SweepRow>& rows, const BedReport& bed);
+
+}  // namespace grft::dem

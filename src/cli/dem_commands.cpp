@@ -1,0 +1,285 @@
+#include "dem_commands.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "grft/dem/checkpoint.hpp"
+#include "grft/dem/sweep.hpp"
+#include "grft/dem/wedge_fit.hpp"
+#include "grft/integrate2d.hpp"
+#include "grft/medium.hpp"
+#include "grft/plate_table.hpp"
+#include "grft/section.hpp"
+
+namespace grft::cli {
+
+namespace {
+using namespace grft::dem;
+constexpr double kPi = 3.14159265358979323846;
+
+struct DemState {
+  CLI::App *dem = nullptr, *bed = nullptr, *sweep = nullptr, *intruder = nullptr, *collide = nullptr, *fit = nullptr;
+  // Scene sizes in PD, as the paper gives them.
+  double lx_pd = 64, ly_pd = 5, depth_pd = 26, fraction = 0.62;
+  std::uint64_t seed = 1;
+  double k = 2e6, gn = 15, mu_pp = 0.1, mu_pi = 0.27, slip = 5e-3;
+  double impact = 0.5, safety = 40, max_overlap = 0.01;
+  int threads = 2;
+  double speed = 0.1, drag_depth_pd = 12.5, travel_pd = 20, length_pd = 31.3;
+  double alpha_step = 15;
+  std::string out, bed_file;
+  bool quiet = false, json = false;
+  std::string shape = "cylinder";
+  double size = 0.0254;
+  std::string table, flow;
+  double collide_speed = 0.4;
+} S;
+
+BedConfig bed_config() {
+  BedConfig b;
+  b.lx = S.lx_pd * kPD;
+  b.ly = S.ly_pd * kPD;
+  b.depth = S.depth_pd * kPD;
+  b.target_fraction = S.fraction;
+  b.seed = S.seed;
+  b.law = {S.k, S.gn, S.mu_pp, S.mu_pi, S.slip};
+  b.numerics.impact_speed = S.impact;
+  b.numerics.dt_safety = S.safety;
+  b.numerics.max_overlap = S.max_overlap;
+  b.numerics.threads = S.threads;
+  b.validate();
+  return b;
+}
+
+DragConfig drag_config() {
+  DragConfig d;
+  d.speed = S.speed;
+  d.depth = S.drag_depth_pd * kPD;
+  d.travel = S.travel_pd * kPD;
+  d.length = S.length_pd * kPD;
+  d.validate();
+  return d;
+}
+
+Progress printer() {
+  if (S.quiet) return {};
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>();
+  return [last](double f, const std::string& s) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - *last < std::chrono::seconds(2) && f < 1.0) return;
+    *last = now;
+    std::cerr << "[" << std::fixed << std::setprecision(1) << std::setw(5) << 100 * f << "%] " << s << '\n';
+  };
+}
+
+void add_scene_options(CLI::App* c, bool drag) {
+  c->add_option("--lx", S.lx_pd, "bed length along the motion (PD = 3.2 mm)")->capture_default_str();
+  c->add_option("--ly", S.ly_pd, "bed thickness along the periodic axis (PD)")->capture_default_str();
+  c->add_option("--fill-depth", S.depth_pd, "fill height before settling (PD)")->capture_default_str();
+  c->add_option("--fraction", S.fraction, "target volume fraction of the random placement")->capture_default_str();
+  c->add_option("--seed", S.seed, "random seed of the placement")->capture_default_str();
+  c->add_option("--k", S.k, "Hertz stiffness k (kg s^-2 m^-1/2)")->capture_default_str();
+  c->add_option("--gn", S.gn, "normal damping G_n (kg s^-1 m^-1/2)")->capture_default_str();
+  c->add_option("--mu-pp", S.mu_pp, "grain-grain friction")->capture_default_str();
+  c->add_option("--mu-pi", S.mu_pi, "grain-intruder friction")->capture_default_str();
+  c->add_option("--slip-speed", S.slip, "Coulomb regularisation speed v_reg (m/s)")->capture_default_str();
+  c->add_option("--impact-speed", S.impact, "largest expected impact speed, sets dt (m/s)")->capture_default_str();
+  c->add_option("--dt-safety", S.safety, "time steps per Hertz collision time")->capture_default_str();
+  c->add_option("--max-overlap", S.max_overlap, "overlap bound / small diameter; exceeded: the run stops")->capture_default_str();
+  c->add_option("--threads", S.threads, "worker threads")->capture_default_str();
+  c->add_flag("--quiet", S.quiet, "no progress lines on stderr");
+  if (drag) {
+    c->add_option("--bed", S.bed_file, "use this prepared bed checkpoint (grft dem bed -o FILE)");
+    c->add_option("--speed", S.speed, "drag speed along +x (m/s)")->capture_default_str();
+    c->add_option("--depth", S.drag_depth_pd, "depth of the intruder centre below the settled surface (PD)")->capture_default_str();
+    c->add_option("--travel", S.travel_pd, "distance dragged (PD)")->capture_default_str();
+    c->add_option("--length", S.length_pd, "intruder length l the forces are reported for (PD)")->capture_default_str();
+  }
+}
+
+void print_bed(const BedReport& r, const World& w) {
+  std::cout << "bed: " << r.grains << " grains, bulk volume fraction " << std::setprecision(4) << r.bulk_fraction
+            << ", free surface z = " << r.surface_z << " m (" << r.surface_z / kPD << " PD)\n"
+            << "  overlap removal: " << r.overlap_iterations << " sweeps, residual " << r.overlap_residual
+            << " d_small; settled after " << r.settle_time << " s simulated (rms speed " << r.rms_speed
+            << " m/s), " << r.wall_seconds << " s wall\n"
+            << "  time step " << w.dt() << " s = Hertz collision time " << w.collision_time() << " s (lightest pair at "
+            << w.numerics().impact_speed << " m/s) / " << w.numerics().dt_safety << "\n";
+}
+
+World load_or_prepare(BedInfo& info) {
+  if (!S.bed_file.empty()) return read_checkpoint(S.bed_file, info, S.threads);
+  BedReport rep;
+  World w = prepare_bed(bed_config(), rep, printer());
+  print_bed(rep, w);
+  info = {rep.surface_z, rep.bulk_fraction, S.seed};
+  return w;
+}
+
+int run_bed() {
+  BedReport rep;
+  World w = prepare_bed(bed_config(), rep, printer());
+  print_bed(rep, w);
+  write_checkpoint(S.out, w, {rep.surface_z, rep.bulk_fraction, S.seed});
+  std::cout << "wrote " << S.out << '\n';
+  return 0;
+}
+
+int run_sweep() {
+  SweepConfig c;
+  c.bed = bed_config();
+  c.drag = drag_config();
+  c.alpha_deg = alpha_grid_deg(S.alpha_step, "--alpha-step");
+  c.bed_file = S.bed_file;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto rows = plate_sweep(c, S.out, printer());
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "alpha_deg  sigma_Pa (+-)      tau_Pa (+-)       W_N    psi_deg  drift   steady_from_PD\n";
+  for (const auto& r : rows)
+    std::cout << std::fixed << std::setprecision(1) << std::setw(7) << r.alpha_deg << std::setw(9) << r.stress.sigma
+              << " (" << std::setw(5) << r.stress.sigma_err << ")" << std::setw(9) << r.stress.tau << " ("
+              << std::setw(5) << r.stress.tau_err << ")" << std::setprecision(2) << std::setw(8) << r.weight
+              << std::setprecision(1) << std::setw(8) << r.psi * 180 / kPi << std::setprecision(3) << std::setw(8)
+              << r.drift << std::setprecision(1) << std::setw(8) << r.steady_travel / kPD << '\n';
+  std::cout << "wrote " << S.out << " and " << S.out << ".flow.csv (wall time of this invocation "
+            << std::setprecision(0) << wall << " s)\n";
+  return 0;
+}
+
+CrossSection rod_section() {
+  if (S.shape == "cylinder") return CrossSection::cylinder(S.size);
+  if (S.shape == "square") return CrossSection::square(S.size);
+  if (S.shape == "half-cylinder") return CrossSection::half_cylinder(S.size, true);
+  if (S.shape == "plate") return CrossSection::plate(S.size, 0.1 * kPD, kPi / 2);
+  throw InputError("--shape must be cylinder, square, half-cylinder or plate");
+}
+
+int run_intruder() {
+  BedInfo info;
+  World bed = load_or_prepare(info);
+  const CrossSection sec = rod_section();
+  const DragConfig dc = drag_config();
+  const DragResult r = drag(bed, info.surface_z, sec, Eigen::Vector2d::Zero(), dc, printer());
+  nlohmann::json j;
+  j["shape"] = S.shape;
+  j["size_m"] = S.size;
+  j["length_m"] = dc.length;
+  j["depth_m"] = dc.depth;
+  j["speed_m_s"] = dc.speed;
+  j["Fx"] = r.fx.mean;
+  j["Fx_err"] = r.fx.stderr_;
+  j["Fz"] = r.fz.mean;
+  j["Fz_err"] = r.fz.stderr_;
+  j["drift"] = r.drift;
+  j["steady_from_m"] = r.travel[r.steady_from];
+  j["grains"] = r.grains;
+  j["removed"] = r.removed;
+  j["max_overlap"] = r.max_overlap;
+  j["particle_steps_per_s"] = r.particle_steps_per_second;
+  j["wall_s"] = r.wall_seconds;
+  if (!S.table.empty()) {
+    // The RFT sum with a plate table, same rod, same depth, same length.
+    const PlateTable t = PlateTable::read_csv(S.table);
+    const Polygon2 poly = sec.discretise(512);
+    Placement2D where;
+    where.depth = dc.depth;
+    where.length = dc.length;
+    const Wrench2D f = integrate(Medium2D(t), poly, where);
+    j["rft_table"] = S.table;
+    j["rft_Fx"] = f.Fx;
+    j["rft_Fz"] = f.Fz;
+  }
+  if (S.json) {
+    std::cout << j.dump(2) << '\n';
+  } else {
+    std::cout << std::setprecision(4) << S.shape << " (" << S.size << " m), l = " << dc.length << " m, depth "
+              << dc.depth << " m, " << dc.speed << " m/s:\n  DEM  Fx = " << r.fx.mean << " +- " << r.fx.stderr_
+              << " N, Fz = " << r.fz.mean << " +- " << r.fz.stderr_ << " N (drift " << r.drift << ", steady from "
+              << r.travel[r.steady_from] / kPD << " PD)\n";
+    if (j.contains("rft_Fx"))
+      std::cout << "  RFT  Fx = " << j["rft_Fx"].get<double>() << " N, Fz = " << j["rft_Fz"].get<double>()
+                << " N (table " << S.table << ")\n";
+  }
+  return 0;
+}
+
+int run_collide() {
+  const ContactLaw law{S.k, S.gn, S.mu_pp, S.mu_pi, S.slip};
+  law.validate();
+  const GrainSpec spec;
+  const double ms = spec.mass(spec.d_small), ml = spec.mass(spec.d_large);
+  struct Case { const char* name; double m; };
+  const Case cases[] = {{"small-small", ms / 2}, {"small-large", ms * ml / (ms + ml)}, {"large-large", ml / 2},
+                        {"small-wall", ms}, {"large-wall", ml}};
+  std::cout << "pair          m_eff_kg    e(DEM dt)  e(ODE)    contact_s   max_overlap/d_small   (v = "
+            << S.collide_speed << " m/s, paper's measured e: 0.92 +- 0.05 at 0.4 m/s)\n";
+  for (const auto& c : cases) {
+    const HertzCollision hz = hertz_collision(law.k, ms / 2, S.impact);
+    const double dt = hz.duration / S.safety;
+    const CollisionResult a = collide_verlet(law, c.m, S.collide_speed, dt), b = collide_ode(law, c.m, S.collide_speed);
+    std::cout << std::left << std::setw(14) << c.name << std::right << std::scientific << std::setprecision(3)
+              << c.m << std::fixed << std::setprecision(4) << std::setw(10) << a.restitution << std::setw(10)
+              << b.restitution << std::scientific << std::setprecision(3) << std::setw(12) << b.duration
+              << std::fixed << std::setprecision(5) << std::setw(12) << b.max_overlap / spec.d_small << '\n';
+  }
+  return 0;
+}
+
+int run_fit() {
+  const PlateTable t = PlateTable::read_csv(S.table);
+  const std::string flow = S.flow.empty() ? S.table + ".flow.csv" : S.flow;
+  const WedgeFit f = fit_wedge(t, read_flow_csv(flow));
+  std::cout << std::setprecision(4) << "wedge-model fit to " << S.table << " and " << flow << ":\n"
+            << "  c        = " << f.c_N << " +- " << f.c_err << " N      (paper: 5.7 N)\n"
+            << "  alpha_vp = " << f.alpha_vp * 180 / kPi << " +- " << f.alpha_vp_err * 180 / kPi
+            << " deg   (paper: 97 deg)\n"
+            << "  rms residual of sigma " << f.sigma_rms << " Pa, of W " << f.weight_rms << " N; " << f.iterations
+            << " iterations (GSL multifit_nlinear, trust region)\n";
+  return 0;
+}
+}  // namespace
+
+void add_dem_commands(CLI::App& app) {
+  S.dem = app.add_subcommand("dem", "The reduced DEM: prepare beds, drag plates and rods, make plate stress tables");
+  S.dem->require_subcommand(1);
+  S.bed = S.dem->add_subcommand("bed", "Prepare a settled bed (random placement, overlap removal, settling) and save it");
+  add_scene_options(S.bed, false);
+  S.bed->add_option("-o,--output", S.out, "checkpoint file to write")->required();
+  S.sweep = S.dem->add_subcommand("plate-sweep", "Drag a plate at every angle of a grid; write a PlateTable CSV (resumable)");
+  add_scene_options(S.sweep, true);
+  S.sweep->add_option("--alpha-step", S.alpha_step, "angle step (deg), dividing 180")->capture_default_str();
+  S.sweep->add_option("-o,--output", S.out, "table CSV to write (work kept in OUTPUT.parts/)")->required();
+  S.intruder = S.dem->add_subcommand("intruder", "Drag one rod (the paper's cylinder, square, half cylinder) and measure Fx, Fz");
+  add_scene_options(S.intruder, true);
+  S.intruder->add_option("--shape", S.shape, "cylinder | square | half-cylinder | plate (vertical)")->capture_default_str();
+  S.intruder->add_option("--size", S.size, "diameter or side (m)")->capture_default_str();
+  S.intruder->add_option("--table", S.table, "also integrate this plate table over the rod (RFT) for comparison");
+  S.intruder->add_flag("--json", S.json, "print JSON");
+  S.collide = S.dem->add_subcommand("collide", "Restitution and contact time of head-on collisions (DEM step and ODE)");
+  S.collide->add_option("--speed", S.collide_speed, "impact speed (m/s)")->capture_default_str();
+  S.collide->add_option("--k", S.k, "Hertz stiffness k")->capture_default_str();
+  S.collide->add_option("--gn", S.gn, "normal damping G_n")->capture_default_str();
+  S.collide->add_option("--impact-speed", S.impact, "speed that sets dt (m/s)")->capture_default_str();
+  S.collide->add_option("--dt-safety", S.safety, "time steps per collision time")->capture_default_str();
+  S.fit = S.dem->add_subcommand("wedge-fit", "Fit the wedge model's c and alpha_vp to a DEM table and its W(alpha)");
+  S.fit->add_option("--table", S.table, "DEM plate table (from plate-sweep)")->required();
+  S.fit->add_option("--flow", S.flow, "flow CSV (default TABLE.flow.csv)");
+}
+
+bool run_dem_commands(int& rc) {
+  if (!S.dem || !*S.dem) return false;
+  if (*S.bed) rc = run_bed();
+  else if (*S.sweep) rc = run_sweep();
+  else if (*S.intruder) rc = run_intruder();
+  else if (*S.collide) rc = run_collide();
+  else if (*S.fit) rc = run_fit();
+  else rc = 2;
+  return true;
+}
+
+}  // namespace grft::cli

@@ -1,0 +1,207 @@
+#include "grft/dem/sweep.hpp"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include "grft/dem/checkpoint.hpp"
+#include "grft/io.hpp"
+#include "grft/section.hpp"
+
+namespace grft::dem {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+bool exists(const std::string& p) {
+  struct stat st;
+  return ::stat(p.c_str(), &st) == 0;
+}
+
+// Every parameter that changes a result, one per line: the identity of a sweep.
+std::string describe(const SweepConfig& c) {
+  std::ostringstream s;
+  s << std::setprecision(17);
+  const auto& b = c.bed;
+  s << "grain_d_small_m: " << b.grains.d_small << "\ngrain_d_large_m: " << b.grains.d_large
+    << "\ngrain_density_kg_m3: " << b.grains.density << "\ngrain_fraction_small: " << b.grains.fraction_small
+    << "\ncontact_k: " << b.law.k << "\ncontact_gn: " << b.law.gn << "\nmu_pp: " << b.law.mu_pp
+    << "\nmu_pi: " << b.law.mu_pi << "\nslip_speed_m_s: " << b.law.slip_speed
+    << "\nimpact_speed_m_s: " << b.numerics.impact_speed << "\ndt_safety: " << b.numerics.dt_safety
+    << "\nskin: " << b.numerics.skin << "\nmax_overlap: " << b.numerics.max_overlap
+    << "\nbed_lx_m: " << b.lx << "\nbed_ly_m: " << b.ly << "\nbed_fill_depth_m: " << b.depth
+    << "\ntarget_fraction: " << b.target_fraction << "\nseed: " << b.seed << "\nsettle_speed_m_s: " << b.settle_speed
+    << "\nbed_file: " << c.bed_file << "\nspeed_m_s: " << c.drag.speed << "\ndepth_m: " << c.drag.depth
+    << "\ntravel_m: " << c.drag.travel << "\nstart_gap_m: " << c.drag.start_gap
+    << "\nsample_travel_m: " << c.drag.sample_travel << "\nplate_length_m: " << c.drag.length
+    << "\nplate_width_m: " << c.plate_width << "\nplate_thickness_m: " << c.plate_thickness << "\n";
+  return s.str();
+}
+
+std::string part_path(const std::string& dir, double a) {
+  std::ostringstream s;
+  s << dir << "/alpha_" << std::fixed << std::setprecision(3) << a << ".csv";
+  return s.str();
+}
+
+const char* kPartHeader =
+    "alpha_deg,sigma_Pa,sigma_err_Pa,tau_Pa,tau_err_Pa,W_N,psi_rad,area_m2,drift,steady_from_m,max_overlap,"
+    "wall_s,particle_steps_per_s,grains,removed,window_samples";
+
+std::string part_line(const SweepRow& r) {
+  std::ostringstream s;
+  s << std::setprecision(17) << r.alpha_deg << ',' << r.stress.sigma << ',' << r.stress.sigma_err << ','
+    << r.stress.tau << ',' << r.stress.tau_err << ',' << r.weight << ',' << r.psi << ',' << r.area << ','
+    << r.drift << ',' << r.steady_travel << ',' << r.max_overlap << ',' << r.wall_seconds << ',' << r.rate << ','
+    << r.grains << ',' << r.removed << ',' << r.window;
+  return s.str();
+}
+
+SweepRow parse_part(const std::string& path) {
+  const std::string text = read_file(path);
+  std::istringstream in(text);
+  std::string header, line;
+  std::getline(in, header);
+  std::getline(in, line);
+  require(trim(header) == kPartHeader, path + ": not a sweep part file (header differs); delete it to recompute");
+  std::vector<double> v;
+  std::stringstream ls(line);
+  std::string cell;
+  while (std::getline(ls, cell, ',')) {
+    double x;
+    require(parse_double(trim(cell), x), path + ": '" + cell + "' is not a number; delete the file to recompute");
+    v.push_back(x);
+  }
+  require(v.size() == 16, path + ": expected 16 values, got " + std::to_string(v.size()) + "; delete it to recompute");
+  SweepRow r{};
+  r.alpha_deg = v[0];
+  r.stress = {v[1], v[2], v[3], v[4]};
+  r.weight = v[5]; r.psi = v[6]; r.area = v[7]; r.drift = v[8]; r.steady_travel = v[9]; r.max_overlap = v[10];
+  r.wall_seconds = v[11]; r.rate = v[12];
+  r.grains = static_cast<std::size_t>(v[13]);
+  r.removed = static_cast<std::size_t>(v[14]);
+  r.window = static_cast<std::size_t>(v[15]);
+  return r;
+}
+
+std::string fmt(double x) { return format_double(x); }
+}  // namespace
+
+void SweepConfig::validate() const {
+  bed.validate();
+  drag.validate();
+  require(alpha_deg.size() >= 3, "sweep: need at least 3 angles");
+  for (std::size_t i = 0; i < alpha_deg.size(); ++i) {
+    require(std::isfinite(alpha_deg[i]) && alpha_deg[i] >= 0 && alpha_deg[i] <= 180, "sweep: angles must be in [0, 180] degrees");
+    if (i) require(alpha_deg[i] > alpha_deg[i - 1], "sweep: angles must increase");
+  }
+  require(alpha_deg.front() == 0.0 && alpha_deg.back() == 180.0,
+          "sweep: the angles must start at 0 and end at 180 degrees (a plate table spans [0, 180])");
+  require_positive(plate_width, "sweep plate_width");
+  require_positive(plate_thickness, "sweep plate_thickness");
+}
+
+PlateTable sweep_table(const SweepConfig& cfg, const std::vector<SweepRow>& rows, const BedReport& bed) {
+  std::vector<PlateRow> pr;
+  for (const auto& r : rows)
+    pr.push_back({r.alpha_deg, std::max(0.0, r.stress.sigma), r.stress.tau, r.stress.sigma_err, r.stress.tau_err});
+  TableMetadata m;
+  m.set("source", "dem");
+  m.set("depth_m", fmt(cfg.drag.depth));
+  m.set("medium", "bidisperse glass spheres (grft reduced DEM, Ding, Gravish & Goldman PRL 2011 contact law)");
+  std::istringstream d(describe(cfg));
+  std::string line;
+  while (std::getline(d, line)) {
+    const auto c = line.find(": ");
+    if (c == std::string::npos || c + 2 >= line.size()) continue;
+    m.set(line.substr(0, c), line.substr(c + 2));
+  }
+  m.set("grains", std::to_string(bed.grains));
+  m.set("bed_bulk_fraction", fmt(bed.bulk_fraction));
+  m.set("bed_surface_z_m", fmt(bed.surface_z));
+  m.set("errors", "one standard error from 10 block means over the steady window (MSER-5 start)");
+  std::ostringstream w;
+  for (const auto& r : rows) w << (w.tellp() > 0 ? " " : "") << fmt(r.alpha_deg) << ":" << fmt(r.steady_travel);
+  m.set("steady_from_m_by_alpha", w.str());
+  m.set("code", std::string("grft ") + GRFT_VERSION);
+  return PlateTable(pr, m);
+}
+
+std::vector<SweepRow> plate_sweep(const SweepConfig& cfg, const std::string& out, const Progress& progress) {
+  cfg.validate();
+  const std::string dir = out + ".parts";
+  if (!exists(dir)) require(::mkdir(dir.c_str(), 0755) == 0, "cannot create the work directory " + dir);
+  const std::string ident = describe(cfg), ident_path = dir + "/parameters.txt";
+  if (exists(ident_path)) {
+    require(read_file(ident_path) == ident,
+            dir + " holds a sweep with other parameters (see its parameters.txt); remove it or repeat the same options");
+  } else {
+    write_file_atomic(ident_path, [&](std::ostream& o) { o << ident; });
+  }
+  // The bed: given, cached, or prepared now.
+  BedReport rep;
+  BedInfo info;
+  const std::string bed_path = cfg.bed_file.empty() ? dir + "/bed.grftdem" : cfg.bed_file;
+  World bed = [&] {
+    if (exists(bed_path)) {
+      if (progress) progress(0.0, "bed: reading " + bed_path);
+      return read_checkpoint(bed_path, info, cfg.bed.numerics.threads);
+    }
+    require(cfg.bed_file.empty(), "bed file " + cfg.bed_file + " does not exist");
+    World w = prepare_bed(cfg.bed, rep, progress);
+    info = {rep.surface_z, rep.bulk_fraction, cfg.bed.seed};
+    write_checkpoint(bed_path, w, info);
+    return w;
+  }();
+  rep.grains = bed.grains().size();
+  rep.surface_z = info.surface_z;
+  rep.bulk_fraction = info.bulk_fraction;
+  std::vector<SweepRow> rows;
+  for (std::size_t k = 0; k < cfg.alpha_deg.size(); ++k) {
+    const double a = cfg.alpha_deg[k];
+    const std::string pp = part_path(dir, a);
+    if (exists(pp)) {
+      rows.push_back(parse_part(pp));
+      if (progress) progress(double(k + 1) / cfg.alpha_deg.size(), "alpha " + fmt(a) + " deg: kept from " + pp);
+      continue;
+    }
+    const double alpha = a * kPi / 180.0;
+    const CrossSection plate = CrossSection::plate(cfg.plate_width, cfg.plate_thickness, alpha);
+    const Eigen::Vector2d n(std::sin(alpha), -std::cos(alpha));
+    const DragResult r = drag(bed, info.surface_z, plate, n, cfg.drag, [&](double f, const std::string& s) {
+      if (progress) progress((k + f) / cfg.alpha_deg.size(), "alpha " + fmt(a) + " deg: " + s);
+    });
+    SweepRow row{};
+    row.alpha_deg = a;
+    row.stress = plate_stress(r, alpha, cfg.plate_width, cfg.drag.length);
+    row.weight = r.flow.weight;
+    row.psi = r.flow.psi;
+    row.area = r.flow.area;
+    row.drift = r.drift;
+    row.steady_travel = r.travel.empty() ? 0.0 : r.travel[r.steady_from];
+    row.max_overlap = r.max_overlap;
+    row.wall_seconds = r.wall_seconds;
+    row.rate = r.particle_steps_per_second;
+    row.grains = r.grains;
+    row.removed = r.removed;
+    row.window = r.travel.size() - r.steady_from;
+    write_file_atomic(pp, [&](std::ostream& o) { o << kPartHeader << '\n' << part_line(row) << '\n'; });
+    rows.push_back(row);
+  }
+  sweep_table(cfg, rows, rep).write_csv(out);
+  write_file_atomic(out + ".flow.csv", [&](std::ostream& o) {
+    o << "# grft DEM sweep: up-flow region per angle (paper footnote 2); W for the plate length l\n";
+    o << "alpha_deg,W_N,psi_deg,area_m2,drift,steady_from_m,max_overlap,grains,wall_s,particle_steps_per_s\n";
+    for (const auto& r : rows)
+      o << fmt(r.alpha_deg) << ',' << fmt(r.weight) << ',' << fmt(r.psi * 180.0 / kPi) << ',' << fmt(r.area) << ','
+        << fmt(r.drift) << ',' << fmt(r.steady_travel) << ',' << fmt(r.max_overlap) << ',' << r.grains << ','
+        << fmt(r.wall_seconds) << ',' << fmt(r.rate) << '\n';
+  });
+  return rows;
+}
+
+}  // namespace grft::dem
