@@ -53,3 +53,11 @@ add_test(NAME "package: find_package(grft) from an installed tree"
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
 set_tests_properties("package: find_package(grft) from an installed tree" PROPERTIES TIMEOUT 300)
 endif()
+
+# The DEM: small fast scenes (seconds), sharing one small settled bed per binary.
+add_executable(grft_dem_tests dem/test_contact.cpp dem/test_world.cpp dem/test_scene.cpp)
+target_link_libraries(grft_dem_tests PRIVATE grft::dem grft_test_main grft_warnings)
+target_include_directories(grft_dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/dem)
+target_compile_definitions(grft_dem_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  GRFT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+catch_discover_tests(grft_dem_tests TEST_PREFIX "dem: ")

@@ -38,8 +38,9 @@ CollisionResult collide_verlet(const ContactLaw& law, double m_eff, double v, do
   require_positive(m_eff, "effective mass");
   require_positive(v, "impact speed");
   require_positive(dt, "time step");
-  // delta is the overlap, u = d delta / dt. Start at first touch, as the DEM's Verlet step
-  // does it: half kick, drift, force at the new overlap and half-step rate, half kick.
+  // delta is the overlap, u = d delta / dt. Start at first touch, as the DEM's step does it:
+  // half kick, drift, force at the new overlap and the predicted rate uh + (dt/2) a_old,
+  // half kick with the new force.
   double delta = 0.0, u = v, a = 0.0, t = 0.0, dmax = 0.0;
   bool touched = false;
   const long max_steps = 100000000L;
@@ -47,7 +48,7 @@ CollisionResult collide_verlet(const ContactLaw& law, double m_eff, double v, do
     const double uh = u + 0.5 * dt * a;
     delta += dt * uh;
     t += dt;
-    a = -normal_force(law, delta, uh) / m_eff;
+    a = -normal_force(law, delta, uh + 0.5 * dt * a) / m_eff;
     u = uh + 0.5 * dt * a;
     if (delta > 0.0) touched = true;
     dmax = std::max(dmax, delta);

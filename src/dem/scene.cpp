@@ -33,20 +33,25 @@ double cap_below(double r, double s) {
 
 // Iterated push-apart: every overlapping pair is separated along its normal by 1.2 times its
 // overlap, shared equally, Gauss-Seidel style (positions updated at once); grains are then
-// put back inside the walls. Returns the iterations used, -1 if not converged.
+// put back inside the walls and above the floor (the top is free). Returns the iterations
+// used, -1 if not converged.
 int remove_overlaps(Grains& g, const Box& box, double ceiling, double tol, double& residual) {
   const std::size_t n = g.size();
   const double dmax = *std::max_element(g.r.begin(), g.r.end()) * 2.0;
   const int nx = std::max(1, static_cast<int>(box.lx / dmax));
   const int ny = std::max(3, static_cast<int>(box.ly / dmax));
-  const int nz = std::max(1, static_cast<int>(ceiling / dmax));
   std::vector<int> head, next(n);
   for (int it = 1; it <= 20000; ++it) {
+    // No ceiling: the top of the packing may rise while overlaps are removed (walls and the
+    // floor near jamming would otherwise stall the last few per mille).
+    double ztop = ceiling;
+    for (std::size_t i = 0; i < n; ++i) ztop = std::max(ztop, g.z[i] + g.r[i]);
+    const int nz = std::max(1, static_cast<int>(ztop / dmax));
     head.assign(static_cast<std::size_t>(nx) * ny * nz, -1);
     auto cell = [&](std::size_t i, int& ix, int& iy, int& iz) {
       ix = std::clamp(static_cast<int>(g.x[i] / box.lx * nx), 0, nx - 1);
       iy = std::clamp(static_cast<int>(g.y[i] / box.ly * ny), 0, ny - 1);
-      iz = std::clamp(static_cast<int>(g.z[i] / ceiling * nz), 0, nz - 1);
+      iz = std::clamp(static_cast<int>(g.z[i] / ztop * nz), 0, nz - 1);
     };
     for (std::size_t i = 0; i < n; ++i) {
       int ix, iy, iz;
@@ -88,7 +93,6 @@ int remove_overlaps(Grains& g, const Box& box, double ceiling, double tol, doubl
       if (g.x[i] < r) { worst = std::max(worst, r - g.x[i]); g.x[i] = r; }
       if (g.x[i] > box.lx - r) { worst = std::max(worst, g.x[i] - box.lx + r); g.x[i] = box.lx - r; }
       if (g.z[i] < r) { worst = std::max(worst, r - g.z[i]); g.z[i] = r; }
-      if (g.z[i] > ceiling - r) { worst = std::max(worst, g.z[i] - ceiling + r); g.z[i] = ceiling - r; }
       g.y[i] -= box.ly * std::floor(g.y[i] / box.ly);
       if (g.y[i] >= box.ly) g.y[i] -= box.ly;
     }

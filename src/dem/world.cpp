@@ -167,6 +167,7 @@ struct World::Impl {
   int nthreads;
   // Forces and torques at the current positions (used by the next half kick).
   std::vector<double> fx, fy, fz, tx, ty, tz;
+  std::vector<double> fx_old, fy_old, fz_old, tx_old, ty_old, tz_old;  // of the previous step
   // Per-thread accumulation buffers: 6 arrays of n each.
   std::vector<std::vector<double>> buf;
   std::vector<double> thread_max_overlap;
@@ -292,6 +293,8 @@ void World::rebuild() {
     permute(*v);
   if (w.fx.size() == n)
     for (auto* v : {&w.fx, &w.fy, &w.fz, &w.tx, &w.ty, &w.tz}) permute(*v);
+  if (w.fx_old.size() == n)
+    for (auto* v : {&w.fx_old, &w.fy_old, &w.fz_old, &w.tx_old, &w.ty_old, &w.tz_old}) permute(*v);
   {
     std::vector<std::int32_t> ids(n);
     for (std::size_t k = 0; k < n; ++k) ids[k] = g_.id[w.order[k]];
@@ -525,16 +528,21 @@ void World::step(long nsteps) {
   const double skin = num_.skin * spec_.d_small;
   const int T = w.nthreads;
   for (long s = 0; s < nsteps; ++s) {
-    // Half kick and drift; the largest displacement since the build; a finiteness sum.
+    // Half kick and drift; then the velocity predicted at the full step (v + dt a_old), at
+    // which the velocity-dependent forces (damping, friction) are evaluated, so that they are
+    // second-order accurate in dt like the elastic ones; the largest displacement since the
+    // build; a finiteness sum.
     w.for_threads([&](int t) {
       const std::size_t i0 = n * t / T, i1 = n * (t + 1) / T;
       double dmax2 = 0.0, sum = 0.0;
       for (std::size_t i = i0; i < i1; ++i) {
         const double im = 1.0 / g_.m[i];
         const double iI = 2.5 * im / (g_.r[i] * g_.r[i]);  // solid sphere: I = 2/5 m r^2
-        g_.vx[i] += h * w.fx[i] * im; g_.vy[i] += h * w.fy[i] * im; g_.vz[i] += h * w.fz[i] * im;
-        g_.wx[i] += h * w.tx[i] * iI; g_.wy[i] += h * w.ty[i] * iI; g_.wz[i] += h * w.tz[i] * iI;
-        g_.x[i] += dt * g_.vx[i]; g_.y[i] += dt * g_.vy[i]; g_.z[i] += dt * g_.vz[i];
+        const double ax = h * w.fx[i] * im, ay = h * w.fy[i] * im, az = h * w.fz[i] * im;
+        const double bx = h * w.tx[i] * iI, by = h * w.ty[i] * iI, bz = h * w.tz[i] * iI;
+        g_.x[i] += dt * (g_.vx[i] + ax); g_.y[i] += dt * (g_.vy[i] + ay); g_.z[i] += dt * (g_.vz[i] + az);
+        g_.vx[i] += 2 * ax; g_.vy[i] += 2 * ay; g_.vz[i] += 2 * az;
+        g_.wx[i] += 2 * bx; g_.wy[i] += 2 * by; g_.wz[i] += 2 * bz;
         const double ex = g_.x[i] - w.x0[i], ey = g_.y[i] - w.y0[i], ez = g_.z[i] - w.z0[i];
         const double d2 = ex * ex + ey * ey + ez * ez;
         dmax2 = d2 > dmax2 ? d2 : dmax2;
@@ -562,16 +570,21 @@ void World::step(long nsteps) {
     }
     time_ += dt;
     ++steps_;
+    w.fx.swap(w.fx_old); w.fy.swap(w.fy_old); w.fz.swap(w.fz_old);
+    w.tx.swap(w.tx_old); w.ty.swap(w.ty_old); w.tz.swap(w.tz_old);
     if (std::sqrt(dmax2) + intr_disp > 0.5 * skin) rebuild();
     compute_forces();
     check_state();
+    // v = v_half + (dt/2) a_new = v_pred + (dt/2) (a_new - a_old).
     w.for_threads([&](int t) {
       const std::size_t i0 = n * t / T, i1 = n * (t + 1) / T;
       for (std::size_t i = i0; i < i1; ++i) {
-        const double im = 1.0 / g_.m[i];
+        const double im = h / g_.m[i];
         const double iI = 2.5 * im / (g_.r[i] * g_.r[i]);
-        g_.vx[i] += h * w.fx[i] * im; g_.vy[i] += h * w.fy[i] * im; g_.vz[i] += h * w.fz[i] * im;
-        g_.wx[i] += h * w.tx[i] * iI; g_.wy[i] += h * w.ty[i] * iI; g_.wz[i] += h * w.tz[i] * iI;
+        g_.vx[i] += (w.fx[i] - w.fx_old[i]) * im; g_.vy[i] += (w.fy[i] - w.fy_old[i]) * im;
+        g_.vz[i] += (w.fz[i] - w.fz_old[i]) * im;
+        g_.wx[i] += (w.tx[i] - w.tx_old[i]) * iI; g_.wy[i] += (w.ty[i] - w.ty_old[i]) * iI;
+        g_.wz[i] += (w.tz[i] - w.tz_old[i]) * iI;
       }
     });
   }

@@ -6,8 +6,11 @@
 /// periodic axis, moved kinematically at constant velocity in the xz plane. A plate run is
 /// then plane strain: forces per unit length are exact for a plate of any length l (times l).
 ///
-/// Integration: velocity Verlet (half kick, drift, forces at the new positions and half-step
-/// velocities, half kick), as LAMMPS does for granular pairs; rotation of every grain.
+/// Integration: velocity Verlet (half kick, drift, forces at the new positions, half kick);
+/// the velocity-dependent forces (damping, friction) see the velocity predicted at the full
+/// step, v_half + (dt/2) a_old, which keeps them second order in dt (with the half-step
+/// velocity, as LAMMPS uses, the contact time is first order: 1e-3 off at dt = t_c / 40).
+/// Every grain rotates (solid spheres, I = 2/5 m r^2).
 /// Neighbours: a Verlet list with a skin, built from a cell grid and rebuilt when the largest
 /// grain displacement plus the intruder's displacement since the last build exceeds half the
 /// skin; grains are re-ordered by cell at each build for locality. Forces: half list, one

@@ -1,0 +1,38 @@
+#pragma once
+// Small, fast DEM scenes shared by the DEM tests.
+#include <memory>
+
+#include "grft/dem/scene.hpp"
+
+namespace grft::test {
+
+/// Box for a few free grains: long in x, the thinnest periodic y allowed.
+inline dem::Box small_box() { return {0.1, 0.012}; }
+
+/// A World holding the given grains with the paper's law (or `law`), no intruder.
+inline dem::World world_of(dem::Grains g, dem::ContactLaw law = {}, dem::Numerics num = {}, dem::Box box = small_box()) {
+  return dem::World(box, dem::GrainSpec{}, law, num, std::move(g));
+}
+
+/// A small settled bed (about 600 grains: 12 x 3.6 x 12 PD), prepared once per test binary.
+struct SmallBed {
+  dem::BedReport report;
+  std::unique_ptr<dem::World> world;
+};
+inline const SmallBed& small_bed() {
+  static const SmallBed bed = [] {
+    dem::BedConfig c;
+    c.lx = 12 * dem::kPD;
+    c.ly = 3.6 * dem::kPD;
+    c.depth = 12 * dem::kPD;
+    c.seed = 7;
+    c.settle_speed = 0.01;
+    c.settle_min_time = 0.03;
+    SmallBed b;
+    b.world = std::make_unique<dem::World>(dem::prepare_bed(c, b.report));
+    return b;
+  }();
+  return bed;
+}
+
+}  // namespace grft::test

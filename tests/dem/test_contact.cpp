@@ -1,0 +1,102 @@
+// The contact law and binary collisions: the DEM's step against an independent integration.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "dem_fixtures.hpp"
+#include "grft/dem/contact.hpp"
+
+using namespace grft::dem;
+
+namespace {
+const GrainSpec kSpec;
+const double kMs = kSpec.mass(kSpec.d_small), kMl = kSpec.mass(kSpec.d_large);
+struct Pair { const char* name; double m_eff; double r1, r2; bool wall; };
+const Pair kPairs[] = {{"small-small", kMs / 2, 1.5e-3, 1.5e-3, false},
+                       {"small-large", kMs * kMl / (kMs + kMl), 1.5e-3, 1.7e-3, false},
+                       {"large-large", kMl / 2, 1.7e-3, 1.7e-3, false},
+                       {"small-wall", kMs, 1.5e-3, 0, true},
+                       {"large-wall", kMl, 1.7e-3, 0, true}};
+
+// Head-on collision of real grains in a World (no gravity): restitution from the velocities.
+double world_restitution(const Pair& p, double v) {
+  Grains g;
+  if (p.wall) {
+    g.add(0.05, 0.006, p.r1 + 1e-9, p.r1, kSpec.mass(2 * p.r1));
+    g.vz[0] = -v;
+  } else {
+    g.add(0.05, 0.006, 0.02, p.r1, kSpec.mass(2 * p.r1));
+    g.add(0.05, 0.006, 0.02 + p.r1 + p.r2 + 1e-9, p.r2, kSpec.mass(2 * p.r2));
+    // Equal and opposite momenta: approach speed v.
+    const double m1 = g.m[0], m2 = g.m[1];
+    g.vz[0] = v * m2 / (m1 + m2);
+    g.vz[1] = -v * m1 / (m1 + m2);
+  }
+  Numerics num;
+  num.max_overlap = 0.02;  // a 1 m/s small-small impact reaches 1.01% of d_small
+  World w = grft::test::world_of(std::move(g), {}, num);
+  w.set_gravity(0.0);
+  const long n = std::lround(20 * hertz_collision(2e6, p.m_eff, v).duration / w.dt());
+  w.step(n);
+  const auto& s = w.grains();
+  if (p.wall) return s.vz[0] / v;
+  // The grains may have been re-ordered by the neighbour build: use ids.
+  const int a = s.id[0] == 0 ? 0 : 1, b = 1 - a;
+  return (s.vz[b] - s.vz[a]) / v;
+}
+}  // namespace
+
+TEST_CASE("dem contact: normal force is Hertz plus damping, never attractive", "[dem]") {
+  const ContactLaw law;
+  CHECK(normal_force(law, 0.0, 1.0) == 0.0);
+  CHECK(normal_force(law, -1e-6, 1.0) == 0.0);
+  const double d = 4e-6;
+  CHECK(normal_force(law, d, 0.0) == Approx(2e6 * std::pow(d, 1.5)).epsilon(1e-14));
+  CHECK(normal_force(law, d, 0.1) == Approx(2e6 * std::pow(d, 1.5) + 15 * 0.1 * std::sqrt(d)).epsilon(1e-14));
+  // Separating fast: the damping term would pull; clamped at 0.
+  CHECK(normal_force(law, d, -10.0) == 0.0);
+  CHECK_THROWS_WITH(ContactLaw{-1.0}.validate(), Catch::Contains("k"));
+  ContactLaw z;
+  z.slip_speed = 0;
+  CHECK_THROWS_WITH(z.validate(), Catch::Contains("slip_speed"));
+}
+
+TEST_CASE("dem contact: undamped Hertz closed form against the ODE", "[dem]") {
+  ContactLaw law;
+  law.gn = 0;
+  for (double v : {0.1, 0.4, 1.0}) {
+    const HertzCollision h = hertz_collision(law.k, kMs / 2, v);
+    const CollisionResult o = collide_ode(law, kMs / 2, v);
+    // ODE tolerances 1e-12; bisection to 60 halvings: agreement to 1e-8 relative.
+    CHECK(o.duration == Approx(h.duration).epsilon(1e-8));
+    CHECK(o.max_overlap == Approx(h.max_overlap).epsilon(1e-4));  // sampled on 2000 output steps
+    CHECK(o.restitution == Approx(1.0).epsilon(1e-8));
+  }
+}
+
+TEST_CASE("dem contact: binary collisions in the DEM match the ODE to 1e-3", "[dem]") {
+  const ContactLaw law;
+  // The DEM's time step: Hertz time of the lightest pair at 0.5 m/s over 40.
+  const double dt = hertz_collision(law.k, kMs / 2, 0.5).duration / 40.0;
+  for (const auto& p : kPairs)
+    for (double v : {0.1, 0.4, 1.0}) {
+      INFO(p.name << " at " << v << " m/s");
+      const CollisionResult ode = collide_ode(law, p.m_eff, v);
+      const CollisionResult dem = collide_verlet(law, p.m_eff, v, dt);
+      CHECK(std::abs(dem.restitution - ode.restitution) <= 1e-3 * ode.restitution);
+      CHECK(std::abs(dem.duration - ode.duration) <= 1e-3 * ode.duration);
+      // The World (pair loop, wall forces, re-ordering) gives the restitution of the
+      // one-degree-of-freedom integration of the same law: the grains touch at another phase
+      // of the first step (they start 1 nm apart), which moves e by O(dt^2): 1e-4.
+      CHECK(world_restitution(p, v) == Approx(dem.restitution).epsilon(1e-4));
+    }
+}
+
+TEST_CASE("dem contact: restitution at 0.4 m/s beside the paper's 0.92 +- 0.05", "[dem]") {
+  // The independent integration of the paper's law: about 0.83 (small-small) to 0.885
+  // (large grain on a wall). The paper's claim that G_n matches e = 0.92 +- 0.05 holds only
+  // at the edge of its error bar; grft keeps the paper's constants (docs/dem.md).
+  const ContactLaw law;
+  CHECK(collide_ode(law, kMs / 2, 0.4).restitution == Approx(0.831).margin(2e-3));
+  CHECK(collide_ode(law, kMl, 0.4).restitution == Approx(0.885).margin(2e-3));
+}

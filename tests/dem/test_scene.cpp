@@ -1,0 +1,177 @@
+// Bed preparation, drags, statistics, checkpoints, the sweep and the wedge fit on small scenes.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+
+#include "dem_fixtures.hpp"
+#include "grft/dem/checkpoint.hpp"
+#include "grft/dem/stats.hpp"
+#include "grft/dem/sweep.hpp"
+#include "grft/dem/wedge_fit.hpp"
+#include "grft/io.hpp"
+#include "grft/section.hpp"
+#include "grft/wedge_model.hpp"
+
+using namespace grft::dem;
+using grft::test::small_bed;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+std::string tmp(const std::string& name) { return std::string(GRFT_TEST_TMP) + "/" + name; }
+}  // namespace
+
+TEST_CASE("dem stats: MSER finds the end of a transient; block errors; drift", "[dem]") {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> N(0.0, 1.0);
+  std::vector<double> x(2000);
+  for (std::size_t i = 0; i < x.size(); ++i) x[i] = 10.0 + 20.0 * std::exp(-double(i) / 40.0) + N(rng);
+  const std::size_t d = mser_truncation(x);
+  // The transient is below the noise after 40 ln 20 = 120 samples; MSER cuts near there.
+  CHECK(d >= 60);
+  CHECK(d <= 400);
+  // i.i.d. noise: the block standard error is sigma / sqrt(n) within the scatter of a
+  // 10-block estimate (chi distribution with 9 degrees of freedom: +-50% covers > 95%).
+  std::vector<double> iid(10000);
+  for (double& v : iid) v = 3.0 + N(rng);
+  const BlockMean b = block_mean(iid);
+  CHECK(b.mean == Approx(3.0).margin(4.0 / 100.0));
+  CHECK(b.stderr_ == Approx(1.0 / 100.0).epsilon(0.5));
+  std::vector<double> ramp(101);
+  for (std::size_t i = 0; i < ramp.size(); ++i) ramp[i] = 100.0 + 0.1 * double(i);
+  CHECK(relative_drift(ramp) == Approx(10.0 / 105.0).epsilon(1e-12));  // +10 over a mean of 105
+  CHECK_THROWS_AS(mser_truncation(std::vector<double>(10, 1.0)), grft::InputError);
+}
+
+TEST_CASE("dem bed: a small bed reaches the target fraction and settles", "[dem]") {
+  const auto& b = small_bed();
+  INFO("grains " << b.report.grains << ", bulk fraction " << b.report.bulk_fraction);
+  // The paper: 0.62 +- 0.01. A small bed (12 PD) has wall layers that loosen it; measured 0.62.
+  CHECK(b.report.bulk_fraction == Approx(0.62).margin(0.015));
+  CHECK(b.report.rms_speed < 0.01);
+  // Surface: the grain volume spread at the bulk fraction over the box gives nearly the same
+  // height (the half-fraction crossing differs by the surface roughness, < 1 PD).
+  double vol = 0;
+  const auto& g = b.world->grains();
+  for (std::size_t i = 0; i < g.size(); ++i) vol += 4.0 / 3.0 * kPi * std::pow(g.r[i], 3);
+  const double h_equiv = vol / (b.report.bulk_fraction * b.world->box().lx * b.world->box().ly);
+  CHECK(std::abs(b.report.surface_z - h_equiv) < kPD);
+  // The bed's largest overlap is within the paper's 0.2% of a diameter... at rest under 12 PD
+  // of grains the contact forces are small.
+  CHECK(b.world->max_overlap_ratio() < 0.002);
+}
+
+TEST_CASE("dem drag: a plate dragged through a small bed feels drag against the motion", "[dem]") {
+  const auto& b = small_bed();
+  DragConfig c;
+  c.depth = 5 * kPD;
+  c.travel = 1.5 * kPD;
+  c.start_gap = 1.5 * kPD;
+  c.length = 31.3 * kPD;
+  c.flow_field = true;
+  const double alpha = kPi / 2;
+  const auto plate = grft::CrossSection::plate(3 * kPD, 0.1 * kPD, alpha);
+  const DragResult r = drag(*b.world, b.report.surface_z, plate, {std::sin(alpha), -std::cos(alpha)}, c);
+  CHECK(r.fx.mean < 0);
+  CHECK(r.lead_x.mean < 0);
+  // A vertical plate's leading side carries the drag; the trailing side nearly nothing.
+  double trail = 0;
+  for (std::size_t s = r.steady_from; s < r.trail_fx.size(); ++s) trail += r.trail_fx[s];
+  trail /= double(r.trail_fx.size() - r.steady_from);
+  CHECK(std::abs(trail) < 0.2 * std::abs(r.lead_x.mean));
+  const PlateStress ps = plate_stress(r, alpha, 3 * kPD, c.length);
+  CHECK(ps.sigma > 0);
+  CHECK(ps.sigma == Approx(-r.lead_x.mean / (3 * kPD * c.length)).epsilon(1e-9));  // n = +x at 90 deg
+  // Grains ahead move forward and up: an up-flow region exists.
+  CHECK(r.flow.area > 0);
+  CHECK(r.flow.psi > 0);
+  CHECK(r.flow.psi < kPi / 2);
+  // Refusals: the intruder must fit in the bed.
+  DragConfig deep = c;
+  deep.depth = 20 * kPD;
+  CHECK_THROWS_WITH(drag(*b.world, b.report.surface_z, plate, {1, 0}, deep), Catch::Contains("floor"));
+}
+
+TEST_CASE("dem checkpoint: exact round trip; corrupted files are refused", "[dem]") {
+  const auto& b = small_bed();
+  const std::string p = tmp("bed.grftdem");
+  write_checkpoint(p, *b.world, {b.report.surface_z, b.report.bulk_fraction, 7});
+  BedInfo info;
+  const World w = read_checkpoint(p, info, 1);
+  CHECK(info.surface_z == b.report.surface_z);
+  CHECK(info.seed == 7);
+  CHECK(w.grains().x == b.world->grains().x);
+  CHECK(w.grains().wz == b.world->grains().wz);
+  CHECK(w.grains().id == b.world->grains().id);
+  CHECK(w.time() == b.world->time());
+  const std::string good = grft::read_file(p);
+  auto write = [&](const std::string& bytes) {
+    std::ofstream(p, std::ios::binary) << bytes;
+  };
+  std::string flipped = good;
+  flipped[good.size() / 2] ^= 0x40;
+  write(flipped);
+  CHECK_THROWS_WITH(read_checkpoint(p, info), Catch::Contains("checksum"));
+  write(good.substr(0, good.size() - 100));
+  CHECK_THROWS_WITH(read_checkpoint(p, info), Catch::Contains("truncated"));
+  write("GRFTDEM9" + good.substr(8));
+  CHECK_THROWS_WITH(read_checkpoint(p, info), Catch::Contains("version"));
+  write("not a checkpoint at all");
+  CHECK_THROWS_WITH(read_checkpoint(p, info), Catch::Contains("magic"));
+  write("");
+  CHECK_THROWS_AS(read_checkpoint(p, info), grft::InputError);
+  std::remove(p.c_str());
+  CHECK_THROWS_AS(read_checkpoint(p, info), grft::InputError);
+}
+
+TEST_CASE("dem sweep: a tiny sweep writes a valid table, resumes, and refuses other parameters", "[dem]") {
+  const auto& b = small_bed();
+  const std::string bed = tmp("sweep_bed.grftdem"), out = tmp("sweep.csv");
+  write_checkpoint(bed, *b.world, {b.report.surface_z, b.report.bulk_fraction, 7});
+  std::remove(out.c_str());
+  std::system(("rm -rf '" + out + ".parts'").c_str());
+  SweepConfig c;
+  c.bed.lx = b.world->box().lx;
+  c.bed.ly = b.world->box().ly;
+  c.bed_file = bed;
+  c.drag.depth = 5 * kPD;
+  c.drag.travel = 1.0 * kPD;
+  c.drag.start_gap = 1.5 * kPD;
+  c.drag.flow_field = false;
+  c.plate_width = 3 * kPD;
+  c.alpha_deg = {0, 90, 180};
+  const auto rows = plate_sweep(c, out, {});
+  REQUIRE(rows.size() == 3);
+  const grft::PlateTable t = grft::PlateTable::read_csv(out);
+  CHECK(t.metadata().get("source") == "dem");
+  CHECK(t.has_errors());
+  CHECK(t.rows()[1].sigma_Pa == Approx(rows[1].stress.sigma));
+  CHECK(t.rows()[1].sigma_Pa > 0);
+  // Resume: every angle is kept (no DEM run: the rows are read back exactly).
+  int kept = 0;
+  const auto again = plate_sweep(c, out, [&](double, const std::string& s) { kept += s.find("kept") != std::string::npos; });
+  CHECK(kept == 3);
+  CHECK(again[1].stress.sigma == rows[1].stress.sigma);
+  // Other parameters into the same work directory are refused.
+  SweepConfig other = c;
+  other.drag.speed = 0.2;
+  CHECK_THROWS_WITH(plate_sweep(other, out, {}), Catch::Contains("other parameters"));
+}
+
+TEST_CASE("dem wedge fit: recovers c and alpha_vp from data made by the wedge model", "[dem]") {
+  grft::WedgeParameters p = grft::WedgeParameters::ding2011();
+  p.c_N = 4.2;
+  p.alpha_vp = 100.0 * kPi / 180;
+  const grft::WedgeModel m(p);
+  grft::PlateTable t = m.to_table(10.0);
+  std::vector<FlowRow> flow;
+  for (double a = 10; a < 180; a += 10) flow.push_back({a, m.weight(a * kPi / 180), 44.0});
+  const WedgeFit f = fit_wedge(t, flow);
+  // Exact data: the least-squares optimum is the generating point, up to the solver's
+  // tolerances and the finite-difference Jacobian (1e-6 relative).
+  CHECK(f.c_N == Approx(4.2).epsilon(1e-6));
+  CHECK(f.alpha_vp * 180 / kPi == Approx(100.0).epsilon(1e-6));
+  CHECK(f.sigma_rms < 1e-6 * 4000);
+}

@@ -1,0 +1,236 @@
+// The DEM world: conservation laws, static load, friction, neighbour search, periodic seam,
+// and the checks that stop a run.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "dem_fixtures.hpp"
+#include "grft/dem/world.hpp"
+#include "grft/section.hpp"
+
+using namespace grft::dem;
+using grft::test::world_of;
+
+namespace {
+const GrainSpec kSpec;
+
+// Random non-overlapping grains in the middle of the small box.
+Grains random_gas(int n, unsigned seed, double speed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> U(0, 1);
+  Grains g;
+  const Box b = grft::test::small_box();
+  while (static_cast<int>(g.size()) < n) {
+    const double r = U(rng) < 0.5 ? 1.5e-3 : 1.7e-3;
+    const double x = 0.03 + 0.04 * U(rng), y = b.ly * U(rng), z = 0.01 + 0.02 * U(rng);
+    bool ok = true;
+    for (std::size_t j = 0; j < g.size() && ok; ++j) {
+      double dy = g.y[j] - y;
+      dy -= b.ly * std::round(dy / b.ly);
+      const double d = std::hypot(g.x[j] - x, dy, g.z[j] - z);
+      ok = d > g.r[j] + r + 1e-5;
+    }
+    if (!ok) continue;
+    g.add(x, y, z, r, kSpec.mass(2 * r));
+    const std::size_t i = g.size() - 1;
+    g.vx[i] = speed * (2 * U(rng) - 1);
+    g.vy[i] = speed * (2 * U(rng) - 1);
+    g.vz[i] = speed * (2 * U(rng) - 1);
+    g.wx[i] = 50 * (2 * U(rng) - 1);
+  }
+  return g;
+}
+
+// A gas of grains at up to ~1 m/s relative speed (and falling 2 cm) overlaps up to ~2%.
+Numerics loose() {
+  Numerics n;
+  n.max_overlap = 0.04;
+  return n;
+}
+
+std::vector<std::pair<int, int>> brute_force_contacts(const World& w) {
+  const Grains& g = w.grains();
+  const double ly = w.box().ly;
+  std::vector<std::pair<int, int>> out;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    for (std::size_t j = i + 1; j < g.size(); ++j) {
+      double dy = g.y[j] - g.y[i];
+      dy -= ly * std::round(dy / ly);
+      const double d = std::hypot(g.x[j] - g.x[i], dy, g.z[j] - g.z[i]);
+      if (d < g.r[i] + g.r[j]) out.emplace_back(std::min(g.id[i], g.id[j]), std::max(g.id[i], g.id[j]));
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+}  // namespace
+
+TEST_CASE("dem world: energy is conserved without damping and friction", "[dem]") {
+  ContactLaw law;
+  law.gn = 0;
+  law.mu_pp = law.mu_pi = 0;
+  World w = world_of(random_gas(60, 3, 0.3), law, loose());
+  const double e0 = w.kinetic_energy() + w.potential_energy();
+  w.step(20000);  // about 0.07 s: hundreds of collisions with grains, walls and the floor
+  const double e1 = w.kinetic_energy() + w.potential_energy();
+  // Velocity Verlet is symplectic for the conservative Hertz law: the energy error is
+  // O(dt^2) and bounded; measured 1e-5 relative at dt = t_c / 40.
+  CHECK(std::abs(e1 - e0) <= 1e-4 * e0);
+}
+
+TEST_CASE("dem world: momentum is conserved by the pair forces (friction and rotation on)", "[dem]") {
+  World w = world_of(random_gas(60, 4, 0.3), {}, loose());
+  w.set_gravity(0.0);
+  const Eigen::Vector3d p0 = w.momentum();
+  // Long enough for many grain-grain contacts, short enough that no grain reaches a wall.
+  w.step(3000);
+  const Eigen::Vector3d p1 = w.momentum();
+  const double scale = 60 * kSpec.mass(3.4e-3) * 0.3;
+  CHECK((p1 - p0).norm() <= 1e-12 * scale);
+  CHECK(w.kinetic_energy() > 0);
+}
+
+TEST_CASE("dem world: a grain resting on the floor has the static Hertz overlap", "[dem]") {
+  Grains g;
+  g.add(0.05, 0.006, 1.5e-3, 1.5e-3, kSpec.mass(3e-3));
+  World w = world_of(std::move(g));
+  w.step(40000);  // damped oscillation decays in a few milliseconds
+  const double m = kSpec.mass(3e-3);
+  const double expect = std::pow(m * 9.81 / 2e6, 2.0 / 3.0);  // k delta^{3/2} = m g
+  CHECK(1.5e-3 - w.grains().z[0] == Approx(expect).epsilon(1e-6));
+}
+
+TEST_CASE("dem world: a sphere sliding on a plate decelerates at mu g, then rolls at 5/7 v0", "[dem]") {
+  // A wide horizontal plate (the kinematic intruder, at rest); the grain slides along +x.
+  auto plate = std::make_unique<Intruder>(grft::CrossSection::plate(0.08, 1e-3, 0.0));
+  plate->position = {0.05, 0.01};
+  const double r = 1.7e-3, v0 = 0.2;
+  Grains g;
+  const double m = kSpec.mass(2 * r);
+  const double rest = std::pow(m * 9.81 / 2e6, 2.0 / 3.0);
+  g.add(0.02, 0.006, 0.01 + 0.5e-3 + r - rest, r, m);
+  g.vx[0] = v0;
+  World w = world_of(std::move(g));
+  w.set_intruder(std::move(plate));
+  const double mu = w.law().mu_pi, t_slide = 2.0 * v0 / (7.0 * mu * 9.81);
+  w.step(std::lround(0.5 * t_slide / w.dt()));
+  const double t1 = w.time(), v1 = w.grains().vx[0];
+  CHECK((v0 - v1) / t1 == Approx(mu * 9.81).epsilon(0.01));  // 1%: the normal load oscillates briefly
+  w.step(std::lround(1.0 * t_slide / w.dt()));
+  // Rolling without slip: v = 5/7 v0 and w = v / r.
+  CHECK(w.grains().vx[0] == Approx(5.0 / 7.0 * v0).epsilon(0.01));
+  CHECK(w.grains().wy[0] * r == Approx(w.grains().vx[0]).epsilon(0.01));
+}
+
+TEST_CASE("dem world: the Verlet list finds every contact a brute-force search finds", "[dem]") {
+  for (unsigned seed : {1u, 2u, 3u}) {
+    World w = world_of(random_gas(80, seed, 0.5), {}, loose());
+    w.set_gravity(0.0);
+    for (int k = 0; k < 10; ++k) {
+      w.step(300);  // between rebuilds the list is stale; it must still hold every contact
+      CHECK(w.neighbour_pairs_by_id() == brute_force_contacts(w));
+    }
+    CHECK(w.rebuilds() > 1);
+  }
+}
+
+TEST_CASE("dem world: grains interact across the periodic seam and wrap", "[dem]") {
+  const Box b = grft::test::small_box();
+  Grains g;
+  // Exactly on the seam (y = 0) and just across it (y = ly - 2.99 mm): 10 um overlap.
+  g.add(0.05, 0.0, 0.02, 1.5e-3, kSpec.mass(3e-3));
+  g.add(0.05, b.ly - 2.99e-3, 0.02, 1.5e-3, kSpec.mass(3e-3));
+  World w = world_of(std::move(g));
+  w.set_gravity(0.0);
+  CHECK(w.neighbour_pairs_by_id().size() == 1);
+  w.step(2000);
+  const auto& s = w.grains();
+  const int a = s.id[0] == 0 ? 0 : 1, c = 1 - a;
+  // Pushed apart along y through the seam: grain 0 moves +y, grain 1 moves -y.
+  CHECK(s.vy[a] > 0);
+  CHECK(s.vy[c] < 0);
+  CHECK(s.vy[a] == Approx(-s.vy[c]).epsilon(1e-12));
+  w.step(20000);
+  w.grains_mut();
+  w.step(1);  // a rebuild wraps y into [0, ly)
+  for (std::size_t i = 0; i < 2; ++i) {
+    CHECK(w.grains().y[i] >= -0.5 * w.numerics().skin * kSpec.d_small);
+    CHECK(w.grains().y[i] < b.ly + 0.5 * w.numerics().skin * kSpec.d_small);
+  }
+}
+
+TEST_CASE("dem world: zero slip speed gives zero friction, never NaN", "[dem]") {
+  // Two grains pressed together with identical velocities: the slip is exactly zero.
+  Grains g;
+  g.add(0.05, 0.006, 0.02, 1.5e-3, kSpec.mass(3e-3));
+  g.add(0.05 + 2.99e-3, 0.006, 0.02, 1.5e-3, kSpec.mass(3e-3));
+  World w = world_of(std::move(g));
+  w.set_gravity(0.0);
+  w.step(1);
+  for (std::size_t i = 0; i < 2; ++i) {
+    CHECK(w.grains().vy[i] == 0.0);
+    CHECK(w.grains().vz[i] == 0.0);
+    CHECK(w.grains().wy[i] == 0.0);
+    CHECK(std::isfinite(w.grains().vx[i]));
+  }
+}
+
+TEST_CASE("dem world: a run stops with an error naming the failed check", "[dem]") {
+  SECTION("overlap bound") {
+    Grains g;
+    g.add(0.05, 0.006, 0.002, 1.5e-3, kSpec.mass(3e-3));
+    g.vz[0] = -8.0;  // far above the impact speed the time step was chosen for
+    World w = world_of(std::move(g));
+    CHECK_THROWS_AS(w.step(2000), SimulationError);
+    Grains g2;
+    g2.add(0.05, 0.006, 0.002, 1.5e-3, kSpec.mass(3e-3));
+    g2.vz[0] = -8.0;
+    World w2 = world_of(std::move(g2));
+    CHECK_THROWS_WITH(w2.step(2000), Catch::Contains("largest overlap") && Catch::Contains("max_overlap"));
+  }
+  SECTION("non-finite state") {
+    Grains g;
+    g.add(0.05, 0.006, 0.02, 1.5e-3, kSpec.mass(3e-3));
+    World w = world_of(g);
+    w.step(1);
+    w.grains_mut().vx[0] = std::nan("");
+    CHECK_THROWS_WITH(w.step(1), Catch::Contains("not finite"));
+    g.vz[0] = std::nan("");
+    CHECK_THROWS_AS(world_of(g), grft::InputError);
+  }
+  SECTION("impossible parameters") {
+    Grains g;
+    g.add(0.05, 0.006, 0.02, 1.5e-3, kSpec.mass(3e-3));
+    Numerics n;
+    n.dt_safety = 1;
+    CHECK_THROWS_WITH(world_of(g, {}, n), Catch::Contains("dt_safety"));
+    CHECK_THROWS_WITH(world_of(g, {}, {}, Box{0.1, 0.005}), Catch::Contains("too thin"));
+    Grains big;
+    big.add(0.05, 0.006, 0.02, 5e-3, kSpec.mass(1e-2));
+    CHECK_THROWS_WITH(world_of(big), Catch::Contains("diameter outside"));
+  }
+}
+
+TEST_CASE("dem intruder: distances and normals of the outline", "[dem]") {
+  const Intruder cyl(grft::CrossSection::cylinder(0.02));
+  Eigen::Vector2d n;
+  CHECK(cyl.distance({0.03, 0.0}, n) == Approx(0.02).epsilon(1e-14));
+  CHECK(n.x() == Approx(1.0));
+  CHECK(cyl.distance({0.0, -0.011}, n) == Approx(0.001).epsilon(1e-12));
+  CHECK(n.y() == Approx(-1.0));
+  CHECK(cyl.contains({0.005, 0.005}));
+  CHECK_FALSE(cyl.contains({0.009, 0.009}));
+  // Half cylinder (curved side up): below the flat face the normal is -z; at the corner it
+  // points from the corner.
+  const Intruder half(grft::CrossSection::half_cylinder(0.02, true));
+  const double zflat = half.lo().y();
+  CHECK(half.distance({0.0, zflat - 0.001}, n) == Approx(0.001).epsilon(1e-12));
+  CHECK(n.y() == Approx(-1.0));
+  CHECK(half.distance({0.011, zflat - 0.001}, n) == Approx(std::hypot(0.001, 0.001)).epsilon(1e-12));
+  // Non-convex sections are refused.
+  const auto l_shape = grft::CrossSection::polygon({{0, 0}, {2, 0}, {2, 1}, {1, 1}, {1, 2}, {0, 2}});
+  CHECK_THROWS_WITH(Intruder(l_shape), Catch::Contains("convex"));
+  CHECK_THROWS_WITH(Intruder(grft::CrossSection::ellipse(0.02, 0.01)), Catch::Contains("circular"));
+}
