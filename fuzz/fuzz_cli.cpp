@@ -1,6 +1,7 @@
 // Fuzz target: the grft command's option parsing and commands, as a user would type them. The
 // input is split into arguments at newlines (at most 24, each at most 80 bytes). Inputs with a
 // '/' are skipped, so every file the command reads or writes stays in a scratch directory.
+// DEM simulation commands are skipped unless they ask for --help (see below).
 // Every outcome must be a normal return (0, 1 or 2); a crash, abort or sanitizer report is a bug.
 #include <unistd.h>
 
@@ -34,6 +35,16 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (cur.size() > 80 || args.size() > 24) return 0;
   }
   args.push_back(cur);
+  // `grft dem bed|plate-sweep|intruder` run DEM simulations for minutes: out of a fuzzer's
+  // time budget. Their option parsing is reached through --help and the fast dem commands.
+  if (args.size() > 2 && args[1] == "dem") {
+    bool help = false, slow = false;
+    for (const auto& a : args) {
+      help = help || a == "--help" || a == "-h";
+      slow = slow || a == "bed" || a == "plate-sweep" || a == "intruder";
+    }
+    if (slow && !help) return 0;
+  }
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -36,7 +36,7 @@ struct DemState {
   bool quiet = false, json = false;
   std::string shape = "cylinder";
   double size = 0.0254;
-  std::string table, flow;
+  std::string table, flow, vtk;
   double collide_speed = 0.4;
 } S;
 
@@ -163,7 +163,8 @@ int run_intruder() {
   BedInfo info;
   World bed = load_or_prepare(info);
   const CrossSection sec = rod_section();
-  const DragConfig dc = drag_config();
+  DragConfig dc = drag_config();
+  dc.snapshot_vtk = S.vtk;
   const DragResult r = drag(bed, info.surface_z, sec, Eigen::Vector2d::Zero(), dc, printer());
   nlohmann::json j;
   j["shape"] = S.shape;
@@ -260,6 +261,7 @@ void add_dem_commands(CLI::App& app) {
   S.intruder->add_option("--size", S.size, "diameter or side (m)")->capture_default_str();
   S.intruder->add_option("--table", S.table, "also integrate this plate table over the rod (RFT) for comparison");
   S.intruder->add_flag("--json", S.json, "print JSON");
+  S.intruder->add_option("--vtk", S.vtk, "write the grains at the end of the drag (legacy VTK, ParaView)");
   S.collide = S.dem->add_subcommand("collide", "Restitution and contact time of head-on collisions (DEM step and ODE)");
   S.collide->add_option("--speed", S.collide_speed, "impact speed (m/s)")->capture_default_str();
   S.collide->add_option("--k", S.k, "Hertz stiffness k")->capture_default_str();

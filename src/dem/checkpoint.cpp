@@ -52,7 +52,10 @@ void write_checkpoint(const std::string& path, const World& w, const BedInfo& in
 }
 
 World read_checkpoint(const std::string& path, BedInfo& info, int threads) {
-  const std::string s = read_file(path);
+  return parse_checkpoint(read_file(path), path, info, threads);
+}
+
+World parse_checkpoint(const std::string& s, const std::string& path, BedInfo& info, int threads) {
   auto fail = [&](const std::string& why) { throw InputError(path + ": not a valid grft DEM checkpoint: " + why); };
   if (s.size() < 16 || std::memcmp(s.data(), kMagic, 7) != 0) fail("missing the GRFTDEM magic bytes");
   if (s[7] != kMagic[7]) fail(std::string("version '") + s[7] + "' is not supported (expected 1)");

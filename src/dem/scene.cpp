@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iomanip>
+#include <ostream>
 #include <cmath>
 #include <random>
 #include <sstream>
 
+#include "grft/io.hpp"
 #include "grft/section.hpp"
 
 namespace grft::dem {
@@ -20,7 +23,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 double rms_speed(const Grains& g) {
   double s = 0.0;
   for (std::size_t i = 0; i < g.size(); ++i) s += g.vx[i] * g.vx[i] + g.vy[i] * g.vy[i] + g.vz[i] * g.vz[i];
-  return g.size() ? std::sqrt(s / g.size()) : 0.0;
+  return g.size() ? std::sqrt(s / static_cast<double>(g.size())) : 0.0;
 }
 
 // Volume of a sphere of radius r below the plane at signed height s from its centre.
@@ -131,7 +134,7 @@ World prepare_bed(const BedConfig& cfg, BedReport& rep, const Progress& progress
   std::uniform_real_distribution<double> U(0.0, 1.0);
   Grains g;
   g.resize(n);
-  const auto n_small = static_cast<std::size_t>(std::llround(cfg.grains.fraction_small * n));
+  const auto n_small = static_cast<std::size_t>(std::llround(cfg.grains.fraction_small * static_cast<double>(n)));
   for (std::size_t i = 0; i < n; ++i) {
     const double d = i < n_small ? cfg.grains.d_small : cfg.grains.d_large;
     const double r = 0.5 * d;
@@ -200,7 +203,7 @@ std::vector<double> fraction_profile(const World& w, double dz, double zmax) {
     const long k0 = std::max(0L, static_cast<long>(std::floor((g.z[i] - r) / dz)));
     const long k1 = std::min(static_cast<long>(ns) - 1, static_cast<long>(std::floor((g.z[i] + r) / dz)));
     for (long k = k0; k <= k1; ++k) {
-      const double a = k * dz - g.z[i], b = (k + 1) * dz - g.z[i];
+      const double a = static_cast<double>(k) * dz - g.z[i], b = static_cast<double>(k + 1) * dz - g.z[i];
       vol[k] += cap_below(r, b) - cap_below(r, a);
     }
   }
@@ -225,14 +228,14 @@ double free_surface(const World& w, double& bulk) {
   double s = 0.0;
   int c = 0;
   for (std::size_t k = 0; k < prof.size(); ++k) {
-    const double zc = (k + 0.5) * dz;
+    const double zc = (static_cast<double>(k) + 0.5) * dz;
     if (zc >= lo && zc <= hi) { s += prof[k]; ++c; }
   }
   require(c > 0, "free_surface: the bed is too shallow (< 6 PD) to measure a bulk fraction");
   bulk = s / c;
   for (std::size_t k = prof.size(); k-- > 1;) {
     if (prof[k - 1] >= 0.5 * bulk && prof[k] < 0.5 * bulk) {
-      const double z0 = (k - 0.5) * dz, z1 = (k + 0.5) * dz;
+      const double z0 = (static_cast<double>(k) - 0.5) * dz, z1 = (static_cast<double>(k) + 0.5) * dz;
       return z0 + (prof[k - 1] - 0.5 * bulk) / (prof[k - 1] - prof[k]) * (z1 - z0);
     }
   }
@@ -252,6 +255,29 @@ void DragConfig::validate() const {
   require(flow_snapshots >= 1 && flow_snapshots <= 100, "drag flow_snapshots must be in [1, 100]");
   require_non_negative(flow_spacing, "drag flow_spacing");
   require_positive(effective_density, "drag effective_density");
+}
+
+void write_grains_vtk(const std::string& path, const World& w) {
+  const Grains& g = w.grains();
+  write_file_atomic(path, [&](std::ostream& o) {
+    o << std::setprecision(9);
+    o << "# vtk DataFile Version 3.0\ngrft DEM grains at t = " << w.time() << " s\nASCII\nDATASET POLYDATA\n";
+    if (w.intruder())
+      o << "FIELD FieldData 1\nintruder_xz 2 1 double\n" << w.intruder()->position.x() << ' '
+        << w.intruder()->position.y() << '\n';
+    o << "POINTS " << g.size() << " double\n";
+    for (std::size_t i = 0; i < g.size(); ++i) o << g.x[i] << ' ' << g.y[i] << ' ' << g.z[i] << '\n';
+    o << "VERTICES " << g.size() << ' ' << 2 * g.size() << '\n';
+    for (std::size_t i = 0; i < g.size(); ++i) o << "1 " << i << '\n';
+    o << "POINT_DATA " << g.size() << "\nSCALARS radius double 1\nLOOKUP_TABLE default\n";
+    for (std::size_t i = 0; i < g.size(); ++i) o << g.r[i] << '\n';
+    o << "SCALARS id int 1\nLOOKUP_TABLE default\n";
+    for (std::size_t i = 0; i < g.size(); ++i) o << g.id[i] << '\n';
+    o << "VECTORS velocity double\n";
+    for (std::size_t i = 0; i < g.size(); ++i) o << g.vx[i] << ' ' << g.vy[i] << ' ' << g.vz[i] << '\n';
+    o << "VECTORS angular_velocity double\n";
+    for (std::size_t i = 0; i < g.size(); ++i) o << g.wx[i] << ' ' << g.wy[i] << ' ' << g.wz[i] << '\n';
+  });
 }
 
 World copy_world(const World& w) {
@@ -307,7 +333,7 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
   res.grains = w.grains().size();
   const double scale = cfg.length / ly;
   const long per_sample = std::max(1L, std::lround(cfg.sample_travel / cfg.speed / w.dt()));
-  const auto nsamples = static_cast<std::size_t>(std::floor(cfg.travel / (per_sample * w.dt() * cfg.speed)));
+  const auto nsamples = static_cast<std::size_t>(std::floor(cfg.travel / (static_cast<double>(per_sample) * w.dt() * cfg.speed)));
   // Flow field grid: from one width behind to three widths ahead of the intruder, up to the surface.
   FlowField& f = res.flow;
   if (cfg.flow_field) {
@@ -342,20 +368,20 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
         ++snaps;
       }
     }
-    lead *= scale / per_sample;
-    trail *= scale / per_sample;
+    lead *= scale / static_cast<double>(per_sample);
+    trail *= scale / static_cast<double>(per_sample);
     res.travel.push_back(w.intruder()->position.x() - x_start);
     res.lead_fx.push_back(lead.x());
     res.lead_fz.push_back(lead.y());
     res.trail_fx.push_back(trail.x());
     res.trail_fz.push_back(trail.y());
     if (progress && (s % 20 == 0 || s + 1 == nsamples)) {
-      const double el = seconds_since(t0), frac = double(s + 1) / nsamples;
+      const double el = seconds_since(t0), frac = double(s + 1) / double(nsamples);
       std::ostringstream m;
       m.precision(3);
       m << res.intruder << ": travel " << res.travel.back() / kPD << "/" << cfg.travel / kPD << " PD, t = " << w.time()
         << " s, F = (" << lead.x() + trail.x() << ", " << lead.y() + trail.y() << ") N, "
-        << double(done) * w.grains().size() / el << " particle-steps/s, ETA " << el * (1 - frac) / frac << " s";
+        << double(done) * double(w.grains().size()) / el << " particle-steps/s, ETA " << el * (1 - frac) / frac << " s";
       progress(frac, m.str());
     }
   }
@@ -391,8 +417,9 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
     f.weight = cfg.effective_density * w.gravity() * cfg.length * f.area;
     f.psi = cells ? psi_sum / cells : std::nan("");
   }
+  if (!cfg.snapshot_vtk.empty()) write_grains_vtk(cfg.snapshot_vtk, w);
   res.wall_seconds = seconds_since(t0);
-  res.particle_steps_per_second = double(done) * res.grains / res.wall_seconds;
+  res.particle_steps_per_second = double(done) * double(res.grains) / res.wall_seconds;
   return res;
 }
 

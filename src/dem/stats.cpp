@@ -53,9 +53,10 @@ BlockMean block_mean(const std::vector<double>& x, std::size_t from, std::size_t
     sum += m;
     sum2 += m * m;
   }
-  const double mean = sum / blocks;
-  const double var = std::max(0.0, (sum2 - blocks * mean * mean) / (blocks - 1.0));
-  return {mean, std::sqrt(var / blocks), blocks, len * blocks};
+  const double nb = static_cast<double>(blocks);
+  const double mean = sum / nb;
+  const double var = std::max(0.0, (sum2 - nb * mean * mean) / (nb - 1.0));
+  return {mean, std::sqrt(var / nb), blocks, len * blocks};
 }
 
 double relative_drift(const std::vector<double>& x, std::size_t from) {

@@ -106,10 +106,25 @@ void SweepConfig::validate() const {
 }
 
 PlateTable sweep_table(const SweepConfig& cfg, const std::vector<SweepRow>& rows, const BedReport& bed) {
+  // A plate table holds sigma >= 0. A DEM mean below zero within two standard errors (an
+  // edge-on plate at 0 or 180 degrees) is set to 0 and listed in the metadata; one further
+  // below is a failed measurement and stops the run.
   std::vector<PlateRow> pr;
-  for (const auto& r : rows)
-    pr.push_back({r.alpha_deg, std::max(0.0, r.stress.sigma), r.stress.tau, r.stress.sigma_err, r.stress.tau_err});
+  std::string clamped;
+  for (const auto& r : rows) {
+    double sg = r.stress.sigma;
+    if (sg < 0.0) {
+      if (sg + 2.0 * r.stress.sigma_err < 0.0)
+        throw SimulationError("sweep: sigma at alpha = " + fmt(r.alpha_deg) + " deg is " + fmt(sg) + " +- " +
+                              fmt(r.stress.sigma_err) + " Pa, negative beyond two standard errors; the leading side "
+                              "is pulled, which a plate table cannot hold: check the plate's orientation and travel");
+      clamped += (clamped.empty() ? "" : " ") + fmt(r.alpha_deg) + ":" + fmt(sg);
+      sg = 0.0;
+    }
+    pr.push_back({r.alpha_deg, sg, r.stress.tau, r.stress.sigma_err, r.stress.tau_err});
+  }
   TableMetadata m;
+  if (!clamped.empty()) m.set("sigma_set_to_zero_alpha_deg_was_Pa", clamped);
   m.set("source", "dem");
   m.set("depth_m", fmt(cfg.drag.depth));
   m.set("medium", "bidisperse glass spheres (grft reduced DEM, Ding, Gravish & Goldman PRL 2011 contact law)");
@@ -166,14 +181,14 @@ std::vector<SweepRow> plate_sweep(const SweepConfig& cfg, const std::string& out
     const std::string pp = part_path(dir, a);
     if (exists(pp)) {
       rows.push_back(parse_part(pp));
-      if (progress) progress(double(k + 1) / cfg.alpha_deg.size(), "alpha " + fmt(a) + " deg: kept from " + pp);
+      if (progress) progress(double(k + 1) / double(cfg.alpha_deg.size()), "alpha " + fmt(a) + " deg: kept from " + pp);
       continue;
     }
     const double alpha = a * kPi / 180.0;
     const CrossSection plate = CrossSection::plate(cfg.plate_width, cfg.plate_thickness, alpha);
     const Eigen::Vector2d n(std::sin(alpha), -std::cos(alpha));
     const DragResult r = drag(bed, info.surface_z, plate, n, cfg.drag, [&](double f, const std::string& s) {
-      if (progress) progress((k + f) / cfg.alpha_deg.size(), "alpha " + fmt(a) + " deg: " + s);
+      if (progress) progress((double(k) + f) / double(cfg.alpha_deg.size()), "alpha " + fmt(a) + " deg: " + s);
     });
     SweepRow row{};
     row.alpha_deg = a;

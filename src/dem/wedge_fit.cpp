@@ -101,8 +101,8 @@ WedgeFit fit_wedge(const PlateTable& dem, const std::vector<FlowRow>& flow, doub
     }
   for (const auto& w : flow) sw += w.weight_N * w.weight_N;
   require(d.alpha.size() >= 2 && ss > 0 && sw > 0, "wedge fit: need non-zero sigma and W data");
-  d.s_sigma = std::sqrt(ss / d.alpha.size());
-  d.s_w = std::sqrt(sw / flow.size());
+  d.s_sigma = std::sqrt(ss / double(d.alpha.size()));
+  d.s_w = std::sqrt(sw / double(flow.size()));
   const std::size_t n = d.alpha.size() + flow.size(), p = 2;
   gsl_multifit_nlinear_fdf fdf;
   fdf.f = residuals;
@@ -144,8 +144,8 @@ WedgeFit fit_wedge(const PlateTable& dem, const std::vector<FlowRow>& flow, doub
   double rs = 0, rw = 0;
   for (std::size_t i = 0; i < d.alpha.size(); ++i) rs += std::pow(gsl_vector_get(f, i) * d.s_sigma, 2);
   for (std::size_t i = 0; i < flow.size(); ++i) rw += std::pow(gsl_vector_get(f, d.alpha.size() + i) * d.s_w, 2);
-  out.sigma_rms = std::sqrt(rs / d.alpha.size());
-  out.weight_rms = std::sqrt(rw / flow.size());
+  out.sigma_rms = std::sqrt(rs / double(d.alpha.size()));
+  out.weight_rms = std::sqrt(rw / double(flow.size()));
   out.iterations = static_cast<int>(gsl_multifit_nlinear_niter(w));
   gsl_matrix_free(cov);
   gsl_multifit_nlinear_free(w);

@@ -341,10 +341,10 @@ void World::rebuild() {
   w.ranges.assign(T + 1, static_cast<std::int32_t>(n));
   w.ranges[0] = 0;
   {
-    const double total = static_cast<double>(w.nb_j.size()) + 2.0 * n;
+    const double total = static_cast<double>(w.nb_j.size()) + 2.0 * static_cast<double>(n);
     int t = 1;
     for (std::size_t i = 0; i < n && t < T; ++i) {
-      const double done = static_cast<double>(w.nb_start[i]) + 2.0 * i;
+      const double done = static_cast<double>(w.nb_start[i]) + 2.0 * static_cast<double>(i);
       if (done >= total * t / T) w.ranges[t++] = static_cast<std::int32_t>(i);
     }
   }

@@ -235,3 +235,34 @@ TEST_CASE("the --tolerance option picks a resolution whose estimate meets the ta
   CHECK(run("force --shape cylinder --diameter 0.02 --depth 0.04 --tolerance -1").status == 2);
   CHECK(run("force --shape cylinder --diameter 0.02 --depth 0.04 --tolerance 1e-3 --reference").status == 2);
 }
+
+TEST_CASE("dem collide prints the DEM's and the ODE's restitution side by side", "[cli][dem]") {
+  const Run r = run("dem collide --speed 0.4");
+  REQUIRE(r.status == 0);
+  CHECK_THAT(r.out, Contains("small-small") && Contains("large-wall") && Contains("0.92"));
+  // The values are the library's (tests/dem/test_contact.cpp checks them against GSL).
+  CHECK_THAT(r.out, Contains("0.831"));
+}
+
+TEST_CASE("dem commands refuse impossible parameters before running anything", "[cli][dem]") {
+  const std::string out = std::string(GRFT_TEST_TMP) + "/never_written.grftdem";
+  std::remove(out.c_str());
+  Run r = run("dem bed --fraction 0.9 -o " + out);
+  CHECK(r.status == 2);
+  CHECK_THAT(r.out, Contains("target_fraction"));
+  r = run("dem bed --ly 2 -o " + out);
+  CHECK(r.status != 0);
+  CHECK_THAT(r.out, Contains("too thin"));
+  r = run("dem bed --dt-safety 2 -o " + out);
+  CHECK(r.status == 2);
+  CHECK_THAT(r.out, Contains("dt_safety"));
+  r = run("dem plate-sweep --alpha-step 7 -o " + out + ".csv --quiet");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.out, Contains("--alpha-step"));
+  r = run("dem intruder --shape ellipse --bed " + out);
+  CHECK(r.status != 0);
+  r = run("dem wedge-fit --table " + out + ".missing.csv");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.out, Contains("missing.csv"));
+  CHECK_FALSE(std::ifstream(out).good());
+}

@@ -26,6 +26,9 @@ struct BedInfo {
 /// Writes atomically (temporary file renamed when complete).
 void write_checkpoint(const std::string& path, const World& w, const BedInfo& info);
 
+/// Parses checkpoint bytes; `name` (a path) is used in messages.
+World parse_checkpoint(const std::string& bytes, const std::string& name, BedInfo& info, int threads = 1);
+
 /// Reads a checkpoint; `threads` is the run's thread count (not stored).
 World read_checkpoint(const std::string& path, BedInfo& info, int threads = 1);
 

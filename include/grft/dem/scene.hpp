@@ -79,6 +79,7 @@ struct DragConfig {
   int flow_snapshots = 4;            ///< paper: four instants ...
   double flow_spacing = 0.3 * kPD;   ///< ... 0.3 PD of travel apart
   double effective_density = 1530;   ///< rho_e of W = rho_e g l A (kg/m^3)
+  std::string snapshot_vtk;          ///< if set: the grains at the end, as legacy VTK (ParaView)
   void validate() const;
 };
 
@@ -122,6 +123,10 @@ struct PlateStress {
   double sigma, sigma_err, tau, tau_err;
 };
 PlateStress plate_stress(const DragResult& r, double alpha, double width, double length);
+
+/// Writes the grains as a legacy-VTK point cloud (POLYDATA: radius, velocity, angular
+/// velocity, id), atomically; the intruder, if any, as field data (its x, z position).
+void write_grains_vtk(const std::string& path, const World& w);
 
 /// A copy of a world (same grains, box, law, numerics; no intruder).
 World copy_world(const World& w);
