@@ -356,12 +356,13 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
   const double x_start = in.position.x();
   long done = 0;
   for (std::size_t s = 0; s < nsamples; ++s) {
-    Eigen::Vector2d lead(0, 0), trail(0, 0);
+    Eigen::Vector2d lead(0, 0), trail(0, 0), edge(0, 0);
     for (long k = 0; k < per_sample; ++k) {
       w.step(1);
       ++done;
       lead += w.load().lead;
       trail += w.load().trail;
+      edge += w.load().edge;
       max_ov = std::max(max_ov, w.max_overlap_ratio());
       if (cfg.flow_field && snaps < cfg.flow_snapshots && done >= first_snap && (done - first_snap) % spacing == 0) {
         accumulate_flow(w, *w.intruder(), f);
@@ -370,17 +371,20 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
     }
     lead *= scale / static_cast<double>(per_sample);
     trail *= scale / static_cast<double>(per_sample);
+    edge *= scale / static_cast<double>(per_sample);
     res.travel.push_back(w.intruder()->position.x() - x_start);
     res.lead_fx.push_back(lead.x());
     res.lead_fz.push_back(lead.y());
     res.trail_fx.push_back(trail.x());
     res.trail_fz.push_back(trail.y());
+    res.edge_fx.push_back(edge.x());
+    res.edge_fz.push_back(edge.y());
     if (progress && (s % 20 == 0 || s + 1 == nsamples)) {
       const double el = seconds_since(t0), frac = double(s + 1) / double(nsamples);
       std::ostringstream m;
       m.precision(3);
       m << res.intruder << ": travel " << res.travel.back() / kPD << "/" << cfg.travel / kPD << " PD, t = " << w.time()
-        << " s, F = (" << lead.x() + trail.x() << ", " << lead.y() + trail.y() << ") N, "
+        << " s, F = (" << lead.x() + trail.x() + edge.x() << ", " << lead.y() + trail.y() + edge.y() << ") N, "
         << double(done) * double(w.grains().size()) / el << " particle-steps/s, ETA " << el * (1 - frac) / frac << " s";
       progress(frac, m.str());
     }
@@ -389,8 +393,8 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
   res.max_overlap = max_ov;
   std::vector<double> fx(nsamples), fz(nsamples);
   for (std::size_t s = 0; s < nsamples; ++s) {
-    fx[s] = res.lead_fx[s] + res.trail_fx[s];
-    fz[s] = res.lead_fz[s] + res.trail_fz[s];
+    fx[s] = res.lead_fx[s] + res.trail_fx[s] + res.edge_fx[s];
+    fz[s] = res.lead_fz[s] + res.trail_fz[s] + res.edge_fz[s];
   }
   res.steady_from = mser_truncation(fx, 5);
   res.fx = block_mean(fx, res.steady_from);

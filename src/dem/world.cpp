@@ -495,8 +495,12 @@ void World::compute_forces() {
       // On the intruder: minus that, applied at the closest surface point q = p - d n.
       const Eigen::Vector2d f(-Fx, -Fz);
       const Eigen::Vector2d q = p - d * n2;
-      const bool lead = in.leading_normal.squaredNorm() == 0.0 || p.dot(in.leading_normal) > 0.0;
-      (lead ? load_.lead : load_.trail) += f;
+      if (in.leading_normal.squaredNorm() == 0.0) {
+        load_.lead += f;
+      } else {
+        const double cn = n2.dot(in.leading_normal);
+        (cn > 1.0 - 1e-9 ? load_.lead : cn < -1.0 + 1e-9 ? load_.trail : load_.edge) += f;
+      }
       load_.torque_y += q.y() * f.x() - q.x() * f.y();
       ++load_.contacts;
     }

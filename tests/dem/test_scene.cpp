@@ -88,6 +88,18 @@ TEST_CASE("dem drag: a plate dragged through a small bed feels drag against the 
   CHECK(r.flow.area > 0);
   CHECK(r.flow.psi > 0);
   CHECK(r.flow.psi < kPi / 2);
+  // Edge-on (alpha = 0) the leading face is the bottom face, sliding backwards over the
+  // grains: tau < 0. Every face contact has the face's normal, so Coulomb bounds the face's
+  // stress exactly: |tau| <= mu_pi sigma. Contacts on the thin front end (the edge-on drag,
+  // normal along -x, i.e. along -t) are not the face's: counted there, tau / sigma was -0.55.
+  const auto flat = grft::CrossSection::plate(3 * kPD, 0.1 * kPD, 0.0);
+  DragConfig c0 = c;
+  c0.flow_field = false;
+  const DragResult r0 = drag(*b.world, b.report.surface_z, flat, {0.0, -1.0}, c0);
+  const PlateStress p0 = plate_stress(r0, 0.0, 3 * kPD, c.length);
+  CHECK(p0.sigma > 0);
+  CHECK(p0.tau < 0);
+  CHECK(p0.tau / p0.sigma >= -0.27 * (1 + 1e-6));
   // Refusals: the intruder must fit in the bed.
   DragConfig deep = c;
   deep.depth = 20 * kPD;

@@ -98,10 +98,10 @@ struct FlowField {
 struct DragResult {
   std::string intruder;
   std::vector<double> travel;                   ///< m, per sample
-  std::vector<double> lead_fx, lead_fz, trail_fx, trail_fz;  ///< N per length l, per sample
+  std::vector<double> lead_fx, lead_fz, trail_fx, trail_fz, edge_fx, edge_fz;  ///< N per length l, per sample
   std::size_t steady_from = 0;                  ///< first steady sample (MSER on the drag)
   BlockMean fx, fz;                             ///< total force per length l, steady window
-  BlockMean lead_x, lead_z;                     ///< leading side only
+  BlockMean lead_x, lead_z;                     ///< leading face only
   double drift = 0;                             ///< relative drift of the drag over the window
   FlowField flow;
   std::size_t grains = 0, removed = 0;

@@ -90,8 +90,11 @@ class Intruder {
 
   Eigen::Vector2d position{0.0, 0.0};   ///< world (x, z) of the body origin (m)
   Eigen::Vector2d velocity{0.0, 0.0};   ///< prescribed (m/s)
-  /// Contacts whose grain centre c satisfies (c - position) . leading_normal > 0 are counted
-  /// as the leading side (plates: the face normal (sin a, -cos a)); zero vector: all leading.
+  /// Plates: the leading face's outward normal (sin a, -cos a). A contact is on the leading
+  /// face if its normal (closest outline point to grain centre) is this normal (to 1e-9: the
+  /// closest point is inside the flat face), on the trailing face if it is the opposite, and
+  /// on an edge otherwise (the plate's thin ends, which a plate table does not count). Zero
+  /// vector (rods): every contact counts as leading.
   Eigen::Vector2d leading_normal{0.0, 0.0};
 
  private:
@@ -108,8 +111,9 @@ class Intruder {
 /// Force and torque on the intruder from grains in one step (N, N m about its origin, per
 /// the slab's period ly: the whole intruder in the box).
 struct IntruderLoad {
-  Eigen::Vector2d lead{0.0, 0.0};    ///< (F_x, F_z) from contacts on the leading side
-  Eigen::Vector2d trail{0.0, 0.0};   ///< (F_x, F_z) from the rest
+  Eigen::Vector2d lead{0.0, 0.0};    ///< (F_x, F_z) from contacts on the leading face
+  Eigen::Vector2d trail{0.0, 0.0};   ///< (F_x, F_z) from contacts on the trailing face
+  Eigen::Vector2d edge{0.0, 0.0};    ///< (F_x, F_z) from contacts on the plate's ends
   double torque_y = 0.0;
   int contacts = 0;
 };
