@@ -38,6 +38,7 @@ struct DemState {
   double size = 0.0254;
   std::string table, flow, vtk;
   double collide_speed = 0.4;
+  double alpha = 90;
 } S;
 
 BedConfig bed_config() {
@@ -113,7 +114,11 @@ void print_bed(const BedReport& r, const World& w) {
 }
 
 World load_or_prepare(BedInfo& info) {
-  if (!S.bed_file.empty()) return read_checkpoint(S.bed_file, info, S.threads);
+  if (!S.bed_file.empty()) {
+    World w = read_checkpoint(S.bed_file, info, S.threads);
+    require_bed_matches(w, bed_config(), S.bed_file);
+    return w;
+  }
   BedReport rep;
   World w = prepare_bed(bed_config(), rep, printer());
   print_bed(rep, w);
@@ -155,7 +160,7 @@ CrossSection rod_section() {
   if (S.shape == "cylinder") return CrossSection::cylinder(S.size);
   if (S.shape == "square") return CrossSection::square(S.size);
   if (S.shape == "half-cylinder") return CrossSection::half_cylinder(S.size, true);
-  if (S.shape == "plate") return CrossSection::plate(S.size, 0.1 * kPD, kPi / 2);
+  if (S.shape == "plate") return CrossSection::plate(S.size, 0.1 * kPD, S.alpha * kPi / 180);
   throw InputError("--shape must be cylinder, square, half-cylinder or plate");
 }
 
@@ -165,7 +170,11 @@ int run_intruder() {
   const CrossSection sec = rod_section();
   DragConfig dc = drag_config();
   dc.snapshot_vtk = S.vtk;
-  const DragResult r = drag(bed, info.surface_z, sec, Eigen::Vector2d::Zero(), dc, printer());
+  require(S.shape == "plate" || S.alpha == 90.0, "--alpha is for --shape plate");
+  require(std::isfinite(S.alpha) && S.alpha >= 0 && S.alpha <= 180, "--alpha must be in [0, 180] degrees");
+  const double a = S.alpha * kPi / 180;
+  const Eigen::Vector2d lead = S.shape == "plate" ? Eigen::Vector2d(std::sin(a), -std::cos(a)) : Eigen::Vector2d::Zero();
+  const DragResult r = drag(bed, info.surface_z, sec, lead, dc, printer());
   nlohmann::json j;
   j["shape"] = S.shape;
   j["size_m"] = S.size;
@@ -183,6 +192,17 @@ int run_intruder() {
   j["max_overlap"] = r.max_overlap;
   j["particle_steps_per_s"] = r.particle_steps_per_second;
   j["wall_s"] = r.wall_seconds;
+  j["dt_s"] = bed.dt();
+  if (S.shape == "plate") {
+    const PlateStress ps = plate_stress(r, a, S.size, dc.length);
+    j["alpha_deg"] = S.alpha;
+    j["sigma_Pa"] = ps.sigma;
+    j["sigma_err_Pa"] = ps.sigma_err;
+    j["tau_Pa"] = ps.tau;
+    j["tau_err_Pa"] = ps.tau_err;
+    j["W_N"] = r.flow.weight;
+    j["psi_deg"] = r.flow.psi * 180 / kPi;
+  }
   if (!S.table.empty()) {
     // The RFT sum with a plate table, same rod, same depth, same length.
     const PlateTable t = PlateTable::read_csv(S.table);
@@ -202,6 +222,10 @@ int run_intruder() {
               << dc.depth << " m, " << dc.speed << " m/s:\n  DEM  Fx = " << r.fx.mean << " +- " << r.fx.stderr_
               << " N, Fz = " << r.fz.mean << " +- " << r.fz.stderr_ << " N (drift " << r.drift << ", steady from "
               << r.travel[r.steady_from] / kPD << " PD)\n";
+    if (j.contains("sigma_Pa"))
+      std::cout << "  leading face at alpha = " << S.alpha << " deg: sigma = " << j["sigma_Pa"].get<double>() << " +- "
+                << j["sigma_err_Pa"].get<double>() << " Pa, tau = " << j["tau_Pa"].get<double>() << " +- "
+                << j["tau_err_Pa"].get<double>() << " Pa\n";
     if (j.contains("rft_Fx"))
       std::cout << "  RFT  Fx = " << j["rft_Fx"].get<double>() << " N, Fz = " << j["rft_Fz"].get<double>()
                 << " N (table " << S.table << ")\n";
@@ -258,7 +282,8 @@ void add_dem_commands(CLI::App& app) {
   S.intruder = S.dem->add_subcommand("intruder", "Drag one rod (the paper's cylinder, square, half cylinder) and measure Fx, Fz");
   add_scene_options(S.intruder, true);
   S.intruder->add_option("--shape", S.shape, "cylinder | square | half-cylinder | plate (vertical)")->capture_default_str();
-  S.intruder->add_option("--size", S.size, "diameter or side (m)")->capture_default_str();
+  S.intruder->add_option("--size", S.size, "diameter or side (m); plate: width (thickness 0.1 PD)")->capture_default_str();
+  S.intruder->add_option("--alpha", S.alpha, "plate: angle from the motion (deg); sigma, tau of its leading face")->capture_default_str();
   S.intruder->add_option("--table", S.table, "also integrate this plate table over the rod (RFT) for comparison");
   S.intruder->add_flag("--json", S.json, "print JSON");
   S.intruder->add_option("--vtk", S.vtk, "write the grains at the end of the drag (legacy VTK, ParaView)");

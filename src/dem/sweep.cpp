@@ -91,6 +91,29 @@ SweepRow parse_part(const std::string& path) {
 std::string fmt(double x) { return format_double(x); }
 }  // namespace
 
+void require_bed_matches(const World& bed, const BedConfig& c, const std::string& name) {
+  std::string diff;
+  auto cmp = [&](const char* what, double file, double asked) {
+    if (file != asked) diff += std::string(diff.empty() ? "" : "; ") + what + " is " + fmt(file) + " in the bed, " + fmt(asked) + " asked";
+  };
+  cmp("d_small", bed.spec().d_small, c.grains.d_small);
+  cmp("d_large", bed.spec().d_large, c.grains.d_large);
+  cmp("density", bed.spec().density, c.grains.density);
+  cmp("k", bed.law().k, c.law.k);
+  cmp("G_n", bed.law().gn, c.law.gn);
+  cmp("mu_pp", bed.law().mu_pp, c.law.mu_pp);
+  cmp("mu_pi", bed.law().mu_pi, c.law.mu_pi);
+  cmp("slip_speed", bed.law().slip_speed, c.law.slip_speed);
+  cmp("impact_speed", bed.numerics().impact_speed, c.numerics.impact_speed);
+  cmp("dt_safety", bed.numerics().dt_safety, c.numerics.dt_safety);
+  cmp("skin", bed.numerics().skin, c.numerics.skin);
+  cmp("max_overlap", bed.numerics().max_overlap, c.numerics.max_overlap);
+  cmp("lx", bed.box().lx, c.lx);
+  cmp("ly", bed.box().ly, c.ly);
+  require(diff.empty(), name + " was prepared with other parameters than the options ask for: " + diff +
+                            ". Leave those options at the bed's values or prepare a new bed.");
+}
+
 void SweepConfig::validate() const {
   bed.validate();
   drag.validate();
@@ -164,7 +187,9 @@ std::vector<SweepRow> plate_sweep(const SweepConfig& cfg, const std::string& out
   World bed = [&] {
     if (exists(bed_path)) {
       if (progress) progress(0.0, "bed: reading " + bed_path);
-      return read_checkpoint(bed_path, info, cfg.bed.numerics.threads);
+      World w = read_checkpoint(bed_path, info, cfg.bed.numerics.threads);
+      require_bed_matches(w, cfg.bed, bed_path);
+      return w;
     }
     require(cfg.bed_file.empty(), "bed file " + cfg.bed_file + " does not exist");
     World w = prepare_bed(cfg.bed, rep, progress);

@@ -234,3 +234,27 @@ TEST_CASE("dem intruder: distances and normals of the outline", "[dem]") {
   CHECK_THROWS_WITH(Intruder(l_shape), Catch::Contains("convex"));
   CHECK_THROWS_WITH(Intruder(grft::CrossSection::ellipse(0.02, 0.01)), Catch::Contains("circular"));
 }
+
+TEST_CASE("dem world: grains exactly on cell boundaries and on the seam find their contacts", "[dem]") {
+  // The grid of the neighbour build: cell >= d_large + skin, nx = floor(lx / cell), boundaries
+  // at lx k / nx. Grains sit exactly on those boundaries (and on y = 0 and y = ly), each with
+  // a partner 2.99 mm away (10 um overlap) in the next cell or across the seam.
+  const Box b = grft::test::small_box();
+  const double cell = kSpec.d_large + 0.1 * kSpec.d_small;
+  const int nx = static_cast<int>(b.lx / cell);
+  Grains g;
+  for (int k = 1; k + 1 < nx; k += 3) {
+    const double xb = b.lx * k / nx;
+    g.add(xb, 0.006, 0.02, 1.5e-3, kSpec.mass(3e-3));
+    g.add(xb + 2.99e-3, 0.006, 0.02, 1.5e-3, kSpec.mass(3e-3));
+  }
+  g.add(0.05, b.ly, 0.04, 1.5e-3, kSpec.mass(3e-3));          // exactly on the far seam
+  g.add(0.05, 2.99e-3, 0.04, 1.5e-3, kSpec.mass(3e-3));       // its partner through y = 0
+  g.add(0.08, 0.0, 0.04, 1.5e-3, kSpec.mass(3e-3));           // exactly on the near seam
+  g.add(0.08, b.ly - 2.99e-3, 0.04, 1.5e-3, kSpec.mass(3e-3));
+  World w = world_of(std::move(g));
+  w.set_gravity(0.0);
+  const auto found = w.neighbour_pairs_by_id();
+  CHECK(found == brute_force_contacts(w));
+  CHECK(found.size() == w.grains().size() / 2);
+}

@@ -1,5 +1,10 @@
-// Built against an installed grft through find_package: the lift order of the paper's rods.
+// Built against an installed grft through find_package: the lift order of the paper's rods
+// (grft::core) and a grain-grain collision's restitution from the DEM (grft::dem) against
+// its independent ODE integration.
+#include <grft/dem/contact.hpp>
 #include <grft/grft.hpp>
+
+#include <cmath>
 
 int main() {
   using namespace grft;
@@ -8,5 +13,9 @@ int main() {
   const double c = integrate(m, CrossSection::cylinder(0.0254).discretise(128), at).Fz;
   const double s = integrate(m, CrossSection::square(0.0254).discretise(128), at).Fz;
   const double h = integrate(m, CrossSection::half_cylinder(0.0254).discretise(128), at).Fz;
-  return (c > s && s > 0 && 0 > h) ? 0 : 1;
+  const dem::ContactLaw law;
+  const double m_eff = 1.746e-5, dt = dem::hertz_collision(law.k, m_eff, 0.5).duration / 40;
+  const double e_dem = dem::collide_verlet(law, m_eff, 0.4, dt).restitution;
+  const double e_ode = dem::collide_ode(law, m_eff, 0.4).restitution;
+  return (c > s && s > 0 && 0 > h && std::abs(e_dem - e_ode) < 1e-3 * e_ode) ? 0 : 1;
 }

@@ -34,6 +34,11 @@ struct SweepRow {
   std::size_t grains, removed, window;
 };
 
+/// Throws InputError naming every difference between a bed read from `name` and the
+/// configuration that asked for it (grains, contact law, numerics other than threads, box),
+/// so that options given beside a bed file are never silently ignored.
+void require_bed_matches(const World& bed, const BedConfig& cfg, const std::string& name);
+
 /// Runs (or resumes) the sweep and writes `out` (the PlateTable CSV) and `<out>.flow.csv`
 /// (alpha_deg, W_N, psi_deg, area_m2, drift, steady_from_m, max_overlap, grains). Returns the rows.
 std::vector<SweepRow> plate_sweep(const SweepConfig& cfg, const std::string& out, const Progress& progress = {});
