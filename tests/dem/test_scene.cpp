@@ -71,11 +71,18 @@ TEST_CASE("dem drag: a plate dragged through a small bed feels drag against the 
   c.start_gap = 1.5 * kPD;
   c.length = 31.3 * kPD;
   c.flow_field = true;
+  c.snapshot_vtk = tmp("drag_grains.vtk");
+  std::remove(c.snapshot_vtk.c_str());
   const double alpha = kPi / 2;
   const auto plate = grft::CrossSection::plate(3 * kPD, 0.1 * kPD, alpha);
   const DragResult r = drag(*b.world, b.report.surface_z, plate, {std::sin(alpha), -std::cos(alpha)}, c);
   CHECK(r.fx.mean < 0);
   CHECK(r.lead_x.mean < 0);
+  // The snapshot: a legacy-VTK point cloud with one point per grain left after insertion.
+  const std::string vtk = grft::read_file(c.snapshot_vtk);
+  CHECK(vtk.rfind("# vtk DataFile Version 3.0", 0) == 0);
+  CHECK(vtk.find("POINTS " + std::to_string(r.grains) + " double") != std::string::npos);
+  CHECK(vtk.find("VECTORS angular_velocity double") != std::string::npos);
   // A vertical plate's leading side carries the drag; the trailing side nearly nothing.
   double trail = 0;
   for (std::size_t s = r.steady_from; s < r.trail_fx.size(); ++s) trail += r.trail_fx[s];
