@@ -39,6 +39,7 @@ struct DemState {
   std::string table, flow, vtk;
   double collide_speed = 0.4;
   double alpha = 90;
+  int surface_bins = 18;
 } S;
 
 BedConfig bed_config() {
@@ -170,6 +171,7 @@ int run_intruder() {
   const CrossSection sec = rod_section();
   DragConfig dc = drag_config();
   dc.snapshot_vtk = S.vtk;
+  dc.surface_bins = S.surface_bins;
   require(S.shape == "plate" || S.alpha == 90.0, "--alpha is for --shape plate");
   require(std::isfinite(S.alpha) && S.alpha >= 0 && S.alpha <= 180, "--alpha must be in [0, 180] degrees");
   const double a = S.alpha * kPi / 180;
@@ -193,6 +195,17 @@ int run_intruder() {
   j["particle_steps_per_s"] = r.particle_steps_per_second;
   j["wall_s"] = r.wall_seconds;
   j["dt_s"] = bed.dt();
+  if (!r.surface.alpha_deg.empty()) {
+    nlohmann::json sj;
+    sj["alpha_deg"] = r.surface.alpha_deg;
+    sj["sigma_Pa"] = r.surface.sigma;
+    sj["sigma_err_Pa"] = r.surface.sigma_err;
+    sj["tau_Pa"] = r.surface.tau;
+    sj["tau_err_Pa"] = r.surface.tau_err;
+    sj["area_m2"] = r.surface.area;
+    sj["note"] = "local stress on the leading surface per bin of alpha, corrected to depth_m by depth/z";
+    j["surface"] = sj;
+  }
   if (S.shape == "plate") {
     const PlateStress ps = plate_stress(r, a, S.size, dc.length);
     j["alpha_deg"] = S.alpha;
@@ -286,6 +299,8 @@ void add_dem_commands(CLI::App& app) {
   S.intruder->add_option("--alpha", S.alpha, "plate: angle from the motion (deg); sigma, tau of its leading face")->capture_default_str();
   S.intruder->add_option("--table", S.table, "also integrate this plate table over the rod (RFT) for comparison");
   S.intruder->add_flag("--json", S.json, "print JSON");
+  S.intruder->add_option("--surface-bins", S.surface_bins, "bins of alpha for the local surface stress (0: off)")
+      ->capture_default_str();
   S.intruder->add_option("--vtk", S.vtk, "write the grains at the end of the drag (legacy VTK, ParaView)");
   S.collide = S.dem->add_subcommand("collide", "Restitution and contact time of head-on collisions (DEM step and ODE)");
   S.collide->add_option("--speed", S.collide_speed, "impact speed (m/s)")->capture_default_str();

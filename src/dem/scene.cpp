@@ -255,6 +255,7 @@ void DragConfig::validate() const {
   require(flow_snapshots >= 1 && flow_snapshots <= 100, "drag flow_snapshots must be in [1, 100]");
   require_non_negative(flow_spacing, "drag flow_spacing");
   require_positive(effective_density, "drag effective_density");
+  require(surface_bins >= 0 && surface_bins <= 360, "drag surface_bins must be in [0, 360]");
 }
 
 void write_grains_vtk(const std::string& path, const World& w) {
@@ -353,6 +354,30 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
   const long first_snap = total_steps - spacing * (cfg.flow_snapshots - 1) - 1;
   int snaps = 0;
   double max_ov = 0.0;
+  // Local surface stress: the leading surface's area per alpha bin, from a fine outline.
+  const int nb = cfg.surface_bins;
+  std::vector<double> bin_area(static_cast<std::size_t>(std::max(nb, 0)), 0.0);
+  std::vector<std::vector<double>> bin_sigma(bin_area.size()), bin_tau(bin_area.size());
+  std::vector<double> acc_s(bin_area.size()), acc_t(bin_area.size());
+  auto bin_of = [&](const Eigen::Vector2d& n) {
+    // n = (sin a, -cos a) on the leading side: a = atan2(n_x, -n_z) in [0, pi] when n_x >= 0.
+    if (n.x() < 0.0) return -1;
+    const double a = std::atan2(n.x(), -n.y());
+    return std::clamp(static_cast<int>(a / kPi * nb), 0, nb - 1);
+  };
+  if (nb > 0) {
+    // 4608 = 36 * 128 segments per turn: every 10-degree (and 5-, 20-degree) bin of an arc gets
+    // a whole number of segments.
+    const auto& v = section.discretise(4608).vertices;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const Eigen::Vector2d e = v[(i + 1) % v.size()] - v[i];
+      const double len = e.norm();
+      if (len == 0.0) continue;
+      const int b = bin_of(Eigen::Vector2d(e.y(), -e.x()) / len);  // outward normal of a CCW outline
+      if (b >= 0) bin_area[b] += len * ly;
+    }
+    w.record_contacts(true);
+  }
   const double x_start = in.position.x();
   long done = 0;
   for (std::size_t s = 0; s < nsamples; ++s) {
@@ -364,6 +389,18 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
       trail += w.load().trail;
       edge += w.load().edge;
       max_ov = std::max(max_ov, w.max_overlap_ratio());
+      if (nb > 0) {
+        const double zc = w.intruder()->position.y();
+        for (const auto& c : w.contacts()) {
+          const int b = bin_of(c.normal);
+          const double depth = surface_z - (zc + c.point.y());
+          if (b < 0 || depth <= 0.0) continue;
+          const double corr = cfg.depth / depth;
+          const Eigen::Vector2d t(-c.normal.y(), c.normal.x());  // (cos a, sin a)
+          acc_s[b] += -c.force.dot(c.normal) * corr;
+          acc_t[b] += c.force.dot(t) * corr;
+        }
+      }
       if (cfg.flow_field && snaps < cfg.flow_snapshots && done >= first_snap && (done - first_snap) % spacing == 0) {
         accumulate_flow(w, *w.intruder(), f);
         ++snaps;
@@ -379,6 +416,12 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
     res.trail_fz.push_back(trail.y());
     res.edge_fx.push_back(edge.x());
     res.edge_fz.push_back(edge.y());
+    for (int b = 0; b < nb; ++b) {
+      const double a = bin_area[b] * static_cast<double>(per_sample);
+      bin_sigma[b].push_back(a > 0 ? acc_s[b] / a : 0.0);
+      bin_tau[b].push_back(a > 0 ? acc_t[b] / a : 0.0);
+      acc_s[b] = acc_t[b] = 0.0;
+    }
     if (progress && (s % 20 == 0 || s + 1 == nsamples)) {
       const double el = seconds_since(t0), frac = double(s + 1) / double(nsamples);
       std::ostringstream m;
@@ -402,6 +445,18 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
   res.lead_x = block_mean(res.lead_fx, res.steady_from);
   res.lead_z = block_mean(res.lead_fz, res.steady_from);
   res.drift = relative_drift(fx, res.steady_from);
+  for (int b = 0; b < nb; ++b) {
+    SurfaceStress& ss = res.surface;
+    ss.alpha_deg.push_back((b + 0.5) * 180.0 / nb);
+    ss.area.push_back(bin_area[b]);
+    if (bin_area[b] > 0.0) {
+      const BlockMean ms = block_mean(bin_sigma[b], res.steady_from), mt = block_mean(bin_tau[b], res.steady_from);
+      ss.sigma.push_back(ms.mean); ss.sigma_err.push_back(ms.stderr_);
+      ss.tau.push_back(mt.mean); ss.tau_err.push_back(mt.stderr_);
+    } else {
+      for (auto* v : {&ss.sigma, &ss.sigma_err, &ss.tau, &ss.tau_err}) v->push_back(std::nan(""));
+    }
+  }
   if (cfg.flow_field && snaps > 0) {
     double psi_sum = 0.0;
     int cells = 0;

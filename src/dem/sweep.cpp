@@ -165,7 +165,7 @@ PlateTable sweep_table(const SweepConfig& cfg, const std::vector<SweepRow>& rows
   std::ostringstream w;
   for (const auto& r : rows) w << (w.tellp() > 0 ? " " : "") << fmt(r.alpha_deg) << ":" << fmt(r.steady_travel);
   m.set("steady_from_m_by_alpha", w.str());
-  m.set("code", std::string("grft ") + GRFT_VERSION);
+  m.set("code", std::string("grft ") + GRFT_VERSION + " (commit " + GRFT_GIT_COMMIT + " at configure time)");
   return PlateTable(pr, m);
 }
 
@@ -197,6 +197,13 @@ std::vector<SweepRow> plate_sweep(const SweepConfig& cfg, const std::string& out
     write_checkpoint(bed_path, w, info);
     return w;
   }();
+  if (progress) {
+    std::ostringstream s;
+    s << "bed: " << bed.grains().size() << " grains, bulk fraction " << info.bulk_fraction << ", surface z = "
+      << info.surface_z << " m; time step " << bed.dt() << " s = Hertz collision time " << bed.collision_time()
+      << " s (lightest pair at " << bed.numerics().impact_speed << " m/s) / " << bed.numerics().dt_safety;
+    progress(0.0, s.str());
+  }
   rep.grains = bed.grains().size();
   rep.surface_z = info.surface_z;
   rep.bulk_fraction = info.bulk_fraction;

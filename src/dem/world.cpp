@@ -464,6 +464,7 @@ void World::compute_forces() {
 
   // The intruder (serial: a few hundred candidates).
   load_ = IntruderLoad{};
+  contacts_.clear();
   if (intruder_) {
     const Intruder& in = *intruder_;
     const double mui = law_.mu_pi;
@@ -503,6 +504,7 @@ void World::compute_forces() {
       }
       load_.torque_y += q.y() * f.x() - q.x() * f.y();
       ++load_.contacts;
+      if (record_) contacts_.push_back({q, n2, f});
     }
   }
   max_overlap_ = dmax / spec_.d_small;

@@ -113,6 +113,36 @@ TEST_CASE("dem drag: a plate dragged through a small bed feels drag against the 
   CHECK_THROWS_WITH(drag(*b.world, b.report.surface_z, plate, {1, 0}, deep), Catch::Contains("floor"));
 }
 
+TEST_CASE("dem drag: local surface stress of a cylinder, binned by alpha", "[dem]") {
+  const auto& b = small_bed();
+  DragConfig c;
+  c.depth = 5 * kPD;
+  c.travel = 1.0 * kPD;
+  c.start_gap = 1.5 * kPD;
+  c.flow_field = false;
+  c.surface_bins = 18;
+  const double D = 4 * kPD;
+  const DragResult r = drag(*b.world, b.report.surface_z, grft::CrossSection::cylinder(D), {0, 0}, c);
+  REQUIRE(r.surface.alpha_deg.size() == 18);
+  // The leading half (n_x >= 0) of the circle, split into 18 bins of 10 degrees of tangent
+  // angle: each bin holds an arc of D/2 * 10 deg (128 chords of a 4608-gon: 1e-7 short).
+  for (std::size_t k = 0; k < 18; ++k) {
+    CHECK(r.surface.area[k] == Approx(0.5 * D * kPi / 18 * b.world->box().ly).epsilon(1e-6));
+    CHECK(std::isfinite(r.surface.sigma[k]));
+  }
+  // The front of the cylinder (alpha near 90) pushes the grains: compressive normal stress.
+  // Per contact, the normal force pushes the cylinder inwards (-f.n = F_n >= 0) and the
+  // friction is at most mu_pi F_n; the depth correction is a positive factor. So, exactly,
+  // every bin has sigma >= 0 and |tau| <= mu_pi sigma (a tiny scene: some bins see no grain).
+  double total = 0;
+  for (std::size_t k = 0; k < 18; ++k) {
+    CHECK(r.surface.sigma[k] >= 0);
+    CHECK(std::abs(r.surface.tau[k]) <= 0.27 * r.surface.sigma[k] * (1 + 1e-12) + 1e-12);
+    total += r.surface.sigma[k];
+  }
+  CHECK(total > 0);
+}
+
 TEST_CASE("dem checkpoint: exact round trip; corrupted files are refused", "[dem]") {
   const auto& b = small_bed();
   const std::string p = tmp("bed.grftdem");

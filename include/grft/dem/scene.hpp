@@ -80,6 +80,10 @@ struct DragConfig {
   double flow_spacing = 0.3 * kPD;   ///< ... 0.3 PD of travel apart
   double effective_density = 1530;   ///< rho_e of W = rho_e g l A (kg/m^3)
   std::string snapshot_vtk;          ///< if set: the grains at the end, as legacy VTK (ParaView)
+  /// Local surface stress on the intruder's leading surface in this many bins of alpha over
+  /// [0, 180] deg (0: off), each corrected to the reference depth `depth` by depth / z (paper:
+  /// "the stresses on the intruders were corrected ... assuming linear dependence on depth").
+  int surface_bins = 0;
   void validate() const;
 };
 
@@ -95,6 +99,15 @@ struct FlowField {
   double psi = 0;                        ///< mean flow angle atan2(v_z, v_x) over A (rad)
 };
 
+/// Local stresses on the intruder's surface, per bin of the local tangent angle alpha
+/// (outward normal n = (sin a, -cos a) on the leading side), at the reference depth.
+struct SurfaceStress {
+  std::vector<double> alpha_deg;           ///< bin centres
+  std::vector<double> sigma, tau;          ///< Pa, steady-window means (NaN: no surface there)
+  std::vector<double> sigma_err, tau_err;  ///< standard errors (10 block means)
+  std::vector<double> area;                ///< surface area in the bin (m^2, in the slab)
+};
+
 struct DragResult {
   std::string intruder;
   std::vector<double> travel;                   ///< m, per sample
@@ -104,6 +117,7 @@ struct DragResult {
   BlockMean lead_x, lead_z;                     ///< leading face only
   double drift = 0;                             ///< relative drift of the drag over the window
   FlowField flow;
+  SurfaceStress surface;
   std::size_t grains = 0, removed = 0;
   double max_overlap = 0;                       ///< largest overlap / d_small during the drag
   double wall_seconds = 0, particle_steps_per_second = 0;

@@ -118,6 +118,13 @@ struct IntruderLoad {
   int contacts = 0;
 };
 
+/// One grain-intruder contact of the last force evaluation (recorded on request).
+struct IntruderContact {
+  Eigen::Vector2d point;    ///< closest outline point, body coordinates (m)
+  Eigen::Vector2d normal;   ///< outward unit normal there (towards the grain)
+  Eigen::Vector2d force;    ///< (F_x, F_z) on the intruder (N, in the slab)
+};
+
 /// The grains' state, structure of arrays. `id` is a permanent label (re-ordering permutes it).
 struct Grains {
   std::vector<double> x, y, z, vx, vy, vz, wx, wy, wz, r, m;
@@ -164,6 +171,9 @@ class World {
   const Intruder* intruder() const { return intruder_.get(); }
   /// The intruder's load from the last force evaluation.
   const IntruderLoad& load() const { return load_; }
+  /// Keep every grain-intruder contact of each force evaluation (off by default).
+  void record_contacts(bool on) { record_ = on; }
+  const std::vector<IntruderContact>& contacts() const { return contacts_; }
 
   /// Kinetic energy (J): translational + rotational.
   double kinetic_energy() const;
@@ -192,6 +202,8 @@ class World {
   long steps_ = 0, rebuilds_ = 0;
   double max_overlap_ = 0;
   IntruderLoad load_;
+  bool record_ = false;
+  std::vector<IntruderContact> contacts_;
   void rebuild();
   void compute_forces();
   void check_state() const;
