@@ -12,6 +12,7 @@
 #include "grft/dem/sweep.hpp"
 #include "grft/dem/wedge_fit.hpp"
 #include "grft/integrate2d.hpp"
+#include "grft/io.hpp"
 #include "grft/medium.hpp"
 #include "grft/plate_table.hpp"
 #include "grft/section.hpp"
@@ -28,15 +29,15 @@ struct DemState {
   double lx_pd = 64, ly_pd = 5, depth_pd = 26, fraction = 0.62;
   std::uint64_t seed = 1;
   double k = 2e6, gn = 15, mu_pp = 0.1, mu_pi = 0.27, slip = 5e-3;
-  double impact = 0.5, safety = 40, max_overlap = 0.01;
+  double impact = 0.5, safety = 40, max_overlap = 0.02;
   int threads = 2;
   double speed = 0.1, drag_depth_pd = 12.5, travel_pd = 20, length_pd = 31.3;
   double alpha_step = 15;
   std::string out, bed_file;
-  bool quiet = false, json = false;
+  bool quiet = false, json = false, paper_bed = false;
   std::string shape = "cylinder";
   double size = 0.0254;
-  std::string table, flow, vtk;
+  std::string table, flow, vtk, series;
   double collide_speed = 0.4;
   double alpha = 90;
   int surface_bins = 18;
@@ -47,6 +48,12 @@ BedConfig bed_config() {
   b.lx = S.lx_pd * kPD;
   b.ly = S.ly_pd * kPD;
   b.depth = S.depth_pd * kPD;
+  if (S.paper_bed) {
+    // The paper's bed: 78 PD long, 75 PD wide, 55 PD deep (350,000 grains; y periodic here).
+    b.lx = 78 * kPD;
+    b.ly = 75 * kPD;
+    b.depth = 55 * kPD;
+  }
   b.target_fraction = S.fraction;
   b.seed = S.seed;
   b.law = {S.k, S.gn, S.mu_pp, S.mu_pi, S.slip};
@@ -83,6 +90,7 @@ void add_scene_options(CLI::App* c, bool drag) {
   c->add_option("--lx", S.lx_pd, "bed length along the motion (PD = 3.2 mm)")->capture_default_str();
   c->add_option("--ly", S.ly_pd, "bed thickness along the periodic axis (PD)")->capture_default_str();
   c->add_option("--fill-depth", S.depth_pd, "fill height before settling (PD)")->capture_default_str();
+  c->add_flag("--paper-bed", S.paper_bed, "the paper's full bed, 78 x 75 x 55 PD (about 350,000 grains), instead of --lx --ly --fill-depth");
   c->add_option("--fraction", S.fraction, "target volume fraction of the random placement")->capture_default_str();
   c->add_option("--seed", S.seed, "random seed of the placement")->capture_default_str();
   c->add_option("--k", S.k, "Hertz stiffness k (kg s^-2 m^-1/2)")->capture_default_str();
@@ -228,6 +236,17 @@ int run_intruder() {
     j["rft_Fx"] = f.Fx;
     j["rft_Fz"] = f.Fz;
   }
+  if (!S.series.empty()) {
+    write_file_atomic(S.series, [&](std::ostream& o) {
+      o << "# grft dem intruder " << S.shape << ": force per sample (N, for length l = " << dc.length
+        << " m); steady from sample " << r.steady_from << "\n";
+      o << "travel_m,lead_Fx,lead_Fz,trail_Fx,trail_Fz,edge_Fx,edge_Fz\n";
+      o << std::setprecision(10);
+      for (std::size_t k = 0; k < r.travel.size(); ++k)
+        o << r.travel[k] << ',' << r.lead_fx[k] << ',' << r.lead_fz[k] << ',' << r.trail_fx[k] << ','
+          << r.trail_fz[k] << ',' << r.edge_fx[k] << ',' << r.edge_fz[k] << '\n';
+    });
+  }
   if (S.json) {
     std::cout << j.dump(2) << '\n';
   } else {
@@ -301,6 +320,7 @@ void add_dem_commands(CLI::App& app) {
   S.intruder->add_flag("--json", S.json, "print JSON");
   S.intruder->add_option("--surface-bins", S.surface_bins, "bins of alpha for the local surface stress (0: off)")
       ->capture_default_str();
+  S.intruder->add_option("--series", S.series, "write the force time series (CSV)");
   S.intruder->add_option("--vtk", S.vtk, "write the grains at the end of the drag (legacy VTK, ParaView)");
   S.collide = S.dem->add_subcommand("collide", "Restitution and contact time of head-on collisions (DEM step and ODE)");
   S.collide->add_option("--speed", S.collide_speed, "impact speed (m/s)")->capture_default_str();

@@ -63,7 +63,7 @@ struct Numerics {
   double impact_speed = 0.5;     ///< largest expected impact speed (m/s), sets the time step
   double dt_safety = 40.0;       ///< dt = (Hertz collision time at impact_speed) / dt_safety
   double skin = 0.1;             ///< Verlet skin as a fraction of the small diameter
-  double max_overlap = 0.01;     ///< bound on the overlap / small diameter; exceeded -> error
+  double max_overlap = 0.02;     ///< bound on the overlap / small diameter; exceeded -> error (docs/dem.md)
   int threads = 1;               ///< worker threads for the force loop (>= 1)
   void validate() const;
 };
