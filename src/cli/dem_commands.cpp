@@ -112,8 +112,8 @@ void add_scene_options(CLI::App* c, bool drag) {
   }
 }
 
-void print_bed(const BedReport& r, const World& w) {
-  std::cout << "bed: " << r.grains << " grains, bulk volume fraction " << std::setprecision(4) << r.bulk_fraction
+void print_bed(const BedReport& r, const World& w, std::ostream& os = std::cout) {
+  os << "bed: " << r.grains << " grains, bulk volume fraction " << std::setprecision(4) << r.bulk_fraction
             << ", free surface z = " << r.surface_z << " m (" << r.surface_z / kPD << " PD)\n"
             << "  overlap removal: " << r.overlap_iterations << " sweeps, residual " << r.overlap_residual
             << " d_small; settled after " << r.settle_time << " s simulated (rms speed " << r.rms_speed
@@ -130,7 +130,7 @@ World load_or_prepare(BedInfo& info) {
   }
   BedReport rep;
   World w = prepare_bed(bed_config(), rep, printer());
-  print_bed(rep, w);
+  print_bed(rep, w, std::cerr);  // stdout carries the result (and may be JSON)
   info = {rep.surface_z, rep.bulk_fraction, S.seed};
   return w;
 }

@@ -444,7 +444,10 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
   res.fz = block_mean(fz, res.steady_from);
   res.lead_x = block_mean(res.lead_fx, res.steady_from);
   res.lead_z = block_mean(res.lead_fz, res.steady_from);
-  res.drift = relative_drift(fx, res.steady_from);
+  // Drift of the drag magnitude -F_x: > 0 when the drag grows across the window.
+  std::vector<double> drag_mag(fx.size());
+  for (std::size_t k = 0; k < fx.size(); ++k) drag_mag[k] = -fx[k];
+  res.drift = relative_drift(drag_mag, res.steady_from);
   for (int b = 0; b < nb; ++b) {
     SurfaceStress& ss = res.surface;
     ss.alpha_deg.push_back((b + 0.5) * 180.0 / nb);

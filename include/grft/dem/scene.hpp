@@ -115,7 +115,7 @@ struct DragResult {
   std::size_t steady_from = 0;                  ///< first steady sample (MSER on the drag)
   BlockMean fx, fz;                             ///< total force per length l, steady window
   BlockMean lead_x, lead_z;                     ///< leading face only
-  double drift = 0;                             ///< relative drift of the drag over the window
+  double drift = 0;                             ///< relative change of the drag -F_x across the window (> 0: growing)
   FlowField flow;
   SurfaceStress surface;
   std::size_t grains = 0, removed = 0;
