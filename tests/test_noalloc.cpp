@@ -6,7 +6,11 @@
 #include <cstdlib>
 #include <new>
 
+#include "grft/dem/world.hpp"
 #include "grft/evaluator.hpp"
+#include "grft/section.hpp"
+
+#include <cmath>
 #include "grft/wedge_model.hpp"
 
 namespace {
@@ -55,4 +59,43 @@ TEST_CASE("evaluator: evaluate() allocates nothing, for every law, moving and ro
     CHECK(w.clipped > 0);
     CHECK(w.F.norm() > 0);
   }
+}
+
+TEST_CASE("dem: World::step allocates nothing once its lists have grown, rebuilds included", "[dem][noalloc]") {
+  // A small column of grains falling onto the floor and a plate driven into it: contacts,
+  // walls, the intruder and many neighbour-list rebuilds. One thread (the TBB arena is not used).
+  dem::Grains g;
+  const dem::GrainSpec spec;
+  for (int i = 0; i < 200; ++i) {
+    const double r = i % 2 ? 1.7e-3 : 1.5e-3;
+    g.add(0.01 + 0.0036 * (i % 20), 0.002 + 0.004 * ((i / 20) % 3), 0.003 + 0.0036 * (i / 20), r, spec.mass(2 * r));
+  }
+  dem::Numerics num;
+  num.max_overlap = 0.05;
+  dem::World w(dem::Box{0.08, 0.012}, spec, dem::ContactLaw{}, num, std::move(g));
+  auto plate = std::make_unique<dem::Intruder>(CrossSection::plate(0.01, 3.2e-4, 1.0));
+  plate->position = {0.04, 0.045};   // above the column, driven down into it
+  plate->velocity = {0.05, -0.5};
+  plate->leading_normal = {std::sin(1.0), -std::cos(1.0)};
+  w.set_intruder(std::move(plate));
+  w.record_contacts(true);
+  // First pass: lists, buffers and the contact record grow to the sizes this run needs. The
+  // counted pass replays the same run from the same state (the DEM is deterministic), so any
+  // allocation it makes is one the step makes every time, not growth.
+  const dem::Grains start = w.grains();
+  const Eigen::Vector2d p0 = w.intruder()->position;
+  w.step(4000);
+  const long rebuilds = w.rebuilds();
+  w.grains_mut() = start;
+  w.intruder()->position = p0;
+  const long before = g_news.load();
+  w.step(4000);
+  const long after = g_news.load();  // read before any CHECK: Catch allocates
+  CHECK(w.rebuilds() > rebuilds + 1);  // the counted steps include rebuilds
+#if GRFT_COUNT_NEW
+  CHECK(after == before);
+#else
+  (void)before;
+  (void)after;
+#endif
 }

@@ -182,7 +182,8 @@ struct World::Impl {
   // Scratch for the build.
   std::vector<std::int32_t> cell_of, cell_start, order;
   std::vector<double> tmp;
-  std::vector<std::int32_t> tmp_i;
+  std::vector<std::int32_t> tmp_i;  // ids during a permutation (swapped with Grains::id)
+  std::vector<std::int32_t> fill;   // counting-sort cursors, one per cell
   bool valid = false;
 
   template <class F>
@@ -279,7 +280,7 @@ void World::rebuild() {
   // Counting sort: order[k] = old index of the grain placed at k.
   w.order.resize(n);
   {
-    std::vector<std::int32_t>& fill = w.tmp_i;
+    std::vector<std::int32_t>& fill = w.fill;
     fill.assign(w.cell_start.begin(), w.cell_start.end() - 1);
     for (std::size_t i = 0; i < n; ++i) w.order[fill[w.cell_of[i]]++] = static_cast<std::int32_t>(i);
   }
@@ -295,11 +296,9 @@ void World::rebuild() {
     for (auto* v : {&w.fx, &w.fy, &w.fz, &w.tx, &w.ty, &w.tz}) permute(*v);
   if (w.fx_old.size() == n)
     for (auto* v : {&w.fx_old, &w.fy_old, &w.fz_old, &w.tx_old, &w.ty_old, &w.tz_old}) permute(*v);
-  {
-    std::vector<std::int32_t> ids(n);
-    for (std::size_t k = 0; k < n; ++k) ids[k] = g_.id[w.order[k]];
-    g_.id.swap(ids);
-  }
+  w.tmp_i.resize(n);
+  for (std::size_t k = 0; k < n; ++k) w.tmp_i[k] = g_.id[w.order[k]];
+  g_.id.swap(w.tmp_i);
   // Cells in the new order.
   for (std::size_t i = 0; i < n; ++i) w.cell_of[i] = (cz(g_.z[i]) * ny + cy(g_.y[i])) * nx + cx(g_.x[i]);
   // Half Verlet list.
@@ -522,7 +521,7 @@ void World::check_state() const {
 }
 
 void World::step(long nsteps) {
-  require(nsteps >= 0, "World::step: negative step count");
+  if (nsteps < 0) throw InputError("World::step: negative step count");  // no string unless thrown
   Impl& w = *impl_;
   const std::size_t n = g_.size();
   if (!w.valid || w.fx.size() != n) {
