@@ -80,13 +80,16 @@ add_library(grft_dem src/dem/contact.cpp src/dem/world.cpp src/dem/stats.cpp src
 add_library(grft::dem ALIAS grft_dem)
 set_target_properties(grft_dem PROPERTIES OUTPUT_NAME grft_dem EXPORT_NAME dem)
 target_link_libraries(grft_dem PUBLIC grft_core PRIVATE GSL::gsl TBB::tbb $<BUILD_INTERFACE:grft_warnings>)
-# Provenance of DEM tables: the commit the library was configured from (if a git checkout).
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-  OUTPUT_VARIABLE GRFT_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _grft_git_rc)
-if(NOT _grft_git_rc EQUAL 0 OR GRFT_GIT_COMMIT STREQUAL "")
-  set(GRFT_GIT_COMMIT "unknown")
-endif()
-target_compile_definitions(grft_dem PRIVATE GRFT_VERSION="${PROJECT_VERSION}" GRFT_GIT_COMMIT="${GRFT_GIT_COMMIT}")
+# Provenance of DEM tables: the commit the library is built from, refreshed at every build
+# (cmake/git_commit.cmake writes generated/grft_git_commit.h only when it changes).
+add_custom_target(grft_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${PROJECT_BINARY_DIR}/generated/grft_git_commit.h
+          -P ${PROJECT_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/grft_git_commit.h
+  COMMENT "" VERBATIM)
+add_dependencies(grft_dem grft_git_commit)
+target_include_directories(grft_dem PRIVATE ${PROJECT_BINARY_DIR}/generated)
+target_compile_definitions(grft_dem PRIVATE GRFT_VERSION="${PROJECT_VERSION}")
 target_compile_options(grft_dem PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
 set_source_files_properties(src/dem/world.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>")
 if(GRFT_NATIVE)

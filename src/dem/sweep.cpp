@@ -11,6 +11,7 @@
 #include "grft/dem/checkpoint.hpp"
 #include "grft/io.hpp"
 #include "grft/section.hpp"
+#include "grft_git_commit.h"
 
 namespace grft::dem {
 
@@ -165,7 +166,7 @@ PlateTable sweep_table(const SweepConfig& cfg, const std::vector<SweepRow>& rows
   std::ostringstream w;
   for (const auto& r : rows) w << (w.tellp() > 0 ? " " : "") << fmt(r.alpha_deg) << ":" << fmt(r.steady_travel);
   m.set("steady_from_m_by_alpha", w.str());
-  m.set("code", std::string("grft ") + GRFT_VERSION + " (commit " + GRFT_GIT_COMMIT + " at configure time)");
+  m.set("code", std::string("grft ") + GRFT_VERSION + " (" + GRFT_GIT_COMMIT + ")");
   return PlateTable(pr, m);
 }
 
