@@ -32,7 +32,7 @@ TEST_CASE("tolerance: the error estimate bounds the true error on the primitives
   CHECK(checked == 48);
 }
 
-TEST_CASE("tolerance: polygonal sections are exact in one evaluation; bad targets are refused", "[adaptive2d]") {
+TEST_CASE("tolerance: polygonal sections are exact in one evaluation, bad targets are refused", "[adaptive2d]") {
   const Medium2D m = WedgeModel().to_table(1.0);
   const AdaptiveResult2D a = integrate_to_tolerance(m, CrossSection::square(0.02), {0.04, 0.1}, 1e-6);
   CHECK(a.segments == 0);

@@ -107,7 +107,7 @@ TEST_CASE("2D engine: partial submersion against a hand-computed case", "[integr
   }
 }
 
-TEST_CASE("2D engine: a horizontal shift changes no force; torque moves by r x F", "[integrate2d][invariance]") {
+TEST_CASE("2D engine: a horizontal shift changes no force, torque moves by r x F", "[integrate2d][invariance]") {
   const Medium2D m = wedge_table();
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);

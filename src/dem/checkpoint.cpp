@@ -44,9 +44,11 @@ void write_checkpoint(const std::string& path, const World& w, const BedInfo& in
                                w.time(), w.gravity(), info.surface_z, info.bulk_fraction,
                                static_cast<double>(info.seed)};
   s.append(reinterpret_cast<const char*>(sc), sizeof sc);
-  for (const auto* v : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.r, &g.m})
-    s.append(reinterpret_cast<const char*>(v->data()), v->size() * sizeof(double));
-  s.append(reinterpret_cast<const char*>(g.id.data()), g.id.size() * sizeof(std::int32_t));
+  if (n > 0) {
+    for (const auto* v : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.r, &g.m})
+      s.append(reinterpret_cast<const char*>(v->data()), v->size() * sizeof(double));
+    s.append(reinterpret_cast<const char*>(g.id.data()), g.id.size() * sizeof(std::int32_t));
+  }
   put(s, fnv1a64(s.data(), s.size()));
   write_file_atomic(path, [&](std::ostream& o) { o.write(s.data(), static_cast<std::streamsize>(s.size())); });
 }
@@ -74,11 +76,13 @@ World parse_checkpoint(const std::string& s, const std::string& path, BedInfo& i
   const char* p = s.data() + 16 + sizeof sc;
   Grains g;
   g.resize(n);
-  for (auto* v : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.r, &g.m}) {
-    std::memcpy(v->data(), p, n * 8);
-    p += n * 8;
+  if (n > 0) {  // memcpy with a null pointer (an empty vector's data) is undefined even for 0 bytes
+    for (auto* v : {&g.x, &g.y, &g.z, &g.vx, &g.vy, &g.vz, &g.wx, &g.wy, &g.wz, &g.r, &g.m}) {
+      std::memcpy(v->data(), p, n * 8);
+      p += n * 8;
+    }
+    std::memcpy(g.id.data(), p, n * 4);
   }
-  std::memcpy(g.id.data(), p, n * 4);
   for (double v : sc)
     if (!std::isfinite(v)) fail("a parameter is not finite");
   Box box{sc[0], sc[1]};

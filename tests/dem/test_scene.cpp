@@ -23,7 +23,7 @@ constexpr double kPi = 3.14159265358979323846;
 std::string tmp(const std::string& name) { return std::string(GRFT_TEST_TMP) + "/" + name; }
 }  // namespace
 
-TEST_CASE("dem stats: MSER finds the end of a transient; block errors; drift", "[dem]") {
+TEST_CASE("dem stats: MSER finds the end of a transient, block errors, drift", "[dem]") {
   std::mt19937 rng(5);
   std::normal_distribution<double> N(0.0, 1.0);
   std::vector<double> x(2000);
@@ -143,7 +143,7 @@ TEST_CASE("dem drag: local surface stress of a cylinder, binned by alpha", "[dem
   CHECK(total > 0);
 }
 
-TEST_CASE("dem checkpoint: exact round trip; corrupted files are refused", "[dem]") {
+TEST_CASE("dem checkpoint: exact round trip, corrupted files are refused", "[dem]") {
   const auto& b = small_bed();
   const std::string p = tmp("bed.grftdem");
   write_checkpoint(p, *b.world, {b.report.surface_z, b.report.bulk_fraction, 7});
