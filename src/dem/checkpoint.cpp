@@ -30,6 +30,7 @@ std::uint64_t fnv1a64(const void* data, std::size_t n, std::uint64_t h) {
 }
 
 void write_checkpoint(const std::string& path, const World& w, const BedInfo& info) {
+  require(info.seed <= (1ULL << 53), "write_checkpoint: the seed must be at most 2^53 (stored as a double)");
   const Grains& g = w.grains();
   const std::uint64_t n = g.size();
   std::string s(kMagic, 8);
@@ -91,6 +92,9 @@ World parse_checkpoint(const std::string& s, const std::string& path, BedInfo& i
   Numerics num{sc[11], sc[12], sc[13], sc[14], threads};
   info.surface_z = sc[17];
   info.bulk_fraction = sc[18];
+  // The seed is stored as a double: an integer in [0, 2^53] (write_checkpoint enforces it).
+  if (!(sc[19] >= 0.0 && sc[19] <= 9007199254740992.0 && sc[19] == std::floor(sc[19])))
+    fail("the seed is not an integer in [0, 2^53]");
   info.seed = static_cast<std::uint64_t>(sc[19]);
   try {
     World w(box, spec, law, num, std::move(g));

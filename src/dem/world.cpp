@@ -17,6 +17,8 @@ namespace grft::dem {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+// Largest neighbour grid (cells): 2e7 cells take 80 MB of counters; the paper's full bed needs 2.4e5.
+constexpr double kMaxCells = 2e7;
 
 std::string pct(double x) {
   std::ostringstream s;
@@ -211,6 +213,9 @@ World::World(Box box, GrainSpec spec, ContactLaw law, Numerics num, Grains grain
   require_positive(box_.lx, "box lx");
   require_positive(box_.ly, "box ly");
   const double cell = spec_.d_large + num_.skin * spec_.d_small;
+  require(box_.lx >= spec_.d_large, "box lx must be at least one large grain diameter");
+  require(box_.lx / cell * (box_.ly / cell) <= 2e6,
+          "box lx * ly is too large for the neighbour grid (more than 2e6 cells in a layer)");
   require(box_.ly >= 3.0 * cell,
           "box ly = " + std::to_string(box_.ly) + " m is too thin: the periodic axis needs at least 3 cells of "
           "(d_large + skin) = " + std::to_string(3.0 * cell) + " m");
@@ -261,13 +266,22 @@ void World::rebuild() {
     zmax = std::max(zmax, g_.z[i]);
   }
   const double cell = spec_.d_large + skin;
-  const int nx = std::max(1, static_cast<int>(box_.lx / cell));
+  const int nx = std::max(1, static_cast<int>(box_.lx / cell));  // bounded by the constructor
   const int ny = std::max(3, static_cast<int>(ly / cell));
-  const int nz = std::max(1, static_cast<int>((zmax - zmin) / cell) + 1);
+  const double nzd = std::floor((zmax - zmin) / cell) + 1.0;
+  if (!(nzd * nx * ny <= kMaxCells)) {
+    std::ostringstream m;
+    m << "DEM check failed at step " << steps_ << " (t = " << time_ << " s): the grains span " << zmax - zmin
+      << " m in z, more than a neighbour grid of " << kMaxCells << " cells can hold; a grain has escaped the bed: "
+         "lower the speeds or raise dt_safety";
+    throw SimulationError(m.str());
+  }
+  const int nz = static_cast<int>(nzd);
   const double sx = nx / box_.lx, sy = ny / ly, sz = 1.0 / cell;
-  auto cx = [&](double x) { return std::clamp(static_cast<int>(x * sx), 0, nx - 1); };
-  auto cy = [&](double y) { return std::clamp(static_cast<int>(y * sy), 0, ny - 1); };
-  auto cz = [&](double z) { return std::clamp(static_cast<int>((z - zmin) * sz), 0, nz - 1); };
+  // Clamped in double before the conversion: any finite coordinate maps to a valid cell.
+  auto cx = [&](double x) { return static_cast<int>(std::clamp(x * sx, 0.0, nx - 1.0)); };
+  auto cy = [&](double y) { return static_cast<int>(std::clamp(y * sy, 0.0, ny - 1.0)); };
+  auto cz = [&](double z) { return static_cast<int>(std::clamp((z - zmin) * sz, 0.0, nz - 1.0)); };
   const std::size_t ncell = static_cast<std::size_t>(nx) * ny * nz;
   w.cell_of.resize(n);
   w.cell_start.assign(ncell + 1, 0);
