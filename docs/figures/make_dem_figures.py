@@ -42,6 +42,18 @@ def read_table(path):
     return meta, rows
 
 
+def finish(fig, ax, title, ylabel, name, xlim=True):
+    """Common axes, legend, title and output of one figure."""
+    if xlim:
+        ax.set_xlabel(r"$\alpha$ (deg)")
+        ax.set_xlim(0, 180)
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=8)
+    ax.set_title(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, name), dpi=120)
+
+
 def read_csv(path):
     with open(path) as f:
         return [r for r in csv.DictReader(line for line in f if not line.startswith("#"))]
@@ -66,13 +78,7 @@ if os.path.exists(surf_path):
     ax.errorbar([float(r["alpha_deg"]) for r in surf], [float(r["tau_Pa"]) for r in surf],
                 yerr=[float(r["tau_err_Pa"]) for r in surf], fmt="o", color="green", label=r"$\tau_{cylinder}$ (DEM)")
 ax.axhline(0, color="gray", lw=0.5)
-ax.set_xlabel(r"$\alpha$ (deg)")
-ax.set_ylabel("stress at 12.5 PD (Pa)")
-ax.set_xlim(0, 180)
-ax.legend(fontsize=8)
-ax.set_title("Fig. 2: plate and cylinder surface stresses (grft DEM)", fontsize=9)
-fig.tight_layout()
-fig.savefig(os.path.join(out, "fig2_dem_stress.png"), dpi=120)
+finish(fig, ax, "Fig. 2: plate and cylinder surface stresses (grft DEM)", "stress at 12.5 PD (Pa)", "fig2_dem_stress.png")
 
 # Fig. 5c: the up-flow weight W(alpha) and its c sin(alpha) fit (linear least squares).
 wa = [float(r["alpha_deg"]) for r in flow]
@@ -84,13 +90,7 @@ ax.plot(wa, W, "s", color="red", label="W (DEM up-flow region)")
 xs = [i for i in range(181)]
 ax.plot(xs, [c * math.sin(math.radians(x)) for x in xs], "k-", label=f"c sin(alpha), c = {c:.2f} N")
 ax.plot(xs, [5.7 * math.sin(math.radians(x)) for x in xs], "k:", label="paper: c = 5.7 N")
-ax.set_xlabel(r"$\alpha$ (deg)")
-ax.set_ylabel("W (N), l = 31.3 PD")
-ax.set_xlim(0, 180)
-ax.legend(fontsize=8)
-ax.set_title("Fig. 5c: weight of the up-flow region", fontsize=9)
-fig.tight_layout()
-fig.savefig(os.path.join(out, "fig5c_weight.png"), dpi=120)
+finish(fig, ax, "Fig. 5c: weight of the up-flow region", "W (N), l = 31.3 PD", "fig5c_weight.png")
 
 # Fig. 5e: sigma from the DEM and from the wedge model (shipped paper-parameter table).
 fig, ax = plt.subplots(figsize=(5, 3.5))
@@ -98,13 +98,7 @@ ax.errorbar(a, [r["sigma_Pa"] for r in dem], yerr=[r["sigma_err_Pa"] for r in de
             label="DEM (grft)")
 ax.plot([r["alpha_deg"] for r in wedge], [r["sigma_Pa"] for r in wedge], "k-", label="wedge model, paper parameters")
 ax.axvline(97, color="k", ls="--", lw=0.8)
-ax.set_xlabel(r"$\alpha$ (deg)")
-ax.set_ylabel(r"$\sigma$ (Pa)")
-ax.set_xlim(0, 180)
-ax.legend(fontsize=8)
-ax.set_title("Fig. 5e: normal stress, DEM and wedge model", fontsize=9)
-fig.tight_layout()
-fig.savefig(os.path.join(out, "fig5e_sigma.png"), dpi=120)
+finish(fig, ax, "Fig. 5e: normal stress, DEM and wedge model", r"$\sigma$ (Pa)", "fig5e_sigma.png")
 
 # Fig. 4b: lift by RFT integration of the DEM table against the direct DEM force.
 rods_path = os.path.join(data, "rods.csv")
@@ -120,9 +114,6 @@ if os.path.exists(rods_path):
     ax.axhline(0, color="k", lw=0.5)
     ax.set_xticks(list(x))
     ax.set_xticklabels(names)
-    ax.set_ylabel(r"$F_z$ (N), l = 31.3 PD, depth 12.5 PD")
-    ax.legend(fontsize=8)
-    ax.set_title("Fig. 4b: lift, direct DEM and plate-element sum", fontsize=9)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "fig4b_lift.png"), dpi=120)
+    finish(fig, ax, "Fig. 4b: lift, direct DEM and plate-element sum", r"$F_z$ (N), l = 31.3 PD, depth 12.5 PD",
+           "fig4b_lift.png", xlim=False)
 print("wrote figures to", out)

@@ -229,32 +229,28 @@ TEST_CASE("dem: the shipped DEM table carries its provenance and obeys the Coulo
   const grft::PlateTable t = grft::PlateTable::read_csv(GRFT_SOURCE_DIR "/data/tables/dem_glass_ding2011.csv");
   const auto& m = t.metadata();
   CHECK(m.get("source") == "dem");
-  double v = 0;
   // Made with the defaults of this code: a changed default must come with a new table.
   const ContactLaw law;
   const DragConfig drag;
   const BedConfig bed;
-  REQUIRE(grft::parse_double(m.get("contact_k"), v));
-  CHECK(v == law.k);
-  REQUIRE(grft::parse_double(m.get("contact_gn"), v));
-  CHECK(v == law.gn);
-  REQUIRE(grft::parse_double(m.get("mu_pi"), v));
-  CHECK(v == law.mu_pi);
-  REQUIRE(grft::parse_double(m.get("slip_speed_m_s"), v));
-  CHECK(v == law.slip_speed);
-  REQUIRE(grft::parse_double(m.get("speed_m_s"), v));
-  CHECK(v == drag.speed);
-  REQUIRE(grft::parse_double(m.get("travel_m"), v));
-  CHECK(v == drag.travel);
-  REQUIRE(grft::parse_double(m.get("bed_lx_m"), v));
-  CHECK(v == bed.lx);
-  REQUIRE(grft::parse_double(m.get("max_overlap"), v));
-  CHECK(v == bed.numerics.max_overlap);
+  auto value = [&](const char* key) {
+    double v = std::nan("");
+    INFO(key);
+    REQUIRE(grft::parse_double(m.get(key), v));
+    return v;
+  };
+  CHECK(value("contact_k") == law.k);
+  CHECK(value("contact_gn") == law.gn);
+  CHECK(value("mu_pi") == law.mu_pi);
+  CHECK(value("slip_speed_m_s") == law.slip_speed);
+  CHECK(value("speed_m_s") == drag.speed);
+  CHECK(value("travel_m") == drag.travel);
+  CHECK(value("bed_lx_m") == bed.lx);
+  CHECK(value("max_overlap") == bed.numerics.max_overlap);
   CHECK(t.depth() == drag.depth);
   CHECK(m.has("code"));
   CHECK(m.has("grains"));
-  REQUIRE(grft::parse_double(m.get("bed_bulk_fraction"), v));
-  CHECK(v == Approx(0.62).margin(0.01));  // the paper's 0.62 +- 0.01
+  CHECK(value("bed_bulk_fraction") == Approx(0.62).margin(0.01));  // the paper's 0.62 +- 0.01
   // Every contact on the leading face has the face's normal and |F_t| <= mu_pi F_n, so the
   // face's mean stresses obey |tau| <= mu_pi sigma exactly; and sigma > 0 at every angle.
   for (const auto& r : t.rows()) {
