@@ -6,7 +6,7 @@
 DATA_DIR (default data/dem) holds what the DEM pipeline wrote:
   ../tables/dem_glass_ding2011.csv and .flow.csv   (grft dem plate-sweep)
   rods.csv, rods.surface.csv                        (scripts/dem-rods)
-  wedge_fit.txt                                     (grft dem wedge-fit, optional)
+  wedge_fit_curve.csv                               (grft dem wedge-fit -o, optional)
 Writes docs/figures/fig2_dem_stress.png, fig4b_lift.png, fig5c_weight.png, fig5e_sigma.png.
 """
 import csv
@@ -97,7 +97,14 @@ fig, ax = plt.subplots(figsize=(5, 3.5))
 ax.errorbar(a, [r["sigma_Pa"] for r in dem], yerr=[r["sigma_err_Pa"] for r in dem], fmt="^", color="red",
             label="DEM (grft)")
 ax.plot([r["alpha_deg"] for r in wedge], [r["sigma_Pa"] for r in wedge], "k-", label="wedge model, paper parameters")
+fit_path = os.path.join(data, "wedge_fit_curve.csv")
+if os.path.exists(fit_path):
+    fit = read_csv(fit_path)
+    ax.plot([float(r["alpha_deg"]) for r in fit], [float(r["sigma_Pa"]) for r in fit], "b--",
+            label="wedge model fitted to the DEM (grft dem wedge-fit)")
 ax.axvline(97, color="k", ls="--", lw=0.8)
+# The fitted model is near-singular close to its invalid interval at small alpha: clip there.
+ax.set_ylim(0, 1.15 * max(max(r["sigma_Pa"] for r in wedge), max(r["sigma_Pa"] for r in dem)))
 finish(fig, ax, "Fig. 5e: normal stress, DEM and wedge model", r"$\sigma$ (Pa)", "fig5e_sigma.png")
 
 # Fig. 4b: lift by RFT integration of the DEM table against the direct DEM force.

@@ -16,6 +16,7 @@
 #include "grft/medium.hpp"
 #include "grft/plate_table.hpp"
 #include "grft/section.hpp"
+#include "grft/wedge_model.hpp"
 
 namespace grft::cli {
 
@@ -297,6 +298,22 @@ int run_fit() {
             << " deg   (paper: 97 deg)\n"
             << "  rms residual of sigma " << f.sigma_rms << " Pa, of W " << f.weight_rms << " N; " << f.iterations
             << " iterations (GSL multifit_nlinear, trust region)\n";
+  if (!S.out.empty()) {
+    // The fitted model's curve, with the DEM's own mu_eff (what the fit used), at 1-degree
+    // steps where the model is valid (a fit may leave it singular near 0 or 180 degrees, so
+    // this is a curve for plots and checks, not a PlateTable).
+    const WedgeModel m(f.parameters, mu_eff_from_table(t));
+    write_file_atomic(S.out, [&](std::ostream& o) {
+      o << "# wedge model fitted to " << S.table << ": c_N " << format_double(f.c_N) << ", alpha_vp_deg "
+        << format_double(f.alpha_vp * 180 / kPi) << "; " << m.validity_report() << "\n";
+      o << "alpha_deg,sigma_Pa,tau_Pa\n";
+      for (int a = 0; a <= 180; ++a) {
+        const double r = a * kPi / 180;
+        if (m.valid_at(r)) o << a << ',' << format_double(m.sigma(r)) << ',' << format_double(m.tau(r)) << '\n';
+      }
+    });
+    std::cout << "wrote " << S.out << " (" << m.validity_report() << ")\n";
+  }
   return 0;
 }
 }  // namespace
@@ -331,6 +348,7 @@ void add_dem_commands(CLI::App& app) {
   S.fit = S.dem->add_subcommand("wedge-fit", "Fit the wedge model's c and alpha_vp to a DEM table and its W(alpha)");
   S.fit->add_option("--table", S.table, "DEM plate table (from plate-sweep)")->required();
   S.fit->add_option("--flow", S.flow, "flow CSV (default TABLE.flow.csv)");
+  S.fit->add_option("-o,--output", S.out, "also write the fitted model's sigma, tau (CSV, 1-degree steps where valid)");
 }
 
 bool run_dem_commands(int& rc) {

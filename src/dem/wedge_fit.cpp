@@ -147,6 +147,9 @@ WedgeFit fit_wedge(const PlateTable& dem, const std::vector<FlowRow>& flow, doub
   out.sigma_rms = std::sqrt(rs / double(d.alpha.size()));
   out.weight_rms = std::sqrt(rw / double(flow.size()));
   out.iterations = static_cast<int>(gsl_multifit_nlinear_niter(w));
+  out.parameters = d.base;
+  out.parameters.c_N = out.c_N;
+  out.parameters.alpha_vp = out.alpha_vp;
   gsl_matrix_free(cov);
   gsl_multifit_nlinear_free(w);
   return out;

@@ -644,7 +644,7 @@ Eigen::Vector3d World::momentum() const {
   return p;
 }
 
-std::vector<std::pair<std::int32_t, std::int32_t>> World::neighbour_pairs_by_id() {
+std::vector<std::pair<std::int32_t, std::int32_t>> World::contact_pairs_by_id() {
   if (!impl_->valid) rebuild();
   std::vector<std::pair<std::int32_t, std::int32_t>> out;
   const Impl& w = *impl_;

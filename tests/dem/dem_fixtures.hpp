@@ -35,4 +35,13 @@ inline const SmallBed& small_bed() {
   return bed;
 }
 
+/// A drag in the small bed: centre 5 PD deep, starting 1.5 PD from the wall, `travel` PD.
+inline dem::DragConfig small_drag(double travel_pd) {
+  dem::DragConfig c;
+  c.depth = 5 * dem::kPD;
+  c.travel = travel_pd * dem::kPD;
+  c.start_gap = 1.5 * dem::kPD;
+  return c;
+}
+
 }  // namespace grft::test

@@ -65,10 +65,7 @@ TEST_CASE("dem bed: a small bed reaches the target fraction and settles", "[dem]
 
 TEST_CASE("dem drag: a plate dragged through a small bed feels drag against the motion", "[dem]") {
   const auto& b = small_bed();
-  DragConfig c;
-  c.depth = 5 * kPD;
-  c.travel = 1.5 * kPD;
-  c.start_gap = 1.5 * kPD;
+  DragConfig c = grft::test::small_drag(1.5);
   c.length = 31.3 * kPD;
   c.flow_field = true;
   c.snapshot_vtk = tmp("drag_grains.vtk");
@@ -115,10 +112,7 @@ TEST_CASE("dem drag: a plate dragged through a small bed feels drag against the 
 
 TEST_CASE("dem drag: local surface stress of a cylinder, binned by alpha", "[dem]") {
   const auto& b = small_bed();
-  DragConfig c;
-  c.depth = 5 * kPD;
-  c.travel = 1.0 * kPD;
-  c.start_gap = 1.5 * kPD;
+  DragConfig c = grft::test::small_drag(1.0);
   c.flow_field = false;
   c.surface_bins = 18;
   const double D = 4 * kPD;
@@ -185,9 +179,7 @@ TEST_CASE("dem sweep: a tiny sweep writes a valid table, resumes, and refuses ot
   c.bed.lx = b.world->box().lx;
   c.bed.ly = b.world->box().ly;
   c.bed_file = bed;
-  c.drag.depth = 5 * kPD;
-  c.drag.travel = 1.0 * kPD;
-  c.drag.start_gap = 1.5 * kPD;
+  c.drag = grft::test::small_drag(1.0);
   c.drag.flow_field = false;
   c.plate_width = 3 * kPD;
   c.alpha_deg = {0, 90, 180};

@@ -130,7 +130,7 @@ TEST_CASE("dem world: the Verlet list finds every contact a brute-force search f
     w.set_gravity(0.0);
     for (int k = 0; k < 10; ++k) {
       w.step(300);  // between rebuilds the list is stale; it must still hold every contact
-      CHECK(w.neighbour_pairs_by_id() == brute_force_contacts(w));
+      CHECK(w.contact_pairs_by_id() == brute_force_contacts(w));
     }
     CHECK(w.rebuilds() > 1);
   }
@@ -144,7 +144,7 @@ TEST_CASE("dem world: grains interact across the periodic seam and wrap", "[dem]
   g.add(0.05, b.ly - 2.99e-3, 0.02, 1.5e-3, kSpec.mass(3e-3));
   World w = world_of(std::move(g));
   w.set_gravity(0.0);
-  CHECK(w.neighbour_pairs_by_id().size() == 1);
+  CHECK(w.contact_pairs_by_id().size() == 1);
   w.step(2000);
   const auto& s = w.grains();
   const int a = s.id[0] == 0 ? 0 : 1, c = 1 - a;
@@ -254,7 +254,7 @@ TEST_CASE("dem world: grains exactly on cell boundaries and on the seam find the
   g.add(0.08, b.ly - 2.99e-3, 0.04, 1.5e-3, kSpec.mass(3e-3));
   World w = world_of(std::move(g));
   w.set_gravity(0.0);
-  const auto found = w.neighbour_pairs_by_id();
+  const auto found = w.contact_pairs_by_id();
   CHECK(found == brute_force_contacts(w));
   CHECK(found.size() == w.grains().size() / 2);
 }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "grft/plate_table.hpp"
+#include "grft/wedge_model.hpp"
 
 namespace grft::dem {
 
@@ -21,6 +22,7 @@ struct WedgeFit {
   double alpha_vp, alpha_vp_err; ///< rad
   double sigma_rms, weight_rms;  ///< Pa, N
   int iterations;
+  WedgeParameters parameters;    ///< the full fitted set (with the fixed psi-bar, gamma, sizes)
 };
 
 /// Joint least squares (GSL multifit_nlinear, trust region with Levenberg-Marquardt) of the

@@ -186,7 +186,7 @@ class World {
   Eigen::Vector3d momentum() const;
   /// Pairs of grains (by id, smaller first, sorted) that overlap, found through the current
   /// Verlet list: a test compares them with a brute-force search.
-  std::vector<std::pair<std::int32_t, std::int32_t>> neighbour_pairs_by_id();
+  std::vector<std::pair<std::int32_t, std::int32_t>> contact_pairs_by_id();
   long rebuilds() const { return rebuilds_; }
 
  private:
