@@ -7,11 +7,14 @@ DATA_DIR (default data/dem) holds what the DEM pipeline wrote:
   ../tables/dem_glass_ding2011.csv and .flow.csv   (grft dem plate-sweep)
   rods.csv, rods.surface.csv                        (scripts/dem-rods)
   wedge_fit_curve.csv                               (grft dem wedge-fit -o, optional)
-Writes docs/figures/fig2_dem_stress.png, fig4b_lift.png, fig5c_weight.png, fig5e_sigma.png.
+Writes docs/figures/fig1b_lift_depth.png (needs build/release/grft), fig2_dem_stress.png,
+fig4b_lift.png, fig5c_weight.png, fig5e_sigma.png.
 """
 import csv
+import io
 import math
 import os
+import subprocess
 import sys
 
 import matplotlib
@@ -42,16 +45,20 @@ def read_table(path):
     return meta, rows
 
 
-def finish(fig, ax, title, ylabel, name, xlim=True):
+def finish(fig, ax, title, ylabel, name, xlim=True, legend_size=8):
     """Common axes, legend, title and output of one figure."""
     if xlim:
         ax.set_xlabel(r"$\alpha$ (deg)")
         ax.set_xlim(0, 180)
     ax.set_ylabel(ylabel)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=legend_size)
     ax.set_title(title, fontsize=9)
     fig.tight_layout()
     fig.savefig(os.path.join(out, name), dpi=120)
+
+
+def read_csv_text(text):
+    return list(csv.DictReader(line for line in io.StringIO(text) if not line.startswith("#")))
 
 
 def read_csv(path):
@@ -123,4 +130,28 @@ if os.path.exists(rods_path):
     ax.set_xticklabels(names)
     finish(fig, ax, "Fig. 4b: lift, direct DEM and plate-element sum", r"$F_z$ (N), l = 31.3 PD, depth 12.5 PD",
            "fig4b_lift.png", xlim=False)
+# Fig. 1b: lift against depth for the three rods: the plate-element sum with the DEM table and
+# with the wedge table (grft sweep-depth), and the direct DEM force at 12.5 PD.
+grft = os.path.join(root, "build", "release", "grft")
+if os.path.exists(grft):
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    shapes = [("cylinder", "red", "o"), ("square", "c", "s"), ("half-cylinder", "blue", "^")]
+    for shape, color, marker in shapes:
+        size = ["--side" if shape == "square" else "--diameter", "0.0254"]
+        for table, ls, what in (("dem_glass_ding2011.csv", "-", "DEM table"), ("wedge_ding2011.csv", ":", "wedge table")):
+            txt = subprocess.run([grft, "sweep-depth", "--shape", shape, *size, "--length", str(31.3 * 0.0032),
+                                  "--from", "0.0127", "--to", "0.08", "--step", "0.0025",
+                                  "--model", os.path.join(tables, table)], check=True, capture_output=True, text=True).stdout
+            rows = read_csv_text(txt)
+            ax.plot([float(r["depth_m"]) / 0.0032 for r in rows], [float(r["Fz_N"]) for r in rows], ls, color=color,
+                    label=f"{shape}, RFT with the {what}")
+    if os.path.exists(rods_path):
+        for r in read_csv(rods_path):
+            color, marker = {s: (c, m) for s, c, m in shapes}[r["shape"]]
+            ax.errorbar([12.5], [float(r["dem_Fz_N"])], yerr=[float(r["dem_Fz_err_N"])], fmt=marker, color=color,
+                        mfc="white", label=f"{r['shape']}, direct DEM")
+    ax.axhline(0, color="k", lw=0.5)
+    ax.set_xlabel("depth of the centre (PD)")
+    finish(fig, ax, "Fig. 1b: lift against depth", r"$F_z$ (N), l = 31.3 PD", "fig1b_lift_depth.png", xlim=False,
+           legend_size=6)
 print("wrote figures to", out)
