@@ -1,0 +1,58 @@
+// Speed against error for the table's angular resolution: a plate table sampled every `step`
+// degrees (a subset of the rows of the 1-degree wedge table) and interpolated by Steffen's
+// method, against the full 1-degree table, on the paper's three rods at 12.5 PD (mesh sum,
+// 1024 segments per turn for both, so only the table differs). Prints CSV:
+//   step_deg,rows,shape,rel_err_Fx,rel_err_Fz,ns_per_eval
+// ns_per_eval is the median of 7 timed batches. Usage: grft_bench_table_resolution
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include <grft/grft.hpp>
+
+namespace {
+template <class F>
+double median_ns(F&& f, int reps) {
+  std::vector<double> t;
+  for (int r = 0; r < 7; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < reps; ++i) f();
+    const auto t1 = std::chrono::steady_clock::now();
+    t.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / reps);
+  }
+  std::sort(t.begin(), t.end());
+  return t[3];
+}
+}  // namespace
+
+int main() {
+  using namespace grft;
+  const PlateTable full = WedgeModel().to_table(1.0);
+  const double D = 0.0254;
+  struct Rod {
+    const char* name;
+    Polygon2 poly;
+  };
+  const Rod rods[] = {{"cylinder", CrossSection::cylinder(D).discretise(1024)},
+                      {"square", CrossSection::square(D).discretise(1024)},
+                      {"half-cylinder", CrossSection::half_cylinder(D).discretise(1024)}};
+  const Placement2D at{0.04, 0.1};
+  std::printf("step_deg,rows,shape,rel_err_Fx,rel_err_Fz,ns_per_eval\n");
+  volatile double sink = 0;
+  for (int step : {1, 2, 3, 5, 10, 15, 20, 30, 45}) {
+    std::vector<PlateRow> rows;
+    for (const auto& r : full.rows())
+      if (static_cast<int>(std::lround(r.alpha_deg)) % step == 0) rows.push_back(r);
+    const Medium2D coarse = PlateTable(rows, full.metadata());
+    for (const auto& rod : rods) {
+      const Wrench2D ref = integrate(Medium2D(full), rod.poly, at);
+      const Wrench2D w = integrate(coarse, rod.poly, at);
+      const double ns = median_ns([&] { sink = sink + integrate(coarse, rod.poly, at).Fz; }, 400);
+      std::printf("%d,%zu,%s,%.3e,%.3e,%.0f\n", step, rows.size(), rod.name, std::abs(w.Fx - ref.Fx) / std::abs(ref.Fx),
+                  std::abs(w.Fz - ref.Fz) / std::abs(ref.Fz), ns);
+    }
+  }
+  return 0;
+}
