@@ -44,9 +44,11 @@ fig.savefig(os.path.join(here, "convergence_2d.png"), dpi=120)
 tab = rows("table_resolution.csv")
 fig, ax = plt.subplots(figsize=(5, 3.6))
 for shape in ("cylinder", "half-cylinder", "square"):
-    rs = [r for r in tab if r["shape"] == shape and int(r["step_deg"]) > 1]
-    ax.loglog([int(r["step_deg"]) for r in rs], [max(float(r["rel_err_Fz"]), 1e-7) for r in rs], "o-",
-              label=f"{shape} F_z")
+    # Exact results (0: the rod's faces sit on table rows) have no place on a log axis: left out.
+    rs = [r for r in tab if r["shape"] == shape and int(r["step_deg"]) > 1 and float(r["rel_err_Fz"]) > 0]
+    exact = sum(1 for r in tab if r["shape"] == shape and int(r["step_deg"]) > 1 and float(r["rel_err_Fz"]) == 0)
+    ax.loglog([int(r["step_deg"]) for r in rs], [float(r["rel_err_Fz"]) for r in rs], "o-",
+              label=f"{shape} F_z" + (f" (exact at {exact} other steps)" if exact else ""))
 ax.set_xlabel("table angle step (deg)")
 ax.set_ylabel("relative error vs the 1-degree table")
 ax.legend(fontsize=7)
