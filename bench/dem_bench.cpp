@@ -56,14 +56,7 @@ int main(int argc, char** argv) {
         auto in = std::make_unique<Intruder>(section);
         in->position = {10 * kPD, info.surface_z - 12.5 * kPD};
         in->velocity = {0.1, 0.0};
-        // Remove grains overlapping the plate.
-        std::vector<char> rm(w.grains().size(), 0);
-        for (std::size_t i = 0; i < rm.size(); ++i) {
-          Eigen::Vector2d n;
-          const Eigen::Vector2d p(w.grains().x[i] - in->position.x(), w.grains().z[i] - in->position.y());
-          rm[i] = in->contains(p) || in->distance(p, n) < w.grains().r[i];
-        }
-        w.grains_mut().erase_if(rm);
+        remove_overlapping(w.grains_mut(), *in);
         w.set_intruder(std::move(in));
         w.step(50);  // warm-up: lists built, buffers sized
         const auto t0 = std::chrono::steady_clock::now();

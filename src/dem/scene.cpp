@@ -302,6 +302,21 @@ void accumulate_flow(const World& w, const Intruder& in, FlowField& f) {
 }
 }  // namespace
 
+std::size_t remove_overlapping(Grains& g, const Intruder& in) {
+  std::vector<char> rm(g.size(), 0);
+  std::size_t removed = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    Eigen::Vector2d nrm;
+    const Eigen::Vector2d p(g.x[i] - in.position.x(), g.z[i] - in.position.y());
+    if (in.contains(p) || in.distance(p, nrm) < g.r[i]) {
+      rm[i] = 1;
+      ++removed;
+    }
+  }
+  g.erase_if(rm);
+  return removed;
+}
+
 DragResult drag(const World& bed, double surface_z, const CrossSection& section,
                 const Eigen::Vector2d& leading_normal, const DragConfig& cfg, const Progress& progress) {
   cfg.validate();
@@ -318,17 +333,7 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
           "drag: start_gap + intruder width + travel exceeds the bed length; lengthen the bed or shorten the travel");
   DragResult res;
   res.intruder = section.name();
-  // Remove grains overlapping the intruder at its start.
-  {
-    Grains& g = w.grains_mut();
-    std::vector<char> rm(g.size(), 0);
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      Eigen::Vector2d nrm;
-      const Eigen::Vector2d p(g.x[i] - intr->position.x(), g.z[i] - intr->position.y());
-      if (intr->contains(p) || intr->distance(p, nrm) < g.r[i]) { rm[i] = 1; ++res.removed; }
-    }
-    g.erase_if(rm);
-  }
+  res.removed = remove_overlapping(w.grains_mut(), *intr);
   const Intruder& in = *intr;
   w.set_intruder(std::move(intr));
   res.grains = w.grains().size();

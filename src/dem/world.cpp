@@ -83,7 +83,7 @@ void Grains::erase_if(const std::vector<char>& remove) {
 
 // ------------------------------------------------------------------ intruder geometry
 
-Intruder::Intruder(const CrossSection& section) : name_(section.name()), area_(section.area()) {
+Intruder::Intruder(const CrossSection& section) : name_(section.name()) {
   for (const auto& piece : section.pieces()) {
     if (const auto* s = std::get_if<Segment>(&piece)) {
       segs_.push_back({s->a, s->b});
@@ -506,18 +506,15 @@ void World::compute_forces() {
       w.tx[i] += -ri * (0.0 * ftz - nz * fty);
       w.ty[i] += -ri * (nz * ftx - nx * ftz);
       w.tz[i] += -ri * (nx * fty - 0.0 * ftx);
-      // On the intruder: minus that, applied at the closest surface point q = p - d n.
+      // On the intruder: minus that.
       const Eigen::Vector2d f(-Fx, -Fz);
-      const Eigen::Vector2d q = p - d * n2;
       if (in.leading_normal.squaredNorm() == 0.0) {
         load_.lead += f;
       } else {
         const double cn = n2.dot(in.leading_normal);
         (cn > 1.0 - 1e-9 ? load_.lead : cn < -1.0 + 1e-9 ? load_.trail : load_.edge) += f;
       }
-      load_.torque_y += q.y() * f.x() - q.x() * f.y();
-      ++load_.contacts;
-      if (record_) contacts_.push_back({q, n2, f});
+      if (record_) contacts_.push_back({p - d * n2, n2, f});  // the closest outline point
     }
   }
   max_overlap_ = dmax / spec_.d_small;

@@ -124,6 +124,11 @@ struct DragResult {
   long steps = 0;
 };
 
+/// Removes the grains that overlap the intruder at its current position (centre inside the
+/// outline, or closer to it than the grain's radius): what inserting a rigid body into a
+/// settled bed does. Returns how many were removed.
+std::size_t remove_overlapping(Grains& grains, const Intruder& intruder);
+
 /// Drags `section` (placed with its centre at the configured depth below the bed's surface)
 /// through a copy of the bed. Grains overlapping the intruder at insertion are removed. For a
 /// plate, pass the plate's leading normal (sin a, -cos a) to separate the leading side.

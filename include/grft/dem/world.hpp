@@ -86,7 +86,6 @@ class Intruder {
   Eigen::Vector2d lo() const { return lo_; }
   Eigen::Vector2d hi() const { return hi_; }
   const std::string& name() const { return name_; }
-  double area() const { return area_; }
 
   Eigen::Vector2d position{0.0, 0.0};   ///< world (x, z) of the body origin (m)
   Eigen::Vector2d velocity{0.0, 0.0};   ///< prescribed (m/s)
@@ -105,17 +104,14 @@ class Intruder {
   std::vector<Eigen::Vector2d> poly_;
   Eigen::Vector2d lo_, hi_;
   std::string name_;
-  double area_;
 };
 
-/// Force and torque on the intruder from grains in one step (N, N m about its origin, per
-/// the slab's period ly: the whole intruder in the box).
+/// Force on the intruder from the grains in one step (N, over the slab's period ly: the whole
+/// intruder in the box).
 struct IntruderLoad {
   Eigen::Vector2d lead{0.0, 0.0};    ///< (F_x, F_z) from contacts on the leading face
   Eigen::Vector2d trail{0.0, 0.0};   ///< (F_x, F_z) from contacts on the trailing face
   Eigen::Vector2d edge{0.0, 0.0};    ///< (F_x, F_z) from contacts on the plate's ends
-  double torque_y = 0.0;
-  int contacts = 0;
 };
 
 /// One grain-intruder contact of the last force evaluation (recorded on request).
