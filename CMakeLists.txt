@@ -47,6 +47,7 @@ add_library(grft_core
   src/integrate2d.cpp
   src/adaptive2d.cpp
   src/reference2d.cpp
+  src/reference3d.cpp
   src/gsl_support.cpp
   src/interp.cpp
   src/medium.cpp

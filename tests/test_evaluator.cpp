@@ -1,13 +1,14 @@
 #include <catch2/catch.hpp>
 
 #include <Eigen/Geometry>
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_integration.h>
 #include <random>
 
 #include "grft/angles.hpp"
+#include "grft/error.hpp"
 #include "grft/evaluator.hpp"
 #include "grft/integrate2d.hpp"
+#include "grft/reference2d.hpp"
+#include "grft/reference3d.hpp"
 #include "grft/wedge_model.hpp"
 #include "test_common.hpp"
 
@@ -111,67 +112,12 @@ TEST_CASE("3D: mirror across the vertical plane of motion flips F_y, M_x, M_z on
   }
 }
 
-namespace {
-// Half-submerged sphere (centre on the surface) moving along +x, integrated over the exact
-// sphere: n = (cos phi, sin phi cos psi, sin phi sin psi), phi in [0, pi/2] (leading),
-// psi in [pi, 2 pi] (submerged), depth = -R sin phi sin psi, dA = R^2 sin phi.
-template <class Law>
-Vector3d sphere_reference(const Law& law, double R) {
-  gsl_set_error_handler_off();
-  struct Ctx {
-    const Law* law;
-    double R, phi;
-    int comp;
-  };
-  gsl_integration_workspace* wo = gsl_integration_workspace_alloc(1000);
-  gsl_integration_workspace* wi = gsl_integration_workspace_alloc(1000);
-  Vector3d out;
-  for (int c = 0; c < 3; ++c) {
-    struct Outer {
-      const Law* law;
-      double R;
-      int comp;
-      gsl_integration_workspace* wi;
-    } o{&law, R, c, wi};
-    gsl_function F;
-    F.params = &o;
-    F.function = [](double phi, void* p) {
-      auto* op = static_cast<Outer*>(p);
-      Ctx ctx{op->law, op->R, phi, op->comp};
-      gsl_function G;
-      G.params = &ctx;
-      G.function = [](double psi, void* q) {
-        auto* cx = static_cast<Ctx*>(q);
-        const double nx = std::cos(cx->phi), ny = std::sin(cx->phi) * std::cos(psi), nz = std::sin(cx->phi) * std::sin(psi);
-        const Stress3 k = cx->law->stress(nx, ny, nz, 1, 0, 0);
-        const double w = -cx->R * nz * cx->R * cx->R * std::sin(cx->phi);
-        return w * (cx->comp == 0 ? k.x : cx->comp == 1 ? k.y : k.z);
-      };
-      double r, e;
-      // The laws have kinks (friction cap, tabulated speed fractions): 1e-9 relative is
-      // reachable; F_y cancels to ~0, hence the absolute floor of 1e-11 N.
-      const int st = gsl_integration_qags(&G, kPi, 2 * kPi, 1e-11, 1e-9, 1000, op->wi, &r, &e);
-      // The laws' kinks (friction cap, linear tables of the speed fractions) and Li's frame
-      // e2 turning fast near the rim n_x -> 0 can make GSL report roundoff (GSL_EROUND);
-      // accept it with an error estimate up to 1e-4 of this inner integral (a thin strip of
-      // the outer one), refuse anything else.
-      return (st == GSL_SUCCESS || (st == GSL_EROUND && e <= 1e-4 * std::abs(r) + 1e-11)) ? r : std::nan("");
-    };
-    double r, e;
-    const int st = gsl_integration_qags(&F, 0, kPi / 2, 1e-11, 1e-9, 1000, wo, &r, &e);
-    out[c] = (st == GSL_SUCCESS || (st == GSL_EROUND && e <= 1e-5 * std::abs(r) + 1e-11)) ? r : std::nan("");
-  }
-  gsl_integration_workspace_free(wo);
-  gsl_integration_workspace_free(wi);
-  return out;
-}
-}  // namespace
 
 TEST_CASE("3D: a half-submerged sphere converges to quadrature over the exact sphere", "[evaluator][convergence]") {
   const double R = 0.02;
   const Rft3D rft;
   const Li3D li;
-  const Vector3d ref_rft = sphere_reference(rft, R), ref_li = sphere_reference(li, R);
+  const Vector3d ref_rft = reference_sphere_force(rft, R, 0.0, {0.1, 0, 0}), ref_li = reference_sphere_force(li, R, 0.0, {0.1, 0, 0});
   REQUIRE(ref_rft.allFinite());
   REQUIRE(ref_li.allFinite());
   double prev_rft = 1, prev_li = 1;
@@ -189,6 +135,77 @@ TEST_CASE("3D: a half-submerged sphere converges to quadrature over the exact sp
   }
   CHECK(prev_rft < 2e-3);
   CHECK(prev_li < 2e-3);
+}
+
+TEST_CASE("3D: the cylinder quadrature reference against the 2D quadrature and the mesh sum", "[evaluator][reference]") {
+  const double D = 0.0254, L = 0.1, depth = 0.05;
+  // Axis along y, motion along x, plate-table law: the caps (n = +-y) do not lead, so the 3D
+  // quadrature over the exact side is the 2D quadrature over the exact circle times L. Both are
+  // adaptive to 1e-9; 1e-7 allows the 3D table's resampling (2049-point diamond-angle grid).
+  const PlateTable3D table(wedge());
+  const Vector3d q3 = reference_cylinder_force(table, D, L, Vector3d::UnitY(), depth, {0.1, 0, 0});
+  const Wrench2D q2 = integrate_reference(wedge(), CrossSection::cylinder(D), {depth, L});
+  CHECK(q3.x() == Approx(q2.Fx).epsilon(2e-5));
+  CHECK(q3.z() == Approx(q2.Fz).epsilon(2e-5));
+  CHECK(std::abs(q3.y()) < 1e-9 * std::abs(q2.Fx));
+  // Tilted, yawed axis under the three laws: the mesh sum converges to the reference. The
+  // leading boundary n . v = 0 runs across the facets here (not along mesh edges), and a facet
+  // it cuts is counted whole or not at all, so the error is first order in the segment count
+  // (second order when the boundary falls on edges, as for the untilted rod); Li's speed
+  // fraction is steep next to that boundary and 3D-RFT jumps at the rim n_z = 0. Named floor:
+  // over three doublings (32 -> 256) the error must fall at least 5x (first order gives 8x; the
+  // measured ratios are 8.4x for 3D-RFT, 18x Li, 44x table), and end below 1e-3.
+  const Matrix3d R = (Eigen::AngleAxisd(0.4, Vector3d::UnitZ()) * Eigen::AngleAxisd(0.5, Vector3d::UnitX())).toRotationMatrix();
+  const Vector3d axis = R * Vector3d::UnitY();
+  for (const Medium3D& law : {Medium3D(table), Medium3D(Li3D()), Medium3D(Rft3D())}) {
+    Vector3d ref_err;
+    const Vector3d ref = reference_cylinder_force(law, D, L, axis, depth, {0.1, 0, 0}, {}, &ref_err);
+    REQUIRE(ref.allFinite());
+    CHECK(ref_err.norm() < 1e-6 * ref.norm());  // the reference is far better than what it measures
+    std::vector<double> e;
+    for (int seg : {32, 64, 128, 256}) {
+      const Evaluator ev(std::make_shared<const Surface>(P::cylinder(D, L, seg, 8)), law);
+      auto ws = ev.make_workspace();
+      const Wrench3D w = ev.evaluate(at(0, 0, -depth, R), moving({0.1, 0, 0}), {}, ws);
+      e.push_back((w.F - ref).norm() / ref.norm());
+    }
+    INFO("law " << law.index() << ": rel. errors at 32..256 segments " << e[0] << ' ' << e[1] << ' ' << e[2] << ' ' << e[3]);
+    CHECK(e[3] < e[0] / 5);
+    CHECK(e[3] < 1e-3);
+  }
+  // Bad arguments are refused with a message, never a NaN.
+  CHECK_THROWS_AS(reference_cylinder_force(table, D, L, axis, 0.01, {0.1, 0, 0}), InputError);
+  CHECK_THROWS_AS(reference_cylinder_force(table, D, L, axis, depth, {0, 0, 0}), InputError);
+  CHECK_THROWS_AS(reference_sphere_force(table, 0.01, -0.02, {0.1, 0, 0}), InputError);
+}
+
+TEST_CASE("3D: the sphere reference, deeper than the radius, against the fully submerged mesh", "[evaluator][reference]") {
+  // Once the sphere is wholly under the surface the depth is affine in the centre depth d at
+  // every point, so F(d) is affine: the second difference over three submerged depths is zero
+  // to the quadrature tolerance (1e-9 per integral; 1e-8 allows their sum). This checks the
+  // closed-form submerged band (t >= 1 everywhere) against the partial-band code path below.
+  const Rft3D rft;
+  const double R = 0.02;
+  const Vector3d f1 = reference_sphere_force(rft, R, 0.03, {0.1, 0, 0});
+  const Vector3d f2 = reference_sphere_force(rft, R, 0.05, {0.1, 0, 0});
+  const Vector3d f3 = reference_sphere_force(rft, R, 0.07, {0.1, 0, 0});
+  CHECK((f3 - 2 * f2 + f1).norm() < 1e-8 * f2.norm());
+  // At 0.019 m the top h = 1 mm is dry. The affine extension from the submerged depths counts
+  // that cap with negative depth (a force against the drag); clipping removes it, so the drag
+  // grows, by at most max|k| times the leading half of the cap's depth moment, pi R h^2 / 2
+  // (Archimedes: dA = 2 pi R dz on a sphere).
+  const double h = 0.001;
+  const Vector3d f0 = reference_sphere_force(rft, R, R - h, {0.1, 0, 0});
+  const Vector3d lin = f1 + (R - h - 0.03) / 0.02 * (f2 - f1);
+  double kmax = 0;
+  for (int i = 0; i <= 200; ++i)
+    for (int j = 0; j <= 400; ++j) {
+      const double phi = kPi / 2 * i / 200, psi = 2 * kPi * j / 400;
+      const Stress3 k = rft.stress(std::cos(phi), std::sin(phi) * std::cos(psi), std::sin(phi) * std::sin(psi), 1, 0, 0);
+      kmax = std::max(kmax, std::sqrt(k.x * k.x + k.y * k.y + k.z * k.z));
+    }
+  CHECK(f0.x() < lin.x());
+  CHECK((f0 - lin).norm() <= 1.05 * kmax * kPi * R * h * h / 2);  // 5%: kmax is sampled
 }
 
 TEST_CASE("3D: a box crossing the free surface against a hand-computed case", "[evaluator][clipping]") {

@@ -12,6 +12,7 @@
 #include "grft/medium3d.hpp"
 #include "grft/plate_table.hpp"
 #include "grft/reference2d.hpp"
+#include "grft/reference3d.hpp"
 #include "grft/section.hpp"
 #include "grft/surface.hpp"
 #include "grft/trimesh.hpp"
