@@ -46,6 +46,7 @@ add_library(grft_core
   src/section.cpp
   src/integrate2d.cpp
   src/adaptive2d.cpp
+  src/adaptive3d.cpp
   src/reference2d.cpp
   src/reference3d.cpp
   src/gsl_support.cpp

@@ -475,23 +475,52 @@ Pose pose_from(const std::vector<double>& v, double depth, double surface) {
   return X;
 }
 
-int cmd_force3d(const Body3DOptions& o, const ModelOptions& mo, const PlaceOptions& po, bool json) {
-  mesh::MeshReport rep;
-  const TriMesh m = build_body(o, &rep);
-  const Evaluator ev(std::make_shared<const Surface>(m), build_medium3d(mo, o));
+// A box's resolution knob is its cell: n cells along its shortest edge.
+double box_cell(const Body3DOptions& o, int n) {
+  if (o.size.size() != 3) throw InputError("--body box needs --size LX,LY,LZ");
+  return std::min({o.size[0], o.size[1], o.size[2]}) / n;
+}
+
+int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceOptions& po, bool json, double tolerance) {
   require_finite(po.surface, "--surface");
-  const Pose X = pose_from(o.pose, po.depth, po.surface);
+  const Pose X = pose_from(given.pose, po.depth, po.surface);
   Twist V;
-  for (double x : o.velocity) require_finite(x, "--velocity");
-  for (double x : o.omega) require_finite(x, "--omega");
-  V.v_WB = Eigen::Vector3d(o.velocity[0], o.velocity[1], o.velocity[2]);
-  V.w_WB = Eigen::Vector3d(o.omega[0], o.omega[1], o.omega[2]);
+  for (double x : given.velocity) require_finite(x, "--velocity");
+  for (double x : given.omega) require_finite(x, "--omega");
+  V.v_WB = Eigen::Vector3d(given.velocity[0], given.velocity[1], given.velocity[2]);
+  V.w_WB = Eigen::Vector3d(given.omega[0], given.omega[1], given.omega[2]);
   EvalOptions eo;
   eo.surface_z = po.surface;
   if (!po.about.empty()) {
     if (po.about.size() != 3) throw InputError("3D --about takes X,Y,Z");
     eo.moment_point = Eigen::Vector3d(po.about[0], po.about[1], po.about[2]);
   }
+  const Medium3D medium = build_medium3d(mo, given);
+  // --tolerance: refine the primitive (segments, or the box's cell) until the estimate is met,
+  // then evaluate (and write) at the chosen resolution.
+  Body3DOptions o = given;
+  AdaptiveResult3D chosen;
+  if (tolerance > 0.0) {
+    if (!o.mesh.empty())
+      throw InputError("--tolerance refines a primitive (--body); a mesh file has a fixed resolution (try --remesh SIZE)");
+    if (o.remesh > 0) throw InputError("--tolerance and --remesh exclude each other");
+    const bool box = o.body == "box";
+    const auto mesh_at = [&](int n) {
+      Body3DOptions b = o;
+      if (box) b.cell = box_cell(o, n);
+      else b.segments = n;
+      return build_body(b, nullptr);
+    };
+    chosen = evaluate_to_tolerance(mesh_at, medium, X, V, eo, tolerance, box ? 1 : 16, box ? 256 : 2048);
+    if (!chosen.converged)
+      throw NumericalError("--tolerance " + format_double(tolerance) + " not reached up to resolution " +
+                           std::to_string(chosen.resolution) + " (estimate " + format_double(chosen.error_estimate) + ")");
+    if (box) o.cell = box_cell(o, chosen.resolution);
+    else o.segments = chosen.resolution;
+  }
+  mesh::MeshReport rep;
+  const TriMesh m = build_body(o, &rep);
+  const Evaluator ev(std::make_shared<const Surface>(m), medium);
   auto ws = ev.make_workspace(!o.vtk.empty());
   const Wrench3D w = ev.evaluate(X, V, eo, ws);
   if (w.flags & kOutsideModel)
@@ -506,12 +535,20 @@ int cmd_force3d(const Body3DOptions& o, const ModelOptions& mo, const PlaceOptio
     j["leading"] = w.leading;
     j["clipped"] = w.clipped;
     j["speed_below_floor"] = (w.flags & kSpeedBelowFloor) != 0;
+    if (tolerance > 0.0) {
+      j["resolution"] = chosen.resolution;
+      j["error_estimate"] = chosen.error_estimate;
+    }
     j["inputs"] = {{"mesh", o.mesh}, {"body", o.body}, {"model", mo.model}, {"pose", o.pose},
                    {"velocity", o.velocity}, {"omega", o.omega}, {"surface", po.surface}};
     std::cout << j.dump(2) << '\n';
   } else {
     std::cout << (o.mesh.empty() ? "body " + o.body : "mesh " + o.mesh) << ", " << ev.surface().size()
               << " elements, " << w.leading << " leading and submerged (" << w.clipped << " cut by the surface)\n"
+              << (tolerance > 0.0 ? "resolution " + std::to_string(chosen.resolution) +
+                                        (o.body == "box" ? " cells on the shortest edge" : " segments") +
+                                        ", estimated error of |F| " + fmt(chosen.error_estimate, 3) + "\n"
+                                  : std::string())
               << "F = (" << fmt(w.F.x()) << ", " << fmt(w.F.y()) << ", " << fmt(w.F.z()) << ") N\n"
               << "M = (" << fmt(w.M.x()) << ", " << fmt(w.M.y()) << ", " << fmt(w.M.z()) << ") N m about ("
               << fmt(w.point.x()) << ", " << fmt(w.point.y()) << ", " << fmt(w.point.z()) << ") m\n";
@@ -550,7 +587,7 @@ int GRFT_CLI_ENTRY(int argc, char** argv) {
   force->add_flag("--json", json, "print a JSON object {Fx, Fz, My, ..., inputs}");
   double tolerance = 0.0;
   force->add_option("--tolerance", tolerance,
-                    "2D: pick the cheapest resolution whose estimated relative error of |F| is below this");
+                    "pick the cheapest resolution (2D: segments; 3D --body: segments, or cells for a box) whose estimated relative error of |F| is below this");
   force->add_option("--edges", edges_out, "write per-edge contributions to this CSV file");
 
   double from = kNaN, to = kNaN, step = kNaN;
@@ -657,7 +694,7 @@ int GRFT_CLI_ENTRY(int argc, char** argv) {
         for (const auto& g : so.given)
           if (g.second->count() > 0) throw InputError(g.first + " is a 2D shape option; it does not apply to --mesh/--body");
         if (reference || !edges_out.empty()) throw InputError("--reference and --edges are 2D options");
-        return cmd_force3d(bo, mo, po, json);
+        return cmd_force3d(bo, mo, po, json, tolerance);
       }
       if (!bo.vtk.empty()) throw InputError("--vtk needs a 3D body (--mesh or --body)");
       return cmd_force(so, mo, po, how, json, edges_out);

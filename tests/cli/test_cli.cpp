@@ -236,6 +236,30 @@ TEST_CASE("the --tolerance option picks a resolution whose estimate meets the ta
   CHECK(run("force --shape cylinder --diameter 0.02 --depth 0.04 --tolerance 1e-3 --reference").status == 2);
 }
 
+TEST_CASE("3D --tolerance refines a primitive and meets the target against the quadrature", "[cli][tolerance]") {
+  const auto j = nlohmann::json::parse(
+      run("force --body sphere --radius 0.02 --depth 0.05 --model li2013 --velocity 0.1,0,0 --tolerance 3e-3 --json").out);
+  CHECK(j.at("error_estimate").get<double>() <= 3e-3);
+  const int n = j.at("resolution").get<int>();
+  CHECK(n >= 32);
+  CHECK(j.at("elements").get<int>() == 2 * n * (n / 2));  // the UV sphere at the chosen resolution
+  const Eigen::Vector3d ref = reference_sphere_force(Li3D(), 0.02, 0.05, {0.1, 0, 0});
+  const Eigen::Vector3d F(j.at("Fx").get<double>(), j.at("Fy").get<double>(), j.at("Fz").get<double>());
+  CHECK((F - ref).norm() / ref.norm() <= j.at("error_estimate").get<double>());
+  // A file has a fixed resolution; an unreachable target names the estimate it reached.
+  const std::string off = std::string(GRFT_TEST_TMP) + "/tol_tet.off";
+  {
+    std::ofstream f(off);
+    f << "OFF\n4 4 0\n0 0 0\n0.01 0 0\n0 0.01 0\n0 0 0.01\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  }
+  const Run m = run("force --mesh " + off + " --depth 0.05 --tolerance 1e-3");
+  CHECK(m.status == 2);
+  CHECK_THAT(m.out, Catch::Contains("--tolerance refines a primitive"));
+  const Run u = run("force --body cylinder --body-diameter 0.02 --body-length 0.1 --depth 0.05 --tolerance 1e-12");
+  CHECK(u.status != 0);
+  CHECK_THAT(u.out, Catch::Contains("not reached"));
+}
+
 TEST_CASE("dem collide prints the DEM's and the ODE's restitution side by side", "[cli][dem]") {
   const Run r = run("dem collide --speed 0.4");
   REQUIRE(r.status == 0);
