@@ -8,19 +8,40 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "grft/error.hpp"
 
 namespace grft {
 
+namespace {
+// The umask without changing it (umask(2) sets it, which races with other threads): Linux
+// reports it in /proc/self/status; 022 if that line is missing.
+mode_t process_umask() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("Umask:", 0) == 0) return static_cast<mode_t>(std::strtoul(line.c_str() + 6, nullptr, 8));
+  return 022;
+}
+}  // namespace
+
 void write_file_atomic(const std::string& path, const std::function<void(std::ostream&)>& writer) {
   std::string tmpl = path + ".tmp.XXXXXX";
   const int fd = ::mkstemp(tmpl.data());
   if (fd < 0)
     throw Error("cannot create a temporary file beside '" + path + "': " + std::strerror(errno));
+  // mkstemp creates the file 0600; an output file gets the usual 0666 less the umask, as a
+  // plain open() would give it.
+  const mode_t mask = process_umask();
+  const int chmod_rc = ::fchmod(fd, static_cast<mode_t>(0666 & ~mask));
   ::close(fd);
   const std::string tmp = tmpl;
+  if (chmod_rc != 0) {
+    std::remove(tmp.c_str());
+    throw Error("cannot set the permissions of '" + tmp + "': " + std::strerror(errno));
+  }
   try {
     {
       std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
+
 #include <dirent.h>
 #include <unistd.h>
 
@@ -22,6 +24,17 @@ int files_starting_with(const std::string& dir, const std::string& prefix) {
   return n;
 }
 }  // namespace
+
+TEST_CASE("write_file_atomic: the file gets the permissions a plain open() would give", "[io]") {
+  const std::string path = "/tmp/grft_perm_test_" + std::to_string(::getpid()) + ".txt";
+  write_file_atomic(path, [](std::ostream& o) { o << "x\n"; });
+  struct stat st {};
+  REQUIRE(::stat(path.c_str(), &st) == 0);
+  const mode_t mask = ::umask(022);  // single-threaded test: read and restore
+  ::umask(mask);
+  CHECK((st.st_mode & 0777) == (0666 & ~mask));
+  std::remove(path.c_str());
+}
 
 TEST_CASE("write_file_atomic: a writer that fails midway leaves the old file and no temporary", "[io]") {
   const std::string dir = "/tmp";
