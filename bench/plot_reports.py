@@ -72,6 +72,20 @@ def order(xs, ys):
     return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / sum((a - mx) ** 2 for a in lx)
 
 
+# 2D mesh resolution: order in the segment count over the four finest resolutions whose error
+# is above 1e-13 (polygonal sections are exact).
+print("| 2D shape | depth (m) | rel. error of F_z at 4096 segments | order in N (4 finest) |")
+print("|---|---|---|---|")
+for shape in dict.fromkeys(r["shape"] for r in conv):
+    rs = [r for r in conv if r["shape"] == shape]
+    for depth in dict.fromkeys(r["depth_m"] for r in rs):
+        rd = [r for r in rs if r["depth_m"] == depth]
+        e = [float(r["rel_err_Fz"]) for r in rd]
+        pts = [(int(r["N"]), x) for r, x in zip(rd, e) if x > 1e-13][-4:]
+        o = f"{-order([p[0] for p in pts], [p[1] for p in pts]):.2f}" if len(pts) >= 3 else "exact"
+        print(f"| {shape} | {depth} | {e[-1]:.1e} | {o} |")
+print()
+
 # 3D mesh resolution. Element size h ~ elements^(-1/2), so the order in h is -2 x the slope
 # against elements, fitted over the four finest resolutions.
 m3 = rows("mesh_resolution_3d.csv")
