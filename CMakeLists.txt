@@ -78,7 +78,7 @@ endif()
 # ---------------------------------------------------------------- grft::dem
 add_library(grft_dem src/dem/contact.cpp src/dem/world.cpp src/dem/stats.cpp src/dem/scene.cpp
   src/dem/checkpoint.cpp src/dem/collision_reference.cpp src/dem/sweep.cpp
-  src/dem/wedge_fit.cpp)
+  src/dem/wedge_fit.cpp src/dem/lammps.cpp)
 add_library(grft::dem ALIAS grft_dem)
 set_target_properties(grft_dem PROPERTIES OUTPUT_NAME grft_dem EXPORT_NAME dem)
 target_link_libraries(grft_dem PUBLIC grft_core PRIVATE GSL::gsl TBB::tbb $<BUILD_INTERFACE:grft_warnings>)

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "grft/dem/checkpoint.hpp"
+#include "grft/dem/lammps.hpp"
 #include "grft/dem/sweep.hpp"
 #include "grft/dem/wedge_fit.hpp"
 #include "grft/integrate2d.hpp"
@@ -25,7 +26,10 @@ using namespace grft::dem;
 constexpr double kPi = 3.14159265358979323846;
 
 struct DemState {
-  CLI::App *dem = nullptr, *bed = nullptr, *sweep = nullptr, *intruder = nullptr, *collide = nullptr, *fit = nullptr;
+  CLI::App *dem = nullptr, *bed = nullptr, *sweep = nullptr, *intruder = nullptr, *collide = nullptr, *fit = nullptr,
+          *lexport = nullptr, *limport = nullptr;
+  std::vector<double> alphas;
+  double overlap_ref = 0;
   // Scene sizes in PD, as the paper gives them.
   double lx_pd = 64, ly_pd = 5, depth_pd = 26, fraction = 0.62;
   std::uint64_t seed = 1;
@@ -316,6 +320,63 @@ int run_fit() {
   }
   return 0;
 }
+int run_export_lammps() {
+  SweepConfig c;
+  c.bed = bed_config();
+  c.drag = drag_config();
+  c.alpha_deg = S.alphas.empty() ? alpha_grid_deg(S.alpha_step, "--alpha-step") : S.alphas;
+  c.bed_file = S.bed_file;
+  require(S.overlap_ref >= 0 && std::isfinite(S.overlap_ref), "--overlap-ref must be >= 0 (0: measured in the bed)");
+  BedInfo info;
+  World bed = load_or_prepare(info);
+  const LammpsExportReport r = export_lammps(bed, info, c, S.out, S.overlap_ref);
+  // The same bed for grft's own run of the scene (grft dem intruder --bed DIR/bed.grftdem).
+  write_checkpoint(S.out + "/bed.grftdem", bed, info);
+  std::cout << "exported " << r.decks.size() << " plate angle(s) to " << S.out << " (" << r.grains
+            << " grains in the bed, " << r.steps << " steps of " << bed.dt() << " s per angle; tangential regimes "
+            << "matched at overlap " << r.overlap_ref << " m)\n"
+            << "run: " << S.out << "/run-lammps [RANKS]; then: grft dem import-lammps " << S.out << " -o TABLE.csv\n"
+            << "grft's own run of the same scene: grft dem intruder --shape plate --alpha A --bed " << S.out
+            << "/bed.grftdem (same --travel, --depth, --speed)\n";
+  return 0;
+}
+
+int run_import_lammps() {
+  std::vector<double> missing;
+  const std::vector<LammpsAngle> angles = import_lammps(S.bed_file, &missing);
+  require(!angles.empty(), S.bed_file + ": no angle has a forces.txt yet (run " + S.bed_file + "/run-lammps)");
+  nlohmann::json j = nlohmann::json::array();
+  if (!S.json)
+    std::cout << "alpha_deg  sigma_Pa (+-)      tau_Pa (+-)       drift   steady_from_PD  ranks  particle-steps/s\n";
+  for (const auto& a : angles) {
+    if (S.json) {
+      j.push_back({{"alpha_deg", a.alpha_deg}, {"sigma_Pa", a.stress.sigma}, {"sigma_err_Pa", a.stress.sigma_err},
+                   {"tau_Pa", a.stress.tau}, {"tau_err_Pa", a.stress.tau_err}, {"drift", a.result.drift},
+                   {"steady_from_m", a.result.travel[a.result.steady_from]}, {"samples", a.result.travel.size()},
+                   {"Fx", a.result.fx.mean}, {"Fz", a.result.fz.mean}, {"procs", a.procs},
+                   {"wall_s", a.wall_seconds}, {"particle_steps_per_s", a.particle_steps_per_second}});
+      continue;
+    }
+    std::cout << std::fixed << std::setprecision(1) << std::setw(7) << a.alpha_deg << std::setw(9) << a.stress.sigma
+              << " (" << std::setw(5) << a.stress.sigma_err << ")" << std::setw(9) << a.stress.tau << " ("
+              << std::setw(5) << a.stress.tau_err << ")" << std::setprecision(3) << std::setw(8) << a.result.drift
+              << std::setprecision(1) << std::setw(10) << a.result.travel[a.result.steady_from] / kPD << std::setw(8)
+              << a.procs << std::scientific << std::setprecision(3) << std::setw(14) << a.particle_steps_per_second
+              << std::defaultfloat << '\n';
+  }
+  if (S.json) std::cout << j.dump(2) << '\n';
+  if (!missing.empty()) {
+    std::cerr << "not run yet (no forces.txt):";
+    for (double a : missing) std::cerr << ' ' << a;
+    std::cerr << " deg\n";
+  }
+  if (!S.out.empty()) {
+    require(missing.empty(), "-o: " + std::to_string(missing.size()) + " angle(s) have no forces.txt; a table needs all");
+    lammps_table(S.bed_file, angles).write_csv(S.out);
+    std::cerr << "wrote " << S.out << '\n';
+  }
+  return 0;
+}
 }  // namespace
 
 void add_dem_commands(CLI::App& app) {
@@ -345,6 +406,20 @@ void add_dem_commands(CLI::App& app) {
   S.collide->add_option("--gn", S.gn, "normal damping G_n")->capture_default_str();
   S.collide->add_option("--impact-speed", S.impact, "speed that sets dt (m/s)")->capture_default_str();
   S.collide->add_option("--dt-safety", S.safety, "time steps per collision time")->capture_default_str();
+  S.lexport = S.dem->add_subcommand("export-lammps",
+                                    "Write the plate-drag scene (per angle: data file, input deck) for LAMMPS");
+  add_scene_options(S.lexport, true);
+  S.lexport->add_option("--alpha-step", S.alpha_step, "angle step (deg), dividing 180 (the whole sweep)")->capture_default_str();
+  S.lexport->add_option("--alphas", S.alphas, "these angles only (deg), e.g. --alphas 45,90")->delimiter(',');
+  S.lexport->add_option("--overlap-ref", S.overlap_ref,
+                        "overlap (m) at which LAMMPS's tangential regime is matched to grft's (0: measured)")
+      ->capture_default_str();
+  S.lexport->add_option("-o,--output", S.out, "directory to write (created)")->required();
+  S.limport = S.dem->add_subcommand("import-lammps",
+                                    "Read LAMMPS's plate forces from an exported directory: sigma, tau per angle, the table");
+  S.limport->add_option("dir", S.bed_file, "directory written by export-lammps and run by LAMMPS")->required();
+  S.limport->add_option("-o,--output", S.out, "write the PlateTable CSV (needs every angle from 0 to 180)");
+  S.limport->add_flag("--json", S.json, "print JSON");
   S.fit = S.dem->add_subcommand("wedge-fit", "Fit the wedge model's c and alpha_vp to a DEM table and its W(alpha)");
   S.fit->add_option("--table", S.table, "DEM plate table (from plate-sweep)")->required();
   S.fit->add_option("--flow", S.flow, "flow CSV (default TABLE.flow.csv)");
@@ -358,6 +433,8 @@ bool run_dem_commands(int& rc) {
   else if (*S.intruder) rc = run_intruder();
   else if (*S.collide) rc = run_collide();
   else if (*S.fit) rc = run_fit();
+  else if (*S.lexport) rc = run_export_lammps();
+  else if (*S.limport) rc = run_import_lammps();
   else rc = 2;
   return true;
 }

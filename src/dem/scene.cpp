@@ -317,6 +317,27 @@ std::size_t remove_overlapping(Grains& g, const Intruder& in) {
   return removed;
 }
 
+void summarise_series(DragResult& res) {
+  const std::size_t n = res.travel.size();
+  require(n >= 20 && res.lead_fx.size() == n && res.lead_fz.size() == n && res.trail_fx.size() == n &&
+              res.trail_fz.size() == n && res.edge_fx.size() == n && res.edge_fz.size() == n,
+          "drag series: need at least 20 samples and equally long force columns");
+  std::vector<double> fx(n), fz(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    fx[s] = res.lead_fx[s] + res.trail_fx[s] + res.edge_fx[s];
+    fz[s] = res.lead_fz[s] + res.trail_fz[s] + res.edge_fz[s];
+  }
+  res.steady_from = mser_truncation(fx, 5);
+  res.fx = block_mean(fx, res.steady_from);
+  res.fz = block_mean(fz, res.steady_from);
+  res.lead_x = block_mean(res.lead_fx, res.steady_from);
+  res.lead_z = block_mean(res.lead_fz, res.steady_from);
+  // Drift of the drag magnitude -F_x: > 0 when the drag grows across the window.
+  std::vector<double> drag_mag(n);
+  for (std::size_t k = 0; k < n; ++k) drag_mag[k] = -fx[k];
+  res.drift = relative_drift(drag_mag, res.steady_from);
+}
+
 DragResult drag(const World& bed, double surface_z, const CrossSection& section,
                 const Eigen::Vector2d& leading_normal, const DragConfig& cfg, const Progress& progress) {
   cfg.validate();
@@ -439,20 +460,7 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
   }
   res.steps = done;
   res.max_overlap = max_ov;
-  std::vector<double> fx(nsamples), fz(nsamples);
-  for (std::size_t s = 0; s < nsamples; ++s) {
-    fx[s] = res.lead_fx[s] + res.trail_fx[s] + res.edge_fx[s];
-    fz[s] = res.lead_fz[s] + res.trail_fz[s] + res.edge_fz[s];
-  }
-  res.steady_from = mser_truncation(fx, 5);
-  res.fx = block_mean(fx, res.steady_from);
-  res.fz = block_mean(fz, res.steady_from);
-  res.lead_x = block_mean(res.lead_fx, res.steady_from);
-  res.lead_z = block_mean(res.lead_fz, res.steady_from);
-  // Drift of the drag magnitude -F_x: > 0 when the drag grows across the window.
-  std::vector<double> drag_mag(fx.size());
-  for (std::size_t k = 0; k < fx.size(); ++k) drag_mag[k] = -fx[k];
-  res.drift = relative_drift(drag_mag, res.steady_from);
+  summarise_series(res);
   for (int b = 0; b < nb; ++b) {
     SurfaceStress& ss = res.surface;
     ss.alpha_deg.push_back((b + 0.5) * 180.0 / nb);

@@ -23,8 +23,9 @@ bool exists(const std::string& p) {
   return ::stat(p.c_str(), &st) == 0;
 }
 
-// Every parameter that changes a result, one per line: the identity of a sweep.
-std::string describe(const SweepConfig& c) {
+}  // namespace
+
+std::string sweep_identity(const SweepConfig& c) {
   std::ostringstream s;
   s << std::setprecision(17);
   const auto& b = c.bed;
@@ -42,6 +43,8 @@ std::string describe(const SweepConfig& c) {
     << "\nplate_width_m: " << c.plate_width << "\nplate_thickness_m: " << c.plate_thickness << "\n";
   return s.str();
 }
+
+namespace {
 
 std::string part_path(const std::string& dir, double a) {
   std::ostringstream s;
@@ -130,6 +133,11 @@ void SweepConfig::validate() const {
 }
 
 PlateTable sweep_table(const SweepConfig& cfg, const std::vector<SweepRow>& rows, const BedReport& bed) {
+  return sweep_table(sweep_identity(cfg), cfg.drag.depth, rows, bed);
+}
+
+PlateTable sweep_table(const std::string& identity, double depth, const std::vector<SweepRow>& rows,
+                       const BedReport& bed) {
   // A plate table holds sigma >= 0. A DEM mean below zero within two standard errors (an
   // edge-on plate at 0 or 180 degrees) is set to 0 and listed in the metadata; one further
   // below is a failed measurement and stops the run.
@@ -150,9 +158,9 @@ PlateTable sweep_table(const SweepConfig& cfg, const std::vector<SweepRow>& rows
   TableMetadata m;
   if (!clamped.empty()) m.set("sigma_set_to_zero_alpha_deg_was_Pa", clamped);
   m.set("source", "dem");
-  m.set("depth_m", fmt(cfg.drag.depth));
+  m.set("depth_m", fmt(depth));
   m.set("medium", "bidisperse glass spheres (grft reduced DEM, Ding, Gravish & Goldman PRL 2011 contact law)");
-  std::istringstream d(describe(cfg));
+  std::istringstream d(identity);
   std::string line;
   while (std::getline(d, line)) {
     const auto c = line.find(": ");
@@ -174,7 +182,7 @@ std::vector<SweepRow> plate_sweep(const SweepConfig& cfg, const std::string& out
   cfg.validate();
   const std::string dir = out + ".parts";
   if (!exists(dir)) require(::mkdir(dir.c_str(), 0755) == 0, "cannot create the work directory " + dir);
-  const std::string ident = describe(cfg), ident_path = dir + "/parameters.txt";
+  const std::string ident = sweep_identity(cfg), ident_path = dir + "/parameters.txt";
   if (exists(ident_path)) {
     require(read_file(ident_path) == ident,
             dir + " holds a sweep with other parameters (see its parameters.txt); remove it or repeat the same options");

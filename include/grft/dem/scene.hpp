@@ -124,6 +124,11 @@ struct DragResult {
   long steps = 0;
 };
 
+/// From the recorded series (travel and the six force columns, >= 20 samples): the steady
+/// window (MSER-5 on the total drag), block means of the total and leading-face forces and the
+/// drift. What drag() does after its run, and what an imported LAMMPS series gets.
+void summarise_series(DragResult& r);
+
 /// Removes the grains that overlap the intruder at its current position (centre inside the
 /// outline, or closer to it than the grain's radius): what inserting a rigid body into a
 /// settled bed does. Returns how many were removed.

@@ -34,6 +34,10 @@ struct SweepRow {
   std::size_t grains, removed, window;
 };
 
+/// Every parameter that changes a result, one `key: value` per line: the identity of a sweep
+/// (its parts directory's parameters.txt, the table's provenance metadata).
+std::string sweep_identity(const SweepConfig& cfg);
+
 /// Throws InputError naming every difference between a bed read from `name` and the
 /// configuration that asked for it (grains, contact law, numerics other than threads, box),
 /// so that options given beside a bed file are never silently ignored.
@@ -45,5 +49,8 @@ std::vector<SweepRow> plate_sweep(const SweepConfig& cfg, const std::string& out
 
 /// The table from sweep rows with the run's provenance (source dem).
 PlateTable sweep_table(const SweepConfig& cfg, const std::vector<SweepRow>& rows, const BedReport& bed);
+/// The same from a sweep's identity text (sweep_identity) and its plate depth (m).
+PlateTable sweep_table(const std::string& identity, double depth, const std::vector<SweepRow>& rows,
+                       const BedReport& bed);
 
 }  // namespace grft::dem

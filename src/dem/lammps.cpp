@@ -1,0 +1,449 @@
+// The plate-drag scenes for LAMMPS and back (see dem/lammps.hpp, docs/lammps.md).
+#include "grft/dem/lammps.hpp"
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "grft/io.hpp"
+#include "grft/section.hpp"
+
+namespace grft::dem {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr const char* kSceneFile = "grft-scene.txt";
+constexpr const char* kForcesFile = "forces.txt";
+
+bool exists(const std::string& p) {
+  struct stat st;
+  return ::stat(p.c_str(), &st) == 0;
+}
+
+void make_dir(const std::string& d) {
+  if (!exists(d)) require(::mkdir(d.c_str(), 0755) == 0, "cannot create the directory " + d);
+}
+
+std::string num(double x) {
+  std::ostringstream s;
+  s << std::setprecision(17) << x;
+  return s.str();
+}
+
+std::string angle_dir(double a) {
+  std::ostringstream s;
+  s << "alpha_" << std::fixed << std::setprecision(3) << a;
+  return s.str();
+}
+
+// `key: value` lines into a map; later keys win.
+std::map<std::string, std::string> parse_keys(const std::string& text) {
+  std::map<std::string, std::string> m;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto c = line.find(": ");
+    if (c == std::string::npos) continue;
+    m[trim(line.substr(0, c))] = trim(line.substr(c + 2));
+  }
+  return m;
+}
+
+double key_number(const std::map<std::string, std::string>& m, const std::string& key, const std::string& file) {
+  const auto it = m.find(key);
+  require(it != m.end(), file + ": missing key '" + key + "' (was it written by grft dem export-lammps?)");
+  double x = 0;
+  require(parse_double(it->second, x) && std::isfinite(x), file + ": key '" + key + "' is not a number: " + it->second);
+  return x;
+}
+
+// The drag as drag() sets it up: the plate's section, its start position and how many steps.
+struct Setup {
+  CrossSection plate;
+  Eigen::Vector2d position;
+  long per_sample = 0;
+  std::size_t samples = 0;
+};
+
+Setup setup(const World& bed, double surface_z, const SweepConfig& cfg, double alpha_deg) {
+  const double a = alpha_deg * kPi / 180.0;
+  Setup s{CrossSection::plate(cfg.plate_width, cfg.plate_thickness, a), {}, 0, 0};
+  const Intruder probe(s.plate);
+  s.position = Eigen::Vector2d(cfg.drag.start_gap - probe.lo().x(), surface_z - cfg.drag.depth);
+  require(s.position.y() + probe.lo().y() > 2 * bed.spec().d_large,
+          "export: the plate's bottom would be less than 2 grain diameters above the floor; deepen the bed");
+  require(s.position.x() + probe.hi().x() + cfg.drag.travel < bed.box().lx - 2 * bed.spec().d_large,
+          "export: start_gap + plate width + travel exceeds the bed length; lengthen the bed or shorten the travel");
+  s.per_sample = std::max(1L, std::lround(cfg.drag.sample_travel / cfg.drag.speed / bed.dt()));
+  s.samples = static_cast<std::size_t>(
+      std::floor(cfg.drag.travel / (static_cast<double>(s.per_sample) * bed.dt() * cfg.drag.speed)));
+  return s;
+}
+
+// Distinct grain radii, ascending: LAMMPS atom types 1..n.
+std::vector<double> radii(const Grains& g) {
+  std::vector<double> r(g.r.begin(), g.r.end());
+  std::sort(r.begin(), r.end());
+  r.erase(std::unique(r.begin(), r.end()), r.end());
+  return r;
+}
+
+int type_of(const std::vector<double>& rs, double r) {
+  return static_cast<int>(std::lower_bound(rs.begin(), rs.end(), r) - rs.begin()) + 1;
+}
+
+void write_data(const std::string& path, const World& w, const std::vector<double>& rs, double zhi) {
+  const Grains& g = w.grains();
+  write_file_atomic(path, [&](std::ostream& o) {
+    o << std::setprecision(17);
+    o << "LAMMPS data file: grft DEM bed (" << g.size() << " grains, SI units), written by grft dem export-lammps\n\n"
+      << g.size() << " atoms\n" << rs.size() << " atom types\n\n"
+      << "0 " << w.box().lx << " xlo xhi\n0 " << w.box().ly << " ylo yhi\n0 " << zhi << " zlo zhi\n\n"
+      << "Atoms # sphere\n\n";
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      const double d = 2 * g.r[i], rho = g.m[i] / (kPi / 6 * d * d * d);
+      o << i + 1 << ' ' << type_of(rs, g.r[i]) << ' ' << d << ' ' << rho << ' ' << g.x[i] << ' ' << g.y[i] << ' '
+        << g.z[i] << '\n';
+    }
+    o << "\nVelocities\n\n";
+    for (std::size_t i = 0; i < g.size(); ++i)
+      o << i + 1 << ' ' << g.vx[i] << ' ' << g.vy[i] << ' ' << g.vz[i] << ' ' << g.wx[i] << ' ' << g.wy[i] << ' '
+        << g.wz[i] << '\n';
+  });
+}
+
+std::string coeff_args(const LammpsCoeff& c) {
+  return "hertz " + num(c.kn) + " " + num(c.eta_n0) + " damping viscoelastic tangential linear_nohistory " +
+         num(c.x_gamma_t) + " " + num(c.mu) + " limit_damping";
+}
+
+void write_deck(const std::string& path, const World& w, const SweepConfig& cfg, double alpha_deg, const Setup& s,
+                const std::vector<double>& rs, double overlap_ref, double surface_z) {
+  const ContactLaw& law = w.law();
+  const double a = alpha_deg * kPi / 180.0;
+  const double rho = w.spec().density;
+  auto mass = [&](double r) { return rho * 4.0 / 3.0 * kPi * r * r * r; };
+  const long steps = s.per_sample * static_cast<long>(s.samples);
+  write_file_atomic(path, [&](std::ostream& o) {
+    o << std::setprecision(17);
+    o << "# grft dem export-lammps: plate drag at alpha = " << alpha_deg << " deg (grft's reduced DEM scene).\n"
+      << "# Run: mpirun -np N lmp -in in.drag   (one run: LAMMPS derives the plate's velocity from its\n"
+      << "# displacement since the region was defined, so the drag must not be split across runs).\n"
+      << "# Contact law mapped term by term in docs/lammps.md; tangential regimes matched at overlap "
+      << overlap_ref << " m.\n"
+      << "# Output: forces.txt, per sample of " << s.per_sample << " steps: the plate's force (N, in the slab of "
+      << "period ly) from contacts on the leading face, the trailing face and the ends.\n\n"
+      << "units si\natom_style sphere\nboundary f p fm\ncomm_modify vel yes\nprocessors * 1 1\n"
+      << "read_data data.grains\n\n";
+    for (std::size_t t = 0; t < rs.size(); ++t) o << "group t" << t + 1 << " type " << t + 1 << '\n';
+    o << "\npair_style granular\n";
+    for (std::size_t i = 0; i < rs.size(); ++i)
+      for (std::size_t j = i; j < rs.size(); ++j)
+        o << "pair_coeff " << i + 1 << ' ' << j + 1 << ' '
+          << coeff_args(lammps_coeff(law, law.mu_pp, rs[i], mass(rs[i]), rs[j], mass(rs[j]), overlap_ref)) << '\n';
+    o << "\nneighbor " << w.numerics().skin * w.spec().d_small << " bin\nneigh_modify delay 0 every 1 check yes\n"
+      << "timestep " << w.dt() << "\nfix gravity all gravity " << w.gravity() << " vector 0 0 -1\n"
+      << "fix integrate all nve/sphere\n\n# frictionless walls: x = 0, x = lx, floor z = 0 (one fix per grain size)\n";
+    for (std::size_t t = 0; t < rs.size(); ++t) {
+      const std::string c = coeff_args(lammps_coeff(law, 0.0, rs[t], mass(rs[t]), 0, 0, overlap_ref));
+      o << "fix xwalls_t" << t + 1 << " t" << t + 1 << " wall/gran granular " << c << " xplane 0 " << w.box().lx << '\n'
+        << "fix floor_t" << t + 1 << " t" << t + 1 << " wall/gran granular " << c << " zplane 0 NULL\n";
+    }
+    const double hw = 0.5 * cfg.plate_width, ht = 0.5 * cfg.plate_thickness;
+    o << "\n# the plate: width " << cfg.plate_width << " m along its tangent (cos a, sin a), thickness "
+      << cfg.plate_thickness << " m, spanning y; rotated by alpha about -y through its centre,\n"
+      << "# then moved along +x at " << cfg.drag.speed << " m/s from its start (" << s.position.x() << ", "
+      << s.position.y() << ")\n"
+      << "variable alpha equal " << a << "\nvariable dx equal vdisplace(0," << cfg.drag.speed << ")\n"
+      << "region plate block " << s.position.x() - hw << ' ' << s.position.x() + hw << " INF INF "
+      << s.position.y() - ht << ' ' << s.position.y() + ht << " side out move v_dx NULL NULL rotate v_alpha "
+      << s.position.x() << " 0 " << s.position.y() << " 0 -1 0 units box\n";
+    for (std::size_t t = 0; t < rs.size(); ++t)
+      o << "fix plate_t" << t + 1 << " t" << t + 1 << " wall/gran/region granular "
+        << coeff_args(lammps_coeff(law, law.mu_pi, rs[t], mass(rs[t]), 0, 0, overlap_ref))
+        << " region plate contacts\n";
+    // Which face a contact is on, without per-atom variables (LAMMPS evaluates those per atom
+    // and step at ~0.3 us each, more than the whole simulation): a grain touches the leading
+    // face's interior exactly when its centre lies within its radius in front of that face and
+    // over it, i.e. inside a block region over the face, moving and rotated with the plate
+    // (the same rule as grft's closest-point normal test). Same for the trailing face; the
+    // ends are the rest.
+    const double reach = 1.5 * rs.back();
+    auto side_region = [&](const char* name, double z0, double z1) {
+      o << "region " << name << " block " << s.position.x() - hw << ' ' << s.position.x() + hw << " INF INF "
+        << s.position.y() + z0 << ' ' << s.position.y() + z1 << " side in move v_dx NULL NULL rotate v_alpha "
+        << s.position.x() << " 0 " << s.position.y() << " 0 -1 0 units box\n";
+    };
+    o << "\n# the faces: the leading face's outward normal is (sin a, 0, -cos a), body -z\n";
+    side_region("lead_face", -ht - reach, -ht);
+    side_region("trail_face", ht, ht + reach);
+    std::string cols;
+    for (std::size_t t = 0; t < rs.size(); ++t)
+      cols += " f_plate_t" + std::to_string(t + 1) + "[2] f_plate_t" + std::to_string(t + 1) + "[4]";
+    o << "compute lead all reduce/region lead_face sum" << cols << "\ncompute trail all reduce/region trail_face sum"
+      << cols << "\ncompute total all reduce sum" << cols << '\n';
+    std::string out;
+    for (const char* c : {"lead", "trail", "total"})
+      for (std::size_t k = 0; k < 2 * rs.size(); ++k) out += " c_" + std::string(c) + "[" + std::to_string(k + 1) + "]";
+    o << "# forces.txt: step, then the force ON THE GRAINS (x, z per grain size) summed over the leading\n"
+      << "# face, the trailing face and all contacts; the plate feels minus these (grft dem import-lammps)\n"
+      << "fix forces all ave/time 1 " << s.per_sample << ' ' << s.per_sample << out << " file " << kForcesFile << "\n"
+      << "thermo " << 20 * s.per_sample << "\nthermo_style custom step time atoms c_total[1] c_total[2] cpu\n"
+      << "thermo_modify lost error\n"
+      << "# " << s.samples << " samples x " << s.per_sample << " steps = " << steps << " steps, "
+      << cfg.drag.travel << " m of travel; free surface at z = " << surface_z << " m\n"
+      << "run " << steps << '\n';
+  });
+}
+
+std::string scene_text(const SweepConfig& cfg, const BedInfo& info, const World& bed, const Setup& s,
+                       double overlap_ref) {
+  std::ostringstream o;
+  o << "# grft dem export-lammps: the scene's identity (as a grft sweep's parameters.txt) and what import needs\n"
+    << sweep_identity(cfg) << "engine: lammps (pair_style granular)\nalphas_deg:";
+  for (double a : cfg.alpha_deg) o << ' ' << num(a);
+  o << "\ndt_s: " << num(bed.dt()) << "\nsteps_per_sample: " << s.per_sample << "\nsamples: " << s.samples
+    << "\ngrain_types: " << radii(bed.grains()).size() << "\nslab_ly_m: " << num(bed.box().ly) << "\nsurface_z_m: " << num(info.surface_z)
+    << "\nbulk_fraction: " << num(info.bulk_fraction) << "\nbed_grains: " << bed.grains().size()
+    << "\noverlap_ref_m: " << num(overlap_ref) << "\n";
+  return o.str();
+}
+
+// "Loop time of X on P procs for S steps with N atoms" from log.lammps.
+void read_log(const std::string& path, LammpsAngle& a, std::string* version) {
+  if (!exists(path)) return;
+  std::istringstream in(read_file(path));
+  std::string line;
+  bool first = true;
+  while (std::getline(in, line)) {
+    if (first && version) *version = trim(line);
+    first = false;
+    double x = 0, steps = 0, atoms = 0;
+    int p = 0;
+    if (std::sscanf(line.c_str(), "Loop time of %lf on %d procs for %lf steps with %lf atoms", &x, &p, &steps, &atoms) ==
+            4 &&
+        x > 0) {
+      a.wall_seconds = x;
+      a.procs = p;
+      a.particle_steps_per_second = steps * atoms / x;
+    }
+  }
+}
+
+}  // namespace
+
+LammpsCoeff lammps_coeff(const ContactLaw& law, double mu, double r_i, double m_i, double r_j, double m_j,
+                         double overlap_ref) {
+  require(r_i > 0 && m_i > 0 && r_j >= 0 && m_j >= 0, "lammps_coeff: radii and masses must be positive (0: a wall)");
+  require_positive(overlap_ref, "LAMMPS tangential matching overlap");
+  const double R = r_j > 0 ? r_i * r_j / (r_i + r_j) : r_i;
+  const double m = m_j > 0 ? m_i * m_j / (m_i + m_j) : m_i;
+  LammpsCoeff c{};
+  c.kn = law.k / std::sqrt(R);
+  c.eta_n0 = law.gn / (std::sqrt(R) * m);
+  c.x_gamma_t = mu > 0 ? mu * law.k * overlap_ref / (law.gn * law.slip_speed) : 0.0;
+  c.mu = mu;
+  return c;
+}
+
+double lammps_overlap_ref(const World& bed, double surface_z, double depth) {
+  const Grains& g = bed.grains();
+  const double zc = surface_z - depth, band = 4 * kPD, ly = bed.box().ly;
+  std::vector<std::size_t> near;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (std::abs(g.z[i] - zc) < band + g.r[i]) near.push_back(i);
+  double sum = 0;
+  long n = 0;
+  for (std::size_t a = 0; a < near.size(); ++a)
+    for (std::size_t b = a + 1; b < near.size(); ++b) {
+      const std::size_t i = near[a], j = near[b];
+      double dy = g.y[i] - g.y[j];
+      dy -= ly * std::round(dy / ly);
+      const double dx = g.x[i] - g.x[j], dz = g.z[i] - g.z[j];
+      const double d = std::sqrt(dx * dx + dy * dy + dz * dz), ov = g.r[i] + g.r[j] - d;
+      if (ov > 0 && std::abs(0.5 * (g.z[i] + g.z[j]) - zc) < band) {
+        sum += ov;
+        ++n;
+      }
+    }
+  require(n > 0, "export: no touching grains within 4 PD of the plate's depth; is the bed settled?");
+  return sum / static_cast<double>(n);
+}
+
+LammpsExportReport export_lammps(const World& bed, const BedInfo& info, const SweepConfig& cfg, const std::string& dir,
+                                 double overlap_ref) {
+  cfg.drag.validate();
+  require(!cfg.alpha_deg.empty(), "export: no plate angles given");
+  for (double a : cfg.alpha_deg)
+    require(std::isfinite(a) && a >= 0 && a <= 180, "export: plate angles must be in [0, 180] degrees");
+  require_positive(cfg.plate_width, "plate width");
+  require_positive(cfg.plate_thickness, "plate thickness (LAMMPS needs a block region of non-zero thickness)");
+  const std::vector<double> rs = radii(bed.grains());
+  require(!rs.empty(), "export: the bed has no grains");
+  require(rs.size() <= 16, "export: the bed has " + std::to_string(rs.size()) +
+                               " grain sizes; one LAMMPS atom type per size is written, at most 16 are supported");
+  LammpsExportReport rep;
+  rep.grains = bed.grains().size();
+  rep.overlap_ref = overlap_ref > 0 ? overlap_ref : lammps_overlap_ref(bed, info.surface_z, cfg.drag.depth);
+  const Setup s0 = setup(bed, info.surface_z, cfg, cfg.alpha_deg.front());
+  rep.steps = s0.per_sample * static_cast<long>(s0.samples);
+  make_dir(dir);
+  const std::string scene = scene_text(cfg, info, bed, s0, rep.overlap_ref), scene_path = dir + "/" + kSceneFile;
+  if (exists(scene_path))
+    require(read_file(scene_path) == scene,
+            dir + " holds an exported scene with other parameters (see its " + kSceneFile + "); use another directory");
+  double ztop = 0;
+  for (std::size_t i = 0; i < bed.grains().size(); ++i) ztop = std::max(ztop, bed.grains().z[i] + bed.grains().r[i]);
+  const double zhi = 2 * std::max(ztop, info.surface_z);
+  for (double a : cfg.alpha_deg) {
+    const Setup s = setup(bed, info.surface_z, cfg, a);
+    World w = copy_world(bed);
+    Intruder plate(s.plate);
+    plate.position = s.position;
+    remove_overlapping(w.grains_mut(), plate);
+    const std::string ad = dir + "/" + angle_dir(a);
+    make_dir(ad);
+    write_data(ad + "/data.grains", w, rs, zhi);
+    write_deck(ad + "/in.drag", w, cfg, a, s, rs, rep.overlap_ref, info.surface_z);
+    rep.decks.push_back(ad + "/in.drag");
+  }
+  write_file_atomic(dir + "/run-lammps", [&](std::ostream& o) {
+    o << "#!/usr/bin/env bash\n# Runs every exported angle with LAMMPS: run-lammps [RANKS] (default 2). Each angle's\n"
+      << "# forces.txt and log.lammps land in its directory; then: grft dem import-lammps " << dir << "\n"
+      << "set -euo pipefail\nnp=${1:-2}\ncd \"$(dirname \"$0\")\"\nfor d in alpha_*/; do\n"
+      << "  echo \"== $d (mpirun -np $np lmp)\" >&2\n"
+      << "  (cd \"$d\" && mpirun --allow-run-as-root --oversubscribe -np \"$np\" lmp -in in.drag -log log.lammps "
+         "-screen none)\ndone\n";
+  });
+  ::chmod((dir + "/run-lammps").c_str(), 0755);
+  write_file_atomic(scene_path, [&](std::ostream& o) { o << scene; });
+  return rep;
+}
+
+std::vector<LammpsAngle> import_lammps(const std::string& dir, std::vector<double>* missing) {
+  const std::string scene_path = dir + "/" + kSceneFile;
+  require(exists(scene_path), dir + ": no " + kSceneFile + " (not a directory written by grft dem export-lammps)");
+  const auto keys = parse_keys(read_file(scene_path));
+  const double speed = key_number(keys, "speed_m_s", scene_path), dt = key_number(keys, "dt_s", scene_path);
+  const double ly = key_number(keys, "slab_ly_m", scene_path), length = key_number(keys, "plate_length_m", scene_path);
+  const double width = key_number(keys, "plate_width_m", scene_path);
+  const double per_sample = key_number(keys, "steps_per_sample", scene_path);
+  const double types_d = key_number(keys, "grain_types", scene_path);
+  require(types_d >= 1 && types_d <= 16 && types_d == std::floor(types_d), scene_path + ": grain_types must be 1..16");
+  const auto types = static_cast<std::size_t>(types_d);
+  const std::size_t ncol = 1 + 6 * types;
+  require(speed > 0 && dt > 0 && ly > 0 && length > 0 && width > 0 && per_sample >= 1,
+          scene_path + ": speed, dt, slab, plate length and width must be positive");
+  std::vector<double> alphas;
+  {
+    const auto it = keys.find("alphas_deg");
+    require(it != keys.end(), scene_path + ": missing key 'alphas_deg'");
+    std::istringstream in(it->second);
+    std::string w;
+    while (in >> w) {
+      double a = 0;
+      require(parse_double(w, a) && a >= 0 && a <= 180, scene_path + ": bad angle '" + w + "' in alphas_deg");
+      alphas.push_back(a);
+    }
+  }
+  std::vector<LammpsAngle> out;
+  for (double a : alphas) {
+    const std::string ad = dir + "/" + angle_dir(a), fpath = ad + "/" + kForcesFile;
+    if (!exists(fpath)) {
+      if (missing) missing->push_back(a);
+      continue;
+    }
+    LammpsAngle la;
+    la.alpha_deg = a;
+    DragResult& r = la.result;
+    r.intruder = "plate";
+    std::istringstream in(read_file(fpath));
+    std::string line;
+    int lineno = 0;
+    const double scale = length / ly;
+    while (std::getline(in, line)) {
+      ++lineno;
+      const std::string t = trim(line);
+      if (t.empty() || t[0] == '#') continue;
+      std::istringstream ls(t);
+      std::vector<double> v;
+      std::string cell;
+      while (ls >> cell) {
+        double x = 0;
+        require(parse_double(cell, x) && std::isfinite(x),
+                fpath + ":" + std::to_string(lineno) + ": '" + cell + "' is not a finite number");
+        v.push_back(x);
+      }
+      require(v.size() == ncol, fpath + ":" + std::to_string(lineno) + ": expected " + std::to_string(ncol) +
+                                    " columns (step, then x and z per grain size for lead, trail, total), got " +
+                                    std::to_string(v.size()));
+      // Columns hold the force on the grains; the plate feels minus it.
+      double f[6] = {0, 0, 0, 0, 0, 0};  // lead x z, trail x z, total x z
+      for (int part = 0; part < 3; ++part)
+        for (std::size_t k = 0; k < types; ++k) {
+          f[2 * part] -= v[1 + part * 2 * types + 2 * k];
+          f[2 * part + 1] -= v[2 + part * 2 * types + 2 * k];
+        }
+      r.travel.push_back(speed * v[0] * dt);
+      r.lead_fx.push_back(f[0] * scale);
+      r.lead_fz.push_back(f[1] * scale);
+      r.trail_fx.push_back(f[2] * scale);
+      r.trail_fz.push_back(f[3] * scale);
+      r.edge_fx.push_back((f[4] - f[0] - f[2]) * scale);
+      r.edge_fz.push_back((f[5] - f[1] - f[3]) * scale);
+    }
+    require(r.travel.size() >= 20, fpath + ": " + std::to_string(r.travel.size()) +
+                                       " samples; at least 20 are needed (did the LAMMPS run finish?)");
+    r.steps = std::lround(r.travel.back() / (speed * dt));
+    summarise_series(r);
+    la.stress = plate_stress(r, a * kPi / 180.0, width, length);
+    read_log(ad + "/log.lammps", la, nullptr);
+    out.push_back(std::move(la));
+  }
+  return out;
+}
+
+PlateTable lammps_table(const std::string& dir, const std::vector<LammpsAngle>& angles) {
+  const std::string scene_path = dir + "/" + kSceneFile;
+  const std::string text = read_file(scene_path);
+  const auto keys = parse_keys(text);
+  std::vector<SweepRow> rows;
+  for (const auto& a : angles) {
+    SweepRow row{};
+    row.alpha_deg = a.alpha_deg;
+    row.stress = a.stress;
+    row.drift = a.result.drift;
+    row.steady_travel = a.result.travel[a.result.steady_from];
+    row.window = a.result.travel.size() - a.result.steady_from;
+    rows.push_back(row);
+  }
+  require(!rows.empty() && rows.front().alpha_deg == 0.0 && rows.back().alpha_deg == 180.0,
+          dir + ": the imported angles must span 0 to 180 degrees for a plate table (run the missing angles)");
+  BedReport bed;
+  bed.grains = static_cast<std::size_t>(key_number(keys, "bed_grains", scene_path));
+  bed.bulk_fraction = key_number(keys, "bulk_fraction", scene_path);
+  bed.surface_z = key_number(keys, "surface_z_m", scene_path);
+  // The identity lines are the scene file's, minus the import-only keys.
+  std::string identity;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] != '#') identity += line + "\n";
+  PlateTable t = sweep_table(identity, key_number(keys, "depth_m", scene_path), rows, bed);
+  TableMetadata m = t.metadata();
+  m.set("medium", "bidisperse glass spheres (LAMMPS pair_style granular run of a grft DEM scene, Ding, Gravish & "
+                  "Goldman PRL 2011 contact law; docs/lammps.md)");
+  LammpsAngle probe;
+  std::string version;
+  read_log(dir + "/" + angle_dir(angles.front().alpha_deg) + "/log.lammps", probe, &version);
+  if (!version.empty()) m.set("lammps_version", version);
+  return PlateTable(t.rows(), m);
+}
+
+}  // namespace grft::dem
