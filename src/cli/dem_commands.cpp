@@ -353,7 +353,7 @@ int run_import_lammps() {
       j.push_back({{"alpha_deg", a.alpha_deg}, {"sigma_Pa", a.stress.sigma}, {"sigma_err_Pa", a.stress.sigma_err},
                    {"tau_Pa", a.stress.tau}, {"tau_err_Pa", a.stress.tau_err}, {"drift", a.result.drift},
                    {"steady_from_m", a.result.travel[a.result.steady_from]}, {"samples", a.result.travel.size()},
-                   {"Fx", a.result.fx.mean}, {"Fz", a.result.fz.mean}, {"procs", a.procs},
+                   {"Fx", a.result.fx.mean}, {"Fz", a.result.fz.mean}, {"procs", a.procs}, {"atoms", a.atoms},
                    {"wall_s", a.wall_seconds}, {"particle_steps_per_s", a.particle_steps_per_second}});
       continue;
     }

@@ -231,6 +231,7 @@ void read_log(const std::string& path, LammpsAngle& a, std::string* version) {
         x > 0) {
       a.wall_seconds = x;
       a.procs = p;
+      a.atoms = std::lround(atoms);
       a.particle_steps_per_second = steps * atoms / x;
     }
   }

@@ -61,6 +61,7 @@ struct LammpsAngle {
   double wall_seconds = 0;              ///< LAMMPS's loop time (log.lammps), 0 if absent
   double particle_steps_per_second = 0; ///< from the log's "Loop time ... steps with N atoms"
   int procs = 0;                        ///< MPI ranks of the run (log)
+  long atoms = 0;                       ///< grains at the end of the run (log)
 };
 
 /// Reads `dir` (as written by export_lammps and run by LAMMPS). Angles without forces.txt are
