@@ -17,6 +17,7 @@ option(GRFT_TEST_PACKAGE "Test that an installed grft is found by find_package (
 option(GRFT_BUILD_CLI "Build the grft command (needs CLI11, nlohmann-json, CGAL)" ON)
 option(GRFT_BUILD_EXAMPLES "Build the examples" ${GRFT_IS_TOP_LEVEL})
 option(GRFT_BUILD_BENCH "Build the benchmarks in bench/" ${GRFT_IS_TOP_LEVEL})
+option(GRFT_BUILD_PYTHON "Build the Python module (pybind11, Debian's /usr/bin/python3)" ${GRFT_IS_TOP_LEVEL})
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -125,6 +126,26 @@ if(GRFT_BUILD_CLI AND GRFT_HAVE_MESH)
   target_compile_definitions(grft PRIVATE GRFT_VERSION="${PROJECT_VERSION}"
     GRFT_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/grft")
   install(TARGETS grft RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# ---------------------------------------------------------------- Python (pybind11)
+# Built for Debian's interpreter (/usr/bin/python3: the one that sees python3-numpy), into
+# build/<preset>/python/grft*.so; docs/python.md.
+if(GRFT_BUILD_PYTHON AND GRFT_HAVE_MESH)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.6 CONFIG QUIET)
+  if(pybind11_FOUND)
+    pybind11_add_module(grft_python NO_EXTRAS python/grft_module.cpp)
+    set_target_properties(grft_python PROPERTIES OUTPUT_NAME grft LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python)
+    target_link_libraries(grft_python PRIVATE grft_mesh TBB::tbb grft_warnings)
+    target_compile_definitions(grft_python PRIVATE GRFT_VERSION="${PROJECT_VERSION}")
+    set(GRFT_HAVE_PYTHON ON)
+  else()
+    message(STATUS "pybind11 not found (Debian: pybind11-dev): the Python module is not built")
+  endif()
 endif()
 
 # ---------------------------------------------------------------- install + package config

@@ -56,9 +56,32 @@ set_tests_properties("package: find_package(grft) from an installed tree" PROPER
 endif()
 
 # The DEM: small fast scenes (seconds), sharing one small settled bed per binary.
-add_executable(grft_dem_tests dem/test_contact.cpp dem/test_world.cpp dem/test_scene.cpp)
+add_executable(grft_dem_tests dem/test_contact.cpp dem/test_world.cpp dem/test_scene.cpp dem/test_lammps.cpp)
 target_link_libraries(grft_dem_tests PRIVATE grft::dem grft_test_main grft_warnings)
 target_include_directories(grft_dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/dem)
 target_compile_definitions(grft_dem_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRFT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
 catch_discover_tests(grft_dem_tests TEST_PREFIX "dem: ")
+
+# LAMMPS itself (Debian: lammps, openmpi-bin): a slow-labelled test, out of the default presets
+# (`ctest --preset slow` runs it); registered only where lmp and mpirun are found.
+find_program(GRFT_LMP lmp)
+find_program(GRFT_MPIRUN mpirun)
+if(GRFT_LMP AND GRFT_MPIRUN)
+  add_executable(grft_lammps_run_test dem/test_lammps_run.cpp)
+  target_link_libraries(grft_lammps_run_test PRIVATE grft::dem grft_test_main grft_warnings)
+  target_include_directories(grft_lammps_run_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/dem)
+  target_compile_definitions(grft_lammps_run_test PRIVATE GRFT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+  add_test(NAME "dem: LAMMPS runs the exported scene (slow)" COMMAND grft_lammps_run_test)
+  set_tests_properties("dem: LAMMPS runs the exported scene (slow)" PROPERTIES LABELS slow TIMEOUT 600)
+else()
+  message(STATUS "lmp or mpirun not found: the slow LAMMPS test is not registered")
+endif()
+
+# The Python module's tests (pytest, Debian's /usr/bin/python3 with python3-numpy).
+if(GRFT_HAVE_PYTHON)
+  add_test(NAME "python: pytest tests/python" COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+           ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties("python: pytest tests/python" PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRFT_CLI=$<TARGET_FILE:grft>" TIMEOUT 300)
+endif()

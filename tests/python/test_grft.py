@@ -1,0 +1,111 @@
+"""Python bindings against the C++ command and against themselves (run by ctest with Debian's
+/usr/bin/python3 and PYTHONPATH set to the built module)."""
+import json
+import os
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import grft
+
+GRFT_CLI = os.environ["GRFT_CLI"]
+
+
+def cli_json(*args):
+    out = subprocess.run([GRFT_CLI, *args, "--json"], check=True, capture_output=True, text=True).stdout
+    return json.loads(out)
+
+
+def yaw(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def test_evaluate_matches_the_command():
+    # Same primitive, model, pose and velocity through the CLI: the same C++ code path from
+    # another front end, so agreement to rounding of the printed JSON (17 digits).
+    for model in ("table", "li2013", "rft3d"):
+        ev = grft.Evaluator(grft.primitives.sphere(0.02, 48), model=model)
+        w = ev.evaluate(np.eye(3), [0, 0, -0.01], [0.1, 0.02, 0.0])
+        j = cli_json("force", "--body", "sphere", "--radius", "0.02", "--segments", "48", "--pose", "0,0,-0.01",
+                     "--velocity", "0.1,0.02,0", "--model", model)
+        assert w["F"] == pytest.approx([j["Fx"], j["Fy"], j["Fz"]], rel=1e-12, abs=1e-15)
+        assert w["M"] == pytest.approx([j["Mx"], j["My"], j["Mz"]], rel=1e-12, abs=1e-15)
+        assert ev.elements == j["elements"]
+
+
+def test_force_2d_matches_the_command():
+    for shape, opt in (("cylinder", "--diameter"), ("square", "--side"), ("half-cylinder", "--diameter")):
+        fx, fz, my = grft.force_2d(shape, 0.0254, 0.04, 0.1)
+        j = cli_json("force", "--shape", shape, opt, "0.0254", "--depth", "0.04", "--length", "0.1")
+        assert (fx, fz) == pytest.approx((j["Fx"], j["Fz"]), rel=1e-12)
+
+
+def random_states(n, seed=1):
+    rng = np.random.default_rng(seed)
+    R = np.stack([yaw(a) for a in rng.uniform(0, 2 * np.pi, n)])
+    p = np.column_stack([rng.uniform(-1, 1, n), rng.uniform(-1, 1, n), rng.uniform(-0.03, 0.0, n)])
+    v = np.column_stack([rng.uniform(-0.2, 0.2, n), rng.uniform(-0.2, 0.2, n), np.zeros(n)])
+    w = np.column_stack([np.zeros(n), np.zeros(n), rng.uniform(-1, 1, n)])
+    return R, p, v, w
+
+
+def test_batch_equals_single_calls_and_reads_any_layout():
+    ev = grft.Evaluator(grft.primitives.cylinder(0.0254, 0.1, 32), model="rft3d")
+    R, p, v, w = random_states(200)
+    F, M, flags = ev.evaluate_batch(R, p, v, w)
+    assert F.shape == (200, 3) and M.shape == (200, 3) and flags.shape == (200,)
+    for i in range(0, 200, 17):
+        s = ev.evaluate(R[i], p[i], v[i], w[i])
+        assert F[i] == pytest.approx(s["F"], rel=1e-13, abs=1e-15)
+        assert M[i] == pytest.approx(s["M"], rel=1e-13, abs=1e-15)
+        assert flags[i] == s["flags"]
+    # Fortran-ordered and strided inputs are converted, not misread.
+    F2, _, _ = ev.evaluate_batch(np.asfortranarray(R), p[:, :].copy(order="F"), v, w)
+    assert np.array_equal(F, F2)
+    # Yaw and horizontal shift applied to body and velocity together move the force with them.
+    a = 0.7
+    Rz = yaw(a)
+    s0 = ev.evaluate(np.eye(3), [0, 0, -0.02], [0.1, 0, 0])
+    s1 = ev.evaluate(Rz, [0.3, -0.2, -0.02], Rz @ np.array([0.1, 0, 0]))
+    assert s1["F"] == pytest.approx(Rz @ s0["F"], rel=1e-12, abs=1e-14)
+
+
+def test_batches_from_several_python_threads():
+    # The GIL is released inside evaluate_batch; several Python threads may call it at once.
+    ev = grft.Evaluator(grft.primitives.sphere(0.02, 32), model="li2013")
+    R, p, v, w = random_states(400, seed=2)
+    ref, _, _ = ev.evaluate_batch(R, p, v, w)
+    out = [None] * 4
+
+    def work(k):
+        out[k] = ev.evaluate_batch(R, p, v, w)[0]
+
+    ts = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+    for t in ts:
+        t.start()
+    for t in ts:
+        t.join()
+    for o in out:
+        assert np.array_equal(o, ref)
+
+
+def test_meshes_tables_and_errors():
+    m = grft.primitives.box(0.03, 0.1, 0.02, 0.01)
+    m2 = grft.TriMesh(m.vertices, m.faces)
+    assert m2.volume() == pytest.approx(0.03 * 0.1 * 0.02, rel=1e-12)
+    t = grft.PlateTable.wedge()
+    assert t.depth == pytest.approx(0.04)
+    assert t.sigma(np.pi / 2) > 0
+    with pytest.raises(ValueError, match="expected an array of shape"):
+        grft.Evaluator(m).evaluate(np.eye(2), [0, 0, 0], [1, 0, 0])
+    with pytest.raises(ValueError, match="model 'sand'"):
+        grft.Evaluator(m, model="sand")
+    with pytest.raises(ValueError, match="refers to vertex 1000000"):
+        grft.TriMesh(m.vertices, np.array([[0, 1, 10**6]]))
+    with pytest.raises(ValueError, match="cannot open"):
+        grft.PlateTable.read_csv("/nonexistent.csv")
+    with pytest.raises(ValueError, match="shape 'blob'"):
+        grft.force_2d("blob", 0.02, 0.04, 0.1)
