@@ -118,6 +118,15 @@ void write_data(const std::string& path, const World& w, const std::vector<doubl
   });
 }
 
+// The largest divisor of per_sample that is at most half a collision time in steps
+// (dt_safety / 2): how often the deck sums the face forces.
+long face_sampling(long per_sample, double dt_safety) {
+  const long cap = std::max(1L, static_cast<long>(dt_safety / 2));
+  for (long d = std::min(cap, per_sample); d > 1; --d)
+    if (per_sample % d == 0) return d;
+  return 1;
+}
+
 std::string coeff_args(const LammpsCoeff& c) {
   return "hertz " + num(c.kn) + " " + num(c.eta_n0) + " damping viscoelastic tangential linear_nohistory " +
          num(c.x_gamma_t) + " " + num(c.mu) + " limit_damping";
@@ -175,6 +184,7 @@ void write_deck(const std::string& path, const World& w, const SweepConfig& cfg,
     // (the same rule as grft's closest-point normal test). Same for the trailing face; the
     // ends are the rest.
     const double reach = 1.5 * rs.back();
+    const long every = face_sampling(s.per_sample, w.numerics().dt_safety);
     auto side_region = [&](const char* name, double z0, double z1) {
       o << "region " << name << " block " << s.position.x() - hw << ' ' << s.position.x() + hw << " INF INF "
         << s.position.y() + z0 << ' ' << s.position.y() + z1 << " side in move v_dx NULL NULL rotate v_alpha "
@@ -193,7 +203,11 @@ void write_deck(const std::string& path, const World& w, const SweepConfig& cfg,
       for (std::size_t k = 0; k < 2 * rs.size(); ++k) out += " c_" + std::string(c) + "[" + std::to_string(k + 1) + "]";
     o << "# forces.txt: step, then the force ON THE GRAINS (x, z per grain size) summed over the leading\n"
       << "# face, the trailing face and all contacts; the plate feels minus these (grft dem import-lammps)\n"
-      << "fix forces all ave/time 1 " << s.per_sample << ' ' << s.per_sample << out << " file " << kForcesFile << "\n"
+      << "# sampled every " << every << " steps (" << s.per_sample / every << " values per sample of " << s.per_sample
+      << " steps): the face sums cost LAMMPS more than a step, and " << every << " steps is under half a\n"
+      << "# collision time, so the sample mean is the same time average with the same statistics\n"
+      << "fix forces all ave/time " << every << ' ' << s.per_sample / every << ' ' << s.per_sample << out << " file "
+      << kForcesFile << "\n"
       << "thermo " << 20 * s.per_sample << "\nthermo_style custom step time atoms c_total[1] c_total[2] cpu\n"
       << "thermo_modify lost error\n"
       << "# " << s.samples << " samples x " << s.per_sample << " steps = " << steps << " steps, "
