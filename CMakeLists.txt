@@ -48,6 +48,7 @@ add_library(grft_core
   src/integrate2d.cpp
   src/adaptive2d.cpp
   src/adaptive3d.cpp
+  src/gradient2d.cpp
   src/reference2d.cpp
   src/reference3d.cpp
   src/gsl_support.cpp
@@ -126,6 +127,23 @@ if(GRFT_BUILD_CLI AND GRFT_HAVE_MESH)
   target_compile_definitions(grft PRIVATE GRFT_VERSION="${PROJECT_VERSION}"
     GRFT_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/grft")
   install(TARGETS grft RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# ---------------------------------------------------------------- grft::mujoco (MuJoCo 2.2 adapter)
+# Found by header and library, not by Debian's mujocoConfig.cmake: that file names an include
+# directory of libqhull-dev (/usr/include/libqhull_r) which MuJoCo's headers do not need.
+find_path(GRFT_MUJOCO_INCLUDE mujoco/mujoco.h)
+find_library(GRFT_MUJOCO_LIB mujoco)
+if(GRFT_MUJOCO_INCLUDE AND GRFT_MUJOCO_LIB)
+  add_library(grft_mujoco src/mujoco/adapter.cpp)
+  add_library(grft::mujoco ALIAS grft_mujoco)
+  set_target_properties(grft_mujoco PROPERTIES OUTPUT_NAME grft_mujoco EXPORT_NAME mujoco)
+  target_include_directories(grft_mujoco SYSTEM PUBLIC ${GRFT_MUJOCO_INCLUDE})
+  target_link_libraries(grft_mujoco PUBLIC grft_core ${GRFT_MUJOCO_LIB} PRIVATE $<BUILD_INTERFACE:grft_warnings>)
+  set(GRFT_HAVE_MUJOCO ON)
+else()
+  message(STATUS "MuJoCo not found (Debian: libmujoco-dev): grft::mujoco is not built")
+  set(GRFT_HAVE_MUJOCO OFF)
 endif()
 
 # ---------------------------------------------------------------- Python (pybind11)

@@ -12,9 +12,7 @@
 // Usage: grft_bench_mesh_resolution_3d [OUT_DIR for the STL files, default /tmp]
 #include <Eigen/Geometry>
 #include <cmath>
-#include <cstdint>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <string>
 
@@ -28,29 +26,6 @@ using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
 namespace {
-
-void write_binary_stl(const TriMesh& m, const std::string& path) {
-  std::ofstream o(path, std::ios::binary);
-  char header[80] = "grft bench: capped cylinder";
-  o.write(header, 80);
-  const auto n = static_cast<std::uint32_t>(m.faces.size());
-  o.write(reinterpret_cast<const char*>(&n), 4);
-  for (const auto& f : m.faces) {
-    const Vector3d a = m.vertices[f[0]], b = m.vertices[f[1]], c = m.vertices[f[2]];
-    const Vector3d nn = (b - a).cross(c - a).normalized();
-    float buf[12];
-    for (int k = 0; k < 3; ++k) {
-      buf[k] = static_cast<float>(nn[k]);
-      buf[3 + k] = static_cast<float>(a[k]);
-      buf[6 + k] = static_cast<float>(b[k]);
-      buf[9 + k] = static_cast<float>(c[k]);
-    }
-    o.write(reinterpret_cast<const char*>(buf), sizeof buf);
-    const std::uint16_t attr = 0;
-    o.write(reinterpret_cast<const char*>(&attr), 2);
-  }
-  if (!o) throw Error("cannot write " + path);
-}
 
 // A closed form for a fully submerged box: every face is flat, so the stress is constant on it
 // and the depth linear: force = k(n, v) * depth(centroid) * area on each leading face.
@@ -132,7 +107,7 @@ int main(int argc, char** argv) {
       X.p_WB = Vector3d(0, 0, -0.05);
       for (int seg = 16; seg <= 512; seg *= 2) {
         const std::string path = dir + "/grft_bench_cylinder_" + std::to_string(seg) + ".stl";
-        write_binary_stl(primitives::cylinder(D, L, seg, std::max(1, seg / 8)), path);
+        write_stl(primitives::cylinder(D, L, seg, std::max(1, seg / 8)), path);
         const TriMesh mesh = mesh::load_mesh(path);
         row("stl-cylinder", m.name, seg, mesh, m.law, X, ref, e.norm());
       }

@@ -198,6 +198,8 @@ PYBIND11_MODULE(grft, m) {
       .def(py::init(&mesh_from_arrays), py::arg("vertices"), py::arg("faces"))
       .def_property_readonly("vertices", &vertices_array)
       .def_property_readonly("faces", &faces_array)
+      .def("write_stl", [](const TriMesh& t, const std::string& path) { write_stl(t, path); }, py::arg("path"),
+           "Write as binary STL (atomically)")
       .def("area", &TriMesh::area)
       .def("volume", &TriMesh::volume);
 

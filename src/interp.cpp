@@ -55,4 +55,17 @@ double SteffenInterp::operator()(double x) const {
   return std::min(std::max(p, std::min(y0, y1)), std::max(y0, y1));
 }
 
+double SteffenInterp::derivative(double x) const {
+  const std::size_t n = x_.size();
+  x = std::min(std::max(x, x_.front()), x_.back());
+  std::size_t i = static_cast<std::size_t>(std::upper_bound(x_.begin(), x_.end(), x) - x_.begin());
+  i = i == 0 ? 0 : std::min(i - 1, n - 2);
+  const double h = x_[i + 1] - x_[i], t = (x - x_[i]) / h, u = 1.0 - t;
+  // d/dx of y0 + (y1 - y0)(3t^2 - 2t^3) + h (m0 t u^2 - m1 t^2 u), t = (x - x0)/h, u = 1 - t:
+  // (y1 - y0) 6 t u / h + m0 (u^2 - 2 t u) - m1 (2 t u - t^2).
+  const double ds = 6.0 * t * u / h;
+  const double dq = m_[i] * (u * u - 2.0 * t * u) - m_[i + 1] * (2.0 * t * u - t * t);
+  return (y_[i + 1] - y_[i]) * ds + dq;
+}
+
 }  // namespace grft::detail

@@ -15,6 +15,9 @@ class SteffenInterp {
  public:
   SteffenInterp(std::vector<double> x, std::vector<double> y);
   double operator()(double x) const;
+  /// dy/dx of the same piecewise cubic (continuous: the interpolant is C1); clamped x as above,
+  /// so 0 outside [x_0, x_{n-1}] is not implied: the end piece's slope is returned there.
+  double derivative(double x) const;
   double x_min() const { return x_.front(); }
   double x_max() const { return x_.back(); }
 

@@ -261,6 +261,15 @@ std::array<double, 2> PlateTable::horizontal_per_depth(double alpha) const {
   const double sa = std::sin(a), ca = std::cos(a);
   return {(-s * sa + t * ca) / impl_->depth, (s * ca + t * sa) / impl_->depth};
 }
+std::array<double, 2> PlateTable::horizontal_per_depth_derivative(double alpha) const {
+  const double a = check_alpha(alpha);
+  const double sraw = (*impl_->sigma)(a);
+  const bool clamped = !impl_->signed_sigma && sraw < 0.0;
+  const double s = clamped ? 0.0 : sraw, ds = clamped ? 0.0 : impl_->sigma->derivative(a);
+  const double t = (*impl_->tau)(a), dt = impl_->tau->derivative(a);
+  const double sa = std::sin(a), ca = std::cos(a);
+  return {(-ds * sa - s * ca + dt * ca - t * sa) / impl_->depth, (ds * ca - s * sa + dt * sa + t * ca) / impl_->depth};
+}
 double PlateTable::depth() const { return impl_->depth; }
 const TableMetadata& PlateTable::metadata() const { return impl_->meta; }
 const std::vector<PlateRow>& PlateTable::rows() const { return impl_->rows; }

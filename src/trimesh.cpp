@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "grft/angles.hpp"
 #include "grft/error.hpp"
@@ -212,5 +214,30 @@ TriMesh plate(double width, double length, double thickness, double alpha, doubl
   return m;
 }
 }  // namespace primitives
+
+void write_stl(const TriMesh& mesh, const std::string& path) {
+  write_file_atomic(path, [&](std::ostream& o) {
+    char header[80] = {};
+    std::strncpy(header, "binary STL written by grft", sizeof header - 1);
+    o.write(header, sizeof header);
+    const auto n = static_cast<std::uint32_t>(mesh.faces.size());
+    o.write(reinterpret_cast<const char*>(&n), 4);
+    for (const auto& f : mesh.faces) {
+      const Eigen::Vector3d a = mesh.vertices.at(f[0]), b = mesh.vertices.at(f[1]), c = mesh.vertices.at(f[2]);
+      const Eigen::Vector3d nrm = (b - a).cross(c - a);
+      const Eigen::Vector3d u = nrm.norm() > 0 ? Eigen::Vector3d(nrm.normalized()) : Eigen::Vector3d::Zero();
+      float buf[12];
+      for (int k = 0; k < 3; ++k) {
+        buf[k] = static_cast<float>(u[k]);
+        buf[3 + k] = static_cast<float>(a[k]);
+        buf[6 + k] = static_cast<float>(b[k]);
+        buf[9 + k] = static_cast<float>(c[k]);
+      }
+      o.write(reinterpret_cast<const char*>(buf), sizeof buf);
+      const std::uint16_t attr = 0;
+      o.write(reinterpret_cast<const char*>(&attr), 2);
+    }
+  });
+}
 
 }  // namespace grft

@@ -158,4 +158,28 @@ fig.colorbar(sm, ax=ax, shrink=0.6, label="|stress| (Pa)")
 ax.set_title("3D-RFT, sphere half submerged, moving +x: element stress", fontsize=9)
 fig.tight_layout()
 fig.savefig(os.path.join(out, "sphere_rft3d.png"), dpi=120)
+# ---------------------------------------------------------------- shape optimisation (if run)
+shape_dir = os.path.join(out, "shape_optimisation")
+if os.path.isdir(shape_dir):
+    fig, ax = plt.subplots(figsize=(5, 4))
+    t = [2 * math.pi * i / 200 for i in range(201)]
+    r0 = 0.0127
+    ax.plot([r0 * math.cos(x) * 100 for x in t], [(r0 * math.sin(x) - 0.04) * 100 for x in t], "k-", lw=1,
+            label="cylinder (start)")
+    for name, style in (("LD_MMA", "r-"), ("LN_COBYLA", "b--")):
+        path = os.path.join(shape_dir, f"shape_{name}.csv")
+        if not os.path.exists(path):
+            continue
+        with open(path) as f:
+            rs = list(csv.DictReader(line for line in f if not line.startswith("#")))
+        xs = [float(r["x_m"]) * 100 for r in rs] + [float(rs[0]["x_m"]) * 100]
+        zs = [(float(r["z_m"]) - 0.04) * 100 for r in rs] + [(float(rs[0]["z_m"]) - 0.04) * 100]
+        ax.plot(xs, zs, style, label=f"max lift, {name}")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (cm), motion +x")
+    ax.set_ylabel("z (cm), surface at 0")
+    ax.legend(fontsize=7)
+    ax.set_title("Fixed-area cross-section of maximum lift (wedge model, 12.5 PD)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "shape_optimisation.png"), dpi=120)
 print("wrote figures to", out)

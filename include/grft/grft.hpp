@@ -3,6 +3,7 @@
 /// Umbrella header for grft::core. (grft::mesh headers live under grft/mesh/.)
 #include "grft/adaptive2d.hpp"
 #include "grft/adaptive3d.hpp"
+#include "grft/gradient2d.hpp"
 #include "grft/angles.hpp"
 #include "grft/error.hpp"
 #include "grft/evaluator.hpp"

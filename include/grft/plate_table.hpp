@@ -88,6 +88,10 @@ class PlateTable {
   std::array<double, 2> horizontal_per_depth(double alpha) const;
 
   double depth() const;  ///< reference depth d (m)
+  /// d/dalpha of horizontal_per_depth (N/m^3 per rad), from the interpolant's own derivative
+  /// (continuous: Steffen's cubic is C1). Where sigma is clamped at 0 (an interpolated
+  /// negative, only for signed-sigma sources) the clamp's one-sided slope 0 is used.
+  std::array<double, 2> horizontal_per_depth_derivative(double alpha) const;
   const TableMetadata& metadata() const;
   const std::vector<PlateRow>& rows() const;
   bool has_errors() const;  ///< whether rows carry sigma_err_Pa, tau_err_Pa

@@ -5,6 +5,7 @@
 /// the centre of its bounding box. Faces are counter-clockwise seen from outside (outward normals).
 #include <Eigen/Core>
 #include <array>
+#include <string>
 #include <vector>
 
 #include "grft/section.hpp"
@@ -18,6 +19,10 @@ struct TriMesh {
   double volume() const;
   double area() const;
 };
+
+/// Writes the mesh as binary STL (float32 coordinates, facet normals from the vertices),
+/// atomically; for other tools (MuJoCo, ParaView, CAD). Throws Error if the file cannot be written.
+void write_stl(const TriMesh& mesh, const std::string& path);
 
 /// Largest element count a primitive or a discretisation may produce (about 2 GB of element
 /// arrays); asking for more is an InputError, not an out-of-memory crash.
