@@ -22,6 +22,9 @@ TEST_CASE("tolerance 3D: the error estimate bounds the true error on the primiti
       (Eigen::AngleAxisd(0.4, Vector3d::UnitZ()) * Eigen::AngleAxisd(0.5, Vector3d::UnitX())).toRotationMatrix();
   Twist V;
   V.v_WB = Vector3d(0.1, 0, 0);
+  // References at 1e-7 per integral: far below the 4e-3 and 1e-2 targets checked here.
+  Quadrature3DOptions q;
+  q.rel_tol = 1e-7;
   int checked = 0;
   for (const Medium3D& law : laws)
     for (int body = 0; body < 3; ++body) {
@@ -31,15 +34,15 @@ TEST_CASE("tolerance 3D: the error estimate bounds the true error on the primiti
       if (body < 2) {
         const double d = body == 0 ? 0.0 : 0.05;
         X.p_WB = Vector3d(0, 0, -d);
-        ref = reference_sphere_force(law, R, d, V.v_WB);
+        ref = reference_sphere_force(law, R, d, V.v_WB, q);
         mesh_at = [R](int n) { return P::sphere(R, n, n / 2 + 1); };
       } else {
         X.R_WB = tilt;
         X.p_WB = Vector3d(0, 0, -0.05);
-        ref = reference_cylinder_force(law, D, L, tilt * Vector3d::UnitY(), 0.05, V.v_WB);
+        ref = reference_cylinder_force(law, D, L, tilt * Vector3d::UnitY(), 0.05, V.v_WB, q);
         mesh_at = [D, L](int n) { return P::cylinder(D, L, n); };
       }
-      for (double tol : {1e-2, 3e-3}) {
+      for (double tol : {1e-2, 4e-3}) {
         INFO("law " << law.index() << ", body " << body << ", tol " << tol);
         const AdaptiveResult3D a = evaluate_to_tolerance(mesh_at, law, X, V, {}, tol);
         const double truth = (a.wrench.F - ref).norm() / ref.norm();

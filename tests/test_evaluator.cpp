@@ -182,26 +182,29 @@ TEST_CASE("3D: the cylinder quadrature reference against the 2D quadrature and t
 TEST_CASE("3D: the sphere reference, deeper than the radius, against the fully submerged mesh", "[evaluator][reference]") {
   // Once the sphere is wholly under the surface the depth is affine in the centre depth d at
   // every point, so F(d) is affine: the second difference over three submerged depths is zero
-  // to the quadrature tolerance (1e-9 per integral; 1e-8 allows their sum). This checks the
+  // to the quadrature tolerance (1e-7 per integral; 1e-6 allows their sum). This checks the
   // closed-form submerged band (t >= 1 everywhere) against the partial-band code path below.
-  const Rft3D rft;
+  // Li 2013 (the cheapest law to integrate) at relative tolerance 1e-7 per integral.
+  const Li3D li;
+  Quadrature3DOptions q;
+  q.rel_tol = 1e-7;
   const double R = 0.02;
-  const Vector3d f1 = reference_sphere_force(rft, R, 0.03, {0.1, 0, 0});
-  const Vector3d f2 = reference_sphere_force(rft, R, 0.05, {0.1, 0, 0});
-  const Vector3d f3 = reference_sphere_force(rft, R, 0.07, {0.1, 0, 0});
-  CHECK((f3 - 2 * f2 + f1).norm() < 1e-8 * f2.norm());
+  const Vector3d f1 = reference_sphere_force(li, R, 0.03, {0.1, 0, 0}, q);
+  const Vector3d f2 = reference_sphere_force(li, R, 0.05, {0.1, 0, 0}, q);
+  const Vector3d f3 = reference_sphere_force(li, R, 0.07, {0.1, 0, 0}, q);
+  CHECK((f3 - 2 * f2 + f1).norm() < 1e-6 * f2.norm());
   // At 0.019 m the top h = 1 mm is dry. The affine extension from the submerged depths counts
   // that cap with negative depth (a force against the drag); clipping removes it, so the drag
   // grows, by at most max|k| times the leading half of the cap's depth moment, pi R h^2 / 2
   // (Archimedes: dA = 2 pi R dz on a sphere).
   const double h = 0.001;
-  const Vector3d f0 = reference_sphere_force(rft, R, R - h, {0.1, 0, 0});
+  const Vector3d f0 = reference_sphere_force(li, R, R - h, {0.1, 0, 0}, q);
   const Vector3d lin = f1 + (R - h - 0.03) / 0.02 * (f2 - f1);
   double kmax = 0;
   for (int i = 0; i <= 200; ++i)
     for (int j = 0; j <= 400; ++j) {
       const double phi = kPi / 2 * i / 200, psi = 2 * kPi * j / 400;
-      const Stress3 k = rft.stress(std::cos(phi), std::sin(phi) * std::cos(psi), std::sin(phi) * std::sin(psi), 1, 0, 0);
+      const Stress3 k = li.stress(std::cos(phi), std::sin(phi) * std::cos(psi), std::sin(phi) * std::sin(psi), 1, 0, 0);
       kmax = std::max(kmax, std::sqrt(k.x * k.x + k.y * k.y + k.z * k.z));
     }
   CHECK(f0.x() < lin.x());

@@ -327,6 +327,9 @@ int run_export_lammps() {
   c.alpha_deg = S.alphas.empty() ? alpha_grid_deg(S.alpha_step, "--alpha-step") : S.alphas;
   c.bed_file = S.bed_file;
   require(S.overlap_ref >= 0 && std::isfinite(S.overlap_ref), "--overlap-ref must be >= 0 (0: measured in the bed)");
+  // Checked before a bed is prepared (that takes a while).
+  for (double a : c.alpha_deg)
+    require(std::isfinite(a) && a >= 0 && a <= 180, "--alphas: plate angles must be in [0, 180] degrees, got " + format_double(a));
   BedInfo info;
   World bed = load_or_prepare(info);
   const LammpsExportReport r = export_lammps(bed, info, c, S.out, S.overlap_ref);

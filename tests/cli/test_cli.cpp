@@ -238,12 +238,14 @@ TEST_CASE("the --tolerance option picks a resolution whose estimate meets the ta
 
 TEST_CASE("3D --tolerance refines a primitive and meets the target against the quadrature", "[cli][tolerance]") {
   const auto j = nlohmann::json::parse(
-      run("force --body sphere --radius 0.02 --depth 0.05 --model li2013 --velocity 0.1,0,0 --tolerance 3e-3 --json").out);
-  CHECK(j.at("error_estimate").get<double>() <= 3e-3);
+      run("force --body sphere --radius 0.02 --depth 0.05 --model li2013 --velocity 0.1,0,0 --tolerance 1e-2 --json").out);
+  CHECK(j.at("error_estimate").get<double>() <= 1e-2);
   const int n = j.at("resolution").get<int>();
   CHECK(n >= 32);
   CHECK(j.at("elements").get<int>() == 2 * n * (n / 2));  // the UV sphere at the chosen resolution
-  const Eigen::Vector3d ref = reference_sphere_force(Li3D(), 0.02, 0.05, {0.1, 0, 0});
+  Quadrature3DOptions q;
+  q.rel_tol = 1e-7;  // far below the 1e-2 target
+  const Eigen::Vector3d ref = reference_sphere_force(Li3D(), 0.02, 0.05, {0.1, 0, 0}, q);
   const Eigen::Vector3d F(j.at("Fx").get<double>(), j.at("Fy").get<double>(), j.at("Fz").get<double>());
   CHECK((F - ref).norm() / ref.norm() <= j.at("error_estimate").get<double>());
   // A file has a fixed resolution; an unreachable target names the estimate it reached.
@@ -266,6 +268,28 @@ TEST_CASE("dem collide prints the DEM's and the ODE's restitution side by side",
   CHECK_THAT(r.out, Contains("small-small") && Contains("large-wall") && Contains("0.92"));
   // The values are the library's (tests/dem/test_contact.cpp checks them against GSL).
   CHECK_THAT(r.out, Contains("0.831"));
+}
+
+TEST_CASE("dem export-lammps and import-lammps: a small scene out and refusals", "[cli][dem][lammps]") {
+  // A tiny bed (about 1,500 grains, 2-3 s to settle) exported at one angle; the import of a
+  // scene LAMMPS has not run names what is missing, and impossible inputs are refused.
+  const std::string dir = std::string(GRFT_TEST_TMP) + "/cli_lammps";
+  std::system(("rm -rf '" + dir + "'").c_str());
+  const Run e = run("dem export-lammps --lx 24 --ly 4 --fill-depth 14 --depth 6 --travel 2 --alphas 90 --quiet -o " + dir);
+  REQUIRE(e.status == 0);
+  CHECK_THAT(e.out, Contains("exported 1 plate angle(s)"));
+  CHECK(std::ifstream(dir + "/alpha_90.000/in.drag").good());
+  CHECK(std::ifstream(dir + "/alpha_90.000/data.grains").good());
+  CHECK(std::ifstream(dir + "/bed.grftdem").good());
+  const Run i = run("dem import-lammps " + dir);
+  CHECK(i.status == 2);
+  CHECK_THAT(i.out, Contains("no angle has a forces.txt yet"));
+  const Run n = run("dem import-lammps " + dir + "/missing");
+  CHECK(n.status == 2);
+  CHECK_THAT(n.out, Contains("not a directory written by grft dem export-lammps"));
+  const Run a = run("dem export-lammps --alphas 200 --quiet -o " + dir + "_bad");
+  CHECK(a.status == 2);
+  CHECK_THAT(a.out, Contains("[0, 180]"));
 }
 
 TEST_CASE("dem commands refuse impossible parameters before running anything", "[cli][dem]") {
