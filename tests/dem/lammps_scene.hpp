@@ -1,6 +1,7 @@
 #pragma once
 // The small LAMMPS export scene shared by the LAMMPS tests: the small bed, a 4 PD plate 5 PD
 // deep, 0.3 PD of travel in 30 samples of 0.01 PD (2,760 steps).
+#include <cstdlib>
 #include <string>
 #include <sys/stat.h>
 #include <vector>
