@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "grft/error.hpp"
+#include "refine.hpp"
 
 namespace grft {
 
@@ -12,29 +13,22 @@ AdaptiveResult3D evaluate_to_tolerance(const std::function<TriMesh(int)>& mesh_a
   require_positive(rel_tol, "tolerance");
   require(rel_tol < 1.0, "tolerance must be below 1 (a relative error)");
   require(start >= 1 && max_resolution >= 4 * start, "resolution range: start >= 1 and max_resolution >= 4 start");
-  const auto at = [&](int n, std::size_t* elements) {
+  std::size_t elements = 0;  // of the last mesh evaluated: the accepted one
+  const auto at = [&](int n) {
     const Evaluator ev(std::make_shared<const Surface>(mesh_at(n)), medium);
     auto ws = ev.make_workspace();
-    if (elements) *elements = ev.surface().size();
+    elements = ev.surface().size();
     return ev.evaluate(X_WB, V_WB, opt, ws);
   };
+  const auto change = [](const Wrench3D& a, const Wrench3D& b) { return (a.F - b.F).norm(); };
+  const auto mag = [](const Wrench3D& w) { return w.F.norm(); };
+  const auto f = detail::refine<Wrench3D>(at, change, mag, start, max_resolution, rel_tol, 2.0);
   AdaptiveResult3D r;
-  int n = start;
-  Wrench3D w0 = at(n, nullptr), w1 = at(2 * n, nullptr);
-  while (4 * n <= max_resolution) {
-    const Wrench3D w2 = at(4 * n, &r.elements);
-    const double mag = w2.F.norm(), d1 = (w1.F - w0.F).norm(), d2 = (w2.F - w1.F).norm();
-    r.wrench = w2;
-    r.resolution = 4 * n;
-    r.error_estimate = mag > 0.0 ? 2.0 * d2 / mag : 0.0;
-    if (mag == 0.0 || (r.error_estimate <= rel_tol && (d2 <= 0.5 * d1 || d2 <= 1e-12 * mag))) {
-      r.converged = true;
-      return r;
-    }
-    w0 = w1;
-    w1 = w2;
-    n *= 2;
-  }
+  r.wrench = f.value;
+  r.resolution = f.n;
+  r.elements = elements;
+  r.error_estimate = f.estimate;
+  r.converged = f.converged;
   return r;
 }
 

@@ -4,6 +4,8 @@
 #include <limits>
 #include <string>
 
+#include "grft/wedge_model.hpp"
+
 namespace grft::test {
 
 inline std::string source_path(const std::string& rel) { return std::string(GRFT_SOURCE_DIR) + "/" + rel; }
@@ -14,6 +16,12 @@ inline constexpr double kSumTol = 1e3 * std::numeric_limits<double>::epsilon();
 /// |a - b| <= rel * max(|a|, |b|, floor)
 inline bool near(double a, double b, double rel, double floor = 0.0) {
   return std::abs(a - b) <= rel * std::max({std::abs(a), std::abs(b), floor});
+}
+
+/// The paper's wedge model tabulated every degree (the shipped default medium), built once.
+inline const PlateTable& wedge_table() {
+  static const PlateTable t = WedgeModel().to_table(1.0);
+  return t;
 }
 
 }  // namespace grft::test

@@ -18,10 +18,7 @@ using Eigen::Vector3d;
 namespace P = grft::primitives;
 
 namespace {
-const PlateTable& wedge() {
-  static const PlateTable t = WedgeModel().to_table(1.0);
-  return t;
-}
+const PlateTable& wedge() { return test::wedge_table(); }
 Wrench3D run(const TriMesh& m, const Medium3D& med, const Pose& X, const Twist& V, EvalOptions o = {}) {
   const Evaluator ev(std::make_shared<const Surface>(m), med);
   auto ws = ev.make_workspace();

@@ -6,15 +6,13 @@
 #include "grft/error.hpp"
 #include "grft/gradient2d.hpp"
 #include "grft/wedge_model.hpp"
+#include "test_common.hpp"
 
 using namespace grft;
 using Eigen::Vector2d;
 
 namespace {
-const PlateTable& wedge() {
-  static const PlateTable t = WedgeModel().to_table(1.0);
-  return t;
-}
+const PlateTable& wedge() { return test::wedge_table(); }
 Vector2d force(const Polygon2& p, const Placement2D& at) {
   const Wrench2D w = integrate(Medium2D(wedge()), p, at);
   return {w.Fx, w.Fz};

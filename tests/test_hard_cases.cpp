@@ -16,10 +16,7 @@ using namespace grft;
 using Eigen::Vector3d;
 
 namespace {
-const PlateTable& wedge() {
-  static const PlateTable t = WedgeModel().to_table(1.0);
-  return t;
-}
+const PlateTable& wedge() { return test::wedge_table(); }
 // A table whose stress does not vanish at 0 and 180 degrees (as a DEM table need not).
 const PlateTable& open_ends() {
   static const PlateTable t = PlateTable::parse_csv(

@@ -15,7 +15,8 @@ struct AdaptiveResult2D {
 
 /// Doubles the resolution from 16 segments per turn. With three successive results F_N, F_2N,
 /// F_4N and changes d1 = |F_2N - F_N|, d2 = |F_4N - F_2N|, it accepts F_4N once
-/// d2 / |F_4N| <= rel_tol and d1 / d2 >= 2 (the asymptotic regime; one small change alone is
+/// d2 / |F_4N| <= rel_tol and d1 / d2 >= 2, or d2 <= 1e-12 |F_4N| (the asymptotic regime, or
+/// converged to rounding; one small change alone is
 /// not trusted, since coarse polygons converge irregularly). The estimate is d2 / |F_4N|: for
 /// a ratio r >= 2 the remaining error is about d2 / (r - 1) <= d2 (a test checks that the
 /// estimate bounds the true error on the primitives). Polygonal sections are exact: one evaluation, estimate 0.
