@@ -30,6 +30,7 @@ struct DemState {
           *lexport = nullptr, *limport = nullptr;
   std::vector<double> alphas;
   double overlap_ref = 0;
+  std::string rod;  // export-lammps: a rod scene instead of the plate sweep
   // Scene sizes in PD, as the paper gives them.
   double lx_pd = 64, ly_pd = 5, depth_pd = 26, fraction = 0.62;
   std::uint64_t seed = 1;
@@ -330,17 +331,29 @@ int run_export_lammps() {
   // Checked before a bed is prepared (that takes a while).
   for (double a : c.alpha_deg)
     require(std::isfinite(a) && a >= 0 && a <= 180, "--alphas: plate angles must be in [0, 180] degrees, got " + format_double(a));
+  LammpsRod rod{S.rod, S.size};
+  if (!S.rod.empty()) {
+    require(S.alphas.empty(), "--alphas is for plates; a --rod scene has no angle");
+    require(S.rod != "half-cylinder",
+            "--rod half-cylinder is not exported: this LAMMPS cannot move the intersect region it needs "
+            "(docs/lammps.md); cylinder and square are");
+    require(S.rod == "cylinder" || S.rod == "square", "--rod must be cylinder or square");
+    require_positive(S.size, "--size");
+  }
   BedInfo info;
   World bed = load_or_prepare(info);
-  const LammpsExportReport r = export_lammps(bed, info, c, S.out, S.overlap_ref);
+  const LammpsExportReport r = export_lammps(bed, info, c, S.out, S.overlap_ref, S.rod.empty() ? nullptr : &rod);
   // The same bed for grft's own run of the scene (grft dem intruder --bed DIR/bed.grftdem).
   write_checkpoint(S.out + "/bed.grftdem", bed, info);
-  std::cout << "exported " << r.decks.size() << " plate angle(s) to " << S.out << " (" << r.grains
+  std::cout << "exported " << (S.rod.empty() ? std::to_string(r.decks.size()) + " plate angle(s)" : "the " + S.rod)
+            << " to " << S.out << " (" << r.grains
             << " grains in the bed, " << r.steps << " steps of " << bed.dt() << " s per angle; tangential regimes "
             << "matched at overlap " << r.overlap_ref << " m)\n"
-            << "run: " << S.out << "/run-lammps [RANKS]; then: grft dem import-lammps " << S.out << " -o TABLE.csv\n"
-            << "grft's own run of the same scene: grft dem intruder --shape plate --alpha A --bed " << S.out
-            << "/bed.grftdem (same --travel, --depth, --speed)\n";
+            << "run: " << S.out << "/run-lammps [RANKS]; then: grft dem import-lammps " << S.out
+            << (S.rod.empty() ? " -o TABLE.csv" : "") << "\n"
+            << "grft's own run of the same scene: grft dem intruder --shape "
+            << (S.rod.empty() ? "plate --size 0.025408 --alpha A" : S.rod + " --size " + format_double(S.size)) << " --bed "
+            << S.out << "/bed.grftdem (same --travel, --depth, --speed)\n";
   return 0;
 }
 
@@ -348,6 +361,25 @@ int run_import_lammps() {
   std::vector<double> missing;
   const std::vector<LammpsAngle> angles = import_lammps(S.bed_file, &missing);
   require(!angles.empty(), S.bed_file + ": no angle has a forces.txt yet (run " + S.bed_file + "/run-lammps)");
+  if (!angles.front().rod.empty()) {
+    const DragResult& r = angles.front().result;
+    if (S.json) {
+      std::cout << nlohmann::json{{"rod", angles.front().rod}, {"Fx", r.fx.mean}, {"Fx_err", r.fx.stderr_},
+                                  {"Fz", r.fz.mean}, {"Fz_err", r.fz.stderr_}, {"drift", r.drift},
+                                  {"steady_from_m", r.travel[r.steady_from]}, {"procs", angles.front().procs},
+                                  {"atoms", angles.front().atoms}, {"wall_s", angles.front().wall_seconds},
+                                  {"particle_steps_per_s", angles.front().particle_steps_per_second}}
+                       .dump(2)
+                << '\n';
+    } else {
+      std::cout << std::setprecision(4) << angles.front().rod << " (LAMMPS): Fx = " << r.fx.mean << " +- " << r.fx.stderr_
+                << " N, Fz = " << r.fz.mean << " +- " << r.fz.stderr_ << " N (drift " << r.drift << ", steady from "
+                << r.travel[r.steady_from] / kPD << " PD), " << angles.front().particle_steps_per_second
+                << " particle-steps/s on " << angles.front().procs << " rank(s)\n";
+    }
+    require(S.out.empty(), "-o: a rod scene has no plate table");
+    return 0;
+  }
   nlohmann::json j = nlohmann::json::array();
   if (!S.json)
     std::cout << "alpha_deg  sigma_Pa (+-)      tau_Pa (+-)       drift   steady_from_PD  ranks  particle-steps/s\n";
@@ -414,6 +446,8 @@ void add_dem_commands(CLI::App& app) {
   add_scene_options(S.lexport, true);
   S.lexport->add_option("--alpha-step", S.alpha_step, "angle step (deg), dividing 180 (the whole sweep)")->capture_default_str();
   S.lexport->add_option("--alphas", S.alphas, "these angles only (deg), e.g. --alphas 45,90")->delimiter(',');
+  S.lexport->add_option("--rod", S.rod, "a rod scene instead: cylinder | square (with --size)");
+  S.lexport->add_option("--size", S.size, "--rod: diameter or side (m)")->capture_default_str();
   S.lexport->add_option("--overlap-ref", S.overlap_ref,
                         "overlap (m) at which LAMMPS's tangential regime is matched to grft's (0: measured)")
       ->capture_default_str();

@@ -71,15 +71,25 @@ struct Setup {
   std::size_t samples = 0;
 };
 
-Setup setup(const World& bed, double surface_z, const SweepConfig& cfg, double alpha_deg) {
-  const double a = alpha_deg * kPi / 180.0;
-  Setup s{CrossSection::plate(cfg.plate_width, cfg.plate_thickness, a), {}, 0, 0};
+CrossSection body_section(const SweepConfig& cfg, double alpha_deg, const LammpsRod* rod) {
+  if (!rod) return CrossSection::plate(cfg.plate_width, cfg.plate_thickness, alpha_deg * kPi / 180.0);
+  if (rod->shape == "cylinder") return CrossSection::cylinder(rod->size);
+  if (rod->shape == "square") return CrossSection::square(rod->size);
+  if (rod->shape == "half-cylinder")
+    throw InputError("export: the half cylinder is not exported: it needs an intersect region, which this LAMMPS "
+                     "(29 Sep 2021) refuses to move, and moving its parts instead gave wrong forces (Fz +3.5 N "
+                     "against grft's -0.3 N in a test scene); cylinder and square are exported");
+  throw InputError("export: rod shape '" + rod->shape + "': expected cylinder or square");
+}
+
+Setup setup(const World& bed, double surface_z, const SweepConfig& cfg, double alpha_deg, const LammpsRod* rod) {
+  Setup s{body_section(cfg, alpha_deg, rod), {}, 0, 0};
   const Intruder probe(s.plate);
   s.position = Eigen::Vector2d(cfg.drag.start_gap - probe.lo().x(), surface_z - cfg.drag.depth);
   require(s.position.y() + probe.lo().y() > 2 * bed.spec().d_large,
-          "export: the plate's bottom would be less than 2 grain diameters above the floor; deepen the bed");
+          "export: the intruder's bottom would be less than 2 grain diameters above the floor; deepen the bed");
   require(s.position.x() + probe.hi().x() + cfg.drag.travel < bed.box().lx - 2 * bed.spec().d_large,
-          "export: start_gap + plate width + travel exceeds the bed length; lengthen the bed or shorten the travel");
+          "export: start_gap + intruder width + travel exceeds the bed length; lengthen the bed or shorten the travel");
   s.per_sample = std::max(1L, std::lround(cfg.drag.sample_travel / cfg.drag.speed / bed.dt()));
   s.samples = static_cast<std::size_t>(
       std::floor(cfg.drag.travel / (static_cast<double>(s.per_sample) * bed.dt() * cfg.drag.speed)));
@@ -133,7 +143,7 @@ std::string coeff_args(const LammpsCoeff& c) {
 }
 
 void write_deck(const std::string& path, const World& w, const SweepConfig& cfg, double alpha_deg, const Setup& s,
-                const std::vector<double>& rs, double overlap_ref, double surface_z) {
+                const std::vector<double>& rs, double overlap_ref, double surface_z, const LammpsRod* rod) {
   const ContactLaw& law = w.law();
   const double a = alpha_deg * kPi / 180.0;
   const double rho = w.spec().density;
@@ -165,14 +175,27 @@ void write_deck(const std::string& path, const World& w, const SweepConfig& cfg,
         << "fix floor_t" << t + 1 << " t" << t + 1 << " wall/gran granular " << c << " zplane 0 NULL\n";
     }
     const double hw = 0.5 * cfg.plate_width, ht = 0.5 * cfg.plate_thickness;
-    o << "\n# the plate: width " << cfg.plate_width << " m along its tangent (cos a, sin a), thickness "
-      << cfg.plate_thickness << " m, spanning y; rotated by alpha about -y through its centre,\n"
-      << "# then moved along +x at " << cfg.drag.speed << " m/s from its start (" << s.position.x() << ", "
-      << s.position.y() << ")\n"
-      << "variable alpha equal " << a << "\nvariable dx equal vdisplace(0," << cfg.drag.speed << ")\n"
-      << "region plate block " << s.position.x() - hw << ' ' << s.position.x() + hw << " INF INF "
-      << s.position.y() - ht << ' ' << s.position.y() + ht << " side out move v_dx NULL NULL rotate v_alpha "
-      << s.position.x() << " 0 " << s.position.y() << " 0 -1 0 units box\n";
+    const double X0 = s.position.x(), Z0 = s.position.y();
+    o << "\nvariable dx equal vdisplace(0," << cfg.drag.speed << ")\n";
+    if (!rod) {
+      o << "# the plate: width " << cfg.plate_width << " m along its tangent (cos a, sin a), thickness "
+        << cfg.plate_thickness << " m, spanning y; rotated by alpha about -y through its centre,\n"
+        << "# then moved along +x at " << cfg.drag.speed << " m/s from its start (" << X0 << ", " << Z0 << ")\n"
+        << "variable alpha equal " << a << "\n"
+        << "region plate block " << X0 - hw << ' ' << X0 + hw << " INF INF " << Z0 - ht << ' ' << Z0 + ht
+        << " side out move v_dx NULL NULL rotate v_alpha " << X0 << " 0 " << Z0 << " 0 -1 0 units box\n";
+    } else {
+      // grft's rod sections, centred on their bounding box; every contact counts (no faces).
+      const double r = 0.5 * rod->size;
+      o << "# the rod: " << rod->shape << ", " << rod->size << " m, spanning y, moved along +x at " << cfg.drag.speed
+        << " m/s from its start (" << X0 << ", " << Z0 << ")\n";
+      if (rod->shape == "cylinder") {
+        o << "region plate cylinder y " << X0 << ' ' << Z0 << ' ' << r << " INF INF side out move v_dx NULL NULL units box\n";
+      } else if (rod->shape == "square") {
+        o << "region plate block " << X0 - r << ' ' << X0 + r << " INF INF " << Z0 - r << ' ' << Z0 + r
+          << " side out move v_dx NULL NULL units box\n";
+      }
+    }
     for (std::size_t t = 0; t < rs.size(); ++t)
       o << "fix plate_t" << t + 1 << " t" << t + 1 << " wall/gran/region granular "
         << coeff_args(lammps_coeff(law, law.mu_pi, rs[t], mass(rs[t]), 0, 0, overlap_ref))
@@ -190,19 +213,24 @@ void write_deck(const std::string& path, const World& w, const SweepConfig& cfg,
         << s.position.y() + z0 << ' ' << s.position.y() + z1 << " side in move v_dx NULL NULL rotate v_alpha "
         << s.position.x() << " 0 " << s.position.y() << " 0 -1 0 units box\n";
     };
-    o << "\n# the faces: the leading face's outward normal is (sin a, 0, -cos a), body -z\n";
-    side_region("lead_face", -ht - reach, -ht);
-    side_region("trail_face", ht, ht + reach);
     std::string cols;
     for (std::size_t t = 0; t < rs.size(); ++t)
       cols += " f_plate_t" + std::to_string(t + 1) + "[2] f_plate_t" + std::to_string(t + 1) + "[4]";
-    o << "compute lead all reduce/region lead_face sum" << cols << "\ncompute trail all reduce/region trail_face sum"
-      << cols << "\ncompute total all reduce sum" << cols << '\n';
+    const std::vector<const char*> parts = rod ? std::vector<const char*>{"total"} : std::vector<const char*>{"lead", "trail", "total"};
+    if (!rod) {
+      o << "\n# the faces: the leading face's outward normal is (sin a, 0, -cos a), body -z\n";
+      side_region("lead_face", -ht - reach, -ht);
+      side_region("trail_face", ht, ht + reach);
+      o << "compute lead all reduce/region lead_face sum" << cols << "\ncompute trail all reduce/region trail_face sum"
+        << cols << '\n';
+    }
+    o << "compute total all reduce sum" << cols << '\n';
     std::string out;
-    for (const char* c : {"lead", "trail", "total"})
+    for (const char* c : parts)
       for (std::size_t k = 0; k < 2 * rs.size(); ++k) out += " c_" + std::string(c) + "[" + std::to_string(k + 1) + "]";
-    o << "# forces.txt: step, then the force ON THE GRAINS (x, z per grain size) summed over the leading\n"
-      << "# face, the trailing face and all contacts; the plate feels minus these (grft dem import-lammps)\n"
+    o << "# forces.txt: step, then the force ON THE GRAINS (x, z per grain size) summed over "
+      << (rod ? "all contacts" : "the leading\n# face, the trailing face and all contacts")
+      << "; the intruder feels minus these (grft dem import-lammps)\n"
       << "# sampled every " << every << " steps (" << s.per_sample / every << " values per sample of " << s.per_sample
       << " steps): the face sums cost LAMMPS more than a step, and " << every << " steps is under half a\n"
       << "# collision time, so the sample mean is the same time average with the same statistics\n"
@@ -217,11 +245,16 @@ void write_deck(const std::string& path, const World& w, const SweepConfig& cfg,
 }
 
 std::string scene_text(const SweepConfig& cfg, const BedInfo& info, const World& bed, const Setup& s,
-                       double overlap_ref) {
+                       double overlap_ref, const LammpsRod* rod) {
   std::ostringstream o;
   o << "# grft dem export-lammps: the scene's identity (as a grft sweep's parameters.txt) and what import needs\n"
-    << sweep_identity(cfg) << "engine: lammps (pair_style granular)\nalphas_deg:";
-  for (double a : cfg.alpha_deg) o << ' ' << num(a);
+    << sweep_identity(cfg) << "engine: lammps (pair_style granular)\n";
+  if (rod) {
+    o << "rod_shape: " << rod->shape << "\nrod_size_m: " << num(rod->size);
+  } else {
+    o << "alphas_deg:";
+    for (double a : cfg.alpha_deg) o << ' ' << num(a);
+  }
   o << "\ndt_s: " << num(bed.dt()) << "\nsteps_per_sample: " << s.per_sample << "\nsamples: " << s.samples
     << "\ngrain_types: " << radii(bed.grains()).size() << "\nslab_ly_m: " << num(bed.box().ly) << "\nsurface_z_m: " << num(info.surface_z)
     << "\nbulk_fraction: " << num(info.bulk_fraction) << "\nbed_grains: " << bed.grains().size()
@@ -292,13 +325,18 @@ double lammps_overlap_ref(const World& bed, double surface_z, double depth) {
 }
 
 LammpsExportReport export_lammps(const World& bed, const BedInfo& info, const SweepConfig& cfg, const std::string& dir,
-                                 double overlap_ref) {
+                                 double overlap_ref, const LammpsRod* rod) {
   cfg.drag.validate();
-  require(!cfg.alpha_deg.empty(), "export: no plate angles given");
-  for (double a : cfg.alpha_deg)
-    require(std::isfinite(a) && a >= 0 && a <= 180, "export: plate angles must be in [0, 180] degrees");
-  require_positive(cfg.plate_width, "plate width");
-  require_positive(cfg.plate_thickness, "plate thickness (LAMMPS needs a block region of non-zero thickness)");
+  if (rod) {
+    require_positive(rod->size, "rod size");
+    body_section(cfg, 0, rod);  // names a bad shape
+  } else {
+    require(!cfg.alpha_deg.empty(), "export: no plate angles given");
+    for (double a : cfg.alpha_deg)
+      require(std::isfinite(a) && a >= 0 && a <= 180, "export: plate angles must be in [0, 180] degrees");
+    require_positive(cfg.plate_width, "plate width");
+    require_positive(cfg.plate_thickness, "plate thickness (LAMMPS needs a block region of non-zero thickness)");
+  }
   const std::vector<double> rs = radii(bed.grains());
   require(!rs.empty(), "export: the bed has no grains");
   require(rs.size() <= 16, "export: the bed has " + std::to_string(rs.size()) +
@@ -306,32 +344,34 @@ LammpsExportReport export_lammps(const World& bed, const BedInfo& info, const Sw
   LammpsExportReport rep;
   rep.grains = bed.grains().size();
   rep.overlap_ref = overlap_ref > 0 ? overlap_ref : lammps_overlap_ref(bed, info.surface_z, cfg.drag.depth);
-  const Setup s0 = setup(bed, info.surface_z, cfg, cfg.alpha_deg.front());
+  const std::vector<double> angles = rod ? std::vector<double>{90.0} : cfg.alpha_deg;
+  const Setup s0 = setup(bed, info.surface_z, cfg, angles.front(), rod);
   rep.steps = s0.per_sample * static_cast<long>(s0.samples);
   make_dir(dir);
-  const std::string scene = scene_text(cfg, info, bed, s0, rep.overlap_ref), scene_path = dir + "/" + kSceneFile;
+  const std::string scene = scene_text(cfg, info, bed, s0, rep.overlap_ref, rod), scene_path = dir + "/" + kSceneFile;
   if (exists(scene_path))
     require(read_file(scene_path) == scene,
             dir + " holds an exported scene with other parameters (see its " + kSceneFile + "); use another directory");
   double ztop = 0;
   for (std::size_t i = 0; i < bed.grains().size(); ++i) ztop = std::max(ztop, bed.grains().z[i] + bed.grains().r[i]);
   const double zhi = 2 * std::max(ztop, info.surface_z);
-  for (double a : cfg.alpha_deg) {
-    const Setup s = setup(bed, info.surface_z, cfg, a);
+  for (double a : angles) {
+    const Setup s = setup(bed, info.surface_z, cfg, a, rod);
     World w = copy_world(bed);
-    Intruder plate(s.plate);
-    plate.position = s.position;
-    remove_overlapping(w.grains_mut(), plate);
-    const std::string ad = dir + "/" + angle_dir(a);
+    Intruder body(s.plate);
+    body.position = s.position;
+    remove_overlapping(w.grains_mut(), body);
+    const std::string ad = dir + "/" + (rod ? "rod_" + rod->shape : angle_dir(a));
     make_dir(ad);
     write_data(ad + "/data.grains", w, rs, zhi);
-    write_deck(ad + "/in.drag", w, cfg, a, s, rs, rep.overlap_ref, info.surface_z);
+    write_deck(ad + "/in.drag", w, cfg, a, s, rs, rep.overlap_ref, info.surface_z, rod);
     rep.decks.push_back(ad + "/in.drag");
   }
   write_file_atomic(dir + "/run-lammps", [&](std::ostream& o) {
     o << "#!/usr/bin/env bash\n# Runs every exported angle with LAMMPS: run-lammps [RANKS] (default 2). Each angle's\n"
       << "# forces.txt and log.lammps land in its directory; then: grft dem import-lammps " << dir << "\n"
-      << "set -euo pipefail\nnp=${1:-2}\ncd \"$(dirname \"$0\")\"\nfor d in alpha_*/; do\n"
+      << "set -euo pipefail\nnp=${1:-2}\ncd \"$(dirname \"$0\")\"\nfor d in " << (rod ? "rod_*/" : "alpha_*/")
+      << "; do\n"
       << "  echo \"== $d (mpirun -np $np lmp)\" >&2\n"
       << "  (cd \"$d\" && mpirun --allow-run-as-root --oversubscribe -np \"$np\" lmp -in in.drag -log log.lammps "
          "-screen none)\ndone\n";
@@ -352,11 +392,16 @@ std::vector<LammpsAngle> import_lammps(const std::string& dir, std::vector<doubl
   const double types_d = key_number(keys, "grain_types", scene_path);
   require(types_d >= 1 && types_d <= 16 && types_d == std::floor(types_d), scene_path + ": grain_types must be 1..16");
   const auto types = static_cast<std::size_t>(types_d);
-  const std::size_t ncol = 1 + 6 * types;
   require(speed > 0 && dt > 0 && ly > 0 && length > 0 && width > 0 && per_sample >= 1,
           scene_path + ": speed, dt, slab, plate length and width must be positive");
+  const auto rod_it = keys.find("rod_shape");
+  const std::string rod = rod_it == keys.end() ? std::string() : rod_it->second;
+  const std::size_t parts = rod.empty() ? 3 : 1;  // lead, trail, total; a rod: total only
+  const std::size_t ncol = 1 + 2 * parts * types;
   std::vector<double> alphas;
-  {
+  if (!rod.empty()) {
+    alphas.push_back(std::nan(""));
+  } else {
     const auto it = keys.find("alphas_deg");
     require(it != keys.end(), scene_path + ": missing key 'alphas_deg'");
     std::istringstream in(it->second);
@@ -369,15 +414,16 @@ std::vector<LammpsAngle> import_lammps(const std::string& dir, std::vector<doubl
   }
   std::vector<LammpsAngle> out;
   for (double a : alphas) {
-    const std::string ad = dir + "/" + angle_dir(a), fpath = ad + "/" + kForcesFile;
+    const std::string ad = dir + "/" + (rod.empty() ? angle_dir(a) : "rod_" + rod), fpath = ad + "/" + kForcesFile;
     if (!exists(fpath)) {
       if (missing) missing->push_back(a);
       continue;
     }
     LammpsAngle la;
     la.alpha_deg = a;
+    la.rod = rod;
     DragResult& r = la.result;
-    r.intruder = "plate";
+    r.intruder = rod.empty() ? "plate" : rod;
     std::istringstream in(read_file(fpath));
     std::string line;
     int lineno = 0;
@@ -396,15 +442,20 @@ std::vector<LammpsAngle> import_lammps(const std::string& dir, std::vector<doubl
         v.push_back(x);
       }
       require(v.size() == ncol, fpath + ":" + std::to_string(lineno) + ": expected " + std::to_string(ncol) +
-                                    " columns (step, then x and z per grain size for lead, trail, total), got " +
+                                    " columns (step, then x and z per grain size for " +
+                                    (rod.empty() ? "lead, trail, total" : "all contacts") + "), got " +
                                     std::to_string(v.size()));
       // Columns hold the force on the grains; the plate feels minus it.
       double f[6] = {0, 0, 0, 0, 0, 0};  // lead x z, trail x z, total x z
-      for (int part = 0; part < 3; ++part)
+      for (std::size_t part = 0; part < parts; ++part)
         for (std::size_t k = 0; k < types; ++k) {
           f[2 * part] -= v[1 + part * 2 * types + 2 * k];
           f[2 * part + 1] -= v[2 + part * 2 * types + 2 * k];
         }
+      if (!rod.empty()) {  // a rod: every contact counts as leading (as in grft's drag)
+        f[4] = f[0];
+        f[5] = f[1];
+      }
       r.travel.push_back(speed * v[0] * dt);
       r.lead_fx.push_back(f[0] * scale);
       r.lead_fz.push_back(f[1] * scale);
@@ -417,7 +468,8 @@ std::vector<LammpsAngle> import_lammps(const std::string& dir, std::vector<doubl
                                        " samples; at least 20 are needed (did the LAMMPS run finish?)");
     r.steps = std::lround(r.travel.back() / (speed * dt));
     summarise_series(r);
-    la.stress = plate_stress(r, a * kPi / 180.0, width, length);
+    if (rod.empty()) la.stress = plate_stress(r, a * kPi / 180.0, width, length);
+    else la.stress = {std::nan(""), std::nan(""), std::nan(""), std::nan("")};
     read_log(ad + "/log.lammps", la, nullptr);
     out.push_back(std::move(la));
   }
@@ -438,6 +490,7 @@ PlateTable lammps_table(const std::string& dir, const std::vector<LammpsAngle>& 
     row.window = a.result.travel.size() - a.result.steady_from;
     rows.push_back(row);
   }
+  require(angles.empty() || angles.front().rod.empty(), dir + ": a rod scene has no plate table");
   require(!rows.empty() && rows.front().alpha_deg == 0.0 && rows.back().alpha_deg == 180.0,
           dir + ": the imported angles must span 0 to 180 degrees for a plate table (run the missing angles)");
   BedReport bed;

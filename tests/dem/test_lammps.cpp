@@ -136,3 +136,43 @@ TEST_CASE("import applies the built-in DEM's summary to a LAMMPS series", "[dem]
   CHECK_THROWS_WITH(import_lammps(dir), Contains("at least 20 are needed"));
   CHECK_THROWS_WITH(import_lammps(dir + "/nowhere"), Contains("not a directory written by grft dem export-lammps"));
 }
+
+TEST_CASE("rod scenes: a cylinder region, total forces only, and the half cylinder refused", "[dem][lammps]") {
+  const auto& bed = test::small_bed();
+  SweepConfig cfg = test::lammps_scene({});
+  const std::string dir = test::fresh_dir("lammps_rod");
+  const BedInfo info{bed.report.surface_z, bed.report.bulk_fraction, 7};
+  const LammpsRod rod{"cylinder", 4 * kPD};
+  const LammpsExportReport r = export_lammps(*bed.world, info, cfg, dir, 0.0, &rod);
+  REQUIRE(r.decks.size() == 1);
+  const std::string deck = read_file(dir + "/rod_cylinder/in.drag");
+  CHECK_THAT(deck, Contains("region plate cylinder y"));
+  CHECK_THAT(deck, !Contains("reduce/region"));
+  CHECK_THAT(read_file(dir + "/run-lammps"), Contains("rod_*/"));
+  // A synthetic series: step, then (x, z) per grain size, all contacts; the rod feels minus it.
+  const double scale = cfg.drag.length / bed.world->box().ly, dt = bed.world->dt();
+  const long per = std::lround(cfg.drag.sample_travel / cfg.drag.speed / dt);
+  DragResult expect;
+  std::ostringstream f;
+  f.precision(17);
+  for (int s = 1; s <= 25; ++s) {
+    const double fx = -0.4 - 0.01 * (s % 3), fz = 0.1 + 0.005 * (s % 4);
+    f << s * per << ' ' << -0.6 * fx << ' ' << -0.6 * fz << ' ' << -0.4 * fx << ' ' << -0.4 * fz << '\n';
+    expect.travel.push_back(cfg.drag.speed * double(s * per) * dt);
+    expect.lead_fx.push_back(fx * scale);
+    expect.lead_fz.push_back(fz * scale);
+    for (auto* v : {&expect.trail_fx, &expect.trail_fz, &expect.edge_fx, &expect.edge_fz}) v->push_back(0.0);
+  }
+  write_file_atomic(dir + "/rod_cylinder/forces.txt", [&](std::ostream& o) { o << f.str(); });
+  summarise_series(expect);
+  const auto got = import_lammps(dir);
+  REQUIRE(got.size() == 1);
+  CHECK(got[0].rod == "cylinder");
+  CHECK(got[0].result.fx.mean == Approx(expect.fx.mean).epsilon(1e-12));
+  CHECK(got[0].result.fz.mean == Approx(expect.fz.mean).epsilon(1e-12));
+  CHECK(std::isnan(got[0].stress.sigma));
+  CHECK_THROWS_WITH(lammps_table(dir, got), Contains("no plate table"));
+  const LammpsRod half{"half-cylinder", 4 * kPD};
+  CHECK_THROWS_WITH(export_lammps(*bed.world, info, cfg, test::fresh_dir("lammps_half"), 0.0, &half),
+                    Contains("not exported"));
+}

@@ -35,3 +35,18 @@ TEST_CASE("LAMMPS runs the exported scene and its force has the right sign and m
   CHECK(a.procs == 1);
   CHECK(a.particle_steps_per_second > 0);
 }
+
+TEST_CASE("LAMMPS runs an exported cylinder and it feels drag", "[dem][lammps][slow]") {
+  const auto& bed = test::small_bed();
+  const SweepConfig cfg = test::lammps_scene({});
+  const std::string dir = test::fresh_dir("lammps_run_rod");
+  const BedInfo info{bed.report.surface_z, bed.report.bulk_fraction, 7};
+  const LammpsRod rod{"cylinder", 4 * kPD};
+  export_lammps(*bed.world, info, cfg, dir, 0.0, &rod);
+  REQUIRE(std::system(("'" + dir + "/run-lammps' 1").c_str()) == 0);
+  const auto got = import_lammps(dir);
+  REQUIRE(got.size() == 1);
+  INFO("Fx " << got[0].result.fx.mean << " +- " << got[0].result.fx.stderr_ << " N");
+  CHECK(got[0].result.fx.mean < 0);
+  CHECK(got[0].result.fx.mean + 2 * got[0].result.fx.stderr_ < 0);
+}

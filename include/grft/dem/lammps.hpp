@@ -39,6 +39,13 @@ LammpsCoeff lammps_coeff(const ContactLaw& law, double mu, double r_i, double m_
 /// grain pairs within 4 PD of the plate's depth in the bed (m). Throws if there are none.
 double lammps_overlap_ref(const World& bed, double surface_z, double depth);
 
+/// A rod scene instead of the plate sweep: the paper's cylinder or square of this diameter or
+/// side, spanning the slab; every contact counts. (The half cylinder is refused: see lammps.cpp.)
+struct LammpsRod {
+  std::string shape;  ///< cylinder | square
+  double size = 0;    ///< m
+};
+
 struct LammpsExportReport {
   std::vector<std::string> decks;  ///< one input deck per angle
   std::size_t grains = 0;          ///< in the bed (before the plate's insertion)
@@ -50,14 +57,17 @@ struct LammpsExportReport {
 /// for LAMMPS into `dir` (created if missing; refused if it holds a different scene). Files
 /// are written atomically. Throws InputError for a bed LAMMPS cannot take as written (more than
 /// 16 grain sizes).
+/// With `rod`, the scene is that rod dragged as cfg.drag says (cfg's angles and plate are not
+/// used), written to `dir/rod_<shape>/`.
 LammpsExportReport export_lammps(const World& bed, const BedInfo& info, const SweepConfig& cfg,
-                                 const std::string& dir, double overlap_ref = 0.0);
+                                 const std::string& dir, double overlap_ref = 0.0, const LammpsRod* rod = nullptr);
 
-/// One imported angle: its series summarised as the built-in DEM summarises its own.
+/// One imported angle (or the rod): its series summarised as the built-in DEM summarises its own.
 struct LammpsAngle {
-  double alpha_deg = 0;
+  double alpha_deg = 0;                 ///< NaN for a rod scene
+  std::string rod;                      ///< the rod's shape, empty for a plate
   DragResult result;
-  PlateStress stress{};
+  PlateStress stress{};                 ///< plates only (NaN for a rod)
   double wall_seconds = 0;              ///< LAMMPS's loop time (log.lammps), 0 if absent
   double particle_steps_per_second = 0; ///< from the log's "Loop time ... steps with N atoms"
   int procs = 0;                        ///< MPI ranks of the run (log)
