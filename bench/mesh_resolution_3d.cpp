@@ -32,12 +32,10 @@ namespace {
 Vector3d box_force(const Medium3D& law, const Vector3d& size, const Matrix3d& R, double depth, const Vector3d& v) {
   Vector3d F = Vector3d::Zero();
   const Vector3d vh = v.normalized();
-  const bool incl = std::visit([](const auto& l) { return std::decay_t<decltype(l)>::inclusive; }, law);
   for (int ax = 0; ax < 3; ++ax)
     for (double s : {1.0, -1.0}) {
       const Vector3d n = s * R.col(ax);
-      const double nv = n.dot(vh);
-      if (!(incl ? nv >= -kLeadTolerance : nv > kLeadTolerance)) continue;
+      if (!leads(law, n.dot(vh))) continue;
       const double area = size[(ax + 1) % 3] * size[(ax + 2) % 3];
       const double d = depth - (0.5 * size[ax] * n).z();
       const Stress3 k = std::visit([&](const auto& l) { return l.stress(n.x(), n.y(), n.z(), vh.x(), vh.y(), vh.z()); }, law);

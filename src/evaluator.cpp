@@ -106,7 +106,7 @@ void clip_element(const Surface& S, const Law& law, const Frame& f, std::size_t 
   const double is = 1.0 / std::sqrt(sp2);
   const double vx = ux * is, vy = uy * is, vz = uz * is;
   const double ndv = nx * vx + ny * vy + nz * vz;
-  const bool lead = Law::inclusive ? ndv >= -kLeadTolerance : ndv > kLeadTolerance;
+  const bool lead = leads<Law>(ndv);
   if (!lead) return;
   const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
   const double kx = k.x, ky = k.y, kz = k.z;
@@ -191,7 +191,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const double is = moving ? 1.0 / std::sqrt(moving ? sp2 : 1.0) : 0.0;
     const double vx = ux * is, vy = uy * is, vz = uz * is;
     const double ndv = nx * vx + ny * vy + nz * vz;
-    const bool lead = moving && (Law::inclusive ? ndv >= -kLeadTolerance : ndv > kLeadTolerance);
+    const bool lead = moving && leads<Law>(ndv);
     const bool full = d >= rho[i];
     const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
     const bool on = lead && full;

@@ -77,9 +77,6 @@ Vector3d stress(const Medium3D& m, const Vector3d& n, const Vector3d& v) {
 bool inclusive(const Medium3D& m) {
   return std::visit([](const auto& law) { return std::decay_t<decltype(law)>::inclusive; }, m);
 }
-bool leading(const Medium3D& m, double n_dot_v) {
-  return inclusive(m) ? n_dot_v >= -kLeadTolerance : n_dot_v > kLeadTolerance;
-}
 
 void check_inputs(const Quadrature3DOptions& q) {
   require(q.rel_tol > 0 && q.abs_tol >= 0 && q.limit >= 10,
@@ -193,7 +190,7 @@ Vector3d reference_cylinder_force(const Medium3D& medium, double diameter, doubl
   }
   for (double s : {1.0, -1.0}) {
     const Vector3d n = s * a;
-    if (leading(medium, n.dot(vh))) out += stress(medium, n, vh) * (d - s * 0.5 * L * a.z()) * kPi * r * r;
+    if (leads(medium, n.dot(vh))) out += stress(medium, n, vh) * (d - s * 0.5 * L * a.z()) * kPi * r * r;
   }
   return out;
 }

@@ -235,4 +235,15 @@ class Rft3D {
 
 using Medium3D = std::variant<PlateTable3D, Li3D, Rft3D>;
 
+/// The leading test of a law, from its rule: n . v > tol (strict) or n . v >= -tol (inclusive),
+/// n . v the element normal against the unit local velocity. The one place the rule is written;
+/// the evaluator, the quadrature references and the benches call it.
+template <class Law>
+GRFT_ALWAYS_INLINE bool leads(double n_dot_v) {
+  return Law::inclusive ? n_dot_v >= -kLeadTolerance : n_dot_v > kLeadTolerance;
+}
+inline bool leads(const Medium3D& m, double n_dot_v) {
+  return std::visit([n_dot_v](const auto& law) { return leads<std::decay_t<decltype(law)>>(n_dot_v); }, m);
+}
+
 }  // namespace grft

@@ -84,15 +84,10 @@ CrossSection body_section(const SweepConfig& cfg, double alpha_deg, const Lammps
 
 Setup setup(const World& bed, double surface_z, const SweepConfig& cfg, double alpha_deg, const LammpsRod* rod) {
   Setup s{body_section(cfg, alpha_deg, rod), {}, 0, 0};
-  const Intruder probe(s.plate);
-  s.position = Eigen::Vector2d(cfg.drag.start_gap - probe.lo().x(), surface_z - cfg.drag.depth);
-  require(s.position.y() + probe.lo().y() > 2 * bed.spec().d_large,
-          "export: the intruder's bottom would be less than 2 grain diameters above the floor; deepen the bed");
-  require(s.position.x() + probe.hi().x() + cfg.drag.travel < bed.box().lx - 2 * bed.spec().d_large,
-          "export: start_gap + intruder width + travel exceeds the bed length; lengthen the bed or shorten the travel");
-  s.per_sample = std::max(1L, std::lround(cfg.drag.sample_travel / cfg.drag.speed / bed.dt()));
-  s.samples = static_cast<std::size_t>(
-      std::floor(cfg.drag.travel / (static_cast<double>(s.per_sample) * bed.dt() * cfg.drag.speed)));
+  const DragPlan plan = plan_drag(bed, surface_z, Intruder(s.plate), cfg.drag);  // as drag() places it
+  s.position = plan.start;
+  s.per_sample = plan.per_sample;
+  s.samples = plan.samples;
   return s;
 }
 

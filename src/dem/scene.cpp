@@ -317,6 +317,20 @@ std::size_t remove_overlapping(Grains& g, const Intruder& in) {
   return removed;
 }
 
+DragPlan plan_drag(const World& bed, double surface_z, const Intruder& in, const DragConfig& cfg) {
+  cfg.validate();
+  DragPlan p;
+  p.start = Eigen::Vector2d(cfg.start_gap - in.lo().x(), surface_z - cfg.depth);
+  require(p.start.y() + in.lo().y() > 2 * bed.spec().d_large,
+          "drag: the intruder's bottom would be less than 2 grain diameters above the floor; deepen the bed");
+  require(p.start.x() + in.hi().x() + cfg.travel < bed.box().lx - 2 * bed.spec().d_large,
+          "drag: start_gap + intruder width + travel exceeds the bed length; lengthen the bed or shorten the travel");
+  p.per_sample = std::max(1L, std::lround(cfg.sample_travel / cfg.speed / bed.dt()));
+  p.samples = static_cast<std::size_t>(
+      std::floor(cfg.travel / (static_cast<double>(p.per_sample) * bed.dt() * cfg.speed)));
+  return p;
+}
+
 void summarise_series(DragResult& res) {
   const std::size_t n = res.travel.size();
   require(n >= 20 && res.lead_fx.size() == n && res.lead_fz.size() == n && res.trail_fx.size() == n &&
@@ -345,13 +359,10 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
   World w = copy_world(bed);
   auto intr = std::make_unique<Intruder>(section);
   const double ly = w.box().ly;
-  intr->position = Eigen::Vector2d(cfg.start_gap - intr->lo().x(), surface_z - cfg.depth);
+  const DragPlan plan = plan_drag(w, surface_z, *intr, cfg);
+  intr->position = plan.start;
   intr->velocity = Eigen::Vector2d(cfg.speed, 0.0);
   intr->leading_normal = leading_normal;
-  require(intr->position.y() + intr->lo().y() > 2 * w.spec().d_large,
-          "drag: the intruder's bottom would be less than 2 grain diameters above the floor; deepen the bed");
-  require(intr->position.x() + intr->hi().x() + cfg.travel < w.box().lx - 2 * w.spec().d_large,
-          "drag: start_gap + intruder width + travel exceeds the bed length; lengthen the bed or shorten the travel");
   DragResult res;
   res.intruder = section.name();
   res.removed = remove_overlapping(w.grains_mut(), *intr);
@@ -359,8 +370,8 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
   w.set_intruder(std::move(intr));
   res.grains = w.grains().size();
   const double scale = cfg.length / ly;
-  const long per_sample = std::max(1L, std::lround(cfg.sample_travel / cfg.speed / w.dt()));
-  const auto nsamples = static_cast<std::size_t>(std::floor(cfg.travel / (static_cast<double>(per_sample) * w.dt() * cfg.speed)));
+  const long per_sample = plan.per_sample;
+  const std::size_t nsamples = plan.samples;
   // Flow field grid: from one width behind to three widths ahead of the intruder, up to the surface.
   FlowField& f = res.flow;
   if (cfg.flow_field) {

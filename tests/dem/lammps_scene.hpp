@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dem_fixtures.hpp"
+#include "grft/dem/checkpoint.hpp"
 #include "grft/dem/sweep.hpp"
 
 namespace grft::test {
@@ -18,6 +19,12 @@ inline dem::SweepConfig lammps_scene(std::vector<double> alphas) {
   c.plate_width = 4 * dem::kPD;
   c.alpha_deg = std::move(alphas);
   return c;
+}
+
+/// The small bed's surface and fraction as a checkpoint would carry them (seed 7).
+inline dem::BedInfo small_bed_info() {
+  const auto& b = small_bed();
+  return {b.report.surface_z, b.report.bulk_fraction, 7};
 }
 
 /// A new, empty directory under the test build directory (removed first if present).

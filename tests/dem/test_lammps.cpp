@@ -46,7 +46,7 @@ TEST_CASE("export writes the same grains and a complete deck, and refuses anothe
   const auto& bed = test::small_bed();
   const SweepConfig cfg = test::lammps_scene({45, 90});
   const std::string dir = test::fresh_dir("lammps_export");
-  const BedInfo info{bed.report.surface_z, bed.report.bulk_fraction, 7};
+  const BedInfo info = test::small_bed_info();
   const LammpsExportReport r = export_lammps(*bed.world, info, cfg, dir);
   REQUIRE(r.decks.size() == 2);
   CHECK(r.overlap_ref > 0);
@@ -84,7 +84,7 @@ TEST_CASE("import applies the built-in DEM's summary to a LAMMPS series", "[dem]
   const auto& bed = test::small_bed();
   const SweepConfig cfg = test::lammps_scene({45});
   const std::string dir = test::fresh_dir("lammps_import");
-  const BedInfo info{bed.report.surface_z, bed.report.bulk_fraction, 7};
+  const BedInfo info = test::small_bed_info();
   export_lammps(*bed.world, info, cfg, dir);
   const std::string ad = dir + "/alpha_45.000";
   // A synthetic series in LAMMPS's format: step, force on the grains (x, z per size) for the
@@ -141,7 +141,7 @@ TEST_CASE("rod scenes: a cylinder region, total forces only, and the half cylind
   const auto& bed = test::small_bed();
   SweepConfig cfg = test::lammps_scene({});
   const std::string dir = test::fresh_dir("lammps_rod");
-  const BedInfo info{bed.report.surface_z, bed.report.bulk_fraction, 7};
+  const BedInfo info = test::small_bed_info();
   const LammpsRod rod{"cylinder", 4 * kPD};
   const LammpsExportReport r = export_lammps(*bed.world, info, cfg, dir, 0.0, &rod);
   REQUIRE(r.decks.size() == 1);

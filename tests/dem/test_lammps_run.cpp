@@ -15,7 +15,7 @@ TEST_CASE("LAMMPS runs the exported scene and its force has the right sign and m
   const auto& bed = test::small_bed();
   const SweepConfig cfg = test::lammps_scene({90});
   const std::string dir = test::fresh_dir("lammps_run");
-  const BedInfo info{bed.report.surface_z, bed.report.bulk_fraction, 7};
+  const BedInfo info = test::small_bed_info();
   export_lammps(*bed.world, info, cfg, dir);
   REQUIRE(std::system(("'" + dir + "/run-lammps' 1").c_str()) == 0);
   const auto got = import_lammps(dir);
@@ -40,7 +40,7 @@ TEST_CASE("LAMMPS runs an exported cylinder and it feels drag", "[dem][lammps][s
   const auto& bed = test::small_bed();
   const SweepConfig cfg = test::lammps_scene({});
   const std::string dir = test::fresh_dir("lammps_run_rod");
-  const BedInfo info{bed.report.surface_z, bed.report.bulk_fraction, 7};
+  const BedInfo info = test::small_bed_info();
   const LammpsRod rod{"cylinder", 4 * kPD};
   export_lammps(*bed.world, info, cfg, dir, 0.0, &rod);
   REQUIRE(std::system(("'" + dir + "/run-lammps' 1").c_str()) == 0);

@@ -124,6 +124,18 @@ struct DragResult {
   long steps = 0;
 };
 
+/// Where and how long drag() drags: the intruder's start (world x, z of its origin: its rear
+/// start_gap from the left wall, its centre `depth` below the surface), the steps per recorded
+/// sample and the number of samples. Throws InputError if the intruder would come within 2
+/// grain diameters of the floor or, after its travel, of the far wall. The LAMMPS export places
+/// its intruder with the same plan.
+struct DragPlan {
+  Eigen::Vector2d start{0.0, 0.0};
+  long per_sample = 0;
+  std::size_t samples = 0;
+};
+DragPlan plan_drag(const World& bed, double surface_z, const Intruder& intruder, const DragConfig& cfg);
+
 /// From the recorded series (travel and the six force columns, >= 20 samples): the steady
 /// window (MSER-5 on the total drag), block means of the total and leading-face forces and the
 /// drift. What drag() does after its run, and what an imported LAMMPS series gets.
