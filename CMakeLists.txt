@@ -49,6 +49,7 @@ add_library(grft_core
   src/adaptive2d.cpp
   src/adaptive3d.cpp
   src/gradient2d.cpp
+  src/gradient3d.cpp
   src/reference2d.cpp
   src/reference3d.cpp
   src/gsl_support.cpp

@@ -135,7 +135,7 @@ void clip_element(const Surface& S, const Law& law, const Frame& f, std::size_t 
     ex += Fx, ey += Fy, ez += Fz;
   }
   ++s.leading;
-  ++s.clipped;
+  if (d[0] < 0 || d[1] < 0 || d[2] < 0) ++s.clipped;  // near the surface but wholly below is not cut
   if (Law::horizontal_only && std::abs(vz) > 1e-9) ++s.outside;
   if (fx) fx[i] = ex, fy[i] = ey, fz[i] = ez;
 }

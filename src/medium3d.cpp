@@ -46,6 +46,14 @@ double Li3D::f1_exact(double x) { return kF1[0] * (std::tanh(kF1[1] * x - kF1[2]
 double Li3D::f23_exact(double x) {
   return kF23[0] * (std::atanh(kF23[1] * x - kF23[2]) + std::atanh(kF23[2])) / kF23[3];
 }
+double Li3D::f1_slope(double x) {
+  const double t = std::tanh(kF1[1] * x - kF1[2]);
+  return kF1[0] * kF1[1] * (1.0 - t * t) / kF1[3];
+}
+double Li3D::f23_slope(double x) {
+  const double u = kF23[1] * x - kF23[2];
+  return kF23[0] * kF23[1] / ((1.0 - u * u) * kF23[3]);
+}
 
 Li3D::Li3D(const Li2013& law, int grid) : law_(law) {
   require(grid >= 16, "Li 3D speed-fraction grid must have at least 16 nodes");

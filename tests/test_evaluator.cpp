@@ -201,7 +201,7 @@ TEST_CASE("3D: the sphere reference, deeper than the radius, against the fully s
   for (int i = 0; i <= 200; ++i)
     for (int j = 0; j <= 400; ++j) {
       const double phi = kPi / 2 * i / 200, psi = 2 * kPi * j / 400;
-      const Stress3 k = li.stress(std::cos(phi), std::sin(phi) * std::cos(psi), std::sin(phi) * std::sin(psi), 1, 0, 0);
+      const Stress3 k = li.stress(std::cos(phi), std::sin(phi) * std::cos(psi), std::sin(phi) * std::sin(psi), 1.0, 0.0, 0.0);
       kmax = std::max(kmax, std::sqrt(k.x * k.x + k.y * k.y + k.z * k.z));
     }
   CHECK(f0.x() < lin.x());

@@ -30,10 +30,26 @@ namespace grft {
 inline constexpr double kLeadTolerance = kGrazingTolerance;
 
 /// A stress per unit depth (N/m^3), world frame; returned by value so the evaluator's
-/// vectorised loop keeps it in registers.
-struct Stress3 {
-  double x, y, z;
+/// vectorised loop keeps it in registers. The laws are templates on the scalar: double on the
+/// hot path, a forward-mode autodiff scalar in the gradient (gradient3d.hpp).
+template <class T>
+struct Stress3T {
+  T x, y, z;
 };
+using Stress3 = Stress3T<double>;
+
+namespace detail {
+/// c ? a : b converted to T (an autodiff expression and a constant have different types).
+template <class T, class A, class B>
+GRFT_ALWAYS_INLINE T pick(bool c, const A& a, const B& b) {
+  return c ? T(a) : T(b);
+}
+GRFT_ALWAYS_INLINE double sqrt0(double x) { return std::sqrt(x); }
+/// sqrt whose derivative at 0 is taken as 0 (|n_h| of a vertical normal): defined for the
+/// autodiff scalar in src/gradient3d.cpp, the only place it is used.
+template <class T>
+T sqrt0(const T& x);
+}  // namespace detail
 
 /// The paper's plate table for horizontal motion. Projection rule: the plane of motion is
 /// spanned by u (the unit horizontal velocity) and z; the element's normal is split into its
@@ -53,23 +69,39 @@ class PlateTable3D {
   explicit PlateTable3D(const PlateTable& table, int grid = 2049);
   const PlateTable& table() const { return table_; }
 
-  GRFT_ALWAYS_INLINE Stress3 stress(double nx, double ny, double nz, double vx, double vy, double vz) const {
+  template <class T>
+  GRFT_ALWAYS_INLINE Stress3T<T> stress(const T& nx, const T& ny, const T& nz, const T& vx, const T& vy,
+                                        const T& vz) const {
     (void)vz;
-    const double uh2 = vx * vx + vy * vy;
-    const double inv_uh = uh2 > 1e-300 ? 1.0 / std::sqrt(uh2) : 0.0;
-    const double ux = vx * inv_uh, uy = vy * inv_uh;
-    const double a = nx * ux + ny * uy, m = std::sqrt(a * a + nz * nz);
+    using detail::pick;
+    using detail::sqrt0;
+    using std::abs;
+    const T uh2 = vx * vx + vy * vy;
+    const T inv_uh = pick<T>(uh2 > 1e-300, T(1.0) / sqrt0(pick<T>(uh2 > 1e-300, uh2, 1.0)), 0.0);
+    const T ux = vx * inv_uh, uy = vy * inv_uh;
+    const T a = nx * ux + ny * uy, m = sqrt0(T(a * a + nz * nz));
     // s = sin a = a/m, c = cos a = -nz/m, so q = s/(s + |c|) = a/(a + |nz|): no 1/m needed.
-    const double ap = std::max(a, 0.0), den = ap + std::abs(nz);
-    const double q = den > 0.0 ? ap / den : 0.0;
-    const double p = nz <= 0.0 ? q : 2.0 - q;
+    const T ap = pick<T>(a > 0.0, a, 0.0), den = ap + abs(nz);
+    const T q = pick<T>(den > 0.0, ap / pick<T>(den > 0.0, den, 1.0), 0.0);
+    const T p = pick<T>(nz <= 0.0, q, T(2.0 - q));
+    const Pair<T> k = at_diamond(p);
+    return {m * k.f * ux, m * k.f * uy, m * k.z};
+  }
+
+  /// (k_fwd, k_z) at diamond angle p: linear in the resampled grid for double; for an autodiff
+  /// scalar (src/gradient3d.cpp) the exact Steffen interpolant and its derivative.
+  template <class T>
+  struct Pair {
+    T f, z;
+  };
+  GRFT_ALWAYS_INLINE Pair<double> at_diamond(double p) const {
     const double t = p * scale_;
     const int i = std::min(static_cast<int>(t), last_);
     const double f = t - i;
-    const double kf = kf_[i] + f * (kf_[i + 1] - kf_[i]);
-    const double kzv = kz_[i] + f * (kz_[i + 1] - kz_[i]);
-    return {m * kf * ux, m * kf * uy, m * kzv};
+    return {kf_[i] + f * (kf_[i + 1] - kf_[i]), kz_[i] + f * (kz_[i + 1] - kz_[i])};
   }
+  template <class T>
+  Pair<T> at_diamond(const T& p) const;
 
   /// The exact law (Steffen interpolation, trigonometry) for tests and references.
   std::array<double, 3> stress_exact(const double* n, const double* v) const;
@@ -98,37 +130,57 @@ class Li3D {
   const Li2013& law() const { return law_; }
   static double f1_exact(double x);
   static double f23_exact(double x);
+  static double f1_slope(double x);   ///< f1'(x)
+  static double f23_slope(double x);  ///< f23'(x)
 
-  GRFT_ALWAYS_INLINE Stress3 stress(double nx, double ny, double nz, double vx, double vy, double vz) const {
-    const double nh = std::sqrt(nx * nx + ny * ny), vh = std::sqrt(vx * vx + vy * vy);
+  template <class T>
+  GRFT_ALWAYS_INLINE Stress3T<T> stress(const T& nx, const T& ny, const T& nz, const T& vx, const T& vy,
+                                        const T& vz) const {
+    using detail::pick;
+    using detail::sqrt0;
+    using std::abs;
+    const T nh = sqrt0(T(nx * nx + ny * ny)), vh = sqrt0(T(vx * vx + vy * vy));
     const bool use_n = nh > 1e-12, use_v = vh > 1e-12;
-    const double e2x = use_n ? nx / (use_n ? nh : 1.0) : (use_v ? vx / (use_v ? vh : 1.0) : 1.0);
-    const double e2y = use_n ? ny / (use_n ? nh : 1.0) : (use_v ? vy / (use_v ? vh : 1.0) : 0.0);
-    const double e1x = e2y, e1y = -e2x;  // e2 x z
-    const double s1 = vx * e1x + vy * e1y;
-    const double v2 = vx * e2x + vy * e2y, v3 = vz;
-    const double v23 = std::sqrt(v2 * v2 + v3 * v3);
+    const T e2x = pick<T>(use_n, nx / pick<T>(use_n, nh, 1.0), pick<T>(use_v, vx / pick<T>(use_v, vh, 1.0), 1.0));
+    const T e2y = pick<T>(use_n, ny / pick<T>(use_n, nh, 1.0), pick<T>(use_v, vy / pick<T>(use_v, vh, 1.0), 0.0));
+    const T e1x = e2y, e1y = -e2x;  // e2 x z
+    const T s1 = vx * e1x + vy * e1y;
+    const T v2 = vx * e2x + vy * e2y, v3 = vz;
+    const T v23 = sqrt0(T(v2 * v2 + v3 * v3));
     // beta
-    const double ne2 = nx * e2x + ny * e2y, l = std::sqrt(ne2 * ne2 + nz * nz);
-    const double il = l > 1e-300 ? 1.0 / l : 0.0;
-    const double cb = -nz * il, sb = ne2 * il;
-    const double c2b = cb * cb - sb * sb;
-    double s2b = 2.0 * sb * cb;
+    const T ne2 = nx * e2x + ny * e2y, l = sqrt0(T(ne2 * ne2 + nz * nz));
+    const T il = pick<T>(l > 1e-300, T(1.0) / pick<T>(l > 1e-300, l, 1.0), 0.0);
+    const T cb = -nz * il, sb = ne2 * il;
+    const T c2b = cb * cb - sb * sb;
+    T s2b = 2.0 * sb * cb;
     // gamma, folded into [-pi/2, pi/2]
-    const double iv = v23 > 1e-300 ? 1.0 / v23 : 0.0;
-    double cg = v23 > 1e-300 ? v2 * iv : 1.0;
-    const double sg = -v3 * iv;
+    const T iv = pick<T>(v23 > 1e-300, T(1.0) / pick<T>(v23 > 1e-300, v23, 1.0), 0.0);
+    T cg = pick<T>(v23 > 1e-300, v2 * iv, 1.0);
+    const T sg = -v3 * iv;
     const double sx = cg < 0.0 ? -1.0 : 1.0;
     s2b *= sx;
     cg *= sx;
     const Li2013Coefficients& C = law_.coefficients();
-    const double az = C.A00 + C.A10 * c2b + C.B11 * (s2b * cg + c2b * sg) + C.B01 * sg + C.Bm11 * (sg * c2b - cg * s2b);
-    const double ax = sx * (C.C11 * (c2b * cg - s2b * sg) + C.C01 * cg + C.Cm11 * (cg * c2b + sg * s2b) + C.D10 * s2b);
-    const double f1 = lookup(f1_, std::abs(s1)), f23 = lookup(f23_, v23);
-    const double side = -f1 * alpha_y_ * (s1 > 0.0 ? 1.0 : (s1 < 0.0 ? -1.0 : 0.0));
+    const T az = C.A00 + C.A10 * c2b + C.B11 * (s2b * cg + c2b * sg) + C.B01 * sg + C.Bm11 * (sg * c2b - cg * s2b);
+    const T ax = sx * (C.C11 * (c2b * cg - s2b * sg) + C.C01 * cg + C.Cm11 * (cg * c2b + sg * s2b) + C.D10 * s2b);
+    const T f23 = f23_at(v23);
+    const T side = -alpha_y_ * f1_odd(s1);
     const double z = law_.zeta();
     return {z * (side * e1x - f23 * ax * e2x), z * (side * e1y - f23 * ax * e2y), z * f23 * az};
   }
+
+  /// The speed fractions: sgn(s) f1(|s|) (odd, C1 through s = 0) and f23(x), x in [0, 1];
+  /// linear in the tabulation for double; exact, with derivative, for an autodiff scalar
+  /// (src/gradient3d.cpp).
+  GRFT_ALWAYS_INLINE double f1_odd(double s) const {
+    const double sgn = s > 0.0 ? 1.0 : (s < 0.0 ? -1.0 : 0.0);
+    return sgn * lookup(f1_, std::abs(s));
+  }
+  GRFT_ALWAYS_INLINE double f23_at(double x) const { return lookup(f23_, x); }
+  template <class T>
+  T f1_odd(const T& s) const;
+  template <class T>
+  T f23_at(const T& x) const;
 
  private:
   GRFT_ALWAYS_INLINE double lookup(const std::vector<double>& tab, double x) const {
@@ -186,48 +238,54 @@ class Rft3D {
   /// the published definition with trigonometry, for tests.
   static std::array<double, 3> generic(double beta, double gamma, double psi);
 
-  GRFT_ALWAYS_INLINE Stress3 stress(double nx, double ny, double nz, double vx, double vy, double vz) const {
-    const double vh = std::sqrt(vx * vx + vy * vy), nh = std::sqrt(nx * nx + ny * ny);
+  template <class T>
+  GRFT_ALWAYS_INLINE Stress3T<T> stress(const T& nx, const T& ny, const T& nz, const T& vx, const T& vy,
+                                        const T& vz) const {
+    using detail::pick;
+    using detail::sqrt0;
+    using std::abs;
+    const T vh = sqrt0(T(vx * vx + vy * vy)), nh = sqrt0(T(nx * nx + ny * ny));
     const bool use_v = vh > 1e-12, use_n = nh > 1e-12;
-    const double rx = use_v ? vx / (use_v ? vh : 1.0) : (use_n ? nx / (use_n ? nh : 1.0) : 1.0);
-    const double ry = use_v ? vy / (use_v ? vh : 1.0) : (use_n ? ny / (use_n ? nh : 1.0) : 0.0);
-    const double tx = -ry, ty = rx;  // z x r
-    const double nr0 = nx * rx + ny * ry, nt = nx * tx + ny * ty;
-    const double nr = std::abs(nr0) <= 1e-12 ? 0.0 : nr0;  // same tie-break as n_z
-    const double nze = std::abs(nz) <= 1e-12 ? 0.0 : nz;
+    const T rx = pick<T>(use_v, vx / pick<T>(use_v, vh, 1.0), pick<T>(use_n, nx / pick<T>(use_n, nh, 1.0), 1.0));
+    const T ry = pick<T>(use_v, vy / pick<T>(use_v, vh, 1.0), pick<T>(use_n, ny / pick<T>(use_n, nh, 1.0), 0.0));
+    const T tx = -ry, ty = rx;  // z x r
+    const T nr0 = nx * rx + ny * ry, nt = nx * tx + ny * ty;
+    const T nr = pick<T>(abs(nr0) <= 1e-12, 0.0, nr0);  // same tie-break as n_z
+    const T nze = pick<T>(abs(nz) <= 1e-12, 0.0, nz);
     // s = -1 when n.r and n_z have the same sign (>= 0 counts as +), else +1; written with
     // doubles, since a comparison of two bools makes GCC pick a byte-wide vector type.
     const double s = -(nr >= 0.0 ? 1.0 : -1.0) * (nze >= 0.0 ? 1.0 : -1.0);
-    const double cb = std::abs(nze), sb = s * nh;
-    const double inh = use_n ? 1.0 / (use_n ? nh : 1.0) : 0.0;
-    const double cp = use_n ? nr * inh : 1.0, sp = nt * inh;
-    const double cg = vh, sg = -vz;
-    const double x1 = sg, x2 = cb, x3 = cp * cg * sb + sg * cb;
-    const double f1 = poly20<0>(x1, x2, x3), f2 = poly20<1>(x1, x2, x3), f3 = poly20<2>(x1, x2, x3);
-    const double ar = f1 * sb * cp + f2 * cg, at = f1 * sb * sp, az = -f1 * cb - f2 * sg - f3;
+    const T cb = abs(nze), sb = s * nh;
+    const T inh = pick<T>(use_n, T(1.0) / pick<T>(use_n, nh, 1.0), 0.0);
+    const T cp = pick<T>(use_n, nr * inh, 1.0), sp = nt * inh;
+    const T cg = vh, sg = -vz;
+    const T x1 = sg, x2 = cb, x3 = cp * cg * sb + sg * cb;
+    const T f1 = poly20<0>(x1, x2, x3), f2 = poly20<1>(x1, x2, x3), f3 = poly20<2>(x1, x2, x3);
+    const T ar = f1 * sb * cp + f2 * cg, at = f1 * sb * sp, az = -f1 * cb - f2 * sg - f3;
     // back to world: r, theta horizontal
-    const double gx = ar * rx + at * tx, gy = ar * ry + at * ty, gz = az;
+    const T gx = ar * rx + at * tx, gy = ar * ry + at * ty, gz = az;
     // friction cap
-    const double an = gx * nx + gy * ny + gz * nz;
-    const double tgx = gx - an * nx, tgy = gy - an * ny, tgz = gz - an * nz;
-    const double at_norm = std::sqrt(tgx * tgx + tgy * tgy + tgz * tgz);
-    const double cap = at_norm > p_.mu_surface * std::abs(an) ? p_.mu_surface * std::abs(an) / at_norm : 1.0;
+    const T an = gx * nx + gy * ny + gz * nz;
+    const T tgx = gx - an * nx, tgy = gy - an * ny, tgz = gz - an * nz;
+    const T at_norm = sqrt0(T(tgx * tgx + tgy * tgy + tgz * tgz));
+    const T lim = p_.mu_surface * abs(an);
+    const T cap = pick<T>(at_norm > lim, lim / pick<T>(at_norm > lim, at_norm, 1.0), 1.0);
     return {xi_n_ * (an * nx + cap * tgx), xi_n_ * (an * ny + cap * tgy), xi_n_ * (an * nz + cap * tgz)};
   }
 
  private:
   // f_i = sum_k c_ik T_k written as short independent sums (long left-to-right sums stall).
-  template <int Row>
-  GRFT_ALWAYS_INLINE static double poly20(double x1, double x2, double x3) {
+  template <int Row, class T>
+  GRFT_ALWAYS_INLINE static T poly20(const T& x1, const T& x2, const T& x3) {
     constexpr const double* k = kRft3dCoefficients[Row];
-    const double x11 = x1 * x1, x22 = x2 * x2, x33 = x3 * x3;
-    const double s0 = k[0] + k[1] * x1 + k[2] * x2 + k[3] * x3 + k[4] * x11;
-    const double s1 = k[5] * x22 + k[6] * x33 + k[7] * (x1 * x2) + k[8] * (x2 * x3) + k[9] * (x3 * x1);
-    const double s2 =
+    const T x11 = x1 * x1, x22 = x2 * x2, x33 = x3 * x3;
+    const T s0 = k[0] + k[1] * x1 + k[2] * x2 + k[3] * x3 + k[4] * x11;
+    const T s1 = k[5] * x22 + k[6] * x33 + k[7] * (x1 * x2) + k[8] * (x2 * x3) + k[9] * (x3 * x1);
+    const T s2 =
         k[10] * (x11 * x1) + k[11] * (x22 * x2) + k[12] * (x33 * x3) + k[13] * (x1 * x22) + k[14] * (x2 * x11);
-    const double s3 =
+    const T s3 =
         k[15] * (x2 * x33) + k[16] * (x3 * x22) + k[17] * (x3 * x11) + k[18] * (x1 * x33) + k[19] * (x1 * x2 * x3);
-    return (s0 + s1) + (s2 + s3);
+    return T((s0 + s1) + (s2 + s3));
   }
   Parameters p_;
   double xi_n_;

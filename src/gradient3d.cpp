@@ -1,0 +1,258 @@
+#include "grft/gradient3d.hpp"
+
+#include <Eigen/LU>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <unsupported/Eigen/AutoDiff>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "grft/angles.hpp"
+#include "grft/error.hpp"
+
+namespace grft {
+
+namespace {
+// Derivative slots: 0-2 p_WB, 3-5 theta, 6-8 v_WB, 9-11 w_WB, 12-20 the element's three
+// body-frame vertices (x, y, z each).
+constexpr int kPose = 12, kSlots = 21;
+using Der = Eigen::Matrix<double, kSlots, 1>;
+using AD = Eigen::AutoDiffScalar<Der>;
+
+AD constant(double x) { return AD(x, Der::Zero()); }
+AD variable(double x, int slot) { return AD(x, kSlots, slot); }
+
+struct V3 {
+  AD x, y, z;
+};
+V3 operator+(const V3& a, const V3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+V3 operator-(const V3& a, const V3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+V3 operator*(const AD& s, const V3& a) { return {s * a.x, s * a.y, s * a.z}; }
+AD dot(const V3& a, const V3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+V3 cross(const V3& a, const V3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+V3 constant(const Eigen::Vector3d& v) { return {constant(v.x()), constant(v.y()), constant(v.z())}; }
+V3 variables(const Eigen::Vector3d& v, int slot) {
+  return {variable(v.x(), slot), variable(v.y(), slot + 1), variable(v.z(), slot + 2)};
+}
+}  // namespace
+
+// The autodiff forms the laws' templates call (declared in medium3d.hpp).
+namespace detail {
+template <>
+AD sqrt0<AD>(const AD& x) {
+  const double s = std::sqrt(x.value());
+  return AD(s, s > 0.0 ? Der(x.derivatives() / (2.0 * s)) : Der(Der::Zero()));
+}
+}  // namespace detail
+
+template <>
+PlateTable3D::Pair<AD> PlateTable3D::at_diamond<AD>(const AD& p) const {
+  // Invert the diamond angle exactly (as the constructor does for its grid), then the table.
+  const bool back = p.value() > 1.0;
+  const AD q = back ? AD(2.0 - p) : p;
+  const AD a0 = atan2(q, AD(1.0 - q));
+  const AD alpha = back ? AD(kPi - a0) : a0;
+  const auto k = table_.horizontal_per_depth(alpha.value());
+  const auto dk = table_.horizontal_per_depth_derivative(alpha.value());
+  return {AD(k[0], Der(dk[0] * alpha.derivatives())), AD(k[1], Der(dk[1] * alpha.derivatives()))};
+}
+
+template <>
+AD Li3D::f1_odd<AD>(const AD& s) const {
+  // sgn(s) f1(|s|) has slope f1'(|s|) on both sides (f1(0) = 0): C1 through s = 0.
+  const double a = std::min(std::abs(s.value()), 1.0), sgn = s.value() > 0 ? 1.0 : (s.value() < 0 ? -1.0 : 0.0);
+  const double slope = std::abs(s.value()) <= 1.0 ? f1_slope(a) : 0.0;
+  return AD(sgn * f1_exact(a), Der(slope * s.derivatives()));
+}
+
+template <>
+AD Li3D::f23_at<AD>(const AD& x) const {
+  const double a = std::clamp(x.value(), 0.0, 1.0);
+  const double slope = x.value() >= 0.0 && x.value() <= 1.0 ? f23_slope(a) : 0.0;
+  return AD(f23_exact(a), Der(slope * x.derivatives()));
+}
+
+namespace {
+
+struct State {
+  V3 p, theta, v, w, q;
+  double h, floor2;
+};
+
+struct FaceResult {
+  bool active = false, clipped = false, slow = false, outside = false;
+  AD F[3], M[3];
+};
+
+// One face: world vertices P_k = R0 X_k + theta x (R0 X_k) + p, the evaluator's leading test
+// at the centroid velocity, the law's exact stress, and int max(depth, 0) dA with its exact
+// lever arm over the submerged polygon.
+template <class Law>
+FaceResult face_wrench(const Law& law, const Eigen::Matrix3d& R0, const State& s, const Eigen::Vector3d (&X)[3]) {
+  FaceResult out;
+  V3 P[3];
+  double dval[3];
+  for (int k = 0; k < 3; ++k) {
+    const V3 xb = variables(X[k], kPose + 3 * k);
+    const V3 r0 = {R0(0, 0) * xb.x + R0(0, 1) * xb.y + R0(0, 2) * xb.z,
+                   R0(1, 0) * xb.x + R0(1, 1) * xb.y + R0(1, 2) * xb.z,
+                   R0(2, 0) * xb.x + R0(2, 1) * xb.y + R0(2, 2) * xb.z};
+    P[k] = r0 + cross(s.theta, r0) + s.p;
+    dval[k] = s.h - P[k].z.value();
+  }
+  if (dval[0] < 0 && dval[1] < 0 && dval[2] < 0) return out;  // dry
+  const V3 cr = cross(P[1] - P[0], P[2] - P[0]);
+  const AD twice_area = detail::sqrt0(dot(cr, cr));
+  if (!(twice_area.value() > 0.0)) return out;  // zero area: no force (as in Surface)
+  const AD inv = AD(1.0) / twice_area;
+  const V3 n = inv * cr;
+  const AD third(1.0 / 3.0);
+  const V3 c = third * (P[0] + P[1] + P[2]);
+  const V3 u = s.v + cross(s.w, c - s.p);
+  const AD sp2 = dot(u, u);
+  if (!(sp2.value() > s.floor2)) {
+    out.slow = true;
+    return out;
+  }
+  const V3 vh = (AD(1.0) / detail::sqrt0(sp2)) * u;
+  if (!leads<Law>(dot(n, vh).value())) return out;
+  const Stress3T<AD> k = law.stress(n.x, n.y, n.z, vh.x, vh.y, vh.z);
+  // Submerged polygon (Sutherland-Hodgman against depth >= 0, at most 4 vertices).
+  V3 Q[4];
+  AD dq[4];
+  int m = 0;
+  for (int a = 0; a < 3; ++a) {
+    const int b = (a + 1) % 3;
+    const AD da = AD(s.h - P[a].z), db = AD(s.h - P[b].z);
+    if (dval[a] >= 0) {
+      Q[m] = P[a];
+      dq[m++] = da;
+    }
+    if ((dval[a] >= 0) != (dval[b] >= 0)) {
+      const AD t = da / AD(da - db);
+      Q[m] = P[a] + t * (P[b] - P[a]);
+      dq[m++] = constant(0.0);
+    }
+  }
+  if (m < 3) return out;
+  out.clipped = m != 3 || dval[0] < 0 || dval[1] < 0 || dval[2] < 0;
+  for (int c3 = 0; c3 < 3; ++c3) out.F[c3] = out.M[c3] = constant(0.0);
+  for (int t = 1; t + 1 < m; ++t) {
+    const V3 ct = cross(Q[t] - Q[0], Q[t + 1] - Q[0]);
+    const AD At = AD(0.5 * detail::sqrt0(dot(ct, ct)));
+    const AD ds = dq[0] + dq[t] + dq[t + 1];
+    const AD wgt = At * ds * third;
+    const V3 f = {wgt * k.x, wgt * k.y, wgt * k.z};
+    // int (r - q) d dA / int d dA = (sum r_i d_i + sum r_i sum d_i) / (4 sum d_i), linear d.
+    const V3 r0 = Q[0] - s.q, r1 = Q[t] - s.q, r2 = Q[t + 1] - s.q;
+    V3 g;
+    if (ds.value() > 0.0) {
+      const AD i4 = AD(1.0) / AD(4.0 * ds);
+      g = i4 * (dq[0] * r0 + dq[t] * r1 + dq[t + 1] * r2 + ds * (r0 + r1 + r2));
+    } else {
+      g = third * (r0 + r1 + r2);
+    }
+    const V3 mo = cross(g, f);
+    out.F[0] += f.x;
+    out.F[1] += f.y;
+    out.F[2] += f.z;
+    out.M[0] += mo.x;
+    out.M[1] += mo.y;
+    out.M[2] += mo.z;
+  }
+  out.active = true;
+  out.outside = Law::horizontal_only && std::abs(vh.z.value()) > 1e-9;
+  return out;
+}
+
+void check_inputs(const TriMesh& mesh, const Pose& X, const Twist& V, const EvalOptions& opt) {
+  require(!mesh.faces.empty(), "wrench_jacobian: the mesh has no faces");
+  const int nv = static_cast<int>(mesh.vertices.size());
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+    if (!mesh.vertices[i].allFinite())
+      throw InputError("wrench_jacobian: mesh vertex " + std::to_string(i) + " has a non-finite coordinate");
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (mesh.faces[f][k] < 0 || mesh.faces[f][k] >= nv)
+        throw InputError("wrench_jacobian: mesh face " + std::to_string(f) + " refers to vertex " +
+                         std::to_string(mesh.faces[f][k]) + ", but the mesh has " + std::to_string(nv) + " vertices");
+  const bool finite = X.R_WB.allFinite() && X.p_WB.allFinite() && V.v_WB.allFinite() && V.w_WB.allFinite() &&
+                      std::isfinite(opt.surface_z) && std::isfinite(opt.speed_floor) &&
+                      (!opt.moment_point || opt.moment_point->allFinite());
+  if (!finite)
+    throw InputError("wrench_jacobian: the pose, twist, surface height, speed floor or moment point is not finite");
+  const double orth = (X.R_WB.transpose() * X.R_WB - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(orth <= 1e-6) || !(X.R_WB.determinant() > 0.0))
+    throw InputError("wrench_jacobian: R_WB is not a rotation (|R^T R - I| = " + std::to_string(orth) +
+                     ", det = " + std::to_string(X.R_WB.determinant()) + "; expected 1e-6 and +1)");
+}
+
+}  // namespace
+
+WrenchJacobian3D wrench_jacobian(const TriMesh& mesh, const Medium3D& medium, const Pose& X, const Twist& V,
+                                 const EvalOptions& opt, bool vertex_derivatives) {
+  check_inputs(mesh, X, V, opt);
+  State s;
+  s.p = variables(X.p_WB, 0);
+  s.theta = variables(Eigen::Vector3d::Zero(), 3);
+  s.v = variables(V.v_WB, 6);
+  s.w = variables(V.w_WB, 9);
+  s.q = opt.moment_point ? constant(*opt.moment_point) : s.p;
+  s.h = opt.surface_z;
+  s.floor2 = opt.speed_floor * opt.speed_floor;
+
+  WrenchJacobian3D out;
+  out.wrench.point = opt.moment_point.value_or(X.p_WB);
+  Eigen::Matrix<double, 6, kPose> pose_twist = Eigen::Matrix<double, 6, kPose>::Zero();
+  if (vertex_derivatives) out.vertices.setZero(6, 3 * static_cast<Eigen::Index>(mesh.vertices.size()));
+  Eigen::Matrix<double, 6, 1> value = Eigen::Matrix<double, 6, 1>::Zero();
+  int slow = 0;
+  // Faces in blocks: a parallel pass fills the block's results, a serial pass sums them in face
+  // order, so the result does not depend on the thread count and memory stays bounded.
+  constexpr std::size_t kBlock = 16384;
+  std::vector<FaceResult> res(std::min(kBlock, mesh.faces.size()));
+  for (std::size_t b0 = 0; b0 < mesh.faces.size(); b0 += kBlock) {
+    const std::size_t b1 = std::min(b0 + kBlock, mesh.faces.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(b0, b1), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t f = r.begin(); f != r.end(); ++f) {
+        const auto& t = mesh.faces[f];
+        const Eigen::Vector3d Xf[3] = {mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
+        res[f - b0] = std::visit([&](const auto& law) { return face_wrench(law, X.R_WB, s, Xf); }, medium);
+      }
+    });
+    for (std::size_t f = b0; f < b1; ++f) {
+      const FaceResult& fr = res[f - b0];
+      slow += fr.slow ? 1 : 0;
+      if (!fr.active) continue;
+      out.wrench.leading += 1;
+      out.wrench.clipped += fr.clipped ? 1 : 0;
+      out.wrench.outside_model += fr.outside ? 1 : 0;
+      for (int row = 0; row < 6; ++row) {
+        const AD& y = row < 3 ? fr.F[row] : fr.M[row - 3];
+        value[row] += y.value();
+        pose_twist.row(row) += y.derivatives().head<kPose>().transpose();
+        if (vertex_derivatives)
+          for (int k = 0; k < 3; ++k)
+            out.vertices.block<1, 3>(row, 3 * mesh.faces[f][k]) +=
+                y.derivatives().segment<3>(kPose + 3 * k).transpose();
+      }
+    }
+  }
+  out.wrench.F = value.head<3>();
+  out.wrench.M = value.tail<3>();
+  if (out.wrench.outside_model) out.wrench.flags |= kOutsideModel;
+  const bool rotating = V.w_WB.squaredNorm() > 0.0;
+  if (slow || (!rotating && !(V.v_WB.norm() > opt.speed_floor))) out.wrench.flags |= kSpeedBelowFloor;
+  out.position = pose_twist.block<6, 3>(0, 0);
+  out.rotation = pose_twist.block<6, 3>(0, 3);
+  out.velocity = pose_twist.block<6, 3>(0, 6);
+  out.omega = pose_twist.block<6, 3>(0, 9);
+  return out;
+}
+
+}  // namespace grft
