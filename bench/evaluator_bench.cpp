@@ -9,13 +9,18 @@
 
 #include <cstdio>
 
+#include "grft/gradient3d.hpp"
 #include "straightforward.hpp"
 
 namespace {
 using namespace grft;
 
+const TriMesh& sphere_mesh() {
+  static const TriMesh m = primitives::sphere(0.02, 100, 51);
+  return m;
+}
 const std::shared_ptr<const Surface>& sphere() {
-  static const auto s = std::make_shared<const Surface>(primitives::sphere(0.02, 100, 51));
+  static const auto s = std::make_shared<const Surface>(sphere_mesh());
   return s;
 }
 const PlateTable& table() {
@@ -53,6 +58,20 @@ void BM_straightforward(benchmark::State& st) {
     Eigen::Vector3d F = m == 0 ? bench::drag(els, p, v, tn) : m == 1 ? bench::drag(els, p, v, ln) : bench::drag(els, p, v, rn);
     benchmark::DoNotOptimize(F);
   }
+  per_element(st);
+}
+
+// The gradient (wrench_jacobian: value and 6 x 12 pose/twist derivatives, plus 6 x 3V vertex
+// derivatives when range(1) = 1) of the same scene on one thread, for the cost against
+// BM_grft's value-only call.
+void BM_jacobian(benchmark::State& st) {
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+  const Medium3D med = medium(static_cast<int>(st.range(0)));
+  Pose X;
+  Twist V;
+  V.v_WB = Eigen::Vector3d(0.1, 0.0, 0.0);
+  const bool vertices = st.range(1) != 0;
+  for (auto _ : st) benchmark::DoNotOptimize(wrench_jacobian(sphere_mesh(), med, X, V, {}, vertices));
   per_element(st);
 }
 
@@ -98,6 +117,7 @@ void report_agreement() {
 
 BENCHMARK(BM_grft)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
 BENCHMARK(BM_straightforward)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
+BENCHMARK(BM_jacobian)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"model", "vertices"});
 BENCHMARK(BM_batch)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime();
 
 int main(int argc, char** argv) {

@@ -109,9 +109,44 @@ py::dict wrench_dict(const Wrench3D& w) {
 class PyEvaluator {
  public:
   PyEvaluator(const TriMesh& mesh, const Medium3D& medium)
-      : ev_(std::make_shared<const Surface>(mesh), medium), ws_(ev_.make_workspace()) {}
+      : mesh_(mesh), ev_(std::make_shared<const Surface>(mesh), medium), ws_(ev_.make_workspace()) {}
 
   py::dict evaluate(const CArray& R, const CArray& p, const CArray& v, const CArray& w, double surface_z) {
+    const auto [X, V] = state(R, p, v, w);
+    EvalOptions o;
+    o.surface_z = surface_z;
+    return wrench_dict(ev_.evaluate(X, V, o, ws_));
+  }
+
+  // Value and derivatives (wrench_jacobian, exact laws): 6 x 3 blocks with rows
+  // (Fx, Fy, Fz, Mx, My, Mz), and 6 x 3n_vertices when vertices is true.
+  py::dict jacobian(const CArray& R, const CArray& p, const CArray& v, const CArray& w, double surface_z,
+                    bool vertices) {
+    const auto [X, V] = state(R, p, v, w);
+    EvalOptions o;
+    o.surface_z = surface_z;
+    WrenchJacobian3D J;
+    {
+      py::gil_scoped_release free;
+      J = wrench_jacobian(mesh_, ev_.medium(), X, V, o, vertices);
+    }
+    py::dict d = wrench_dict(J.wrench);
+    const auto block = [](const auto& b) {
+      py::array_t<double> a({b.rows(), b.cols()});
+      auto A = a.template mutable_unchecked<2>();
+      for (Eigen::Index r = 0; r < b.rows(); ++r)
+        for (Eigen::Index c = 0; c < b.cols(); ++c) A(r, c) = b(r, c);
+      return a;
+    };
+    d["position"] = block(J.position);
+    d["rotation"] = block(J.rotation);
+    d["velocity"] = block(J.velocity);
+    d["omega"] = block(J.omega);
+    if (vertices) d["vertices"] = block(J.vertices);
+    return d;
+  }
+
+  static std::pair<Pose, Twist> state(const CArray& R, const CArray& p, const CArray& v, const CArray& w) {
     require_shape(R, {3, 3}, "R");
     require_shape(p, {3}, "p");
     require_shape(v, {3}, "v");
@@ -122,9 +157,7 @@ class PyEvaluator {
     Twist V;
     V.v_WB = Eigen::Map<const Vector3d>(v.data());
     V.w_WB = Eigen::Map<const Vector3d>(w.data());
-    EvalOptions o;
-    o.surface_z = surface_z;
-    return wrench_dict(ev_.evaluate(X, V, o, ws_));
+    return {X, V};
   }
 
   // n states: R (n, 3, 3), p, v, omega (n, 3). Inputs are read in place (C-contiguous doubles;
@@ -171,6 +204,7 @@ class PyEvaluator {
   std::size_t elements() const { return ev_.surface().size(); }
 
  private:
+  TriMesh mesh_;
   Evaluator ev_;
   Evaluator::Workspace ws_;
 };
@@ -230,6 +264,11 @@ PYBIND11_MODULE(grft, m) {
       .def("evaluate", &PyEvaluator::evaluate, py::arg("R"), py::arg("p"), py::arg("v"),
            py::arg("omega") = CArray(3, std::array<double, 3>{0, 0, 0}.data()), py::arg("surface_z") = 0.0,
            "Wrench (dict: F, M about p, point, flags, leading, clipped) for one state")
+      .def("jacobian", &PyEvaluator::jacobian, py::arg("R"), py::arg("p"), py::arg("v"),
+           py::arg("omega") = CArray(3, std::array<double, 3>{0, 0, 0}.data()), py::arg("surface_z") = 0.0,
+           py::arg("vertices") = true,
+           "Wrench and its derivatives (exact laws; dict adds position, rotation, velocity, omega: 6 x 3, "
+           "rows Fx..Mz; vertices: 6 x 3n). Rotation: R = exp([theta]x) R, theta about world axes.")
       .def("evaluate_batch", &PyEvaluator::evaluate_batch, py::arg("R"), py::arg("p"), py::arg("v"), py::arg("omega"),
            py::arg("surface_z") = 0.0, "(F, M, flags) for n states, on all cores, GIL released");
 

@@ -1,5 +1,6 @@
 #include "grft/gradient3d.hpp"
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -93,34 +94,42 @@ struct FaceResult {
 // at the centroid velocity, the law's exact stress, and int max(depth, 0) dA with its exact
 // lever arm over the submerged polygon.
 template <class Law>
-FaceResult face_wrench(const Law& law, const Eigen::Matrix3d& R0, const State& s, const Eigen::Vector3d (&X)[3]) {
+FaceResult face_wrench(const Law& law, const Eigen::Matrix3d& R0, const Eigen::Vector3d& p0, const Twist& V,
+                       const State& s, const Eigen::Vector3d (&X)[3]) {
   FaceResult out;
-  V3 P[3];
+  // The same decisions in double first (dry, zero area, at rest, not leading): most elements
+  // stop here and never pay for the derivatives.
+  Eigen::Vector3d Pw[3];
   double dval[3];
+  for (int k = 0; k < 3; ++k) {
+    Pw[k] = R0 * X[k] + p0;
+    dval[k] = s.h - Pw[k].z();
+  }
+  if (dval[0] < 0 && dval[1] < 0 && dval[2] < 0) return out;  // dry
+  const Eigen::Vector3d crv = (Pw[1] - Pw[0]).cross(Pw[2] - Pw[0]);
+  if (!(crv.norm() > 0.0)) return out;  // zero area: no force (as in Surface)
+  const Eigen::Vector3d uv = V.v_WB + V.w_WB.cross((Pw[0] + Pw[1] + Pw[2]) / 3.0 - p0);
+  if (!(uv.squaredNorm() > s.floor2)) {
+    out.slow = true;
+    return out;
+  }
+  if (!leads<Law>(crv.normalized().dot(uv.normalized()))) return out;
+
+  V3 P[3];
   for (int k = 0; k < 3; ++k) {
     const V3 xb = variables(X[k], kPose + 3 * k);
     const V3 r0 = {R0(0, 0) * xb.x + R0(0, 1) * xb.y + R0(0, 2) * xb.z,
                    R0(1, 0) * xb.x + R0(1, 1) * xb.y + R0(1, 2) * xb.z,
                    R0(2, 0) * xb.x + R0(2, 1) * xb.y + R0(2, 2) * xb.z};
     P[k] = r0 + cross(s.theta, r0) + s.p;
-    dval[k] = s.h - P[k].z.value();
   }
-  if (dval[0] < 0 && dval[1] < 0 && dval[2] < 0) return out;  // dry
   const V3 cr = cross(P[1] - P[0], P[2] - P[0]);
-  const AD twice_area = detail::sqrt0(dot(cr, cr));
-  if (!(twice_area.value() > 0.0)) return out;  // zero area: no force (as in Surface)
-  const AD inv = AD(1.0) / twice_area;
+  const AD inv = AD(1.0) / detail::sqrt0(dot(cr, cr));
   const V3 n = inv * cr;
   const AD third(1.0 / 3.0);
   const V3 c = third * (P[0] + P[1] + P[2]);
   const V3 u = s.v + cross(s.w, c - s.p);
-  const AD sp2 = dot(u, u);
-  if (!(sp2.value() > s.floor2)) {
-    out.slow = true;
-    return out;
-  }
-  const V3 vh = (AD(1.0) / detail::sqrt0(sp2)) * u;
-  if (!leads<Law>(dot(n, vh).value())) return out;
+  const V3 vh = (AD(1.0) / detail::sqrt0(dot(u, u))) * u;
   const Stress3T<AD> k = law.stress(n.x, n.y, n.z, vh.x, vh.y, vh.z);
   // Submerged polygon (Sutherland-Hodgman against depth >= 0, at most 4 vertices).
   V3 Q[4];
@@ -222,7 +231,7 @@ WrenchJacobian3D wrench_jacobian(const TriMesh& mesh, const Medium3D& medium, co
       for (std::size_t f = r.begin(); f != r.end(); ++f) {
         const auto& t = mesh.faces[f];
         const Eigen::Vector3d Xf[3] = {mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
-        res[f - b0] = std::visit([&](const auto& law) { return face_wrench(law, X.R_WB, s, Xf); }, medium);
+        res[f - b0] = std::visit([&](const auto& law) { return face_wrench(law, X.R_WB, X.p_WB, V, s, Xf); }, medium);
       }
     });
     for (std::size_t f = b0; f < b1; ++f) {

@@ -4,6 +4,7 @@
 #include "grft/adaptive2d.hpp"
 #include "grft/adaptive3d.hpp"
 #include "grft/gradient2d.hpp"
+#include "grft/gradient3d.hpp"
 #include "grft/angles.hpp"
 #include "grft/error.hpp"
 #include "grft/evaluator.hpp"

@@ -36,6 +36,27 @@ def test_evaluate_matches_the_command():
         assert ev.elements == j["elements"]
 
 
+def test_jacobian_against_differences_of_evaluate():
+    # 3D-RFT: the evaluator and the jacobian run the same law, so central differences of
+    # evaluate() (step 1e-7 m; truncation and rounding ~1e-9 of the entries) check the
+    # position block and the velocity block to 1e-6 of their largest entry.
+    mesh = grft.primitives.sphere(0.02, 24)
+    ev = grft.Evaluator(mesh, model="rft3d")
+    R, p, v, w = yaw(0.3), np.array([0.0, 0.0, -0.005]), np.array([0.1, 0.03, -0.02]), np.array([0.0, 1.0, 0.5])
+    J = ev.jacobian(R, p, v, w)
+    assert J["vertices"].shape == (6, 3 * mesh.vertices.shape[0])
+    assert J["F"] == pytest.approx(ev.evaluate(R, p, v, w)["F"], rel=1e-11)
+    h = 1e-7
+    for name, base in (("position", p), ("velocity", v)):
+        for k in range(3):
+            e = np.zeros(3)
+            e[k] = h
+            args = lambda s: (R, base + s * e, v, w) if name == "position" else (R, p, base + s * e, w)
+            a, c = ev.evaluate(*args(1)), ev.evaluate(*args(-1))
+            fd = np.concatenate([a["F"] - c["F"], a["M"] - c["M"]]) / (2 * h)
+            assert np.max(np.abs(J[name][:, k] - fd)) <= 1e-6 * np.max(np.abs(J[name]))
+
+
 def test_force_2d_matches_the_command():
     for shape, opt in (("cylinder", "--diameter"), ("square", "--side"), ("half-cylinder", "--diameter")):
         fx, fz, my = grft.force_2d(shape, 0.0254, 0.04, 0.1)
