@@ -58,9 +58,15 @@ PlateTable3D::Pair<AD> PlateTable3D::at_diamond<AD>(const AD& p) const {
   const AD q = back ? AD(2.0 - p) : p;
   const AD a0 = atan2(q, AD(1.0 - q));
   const AD alpha = back ? AD(kPi - a0) : a0;
-  const auto k = table_.horizontal_per_depth(alpha.value());
-  const auto dk = table_.horizontal_per_depth_derivative(alpha.value());
-  return {AD(k[0], Der(dk[0] * alpha.derivatives())), AD(k[1], Der(dk[1] * alpha.derivatives()))};
+  // k / w with w = sin alpha + |cos alpha| (cos alpha < 0 exactly on the back branch).
+  const double al = alpha.value(), w = std::sin(al) + std::abs(std::cos(al));
+  const double dw = std::cos(al) + (back ? std::sin(al) : -std::sin(al));
+  const auto k = table_.horizontal_per_depth(al);
+  const auto dk = table_.horizontal_per_depth_derivative(al);
+  const auto ratio = [&](int c) {
+    return AD(k[c] / w, Der(((dk[c] * w - k[c] * dw) / (w * w)) * alpha.derivatives()));
+  };
+  return {ratio(0), ratio(1)};
 }
 
 template <>

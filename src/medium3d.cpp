@@ -17,8 +17,9 @@ PlateTable3D::PlateTable3D(const PlateTable& table, int grid) : table_(table) {
     const double a0 = std::atan2(q, 1.0 - q);
     const double alpha = p <= 1.0 ? a0 : kPi - a0;
     const auto k = table.horizontal_per_depth(alpha);
-    kf_[i] = k[0];
-    kz_[i] = k[1];
+    const double w = std::sin(alpha) + std::abs(std::cos(alpha));  // >= 1 on [0, pi]
+    kf_[i] = k[0] / w;
+    kz_[i] = k[1] / w;
   }
   scale_ = (grid - 1) / 2.0;
   last_ = grid - 2;

@@ -59,9 +59,11 @@ T sqrt0(const T& x);
 /// Exact for long rods (n in the plane); faces whose normal lies along u x z feel nothing. The
 /// vertical velocity component is outside the table's scope: the evaluator counts elements
 /// that have one (Wrench3D::outside_model).
-/// Lookup without trigonometry: k is resampled from the table's Steffen interpolant onto a
-/// uniform grid in the "diamond angle" p = s/(s + |c|) (c >= 0) or 2 - s/(s + |c|) (c < 0),
-/// a monotone, rational function of alpha with bounded derivative, and interpolated linearly.
+/// Lookup without trigonometry or square roots: k/(s + |c|) is resampled from the table's
+/// Steffen interpolant onto a uniform grid in the "diamond angle" p = s/(s + |c|) (c >= 0) or
+/// 2 - s/(s + |c|) (c < 0), a monotone, rational function of alpha with bounded derivative
+/// (its kink at alpha = 90 deg is a grid node), and interpolated linearly; |n_in| k is then
+/// (a + |n_z|) times it.
 class PlateTable3D {
  public:
   static constexpr bool inclusive = false;
@@ -79,17 +81,21 @@ class PlateTable3D {
     const T uh2 = vx * vx + vy * vy;
     const T inv_uh = pick<T>(uh2 > 1e-300, T(1.0) / sqrt0(pick<T>(uh2 > 1e-300, uh2, 1.0)), 0.0);
     const T ux = vx * inv_uh, uy = vy * inv_uh;
-    const T a = nx * ux + ny * uy, m = sqrt0(T(a * a + nz * nz));
-    // s = sin a = a/m, c = cos a = -nz/m, so q = s/(s + |c|) = a/(a + |nz|): no 1/m needed.
+    // The element acts as a plate of area A m, m = |n_in| = sqrt(a^2 + n_z^2), at the angle with
+    // s = sin alpha = a/m, c = cos alpha = -n_z/m. The diamond angle needs no m:
+    // q = s/(s + |c|) = a/(a + |n_z|); and m k(alpha) = (a + |n_z|) k(alpha)/(s + |c|), so the
+    // grid holds k/(s + |c|) and no square root is taken.
+    const T a = nx * ux + ny * uy;
     const T ap = pick<T>(a > 0.0, a, 0.0), den = ap + abs(nz);
     const T q = pick<T>(den > 0.0, ap / pick<T>(den > 0.0, den, 1.0), 0.0);
     const T p = pick<T>(nz <= 0.0, q, T(2.0 - q));
     const Pair<T> k = at_diamond(p);
-    return {m * k.f * ux, m * k.f * uy, m * k.z};
+    return {den * k.f * ux, den * k.f * uy, den * k.z};
   }
 
-  /// (k_fwd, k_z) at diamond angle p: linear in the resampled grid for double; for an autodiff
-  /// scalar (src/gradient3d.cpp) the exact Steffen interpolant and its derivative.
+  /// (k_fwd, k_z) / (sin alpha + |cos alpha|) at diamond angle p: linear in the resampled grid
+  /// for double; for an autodiff scalar (src/gradient3d.cpp) the exact Steffen interpolant and
+  /// its derivative.
   template <class T>
   struct Pair {
     T f, z;
@@ -141,16 +147,17 @@ class Li3D {
     using std::abs;
     const T nh = sqrt0(T(nx * nx + ny * ny)), vh = sqrt0(T(vx * vx + vy * vy));
     const bool use_n = nh > 1e-12, use_v = vh > 1e-12;
-    const T e2x = pick<T>(use_n, nx / pick<T>(use_n, nh, 1.0), pick<T>(use_v, vx / pick<T>(use_v, vh, 1.0), 1.0));
-    const T e2y = pick<T>(use_n, ny / pick<T>(use_n, nh, 1.0), pick<T>(use_v, vy / pick<T>(use_v, vh, 1.0), 0.0));
+    const T inh = T(1.0) / pick<T>(use_n, nh, 1.0), ivh = T(1.0) / pick<T>(use_v, vh, 1.0);
+    const T e2x = pick<T>(use_n, nx * inh, pick<T>(use_v, vx * ivh, 1.0));
+    const T e2y = pick<T>(use_n, ny * inh, pick<T>(use_v, vy * ivh, 0.0));
     const T e1x = e2y, e1y = -e2x;  // e2 x z
     const T s1 = vx * e1x + vy * e1y;
     const T v2 = vx * e2x + vy * e2y, v3 = vz;
     const T v23 = sqrt0(T(v2 * v2 + v3 * v3));
     // beta
-    const T ne2 = nx * e2x + ny * e2y, l = sqrt0(T(ne2 * ne2 + nz * nz));
-    const T il = pick<T>(l > 1e-300, T(1.0) / pick<T>(l > 1e-300, l, 1.0), 0.0);
-    const T cb = -nz * il, sb = ne2 * il;
+    // n is a unit vector and n . e1 = 0 (or |n_h| <= 1e-12), so (n . e2, n_z) is already unit:
+    // cos beta = -n_z, sin beta = n . e2 with no normalisation.
+    const T cb = -nz, sb = nx * e2x + ny * e2y;
     const T c2b = cb * cb - sb * sb;
     T s2b = 2.0 * sb * cb;
     // gamma, folded into [-pi/2, pi/2]
@@ -244,26 +251,27 @@ class Rft3D {
     using detail::pick;
     using detail::sqrt0;
     using std::abs;
-    const T vh = sqrt0(T(vx * vx + vy * vy)), nh = sqrt0(T(nx * nx + ny * ny));
-    const bool use_v = vh > 1e-12, use_n = nh > 1e-12;
-    const T rx = pick<T>(use_v, vx / pick<T>(use_v, vh, 1.0), pick<T>(use_n, nx / pick<T>(use_n, nh, 1.0), 1.0));
-    const T ry = pick<T>(use_v, vy / pick<T>(use_v, vh, 1.0), pick<T>(use_n, ny / pick<T>(use_n, nh, 1.0), 0.0));
-    const T tx = -ry, ty = rx;  // z x r
-    const T nr0 = nx * rx + ny * ry, nt = nx * tx + ny * ty;
-    const T nr = pick<T>(abs(nr0) <= 1e-12, 0.0, nr0);  // same tie-break as n_z
+    // r = v_h / |v_h| and theta = z x r are never formed: with n_h = (n . r) r + (n . theta) theta,
+    //   n . r |v_h| = n_h . v_h,  sin beta cos psi = s n . r,  sin beta sin psi = s n . theta,
+    //   x3 = cos psi cos gamma sin beta + sin gamma cos beta = s n_h . v_h + sin gamma cos beta,
+    //   alpha_h = (f1 sin beta cos psi + f2 cos gamma) r + f1 sin beta sin psi theta
+    //           = f1 s n_h + f2 v_h,
+    // so neither |n_h| nor a division is needed. For a vertical velocity (|v_h| <= 1e-12) the
+    // paper's frame takes r along n_h, so n . r = |n_h| >= 0: the same formulas with the sign +.
+    const T vh = sqrt0(T(vx * vx + vy * vy));
+    const bool use_v = vh > 1e-12;
+    const T nv = nx * vx + ny * vy;  // n_h . v_h
+    // Tie-break of n . r at 1e-12 (the published quadrant rule jumps there), as for n_z.
+    const bool nr_pos = !use_v || nv >= -1e-12 * vh;
     const T nze = pick<T>(abs(nz) <= 1e-12, 0.0, nz);
     // s = -1 when n.r and n_z have the same sign (>= 0 counts as +), else +1; written with
     // doubles, since a comparison of two bools makes GCC pick a byte-wide vector type.
-    const double s = -(nr >= 0.0 ? 1.0 : -1.0) * (nze >= 0.0 ? 1.0 : -1.0);
-    const T cb = abs(nze), sb = s * nh;
-    const T inh = pick<T>(use_n, T(1.0) / pick<T>(use_n, nh, 1.0), 0.0);
-    const T cp = pick<T>(use_n, nr * inh, 1.0), sp = nt * inh;
-    const T cg = vh, sg = -vz;
-    const T x1 = sg, x2 = cb, x3 = cp * cg * sb + sg * cb;
+    const double s = -(nr_pos ? 1.0 : -1.0) * (nze >= 0.0 ? 1.0 : -1.0);
+    const T cb = abs(nze), sg = -vz;
+    const T x1 = sg, x2 = cb, x3 = s * nv + sg * cb;
     const T f1 = poly20<0>(x1, x2, x3), f2 = poly20<1>(x1, x2, x3), f3 = poly20<2>(x1, x2, x3);
-    const T ar = f1 * sb * cp + f2 * cg, at = f1 * sb * sp, az = -f1 * cb - f2 * sg - f3;
-    // back to world: r, theta horizontal
-    const T gx = ar * rx + at * tx, gy = ar * ry + at * ty, gz = az;
+    const T f1s = s * f1;
+    const T gx = f1s * nx + f2 * vx, gy = f1s * ny + f2 * vy, gz = -f1 * cb - f2 * sg - f3;
     // friction cap
     const T an = gx * nx + gy * ny + gz * nz;
     const T tgx = gx - an * nx, tgy = gy - an * ny, tgz = gz - an * nz;
