@@ -57,44 +57,37 @@ struct Sums {
   int leading = 0, clipped = 0, outside = 0, slow = 0;
 };
 
-// One crossing element, exactly: clip its world triangle at depth 0, integrate depth over the
-// submerged polygon (fan of triangles, each A * mean vertex depth: exact for linear depth).
+// One element near the free surface, exactly: with depth linear over the triangle, the wet
+// part's integrals of depth I = int max(d, 0) dA and first moment G = int (r - q) max(d, 0) dA
+// in closed form. A triangle with vertex depths d_i and area A has I = A sum d_i / 3 and
+// G = A/12 (sum r_i d_i + sum r_i sum d_i). One wet vertex a: the wet part is the corner
+// triangle (a, a + t_b (b - a), a + t_c (c - a)), t = d_a / (d_a - d), area A t_b t_c, depths
+// (d_a, 0, 0). One dry vertex c: the whole triangle minus the dry corner at c, likewise. Areas
+// are ratios of the element's own, so no square root and no polygon is needed.
 template <class Law>
 void clip_element(const Surface& S, const Law& law, const Frame& f, std::size_t i, Sums& s, double* fx, double* fy,
                   double* fz) {
   const double* R = f.R;
   double P[3][3], d[3];
+  int wet = 0;
   for (int k = 0; k < 3; ++k) {
     double x, y, z;
     S.vertex(i, k, x, y, z);
-    P[k][0] = R[0] * x + R[1] * y + R[2] * z + f.p[0];
-    P[k][1] = R[3] * x + R[4] * y + R[5] * z + f.p[1];
+    P[k][0] = R[0] * x + R[1] * y + R[2] * z + f.p[0] - f.q[0];  // relative to the moment point
+    P[k][1] = R[3] * x + R[4] * y + R[5] * z + f.p[1] - f.q[1];
     P[k][2] = R[6] * x + R[7] * y + R[8] * z + f.p[2];
     d[k] = f.h - P[k][2];
+    P[k][2] -= f.q[2];
+    wet += d[k] >= 0 ? 1 : 0;
   }
-  // Sutherland-Hodgman against depth >= 0: at most 4 vertices.
-  double Q[4][3], dq[4];
-  int m = 0;
-  for (int k = 0; k < 3; ++k) {
-    const int k1 = (k + 1) % 3;
-    if (d[k] >= 0) {
-      for (int c = 0; c < 3; ++c) Q[m][c] = P[k][c];
-      dq[m++] = d[k];
-    }
-    if ((d[k] >= 0) != (d[k1] >= 0)) {
-      const double t = d[k] / (d[k] - d[k1]);
-      for (int c = 0; c < 3; ++c) Q[m][c] = P[k][c] + t * (P[k1][c] - P[k][c]);
-      dq[m++] = 0.0;
-    }
-  }
-  if (m < 3) return;
+  if (wet == 0) return;
   const double nx = R[0] * S.nx()[i] + R[1] * S.ny()[i] + R[2] * S.nz()[i];
   const double ny = R[3] * S.nx()[i] + R[4] * S.ny()[i] + R[5] * S.nz()[i];
   const double nz = R[6] * S.nx()[i] + R[7] * S.ny()[i] + R[8] * S.nz()[i];
-  const double cx = R[0] * S.cx()[i] + R[1] * S.cy()[i] + R[2] * S.cz()[i] + f.p[0];
-  const double cy = R[3] * S.cx()[i] + R[4] * S.cy()[i] + R[5] * S.cz()[i] + f.p[1];
-  const double cz = R[6] * S.cx()[i] + R[7] * S.cy()[i] + R[8] * S.cz()[i] + f.p[2];
-  const double rx = cx - f.p[0], ry = cy - f.p[1], rz = cz - f.p[2];
+  // centroid relative to the body origin
+  const double rx = (P[0][0] + P[1][0] + P[2][0]) / 3.0 + f.q[0] - f.p[0];
+  const double ry = (P[0][1] + P[1][1] + P[2][1]) / 3.0 + f.q[1] - f.p[1];
+  const double rz = (P[0][2] + P[1][2] + P[2][2]) / 3.0 + f.q[2] - f.p[2];
   const double ux = f.v[0] + f.w[1] * rz - f.w[2] * ry;
   const double uy = f.v[1] + f.w[2] * rx - f.w[0] * rz;
   const double uz = f.v[2] + f.w[0] * ry - f.w[1] * rx;
@@ -105,44 +98,52 @@ void clip_element(const Surface& S, const Law& law, const Frame& f, std::size_t 
   }
   const double is = 1.0 / std::sqrt(sp2);
   const double vx = ux * is, vy = uy * is, vz = uz * is;
-  const double ndv = nx * vx + ny * vy + nz * vz;
-  const bool lead = leads<Law>(ndv);
-  if (!lead) return;
+  if (!leads<Law>(nx * vx + ny * vy + nz * vz)) return;
   const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
-  const double kx = k.x, ky = k.y, kz = k.z;
-  double ex = 0, ey = 0, ez = 0;
-  for (int t = 1; t + 1 < m; ++t) {
-    const double a[3] = {Q[t][0] - Q[0][0], Q[t][1] - Q[0][1], Q[t][2] - Q[0][2]};
-    const double b[3] = {Q[t + 1][0] - Q[0][0], Q[t + 1][1] - Q[0][1], Q[t + 1][2] - Q[0][2]};
-    const double cr[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-    const double At = 0.5 * std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
-    const double d0 = dq[0], d1 = dq[t], d2 = dq[t + 1], ds = d0 + d1 + d2;
-    const double wgt = At * ds / 3.0;
-    const double Fx = wgt * kx, Fy = wgt * ky, Fz = wgt * kz;
-    // Exact lever arm of the depth-weighted load: int (r - q) d dA = A/12 [sum r_i d_i + sum r_i sum d_i]
-    // (linear d over a triangle), divided by int d dA = A ds / 3.
-    double g[3];
+  const double A = S.area()[i];
+  // The full triangle's integrals.
+  const double sd = d[0] + d[1] + d[2];
+  double I = A * sd / 3.0, G[3];
+  for (int c = 0; c < 3; ++c)
+    G[c] = A / 12.0 * (P[0][c] * d[0] + P[1][c] * d[1] + P[2][c] * d[2] + (P[0][c] + P[1][c] + P[2][c]) * sd);
+  if (wet != 3) {
+    // The corner vertex: the wet one (wet == 1) or the dry one (wet == 2).
+    const bool want = wet == 1;
+    const int a = (d[0] >= 0) == want ? 0 : ((d[1] >= 0) == want ? 1 : 2), b = (a + 1) % 3, c2 = (a + 2) % 3;
+    const double tb = d[a] / (d[a] - d[b]), tc = d[a] / (d[a] - d[c2]);
+    const double Ac = A * tb * tc, Ic = Ac * d[a] / 3.0;
+    double Gc[3];
     for (int c = 0; c < 3; ++c) {
-      const double r0 = Q[0][c] - f.q[c], r1 = Q[t][c] - f.q[c], r2 = Q[t + 1][c] - f.q[c];
-      g[c] = ds > 0.0 ? (r0 * d0 + r1 * d1 + r2 * d2 + (r0 + r1 + r2) * ds) / (4.0 * ds) : (r0 + r1 + r2) / 3.0;
+      const double pb = P[a][c] + tb * (P[b][c] - P[a][c]), pc = P[a][c] + tc * (P[c2][c] - P[a][c]);
+      Gc[c] = Ac * d[a] / 12.0 * (2.0 * P[a][c] + pb + pc);
     }
-    s.F[0] += Fx;
-    s.F[1] += Fy;
-    s.F[2] += Fz;
-    s.M[0] += g[1] * Fz - g[2] * Fy;
-    s.M[1] += g[2] * Fx - g[0] * Fz;
-    s.M[2] += g[0] * Fy - g[1] * Fx;
-    ex += Fx, ey += Fy, ez += Fz;
+    if (want) {
+      I = Ic;
+      for (int c = 0; c < 3; ++c) G[c] = Gc[c];
+    } else {
+      I -= Ic;
+      for (int c = 0; c < 3; ++c) G[c] -= Gc[c];
+    }
   }
+  const double Fx = I * k.x, Fy = I * k.y, Fz = I * k.z;
+  s.F[0] += Fx;
+  s.F[1] += Fy;
+  s.F[2] += Fz;
+  s.M[0] += G[1] * k.z - G[2] * k.y;
+  s.M[1] += G[2] * k.x - G[0] * k.z;
+  s.M[2] += G[0] * k.y - G[1] * k.x;
   ++s.leading;
-  if (d[0] < 0 || d[1] < 0 || d[2] < 0) ++s.clipped;  // near the surface but wholly below is not cut
+  if (wet != 3) ++s.clipped;  // near the surface but wholly below is not cut
   if (Law::horizontal_only && std::abs(vz) > 1e-9) ++s.outside;
-  if (fx) fx[i] = ex, fy[i] = ey, fz[i] = ez;
+  if (fx) fx[i] = Fx, fy[i] = Fy, fz[i] = Fz;
 }
 
 // Pass 1: which elements can carry force. Cheap and vectorised: the centroid's depth, and for a
 // pure translation the leading test in the body frame (n_B . R^T v_hat, the same number as
-// n_W . v_hat). A candidate is (partly) submerged and, when translating, leading.
+// n_W . v_hat). A candidate is (partly) submerged and, when translating, leading. Whole
+// clusters are decided first when they can be: dry (centre depth + radius <= 0, so every
+// member has d <= -rho), or, translating, facing away (the largest n . u over the normal cone,
+// cos(phi - theta), below the prefilter's threshold with a 1e-9 margin).
 template <bool Inclusive, bool Rotating>
 void classify(const Surface& S, const Frame& f, const double* u_B, unsigned char* cand) {
   const std::size_t n = S.size();
@@ -150,12 +151,31 @@ void classify(const Surface& S, const Frame& f, const double* u_B, unsigned char
   const double* rho = S.radius();
   const double R6 = f.R[6], R7 = f.R[7], R8 = f.R[8], zc = f.h - f.p[2];
   const double u0 = u_B[0], u1 = u_B[1], u2 = u_B[2];
+  const double lo = Inclusive ? -2 * kLeadTolerance : 0.5 * kLeadTolerance;
+  const double *kx = S.cluster_cx(), *ky = S.cluster_cy(), *kz = S.cluster_cz(), *kr = S.cluster_radius();
+  const double *ax = S.cluster_ax(), *ay = S.cluster_ay(), *az = S.cluster_az();
+  const double *kc = S.cluster_cos(), *ks = S.cluster_sin();
+  for (std::size_t k = 0; k < S.clusters(); ++k) {
+    const std::size_t b = k * Surface::kClusterSize, e = std::min(n, b + Surface::kClusterSize);
+    bool skip = zc - (R6 * kx[k] + R7 * ky[k] + R8 * kz[k]) + kr[k] <= 0.0;
+    if (!Rotating && !skip && kc[k] > 0.0) {
+      const double cphi = ax[k] * u0 + ay[k] * u1 + az[k] * u2;
+      if (cphi < kc[k]) {  // the motion lies outside the cone
+        const double sphi = std::sqrt(std::max(0.0, 1.0 - cphi * cphi));
+        skip = cphi * kc[k] + sphi * ks[k] + 1e-9 < lo;
+      }
+    }
+    if (skip) {
+      std::memset(cand + b, 0, e - b);
+      continue;
+    }
 #pragma omp simd
-  for (std::size_t i = 0; i < n; ++i) {
-    const double d = zc - (R6 * cxa[i] + R7 * cya[i] + R8 * cza[i]);
-    const double ndv = nxa[i] * u0 + nya[i] * u1 + nza[i] * u2;
-    const bool lead = Rotating || (Inclusive ? ndv >= -2 * kLeadTolerance : ndv > 0.5 * kLeadTolerance);
-    cand[i] = (d > -rho[i] && lead) ? 1 : 0;
+    for (std::size_t i = b; i < e; ++i) {
+      const double d = zc - (R6 * cxa[i] + R7 * cya[i] + R8 * cza[i]);
+      const double ndv = nxa[i] * u0 + nya[i] * u1 + nza[i] * u2;
+      const bool lead = Rotating || (Inclusive ? ndv >= -2 * kLeadTolerance : ndv > 0.5 * kLeadTolerance);
+      cand[i] = (d > -rho[i] && lead) ? 1 : 0;
+    }
   }
 }
 

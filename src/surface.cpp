@@ -46,6 +46,42 @@ Surface::Surface(const TriMesh& mesh) {
     for (int k = 0; k < 6; ++k) j_[k].push_back(js[k]);
   }
   require(!area_.empty(), "mesh has only zero-area faces");
+  // Clusters of consecutive elements. The centre is the midpoint of the centroids' box; the
+  // radius bounds |c_i - centre| + rho_i (so every vertex), enlarged by 1e-12 relative to cover
+  // rounding. The cone axis is the normalised mean normal; its half-angle the largest angle to
+  // a member's normal (cos >= 0 kept only when every normal is within 90 degrees of it).
+  const std::size_t n = area_.size();
+  for (std::size_t b = 0; b < n; b += kClusterSize) {
+    const std::size_t e = std::min(n, b + kClusterSize);
+    Eigen::Vector3d lo(cx_[b], cy_[b], cz_[b]), hi = lo, axis = Eigen::Vector3d::Zero();
+    for (std::size_t i = b; i < e; ++i) {
+      const Eigen::Vector3d c(cx_[i], cy_[i], cz_[i]);
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+      axis += Eigen::Vector3d(nx_[i], ny_[i], nz_[i]);
+    }
+    const Eigen::Vector3d centre = 0.5 * (lo + hi);
+    double r = 0.0;
+    for (std::size_t i = b; i < e; ++i) r = std::max(r, (Eigen::Vector3d(cx_[i], cy_[i], cz_[i]) - centre).norm() + rho_[i]);
+    double cmin = -1.0;
+    if (axis.norm() > 1e-9) {
+      axis.normalize();
+      cmin = 1.0;
+      for (std::size_t i = b; i < e; ++i) cmin = std::min(cmin, axis.dot(Eigen::Vector3d(nx_[i], ny_[i], nz_[i])));
+      cmin -= 1e-12;  // rounding of the normals' dot products
+    } else {
+      axis = Eigen::Vector3d::UnitZ();
+    }
+    cl_cx_.push_back(centre.x());
+    cl_cy_.push_back(centre.y());
+    cl_cz_.push_back(centre.z());
+    cl_r_.push_back(r * (1 + 1e-12) + 1e-300);
+    cl_ax_.push_back(axis.x());
+    cl_ay_.push_back(axis.y());
+    cl_az_.push_back(axis.z());
+    cl_cos_.push_back(cmin);
+    cl_sin_.push_back(cmin > 0.0 ? std::sqrt(std::max(0.0, 1.0 - cmin * cmin)) : 1.0);
+  }
 }
 
 double Surface::total_area() const { return std::accumulate(area_.begin(), area_.end(), 0.0); }

@@ -39,6 +39,21 @@ class Surface {
   const double* jxy() const { return j_[3].data(); }
   const double* jyz() const { return j_[4].data(); }
   const double* jzx() const { return j_[5].data(); }
+  /// Clusters: consecutive runs of kClusterSize elements (the last may be shorter), each with a
+  /// bounding sphere (centre, radius: every element's centroid-to-vertex sphere lies inside) and
+  /// a normal cone (unit axis, cos and sin of the half-angle; cos <= 0 means no useful cone).
+  /// The evaluator skips whole clusters that are dry, or (translating) face away from the motion.
+  static constexpr std::size_t kClusterSize = 32;
+  std::size_t clusters() const { return cl_cx_.size(); }
+  const double* cluster_cx() const { return cl_cx_.data(); }
+  const double* cluster_cy() const { return cl_cy_.data(); }
+  const double* cluster_cz() const { return cl_cz_.data(); }
+  const double* cluster_radius() const { return cl_r_.data(); }
+  const double* cluster_ax() const { return cl_ax_.data(); }
+  const double* cluster_ay() const { return cl_ay_.data(); }
+  const double* cluster_az() const { return cl_az_.data(); }
+  const double* cluster_cos() const { return cl_cos_.data(); }
+  const double* cluster_sin() const { return cl_sin_.data(); }
   /// Vertex k (0..2) of element i, body frame.
   void vertex(std::size_t i, int k, double& x, double& y, double& z) const {
     x = v_[9 * i + 3 * k];
@@ -49,6 +64,7 @@ class Surface {
  private:
   std::vector<double> cx_, cy_, cz_, nx_, ny_, nz_, area_, rho_, v_;
   std::vector<double> j_[6];
+  std::vector<double> cl_cx_, cl_cy_, cl_cz_, cl_r_, cl_ax_, cl_ay_, cl_az_, cl_cos_, cl_sin_;
   std::size_t dropped_ = 0;
 };
 
