@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "grft/error.hpp"
 
@@ -257,6 +258,102 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
       if (std::abs(depth[i]) < rho[i]) clip_element(S, law, f, i, out, fxo, fyo, fzo);
 }
 
+// The plate table translating: every element's stress lies in the plane of u (the unit
+// horizontal velocity, one for all elements) and z, k_i = a_i u + b_i z with (a_i, b_i) from
+// PlateTable3D::in_plane. So the whole sum is taken in the body frame with scalar weights:
+//   F = u sum w_i a_i + z sum w_i b_i,                      w_i = A_i d_i,
+//   M = R [S_a x u_B + S_b x z_B] + (p - q) x F,  S_a = sum a_i l_i,  l_i = w_i c_i - J_i z_B,
+// (l_i is the body-frame lever of the depth-weighted load; docs/model.md section 8), and no
+// normal, centroid or second moment is rotated per element. Same candidates and the same
+// surface clip as sweep().
+struct PlanarSums {
+  double Wa = 0, Wb = 0, Sa[3] = {0, 0, 0}, Sb[3] = {0, 0, 0};
+};
+
+template <bool Store>
+void sweep_planar(const Surface& S, const PlateTable3D& law, const Frame& f, const double* uW, const double* uB,
+                  const double* vB, std::size_t begin, std::size_t end, double* depth, double* fxo, double* fyo,
+                  double* fzo, Sums& out, PlanarSums& ps) {
+  const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
+  const double *Aa = S.area(), *rho = S.radius();
+  const double *Jxx = S.jxx(), *Jyy = S.jyy(), *Jzz = S.jzz(), *Jxy = S.jxy(), *Jyz = S.jyz(), *Jzx = S.jzx();
+  const double z0 = f.R[6], z1 = f.R[7], z2 = f.R[8];  // z in the body frame
+  const double u0 = uB[0], u1 = uB[1], u2 = uB[2], w0 = vB[0], w1 = vB[1], w2 = vB[2];
+  const double zc = f.h - f.p[2], floor2 = f.floor2, vz = f.v[2];
+  const bool moving = f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2] > floor2;
+  const bool vertical = std::abs(vz) > 1e-9 * std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
+  double Wa = 0, Wb = 0, Sa0 = 0, Sa1 = 0, Sa2 = 0, Sb0 = 0, Sb1 = 0, Sb2 = 0;
+  int lead_n = 0, cross_n = 0;
+  // At rest nothing carries force (the clip pass below still counts the elements); a loop-
+  // invariant bool inside the loop would make GCC pick byte-wide vectors and give up.
+  const std::size_t stop = moving ? end : begin;
+#pragma omp simd reduction(+ : Wa, Wb, Sa0, Sa1, Sa2, Sb0, Sb1, Sb2, lead_n, cross_n)
+  for (std::size_t i = begin; i < stop; ++i) {
+    const double bx = nxa[i], by = nya[i], bz = nza[i], cx = cxa[i], cy = cya[i], cz = cza[i];
+    const double d = zc - (z0 * cx + z1 * cy + z2 * cz);
+    depth[i] = d;
+    const double a = bx * u0 + by * u1 + bz * u2, nz = bx * z0 + by * z1 + bz * z2;
+    const double ndv = bx * w0 + by * w1 + bz * w2;
+    // Leading and wholly below the clip band, as a 0/1 double: "bool && bool" here makes GCC
+    // choose byte-wide vectors (factor 64) and give the loop up.
+    const double on = (leads<PlateTable3D>(ndv) ? 1.0 : 0.0) * (d >= rho[i] ? 1.0 : 0.0);
+    const PlateTable3D::Pair<double> k = law.in_plane(a, nz);
+    const double wgt = on * (Aa[i] * d);
+    const double ka = on * k.f, kb = on * k.z;
+    const double jx = Jxx[i] * z0 + Jxy[i] * z1 + Jzx[i] * z2;
+    const double jy = Jxy[i] * z0 + Jyy[i] * z1 + Jyz[i] * z2;
+    const double jz = Jzx[i] * z0 + Jyz[i] * z1 + Jzz[i] * z2;
+    const double lx = wgt * cx - jx, ly = wgt * cy - jy, lz = wgt * cz - jz;
+    Wa += wgt * ka;
+    Wb += wgt * kb;
+    Sa0 += ka * lx;
+    Sa1 += ka * ly;
+    Sa2 += ka * lz;
+    Sb0 += kb * lx;
+    Sb1 += kb * ly;
+    Sb2 += kb * lz;
+    lead_n += on > 0.0 ? 1 : 0;
+    cross_n += std::abs(d) < rho[i] ? 1 : 0;
+    if (Store) {
+      fxo[i] = wgt * ka * uW[0];
+      fyo[i] = wgt * ka * uW[1];
+      fzo[i] = wgt * kb;
+    }
+  }
+  ps.Wa += Wa;
+  ps.Wb += Wb;
+  ps.Sa[0] += Sa0;
+  ps.Sa[1] += Sa1;
+  ps.Sa[2] += Sa2;
+  ps.Sb[0] += Sb0;
+  ps.Sb[1] += Sb1;
+  ps.Sb[2] += Sb2;
+  out.leading += lead_n;
+  if (vertical) out.outside += lead_n;
+  if (!moving) {
+    for (std::size_t i = begin; i < end; ++i) out.slow += zc - (z0 * cxa[i] + z1 * cya[i] + z2 * cza[i]) > -rho[i] ? 1 : 0;
+  } else if (cross_n > 0) {
+    for (std::size_t i = begin; i < end; ++i)
+      if (std::abs(depth[i]) < rho[i]) clip_element(S, law, f, i, out, fxo, fyo, fzo);
+  }
+}
+
+// Adds the body-frame planar sums to the world wrench.
+void add_planar(const Frame& f, const double* uW, const double* uB, const PlanarSums& ps, Sums& s) {
+  const double F[3] = {ps.Wa * uW[0], ps.Wa * uW[1], ps.Wb};
+  const double* z = f.R + 6;
+  // m_B = S_a x u_B + S_b x z_B
+  const double m[3] = {ps.Sa[1] * uB[2] - ps.Sa[2] * uB[1] + ps.Sb[1] * z[2] - ps.Sb[2] * z[1],
+                       ps.Sa[2] * uB[0] - ps.Sa[0] * uB[2] + ps.Sb[2] * z[0] - ps.Sb[0] * z[2],
+                       ps.Sa[0] * uB[1] - ps.Sa[1] * uB[0] + ps.Sb[0] * z[1] - ps.Sb[1] * z[0]};
+  const double* R = f.R;
+  const double pq[3] = {f.p[0] - f.q[0], f.p[1] - f.q[1], f.p[2] - f.q[2]};
+  for (int r = 0; r < 3; ++r) s.F[r] += F[r];
+  s.M[0] += R[0] * m[0] + R[1] * m[1] + R[2] * m[2] + pq[1] * F[2] - pq[2] * F[1];
+  s.M[1] += R[3] * m[0] + R[4] * m[1] + R[5] * m[2] + pq[2] * F[0] - pq[0] * F[2];
+  s.M[2] += R[6] * m[0] + R[7] * m[1] + R[8] * m[2] + pq[0] * F[1] - pq[1] * F[0];
+}
+
 bool finite3(const Vector3d& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
 }  // namespace
@@ -328,6 +425,26 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
           ws.run_begin_[runs] = b0;
           ws.run_end_[runs] = i;
           ++runs;
+        }
+        if constexpr (std::is_same_v<L, PlateTable3D>) {
+          if (!rotating) {
+            // u: the unit horizontal velocity (zero for a vertical motion, as in the law).
+            const double vh = std::hypot(f.v[0], f.v[1]);
+            const double uW[3] = {vh > 0 ? f.v[0] / vh : 0.0, vh > 0 ? f.v[1] / vh : 0.0, 0.0};
+            double uB[3], vB[3];
+            for (int k = 0; k < 3; ++k) {
+              uB[k] = X.R_WB(0, k) * uW[0] + X.R_WB(1, k) * uW[1];
+              vB[k] = u_B[k];
+            }
+            PlanarSums ps;
+            for (std::size_t r = 0; r < runs; ++r) {
+              const std::size_t b = ws.run_begin_[r], e = ws.run_end_[r];
+              if (store) sweep_planar<true>(*surface_, law, f, uW, uB, vB, b, e, ws.depth_.data(), fx, fy, fz, s, ps);
+              else sweep_planar<false>(*surface_, law, f, uW, uB, vB, b, e, ws.depth_.data(), nullptr, nullptr, nullptr, s, ps);
+            }
+            add_planar(f, uW, uB, ps, s);
+            return;
+          }
         }
         for (std::size_t r = 0; r < runs; ++r) {
           const std::size_t b = ws.run_begin_[r], e = ws.run_end_[r];

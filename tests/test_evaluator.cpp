@@ -290,19 +290,29 @@ TEST_CASE("3D: degenerate states are flagged, never thrown or NaN", "[evaluator]
 }
 
 TEST_CASE("3D: torque about another point, per-element output and batch agree", "[evaluator]") {
+  // Each law, translating (the plate table then takes its planar body-frame kernel) and
+  // spinning (the general kernel), tilted and cut by the surface.
+  const Medium3D media[3] = {PlateTable3D(wedge()), Li3D(), Rft3D()};
+  const Pose X = at(0.1, 0.2, -0.005, Eigen::AngleAxisd(0.4, Vector3d(1, 2, 3).normalized()).toRotationMatrix());
+  for (int m = 0; m < 3; ++m)
+    for (const Twist& V : {moving({0.1, 0.02, m == 0 ? 0.0 : -0.01}), moving({0.1, 0.02, 0.0}, {0.3, -0.2, 1.0})}) {
+      INFO("law " << m << ", spinning " << (V.w_WB.norm() > 0));
+      const Evaluator ev(std::make_shared<const Surface>(P::ellipsoid(0.03, 0.02, 0.01, 32, 17)), media[m]);
+      auto ws = ev.make_workspace(true);
+      const Wrench3D w = ev.evaluate(X, V, {}, ws);
+      REQUIRE(w.clipped > 0);
+      EvalOptions o;
+      o.moment_point = Vector3d(1, -2, 0.5);
+      auto ws2 = ev.make_workspace();
+      const Wrench3D q = ev.evaluate(X, V, o, ws2);
+      // M_q = M_p + (p - q) x F: rounding of sums whose terms are |F| times 2 m levers.
+      CHECK((q.M - w.about(*o.moment_point).M).norm() <= 1e-12 * w.F.norm() * 3);
+      Vector3d sum(0, 0, 0);
+      for (std::size_t i = 0; i < ev.surface().size(); ++i) sum += Vector3d(ws.fx()[i], ws.fy()[i], ws.fz()[i]);
+      CHECK((sum - w.F).norm() <= 1e-12 * w.F.norm());
+    }
   const Evaluator ev(std::make_shared<const Surface>(P::ellipsoid(0.03, 0.02, 0.01, 32, 17)), Li3D());
-  auto ws = ev.make_workspace(true);
-  const Pose X = at(0.1, 0.2, -0.005, yaw(0.3));
-  const Twist V = moving({0.1, 0.02, -0.01}, {0.3, -0.2, 1.0});
-  const Wrench3D w = ev.evaluate(X, V, {}, ws);
-  EvalOptions o;
-  o.moment_point = Vector3d(1, -2, 0.5);
   auto ws2 = ev.make_workspace();
-  const Wrench3D q = ev.evaluate(X, V, o, ws2);
-  CHECK((q.M - w.about(*o.moment_point).M).norm() <= 1e-12 * w.F.norm() * 3);
-  Vector3d sum(0, 0, 0);
-  for (std::size_t i = 0; i < ev.surface().size(); ++i) sum += Vector3d(ws.fx()[i], ws.fy()[i], ws.fz()[i]);
-  CHECK((sum - w.F).norm() <= 1e-12 * w.F.norm());
   std::vector<Pose> Xs(37);
   std::vector<Twist> Vs(37);
   for (int i = 0; i < 37; ++i) {

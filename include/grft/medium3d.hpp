@@ -85,21 +85,31 @@ class PlateTable3D {
     // s = sin alpha = a/m, c = cos alpha = -n_z/m. The diamond angle needs no m:
     // q = s/(s + |c|) = a/(a + |n_z|); and m k(alpha) = (a + |n_z|) k(alpha)/(s + |c|), so the
     // grid holds k/(s + |c|) and no square root is taken.
-    const T a = nx * ux + ny * uy;
+    const Pair<T> k = in_plane(T(nx * ux + ny * uy), nz);
+    return {k.f * ux, k.f * uy, k.z};
+  }
+
+  template <class T>
+  struct Pair {
+    T f, z;
+  };
+  /// The stress per depth in the plane of motion, (k_fwd, k_z) with k = k_fwd u + k_z z, of an
+  /// element with a = n . u and n_z: the whole law but the direction u. The evaluator's
+  /// translating kernel sums it in the body frame.
+  template <class T>
+  GRFT_ALWAYS_INLINE Pair<T> in_plane(T a, T nz) const {  // by value: see the evaluator's simd loops
+    using detail::pick;
+    using std::abs;
     const T ap = pick<T>(a > 0.0, a, 0.0), den = ap + abs(nz);
     const T q = pick<T>(den > 0.0, ap / pick<T>(den > 0.0, den, 1.0), 0.0);
     const T p = pick<T>(nz <= 0.0, q, T(2.0 - q));
     const Pair<T> k = at_diamond(p);
-    return {den * k.f * ux, den * k.f * uy, den * k.z};
+    return {den * k.f, den * k.z};
   }
 
   /// (k_fwd, k_z) / (sin alpha + |cos alpha|) at diamond angle p: linear in the resampled grid
   /// for double; for an autodiff scalar (src/gradient3d.cpp) the exact Steffen interpolant and
   /// its derivative.
-  template <class T>
-  struct Pair {
-    T f, z;
-  };
   GRFT_ALWAYS_INLINE Pair<double> at_diamond(double p) const {
     const double t = p * scale_;
     const int i = std::min(static_cast<int>(t), last_);
