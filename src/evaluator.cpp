@@ -65,6 +65,9 @@ struct Sums {
 // triangle (a, a + t_b (b - a), a + t_c (c - a)), t = d_a / (d_a - d), area A t_b t_c, depths
 // (d_a, 0, 0). One dry vertex c: the whole triangle minus the dry corner at c, likewise. Areas
 // are ratios of the element's own, so no square root and no polygon is needed.
+// Multiplications, not divisions by constants (GCC keeps a division without -ffast-math).
+constexpr double kThird = 1.0 / 3.0, kTwelfth = 1.0 / 12.0;
+
 template <class Law>
 void clip_element(const Surface& S, const Law& law, const Frame& f, std::size_t i, Sums& s, double* fx, double* fy,
                   double* fz) {
@@ -86,9 +89,9 @@ void clip_element(const Surface& S, const Law& law, const Frame& f, std::size_t 
   const double ny = R[3] * S.nx()[i] + R[4] * S.ny()[i] + R[5] * S.nz()[i];
   const double nz = R[6] * S.nx()[i] + R[7] * S.ny()[i] + R[8] * S.nz()[i];
   // centroid relative to the body origin
-  const double rx = (P[0][0] + P[1][0] + P[2][0]) / 3.0 + f.q[0] - f.p[0];
-  const double ry = (P[0][1] + P[1][1] + P[2][1]) / 3.0 + f.q[1] - f.p[1];
-  const double rz = (P[0][2] + P[1][2] + P[2][2]) / 3.0 + f.q[2] - f.p[2];
+  const double rx = (P[0][0] + P[1][0] + P[2][0]) * kThird + f.q[0] - f.p[0];
+  const double ry = (P[0][1] + P[1][1] + P[2][1]) * kThird + f.q[1] - f.p[1];
+  const double rz = (P[0][2] + P[1][2] + P[2][2]) * kThird + f.q[2] - f.p[2];
   const double ux = f.v[0] + f.w[1] * rz - f.w[2] * ry;
   const double uy = f.v[1] + f.w[2] * rx - f.w[0] * rz;
   const double uz = f.v[2] + f.w[0] * ry - f.w[1] * rx;
@@ -104,19 +107,19 @@ void clip_element(const Surface& S, const Law& law, const Frame& f, std::size_t 
   const double A = S.area()[i];
   // The full triangle's integrals.
   const double sd = d[0] + d[1] + d[2];
-  double I = A * sd / 3.0, G[3];
+  double I = A * sd * kThird, G[3];
   for (int c = 0; c < 3; ++c)
-    G[c] = A / 12.0 * (P[0][c] * d[0] + P[1][c] * d[1] + P[2][c] * d[2] + (P[0][c] + P[1][c] + P[2][c]) * sd);
+    G[c] = A * kTwelfth * (P[0][c] * d[0] + P[1][c] * d[1] + P[2][c] * d[2] + (P[0][c] + P[1][c] + P[2][c]) * sd);
   if (wet != 3) {
     // The corner vertex: the wet one (wet == 1) or the dry one (wet == 2).
     const bool want = wet == 1;
     const int a = (d[0] >= 0) == want ? 0 : ((d[1] >= 0) == want ? 1 : 2), b = (a + 1) % 3, c2 = (a + 2) % 3;
     const double tb = d[a] / (d[a] - d[b]), tc = d[a] / (d[a] - d[c2]);
-    const double Ac = A * tb * tc, Ic = Ac * d[a] / 3.0;
+    const double Ac = A * tb * tc, Ic = Ac * d[a] * kThird;
     double Gc[3];
     for (int c = 0; c < 3; ++c) {
       const double pb = P[a][c] + tb * (P[b][c] - P[a][c]), pc = P[a][c] + tc * (P[c2][c] - P[a][c]);
-      Gc[c] = Ac * d[a] / 12.0 * (2.0 * P[a][c] + pb + pc);
+      Gc[c] = Ac * d[a] * kTwelfth * (2.0 * P[a][c] + pb + pc);
     }
     if (want) {
       I = Ic;
