@@ -33,9 +33,8 @@ Evaluator::Workspace Evaluator::make_workspace(bool store_elements) const {
   Workspace ws;
   const std::size_t n = surface_->size();
   ws.depth_.assign(n, 0.0);
-  ws.candidate_.assign(n, 0);
-  ws.run_begin_.assign(n / 2 + 1, 0);
-  ws.run_end_.assign(n / 2 + 1, 0);
+  ws.run_begin_.assign(surface_->clusters() + 1, 0);
+  ws.run_end_.assign(surface_->clusters() + 1, 0);
   ws.store_ = store_elements;
   if (store_elements) {
     ws.fx_.assign(n, 0.0);
@@ -149,7 +148,8 @@ void clip_element(const Surface& S, const Law& law, const Frame& f, std::size_t 
 // member has d <= -rho), or, translating, facing away (the largest n . u over the normal cone,
 // cos(phi - theta), below the prefilter's threshold with a 1e-9 margin).
 template <bool Inclusive, bool Rotating>
-void classify(const Surface& S, const Frame& f, const double* u_B, unsigned char* cand) {
+std::size_t classify(const Surface& S, const Frame& f, const double* u_B, std::size_t* run_begin,
+                     std::size_t* run_end) {
   const std::size_t n = S.size();
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
   const double* rho = S.radius();
@@ -159,6 +159,7 @@ void classify(const Surface& S, const Frame& f, const double* u_B, unsigned char
   const double *kx = S.cluster_cx(), *ky = S.cluster_cy(), *kz = S.cluster_cz(), *kr = S.cluster_radius();
   const double *ax = S.cluster_ax(), *ay = S.cluster_ay(), *az = S.cluster_az();
   const double *kc = S.cluster_cos(), *ks = S.cluster_sin();
+  std::size_t runs = 0;
   for (std::size_t k = 0; k < S.clusters(); ++k) {
     const std::size_t b = k * Surface::kClusterSize, e = std::min(n, b + Surface::kClusterSize);
     bool skip = zc - (R6 * kx[k] + R7 * ky[k] + R8 * kz[k]) + kr[k] <= 0.0;
@@ -169,18 +170,29 @@ void classify(const Surface& S, const Frame& f, const double* u_B, unsigned char
         skip = cphi * kc[k] + sphi * ks[k] + 1e-9 < lo;
       }
     }
-    if (skip) {
-      std::memset(cand + b, 0, e - b);
-      continue;
-    }
-#pragma omp simd
+    if (skip) continue;
+    // The span from the first to the last candidate of the cluster (the kernel masks the
+    // others): min/max reductions, no per-element output.
+    std::size_t first = e, last = b;
+#pragma omp simd reduction(min : first) reduction(max : last)
     for (std::size_t i = b; i < e; ++i) {
       const double d = zc - (R6 * cxa[i] + R7 * cya[i] + R8 * cza[i]);
       const double ndv = nxa[i] * u0 + nya[i] * u1 + nza[i] * u2;
       const bool lead = Rotating || (Inclusive ? ndv >= -2 * kLeadTolerance : ndv > 0.5 * kLeadTolerance);
-      cand[i] = (d > -rho[i] && lead) ? 1 : 0;
+      const bool cand = d > -rho[i] && lead;
+      first = std::min(first, cand ? i : e);
+      last = std::max(last, cand ? i + 1 : b);
+    }
+    if (first >= last) continue;
+    if (runs > 0 && run_end[runs - 1] == first) {
+      run_end[runs - 1] = last;  // continues the previous cluster's span
+    } else {
+      run_begin[runs] = first;
+      run_end[runs] = last;
+      ++runs;
     }
   }
+  return runs;
 }
 
 template <class Law, bool Rotating, bool Store>
@@ -407,28 +419,11 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   std::visit(
       [&](const auto& law) {
         using L = std::decay_t<decltype(law)>;
-        unsigned char* cand = ws.candidate_.data();
-        if (rotating) classify<L::inclusive, true>(*surface_, f, u_B, cand);
-        else classify<L::inclusive, false>(*surface_, f, u_B, cand);
-        // Runs of consecutive candidates; the full kernel runs on those only (about a quarter
-        // of a half-submerged body moving horizontally). Gaps are skipped 8 bytes at a time.
-        const std::size_t n = surface_->size();
-        std::size_t runs = 0, i = 0;
-        while (i < n) {
-          while (i + 8 <= n) {
-            std::uint64_t bits;
-            std::memcpy(&bits, cand + i, 8);
-            if (bits != 0) break;
-            i += 8;
-          }
-          while (i < n && !cand[i]) ++i;
-          if (i == n) break;
-          const std::size_t b0 = i;
-          while (i < n && cand[i]) ++i;
-          ws.run_begin_[runs] = b0;
-          ws.run_end_[runs] = i;
-          ++runs;
-        }
+        // Spans of candidates; the full kernel runs on those only (about a quarter of a
+        // half-submerged body moving horizontally).
+        const std::size_t runs = rotating
+                                     ? classify<L::inclusive, true>(*surface_, f, u_B, ws.run_begin_.data(), ws.run_end_.data())
+                                     : classify<L::inclusive, false>(*surface_, f, u_B, ws.run_begin_.data(), ws.run_end_.data());
         if constexpr (std::is_same_v<L, PlateTable3D>) {
           if (!rotating) {
             // u: the unit horizontal velocity (zero for a vertical motion, as in the law).

@@ -74,8 +74,7 @@ class Evaluator {
    private:
     friend class Evaluator;
     std::vector<double> depth_, fx_, fy_, fz_;
-    std::vector<unsigned char> candidate_;      // pass 1: may carry force
-    std::vector<std::size_t> run_begin_, run_end_;  // runs of consecutive candidates
+    std::vector<std::size_t> run_begin_, run_end_;  // pass 1: spans that may carry force
     bool store_ = false;
   };
 
