@@ -207,8 +207,10 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
   const double qx = f.q[0], qy = f.q[1], qz = f.q[2];
   const double v0 = f.v[0], v1 = f.v[1], v2 = f.v[2], w0 = f.w[0], w1 = f.w[1], w2 = f.w[2];
   double Fx = 0, Fy = 0, Fz = 0, Mx = 0, My = 0, Mz = 0;
-  int lead_n = 0, outside_n = 0, slow_n = 0, cross_n = 0;
-#pragma omp simd reduction(+ : Fx, Fy, Fz, Mx, My, Mz, lead_n, outside_n, slow_n, cross_n)
+  int lead_n = 0, outside_n = 0, slow_n = 0;
+  std::size_t cross_lo = end, cross_hi = begin;  // the span of elements near the surface
+#pragma omp simd reduction(+ : Fx, Fy, Fz, Mx, My, Mz, lead_n, outside_n, slow_n) reduction(min : cross_lo) \
+    reduction(max : cross_hi)
   for (std::size_t i = begin; i < end; ++i) {
     const double bx = nxa[i], by = nya[i], bz = nza[i];
     const double nx = R0 * bx + R1 * by + R2 * bz, ny = R3 * bx + R4 * by + R5 * bz, nz = R6 * bx + R7 * by + R8 * bz;
@@ -248,7 +250,9 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     My += mz * k.x - mx * k.z;
     Mz += mx * k.y - my * k.x;
     lead_n += on ? 1 : 0;
-    cross_n += std::abs(d) < rho[i] ? 1 : 0;
+    const bool near = std::abs(d) < rho[i];
+    cross_lo = std::min(cross_lo, near ? i : end);
+    cross_hi = std::max(cross_hi, near ? i + 1 : begin);
     slow_n += (!moving && d > -rho[i]) ? 1 : 0;
     if (Law::horizontal_only) outside_n += (on && std::abs(vz) > 1e-9) ? 1 : 0;
     if (Store) {
@@ -266,11 +270,10 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
   out.leading += lead_n;
   out.outside += outside_n;
   out.slow += slow_n;
-  // Elements cut by the free surface (|depth| < rho): exact clip, scalar and rare; the scan is
-  // skipped when the body does not reach the surface.
-  if (cross_n > 0)
-    for (std::size_t i = begin; i < end; ++i)
-      if (std::abs(depth[i]) < rho[i]) clip_element(S, law, f, i, out, fxo, fyo, fzo);
+  // Elements cut by the free surface (|depth| < rho): exact clip, scalar and rare; the scan
+  // covers only the span where they are (none when the body does not reach the surface).
+  for (std::size_t i = cross_lo; i < cross_hi; ++i)
+    if (std::abs(depth[i]) < rho[i]) clip_element(S, law, f, i, out, fxo, fyo, fzo);
 }
 
 // The plate table translating: every element's stress lies in the plane of u (the unit
@@ -298,11 +301,13 @@ void sweep_planar(const Surface& S, const PlateTable3D& law, const Frame& f, con
   const bool moving = f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2] > floor2;
   const bool vertical = std::abs(vz) > 1e-9 * std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
   double Wa = 0, Wb = 0, Sa0 = 0, Sa1 = 0, Sa2 = 0, Sb0 = 0, Sb1 = 0, Sb2 = 0;
-  int lead_n = 0, cross_n = 0;
+  int lead_n = 0;
+  std::size_t cross_lo = end, cross_hi = begin;  // the span of elements near the surface
   // At rest nothing carries force (the clip pass below still counts the elements); a loop-
   // invariant bool inside the loop would make GCC pick byte-wide vectors and give up.
   const std::size_t stop = moving ? end : begin;
-#pragma omp simd reduction(+ : Wa, Wb, Sa0, Sa1, Sa2, Sb0, Sb1, Sb2, lead_n, cross_n)
+#pragma omp simd reduction(+ : Wa, Wb, Sa0, Sa1, Sa2, Sb0, Sb1, Sb2, lead_n) reduction(min : cross_lo) \
+    reduction(max : cross_hi)
   for (std::size_t i = begin; i < stop; ++i) {
     const double bx = nxa[i], by = nya[i], bz = nza[i], cx = cxa[i], cy = cya[i], cz = cza[i];
     const double d = zc - (z0 * cx + z1 * cy + z2 * cz);
@@ -328,7 +333,9 @@ void sweep_planar(const Surface& S, const PlateTable3D& law, const Frame& f, con
     Sb1 += kb * ly;
     Sb2 += kb * lz;
     lead_n += on > 0.0 ? 1 : 0;
-    cross_n += std::abs(d) < rho[i] ? 1 : 0;
+    const bool near = std::abs(d) < rho[i];
+    cross_lo = std::min(cross_lo, near ? i : end);
+    cross_hi = std::max(cross_hi, near ? i + 1 : begin);
     if (Store) {
       fxo[i] = wgt * ka * uW[0];
       fyo[i] = wgt * ka * uW[1];
@@ -347,8 +354,8 @@ void sweep_planar(const Surface& S, const PlateTable3D& law, const Frame& f, con
   if (vertical) out.outside += lead_n;
   if (!moving) {
     for (std::size_t i = begin; i < end; ++i) out.slow += zc - (z0 * cxa[i] + z1 * cya[i] + z2 * cza[i]) > -rho[i] ? 1 : 0;
-  } else if (cross_n > 0) {
-    for (std::size_t i = begin; i < end; ++i)
+  } else {
+    for (std::size_t i = cross_lo; i < cross_hi; ++i)
       if (std::abs(depth[i]) < rho[i]) clip_element(S, law, f, i, out, fxo, fyo, fzo);
   }
 }
