@@ -145,7 +145,8 @@ TEST_CASE("plate table in 3D: projection rule and resampling error", "[medium3d]
     worst = std::max(worst, (eval(law, n, v) - ex).norm() / (std::abs(t.sigma(kPi / 2)) / t.depth()));
   }
   // Linear interpolation on 2049 nodes of the diamond angle: error ~ (dp)^2 |k''| / 8, largest
-  // where sigma rises steeply from 0 near alpha = 0 (measured 9.2e-5 of the 90-degree stress).
+  // where sigma rises steeply from 0 near alpha = 0 (measured 9.5e-5 of the 90-degree stress;
+  // the grid holds k / (sin a + |cos a|), 9.2e-5 when it held k).
   CHECK(worst < 2e-4);
   // Normal along u x z (a rod's end cap): nothing. In-plane: the 2D law.
   const Vector3d side = Vector3d(0, 0, 1).cross(v);
