@@ -53,7 +53,7 @@ struct WrenchJacobian3D {
 /// the position). Throws InputError for a non-finite or non-rotation pose, non-finite twist or
 /// options, an empty mesh, a face index out of range or a non-finite vertex. Faces of zero
 /// area carry no force (as in Surface). Not for the hot path: it allocates (the vertex block)
-/// and costs some 150-200 times an evaluate() call (4-7 ms on a 10,000-element sphere, one
+/// and costs some 170-230 times an evaluate() call (5-6.5 ms on a 10,000-element sphere, one
 /// core; grft_bench_evaluator BM_jacobian); it runs on all cores (TBB).
 WrenchJacobian3D wrench_jacobian(const TriMesh& mesh, const Medium3D& medium, const Pose& X_WB, const Twist& V_WB,
                                  const EvalOptions& opt = EvalOptions(), bool vertex_derivatives = true);
