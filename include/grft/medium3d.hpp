@@ -269,8 +269,23 @@ class Rft3D {
     // so neither |n_h| nor a division is needed. For a vertical velocity (|v_h| <= 1e-12) the
     // paper's frame takes r along n_h, so n . r = |n_h| >= 0: the same formulas with the sign +.
     const T vh = sqrt0(T(vx * vx + vy * vy));
+    const Coeffs<T> c = in_frame(nz, T(nx * vx + ny * vy), vh, vz);
+    return {c.n * nx + c.v * vx, c.n * ny + c.v * vy, c.n * nz + c.z};
+  }
+
+  /// The stress as k = c.n n + c.v v_h + c.z z (v_h the horizontal part of the unit velocity):
+  /// scalars of n_z = n . z, nv = n . v_h, |v_h| and v_z alone (n a unit vector). stress() and
+  /// the evaluator's body-frame kernel (translation) both use it.
+  template <class T>
+  struct Coeffs {
+    T n, v, z;
+  };
+  template <class T>
+  GRFT_ALWAYS_INLINE Coeffs<T> in_frame(T nz, T nv, T vh, T vz) const {  // by value: simd loops
+    using detail::pick;
+    using detail::sqrt0;
+    using std::abs;
     const bool use_v = vh > 1e-12;
-    const T nv = nx * vx + ny * vy;  // n_h . v_h
     // Tie-break of n . r at 1e-12 (the published quadrant rule jumps there), as for n_z.
     const bool nr_pos = !use_v || nv >= -1e-12 * vh;
     const T nze = pick<T>(abs(nz) <= 1e-12, 0.0, nz);
@@ -280,15 +295,18 @@ class Rft3D {
     const T cb = abs(nze), sg = -vz;
     const T x1 = sg, x2 = cb, x3 = s * nv + sg * cb;
     const T f1 = poly20<0>(x1, x2, x3), f2 = poly20<1>(x1, x2, x3), f3 = poly20<2>(x1, x2, x3);
-    const T f1s = s * f1;
-    const T gx = f1s * nx + f2 * vx, gy = f1s * ny + f2 * vy, gz = -f1 * cb - f2 * sg - f3;
-    // friction cap
-    const T an = gx * nx + gy * ny + gz * nz;
-    const T tgx = gx - an * nx, tgy = gy - an * ny, tgz = gz - an * nz;
-    const T at_norm = sqrt0(T(tgx * tgx + tgy * tgy + tgz * tgz));
+    // alpha = f1 s n_h + f2 v_h + (-f1 cb - f2 sg - f3) z with n_h = n - n_z z.
+    const T An = s * f1, Av = f2, Az = -f1 * cb - f2 * sg - f3 - An * nz;
+    // friction cap: normal part an = alpha . n; tangential |alpha x n|, from
+    // |v_h x n|^2 = |v_h|^2 - nv^2, |z x n|^2 = 1 - n_z^2, (v_h x n).(z x n) = -nv n_z
+    // (no difference of two large squares).
+    const T an = An + Av * nv + Az * nz;
+    const T t2 = Av * Av * (vh * vh - nv * nv) + Az * Az * (1.0 - nz * nz) - 2.0 * (Av * Az) * (nv * nz);
+    const T at_norm = sqrt0(pick<T>(t2 > 0.0, t2, 0.0));
     const T lim = p_.mu_surface * abs(an);
     const T cap = pick<T>(at_norm > lim, lim / pick<T>(at_norm > lim, at_norm, 1.0), 1.0);
-    return {xi_n_ * (an * nx + cap * tgx), xi_n_ * (an * ny + cap * tgy), xi_n_ * (an * nz + cap * tgz)};
+    // k = xi_n (an n + cap (alpha - an n))
+    return {xi_n_ * ((1.0 - cap) * an + cap * An), xi_n_ * (cap * Av), xi_n_ * (cap * Az)};
   }
 
  private:
