@@ -251,8 +251,9 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     Mz += mx * k.y - my * k.x;
     lead_n += on ? 1 : 0;
     const bool near = std::abs(d) < rho[i];
-    cross_lo = std::min(cross_lo, near ? i : end);
-    cross_hi = std::max(cross_hi, near ? i + 1 : begin);
+    // plain selects: std::min's reference arguments would make the temporaries lane arrays
+    cross_lo = near && i < cross_lo ? i : cross_lo;
+    cross_hi = near && i + 1 > cross_hi ? i + 1 : cross_hi;
     slow_n += (!moving && d > -rho[i]) ? 1 : 0;
     if (Law::horizontal_only) outside_n += (on && std::abs(vz) > 1e-9) ? 1 : 0;
     if (Store) {
@@ -334,8 +335,9 @@ void sweep_planar(const Surface& S, const PlateTable3D& law, const Frame& f, con
     Sb2 += kb * lz;
     lead_n += on > 0.0 ? 1 : 0;
     const bool near = std::abs(d) < rho[i];
-    cross_lo = std::min(cross_lo, near ? i : end);
-    cross_hi = std::max(cross_hi, near ? i + 1 : begin);
+    // plain selects: std::min's reference arguments would make the temporaries lane arrays
+    cross_lo = near && i < cross_lo ? i : cross_lo;
+    cross_hi = near && i + 1 > cross_hi ? i + 1 : cross_hi;
     if (Store) {
       fxo[i] = wgt * ka * uW[0];
       fyo[i] = wgt * ka * uW[1];

@@ -285,9 +285,12 @@ class Rft3D {
     using detail::pick;
     using detail::sqrt0;
     using std::abs;
-    const bool use_v = vh > 1e-12;
-    // Tie-break of n . r at 1e-12 (the published quadrant rule jumps there), as for n_z.
-    const bool nr_pos = !use_v || nv >= -1e-12 * vh;
+    // Tie-break of n . r at 1e-12 (the published quadrant rule jumps there), as for n_z:
+    // n . r >= -1e-12, i.e. nv >= -1e-12 |v_h|; for a vertical velocity (|v_h| <= 1e-12, so
+    // |nv| <= 1e-12) r lies along n_h and n . r >= 0: the bump makes the test pass. One double
+    // comparison: a bool || bool here makes GCC choose byte-wide vectors and give up.
+    const T bump = pick<T>(vh <= 1e-12, 1.0, 0.0);
+    const bool nr_pos = nv + 1e-12 * vh + bump >= 0.0;
     const T nze = pick<T>(abs(nz) <= 1e-12, 0.0, nz);
     // s = -1 when n.r and n_z have the same sign (>= 0 counts as +), else +1; written with
     // doubles, since a comparison of two bools makes GCC pick a byte-wide vector type.
