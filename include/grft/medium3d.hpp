@@ -154,7 +154,6 @@ class Li3D {
                                         const T& vz) const {
     using detail::pick;
     using detail::sqrt0;
-    using std::abs;
     const T nh = sqrt0(T(nx * nx + ny * ny)), vh = sqrt0(T(vx * vx + vy * vy));
     const bool use_n = nh > 1e-12, use_v = vh > 1e-12;
     const T inh = T(1.0) / pick<T>(use_n, nh, 1.0), ivh = T(1.0) / pick<T>(use_v, vh, 1.0);
@@ -258,9 +257,7 @@ class Rft3D {
   template <class T>
   GRFT_ALWAYS_INLINE Stress3T<T> stress(const T& nx, const T& ny, const T& nz, const T& vx, const T& vy,
                                         const T& vz) const {
-    using detail::pick;
     using detail::sqrt0;
-    using std::abs;
     // r = v_h / |v_h| and theta = z x r are never formed: with n_h = (n . r) r + (n . theta) theta,
     //   n . r |v_h| = n_h . v_h,  sin beta cos psi = s n . r,  sin beta sin psi = s n . theta,
     //   x3 = cos psi cos gamma sin beta + sin gamma cos beta = s n_h . v_h + sin gamma cos beta,
