@@ -50,6 +50,8 @@ struct Frame {
   double R[9];  // row-major R_WB
   double p[3], v[3], w[3], q[3];
   double h, floor2;
+  bool rotating;
+  double vhat[3];  // v / |v| when translating (every element's direction), else unused
 };
 
 struct Sums {
@@ -91,16 +93,22 @@ void clip_element(const Surface& S, const Law& law, const Frame& f, std::size_t 
   const double rx = (P[0][0] + P[1][0] + P[2][0]) * kThird + f.q[0] - f.p[0];
   const double ry = (P[0][1] + P[1][1] + P[2][1]) * kThird + f.q[1] - f.p[1];
   const double rz = (P[0][2] + P[1][2] + P[2][2]) * kThird + f.q[2] - f.p[2];
-  const double ux = f.v[0] + f.w[1] * rz - f.w[2] * ry;
-  const double uy = f.v[1] + f.w[2] * rx - f.w[0] * rz;
-  const double uz = f.v[2] + f.w[0] * ry - f.w[1] * rx;
-  const double sp2 = ux * ux + uy * uy + uz * uz;
-  if (!(sp2 > f.floor2)) {
+  double vx = f.vhat[0], vy = f.vhat[1], vz = f.vhat[2];  // translating: the same for all
+  if (f.rotating) {
+    const double ux = f.v[0] + f.w[1] * rz - f.w[2] * ry;
+    const double uy = f.v[1] + f.w[2] * rx - f.w[0] * rz;
+    const double uz = f.v[2] + f.w[0] * ry - f.w[1] * rx;
+    const double sp2 = ux * ux + uy * uy + uz * uz;
+    if (!(sp2 > f.floor2)) {
+      ++s.slow;
+      return;
+    }
+    const double is = 1.0 / std::sqrt(sp2);
+    vx = ux * is, vy = uy * is, vz = uz * is;
+  } else if (!(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2] > f.floor2)) {
     ++s.slow;
     return;
   }
-  const double is = 1.0 / std::sqrt(sp2);
-  const double vx = ux * is, vy = uy * is, vz = uz * is;
   if (!leads<Law>(nx * vx + ny * vy + nz * vz)) return;
   const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
   const double A = S.area()[i];
@@ -410,6 +418,11 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   f.h = opt.surface_z;
   f.floor2 = opt.speed_floor * opt.speed_floor;
   const bool rotating = V.w_WB.squaredNorm() > 0.0;
+  f.rotating = rotating;
+  {
+    const double sp = std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
+    for (int k = 0; k < 3; ++k) f.vhat[k] = sp > 0.0 ? f.v[k] / sp : 0.0;
+  }
   const bool store = ws.store_;
   double* fx = store ? ws.fx_.data() : nullptr;
   double* fy = store ? ws.fy_.data() : nullptr;
