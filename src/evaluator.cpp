@@ -51,7 +51,7 @@ struct Frame {
   double p[3], v[3], w[3], q[3];
   double h, floor2;
   bool rotating;
-  double vhat[3];  // v / |v| when translating (every element's direction), else unused
+  double vhat[3];  // v / |v| when translating above the speed floor (every element's direction)
 };
 
 struct Sums {
@@ -105,9 +105,6 @@ void clip_element(const Surface& S, const Law& law, const Frame& f, std::size_t 
     }
     const double is = 1.0 / std::sqrt(sp2);
     vx = ux * is, vy = uy * is, vz = uz * is;
-  } else if (!(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2] > f.floor2)) {
-    ++s.slow;
-    return;
   }
   if (!leads<Law>(nx * vx + ny * vy + nz * vz)) return;
   const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
@@ -306,18 +303,14 @@ void sweep_planar(const Surface& S, const PlateTable3D& law, const Frame& f, con
   const double *Jxx = S.jxx(), *Jyy = S.jyy(), *Jzz = S.jzz(), *Jxy = S.jxy(), *Jyz = S.jyz(), *Jzx = S.jzx();
   const double z0 = f.R[6], z1 = f.R[7], z2 = f.R[8];  // z in the body frame
   const double u0 = uB[0], u1 = uB[1], u2 = uB[2], w0 = vB[0], w1 = vB[1], w2 = vB[2];
-  const double zc = f.h - f.p[2], floor2 = f.floor2, vz = f.v[2];
-  const bool moving = f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2] > floor2;
+  const double zc = f.h - f.p[2], vz = f.v[2];  // moving: evaluate() returned earlier at rest
   const bool vertical = std::abs(vz) > 1e-9 * std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
   double Wa = 0, Wb = 0, Sa0 = 0, Sa1 = 0, Sa2 = 0, Sb0 = 0, Sb1 = 0, Sb2 = 0;
   int lead_n = 0;
   std::size_t cross_lo = end, cross_hi = begin;  // the span of elements near the surface
-  // At rest nothing carries force (the clip pass below still counts the elements); a loop-
-  // invariant bool inside the loop would make GCC pick byte-wide vectors and give up.
-  const std::size_t stop = moving ? end : begin;
 #pragma omp simd reduction(+ : Wa, Wb, Sa0, Sa1, Sa2, Sb0, Sb1, Sb2, lead_n) reduction(min : cross_lo) \
     reduction(max : cross_hi)
-  for (std::size_t i = begin; i < stop; ++i) {
+  for (std::size_t i = begin; i < end; ++i) {
     const double bx = nxa[i], by = nya[i], bz = nza[i], cx = cxa[i], cy = cya[i], cz = cza[i];
     const double d = zc - (z0 * cx + z1 * cy + z2 * cz);
     depth[i] = d;
@@ -362,12 +355,8 @@ void sweep_planar(const Surface& S, const PlateTable3D& law, const Frame& f, con
   ps.Sb[2] += Sb2;
   out.leading += lead_n;
   if (vertical) out.outside += lead_n;
-  if (!moving) {
-    for (std::size_t i = begin; i < end; ++i) out.slow += zc - (z0 * cxa[i] + z1 * cya[i] + z2 * cza[i]) > -rho[i] ? 1 : 0;
-  } else {
-    for (std::size_t i = cross_lo; i < cross_hi; ++i)
-      if (std::abs(depth[i]) < rho[i]) clip_element(S, law, f, i, out, fxo, fyo, fzo);
-  }
+  for (std::size_t i = cross_lo; i < cross_hi; ++i)
+    if (std::abs(depth[i]) < rho[i]) clip_element(S, law, f, i, out, fxo, fyo, fzo);
 }
 
 // Adds the body-frame planar sums to the world wrench.
@@ -437,6 +426,12 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   const double vv = V.v_WB.norm();
   if (vv > 0.0)
     for (int k = 0; k < 3; ++k) u_B[k] = (X.R_WB(0, k) * V.v_WB[0] + X.R_WB(1, k) * V.v_WB[1] + X.R_WB(2, k) * V.v_WB[2]) / vv;
+  // Translating at (or below) the speed floor: no element moves, nothing carries force. Said
+  // here once, so the translating kernels need no at-rest case.
+  if (!rotating && !(vv > opt.speed_floor)) {
+    w.flags |= kSpeedBelowFloor;
+    return w;
+  }
   Sums s;
   std::visit(
       [&](const auto& law) {
@@ -451,16 +446,13 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
             // u: the unit horizontal velocity (zero for a vertical motion, as in the law).
             const double vh = std::hypot(f.v[0], f.v[1]);
             const double uW[3] = {vh > 0 ? f.v[0] / vh : 0.0, vh > 0 ? f.v[1] / vh : 0.0, 0.0};
-            double uB[3], vB[3];
-            for (int k = 0; k < 3; ++k) {
-              uB[k] = X.R_WB(0, k) * uW[0] + X.R_WB(1, k) * uW[1];
-              vB[k] = u_B[k];
-            }
+            double uB[3];
+            for (int k = 0; k < 3; ++k) uB[k] = X.R_WB(0, k) * uW[0] + X.R_WB(1, k) * uW[1];
             PlanarSums ps;
             for (std::size_t r = 0; r < runs; ++r) {
               const std::size_t b = ws.run_begin_[r], e = ws.run_end_[r];
-              if (store) sweep_planar<true>(*surface_, law, f, uW, uB, vB, b, e, ws.depth_.data(), fx, fy, fz, s, ps);
-              else sweep_planar<false>(*surface_, law, f, uW, uB, vB, b, e, ws.depth_.data(), nullptr, nullptr, nullptr, s, ps);
+              if (store) sweep_planar<true>(*surface_, law, f, uW, uB, u_B, b, e, ws.depth_.data(), fx, fy, fz, s, ps);
+              else sweep_planar<false>(*surface_, law, f, uW, uB, u_B, b, e, ws.depth_.data(), nullptr, nullptr, nullptr, s, ps);
             }
             add_planar(f, uW, uB, ps, s);
             return;
@@ -490,9 +482,8 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   w.clipped = s.clipped;
   w.outside_model = s.outside;
   if (s.outside) w.flags |= kOutsideModel;
-  // At rest (translation below the floor, no rotation) nothing moves; strict laws then have no
-  // candidates at all, so say it here rather than per element.
-  if (s.slow || (!rotating && !(vv > opt.speed_floor))) w.flags |= kSpeedBelowFloor;
+  // Elements of a spinning body at (nearly) rest: its axis passes through them.
+  if (s.slow) w.flags |= kSpeedBelowFloor;
   return w;
 }
 
