@@ -212,7 +212,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
   const double qx = f.q[0], qy = f.q[1], qz = f.q[2];
   const double v0 = f.v[0], v1 = f.v[1], v2 = f.v[2], w0 = f.w[0], w1 = f.w[1], w2 = f.w[2];
   double Fx = 0, Fy = 0, Fz = 0, Mx = 0, My = 0, Mz = 0;
-  int lead_n = 0, outside_n = 0, slow_n = 0;
+  std::int64_t lead_n = 0, outside_n = 0, slow_n = 0;  // 64-bit: see PlateTable3D::at_diamond
   std::size_t cross_lo = end, cross_hi = begin;  // the span of elements near the surface
 #pragma omp simd reduction(+ : Fx, Fy, Fz, Mx, My, Mz, lead_n, outside_n, slow_n) reduction(min : cross_lo) \
     reduction(max : cross_hi)
@@ -254,13 +254,14 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     Mx += my * k.z - mz * k.y;
     My += mz * k.x - mx * k.z;
     Mz += mx * k.y - my * k.x;
-    lead_n += on ? 1 : 0;
+    const std::int64_t on_n = on ? 1 : 0;
+    lead_n += on_n;
     const bool near = std::abs(d) < rho[i];
     // plain selects: std::min's reference arguments would make the temporaries lane arrays
     cross_lo = near && i < cross_lo ? i : cross_lo;
     cross_hi = near && i + 1 > cross_hi ? i + 1 : cross_hi;
     slow_n += (!moving && d > -rho[i]) ? 1 : 0;
-    if (Law::horizontal_only) outside_n += (on && std::abs(vz) > 1e-9) ? 1 : 0;
+    if (Law::horizontal_only) outside_n += std::abs(vz) > 1e-9 ? on_n : 0;  // no bool && bool: see below
     if (Store) {
       fxo[i] = fx;
       fyo[i] = fy;
@@ -273,9 +274,9 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
   out.M[0] += Mx;
   out.M[1] += My;
   out.M[2] += Mz;
-  out.leading += lead_n;
-  out.outside += outside_n;
-  out.slow += slow_n;
+  out.leading += static_cast<int>(lead_n);
+  out.outside += static_cast<int>(outside_n);
+  out.slow += static_cast<int>(slow_n);
   // Elements cut by the free surface (|depth| < rho): exact clip, scalar and rare; the scan
   // covers only the span where they are (none when the body does not reach the surface).
   for (std::size_t i = cross_lo; i < cross_hi; ++i)
@@ -306,7 +307,7 @@ void sweep_planar(const Surface& S, const PlateTable3D& law, const Frame& f, con
   const double zc = f.h - f.p[2], vz = f.v[2];  // moving: evaluate() returned earlier at rest
   const bool vertical = std::abs(vz) > 1e-9 * std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
   double Wa = 0, Wb = 0, Sa0 = 0, Sa1 = 0, Sa2 = 0, Sb0 = 0, Sb1 = 0, Sb2 = 0;
-  int lead_n = 0;
+  std::int64_t lead_n = 0;  // 64-bit: see PlateTable3D::at_diamond
   std::size_t cross_lo = end, cross_hi = begin;  // the span of elements near the surface
 #pragma omp simd reduction(+ : Wa, Wb, Sa0, Sa1, Sa2, Sb0, Sb1, Sb2, lead_n) reduction(min : cross_lo) \
     reduction(max : cross_hi)
@@ -353,8 +354,8 @@ void sweep_planar(const Surface& S, const PlateTable3D& law, const Frame& f, con
   ps.Sb[0] += Sb0;
   ps.Sb[1] += Sb1;
   ps.Sb[2] += Sb2;
-  out.leading += lead_n;
-  if (vertical) out.outside += lead_n;
+  out.leading += static_cast<int>(lead_n);
+  if (vertical) out.outside += static_cast<int>(lead_n);
   for (std::size_t i = cross_lo; i < cross_hi; ++i)
     if (std::abs(depth[i]) < rho[i]) clip_element(S, law, f, i, out, fxo, fyo, fzo);
 }

@@ -68,6 +68,7 @@ Li3D::Li3D(const Li2013& law, int grid) : law_(law) {
     f23_[i] = f23_exact(x);
   }
   grid_last_ = grid - 1;
+  last_ = grid - 2;
 }
 
 // ------------------------------------------------------------------ 3D-RFT

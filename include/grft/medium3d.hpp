@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <variant>
 #include <vector>
 
@@ -111,9 +112,11 @@ class PlateTable3D {
   /// for double; for an autodiff scalar (src/gradient3d.cpp) the exact Steffen interpolant and
   /// its derivative.
   GRFT_ALWAYS_INLINE Pair<double> at_diamond(double p) const {
+    // 64-bit index: a 32-bit one makes GCC vectorise the evaluator's double loops 16 wide
+    // (two registers per value, and spills).
     const double t = p * scale_;
-    const int i = std::min(static_cast<int>(t), last_);
-    const double f = t - i;
+    const std::int64_t t0 = static_cast<std::int64_t>(t), i = t0 < last_ ? t0 : last_;
+    const double f = t - static_cast<double>(i);
     return {kf_[i] + f * (kf_[i + 1] - kf_[i]), kz_[i] + f * (kz_[i + 1] - kz_[i])};
   }
   template <class T>
@@ -126,7 +129,7 @@ class PlateTable3D {
   PlateTable table_;
   std::vector<double> kf_, kz_;
   double scale_;
-  int last_;
+  std::int64_t last_;
 };
 
 /// Li, Zhang & Goldman 2013 in 3D by the decomposition of Treers, Cao & Stuart (RA-L 2021):
@@ -154,25 +157,32 @@ class Li3D {
                                         const T& vz) const {
     using detail::pick;
     using detail::sqrt0;
-    const T nh = sqrt0(T(nx * nx + ny * ny)), vh = sqrt0(T(vx * vx + vy * vy));
-    const bool use_n = nh > 1e-12, use_v = vh > 1e-12;
-    const T inh = T(1.0) / pick<T>(use_n, nh, 1.0), ivh = T(1.0) / pick<T>(use_v, vh, 1.0);
-    const T e2x = pick<T>(use_n, nx * inh, pick<T>(use_v, vx * ivh, 1.0));
-    const T e2y = pick<T>(use_n, ny * inh, pick<T>(use_v, vy * ivh, 0.0));
+    // e2 = m / X with m = n_h (or v_h for a vertical normal, or x), X = |m|. With Y = X |v23|
+    // (Y^2 = (v_h . m)^2 + v_z^2 X^2, no square root of a difference), the angles need 1/X
+    // and 1/Y, both from one division: 1/X = Y/(XY), 1/Y = X/(XY). Two square roots and one
+    // division per element (v is a unit vector, so |v23| = Y/X <= 1).
+    const T nh2 = nx * nx + ny * ny, vh2 = vx * vx + vy * vy;
+    const bool use_n = nh2 > 1e-24, use_v = vh2 > 1e-24;  // |n_h|, |v_h| > 1e-12
+    const T mx = pick<T>(use_n, nx, pick<T>(use_v, vx, 1.0));
+    const T my = pick<T>(use_n, ny, pick<T>(use_v, vy, 0.0));
+    const T m2 = pick<T>(use_n, nh2, pick<T>(use_v, vh2, 1.0));
+    const T w = vx * my - vy * mx, vn = vx * mx + vy * my;  // X (v . e1), X (v . e2)
+    const T X = sqrt0(m2), Y = sqrt0(T(vn * vn + vz * vz * m2));
+    const bool moving23 = Y > 0.0;  // v23 = 0: gamma is undefined and f23(0) = 0 removes it
+    const T Yg = pick<T>(moving23, Y, 1.0);
+    const T inv = T(1.0) / (X * Yg);
+    const T inh = Yg * inv, iY = X * inv;
+    const T e2x = mx * inh, e2y = my * inh;
     const T e1x = e2y, e1y = -e2x;  // e2 x z
-    const T s1 = vx * e1x + vy * e1y;
-    const T v2 = vx * e2x + vy * e2y, v3 = vz;
-    const T v23 = sqrt0(T(v2 * v2 + v3 * v3));
-    // beta
-    // n is a unit vector and n . e1 = 0 (or |n_h| <= 1e-12), so (n . e2, n_z) is already unit:
-    // cos beta = -n_z, sin beta = n . e2 with no normalisation.
-    const T cb = -nz, sb = nx * e2x + ny * e2y;
+    const T s1 = w * inh, v23 = Y * inh;
+    // beta: cos beta = -n_z, sin beta = n . e2 ((n . e2, n_z) is a unit vector when e2 is
+    // along n_h, so no normalisation).
+    const T cb = -nz, sb = (nx * mx + ny * my) * inh;
     const T c2b = cb * cb - sb * sb;
     T s2b = 2.0 * sb * cb;
-    // gamma, folded into [-pi/2, pi/2]
-    const T iv = pick<T>(v23 > 1e-300, T(1.0) / pick<T>(v23 > 1e-300, v23, 1.0), 0.0);
-    T cg = pick<T>(v23 > 1e-300, v2 * iv, 1.0);
-    const T sg = -v3 * iv;
+    // gamma, folded into [-pi/2, pi/2]: cos gamma = (v . e2)/|v23| = vn/Y, sin gamma = -v_z X/Y
+    T cg = pick<T>(moving23, vn * iY, 1.0);
+    const T sg = -vz * X * iY;
     const double sx = cg < 0.0 ? -1.0 : 1.0;
     s2b *= sx;
     cg *= sx;
@@ -201,14 +211,15 @@ class Li3D {
  private:
   GRFT_ALWAYS_INLINE double lookup(const std::vector<double>& tab, double x) const {
     const double t = std::min(std::max(x, 0.0), 1.0) * grid_last_;
-    const int i = std::min(static_cast<int>(t), static_cast<int>(grid_last_) - 1);
-    const double f = t - i;
+    const std::int64_t t0 = static_cast<std::int64_t>(t), i = t0 < last_ ? t0 : last_;  // 64-bit: as above
+    const double f = t - static_cast<double>(i);
     return tab[i] + f * (tab[i + 1] - tab[i]);
   }
   Li2013 law_;
   double alpha_y_;
   std::vector<double> f1_, f23_;
   double grid_last_;
+  std::int64_t last_;  ///< the last interval's index, grid - 2
 };
 
 /// The 3D-RFT fitting coefficients c_ik (rows f1, f2, f3; 20 basis terms), full precision, from
