@@ -73,19 +73,20 @@ template <class Law>
 void clip_element(const Surface& S, const Law& law, const Frame& f, std::size_t i, Sums& s, double* fx, double* fy,
                   double* fz) {
   const double* R = f.R;
-  double P[3][3], d[3];
+  double B[3][3], P[3][3], d[3];
   int wet = 0;
-  for (int k = 0; k < 3; ++k) {
-    double x, y, z;
-    S.vertex(i, k, x, y, z);
-    P[k][0] = R[0] * x + R[1] * y + R[2] * z + f.p[0] - f.q[0];  // relative to the moment point
-    P[k][1] = R[3] * x + R[4] * y + R[5] * z + f.p[1] - f.q[1];
-    P[k][2] = R[6] * x + R[7] * y + R[8] * z + f.p[2];
-    d[k] = f.h - P[k][2];
-    P[k][2] -= f.q[2];
+  for (int k = 0; k < 3; ++k) {  // the vertex depths first: half the band is dry
+    S.vertex(i, k, B[k][0], B[k][1], B[k][2]);
+    d[k] = f.h - (R[6] * B[k][0] + R[7] * B[k][1] + R[8] * B[k][2] + f.p[2]);
     wet += d[k] >= 0 ? 1 : 0;
   }
   if (wet == 0) return;
+  for (int k = 0; k < 3; ++k) {  // relative to the moment point
+    const double x = B[k][0], y = B[k][1], z = B[k][2];
+    P[k][0] = R[0] * x + R[1] * y + R[2] * z + f.p[0] - f.q[0];
+    P[k][1] = R[3] * x + R[4] * y + R[5] * z + f.p[1] - f.q[1];
+    P[k][2] = R[6] * x + R[7] * y + R[8] * z + f.p[2] - f.q[2];
+  }
   const double nx = R[0] * S.nx()[i] + R[1] * S.ny()[i] + R[2] * S.nz()[i];
   const double ny = R[3] * S.nx()[i] + R[4] * S.ny()[i] + R[5] * S.nz()[i];
   const double nz = R[6] * S.nx()[i] + R[7] * S.ny()[i] + R[8] * S.nz()[i];
@@ -176,19 +177,32 @@ std::size_t classify(const Surface& S, const Frame& f, const double* u_B, std::s
       }
     }
     if (skip) continue;
-    // The span from the first to the last candidate of the cluster (the kernel masks the
-    // others): min/max reductions, no per-element output.
-    std::size_t first = e, last = b;
-#pragma omp simd reduction(min : first) reduction(max : last)
-    for (std::size_t i = b; i < e; ++i) {
-      const double d = zc - (R6 * cxa[i] + R7 * cya[i] + R8 * cza[i]);
-      const double ndv = nxa[i] * u0 + nya[i] * u1 + nza[i] * u2;
-      const bool lead = Rotating || (Inclusive ? ndv >= -2 * kLeadTolerance : ndv > 0.5 * kLeadTolerance);
-      const bool cand = d > -rho[i] && lead;
-      first = std::min(first, cand ? i : e);
-      last = std::max(last, cand ? i + 1 : b);
+    // Wholly candidate: every member submerged (centre depth - radius > 0, so each d > 0 >
+    // -rho) and, translating, leading (the smallest n . u over the cone, cos(phi + theta)
+    // with phi, theta < 90 deg, above the threshold with the same margin): the whole cluster,
+    // with no per-element test.
+    bool all = zc - (R6 * kx[k] + R7 * ky[k] + R8 * kz[k]) - kr[k] > 0.0;
+    if (!Rotating && all) {
+      const double cphi = ax[k] * u0 + ay[k] * u1 + az[k] * u2;
+      const double sphi = std::sqrt(std::max(0.0, 1.0 - cphi * cphi));
+      all = kc[k] > 0.0 && cphi > 0.0 && cphi * kc[k] - sphi * ks[k] - 1e-9 > lo;
     }
-    if (first >= last) continue;
+    // Otherwise the span from the first to the last candidate of the cluster (the kernel
+    // masks the others): min/max reductions, no per-element output.
+    std::size_t first = b, last = e;
+    if (!all) {
+      first = e, last = b;
+#pragma omp simd reduction(min : first) reduction(max : last)
+      for (std::size_t i = b; i < e; ++i) {
+        const double d = zc - (R6 * cxa[i] + R7 * cya[i] + R8 * cza[i]);
+        const double ndv = nxa[i] * u0 + nya[i] * u1 + nza[i] * u2;
+        const bool lead = Rotating || (Inclusive ? ndv >= -2 * kLeadTolerance : ndv > 0.5 * kLeadTolerance);
+        const bool cand = d > -rho[i] && lead;
+        first = std::min(first, cand ? i : e);
+        last = std::max(last, cand ? i + 1 : b);
+      }
+      if (first >= last) continue;
+    }
     if (runs > 0 && run_end[runs - 1] == first) {
       run_end[runs - 1] = last;  // continues the previous cluster's span
     } else {

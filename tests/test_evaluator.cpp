@@ -6,6 +6,7 @@
 #include "grft/angles.hpp"
 #include "grft/error.hpp"
 #include "grft/evaluator.hpp"
+#include "grft/gradient3d.hpp"
 #include "grft/integrate2d.hpp"
 #include "grft/reference2d.hpp"
 #include "grft/reference3d.hpp"
@@ -326,4 +327,40 @@ TEST_CASE("3D: torque about another point, per-element output and batch agree", 
     CHECK(out[i].F == s.F);
     CHECK(out[i].M == s.M);
   }
+}
+
+TEST_CASE("3D: cluster culling and candidate spans change nothing (against the plain per-face sum)", "[evaluator][culling]") {
+  // The evaluator skips clusters that are dry or face away, takes wholly submerged, wholly
+  // leading clusters without a per-element test, and sweeps per-cluster candidate spans.
+  // Reference: wrench_jacobian's value, which decides every face on its own with no clusters,
+  // with the exact laws. Named tolerances: the hot path's resampling of the table (2049 points)
+  // and of Li's speed fractions (1025), as in test_gradient3d.cpp, and summation rounding for
+  // the 3D-RFT. Translating bodies (the culling by normal cone applies then), at random
+  // rotations and at depths from fully submerged (every cluster wholly submerged) to barely
+  // touching.
+  const double tol[3] = {2e-5, 2e-6, 1e-11};
+  const Medium3D media[3] = {PlateTable3D(wedge()), Li3D(), Rft3D()};
+  const TriMesh bodies[2] = {P::sphere(0.02, 100, 51), P::ellipsoid(0.03, 0.02, 0.01, 48, 25)};
+  const double depths[3] = {-0.03, -0.004, 0.008};  // body origin's z; the surface is z = 0
+  std::mt19937 rng(11);
+  std::normal_distribution<double> N;
+  for (int m = 0; m < 3; ++m)
+    for (const TriMesh& mesh : bodies) {
+      const Evaluator ev(std::make_shared<const Surface>(mesh), media[m]);
+      auto ws = ev.make_workspace();
+      for (double z : depths) {
+        INFO("law " << m << ", " << mesh.faces.size() << " faces, z = " << z);
+        const Matrix3d R = Eigen::Quaterniond(N(rng), N(rng), N(rng), N(rng)).normalized().toRotationMatrix();
+        const Pose X = at(0.01 * N(rng), 0.01 * N(rng), z, R);
+        const Twist V = moving({0.1 * N(rng), 0.1 * N(rng), m == 0 ? 0.0 : 0.03 * N(rng)});
+        const Wrench3D w = ev.evaluate(X, V, {}, ws);
+        const Wrench3D ref = wrench_jacobian(mesh, media[m], X, V, {}, false).wrench;
+        REQUIRE(ref.leading > 0);
+        CHECK(w.leading == ref.leading);
+        CHECK(w.clipped == ref.clipped);
+        CHECK(w.flags == ref.flags);
+        CHECK((w.F - ref.F).norm() <= tol[m] * ref.F.norm());
+        CHECK((w.M - ref.M).norm() <= tol[m] * ref.M.norm());
+      }
+    }
 }
