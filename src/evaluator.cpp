@@ -309,8 +309,18 @@ struct PlanarSums {
   double Wa = 0, Wb = 0, Sa[3] = {0, 0, 0}, Sb[3] = {0, 0, 0};
 };
 
+// 256-bit vectors for this kernel (when the build enables AVX-512): it is bound by its four
+// table gathers per element, and on the AMD Zen 4 of the benchmark machine 4-wide gathers are
+// cheaper per element than 8-wide ones (about 10% on the whole call; the other kernels, bound
+// by arithmetic, are faster 8 wide). docs/performance.md has the measurement.
+#if defined(__GNUC__) && !defined(__clang__)
+#define GRFT_GATHER_BOUND __attribute__((target("prefer-vector-width=256")))
+#else
+#define GRFT_GATHER_BOUND
+#endif
+
 template <bool Store>
-void sweep_planar(const Surface& S, const PlateTable3D& law, const Frame& f, const double* uW, const double* uB,
+GRFT_GATHER_BOUND void sweep_planar(const Surface& S, const PlateTable3D& law, const Frame& f, const double* uW, const double* uB,
                   const double* vB, std::size_t begin, std::size_t end, double* depth, double* fxo, double* fyo,
                   double* fzo, Sums& out, PlanarSums& ps) {
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
