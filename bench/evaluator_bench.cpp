@@ -61,6 +61,21 @@ void BM_straightforward(benchmark::State& st) {
   per_element(st);
 }
 
+// The same with the torque too (grft's outputs), range(0) the model.
+void BM_straightforward_wrench(benchmark::State& st) {
+  const auto els = bench::elements_of(*sphere());
+  const double p[3] = {0, 0, 0}, v[3] = {0.1, 0, 0};
+  const int m = static_cast<int>(st.range(0));
+  const bench::TableNaive tn{&table()};
+  const bench::LiNaive ln;
+  const bench::RftNaive rn;
+  for (auto _ : st) {
+    const auto w = m == 0 ? bench::wrench(els, p, v, tn) : m == 1 ? bench::wrench(els, p, v, ln) : bench::wrench(els, p, v, rn);
+    benchmark::DoNotOptimize(w);
+  }
+  per_element(st);
+}
+
 // The gradient (wrench_jacobian: value and 6 x 12 pose/twist derivatives, plus 6 x 3V vertex
 // derivatives when range(1) = 1) of the same scene on one thread, for the cost against
 // BM_grft's value-only call.
@@ -106,17 +121,21 @@ void report_agreement() {
   for (int m = 0; m < 3; ++m) {
     const Evaluator ev(sphere(), medium(m));
     auto ws = ev.make_workspace();
-    const Eigen::Vector3d a = ev.evaluate(X, V, {}, ws).F;
-    const Eigen::Vector3d b = m == 0 ? bench::drag(els, p, v, bench::TableNaive{&table()})
-                              : m == 1 ? bench::drag(els, p, v, bench::LiNaive())
-                                       : bench::drag(els, p, v, bench::RftNaive());
-    std::printf("# %s: |F_grft - F_straightforward| / |F| = %.2e (sphere fully submerged)\n", names[m], (a - b).norm() / b.norm());
+    const Wrench3D a = ev.evaluate(X, V, {}, ws);
+    const auto b = m == 0 ? bench::wrench(els, p, v, bench::TableNaive{&table()})
+                   : m == 1 ? bench::wrench(els, p, v, bench::LiNaive())
+                            : bench::wrench(els, p, v, bench::RftNaive());
+    // The torque differs also by the exact lever of the depth-weighted load (grft) against the
+    // centroid's (the straightforward sum): a term of the elements' second moments.
+    std::printf("# %s: |F_grft - F_straightforward| / |F| = %.2e, |M_grft - M_straightforward| / |M| = %.2e (sphere fully submerged)\n",
+                names[m], (a.F - b[0]).norm() / b[0].norm(), (a.M - b[1]).norm() / b[1].norm());
   }
 }
 }  // namespace
 
 BENCHMARK(BM_grft)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
 BENCHMARK(BM_straightforward)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
+BENCHMARK(BM_straightforward_wrench)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
 BENCHMARK(BM_jacobian)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"model", "vertices"});
 BENCHMARK(BM_batch)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime();
 
