@@ -32,7 +32,6 @@ Evaluator::Evaluator(std::shared_ptr<const Surface> surface, Medium3D medium)
 Evaluator::Workspace Evaluator::make_workspace(bool store_elements) const {
   Workspace ws;
   const std::size_t n = surface_->size();
-  ws.depth_.assign(n, 0.0);
   ws.run_begin_.assign(surface_->clusters() + 1, 0);
   ws.run_end_.assign(surface_->clusters() + 1, 0);
   ws.store_ = store_elements;
@@ -50,8 +49,6 @@ struct Frame {
   double R[9];  // row-major R_WB
   double p[3], v[3], w[3], q[3];
   double h, floor2;
-  bool rotating;
-  double vhat[3];  // v / |v| when translating above the speed floor (every element's direction)
 };
 
 struct Sums {
@@ -59,92 +56,65 @@ struct Sums {
   int leading = 0, clipped = 0, outside = 0, slow = 0;
 };
 
-// One element near the free surface, exactly: with depth linear over the triangle, the wet
-// part's integrals of depth I = int max(d, 0) dA and first moment G = int (r - q) max(d, 0) dA
-// in closed form. A triangle with vertex depths d_i and area A has I = A sum d_i / 3 and
-// G = A/12 (sum r_i d_i + sum r_i sum d_i). One wet vertex a: the wet part is the corner
-// triangle (a, a + t_b (b - a), a + t_c (c - a)), t = d_a / (d_a - d), area A t_b t_c, depths
-// (d_a, 0, 0). One dry vertex c: the whole triangle minus the dry corner at c, likewise. Areas
-// are ratios of the element's own, so no square root and no polygon is needed.
 // Multiplications, not divisions by constants (GCC keeps a division without -ffast-math).
 constexpr double kThird = 1.0 / 3.0, kTwelfth = 1.0 / 12.0;
 
-template <class Law>
-void clip_element(const Surface& S, const Law& law, const Frame& f, std::size_t i, Sums& s, double* fx, double* fy,
-                  double* fz) {
-  const double* R = f.R;
-  double B[3][3], P[3][3], d[3];
-  int wet = 0;
-  for (int k = 0; k < 3; ++k) {  // the vertex depths first: half the band is dry
-    S.vertex(i, k, B[k][0], B[k][1], B[k][2]);
-    d[k] = f.h - (R[6] * B[k][0] + R[7] * B[k][1] + R[8] * B[k][2] + f.p[2]);
-    wet += d[k] >= 0 ? 1 : 0;
+// The vertex arrays, read before the loop (pointers loaded from the Surface inside it would
+// be reloaded every iteration, and GCC would not vectorise).
+struct VertexArrays {
+  const double *x[3], *y[3], *z[3];
+  explicit VertexArrays(const Surface& S) {
+    for (int k = 0; k < 3; ++k) x[k] = S.vertex_x(k), y[k] = S.vertex_y(k), z[k] = S.vertex_z(k);
   }
-  if (wet == 0) return;
-  for (int k = 0; k < 3; ++k) {  // relative to the moment point
-    const double x = B[k][0], y = B[k][1], z = B[k][2];
-    P[k][0] = R[0] * x + R[1] * y + R[2] * z + f.p[0] - f.q[0];
-    P[k][1] = R[3] * x + R[4] * y + R[5] * z + f.p[1] - f.q[1];
-    P[k][2] = R[6] * x + R[7] * y + R[8] * z + f.p[2] - f.q[2];
+};
+
+// Element i cut (or not) by the free surface, exactly and branch-free (the band pass's simd
+// loop): I = int max(d, 0) dA and the body-frame first moment G = int y max(d, 0) dA about the
+// body origin, with d linear over the triangle (zc = h - p_z, (z0, z1, z2) = z in the body
+// frame). The whole triangle: I = A sum d_k / 3, G = A/12 (sum y_k d_k + sum y_k sum d_k).
+// One wet vertex a: the wet part is the corner triangle (a, a + t_b (b - a), a + t_c (c - a)),
+// t = d_a / (d_a - d), of area A t_b t_c and depths (d_a, 0, 0); one dry vertex: the whole
+// minus that corner at the dry vertex. The corner vertex is picked arithmetically (odd_k = 1
+// for it, 0 for the others), so no lane branches. cut = 1 when the surface crosses the element.
+struct ClipIntegrals {
+  double I, G[3], cut, wet;  // wet = 1 when some vertex is submerged (d >= 0)
+};
+
+GRFT_ALWAYS_INLINE ClipIntegrals clip_integrals(const VertexArrays& V, double A, double z0, double z1, double z2,
+                                                double zc, std::size_t i) {
+  double P[3][3], d[3], s[3];
+  for (int k = 0; k < 3; ++k) {
+    P[k][0] = V.x[k][i], P[k][1] = V.y[k][i], P[k][2] = V.z[k][i];
+    d[k] = zc - (z0 * P[k][0] + z1 * P[k][1] + z2 * P[k][2]);
+    s[k] = d[k] >= 0.0 ? 1.0 : 0.0;
   }
-  const double nx = R[0] * S.nx()[i] + R[1] * S.ny()[i] + R[2] * S.nz()[i];
-  const double ny = R[3] * S.nx()[i] + R[4] * S.ny()[i] + R[5] * S.nz()[i];
-  const double nz = R[6] * S.nx()[i] + R[7] * S.ny()[i] + R[8] * S.nz()[i];
-  // centroid relative to the body origin
-  const double rx = (P[0][0] + P[1][0] + P[2][0]) * kThird + f.q[0] - f.p[0];
-  const double ry = (P[0][1] + P[1][1] + P[2][1]) * kThird + f.q[1] - f.p[1];
-  const double rz = (P[0][2] + P[1][2] + P[2][2]) * kThird + f.q[2] - f.p[2];
-  double vx = f.vhat[0], vy = f.vhat[1], vz = f.vhat[2];  // translating: the same for all
-  if (f.rotating) {
-    const double ux = f.v[0] + f.w[1] * rz - f.w[2] * ry;
-    const double uy = f.v[1] + f.w[2] * rx - f.w[0] * rz;
-    const double uz = f.v[2] + f.w[0] * ry - f.w[1] * rx;
-    const double sp2 = ux * ux + uy * uy + uz * uz;
-    if (!(sp2 > f.floor2)) {
-      ++s.slow;
-      return;
-    }
-    const double is = 1.0 / std::sqrt(sp2);
-    vx = ux * is, vy = uy * is, vz = uz * is;
-  }
-  if (!leads<Law>(nx * vx + ny * vy + nz * vz)) return;
-  const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
-  const double A = S.area()[i];
-  // The full triangle's integrals.
+  const double wet = s[0] + s[1] + s[2];
+  const double w1 = wet == 1.0 ? 1.0 : 0.0, w2 = wet == 2.0 ? 1.0 : 0.0, w3 = wet == 3.0 ? 1.0 : 0.0;
+  double odd[3];
+  for (int k = 0; k < 3; ++k) odd[k] = w1 * s[k] + w2 * (1.0 - s[k]);
   const double sd = d[0] + d[1] + d[2];
-  double I = A * sd * kThird, G[3];
-  for (int c = 0; c < 3; ++c)
-    G[c] = A * kTwelfth * (P[0][c] * d[0] + P[1][c] * d[1] + P[2][c] * d[2] + (P[0][c] + P[1][c] + P[2][c]) * sd);
-  if (wet != 3) {
-    // The corner vertex: the wet one (wet == 1) or the dry one (wet == 2).
-    const bool want = wet == 1;
-    const int a = (d[0] >= 0) == want ? 0 : ((d[1] >= 0) == want ? 1 : 2), b = (a + 1) % 3, c2 = (a + 2) % 3;
-    const double tb = d[a] / (d[a] - d[b]), tc = d[a] / (d[a] - d[c2]);
-    const double Ac = A * tb * tc, Ic = Ac * d[a] * kThird;
-    double Gc[3];
-    for (int c = 0; c < 3; ++c) {
-      const double pb = P[a][c] + tb * (P[b][c] - P[a][c]), pc = P[a][c] + tc * (P[c2][c] - P[a][c]);
-      Gc[c] = Ac * d[a] * kTwelfth * (2.0 * P[a][c] + pb + pc);
-    }
-    if (want) {
-      I = Ic;
-      for (int c = 0; c < 3; ++c) G[c] = Gc[c];
-    } else {
-      I -= Ic;
-      for (int c = 0; c < 3; ++c) G[c] -= Gc[c];
-    }
+  const double da = odd[0] * d[0] + odd[1] * d[1] + odd[2] * d[2];
+  const double db = odd[0] * d[1] + odd[1] * d[2] + odd[2] * d[0];
+  const double dc = odd[0] * d[2] + odd[1] * d[0] + odd[2] * d[1];
+  const double corner = w1 + w2;
+  // d_a and d_b (d_c) have opposite wetness, so the differences are nonzero at a corner.
+  const double eb = corner > 0.0 ? da - db : 1.0, ec = corner > 0.0 ? da - dc : 1.0;
+  const double tb = da / eb, tc = da / ec;
+  const double Ac = A * tb * tc, Ic = Ac * da * kThird;
+  const double kw = w3 + w2, kc = w1 - w2;  // I = (w3 + w2) I_whole + (w1 - w2) I_corner
+  ClipIntegrals r;
+  r.I = kw * (A * sd * kThird) + kc * Ic;
+  for (int c = 0; c < 3; ++c) {
+    const double Pa = odd[0] * P[0][c] + odd[1] * P[1][c] + odd[2] * P[2][c];
+    const double Pb = odd[0] * P[1][c] + odd[1] * P[2][c] + odd[2] * P[0][c];
+    const double Pc = odd[0] * P[2][c] + odd[1] * P[0][c] + odd[2] * P[1][c];
+    const double Gw = A * kTwelfth * (P[0][c] * d[0] + P[1][c] * d[1] + P[2][c] * d[2] + (P[0][c] + P[1][c] + P[2][c]) * sd);
+    const double Gc = Ac * da * kTwelfth * (4.0 * Pa + tb * (Pb - Pa) + tc * (Pc - Pa));
+    r.G[c] = kw * Gw + kc * Gc;
   }
-  const double Fx = I * k.x, Fy = I * k.y, Fz = I * k.z;
-  s.F[0] += Fx;
-  s.F[1] += Fy;
-  s.F[2] += Fz;
-  s.M[0] += G[1] * k.z - G[2] * k.y;
-  s.M[1] += G[2] * k.x - G[0] * k.z;
-  s.M[2] += G[0] * k.y - G[1] * k.x;
-  ++s.leading;
-  if (wet != 3) ++s.clipped;  // near the surface but wholly below is not cut
-  if (Law::horizontal_only && std::abs(vz) > 1e-9) ++s.outside;
-  if (fx) fx[i] = Fx, fy[i] = Fy, fz[i] = Fz;
+  r.cut = corner;
+  r.wet = wet > 0.0 ? 1.0 : 0.0;
+  return r;
 }
 
 // Pass 1: which elements can carry force. Cheap and vectorised: the centroid's depth, and for a
@@ -214,21 +184,26 @@ std::size_t classify(const Surface& S, const Frame& f, const double* u_B, std::s
   return runs;
 }
 
-template <class Law, bool Rotating, bool Store>
-void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, std::size_t end, double* depth,
-           double* fxo, double* fyo, double* fzo, Sums& out) {
+// Band = false: the main pass over a candidate span. It integrates the leading elements wholly
+// below the surface band (centroid depth d >= rho, so every vertex is submerged) and finds the
+// span of those within rho of the surface, which a second call with Band = true integrates
+// exactly: each one's wet part by clip_integrals, cut or not, in the same simd loop.
+template <class Law, bool Rotating, bool Store, bool Band = false>
+void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, std::size_t end, double* fxo,
+           double* fyo, double* fzo, Sums& out) {
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
   const double *Aa = S.area(), *rho = S.radius();
   const double *Jxx = S.jxx(), *Jyy = S.jyy(), *Jzz = S.jzz(), *Jxy = S.jxy(), *Jyz = S.jyz(), *Jzx = S.jzx();
+  const VertexArrays VA(S);
   const double R0 = f.R[0], R1 = f.R[1], R2 = f.R[2], R3 = f.R[3], R4 = f.R[4], R5 = f.R[5], R6 = f.R[6],
                R7 = f.R[7], R8 = f.R[8];
   const double px = f.p[0], py = f.p[1], pz = f.p[2], h = f.h, floor2 = f.floor2;
   const double qx = f.q[0], qy = f.q[1], qz = f.q[2];
   const double v0 = f.v[0], v1 = f.v[1], v2 = f.v[2], w0 = f.w[0], w1 = f.w[1], w2 = f.w[2];
   double Fx = 0, Fy = 0, Fz = 0, Mx = 0, My = 0, Mz = 0;
-  std::int64_t lead_n = 0, outside_n = 0, slow_n = 0;  // 64-bit: see PlateTable3D::at_diamond
+  std::int64_t lead_n = 0, outside_n = 0, slow_n = 0, clip_n = 0;  // 64-bit: see PlateTable3D::at_diamond
   std::size_t cross_lo = end, cross_hi = begin;  // the span of elements near the surface
-#pragma omp simd reduction(+ : Fx, Fy, Fz, Mx, My, Mz, lead_n, outside_n, slow_n) reduction(min : cross_lo) \
+#pragma omp simd reduction(+ : Fx, Fy, Fz, Mx, My, Mz, lead_n, outside_n, slow_n, clip_n) reduction(min : cross_lo) \
     reduction(max : cross_hi)
   for (std::size_t i = begin; i < end; ++i) {
     const double bx = nxa[i], by = nya[i], bz = nza[i];
@@ -236,7 +211,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const double ax = cxa[i], ay = cya[i], az = cza[i];
     const double rx = R0 * ax + R1 * ay + R2 * az, ry = R3 * ax + R4 * ay + R5 * az, rz = R6 * ax + R7 * ay + R8 * az;
     const double d = h - (rz + pz);
-    depth[i] = d;
+    const double nearf = std::abs(d) < rho[i] ? 1.0 : 0.0;
     double ux = v0, uy = v1, uz = v2;
     if (Rotating) {
       ux += w1 * rz - w2 * ry;
@@ -249,19 +224,31 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const double vx = ux * is, vy = uy * is, vz = uz * is;
     const double ndv = nx * vx + ny * vy + nz * vz;
     const bool lead = moving && leads<Law>(ndv);
-    const bool full = d >= rho[i];
     const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
-    const bool on = lead && full;
-    const double wgt = Aa[i] * d;
+    // The element's load int max(d, 0) dA and its first moment about q, int (r - q) max(d, 0) dA.
+    double wgt, gx, gy, gz, sel, cutf = 0.0;  // sel: the element is submerged here (0/1)
+    if (Band) {
+      const ClipIntegrals c = clip_integrals(VA, Aa[i], R6, R7, R8, h - pz, i);
+      sel = nearf * c.wet;
+      cutf = c.cut;
+      wgt = c.I;  // G is about the body origin, in the body frame: rotate and shift
+      gx = R0 * c.G[0] + R1 * c.G[1] + R2 * c.G[2] + (px - qx) * wgt;
+      gy = R3 * c.G[0] + R4 * c.G[1] + R5 * c.G[2] + (py - qy) * wgt;
+      gz = R6 * c.G[0] + R7 * c.G[1] + R8 * c.G[2] + (pz - qz) * wgt;
+    } else {
+      // int (r - q) d dA = A d (c - q) - R J_B R^T z_hat (d linear over the element)
+      sel = d >= rho[i] ? 1.0 : 0.0;
+      wgt = Aa[i] * d;
+      const double jx = Jxx[i] * R6 + Jxy[i] * R7 + Jzx[i] * R8;
+      const double jy = Jxy[i] * R6 + Jyy[i] * R7 + Jyz[i] * R8;
+      const double jz = Jzx[i] * R6 + Jyz[i] * R7 + Jzz[i] * R8;
+      gx = wgt * (rx + px - qx) - (R0 * jx + R1 * jy + R2 * jz);
+      gy = wgt * (ry + py - qy) - (R3 * jx + R4 * jy + R5 * jz);
+      gz = wgt * (rz + pz - qz) - (R6 * jx + R7 * jy + R8 * jz);
+    }
+    const bool on = (lead ? 1.0 : 0.0) * sel > 0.0;  // 0/1 doubles: no bool && bool (see sweep_planar)
     const double fx = on ? wgt * k.x : 0.0, fy = on ? wgt * k.y : 0.0, fz = on ? wgt * k.z : 0.0;
-    // Lever arm of the depth-weighted load: int (r - q) d dA = A d (c - q) - R J_B R^T z_hat.
-    const double jx = Jxx[i] * R6 + Jxy[i] * R7 + Jzx[i] * R8;
-    const double jy = Jxy[i] * R6 + Jyy[i] * R7 + Jyz[i] * R8;
-    const double jz = Jzx[i] * R6 + Jyz[i] * R7 + Jzz[i] * R8;
-    const double Jwx = R0 * jx + R1 * jy + R2 * jz, Jwy = R3 * jx + R4 * jy + R5 * jz, Jwz = R6 * jx + R7 * jy + R8 * jz;
-    const double mx = on ? wgt * (rx + px - qx) - Jwx : 0.0;
-    const double my = on ? wgt * (ry + py - qy) - Jwy : 0.0;
-    const double mz = on ? wgt * (rz + pz - qz) - Jwz : 0.0;
+    const double mx = on ? gx : 0.0, my = on ? gy : 0.0, mz = on ? gz : 0.0;
     Fx += fx;
     Fy += fy;
     Fz += fz;
@@ -270,13 +257,17 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     Mz += mx * k.y - my * k.x;
     const std::int64_t on_n = on ? 1 : 0;
     lead_n += on_n;
-    const bool near = std::abs(d) < rho[i];
-    // plain selects: std::min's reference arguments would make the temporaries lane arrays
-    cross_lo = near && i < cross_lo ? i : cross_lo;
-    cross_hi = near && i + 1 > cross_hi ? i + 1 : cross_hi;
-    slow_n += (!moving && d > -rho[i]) ? 1 : 0;
+    if (Band) clip_n += cutf > 0.0 ? on_n : 0;
+    if (!Band) {
+      // plain selects: std::min's reference arguments would make the temporaries lane arrays
+      const bool near = nearf > 0.0;
+      cross_lo = near && i < cross_lo ? i : cross_lo;
+      cross_hi = near && i + 1 > cross_hi ? i + 1 : cross_hi;
+      slow_n += (!moving && d > -rho[i]) ? 1 : 0;
+    }
     if (Law::horizontal_only) outside_n += std::abs(vz) > 1e-9 ? on_n : 0;  // no bool && bool: see below
-    if (Store) {
+    // The band pass's span also holds elements the main pass stored: only its own.
+    if (Store && (!Band || nearf > 0.0)) {
       fxo[i] = fx;
       fyo[i] = fy;
       fzo[i] = fz;
@@ -291,10 +282,10 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
   out.leading += static_cast<int>(lead_n);
   out.outside += static_cast<int>(outside_n);
   out.slow += static_cast<int>(slow_n);
-  // Elements cut by the free surface (|depth| < rho): exact clip, scalar and rare; the scan
-  // covers only the span where they are (none when the body does not reach the surface).
-  for (std::size_t i = cross_lo; i < cross_hi; ++i)
-    if (std::abs(depth[i]) < rho[i]) clip_element(S, law, f, i, out, fxo, fyo, fzo);
+  out.clipped += static_cast<int>(clip_n);
+  // The elements near the surface, over the span where they are (none when the body does not
+  // reach the surface).
+  if (!Band && cross_lo < cross_hi) sweep<Law, Rotating, Store, true>(S, law, f, cross_lo, cross_hi, fxo, fyo, fzo, out);
 }
 
 // The plate table translating: every element's stress lies in the plane of u (the unit
@@ -319,38 +310,53 @@ struct PlanarSums {
 #define GRFT_GATHER_BOUND
 #endif
 
-template <bool Store>
-GRFT_GATHER_BOUND void sweep_planar(const Surface& S, const PlateTable3D& law, const Frame& f, const double* uW, const double* uB,
-                  const double* vB, std::size_t begin, std::size_t end, double* depth, double* fxo, double* fyo,
-                  double* fzo, Sums& out, PlanarSums& ps) {
+template <bool Store, bool Band = false>
+GRFT_GATHER_BOUND void sweep_planar(const Surface& S, const PlateTable3D& law, const Frame& f, const double* uW,
+                                    const double* uB, const double* vB, std::size_t begin, std::size_t end,
+                                    double* fxo, double* fyo, double* fzo, Sums& out, PlanarSums& ps) {
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
   const double *Aa = S.area(), *rho = S.radius();
   const double *Jxx = S.jxx(), *Jyy = S.jyy(), *Jzz = S.jzz(), *Jxy = S.jxy(), *Jyz = S.jyz(), *Jzx = S.jzx();
+  const VertexArrays VA(S);
   const double z0 = f.R[6], z1 = f.R[7], z2 = f.R[8];  // z in the body frame
   const double u0 = uB[0], u1 = uB[1], u2 = uB[2], w0 = vB[0], w1 = vB[1], w2 = vB[2];
   const double zc = f.h - f.p[2], vz = f.v[2];  // moving: evaluate() returned earlier at rest
+  const double uW0 = uW[0], uW1 = uW[1];        // read here: a masked load of them in the loop fails
   const bool vertical = std::abs(vz) > 1e-9 * std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
   double Wa = 0, Wb = 0, Sa0 = 0, Sa1 = 0, Sa2 = 0, Sb0 = 0, Sb1 = 0, Sb2 = 0;
-  std::int64_t lead_n = 0;  // 64-bit: see PlateTable3D::at_diamond
+  std::int64_t lead_n = 0, clip_n = 0;  // 64-bit: see PlateTable3D::at_diamond
   std::size_t cross_lo = end, cross_hi = begin;  // the span of elements near the surface
-#pragma omp simd reduction(+ : Wa, Wb, Sa0, Sa1, Sa2, Sb0, Sb1, Sb2, lead_n) reduction(min : cross_lo) \
+#pragma omp simd reduction(+ : Wa, Wb, Sa0, Sa1, Sa2, Sb0, Sb1, Sb2, lead_n, clip_n) reduction(min : cross_lo) \
     reduction(max : cross_hi)
   for (std::size_t i = begin; i < end; ++i) {
     const double bx = nxa[i], by = nya[i], bz = nza[i], cx = cxa[i], cy = cya[i], cz = cza[i];
     const double d = zc - (z0 * cx + z1 * cy + z2 * cz);
-    depth[i] = d;
+    const double nearf = std::abs(d) < rho[i] ? 1.0 : 0.0;
+    // The load int max(d, 0) dA and its body-frame first moment about the body origin (as in
+    // sweep(): the main pass those wholly below the band, the band pass those near it).
+    double wgt0, lx, ly, lz, sel, cutf = 0.0;
+    if (Band) {
+      const ClipIntegrals c = clip_integrals(VA, Aa[i], z0, z1, z2, zc, i);
+      sel = nearf * c.wet;
+      cutf = c.cut;
+      wgt0 = c.I;
+      lx = c.G[0], ly = c.G[1], lz = c.G[2];
+    } else {
+      sel = d >= rho[i] ? 1.0 : 0.0;
+      wgt0 = Aa[i] * d;
+      const double jx = Jxx[i] * z0 + Jxy[i] * z1 + Jzx[i] * z2;
+      const double jy = Jxy[i] * z0 + Jyy[i] * z1 + Jyz[i] * z2;
+      const double jz = Jzx[i] * z0 + Jyz[i] * z1 + Jzz[i] * z2;
+      lx = wgt0 * cx - jx, ly = wgt0 * cy - jy, lz = wgt0 * cz - jz;
+    }
     const double a = bx * u0 + by * u1 + bz * u2, nz = bx * z0 + by * z1 + bz * z2;
     const double ndv = bx * w0 + by * w1 + bz * w2;
-    // Leading and wholly below the clip band, as a 0/1 double: "bool && bool" here makes GCC
-    // choose byte-wide vectors (factor 64) and give the loop up.
-    const double on = (leads<PlateTable3D>(ndv) ? 1.0 : 0.0) * (d >= rho[i] ? 1.0 : 0.0);
+    // Leading and submerged, as a 0/1 double: "bool && bool" here makes GCC choose byte-wide
+    // vectors (factor 64) and give the loop up.
+    const double on = (leads<PlateTable3D>(ndv) ? 1.0 : 0.0) * sel;
     const PlateTable3D::Pair<double> k = law.in_plane(a, nz);
-    const double wgt = on * (Aa[i] * d);
+    const double wgt = on * wgt0;
     const double ka = on * k.f, kb = on * k.z;
-    const double jx = Jxx[i] * z0 + Jxy[i] * z1 + Jzx[i] * z2;
-    const double jy = Jxy[i] * z0 + Jyy[i] * z1 + Jyz[i] * z2;
-    const double jz = Jzx[i] * z0 + Jyz[i] * z1 + Jzz[i] * z2;
-    const double lx = wgt * cx - jx, ly = wgt * cy - jy, lz = wgt * cz - jz;
     Wa += wgt * ka;
     Wb += wgt * kb;
     Sa0 += ka * lx;
@@ -359,14 +365,18 @@ GRFT_GATHER_BOUND void sweep_planar(const Surface& S, const PlateTable3D& law, c
     Sb0 += kb * lx;
     Sb1 += kb * ly;
     Sb2 += kb * lz;
-    lead_n += on > 0.0 ? 1 : 0;
-    const bool near = std::abs(d) < rho[i];
-    // plain selects: std::min's reference arguments would make the temporaries lane arrays
-    cross_lo = near && i < cross_lo ? i : cross_lo;
-    cross_hi = near && i + 1 > cross_hi ? i + 1 : cross_hi;
-    if (Store) {
-      fxo[i] = wgt * ka * uW[0];
-      fyo[i] = wgt * ka * uW[1];
+    const std::int64_t on_n = on > 0.0 ? 1 : 0;
+    lead_n += on_n;
+    if (Band) clip_n += cutf > 0.0 ? on_n : 0;
+    if (!Band) {
+      // plain selects: std::min's reference arguments would make the temporaries lane arrays
+      const bool near = nearf > 0.0;
+      cross_lo = near && i < cross_lo ? i : cross_lo;
+      cross_hi = near && i + 1 > cross_hi ? i + 1 : cross_hi;
+    }
+    if (Store && (!Band || nearf > 0.0)) {  // as in sweep()
+      fxo[i] = wgt * ka * uW0;
+      fyo[i] = wgt * ka * uW1;
       fzo[i] = wgt * kb;
     }
   }
@@ -379,9 +389,10 @@ GRFT_GATHER_BOUND void sweep_planar(const Surface& S, const PlateTable3D& law, c
   ps.Sb[1] += Sb1;
   ps.Sb[2] += Sb2;
   out.leading += static_cast<int>(lead_n);
+  out.clipped += static_cast<int>(clip_n);
   if (vertical) out.outside += static_cast<int>(lead_n);
-  for (std::size_t i = cross_lo; i < cross_hi; ++i)
-    if (std::abs(depth[i]) < rho[i]) clip_element(S, law, f, i, out, fxo, fyo, fzo);
+  if (!Band && cross_lo < cross_hi)
+    sweep_planar<Store, true>(S, law, f, uW, uB, vB, cross_lo, cross_hi, fxo, fyo, fzo, out, ps);
 }
 
 // Adds the body-frame planar sums to the world wrench.
@@ -409,7 +420,7 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   const Vector3d q = opt.moment_point.value_or(X.p_WB);
   w.point = q;
   bool ok = std::isfinite(opt.surface_z) && finite3(X.p_WB) && finite3(V.v_WB) && finite3(V.w_WB) && finite3(q) &&
-            std::isfinite(opt.speed_floor) && X.R_WB.allFinite() && ws.depth_.size() == surface_->size();
+            std::isfinite(opt.speed_floor) && X.R_WB.allFinite() && ws.run_begin_.size() == surface_->clusters() + 1;
   if (!ok) {
     w.flags |= kNonFiniteInput;
     return w;
@@ -432,11 +443,6 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   f.h = opt.surface_z;
   f.floor2 = opt.speed_floor * opt.speed_floor;
   const bool rotating = V.w_WB.squaredNorm() > 0.0;
-  f.rotating = rotating;
-  {
-    const double sp = std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
-    for (int k = 0; k < 3; ++k) f.vhat[k] = sp > 0.0 ? f.v[k] / sp : 0.0;
-  }
   const bool store = ws.store_;
   double* fx = store ? ws.fx_.data() : nullptr;
   double* fy = store ? ws.fy_.data() : nullptr;
@@ -476,8 +482,8 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
             PlanarSums ps;
             for (std::size_t r = 0; r < runs; ++r) {
               const std::size_t b = ws.run_begin_[r], e = ws.run_end_[r];
-              if (store) sweep_planar<true>(*surface_, law, f, uW, uB, u_B, b, e, ws.depth_.data(), fx, fy, fz, s, ps);
-              else sweep_planar<false>(*surface_, law, f, uW, uB, u_B, b, e, ws.depth_.data(), nullptr, nullptr, nullptr, s, ps);
+              if (store) sweep_planar<true>(*surface_, law, f, uW, uB, u_B, b, e, fx, fy, fz, s, ps);
+              else sweep_planar<false>(*surface_, law, f, uW, uB, u_B, b, e, nullptr, nullptr, nullptr, s, ps);
             }
             add_planar(f, uW, uB, ps, s);
             return;
@@ -486,11 +492,11 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
         for (std::size_t r = 0; r < runs; ++r) {
           const std::size_t b = ws.run_begin_[r], e = ws.run_end_[r];
           if (rotating) {
-            if (store) sweep<L, true, true>(*surface_, law, f, b, e, ws.depth_.data(), fx, fy, fz, s);
-            else sweep<L, true, false>(*surface_, law, f, b, e, ws.depth_.data(), nullptr, nullptr, nullptr, s);
+            if (store) sweep<L, true, true>(*surface_, law, f, b, e, fx, fy, fz, s);
+            else sweep<L, true, false>(*surface_, law, f, b, e, nullptr, nullptr, nullptr, s);
           } else {
-            if (store) sweep<L, false, true>(*surface_, law, f, b, e, ws.depth_.data(), fx, fy, fz, s);
-            else sweep<L, false, false>(*surface_, law, f, b, e, ws.depth_.data(), nullptr, nullptr, nullptr, s);
+            if (store) sweep<L, false, true>(*surface_, law, f, b, e, fx, fy, fz, s);
+            else sweep<L, false, false>(*surface_, law, f, b, e, nullptr, nullptr, nullptr, s);
           }
         }
       },

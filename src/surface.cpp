@@ -38,7 +38,12 @@ Surface::Surface(const TriMesh& mesh) {
     nz_.push_back(n.z());
     area_.push_back(0.5 * a2);
     rho_.push_back(std::max({(a - cen).norm(), (b - cen).norm(), (c - cen).norm()}));
-    for (const auto* p : {&a, &b, &c}) v_.insert(v_.end(), {p->x(), p->y(), p->z()});
+    const Eigen::Vector3d* abc[3] = {&a, &b, &c};
+    for (int k = 0; k < 3; ++k) {
+      vx_[k].push_back(abc[k]->x());
+      vy_[k].push_back(abc[k]->y());
+      vz_[k].push_back(abc[k]->z());
+    }
     Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
     for (const auto* p : {&a, &b, &c}) J += (*p - cen) * (*p - cen).transpose();
     J *= 0.5 * a2 / 12.0;

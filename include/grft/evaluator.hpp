@@ -73,7 +73,7 @@ class Evaluator {
 
    private:
     friend class Evaluator;
-    std::vector<double> depth_, fx_, fy_, fz_;
+    std::vector<double> fx_, fy_, fz_;
     std::vector<std::size_t> run_begin_, run_end_;  // pass 1: spans that may carry force
     bool store_ = false;
   };

@@ -56,13 +56,19 @@ class Surface {
   const double* cluster_sin() const { return cl_sin_.data(); }
   /// Vertex k (0..2) of element i, body frame.
   void vertex(std::size_t i, int k, double& x, double& y, double& z) const {
-    x = v_[9 * i + 3 * k];
-    y = v_[9 * i + 3 * k + 1];
-    z = v_[9 * i + 3 * k + 2];
+    x = vx_[k][i];
+    y = vy_[k][i];
+    z = vz_[k][i];
   }
+  /// Vertex k's coordinates of every element (arrays of length size()): the evaluator's
+  /// vectorised pass over the elements near the free surface reads them.
+  const double* vertex_x(int k) const { return vx_[k].data(); }
+  const double* vertex_y(int k) const { return vy_[k].data(); }
+  const double* vertex_z(int k) const { return vz_[k].data(); }
 
  private:
-  std::vector<double> cx_, cy_, cz_, nx_, ny_, nz_, area_, rho_, v_;
+  std::vector<double> cx_, cy_, cz_, nx_, ny_, nz_, area_, rho_;
+  std::vector<double> vx_[3], vy_[3], vz_[3];
   std::vector<double> j_[6];
   std::vector<double> cl_cx_, cl_cy_, cl_cz_, cl_r_, cl_ax_, cl_ay_, cl_az_, cl_cos_, cl_sin_;
   std::size_t dropped_ = 0;
