@@ -364,3 +364,44 @@ TEST_CASE("3D: cluster culling and candidate spans change nothing (against the p
       }
     }
 }
+
+TEST_CASE("3D: one triangle in every wet configuration against the polygon clip", "[evaluator][clipping]") {
+  // A single tilted triangle, its vertex depths set to every sign pattern (0, 1, 2 or 3 wet
+  // vertices, and vertices exactly on the surface), each vertex in turn the odd one out. The
+  // evaluator's branch-free corner integrals against wrench_jacobian's value, which clips the
+  // face as a polygon (Sutherland-Hodgman) and integrates its triangles: an independent
+  // method. Tolerances: for the 3D-RFT (the same formulas) rounding of sums of a few products,
+  // 1e-12 of the force; for Li the hot path's resampled speed fractions, 2e-6 (as in
+  // test_gradient3d.cpp).
+  const double levels[3][3] = {{0.004, -0.003, -0.002}, {0.004, 0.003, -0.002}, {0.0, -0.003, 0.002}};
+  const Vector3d a(0.00, 0.00, 0.0), b(0.02, 0.005, 0.0), c(0.004, 0.018, 0.0);
+  for (const auto& lv : levels)
+    for (int rot = 0; rot < 3; ++rot)
+      for (double shift : {0.0, 0.01, -0.01}) {
+        TriMesh m;
+        // vertex k gets depth lv[(k + rot) % 3] + shift: z = -depth
+        const Vector3d base[3] = {a, b, c};
+        for (int k = 0; k < 3; ++k) {
+          Vector3d v = base[k];
+          v.z() = -(lv[(k + rot) % 3] + shift);
+          m.vertices.push_back(v);
+        }
+        m.faces.push_back({0, 1, 2});
+        // Moving against the face's normal side so that it leads, under each law.
+        const Vector3d n = (m.vertices[1] - m.vertices[0]).cross(m.vertices[2] - m.vertices[0]).normalized();
+        const Twist V = moving(0.1 * (n + Vector3d(0.2, 0.1, 0.0)).normalized());
+        const Medium3D media[2] = {Li3D(), Rft3D()};
+        const double tol[2] = {2e-6, 1e-12};
+        for (int law = 0; law < 2; ++law) {
+          const Medium3D& med = media[law];
+          INFO("levels " << lv[0] << " " << lv[1] << " " << lv[2] << ", rot " << rot << ", shift " << shift << ", law " << law);
+          const Wrench3D w = run(m, med, Pose{}, V);
+          const Wrench3D ref = wrench_jacobian(m, med, Pose{}, V, {}, false).wrench;
+          CHECK(w.leading == ref.leading);
+          CHECK(w.clipped == ref.clipped);
+          const double scale = std::max(ref.F.norm(), 1e-300);
+          CHECK((w.F - ref.F).norm() <= tol[law] * scale);
+          CHECK((w.M - ref.M).norm() <= tol[law] * std::max(ref.M.norm(), 1e-300));
+        }
+      }
+}
