@@ -2,11 +2,14 @@
 // submerged), moving horizontally, one core, double precision. For each model: grft's
 // evaluator against a straightforward per-element-trigonometry version of the same law,
 // timed in the same run; time per element is reported as the counter "per_element".
-// Also the batch call (64 states) on 1 and 2 threads.
+// Also the batch call (64 states) on 1 and 2 threads, and BM_speedup: grft and the
+// straightforward wrench alternated within each iteration (the ratio least exposed to the
+// shared machine's drifts).
 //   build/release/bench/grft_bench_evaluator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include <chrono>
 #include <cstdio>
 
 #include "grft/gradient3d.hpp"
@@ -76,6 +79,47 @@ void BM_straightforward_wrench(benchmark::State& st) {
   per_element(st);
 }
 
+// grft, the straightforward wrench and the straightforward force alternated within every
+// iteration, so that the machine's drifts (other tenants) fall on all alike: counters grft,
+// straightforward (the wrench) and force_only (ns per element), and the ratios speedup and
+// speedup_force. range(0) the model.
+void BM_speedup(benchmark::State& st) {
+  using clock = std::chrono::steady_clock;
+  const int m = static_cast<int>(st.range(0));
+  const Evaluator ev(sphere(), medium(m));
+  auto ws = ev.make_workspace();
+  Pose X;
+  Twist V;
+  V.v_WB = Eigen::Vector3d(0.1, 0.0, 0.0);
+  const auto els = bench::elements_of(*sphere());
+  const double p[3] = {0, 0, 0}, v[3] = {0.1, 0, 0};
+  const bench::TableNaive tn{&table()};
+  const bench::LiNaive ln;
+  const bench::RftNaive rn;
+  constexpr int kGrftCalls = 8;  // the baseline is ~10x slower: comparable time per side
+  double tg = 0, ts = 0, tf = 0;
+  for (auto _ : st) {
+    const auto t0 = clock::now();
+    for (int r = 0; r < kGrftCalls; ++r) benchmark::DoNotOptimize(ev.evaluate(X, V, {}, ws));
+    const auto t1 = clock::now();
+    const auto w = m == 0 ? bench::wrench(els, p, v, tn) : m == 1 ? bench::wrench(els, p, v, ln) : bench::wrench(els, p, v, rn);
+    benchmark::DoNotOptimize(w);
+    const auto t2 = clock::now();
+    const auto F = m == 0 ? bench::drag(els, p, v, tn) : m == 1 ? bench::drag(els, p, v, ln) : bench::drag(els, p, v, rn);
+    benchmark::DoNotOptimize(F);
+    const auto t3 = clock::now();
+    tg += std::chrono::duration<double, std::nano>(t1 - t0).count() / kGrftCalls;
+    ts += std::chrono::duration<double, std::nano>(t2 - t1).count();
+    tf += std::chrono::duration<double, std::nano>(t3 - t2).count();
+  }
+  const double per = static_cast<double>(st.iterations()) * static_cast<double>(sphere()->size());
+  st.counters["grft"] = tg / per;
+  st.counters["straightforward"] = ts / per;  // the wrench, as grft
+  st.counters["speedup"] = ts / tg;
+  st.counters["force_only"] = tf / per;  // the force alone
+  st.counters["speedup_force"] = tf / tg;
+}
+
 // The gradient (wrench_jacobian: value and 6 x 12 pose/twist derivatives, plus 6 x 3V vertex
 // derivatives when range(1) = 1) of the same scene on one thread, for the cost against
 // BM_grft's value-only call.
@@ -136,6 +180,7 @@ void report_agreement() {
 BENCHMARK(BM_grft)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
 BENCHMARK(BM_straightforward)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
 BENCHMARK(BM_straightforward_wrench)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
+BENCHMARK(BM_speedup)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
 BENCHMARK(BM_jacobian)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"model", "vertices"});
 BENCHMARK(BM_batch)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime();
 
