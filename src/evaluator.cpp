@@ -123,12 +123,35 @@ GRFT_ALWAYS_INLINE ClipIntegrals clip_integrals(const VertexArrays& V, double A,
 // clusters are decided first when they can be: dry (centre depth + radius <= 0, so every
 // member has d <= -rho), or, translating, facing away (the largest n . u over the normal cone,
 // cos(phi - theta), below the prefilter's threshold with a 1e-9 margin).
+// The span [first, last) of a cluster's candidates: d > -rho (if Depth) and leading in the
+// prefilter's sense (if Lead); min/max reductions, no per-element output.
+template <bool Depth, bool Lead, bool Inclusive>
+GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, double R8, double zc, const double* u,
+                                       std::size_t b, std::size_t e, std::size_t& first, std::size_t& last) {
+  const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
+  const double* rho = S.radius();
+  const double u0 = u[0], u1 = u[1], u2 = u[2];
+  std::size_t lo_i = e, hi_i = b;
+#pragma omp simd reduction(min : lo_i) reduction(max : hi_i)
+  for (std::size_t i = b; i < e; ++i) {
+    bool cand = true;
+    if (Depth) cand = zc - (R6 * cxa[i] + R7 * cya[i] + R8 * cza[i]) > -rho[i];
+    if (Lead) {
+      const double ndv = nxa[i] * u0 + nya[i] * u1 + nza[i] * u2;
+      const bool lead = Inclusive ? ndv >= -2 * kLeadTolerance : ndv > 0.5 * kLeadTolerance;
+      cand = Depth ? cand && lead : lead;
+    }
+    lo_i = std::min(lo_i, cand ? i : e);
+    hi_i = std::max(hi_i, cand ? i + 1 : b);
+  }
+  first = lo_i;
+  last = hi_i;
+}
+
 template <bool Inclusive, bool Rotating>
 std::size_t classify(const Surface& S, const Frame& f, const double* u_B, std::size_t* run_begin,
                      std::size_t* run_end) {
   const std::size_t n = S.size();
-  const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
-  const double* rho = S.radius();
   const double R6 = f.R[6], R7 = f.R[7], R8 = f.R[8], zc = f.h - f.p[2];
   const double u0 = u_B[0], u1 = u_B[1], u2 = u_B[2];
   const double lo = Inclusive ? -2 * kLeadTolerance : 0.5 * kLeadTolerance;
@@ -138,39 +161,28 @@ std::size_t classify(const Surface& S, const Frame& f, const double* u_B, std::s
   std::size_t runs = 0;
   for (std::size_t k = 0; k < S.clusters(); ++k) {
     const std::size_t b = k * Surface::kClusterSize, e = std::min(n, b + Surface::kClusterSize);
-    bool skip = zc - (R6 * kx[k] + R7 * ky[k] + R8 * kz[k]) + kr[k] <= 0.0;
-    if (!Rotating && !skip && kc[k] > 0.0) {
-      const double cphi = ax[k] * u0 + ay[k] * u1 + az[k] * u2;
-      if (cphi < kc[k]) {  // the motion lies outside the cone
-        const double sphi = std::sqrt(std::max(0.0, 1.0 - cphi * cphi));
-        skip = cphi * kc[k] + sphi * ks[k] + 1e-9 < lo;
-      }
-    }
-    if (skip) continue;
-    // Wholly candidate: every member submerged (centre depth - radius > 0, so each d > 0 >
-    // -rho) and, translating, leading (the smallest n . u over the cone, cos(phi + theta)
-    // with phi, theta < 90 deg, above the threshold with the same margin): the whole cluster,
-    // with no per-element test.
-    bool all = zc - (R6 * kx[k] + R7 * ky[k] + R8 * kz[k]) - kr[k] > 0.0;
-    if (!Rotating && all) {
+    const double cd = zc - (R6 * kx[k] + R7 * ky[k] + R8 * kz[k]);  // the centre's depth
+    if (cd + kr[k] <= 0.0) continue;                                // dry
+    // Wholly submerged: centre depth - radius > 0, so each member has d > 0 > -rho.
+    const bool sub_all = cd - kr[k] > 0.0;
+    // Translating, over the normal cone (axis at phi from the motion, half-angle theta): the
+    // largest n . u is cos(phi - theta) (the cluster faces away if it is below the
+    // prefilter's threshold, with a 1e-9 margin), the smallest cos(phi + theta) when phi,
+    // theta < 90 deg (wholly leading if it is above it). Rotating, classify tests no leading.
+    bool lead_all = Rotating;
+    if (!Rotating && kc[k] > 0.0) {
       const double cphi = ax[k] * u0 + ay[k] * u1 + az[k] * u2;
       const double sphi = std::sqrt(std::max(0.0, 1.0 - cphi * cphi));
-      all = kc[k] > 0.0 && cphi > 0.0 && cphi * kc[k] - sphi * ks[k] - 1e-9 > lo;
+      if (cphi < kc[k] && cphi * kc[k] + sphi * ks[k] + 1e-9 < lo) continue;  // faces away
+      lead_all = cphi > 0.0 && cphi * kc[k] - sphi * ks[k] - 1e-9 > lo;
     }
-    // Otherwise the span from the first to the last candidate of the cluster (the kernel
-    // masks the others): min/max reductions, no per-element output.
+    // The span of candidates, testing per element only what the cluster did not decide (the
+    // kernel masks the non-candidates inside the span).
     std::size_t first = b, last = e;
-    if (!all) {
-      first = e, last = b;
-#pragma omp simd reduction(min : first) reduction(max : last)
-      for (std::size_t i = b; i < e; ++i) {
-        const double d = zc - (R6 * cxa[i] + R7 * cya[i] + R8 * cza[i]);
-        const double ndv = nxa[i] * u0 + nya[i] * u1 + nza[i] * u2;
-        const bool lead = Rotating || (Inclusive ? ndv >= -2 * kLeadTolerance : ndv > 0.5 * kLeadTolerance);
-        const bool cand = d > -rho[i] && lead;
-        first = std::min(first, cand ? i : e);
-        last = std::max(last, cand ? i + 1 : b);
-      }
+    if (!sub_all || !lead_all) {
+      if (sub_all) candidate_span<false, true, Inclusive>(S, R6, R7, R8, zc, u_B, b, e, first, last);
+      else if (lead_all) candidate_span<true, false, Inclusive>(S, R6, R7, R8, zc, u_B, b, e, first, last);
+      else candidate_span<true, true, Inclusive>(S, R6, R7, R8, zc, u_B, b, e, first, last);
       if (first >= last) continue;
     }
     if (runs > 0 && run_end[runs - 1] == first) {
