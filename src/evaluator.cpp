@@ -199,7 +199,10 @@ std::size_t classify(const Surface& S, const Frame& f, const double* u_B, std::s
 // Band = false: the main pass over a candidate span. It integrates the leading elements wholly
 // below the surface band (centroid depth d >= rho, so every vertex is submerged) and finds the
 // span of those within rho of the surface, which a second call with Band = true integrates
-// exactly: each one's wet part by clip_integrals, cut or not, in the same simd loop.
+// exactly: each one's wet part by clip_integrals, cut or not, in the same simd loop. The sums
+// are taken in the body frame, F_B = sum w_i k_B,i and M_B = sum l_i x k_B,i (k_B = R^T k,
+// w_i and l_i the element's load and body-frame first moment), then F = R F_B and
+// M = R M_B + (p - q) x F: no centroid or second moment is rotated per element.
 template <class Law, bool Rotating, bool Store, bool Band = false>
 void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, std::size_t end, double* fxo,
            double* fyo, double* fzo, Sums& out) {
@@ -221,11 +224,12 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const double bx = nxa[i], by = nya[i], bz = nza[i];
     const double nx = R0 * bx + R1 * by + R2 * bz, ny = R3 * bx + R4 * by + R5 * bz, nz = R6 * bx + R7 * by + R8 * bz;
     const double ax = cxa[i], ay = cya[i], az = cza[i];
-    const double rx = R0 * ax + R1 * ay + R2 * az, ry = R3 * ax + R4 * ay + R5 * az, rz = R6 * ax + R7 * ay + R8 * az;
+    const double rz = R6 * ax + R7 * ay + R8 * az;
     const double d = h - (rz + pz);
     const double nearf = std::abs(d) < rho[i] ? 1.0 : 0.0;
     double ux = v0, uy = v1, uz = v2;
-    if (Rotating) {
+    if (Rotating) {  // the centroid's velocity
+      const double rx = R0 * ax + R1 * ay + R2 * az, ry = R3 * ax + R4 * ay + R5 * az;
       ux += w1 * rz - w2 * ry;
       uy += w2 * rx - w0 * rz;
       uz += w0 * ry - w1 * rx;
@@ -237,36 +241,33 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const double ndv = nx * vx + ny * vy + nz * vz;
     const bool lead = moving && leads<Law>(ndv);
     const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
-    // The element's load int max(d, 0) dA and its first moment about q, int (r - q) max(d, 0) dA.
-    double wgt, gx, gy, gz, sel, cutf = 0.0;  // sel: the element is submerged here (0/1)
+    // The element's load w = int max(d, 0) dA and its body-frame first moment about the body
+    // origin, l = int y max(d, 0) dA; the sums run in the body frame (k_B = R^T k).
+    double wgt, lx, ly, lz, sel, cutf = 0.0;  // sel: the element is submerged here (0/1)
     if (Band) {
       const ClipIntegrals c = clip_integrals(VA, Aa[i], R6, R7, R8, h - pz, i);
       sel = nearf * c.wet;
       cutf = c.cut;
-      wgt = c.I;  // G is about the body origin, in the body frame: rotate and shift
-      gx = R0 * c.G[0] + R1 * c.G[1] + R2 * c.G[2] + (px - qx) * wgt;
-      gy = R3 * c.G[0] + R4 * c.G[1] + R5 * c.G[2] + (py - qy) * wgt;
-      gz = R6 * c.G[0] + R7 * c.G[1] + R8 * c.G[2] + (pz - qz) * wgt;
+      wgt = c.I;
+      lx = c.G[0], ly = c.G[1], lz = c.G[2];
     } else {
-      // int (r - q) d dA = A d (c - q) - R J_B R^T z_hat (d linear over the element)
+      // l = A d c - J_B z_B (d linear over the element)
       sel = d >= rho[i] ? 1.0 : 0.0;
       wgt = Aa[i] * d;
-      const double jx = Jxx[i] * R6 + Jxy[i] * R7 + Jzx[i] * R8;
-      const double jy = Jxy[i] * R6 + Jyy[i] * R7 + Jyz[i] * R8;
-      const double jz = Jzx[i] * R6 + Jyz[i] * R7 + Jzz[i] * R8;
-      gx = wgt * (rx + px - qx) - (R0 * jx + R1 * jy + R2 * jz);
-      gy = wgt * (ry + py - qy) - (R3 * jx + R4 * jy + R5 * jz);
-      gz = wgt * (rz + pz - qz) - (R6 * jx + R7 * jy + R8 * jz);
+      lx = wgt * ax - (Jxx[i] * R6 + Jxy[i] * R7 + Jzx[i] * R8);
+      ly = wgt * ay - (Jxy[i] * R6 + Jyy[i] * R7 + Jyz[i] * R8);
+      lz = wgt * az - (Jzx[i] * R6 + Jyz[i] * R7 + Jzz[i] * R8);
     }
     const bool on = (lead ? 1.0 : 0.0) * sel > 0.0;  // 0/1 doubles: no bool && bool (see sweep_planar)
-    const double fx = on ? wgt * k.x : 0.0, fy = on ? wgt * k.y : 0.0, fz = on ? wgt * k.z : 0.0;
-    const double mx = on ? gx : 0.0, my = on ? gy : 0.0, mz = on ? gz : 0.0;
-    Fx += fx;
-    Fy += fy;
-    Fz += fz;
-    Mx += my * k.z - mz * k.y;
-    My += mz * k.x - mx * k.z;
-    Mz += mx * k.y - my * k.x;
+    const double kx = on ? k.x : 0.0, ky = on ? k.y : 0.0, kz = on ? k.z : 0.0;
+    const double bkx = R0 * kx + R3 * ky + R6 * kz, bky = R1 * kx + R4 * ky + R7 * kz, bkz = R2 * kx + R5 * ky + R8 * kz;
+    Fx += wgt * bkx;
+    Fy += wgt * bky;
+    Fz += wgt * bkz;
+    Mx += ly * bkz - lz * bky;
+    My += lz * bkx - lx * bkz;
+    Mz += lx * bky - ly * bkx;
+    const double fx = wgt * kx, fy = wgt * ky, fz = wgt * kz;
     const std::int64_t on_n = on ? 1 : 0;
     lead_n += on_n;
     if (Band) clip_n += cutf > 0.0 ? on_n : 0;
@@ -285,12 +286,13 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
       fzo[i] = fz;
     }
   }
-  out.F[0] += Fx;
-  out.F[1] += Fy;
-  out.F[2] += Fz;
-  out.M[0] += Mx;
-  out.M[1] += My;
-  out.M[2] += Mz;
+  // World frame: F = R F_B, M = R M_B + (p - q) x F.
+  const double FW[3] = {R0 * Fx + R1 * Fy + R2 * Fz, R3 * Fx + R4 * Fy + R5 * Fz, R6 * Fx + R7 * Fy + R8 * Fz};
+  const double pq[3] = {px - qx, py - qy, pz - qz};
+  for (int c = 0; c < 3; ++c) out.F[c] += FW[c];
+  out.M[0] += R0 * Mx + R1 * My + R2 * Mz + pq[1] * FW[2] - pq[2] * FW[1];
+  out.M[1] += R3 * Mx + R4 * My + R5 * Mz + pq[2] * FW[0] - pq[0] * FW[2];
+  out.M[2] += R6 * Mx + R7 * My + R8 * Mz + pq[0] * FW[1] - pq[1] * FW[0];
   out.leading += static_cast<int>(lead_n);
   out.outside += static_cast<int>(outside_n);
   out.slow += static_cast<int>(slow_n);
