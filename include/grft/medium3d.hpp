@@ -157,32 +157,25 @@ class Li3D {
                                         const T& vz) const {
     using detail::pick;
     using detail::sqrt0;
-    // e2 = m / X with m = n_h (or v_h for a vertical normal, or x), X = |m|. With Y = X |v23|
-    // (Y^2 = (v_h . m)^2 + v_z^2 X^2, no square root of a difference), the angles need 1/X
-    // and 1/Y, both from one division: 1/X = Y/(XY), 1/Y = X/(XY). Two square roots and one
-    // division per element (v is a unit vector, so |v23| = Y/X <= 1).
-    const T nh2 = nx * nx + ny * ny, vh2 = vx * vx + vy * vy;
-    const bool use_n = nh2 > 1e-24, use_v = vh2 > 1e-24;  // |n_h|, |v_h| > 1e-12
-    const T mx = pick<T>(use_n, nx, pick<T>(use_v, vx, 1.0));
-    const T my = pick<T>(use_n, ny, pick<T>(use_v, vy, 0.0));
-    const T m2 = pick<T>(use_n, nh2, pick<T>(use_v, vh2, 1.0));
-    const T w = vx * my - vy * mx, vn = vx * mx + vy * my;  // X (v . e1), X (v . e2)
-    const T X = sqrt0(m2), Y = sqrt0(T(vn * vn + vz * vz * m2));
-    const bool moving23 = Y > 0.0;  // v23 = 0: gamma is undefined and f23(0) = 0 removes it
-    const T Yg = pick<T>(moving23, Y, 1.0);
-    const T inv = T(1.0) / (X * Yg);
-    const T inh = Yg * inv, iY = X * inv;
-    const T e2x = mx * inh, e2y = my * inh;
+    const T nh = sqrt0(T(nx * nx + ny * ny)), vh = sqrt0(T(vx * vx + vy * vy));
+    const bool use_n = nh > 1e-12, use_v = vh > 1e-12;
+    const T inh = T(1.0) / pick<T>(use_n, nh, 1.0), ivh = T(1.0) / pick<T>(use_v, vh, 1.0);
+    const T e2x = pick<T>(use_n, nx * inh, pick<T>(use_v, vx * ivh, 1.0));
+    const T e2y = pick<T>(use_n, ny * inh, pick<T>(use_v, vy * ivh, 0.0));
     const T e1x = e2y, e1y = -e2x;  // e2 x z
-    const T s1 = w * inh, v23 = Y * inh;
-    // beta: cos beta = -n_z, sin beta = n . e2 ((n . e2, n_z) is a unit vector when e2 is
-    // along n_h, so no normalisation).
-    const T cb = -nz, sb = (nx * mx + ny * my) * inh;
+    const T s1 = vx * e1x + vy * e1y;
+    const T v2 = vx * e2x + vy * e2y, v3 = vz;
+    const T v23 = sqrt0(T(v2 * v2 + v3 * v3));
+    // beta
+    // n is a unit vector and n . e1 = 0 (or |n_h| <= 1e-12), so (n . e2, n_z) is already unit:
+    // cos beta = -n_z, sin beta = n . e2 with no normalisation.
+    const T cb = -nz, sb = nx * e2x + ny * e2y;
     const T c2b = cb * cb - sb * sb;
     T s2b = 2.0 * sb * cb;
-    // gamma, folded into [-pi/2, pi/2]: cos gamma = (v . e2)/|v23| = vn/Y, sin gamma = -v_z X/Y
-    T cg = pick<T>(moving23, vn * iY, 1.0);
-    const T sg = -vz * X * iY;
+    // gamma, folded into [-pi/2, pi/2]
+    const T iv = pick<T>(v23 > 1e-300, T(1.0) / pick<T>(v23 > 1e-300, v23, 1.0), 0.0);
+    T cg = pick<T>(v23 > 1e-300, v2 * iv, 1.0);
+    const T sg = -v3 * iv;
     const double sx = cg < 0.0 ? -1.0 : 1.0;
     s2b *= sx;
     cg *= sx;
