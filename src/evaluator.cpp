@@ -117,12 +117,6 @@ GRFT_ALWAYS_INLINE ClipIntegrals clip_integrals(const VertexArrays& V, double A,
   return r;
 }
 
-// Pass 1: which elements can carry force. Cheap and vectorised: the centroid's depth, and for a
-// pure translation the leading test in the body frame (n_B . R^T v_hat, the same number as
-// n_W . v_hat). A candidate is (partly) submerged and, when translating, leading. Whole
-// clusters are decided first when they can be: dry (centre depth + radius <= 0, so every
-// member has d <= -rho), or, translating, facing away (the largest n . u over the normal cone,
-// cos(phi - theta), below the prefilter's threshold with a 1e-9 margin).
 // The span [first, last) of a cluster's candidates: d > -rho (if Depth) and leading in the
 // prefilter's sense (if Lead); min/max reductions, no per-element output.
 template <bool Depth, bool Lead, bool Inclusive>
@@ -148,6 +142,13 @@ GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, d
   last = hi_i;
 }
 
+// Pass 1: which elements can carry force. Cheap and vectorised: the centroid's depth, and for a
+// pure translation the leading test in the body frame (n_B . R^T v_hat, the same number as
+// n_W . v_hat). A candidate is (partly) submerged and, when translating, leading. Whole
+// clusters are decided first when they can be: skipped if dry (centre depth + radius <= 0, so
+// every member has d <= -rho) or, translating, facing away (the largest n . u over the normal
+// cone below the prefilter's threshold with a 1e-9 margin); taken whole if wholly submerged
+// and wholly leading.
 template <bool Inclusive, bool Rotating>
 std::size_t classify(const Surface& S, const Frame& f, const double* u_B, std::size_t* run_begin,
                      std::size_t* run_end) {
