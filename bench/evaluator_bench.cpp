@@ -50,31 +50,24 @@ void BM_grft(benchmark::State& st) {
   per_element(st);
 }
 
+// The straightforward version of the same law: range(0) the model, range(1) = 1 with the torque
+// too (grft's outputs), 0 the force alone.
 void BM_straightforward(benchmark::State& st) {
   const auto els = bench::elements_of(*sphere());
   const double p[3] = {0, 0, 0}, v[3] = {0.1, 0, 0};
   const int m = static_cast<int>(st.range(0));
+  const bool torque = st.range(1) != 0;
   const bench::TableNaive tn{&table()};
   const bench::LiNaive ln;
   const bench::RftNaive rn;
   for (auto _ : st) {
-    Eigen::Vector3d F = m == 0 ? bench::drag(els, p, v, tn) : m == 1 ? bench::drag(els, p, v, ln) : bench::drag(els, p, v, rn);
-    benchmark::DoNotOptimize(F);
-  }
-  per_element(st);
-}
-
-// The same with the torque too (grft's outputs), range(0) the model.
-void BM_straightforward_wrench(benchmark::State& st) {
-  const auto els = bench::elements_of(*sphere());
-  const double p[3] = {0, 0, 0}, v[3] = {0.1, 0, 0};
-  const int m = static_cast<int>(st.range(0));
-  const bench::TableNaive tn{&table()};
-  const bench::LiNaive ln;
-  const bench::RftNaive rn;
-  for (auto _ : st) {
-    const auto w = m == 0 ? bench::wrench(els, p, v, tn) : m == 1 ? bench::wrench(els, p, v, ln) : bench::wrench(els, p, v, rn);
-    benchmark::DoNotOptimize(w);
+    if (torque) {
+      const auto w = m == 0 ? bench::wrench(els, p, v, tn) : m == 1 ? bench::wrench(els, p, v, ln) : bench::wrench(els, p, v, rn);
+      benchmark::DoNotOptimize(w);
+    } else {
+      const Eigen::Vector3d F = m == 0 ? bench::drag(els, p, v, tn) : m == 1 ? bench::drag(els, p, v, ln) : bench::drag(els, p, v, rn);
+      benchmark::DoNotOptimize(F);
+    }
   }
   per_element(st);
 }
@@ -178,8 +171,7 @@ void report_agreement() {
 }  // namespace
 
 BENCHMARK(BM_grft)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
-BENCHMARK(BM_straightforward)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
-BENCHMARK(BM_straightforward_wrench)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
+BENCHMARK(BM_straightforward)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"model", "torque"});
 BENCHMARK(BM_speedup)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
 BENCHMARK(BM_jacobian)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"model", "vertices"});
 BENCHMARK(BM_batch)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime();

@@ -21,30 +21,13 @@ inline std::vector<Element> elements_of(const grft::Surface& s) {
   return e;
 }
 
-// Translation only, identity rotation, body origin at p; force at the centroid (depth * A).
-template <class Stress>
-Eigen::Vector3d drag(const std::vector<Element>& els, const double p[3], const double v[3], Stress&& stress) {
-  Eigen::Vector3d F(0, 0, 0);
-  const double vn = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  const double vh[3] = {v[0] / vn, v[1] / vn, v[2] / vn};
-  for (const auto& e : els) {
-    const double depth = -(e.c[2] + p[2]);
-    if (depth <= 0) continue;
-    const double ndv = e.n[0] * vh[0] + e.n[1] * vh[1] + e.n[2] * vh[2];
-    if (ndv <= 0) continue;
-    double k[3];
-    stress(e.n, vh, k);
-    for (int c = 0; c < 3; ++c) F[c] += k[c] * depth * e.area;
-  }
-  return F;
-}
-
-// The same sum with the torque about the body origin (grft's default moment point), from each
-// element's centroid lever: the same outputs as grft's evaluate() (which also clips the
-// elements cut by the surface exactly and takes the exact lever of the depth-weighted load).
-template <class Stress>
-std::array<Eigen::Vector3d, 2> wrench(const std::vector<Element>& els, const double p[3], const double v[3],
-                                      Stress&& stress) {
+// Translation only, identity rotation, body origin at p; each element's force at its centroid
+// (depth * A). Torque = true also sums the torque about the body origin (grft's default moment
+// point) from the centroid levers: grft's outputs (grft also clips the elements cut by the
+// surface exactly and takes the exact lever of the depth-weighted load). Returns {F, M}.
+template <bool Torque, class Stress>
+std::array<Eigen::Vector3d, 2> sum(const std::vector<Element>& els, const double p[3], const double v[3],
+                                   Stress&& stress) {
   double F[3] = {0, 0, 0}, M[3] = {0, 0, 0};
   const double vn = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   const double vh[3] = {v[0] / vn, v[1] / vn, v[2] / vn};
@@ -57,11 +40,22 @@ std::array<Eigen::Vector3d, 2> wrench(const std::vector<Element>& els, const dou
     stress(e.n, vh, k);
     const double w = depth * e.area, f[3] = {k[0] * w, k[1] * w, k[2] * w};
     for (int c = 0; c < 3; ++c) F[c] += f[c];
-    M[0] += e.c[1] * f[2] - e.c[2] * f[1];
-    M[1] += e.c[2] * f[0] - e.c[0] * f[2];
-    M[2] += e.c[0] * f[1] - e.c[1] * f[0];
+    if (Torque) {
+      M[0] += e.c[1] * f[2] - e.c[2] * f[1];
+      M[1] += e.c[2] * f[0] - e.c[0] * f[2];
+      M[2] += e.c[0] * f[1] - e.c[1] * f[0];
+    }
   }
   return {Eigen::Vector3d(F[0], F[1], F[2]), Eigen::Vector3d(M[0], M[1], M[2])};
+}
+template <class Stress>
+Eigen::Vector3d drag(const std::vector<Element>& els, const double p[3], const double v[3], Stress&& stress) {
+  return sum<false>(els, p, v, stress)[0];
+}
+template <class Stress>
+std::array<Eigen::Vector3d, 2> wrench(const std::vector<Element>& els, const double p[3], const double v[3],
+                                      Stress&& stress) {
+  return sum<true>(els, p, v, stress);
 }
 
 struct TableNaive {

@@ -117,6 +117,46 @@ GRFT_ALWAYS_INLINE ClipIntegrals clip_integrals(const VertexArrays& V, double A,
   return r;
 }
 
+// The arrays an element's load reads, fetched before the simd loops (as VertexArrays).
+struct LoadArrays {
+  const double *A, *rho, *jxx, *jyy, *jzz, *jxy, *jyz, *jzx;
+  VertexArrays V;
+  explicit LoadArrays(const Surface& S)
+      : A(S.area()), rho(S.radius()), jxx(S.jxx()), jyy(S.jyy()), jzz(S.jzz()), jxy(S.jxy()), jyz(S.jyz()),
+        jzx(S.jzx()), V(S) {}
+};
+
+// Element i's load w = int max(d, 0) dA and its body-frame first moment about the body origin,
+// l = int y max(d, 0) dA, as both kernels take them. Main pass (Band = false): the elements
+// wholly below the band (d >= rho), w = A d, l = w c - J_B z_B (d linear over the element).
+// Band pass: the elements near the surface, exactly by clip_integrals. sel = 1 when the element
+// is submerged here, cut = 1 when the surface crosses it. (z0, z1, z2) = z in the body frame,
+// zc = h - p_z, d and c the centroid's depth and body-frame position.
+struct ElementLoad {
+  double w, l[3], sel, cut;
+};
+
+template <bool Band>
+GRFT_ALWAYS_INLINE ElementLoad element_load(const LoadArrays& L, double z0, double z1, double z2, double zc, double d,
+                                            double cx, double cy, double cz, std::size_t i) {
+  ElementLoad r;
+  if (Band) {
+    const ClipIntegrals c = clip_integrals(L.V, L.A[i], z0, z1, z2, zc, i);
+    r.sel = (std::abs(d) < L.rho[i] ? 1.0 : 0.0) * c.wet;
+    r.cut = c.cut;
+    r.w = c.I;
+    for (int k = 0; k < 3; ++k) r.l[k] = c.G[k];
+  } else {
+    r.sel = d >= L.rho[i] ? 1.0 : 0.0;
+    r.cut = 0.0;
+    r.w = L.A[i] * d;
+    r.l[0] = r.w * cx - (L.jxx[i] * z0 + L.jxy[i] * z1 + L.jzx[i] * z2);
+    r.l[1] = r.w * cy - (L.jxy[i] * z0 + L.jyy[i] * z1 + L.jyz[i] * z2);
+    r.l[2] = r.w * cz - (L.jzx[i] * z0 + L.jyz[i] * z1 + L.jzz[i] * z2);
+  }
+  return r;
+}
+
 // The span [first, last) of a cluster's candidates: d > -rho (if Depth) and leading in the
 // prefilter's sense (if Lead); min/max reductions, no per-element output.
 template <bool Depth, bool Lead, bool Inclusive>
@@ -208,9 +248,8 @@ template <class Law, bool Rotating, bool Store, bool Band = false>
 void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, std::size_t end, double* fxo,
            double* fyo, double* fzo, Sums& out) {
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
-  const double *Aa = S.area(), *rho = S.radius();
-  const double *Jxx = S.jxx(), *Jyy = S.jyy(), *Jzz = S.jzz(), *Jxy = S.jxy(), *Jyz = S.jyz(), *Jzx = S.jzx();
-  const VertexArrays VA(S);
+  const double* rho = S.radius();
+  const LoadArrays LA(S);
   const double R0 = f.R[0], R1 = f.R[1], R2 = f.R[2], R3 = f.R[3], R4 = f.R[4], R5 = f.R[5], R6 = f.R[6],
                R7 = f.R[7], R8 = f.R[8];
   const double px = f.p[0], py = f.p[1], pz = f.p[2], h = f.h, floor2 = f.floor2;
@@ -242,23 +281,9 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const double ndv = nx * vx + ny * vy + nz * vz;
     const bool lead = moving && leads<Law>(ndv);
     const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
-    // The element's load w = int max(d, 0) dA and its body-frame first moment about the body
-    // origin, l = int y max(d, 0) dA; the sums run in the body frame (k_B = R^T k).
-    double wgt, lx, ly, lz, sel, cutf = 0.0;  // sel: the element is submerged here (0/1)
-    if (Band) {
-      const ClipIntegrals c = clip_integrals(VA, Aa[i], R6, R7, R8, h - pz, i);
-      sel = nearf * c.wet;
-      cutf = c.cut;
-      wgt = c.I;
-      lx = c.G[0], ly = c.G[1], lz = c.G[2];
-    } else {
-      // l = A d c - J_B z_B (d linear over the element)
-      sel = d >= rho[i] ? 1.0 : 0.0;
-      wgt = Aa[i] * d;
-      lx = wgt * ax - (Jxx[i] * R6 + Jxy[i] * R7 + Jzx[i] * R8);
-      ly = wgt * ay - (Jxy[i] * R6 + Jyy[i] * R7 + Jyz[i] * R8);
-      lz = wgt * az - (Jzx[i] * R6 + Jyz[i] * R7 + Jzz[i] * R8);
-    }
+    // The element's load and body-frame moment; the sums run in the body frame (k_B = R^T k).
+    const ElementLoad E = element_load<Band>(LA, R6, R7, R8, h - pz, d, ax, ay, az, i);
+    const double wgt = E.w, lx = E.l[0], ly = E.l[1], lz = E.l[2], sel = E.sel, cutf = E.cut;
     const bool on = (lead ? 1.0 : 0.0) * sel > 0.0;  // 0/1 doubles: no bool && bool (see sweep_planar)
     const double kx = on ? k.x : 0.0, ky = on ? k.y : 0.0, kz = on ? k.z : 0.0;
     const double bkx = R0 * kx + R3 * ky + R6 * kz, bky = R1 * kx + R4 * ky + R7 * kz, bkz = R2 * kx + R5 * ky + R8 * kz;
@@ -330,9 +355,8 @@ GRFT_GATHER_BOUND void sweep_planar(const Surface& S, const PlateTable3D& law, c
                                     const double* uB, const double* vB, std::size_t begin, std::size_t end,
                                     double* fxo, double* fyo, double* fzo, Sums& out, PlanarSums& ps) {
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
-  const double *Aa = S.area(), *rho = S.radius();
-  const double *Jxx = S.jxx(), *Jyy = S.jyy(), *Jzz = S.jzz(), *Jxy = S.jxy(), *Jyz = S.jyz(), *Jzx = S.jzx();
-  const VertexArrays VA(S);
+  const double* rho = S.radius();
+  const LoadArrays LA(S);
   const double z0 = f.R[6], z1 = f.R[7], z2 = f.R[8];  // z in the body frame
   const double u0 = uB[0], u1 = uB[1], u2 = uB[2], w0 = vB[0], w1 = vB[1], w2 = vB[2];
   const double zc = f.h - f.p[2], vz = f.v[2];  // moving: evaluate() returned earlier at rest
@@ -347,23 +371,9 @@ GRFT_GATHER_BOUND void sweep_planar(const Surface& S, const PlateTable3D& law, c
     const double bx = nxa[i], by = nya[i], bz = nza[i], cx = cxa[i], cy = cya[i], cz = cza[i];
     const double d = zc - (z0 * cx + z1 * cy + z2 * cz);
     const double nearf = std::abs(d) < rho[i] ? 1.0 : 0.0;
-    // The load int max(d, 0) dA and its body-frame first moment about the body origin (as in
-    // sweep(): the main pass those wholly below the band, the band pass those near it).
-    double wgt0, lx, ly, lz, sel, cutf = 0.0;
-    if (Band) {
-      const ClipIntegrals c = clip_integrals(VA, Aa[i], z0, z1, z2, zc, i);
-      sel = nearf * c.wet;
-      cutf = c.cut;
-      wgt0 = c.I;
-      lx = c.G[0], ly = c.G[1], lz = c.G[2];
-    } else {
-      sel = d >= rho[i] ? 1.0 : 0.0;
-      wgt0 = Aa[i] * d;
-      const double jx = Jxx[i] * z0 + Jxy[i] * z1 + Jzx[i] * z2;
-      const double jy = Jxy[i] * z0 + Jyy[i] * z1 + Jyz[i] * z2;
-      const double jz = Jzx[i] * z0 + Jyz[i] * z1 + Jzz[i] * z2;
-      lx = wgt0 * cx - jx, ly = wgt0 * cy - jy, lz = wgt0 * cz - jz;
-    }
+    // The load and its body-frame moment (element_load: as in sweep()).
+    const ElementLoad E = element_load<Band>(LA, z0, z1, z2, zc, d, cx, cy, cz, i);
+    const double wgt0 = E.w, lx = E.l[0], ly = E.l[1], lz = E.l[2], sel = E.sel, cutf = E.cut;
     const double a = bx * u0 + by * u1 + bz * u2, nz = bx * z0 + by * z1 + bz * z2;
     const double ndv = bx * w0 + by * w1 + bz * w2;
     // Leading and submerged, as a 0/1 double: "bool && bool" here makes GCC choose byte-wide
