@@ -261,7 +261,9 @@ class Rft3D {
   template <class T>
   GRFT_ALWAYS_INLINE Stress3T<T> stress(const T& nx, const T& ny, const T& nz, const T& vx, const T& vy,
                                         const T& vz) const {
+    using detail::pick;
     using detail::sqrt0;
+    using std::abs;
     // r = v_h / |v_h| and theta = z x r are never formed: with n_h = (n . r) r + (n . theta) theta,
     //   n . r |v_h| = n_h . v_h,  sin beta cos psi = s n . r,  sin beta sin psi = s n . theta,
     //   x3 = cos psi cos gamma sin beta + sin gamma cos beta = s n_h . v_h + sin gamma cos beta,
@@ -269,23 +271,8 @@ class Rft3D {
     //           = f1 s n_h + f2 v_h,
     // so neither |n_h| nor a division is needed. For a vertical velocity (|v_h| <= 1e-12) the
     // paper's frame takes r along n_h, so n . r = |n_h| >= 0: the same formulas with the sign +.
-    const T vh = sqrt0(T(vx * vx + vy * vy));
-    const Coeffs<T> c = in_frame(nz, T(nx * vx + ny * vy), vh, vz);
-    return {c.n * nx + c.v * vx, c.n * ny + c.v * vy, c.n * nz + c.z};
-  }
-
-  /// The stress as k = c.n n + c.v v_h + c.z z (v_h the horizontal part of the unit velocity):
-  /// scalars of n_z = n . z, nv = n . v_h, |v_h| and v_z alone (n a unit vector). stress() and
-  /// the evaluator's body-frame kernel (translation) both use it.
-  template <class T>
-  struct Coeffs {
-    T n, v, z;
-  };
-  template <class T>
-  GRFT_ALWAYS_INLINE Coeffs<T> in_frame(T nz, T nv, T vh, T vz) const {  // by value: simd loops
-    using detail::pick;
-    using detail::sqrt0;
-    using std::abs;
+    // The stress is k = c_n n + c_v v_h + c_z z with scalars of n_z, nv = n . v_h, |v_h|, v_z.
+    const T vh = sqrt0(T(vx * vx + vy * vy)), nv = nx * vx + ny * vy;
     // Tie-break of n . r at 1e-12 (the published quadrant rule jumps there), as for n_z:
     // n . r >= -1e-12, i.e. nv >= -1e-12 |v_h|; for a vertical velocity (|v_h| <= 1e-12, so
     // |nv| <= 1e-12) r lies along n_h and n . r >= 0: the bump makes the test pass. One double
@@ -310,7 +297,8 @@ class Rft3D {
     const T lim = p_.mu_surface * abs(an);
     const T cap = pick<T>(at_norm > lim, lim / pick<T>(at_norm > lim, at_norm, 1.0), 1.0);
     // k = xi_n (an n + cap (alpha - an n))
-    return {xi_n_ * ((1.0 - cap) * an + cap * An), xi_n_ * (cap * Av), xi_n_ * (cap * Az)};
+    const T cn = xi_n_ * ((1.0 - cap) * an + cap * An), cv = xi_n_ * (cap * Av), cz = xi_n_ * (cap * Az);
+    return {cn * nx + cv * vx, cn * ny + cv * vy, cn * nz + cz};
   }
 
  private:
