@@ -328,45 +328,61 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
   if (!Band && cross_lo < cross_hi) sweep<Law, Rotating, Store, true>(S, law, f, cross_lo, cross_hi, fxo, fyo, fzo, out);
 }
 
-// The plate table translating: every element's stress lies in the plane of u (the unit
-// horizontal velocity, one for all elements) and z, k_i = a_i u + b_i z with (a_i, b_i) from
-// PlateTable3D::in_plane. So the whole sum is taken in the body frame with scalar weights:
-//   F = u sum w_i a_i + z sum w_i b_i,                      w_i = A_i d_i,
-//   M = R [S_a x u_B + S_b x z_B] + (p - q) x F,  S_a = sum a_i l_i,  l_i = w_i c_i - J_i z_B,
-// (l_i is the body-frame lever of the depth-weighted load; docs/model.md section 8), and no
-// normal, centroid or second moment is rotated per element. Same candidates and the same
-// surface clip as sweep().
-struct PlanarSums {
-  double Wa = 0, Wb = 0, Sa[3] = {0, 0, 0}, Sb[3] = {0, 0, 0};
+// A horizontally translating body (and the plate table translating in any direction, since it
+// reads the horizontal velocity only): every element moves with the same unit velocity u, so
+// each law is evaluated in the motion frame (u, w = z x u, z), where the velocity is x and the
+// normal is (a, b, n_z) = (n_B . u_B, n_B . w_B, n_B . z_B) (each law is invariant under
+// rotations about z; Law::along_x). The stress is k_i = a_i u + c_i w + b_i z, so the whole
+// sum is taken in the body frame with scalar weights:
+//   F = u sum w_i a_i + w sum w_i c_i + z sum w_i b_i,                       w_i = A_i d_i,
+//   M = R [S_a x u_B + S_c x w_B + S_b x z_B] + (p - q) x F,  S_a = sum a_i l_i,  l_i as in
+// sweep(), and no normal, centroid, second moment or stress is rotated per element. The plate
+// table has no lateral part (c_i = 0, Law::lateral). Same candidates and the same surface clip
+// as sweep().
+struct MotionSums {
+  double Wa = 0, Wb = 0, Wc = 0, Sa[3] = {0, 0, 0}, Sb[3] = {0, 0, 0}, Sc[3] = {0, 0, 0};
 };
 
-// 256-bit vectors for this kernel (when the build enables AVX-512): it is bound by its four
-// table gathers per element, and on the AMD Zen 4 of the benchmark machine 4-wide gathers are
-// cheaper per element than 8-wide ones (about 10% on the whole call; the other kernels, bound
-// by arithmetic, are faster 8 wide). docs/performance.md has the measurement.
+// The motion frame in world (W) and body (B) components; v = the unit velocity in the body
+// frame (the table's leading test takes its vertical part too).
+struct MotionFrame {
+  double uW[3], wW[3], uB[3], wB[3], vB[3];
+};
+
+// 256-bit vectors for this kernel (when the build enables AVX-512): it is bound by its table
+// gathers per element, and on the AMD Zen 4 of the benchmark machine 4-wide gathers are
+// cheaper per element than 8-wide ones (about 10% on the table's whole call; the general
+// kernel, bound by arithmetic, is faster 8 wide). docs/performance.md has the measurement.
 #if defined(__GNUC__) && !defined(__clang__)
 #define GRFT_GATHER_BOUND __attribute__((target("prefer-vector-width=256")))
 #else
 #define GRFT_GATHER_BOUND
 #endif
 
-template <bool Store, bool Band = false>
-GRFT_GATHER_BOUND void sweep_planar(const Surface& S, const PlateTable3D& law, const Frame& f, const double* uW,
-                                    const double* uB, const double* vB, std::size_t begin, std::size_t end,
-                                    double* fxo, double* fyo, double* fzo, Sums& out, PlanarSums& ps) {
+// One pass over [begin, end) (Band: as in sweep()); returns the span of the elements near the
+// surface (main pass). Inlined into the two entry points below, which differ in vector width.
+struct Span {
+  std::size_t lo, hi;
+};
+template <class Law, bool Store, bool Band>
+GRFT_ALWAYS_INLINE Span translating_pass(const Surface& S, const Law& law, const Frame& f, const MotionFrame& m,
+                                         std::size_t begin, std::size_t end, double* fxo, double* fyo, double* fzo,
+                                         Sums& out, MotionSums& ms) {
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
   const double* rho = S.radius();
   const LoadArrays LA(S);
   const double z0 = f.R[6], z1 = f.R[7], z2 = f.R[8];  // z in the body frame
-  const double u0 = uB[0], u1 = uB[1], u2 = uB[2], w0 = vB[0], w1 = vB[1], w2 = vB[2];
+  const double u0 = m.uB[0], u1 = m.uB[1], u2 = m.uB[2], c0 = m.wB[0], c1 = m.wB[1], c2 = m.wB[2];
+  const double v0 = m.vB[0], v1 = m.vB[1], v2 = m.vB[2];
   const double zc = f.h - f.p[2], vz = f.v[2];  // moving: evaluate() returned earlier at rest
-  const double uW0 = uW[0], uW1 = uW[1];        // read here: a masked load of them in the loop fails
+  // read here: a masked load of them in the loop fails
+  const double uW0 = m.uW[0], uW1 = m.uW[1], wW0 = m.wW[0], wW1 = m.wW[1];
   const bool vertical = std::abs(vz) > 1e-9 * std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
-  double Wa = 0, Wb = 0, Sa0 = 0, Sa1 = 0, Sa2 = 0, Sb0 = 0, Sb1 = 0, Sb2 = 0;
+  double Wa = 0, Wb = 0, Wc = 0, Sa0 = 0, Sa1 = 0, Sa2 = 0, Sb0 = 0, Sb1 = 0, Sb2 = 0, Sc0 = 0, Sc1 = 0, Sc2 = 0;
   std::int64_t lead_n = 0, clip_n = 0;  // 64-bit: see PlateTable3D::at_diamond
   std::size_t cross_lo = end, cross_hi = begin;  // the span of elements near the surface
-#pragma omp simd reduction(+ : Wa, Wb, Sa0, Sa1, Sa2, Sb0, Sb1, Sb2, lead_n, clip_n) reduction(min : cross_lo) \
-    reduction(max : cross_hi)
+#pragma omp simd reduction(+ : Wa, Wb, Wc, Sa0, Sa1, Sa2, Sb0, Sb1, Sb2, Sc0, Sc1, Sc2, lead_n, clip_n) \
+    reduction(min : cross_lo) reduction(max : cross_hi)
   for (std::size_t i = begin; i < end; ++i) {
     const double bx = nxa[i], by = nya[i], bz = nza[i], cx = cxa[i], cy = cya[i], cz = cza[i];
     const double d = zc - (z0 * cx + z1 * cy + z2 * cz);
@@ -375,13 +391,16 @@ GRFT_GATHER_BOUND void sweep_planar(const Surface& S, const PlateTable3D& law, c
     const ElementLoad E = element_load<Band>(LA, z0, z1, z2, zc, d, cx, cy, cz, i);
     const double wgt0 = E.w, lx = E.l[0], ly = E.l[1], lz = E.l[2], sel = E.sel, cutf = E.cut;
     const double a = bx * u0 + by * u1 + bz * u2, nz = bx * z0 + by * z1 + bz * z2;
-    const double ndv = bx * w0 + by * w1 + bz * w2;
+    const double b = Law::lateral ? bx * c0 + by * c1 + bz * c2 : 0.0;
+    // n . v: the table's velocity may have a vertical part; the other laws come here only
+    // when it has none, and then n . v = a.
+    const double ndv = Law::horizontal_only ? bx * v0 + by * v1 + bz * v2 : a;
     // Leading and submerged, as a 0/1 double: "bool && bool" here makes GCC choose byte-wide
     // vectors (factor 64) and give the loop up.
-    const double on = (leads<PlateTable3D>(ndv) ? 1.0 : 0.0) * sel;
-    const PlateTable3D::Pair<double> k = law.in_plane(a, nz);
+    const double on = (leads<Law>(ndv) ? 1.0 : 0.0) * sel;
+    const Stress3 k = law.along_x(a, b, nz);
     const double wgt = on * wgt0;
-    const double ka = on * k.f, kb = on * k.z;
+    const double ka = on * k.x, kb = on * k.z;
     Wa += wgt * ka;
     Wb += wgt * kb;
     Sa0 += ka * lx;
@@ -390,6 +409,14 @@ GRFT_GATHER_BOUND void sweep_planar(const Surface& S, const PlateTable3D& law, c
     Sb0 += kb * lx;
     Sb1 += kb * ly;
     Sb2 += kb * lz;
+    double kc = 0.0;
+    if constexpr (Law::lateral) {
+      kc = on * k.y;
+      Wc += wgt * kc;
+      Sc0 += kc * lx;
+      Sc1 += kc * ly;
+      Sc2 += kc * lz;
+    }
     const std::int64_t on_n = on > 0.0 ? 1 : 0;
     lead_n += on_n;
     if (Band) clip_n += cutf > 0.0 ? on_n : 0;
@@ -400,40 +427,65 @@ GRFT_GATHER_BOUND void sweep_planar(const Surface& S, const PlateTable3D& law, c
       cross_hi = near && i + 1 > cross_hi ? i + 1 : cross_hi;
     }
     if (Store && (!Band || nearf > 0.0)) {  // as in sweep()
-      fxo[i] = wgt * ka * uW0;
-      fyo[i] = wgt * ka * uW1;
+      if constexpr (Law::lateral) {
+        fxo[i] = wgt * (ka * uW0 + kc * wW0);
+        fyo[i] = wgt * (ka * uW1 + kc * wW1);
+      } else {
+        fxo[i] = wgt * ka * uW0;
+        fyo[i] = wgt * ka * uW1;
+      }
       fzo[i] = wgt * kb;
     }
   }
-  ps.Wa += Wa;
-  ps.Wb += Wb;
-  ps.Sa[0] += Sa0;
-  ps.Sa[1] += Sa1;
-  ps.Sa[2] += Sa2;
-  ps.Sb[0] += Sb0;
-  ps.Sb[1] += Sb1;
-  ps.Sb[2] += Sb2;
+  ms.Wa += Wa;
+  ms.Wb += Wb;
+  ms.Wc += Wc;
+  const double Sa[3] = {Sa0, Sa1, Sa2}, Sb[3] = {Sb0, Sb1, Sb2}, Sc[3] = {Sc0, Sc1, Sc2};
+  for (int r = 0; r < 3; ++r) ms.Sa[r] += Sa[r], ms.Sb[r] += Sb[r], ms.Sc[r] += Sc[r];
   out.leading += static_cast<int>(lead_n);
   out.clipped += static_cast<int>(clip_n);
-  if (vertical) out.outside += static_cast<int>(lead_n);
-  if (!Band && cross_lo < cross_hi)
-    sweep_planar<Store, true>(S, law, f, uW, uB, vB, cross_lo, cross_hi, fxo, fyo, fzo, out, ps);
+  if (Law::horizontal_only && vertical) out.outside += static_cast<int>(lead_n);
+  return {cross_lo, cross_hi};
 }
 
-// Adds the body-frame planar sums to the world wrench.
-void add_planar(const Frame& f, const double* uW, const double* uB, const PlanarSums& ps, Sums& s) {
-  const double F[3] = {ps.Wa * uW[0], ps.Wa * uW[1], ps.Wb};
+// The main pass, then the band pass over the span it found, inlined into the two entry points:
+// Li and the 3D-RFT are bound by arithmetic and run 8 wide; the table, bound by its gathers,
+// 4 wide (GRFT_GATHER_BOUND).
+template <class Law, bool Store>
+GRFT_ALWAYS_INLINE void translating_passes(const Surface& S, const Law& law, const Frame& f, const MotionFrame& m,
+                                           std::size_t begin, std::size_t end, double* fxo, double* fyo, double* fzo,
+                                           Sums& out, MotionSums& ms) {
+  const Span near = translating_pass<Law, Store, false>(S, law, f, m, begin, end, fxo, fyo, fzo, out, ms);
+  if (near.lo < near.hi) translating_pass<Law, Store, true>(S, law, f, m, near.lo, near.hi, fxo, fyo, fzo, out, ms);
+}
+template <class Law, bool Store>
+void sweep_translating(const Surface& S, const Law& law, const Frame& f, const MotionFrame& m, std::size_t begin,
+                       std::size_t end, double* fxo, double* fyo, double* fzo, Sums& out, MotionSums& ms) {
+  translating_passes<Law, Store>(S, law, f, m, begin, end, fxo, fyo, fzo, out, ms);
+}
+template <bool Store>
+GRFT_GATHER_BOUND void sweep_translating_table(const Surface& S, const PlateTable3D& law, const Frame& f,
+                                               const MotionFrame& m, std::size_t begin, std::size_t end, double* fxo,
+                                               double* fyo, double* fzo, Sums& out, MotionSums& ms) {
+  translating_passes<PlateTable3D, Store>(S, law, f, m, begin, end, fxo, fyo, fzo, out, ms);
+}
+
+// Adds the motion-frame sums to the world wrench.
+void add_motion(const Frame& f, const MotionFrame& mf, const MotionSums& ms, Sums& s) {
+  const double *uW = mf.uW, *wW = mf.wW;
+  const double F[3] = {ms.Wa * uW[0] + ms.Wc * wW[0], ms.Wa * uW[1] + ms.Wc * wW[1], ms.Wb};
   const double* z = f.R + 6;
-  // m_B = S_a x u_B + S_b x z_B
-  const double m[3] = {ps.Sa[1] * uB[2] - ps.Sa[2] * uB[1] + ps.Sb[1] * z[2] - ps.Sb[2] * z[1],
-                       ps.Sa[2] * uB[0] - ps.Sa[0] * uB[2] + ps.Sb[2] * z[0] - ps.Sb[0] * z[2],
-                       ps.Sa[0] * uB[1] - ps.Sa[1] * uB[0] + ps.Sb[0] * z[1] - ps.Sb[1] * z[0]};
+  auto cross = [](const double* x, const double* y, int r) {
+    return x[(r + 1) % 3] * y[(r + 2) % 3] - x[(r + 2) % 3] * y[(r + 1) % 3];
+  };
+  double m[3];  // m_B = S_a x u_B + S_c x w_B + S_b x z_B
+  for (int r = 0; r < 3; ++r) m[r] = cross(ms.Sa, mf.uB, r) + cross(ms.Sc, mf.wB, r) + cross(ms.Sb, z, r);
   const double* R = f.R;
   const double pq[3] = {f.p[0] - f.q[0], f.p[1] - f.q[1], f.p[2] - f.q[2]};
-  for (int r = 0; r < 3; ++r) s.F[r] += F[r];
-  s.M[0] += R[0] * m[0] + R[1] * m[1] + R[2] * m[2] + pq[1] * F[2] - pq[2] * F[1];
-  s.M[1] += R[3] * m[0] + R[4] * m[1] + R[5] * m[2] + pq[2] * F[0] - pq[0] * F[2];
-  s.M[2] += R[6] * m[0] + R[7] * m[1] + R[8] * m[2] + pq[0] * F[1] - pq[1] * F[0];
+  for (int r = 0; r < 3; ++r) {
+    s.F[r] += F[r];
+    s.M[r] += R[3 * r] * m[0] + R[3 * r + 1] * m[1] + R[3 * r + 2] * m[2] + cross(pq, F, r);
+  }
 }
 
 bool finite3(const Vector3d& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
@@ -497,22 +549,35 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
         const std::size_t runs = rotating
                                      ? classify<L::inclusive, true>(*surface_, f, u_B, ws.run_begin_.data(), ws.run_end_.data())
                                      : classify<L::inclusive, false>(*surface_, f, u_B, ws.run_begin_.data(), ws.run_end_.data());
-        if constexpr (std::is_same_v<L, PlateTable3D>) {
-          if (!rotating) {
-            // u: the unit horizontal velocity (zero for a vertical motion, as in the law).
-            const double vh = std::hypot(f.v[0], f.v[1]);
-            const double uW[3] = {vh > 0 ? f.v[0] / vh : 0.0, vh > 0 ? f.v[1] / vh : 0.0, 0.0};
-            double uB[3];
-            for (int k = 0; k < 3; ++k) uB[k] = X.R_WB(0, k) * uW[0] + X.R_WB(1, k) * uW[1];
-            PlanarSums ps;
-            for (std::size_t r = 0; r < runs; ++r) {
-              const std::size_t b = ws.run_begin_[r], e = ws.run_end_[r];
-              if (store) sweep_planar<true>(*surface_, law, f, uW, uB, u_B, b, e, fx, fy, fz, s, ps);
-              else sweep_planar<false>(*surface_, law, f, uW, uB, u_B, b, e, nullptr, nullptr, nullptr, s, ps);
-            }
-            add_planar(f, uW, uB, ps, s);
-            return;
+        // Translating horizontally (the table: in any direction), in the motion frame.
+        if (!rotating && (L::horizontal_only || f.v[2] == 0.0)) {
+          // u: the unit horizontal velocity (zero for the table's vertical motion, as in the law).
+          const double vh = std::hypot(f.v[0], f.v[1]);
+          MotionFrame mf;
+          mf.uW[0] = vh > 0 ? f.v[0] / vh : 0.0;
+          mf.uW[1] = vh > 0 ? f.v[1] / vh : 0.0;
+          mf.uW[2] = 0.0;
+          mf.wW[0] = -mf.uW[1];  // z x u
+          mf.wW[1] = mf.uW[0];
+          mf.wW[2] = 0.0;
+          for (int k = 0; k < 3; ++k) {
+            mf.uB[k] = X.R_WB(0, k) * mf.uW[0] + X.R_WB(1, k) * mf.uW[1];
+            mf.wB[k] = X.R_WB(0, k) * mf.wW[0] + X.R_WB(1, k) * mf.wW[1];
+            mf.vB[k] = u_B[k];
           }
+          MotionSums ms;
+          for (std::size_t r = 0; r < runs; ++r) {
+            const std::size_t b = ws.run_begin_[r], e = ws.run_end_[r];
+            if constexpr (std::is_same_v<L, PlateTable3D>) {
+              if (store) sweep_translating_table<true>(*surface_, law, f, mf, b, e, fx, fy, fz, s, ms);
+              else sweep_translating_table<false>(*surface_, law, f, mf, b, e, nullptr, nullptr, nullptr, s, ms);
+            } else {
+              if (store) sweep_translating<L, true>(*surface_, law, f, mf, b, e, fx, fy, fz, s, ms);
+              else sweep_translating<L, false>(*surface_, law, f, mf, b, e, nullptr, nullptr, nullptr, s, ms);
+            }
+          }
+          add_motion(f, mf, ms, s);
+          return;
         }
         for (std::size_t r = 0; r < runs; ++r) {
           const std::size_t b = ws.run_begin_[r], e = ws.run_end_[r];

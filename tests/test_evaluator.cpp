@@ -291,13 +291,15 @@ TEST_CASE("3D: degenerate states are flagged, never thrown or NaN", "[evaluator]
 }
 
 TEST_CASE("3D: torque about another point, per-element output and batch agree", "[evaluator]") {
-  // Each law, translating (the plate table then takes its planar body-frame kernel) and
+  // Each law translating horizontally (the motion-frame kernel), translating with a vertical
+  // part (Li and the 3D-RFT: the general kernel; the table: the motion-frame kernel) and
   // spinning (the general kernel), tilted and cut by the surface.
   const Medium3D media[3] = {PlateTable3D(wedge()), Li3D(), Rft3D()};
   const Pose X = at(0.1, 0.2, -0.005, Eigen::AngleAxisd(0.4, Vector3d(1, 2, 3).normalized()).toRotationMatrix());
   for (int m = 0; m < 3; ++m)
-    for (const Twist& V : {moving({0.1, 0.02, m == 0 ? 0.0 : -0.01}), moving({0.1, 0.02, 0.0}, {0.3, -0.2, 1.0})}) {
-      INFO("law " << m << ", spinning " << (V.w_WB.norm() > 0));
+    for (const Twist& V : {moving({0.1, 0.02, 0.0}), moving({0.1, 0.02, m == 0 ? 0.0 : -0.01}),
+                           moving({0.1, 0.02, 0.0}, {0.3, -0.2, 1.0})}) {
+      INFO("law " << m << ", v_z " << V.v_WB.z() << ", spinning " << (V.w_WB.norm() > 0));
       const Evaluator ev(std::make_shared<const Surface>(P::ellipsoid(0.03, 0.02, 0.01, 32, 17)), media[m]);
       auto ws = ev.make_workspace(true);
       const Wrench3D w = ev.evaluate(X, V, {}, ws);
@@ -337,7 +339,8 @@ TEST_CASE("3D: cluster culling and candidate spans change nothing (against the p
   // and of Li's speed fractions (1025), as in test_gradient3d.cpp, and summation rounding for
   // the 3D-RFT. Translating bodies (the culling by normal cone applies then), at random
   // rotations and at depths from fully submerged (every cluster wholly submerged) to barely
-  // touching.
+  // touching; horizontally (every law's motion-frame kernel) and, for Li and the 3D-RFT, with
+  // a vertical part (their general kernel).
   const double tol[3] = {2e-5, 2e-6, 1e-11};
   const Medium3D media[3] = {PlateTable3D(wedge()), Li3D(), Rft3D()};
   const TriMesh bodies[2] = {P::sphere(0.02, 100, 51), P::ellipsoid(0.03, 0.02, 0.01, 48, 25)};
@@ -348,20 +351,22 @@ TEST_CASE("3D: cluster culling and candidate spans change nothing (against the p
     for (const TriMesh& mesh : bodies) {
       const Evaluator ev(std::make_shared<const Surface>(mesh), media[m]);
       auto ws = ev.make_workspace();
-      for (double z : depths) {
-        INFO("law " << m << ", " << mesh.faces.size() << " faces, z = " << z);
-        const Matrix3d R = Eigen::Quaterniond(N(rng), N(rng), N(rng), N(rng)).normalized().toRotationMatrix();
-        const Pose X = at(0.01 * N(rng), 0.01 * N(rng), z, R);
-        const Twist V = moving({0.1 * N(rng), 0.1 * N(rng), m == 0 ? 0.0 : 0.03 * N(rng)});
-        const Wrench3D w = ev.evaluate(X, V, {}, ws);
-        const Wrench3D ref = wrench_jacobian(mesh, media[m], X, V, {}, false).wrench;
-        REQUIRE(ref.leading > 0);
-        CHECK(w.leading == ref.leading);
-        CHECK(w.clipped == ref.clipped);
-        CHECK(w.flags == ref.flags);
-        CHECK((w.F - ref.F).norm() <= tol[m] * ref.F.norm());
-        CHECK((w.M - ref.M).norm() <= tol[m] * ref.M.norm());
-      }
+      for (double z : depths)
+        for (bool climbing : {false, true}) {
+          if (climbing && m == 0) continue;  // the table is for horizontal motion
+          INFO("law " << m << ", " << mesh.faces.size() << " faces, z = " << z << ", climbing " << climbing);
+          const Matrix3d R = Eigen::Quaterniond(N(rng), N(rng), N(rng), N(rng)).normalized().toRotationMatrix();
+          const Pose X = at(0.01 * N(rng), 0.01 * N(rng), z, R);
+          const Twist V = moving({0.1 * N(rng), 0.1 * N(rng), climbing ? 0.03 * N(rng) : 0.0});
+          const Wrench3D w = ev.evaluate(X, V, {}, ws);
+          const Wrench3D ref = wrench_jacobian(mesh, media[m], X, V, {}, false).wrench;
+          REQUIRE(ref.leading > 0);
+          CHECK(w.leading == ref.leading);
+          CHECK(w.clipped == ref.clipped);
+          CHECK(w.flags == ref.flags);
+          CHECK((w.F - ref.F).norm() <= tol[m] * ref.F.norm());
+          CHECK((w.M - ref.M).norm() <= tol[m] * ref.M.norm());
+        }
     }
 }
 
@@ -389,19 +394,22 @@ TEST_CASE("3D: one triangle in every wet configuration against the polygon clip"
         m.faces.push_back({0, 1, 2});
         // Moving against the face's normal side so that it leads, under each law.
         const Vector3d n = (m.vertices[1] - m.vertices[0]).cross(m.vertices[2] - m.vertices[0]).normalized();
-        const Twist V = moving(0.1 * (n + Vector3d(0.2, 0.1, 0.0)).normalized());
+        // Along the normal (the general kernel) and horizontally (the motion-frame kernel).
+        const Vector3d nh(n.x(), n.y(), 0.0);  // n . v = |n_h| v > 0: the element leads
         const Medium3D media[2] = {Li3D(), Rft3D()};
         const double tol[2] = {2e-6, 1e-12};
-        for (int law = 0; law < 2; ++law) {
-          const Medium3D& med = media[law];
-          INFO("levels " << lv[0] << " " << lv[1] << " " << lv[2] << ", rot " << rot << ", shift " << shift << ", law " << law);
-          const Wrench3D w = run(m, med, Pose{}, V);
-          const Wrench3D ref = wrench_jacobian(m, med, Pose{}, V, {}, false).wrench;
-          CHECK(w.leading == ref.leading);
-          CHECK(w.clipped == ref.clipped);
-          const double scale = std::max(ref.F.norm(), 1e-300);
-          CHECK((w.F - ref.F).norm() <= tol[law] * scale);
-          CHECK((w.M - ref.M).norm() <= tol[law] * std::max(ref.M.norm(), 1e-300));
-        }
+        for (const Twist& V : {moving(0.1 * (n + Vector3d(0.2, 0.1, 0.0)).normalized()), moving(0.1 * nh.normalized())})
+          for (int law = 0; law < 2; ++law) {
+            const Medium3D& med = media[law];
+            INFO("levels " << lv[0] << " " << lv[1] << " " << lv[2] << ", rot " << rot << ", shift " << shift
+                           << ", law " << law << ", v_z " << V.v_WB.z());
+            const Wrench3D w = run(m, med, Pose{}, V);
+            const Wrench3D ref = wrench_jacobian(m, med, Pose{}, V, {}, false).wrench;
+            CHECK(w.leading == ref.leading);
+            CHECK(w.clipped == ref.clipped);
+            const double scale = std::max(ref.F.norm(), 1e-300);
+            CHECK((w.F - ref.F).norm() <= tol[law] * scale);
+            CHECK((w.M - ref.M).norm() <= tol[law] * std::max(ref.M.norm(), 1e-300));
+          }
       }
 }

@@ -157,7 +157,47 @@ TEST_CASE("plate table in 3D: projection rule and resampling error", "[medium3d]
   CHECK(k.z() == Approx(k2[1]).epsilon(1e-5));
 }
 
-TEST_CASE("every 3D law: a vertical plate moving horizontally feels drag against the motion", "[medium3d][convention]") {
+TEST_CASE("every 3D law: the motion-frame form equals the law at v = x, and the law turns with the yaw", "[medium3d]") {
+  // The evaluator's horizontally translating kernel evaluates Law::along_x(n) in the frame whose
+  // x axis is the motion, which rests on two facts checked here: along_x(n) is stress(n, x)
+  // (the same formulas with v = x; only the summation order of the series differs, so a
+  // rounding tolerance kRound of the law's scale), and each law is invariant under rotations
+  // about z: stress(Q n, Q x) = Q stress(n, x) for any yaw Q (kRound again: the rotated inputs
+  // differ by rounding, and every law is Lipschitz away from its tie-break at n . v = -1e-12
+  // and |n_z| = 1e-12, which random normals do not meet). The edge normals (vertical, in the
+  // plane of motion, along z x v, on the tie-breaks) are checked against stress(n, x) only.
+  const PlateTable3D table(WedgeModel().to_table(1.0));
+  const Li3D li;
+  const Rft3D rft;
+  constexpr double kRound = 1e-12;
+  std::mt19937 g(21);
+  std::uniform_real_distribution<double> yaw(-kPi, kPi);
+  std::vector<Vector3d> normals = {{0, 0, 1},     {0, 0, -1},         {1, 0, 0},         {-1, 0, 0},
+                                   {0, 1, 0},     {0, -1, 0},         {1e-13, 0, 1},     {-1e-13, 1, 0},
+                                   {1, 0, 1e-13}, {1, 1e-13, -1e-13}, {-1e-12, 0.6, 0.8}};
+  for (auto& n : normals) n.normalize();
+  const std::size_t edges = normals.size();
+  for (int k = 0; k < 2000; ++k) normals.push_back(random_unit(g));
+  const Vector3d x(1, 0, 0);
+  auto check = [&](const auto& law, double scale, const char* name) {
+    for (std::size_t i = 0; i < normals.size(); ++i) {
+      const Vector3d& n = normals[i];
+      INFO(name << ", n = " << n.transpose());
+      const Stress3 a = law.along_x(n.x(), n.y(), n.z());
+      const Vector3d ka(a.x, a.y, a.z), k = eval(law, n, x);
+      CHECK((ka - k).norm() <= kRound * scale);
+      if (i < edges) continue;
+      const Eigen::Matrix3d Q = Eigen::AngleAxisd(yaw(g), Vector3d::UnitZ()).toRotationMatrix();
+      CHECK((eval(law, Q * n, Q * x) - Q * k).norm() <= kRound * scale);
+    }
+  };
+  check(table, eval(table, x, x).norm(), "table");
+  check(li, eval(li, x, x).norm(), "Li");
+  check(rft, eval(rft, x, x).norm(), "3D-RFT");
+}
+
+TEST_CASE("every 3D law: a vertical plate moving horizontally feels drag against the motion",
+          "[medium3d][convention]") {
   const PlateTable3D table(WedgeModel().to_table(1.0));
   const Li3D li;
   const Rft3D rft;

@@ -90,6 +90,16 @@ class PlateTable3D {
     return {k.f * ux, k.f * uy, k.z};
   }
 
+  /// The stress for the unit velocity (1, 0, 0), (a, b, n_z) the element's normal: the law in
+  /// the motion frame of a horizontally translating body (x along the motion, z up; every law
+  /// here is invariant under rotations about z). No lateral part: k_y = 0.
+  static constexpr bool lateral = false;
+  GRFT_ALWAYS_INLINE Stress3 along_x(double a, double b, double nz) const {
+    (void)b;
+    const Pair<double> k = in_plane(a, nz);
+    return {k.f, 0.0, k.z};
+  }
+
   template <class T>
   struct Pair {
     T f, z;
@@ -186,6 +196,29 @@ class Li3D {
     const T side = -alpha_y_ * f1_odd(s1);
     const double z = law_.zeta();
     return {z * (side * e1x - f23 * ax * e2x), z * (side * e1y - f23 * ax * e2y), z * f23 * az};
+  }
+
+  /// The stress for the unit velocity (1, 0, 0) (the motion frame: see PlateTable3D::along_x).
+  /// stress() with v = x: v1 = e2_y, v2 = e2_x, v3 = 0, so gamma = 0 (cos gamma = 1 after the
+  /// fold, sin gamma = 0) and Li's series keeps five of its ten terms; one square root and one
+  /// division fewer.
+  static constexpr bool lateral = true;
+  GRFT_ALWAYS_INLINE Stress3 along_x(double nx, double ny, double nz) const {
+    const double nh = std::sqrt(nx * nx + ny * ny);
+    const bool use_n = nh > 1e-12;
+    const double inh = 1.0 / (use_n ? nh : 1.0);
+    const double e2x = use_n ? nx * inh : 1.0, e2y = use_n ? ny * inh : 0.0;  // e1 = (e2y, -e2x)
+    const double cb = -nz, sb = nx * e2x + ny * e2y;
+    const double c2b = cb * cb - sb * sb;
+    const double sx = e2x < 0.0 ? -1.0 : 1.0;  // the fold of gamma: cos gamma = v2 / |v2|
+    const double s2b = sx * (2.0 * sb * cb);
+    const Li2013Coefficients& C = law_.coefficients();
+    const double az = C.A00 + C.A10 * c2b + (C.B11 - C.Bm11) * s2b;
+    const double ax = sx * (C.C01 + (C.C11 + C.Cm11) * c2b + C.D10 * s2b);
+    const double f23 = f23_at(std::abs(e2x)), fax = f23 * ax;
+    const double side = -alpha_y_ * f1_odd(e2y);
+    const double z = law_.zeta();
+    return {z * (side * e2y - fax * e2x), z * (-side * e2x - fax * e2y), z * f23 * az};
   }
 
   /// The speed fractions: sgn(s) f1(|s|) (odd, C1 through s = 0) and f23(x), x in [0, 1];
@@ -301,6 +334,26 @@ class Rft3D {
     return {cn * nx + cv * vx, cn * ny + cv * vy, cn * nz + cz};
   }
 
+  /// The stress for the unit velocity (1, 0, 0) (the motion frame: see PlateTable3D::along_x).
+  /// stress() with v = x: |v_h| = 1, n . v_h = n_x, sin gamma = 0, so x1 = 0 and each row of the
+  /// basis keeps the ten terms without x1.
+  static constexpr bool lateral = true;
+  GRFT_ALWAYS_INLINE Stress3 along_x(double nx, double ny, double nz) const {
+    const bool nr_pos = nx + 1e-12 >= 0.0;  // n . r >= -1e-12, as in stress()
+    const double nze = std::abs(nz) <= 1e-12 ? 0.0 : nz;
+    const double s = -(nr_pos ? 1.0 : -1.0) * (nze >= 0.0 ? 1.0 : -1.0);
+    const double cb = std::abs(nze), x3 = s * nx;
+    const double f1 = poly20_x1zero<0>(cb, x3), f2 = poly20_x1zero<1>(cb, x3), f3 = poly20_x1zero<2>(cb, x3);
+    const double An = s * f1, Av = f2, Az = -f1 * cb - f3 - An * nz;
+    const double an = An + Av * nx + Az * nz;
+    const double t2 = Av * Av * (1.0 - nx * nx) + Az * Az * (1.0 - nz * nz) - 2.0 * (Av * Az) * (nx * nz);
+    const double at_norm = std::sqrt(t2 > 0.0 ? t2 : 0.0);
+    const double lim = p_.mu_surface * std::abs(an);
+    const double cap = at_norm > lim ? lim / (at_norm > lim ? at_norm : 1.0) : 1.0;
+    const double cn = xi_n_ * ((1.0 - cap) * an + cap * An), cv = xi_n_ * (cap * Av), cz = xi_n_ * (cap * Az);
+    return {cn * nx + cv, cn * ny, cn * nz + cz};
+  }
+
  private:
   // f_i = sum_k c_ik T_k written as short independent sums (long left-to-right sums stall).
   template <int Row, class T>
@@ -314,6 +367,17 @@ class Rft3D {
     const T s3 =
         k[15] * (x2 * x33) + k[16] * (x3 * x22) + k[17] * (x3 * x11) + k[18] * (x1 * x33) + k[19] * (x1 * x2 * x3);
     return T((s0 + s1) + (s2 + s3));
+  }
+  // poly20 at x1 = 0 (the terms with x1 dropped; a product with a literal 0 is not folded
+  // away without -ffast-math).
+  template <int Row>
+  GRFT_ALWAYS_INLINE static double poly20_x1zero(double x2, double x3) {
+    constexpr const double* k = kRft3dCoefficients[Row];
+    const double x22 = x2 * x2, x33 = x3 * x3;
+    const double s0 = k[0] + k[2] * x2 + k[3] * x3 + k[5] * x22 + k[6] * x33;
+    const double s1 = k[8] * (x2 * x3) + k[11] * (x22 * x2) + k[12] * (x33 * x3);
+    const double s2 = k[15] * (x2 * x33) + k[16] * (x3 * x22);
+    return (s0 + s1) + s2;
   }
   Parameters p_;
   double xi_n_;
