@@ -5,11 +5,22 @@
 
 namespace grft {
 
+namespace {
+// The differences to the next node of a tabulated function (0 after the last node), which the
+// hot path's linear interpolation reads at the same index as the values.
+std::vector<double> differences(const std::vector<double>& v) {
+  std::vector<double> d(v.size(), 0.0);
+  for (std::size_t i = 0; i + 1 < v.size(); ++i) d[i] = v[i + 1] - v[i];
+  return d;
+}
+}  // namespace
+
 // ------------------------------------------------------------------ plate table, 3D
 PlateTable3D::PlateTable3D(const PlateTable& table, int grid) : table_(table) {
   require(grid >= 16, "3D table grid must have at least 16 nodes");
   kf_.resize(grid);
   kz_.resize(grid);
+
   for (int i = 0; i < grid; ++i) {
     const double p = 2.0 * i / (grid - 1);
     // invert the diamond angle: p <= 1: q = p, tan(alpha) = q / (1 - q); p > 1: mirrored
@@ -21,6 +32,8 @@ PlateTable3D::PlateTable3D(const PlateTable& table, int grid) : table_(table) {
     kf_[i] = k[0] / w;
     kz_[i] = k[1] / w;
   }
+  dkf_ = differences(kf_);
+  dkz_ = differences(kz_);
   scale_ = (grid - 1) / 2.0;
   last_ = grid - 2;
 }
@@ -60,15 +73,20 @@ Li3D::Li3D(const Li2013& law, int grid) : law_(law) {
   require(grid >= 16, "Li 3D speed-fraction grid must have at least 16 nodes");
   const Li2013 unit(1.0, law.coefficients());
   alpha_y_ = unit.generic(0.0, 0.0)[0];
-  f1_.resize(grid);
-  f23_.resize(grid);
-  for (int i = 0; i < grid; ++i) {
-    const double x = double(i) / (grid - 1);
-    f1_[i] = f1_exact(x);
-    f23_[i] = f23_exact(x);
+  // f1 odd on [-1, 1]: node j at x = j / (grid - 1) - 1 (exact for these grids), f1(0) = 0.
+  const int grid1 = 2 * grid - 1;
+  f1_.resize(grid1);
+  for (int j = 0; j < grid1; ++j) {
+    const double x = double(j) / (grid - 1) - 1.0;
+    f1_[j] = x < 0.0 ? -f1_exact(-x) : f1_exact(x);
   }
+  f23_.resize(grid);
+  for (int i = 0; i < grid; ++i) f23_[i] = f23_exact(double(i) / (grid - 1));
+  df1_ = differences(f1_);
+  df23_ = differences(f23_);
   grid_last_ = grid - 1;
-  last_ = grid - 2;
+  last1_ = grid1 - 2;
+  last23_ = grid - 2;
 }
 
 // ------------------------------------------------------------------ 3D-RFT

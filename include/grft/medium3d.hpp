@@ -127,7 +127,7 @@ class PlateTable3D {
     const double t = p * scale_;
     const std::int64_t t0 = static_cast<std::int64_t>(t), i = t0 < last_ ? t0 : last_;
     const double f = t - static_cast<double>(i);
-    return {kf_[i] + f * (kf_[i + 1] - kf_[i]), kz_[i] + f * (kz_[i + 1] - kz_[i])};
+    return {kf_[i] + f * dkf_[i], kz_[i] + f * dkz_[i]};
   }
   template <class T>
   Pair<T> at_diamond(const T& p) const;
@@ -137,7 +137,8 @@ class PlateTable3D {
 
  private:
   PlateTable table_;
-  std::vector<double> kf_, kz_;
+  // Node values and the differences to the next node (one index, no "i + 1" per gather).
+  std::vector<double> kf_, kz_, dkf_, dkz_;
   double scale_;
   std::int64_t last_;
 };
@@ -215,8 +216,8 @@ class Li3D {
     const Li2013Coefficients& C = law_.coefficients();
     const double az = C.A00 + C.A10 * c2b + (C.B11 - C.Bm11) * s2b;
     const double ax = sx * (C.C01 + (C.C11 + C.Cm11) * c2b + C.D10 * s2b);
-    const double f23 = f23_at(std::abs(e2x)), fax = f23 * ax;
-    const double side = -alpha_y_ * f1_odd(e2y);
+    const double f23 = f23_unclamped(std::abs(e2x)), fax = f23 * ax;  // e2 is a unit vector
+    const double side = -alpha_y_ * f1_odd_unclamped(e2y);
     const double z = law_.zeta();
     return {z * (side * e2y - fax * e2x), z * (-side * e2x - fax * e2y), z * f23 * az};
   }
@@ -225,27 +226,38 @@ class Li3D {
   /// linear in the tabulation for double; exact, with derivative, for an autodiff scalar
   /// (src/gradient3d.cpp).
   GRFT_ALWAYS_INLINE double f1_odd(double s) const {
-    const double sgn = s > 0.0 ? 1.0 : (s < 0.0 ? -1.0 : 0.0);
-    return sgn * lookup(f1_, std::abs(s));
+    return f1_odd_unclamped(std::min(std::max(s, -1.0), 1.0));
   }
-  GRFT_ALWAYS_INLINE double f23_at(double x) const { return lookup(f23_, x); }
+  GRFT_ALWAYS_INLINE double f23_at(double x) const { return f23_unclamped(std::min(std::max(x, 0.0), 1.0)); }
+  /// The same for arguments known to lie in [-1, 1] ([0, 1]) up to a few rounding errors (the
+  /// components of a unit vector): an index just outside the grid is clamped to its end
+  /// interval (a slightly negative t truncates to 0), so no lookup leaves the tables.
+  GRFT_ALWAYS_INLINE double f1_odd_unclamped(double s) const {
+    return lookup(f1_.data(), df1_.data(), (s + 1.0) * grid_last_, last1_);
+  }
+  GRFT_ALWAYS_INLINE double f23_unclamped(double x) const {
+    return lookup(f23_.data(), df23_.data(), x * grid_last_, last23_);
+  }
   template <class T>
   T f1_odd(const T& s) const;
   template <class T>
   T f23_at(const T& x) const;
 
  private:
-  GRFT_ALWAYS_INLINE double lookup(const std::vector<double>& tab, double x) const {
-    const double t = std::min(std::max(x, 0.0), 1.0) * grid_last_;
-    const std::int64_t t0 = static_cast<std::int64_t>(t), i = t0 < last_ ? t0 : last_;  // 64-bit: as above
+  // Linear in the node values v and differences dv at t = x / (node spacing), t >= 0 or just
+  // below (grid units from the first node).
+  GRFT_ALWAYS_INLINE static double lookup(const double* v, const double* dv, double t, std::int64_t last) {
+    const std::int64_t t0 = static_cast<std::int64_t>(t), i = t0 < last ? t0 : last;  // 64-bit: as above
     const double f = t - static_cast<double>(i);
-    return tab[i] + f * (tab[i + 1] - tab[i]);
+    return v[i] + f * dv[i];
   }
   Li2013 law_;
   double alpha_y_;
-  std::vector<double> f1_, f23_;
-  double grid_last_;
-  std::int64_t last_;  ///< the last interval's index, grid - 2
+  // f1's odd extension on [-1, 1] (2 grid - 1 nodes, one at 0) and f23 on [0, 1] (grid nodes),
+  // node values and the differences to the next node, both at spacing 1 / (grid - 1).
+  std::vector<double> f1_, df1_, f23_, df23_;
+  double grid_last_;                  ///< grid - 1: intervals per unit of x
+  std::int64_t last1_ = 0, last23_ = 0;  ///< the last interval of each table: 2 grid - 3, grid - 2
 };
 
 /// The 3D-RFT fitting coefficients c_ik (rows f1, f2, f3; 20 basis terms), full precision, from
