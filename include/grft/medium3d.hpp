@@ -205,12 +205,14 @@ class Li3D {
   /// division fewer.
   static constexpr bool lateral = true;
   GRFT_ALWAYS_INLINE Stress3 along_x(double nx, double ny, double nz) const {
-    const double nh = std::sqrt(nx * nx + ny * ny);
+    const double nh2 = nx * nx + ny * ny, nh = std::sqrt(nh2);
     const bool use_n = nh > 1e-12;
     const double inh = 1.0 / (use_n ? nh : 1.0);
     const double e2x = use_n ? nx * inh : 1.0, e2y = use_n ? ny * inh : 0.0;  // e1 = (e2y, -e2x)
-    const double cb = -nz, sb = nx * e2x + ny * e2y;
-    const double c2b = cb * cb - sb * sb;
+    // cos beta = -n_z, sin beta = n . e2 = |n_h| (stress() forms n . e2, which differs from it
+    // by rounding, or by at most 1e-12 for a vertical normal).
+    const double cb = -nz, sb = nh;
+    const double c2b = cb * cb - nh2;
     const double sx = e2x < 0.0 ? -1.0 : 1.0;  // the fold of gamma: cos gamma = v2 / |v2|
     const double s2b = sx * (2.0 * sb * cb);
     const Li2013Coefficients& C = law_.coefficients();
