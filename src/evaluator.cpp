@@ -401,21 +401,28 @@ GRFT_ALWAYS_INLINE Span translating_pass(const Surface& S, const Law& law, const
     const Stress3 k = law.along_x(a, b, nz);
     const double wgt = on * wgt0;
     const double ka = on * k.x, kb = on * k.z;
-    Wa += wgt * ka;
-    Wb += wgt * kb;
-    Sa0 += ka * lx;
-    Sa1 += ka * ly;
-    Sa2 += ka * lz;
-    Sb0 += kb * lx;
-    Sb1 += kb * ly;
-    Sb2 += kb * lz;
     double kc = 0.0;
     if constexpr (Law::lateral) {
+      // Three directions: k_B = a u_B + c w_B + b z_B and six sums (F_B, M_B) take fewer
+      // registers than the twelve scalar-weight sums.
       kc = on * k.y;
-      Wc += wgt * kc;
-      Sc0 += kc * lx;
-      Sc1 += kc * ly;
-      Sc2 += kc * lz;
+      const double bkx = ka * u0 + kc * c0 + kb * z0, bky = ka * u1 + kc * c1 + kb * z1,
+                   bkz = ka * u2 + kc * c2 + kb * z2;
+      Wa += wgt * bkx;
+      Wb += wgt * bky;
+      Wc += wgt * bkz;
+      Sa0 += ly * bkz - lz * bky;
+      Sa1 += lz * bkx - lx * bkz;
+      Sa2 += lx * bky - ly * bkx;
+    } else {
+      Wa += wgt * ka;
+      Wb += wgt * kb;
+      Sa0 += ka * lx;
+      Sa1 += ka * ly;
+      Sa2 += ka * lz;
+      Sb0 += kb * lx;
+      Sb1 += kb * ly;
+      Sb2 += kb * lz;
     }
     const std::int64_t on_n = on > 0.0 ? 1 : 0;
     lead_n += on_n;
@@ -471,16 +478,22 @@ GRFT_GATHER_BOUND void sweep_translating_table(const Surface& S, const PlateTabl
 }
 
 // Adds the motion-frame sums to the world wrench.
-void add_motion(const Frame& f, const MotionFrame& mf, const MotionSums& ms, Sums& s) {
-  const double *uW = mf.uW, *wW = mf.wW;
-  const double F[3] = {ms.Wa * uW[0] + ms.Wc * wW[0], ms.Wa * uW[1] + ms.Wc * wW[1], ms.Wb};
-  const double* z = f.R + 6;
+void add_motion(const Frame& f, const MotionFrame& mf, const MotionSums& ms, bool lateral, Sums& s) {
+  const double* R = f.R;
   auto cross = [](const double* x, const double* y, int r) {
     return x[(r + 1) % 3] * y[(r + 2) % 3] - x[(r + 2) % 3] * y[(r + 1) % 3];
   };
-  double m[3];  // m_B = S_a x u_B + S_c x w_B + S_b x z_B
-  for (int r = 0; r < 3; ++r) m[r] = cross(ms.Sa, mf.uB, r) + cross(ms.Sc, mf.wB, r) + cross(ms.Sb, z, r);
-  const double* R = f.R;
+  double F[3], m[3];
+  if (lateral) {  // (Wa, Wb, Wc) = F_B, Sa = M_B
+    for (int r = 0; r < 3; ++r) F[r] = R[3 * r] * ms.Wa + R[3 * r + 1] * ms.Wb + R[3 * r + 2] * ms.Wc;
+    for (int r = 0; r < 3; ++r) m[r] = ms.Sa[r];
+  } else {  // F = Wa u + Wb z, m_B = S_a x u_B + S_b x z_B
+    const double* z = f.R + 6;
+    F[0] = ms.Wa * mf.uW[0];
+    F[1] = ms.Wa * mf.uW[1];
+    F[2] = ms.Wb;
+    for (int r = 0; r < 3; ++r) m[r] = cross(ms.Sa, mf.uB, r) + cross(ms.Sb, z, r);
+  }
   const double pq[3] = {f.p[0] - f.q[0], f.p[1] - f.q[1], f.p[2] - f.q[2]};
   for (int r = 0; r < 3; ++r) {
     s.F[r] += F[r];
@@ -576,7 +589,7 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
               else sweep_translating<L, false>(*surface_, law, f, mf, b, e, nullptr, nullptr, nullptr, s, ms);
             }
           }
-          add_motion(f, mf, ms, s);
+          add_motion(f, mf, ms, L::lateral, s);
           return;
         }
         for (std::size_t r = 0; r < runs; ++r) {
