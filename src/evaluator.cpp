@@ -34,6 +34,8 @@ Evaluator::Workspace Evaluator::make_workspace(bool store_elements) const {
   const std::size_t n = surface_->size();
   ws.run_begin_.assign(surface_->clusters() + 1, 0);
   ws.run_end_.assign(surface_->clusters() + 1, 0);
+  ws.band_begin_.assign(surface_->clusters() + 1, 0);
+  ws.band_end_.assign(surface_->clusters() + 1, 0);
   ws.store_ = store_elements;
   if (store_elements) {
     ws.fx_.assign(n, 0.0);
@@ -157,29 +159,60 @@ GRFT_ALWAYS_INLINE ElementLoad element_load(const LoadArrays& L, double z0, doub
   return r;
 }
 
-// The span [first, last) of a cluster's candidates: d > -rho (if Depth) and leading in the
-// prefilter's sense (if Lead); min/max reductions, no per-element output.
+// Spans of a cluster's elements, [first, last) and [near.lo, near.hi): the candidates, d > -rho
+// (if Depth) and leading in the prefilter's sense (if Lead), and among them those near the
+// surface, d < rho (if Depth; without it the cluster is wholly submerged and has none). Min/max
+// reductions, no per-element output.
+struct Span {
+  std::size_t lo, hi;
+};
 template <bool Depth, bool Lead, bool Inclusive>
 GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, double R8, double zc, const double* u,
-                                       std::size_t b, std::size_t e, std::size_t& first, std::size_t& last) {
+                                       std::size_t b, std::size_t e, std::size_t& first, std::size_t& last,
+                                       Span& near) {
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
   const double* rho = S.radius();
   const double u0 = u[0], u1 = u[1], u2 = u[2];
-  std::size_t lo_i = e, hi_i = b;
-#pragma omp simd reduction(min : lo_i) reduction(max : hi_i)
+  std::size_t lo_i = e, hi_i = b, nlo = e, nhi = b;
+#pragma omp simd reduction(min : lo_i, nlo) reduction(max : hi_i, nhi)
   for (std::size_t i = b; i < e; ++i) {
-    bool cand = true;
-    if (Depth) cand = zc - (R6 * cxa[i] + R7 * cya[i] + R8 * cza[i]) > -rho[i];
+    bool cand = true, close = false;
+    const double d = Depth ? zc - (R6 * cxa[i] + R7 * cya[i] + R8 * cza[i]) : 0.0;
+    if (Depth) cand = d > -rho[i];
     if (Lead) {
       const double ndv = nxa[i] * u0 + nya[i] * u1 + nza[i] * u2;
       const bool lead = Inclusive ? ndv >= -2 * kLeadTolerance : ndv > 0.5 * kLeadTolerance;
       cand = Depth ? cand && lead : lead;
     }
+    if (Depth) close = cand && d < rho[i];
     lo_i = std::min(lo_i, cand ? i : e);
     hi_i = std::max(hi_i, cand ? i + 1 : b);
+    nlo = std::min(nlo, close ? i : e);
+    nhi = std::max(nhi, close ? i + 1 : b);
   }
   first = lo_i;
   last = hi_i;
+  near = {nlo, nhi};
+}
+
+// Pass 1's output: spans of candidates, and spans of the candidates near the surface (the
+// workspace's arrays, room for one span per cluster each), and how many of each.
+struct SpanLists {
+  std::size_t *main_begin, *main_end, *band_begin, *band_end;
+};
+struct Runs {
+  std::size_t main = 0, band = 0;
+};
+// Appends [lo, hi) to a list of spans, extending the last one when it continues it.
+GRFT_ALWAYS_INLINE void append_span(std::size_t* begin, std::size_t* end, std::size_t& n, std::size_t lo,
+                                    std::size_t hi) {
+  if (n > 0 && end[n - 1] == lo) {
+    end[n - 1] = hi;
+  } else {
+    begin[n] = lo;
+    end[n] = hi;
+    ++n;
+  }
 }
 
 // Pass 1: which elements can carry force. Cheap and vectorised: the centroid's depth, and for a
@@ -188,10 +221,11 @@ GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, d
 // clusters are decided first when they can be: skipped if dry (centre depth + radius <= 0, so
 // every member has d <= -rho) or, translating, facing away (the largest n . u over the normal
 // cone below the prefilter's threshold with a 1e-9 margin); taken whole if wholly submerged
-// and wholly leading.
+// (centre depth - radius > 0, so every member has d > rho: none is near the surface) and
+// wholly leading. The candidates near the surface (|d| < rho, so in clusters that are not
+// wholly submerged) go to the band pass as well, whose spans are the second list.
 template <bool Inclusive, bool Rotating>
-std::size_t classify(const Surface& S, const Frame& f, const double* u_B, std::size_t* run_begin,
-                     std::size_t* run_end) {
+Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpanLists& sp) {
   const std::size_t n = S.size();
   const double R6 = f.R[6], R7 = f.R[7], R8 = f.R[8], zc = f.h - f.p[2];
   const double u0 = u_B[0], u1 = u_B[1], u2 = u_B[2];
@@ -199,7 +233,7 @@ std::size_t classify(const Surface& S, const Frame& f, const double* u_B, std::s
   const double *kx = S.cluster_cx(), *ky = S.cluster_cy(), *kz = S.cluster_cz(), *kr = S.cluster_radius();
   const double *ax = S.cluster_ax(), *ay = S.cluster_ay(), *az = S.cluster_az();
   const double *kc = S.cluster_cos(), *ks = S.cluster_sin();
-  std::size_t runs = 0;
+  Runs runs;
   for (std::size_t k = 0; k < S.clusters(); ++k) {
     const std::size_t b = k * Surface::kClusterSize, e = std::min(n, b + Surface::kClusterSize);
     const double cd = zc - (R6 * kx[k] + R7 * ky[k] + R8 * kz[k]);  // the centre's depth
@@ -220,31 +254,28 @@ std::size_t classify(const Surface& S, const Frame& f, const double* u_B, std::s
     // The span of candidates, testing per element only what the cluster did not decide (the
     // kernel masks the non-candidates inside the span).
     std::size_t first = b, last = e;
+    Span near{e, b};
     if (!sub_all || !lead_all) {
-      if (sub_all) candidate_span<false, true, Inclusive>(S, R6, R7, R8, zc, u_B, b, e, first, last);
-      else if (lead_all) candidate_span<true, false, Inclusive>(S, R6, R7, R8, zc, u_B, b, e, first, last);
-      else candidate_span<true, true, Inclusive>(S, R6, R7, R8, zc, u_B, b, e, first, last);
+      if (sub_all) candidate_span<false, true, Inclusive>(S, R6, R7, R8, zc, u_B, b, e, first, last, near);
+      else if (lead_all) candidate_span<true, false, Inclusive>(S, R6, R7, R8, zc, u_B, b, e, first, last, near);
+      else candidate_span<true, true, Inclusive>(S, R6, R7, R8, zc, u_B, b, e, first, last, near);
       if (first >= last) continue;
     }
-    if (runs > 0 && run_end[runs - 1] == first) {
-      run_end[runs - 1] = last;  // continues the previous cluster's span
-    } else {
-      run_begin[runs] = first;
-      run_end[runs] = last;
-      ++runs;
-    }
+    append_span(sp.main_begin, sp.main_end, runs.main, first, last);
+    if (near.lo < near.hi) append_span(sp.band_begin, sp.band_end, runs.band, near.lo, near.hi);
   }
   return runs;
 }
 
 // Band = false: the main pass over a candidate span. It integrates the leading elements wholly
-// below the surface band (centroid depth d >= rho, so every vertex is submerged) and finds the
-// span of those within rho of the surface, which a second call with Band = true integrates
-// exactly: each one's wet part by clip_integrals, cut or not, in the same simd loop. The sums
+// below the surface band (centroid depth d >= rho, so every vertex is submerged). Band = true:
+// the pass over a span of candidates near the surface (classify's second list), which
+// integrates the elements within rho of it exactly: each one's wet part by clip_integrals, cut
+// or not, in the same simd loop. The sums
 // are taken in the body frame, F_B = sum w_i k_B,i and M_B = sum l_i x k_B,i (k_B = R^T k,
 // w_i and l_i the element's load and body-frame first moment), then F = R F_B and
 // M = R M_B + (p - q) x F: no centroid or second moment is rotated per element.
-template <class Law, bool Rotating, bool Store, bool Band = false>
+template <class Law, bool Rotating, bool Store, bool Band>
 void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, std::size_t end, double* fxo,
            double* fyo, double* fzo, Sums& out) {
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
@@ -257,16 +288,13 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
   const double v0 = f.v[0], v1 = f.v[1], v2 = f.v[2], w0 = f.w[0], w1 = f.w[1], w2 = f.w[2];
   double Fx = 0, Fy = 0, Fz = 0, Mx = 0, My = 0, Mz = 0;
   std::int64_t lead_n = 0, outside_n = 0, slow_n = 0, clip_n = 0;  // 64-bit: see PlateTable3D::at_diamond
-  std::size_t cross_lo = end, cross_hi = begin;  // the span of elements near the surface
-#pragma omp simd reduction(+ : Fx, Fy, Fz, Mx, My, Mz, lead_n, outside_n, slow_n, clip_n) reduction(min : cross_lo) \
-    reduction(max : cross_hi)
+#pragma omp simd reduction(+ : Fx, Fy, Fz, Mx, My, Mz, lead_n, outside_n, slow_n, clip_n)
   for (std::size_t i = begin; i < end; ++i) {
     const double bx = nxa[i], by = nya[i], bz = nza[i];
     const double nx = R0 * bx + R1 * by + R2 * bz, ny = R3 * bx + R4 * by + R5 * bz, nz = R6 * bx + R7 * by + R8 * bz;
     const double ax = cxa[i], ay = cya[i], az = cza[i];
     const double rz = R6 * ax + R7 * ay + R8 * az;
     const double d = h - (rz + pz);
-    const double nearf = std::abs(d) < rho[i] ? 1.0 : 0.0;
     double ux = v0, uy = v1, uz = v2;
     if (Rotating) {  // the centroid's velocity
       const double rx = R0 * ax + R1 * ay + R2 * az, ry = R3 * ax + R4 * ay + R5 * az;
@@ -297,16 +325,10 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const std::int64_t on_n = on ? 1 : 0;
     lead_n += on_n;
     if (Band) clip_n += cutf > 0.0 ? on_n : 0;
-    if (!Band) {
-      // plain selects: std::min's reference arguments would make the temporaries lane arrays
-      const bool near = nearf > 0.0;
-      cross_lo = near && i < cross_lo ? i : cross_lo;
-      cross_hi = near && i + 1 > cross_hi ? i + 1 : cross_hi;
-      slow_n += (!moving && d > -rho[i]) ? 1 : 0;
-    }
+    if (!Band) slow_n += (!moving && d > -rho[i]) ? 1 : 0;
     if (Law::horizontal_only) outside_n += std::abs(vz) > 1e-9 ? on_n : 0;  // no bool && bool: see below
     // The band pass's span also holds elements the main pass stored: only its own.
-    if (Store && (!Band || nearf > 0.0)) {
+    if (Store && (!Band || std::abs(d) < rho[i])) {
       fxo[i] = fx;
       fyo[i] = fy;
       fzo[i] = fz;
@@ -323,9 +345,6 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
   out.outside += static_cast<int>(outside_n);
   out.slow += static_cast<int>(slow_n);
   out.clipped += static_cast<int>(clip_n);
-  // The elements near the surface, over the span where they are (none when the body does not
-  // reach the surface).
-  if (!Band && cross_lo < cross_hi) sweep<Law, Rotating, Store, true>(S, law, f, cross_lo, cross_hi, fxo, fyo, fzo, out);
 }
 
 // A horizontally translating body (and the plate table translating in any direction, since it
@@ -359,13 +378,10 @@ struct MotionFrame {
 #define GRFT_GATHER_BOUND
 #endif
 
-// One pass over [begin, end) (Band: as in sweep()); returns the span of the elements near the
-// surface (main pass). Inlined into the two entry points below, which differ in vector width.
-struct Span {
-  std::size_t lo, hi;
-};
+// One pass over [begin, end) (Band: as in sweep()), inlined into the two entry points below,
+// which differ in vector width.
 template <class Law, bool Store, bool Band>
-GRFT_ALWAYS_INLINE Span translating_pass(const Surface& S, const Law& law, const Frame& f, const MotionFrame& m,
+GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const Frame& f, const MotionFrame& m,
                                          std::size_t begin, std::size_t end, double* fxo, double* fyo, double* fzo,
                                          Sums& out, MotionSums& ms) {
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
@@ -380,13 +396,10 @@ GRFT_ALWAYS_INLINE Span translating_pass(const Surface& S, const Law& law, const
   const bool vertical = std::abs(vz) > 1e-9 * std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
   double Wa = 0, Wb = 0, Wc = 0, Sa0 = 0, Sa1 = 0, Sa2 = 0, Sb0 = 0, Sb1 = 0, Sb2 = 0, Sc0 = 0, Sc1 = 0, Sc2 = 0;
   std::int64_t lead_n = 0, clip_n = 0;  // 64-bit: see PlateTable3D::at_diamond
-  std::size_t cross_lo = end, cross_hi = begin;  // the span of elements near the surface
-#pragma omp simd reduction(+ : Wa, Wb, Wc, Sa0, Sa1, Sa2, Sb0, Sb1, Sb2, Sc0, Sc1, Sc2, lead_n, clip_n) \
-    reduction(min : cross_lo) reduction(max : cross_hi)
+#pragma omp simd reduction(+ : Wa, Wb, Wc, Sa0, Sa1, Sa2, Sb0, Sb1, Sb2, Sc0, Sc1, Sc2, lead_n, clip_n)
   for (std::size_t i = begin; i < end; ++i) {
     const double bx = nxa[i], by = nya[i], bz = nza[i], cx = cxa[i], cy = cya[i], cz = cza[i];
     const double d = zc - (z0 * cx + z1 * cy + z2 * cz);
-    const double nearf = std::abs(d) < rho[i] ? 1.0 : 0.0;
     // The load and its body-frame moment (element_load: as in sweep()).
     const ElementLoad E = element_load<Band>(LA, z0, z1, z2, zc, d, cx, cy, cz, i);
     const double wgt0 = E.w, lx = E.l[0], ly = E.l[1], lz = E.l[2], sel = E.sel, cutf = E.cut;
@@ -427,13 +440,7 @@ GRFT_ALWAYS_INLINE Span translating_pass(const Surface& S, const Law& law, const
     const std::int64_t on_n = on > 0.0 ? 1 : 0;
     lead_n += on_n;
     if (Band) clip_n += cutf > 0.0 ? on_n : 0;
-    if (!Band) {
-      // plain selects: std::min's reference arguments would make the temporaries lane arrays
-      const bool near = nearf > 0.0;
-      cross_lo = near && i < cross_lo ? i : cross_lo;
-      cross_hi = near && i + 1 > cross_hi ? i + 1 : cross_hi;
-    }
-    if (Store && (!Band || nearf > 0.0)) {  // as in sweep()
+    if (Store && (!Band || std::abs(d) < rho[i])) {  // as in sweep()
       if constexpr (Law::lateral) {
         fxo[i] = wgt * (ka * uW0 + kc * wW0);
         fyo[i] = wgt * (ka * uW1 + kc * wW1);
@@ -452,29 +459,20 @@ GRFT_ALWAYS_INLINE Span translating_pass(const Surface& S, const Law& law, const
   out.leading += static_cast<int>(lead_n);
   out.clipped += static_cast<int>(clip_n);
   if (Law::horizontal_only && vertical) out.outside += static_cast<int>(lead_n);
-  return {cross_lo, cross_hi};
 }
 
-// The main pass, then the band pass over the span it found, inlined into the two entry points:
-// Li and the 3D-RFT are bound by arithmetic and run 8 wide; the table, bound by its gathers,
-// 4 wide (GRFT_GATHER_BOUND).
-template <class Law, bool Store>
-GRFT_ALWAYS_INLINE void translating_passes(const Surface& S, const Law& law, const Frame& f, const MotionFrame& m,
-                                           std::size_t begin, std::size_t end, double* fxo, double* fyo, double* fzo,
-                                           Sums& out, MotionSums& ms) {
-  const Span near = translating_pass<Law, Store, false>(S, law, f, m, begin, end, fxo, fyo, fzo, out, ms);
-  if (near.lo < near.hi) translating_pass<Law, Store, true>(S, law, f, m, near.lo, near.hi, fxo, fyo, fzo, out, ms);
-}
-template <class Law, bool Store>
+// The entry points: Li and the 3D-RFT are bound by arithmetic and run 8 wide; the table, bound
+// by its gathers, 4 wide (GRFT_GATHER_BOUND).
+template <class Law, bool Store, bool Band>
 void sweep_translating(const Surface& S, const Law& law, const Frame& f, const MotionFrame& m, std::size_t begin,
                        std::size_t end, double* fxo, double* fyo, double* fzo, Sums& out, MotionSums& ms) {
-  translating_passes<Law, Store>(S, law, f, m, begin, end, fxo, fyo, fzo, out, ms);
+  translating_pass<Law, Store, Band>(S, law, f, m, begin, end, fxo, fyo, fzo, out, ms);
 }
-template <bool Store>
+template <bool Store, bool Band>
 GRFT_GATHER_BOUND void sweep_translating_table(const Surface& S, const PlateTable3D& law, const Frame& f,
                                                const MotionFrame& m, std::size_t begin, std::size_t end, double* fxo,
                                                double* fyo, double* fzo, Sums& out, MotionSums& ms) {
-  translating_passes<PlateTable3D, Store>(S, law, f, m, begin, end, fxo, fyo, fzo, out, ms);
+  translating_pass<PlateTable3D, Store, Band>(S, law, f, m, begin, end, fxo, fyo, fzo, out, ms);
 }
 
 // Adds the motion-frame sums to the world wrench.
@@ -510,7 +508,8 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   const Vector3d q = opt.moment_point.value_or(X.p_WB);
   w.point = q;
   bool ok = std::isfinite(opt.surface_z) && finite3(X.p_WB) && finite3(V.v_WB) && finite3(V.w_WB) && finite3(q) &&
-            std::isfinite(opt.speed_floor) && X.R_WB.allFinite() && ws.run_begin_.size() == surface_->clusters() + 1;
+            std::isfinite(opt.speed_floor) && X.R_WB.allFinite() && ws.run_begin_.size() == surface_->clusters() + 1 &&
+            ws.band_begin_.size() == surface_->clusters() + 1;
   if (!ok) {
     w.flags |= kNonFiniteInput;
     return w;
@@ -559,9 +558,15 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
         using L = std::decay_t<decltype(law)>;
         // Spans of candidates; the full kernel runs on those only (about a quarter of a
         // half-submerged body moving horizontally).
-        const std::size_t runs = rotating
-                                     ? classify<L::inclusive, true>(*surface_, f, u_B, ws.run_begin_.data(), ws.run_end_.data())
-                                     : classify<L::inclusive, false>(*surface_, f, u_B, ws.run_begin_.data(), ws.run_end_.data());
+        const SpanLists sp{ws.run_begin_.data(), ws.run_end_.data(), ws.band_begin_.data(), ws.band_end_.data()};
+        const Runs runs = rotating ? classify<L::inclusive, true>(*surface_, f, u_B, sp)
+                                   : classify<L::inclusive, false>(*surface_, f, u_B, sp);
+        // Every main pass, then every band pass (which stores only its own elements' forces
+        // over those the main passes stored).
+        auto passes = [&](auto&& pass) {
+          for (std::size_t r = 0; r < runs.main; ++r) pass(sp.main_begin[r], sp.main_end[r], std::false_type{});
+          for (std::size_t r = 0; r < runs.band; ++r) pass(sp.band_begin[r], sp.band_end[r], std::true_type{});
+        };
         // Translating horizontally (the table: in any direction), in the motion frame.
         if (!rotating && (L::horizontal_only || f.v[2] == 0.0)) {
           // u: the unit horizontal velocity (zero for the table's vertical motion, as in the law).
@@ -579,29 +584,29 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
             mf.vB[k] = u_B[k];
           }
           MotionSums ms;
-          for (std::size_t r = 0; r < runs; ++r) {
-            const std::size_t b = ws.run_begin_[r], e = ws.run_end_[r];
+          passes([&](std::size_t b, std::size_t e, auto band) {
+            constexpr bool B = decltype(band)::value;
             if constexpr (std::is_same_v<L, PlateTable3D>) {
-              if (store) sweep_translating_table<true>(*surface_, law, f, mf, b, e, fx, fy, fz, s, ms);
-              else sweep_translating_table<false>(*surface_, law, f, mf, b, e, nullptr, nullptr, nullptr, s, ms);
+              if (store) sweep_translating_table<true, B>(*surface_, law, f, mf, b, e, fx, fy, fz, s, ms);
+              else sweep_translating_table<false, B>(*surface_, law, f, mf, b, e, nullptr, nullptr, nullptr, s, ms);
             } else {
-              if (store) sweep_translating<L, true>(*surface_, law, f, mf, b, e, fx, fy, fz, s, ms);
-              else sweep_translating<L, false>(*surface_, law, f, mf, b, e, nullptr, nullptr, nullptr, s, ms);
+              if (store) sweep_translating<L, true, B>(*surface_, law, f, mf, b, e, fx, fy, fz, s, ms);
+              else sweep_translating<L, false, B>(*surface_, law, f, mf, b, e, nullptr, nullptr, nullptr, s, ms);
             }
-          }
+          });
           add_motion(f, mf, ms, L::lateral, s);
           return;
         }
-        for (std::size_t r = 0; r < runs; ++r) {
-          const std::size_t b = ws.run_begin_[r], e = ws.run_end_[r];
+        passes([&](std::size_t b, std::size_t e, auto band) {
+          constexpr bool B = decltype(band)::value;
           if (rotating) {
-            if (store) sweep<L, true, true>(*surface_, law, f, b, e, fx, fy, fz, s);
-            else sweep<L, true, false>(*surface_, law, f, b, e, nullptr, nullptr, nullptr, s);
+            if (store) sweep<L, true, true, B>(*surface_, law, f, b, e, fx, fy, fz, s);
+            else sweep<L, true, false, B>(*surface_, law, f, b, e, nullptr, nullptr, nullptr, s);
           } else {
-            if (store) sweep<L, false, true>(*surface_, law, f, b, e, fx, fy, fz, s);
-            else sweep<L, false, false>(*surface_, law, f, b, e, nullptr, nullptr, nullptr, s);
+            if (store) sweep<L, false, true, B>(*surface_, law, f, b, e, fx, fy, fz, s);
+            else sweep<L, false, false, B>(*surface_, law, f, b, e, nullptr, nullptr, nullptr, s);
           }
-        }
+        });
       },
       medium_);
   w.F = Vector3d(s.F[0], s.F[1], s.F[2]);

@@ -74,7 +74,8 @@ class Evaluator {
    private:
     friend class Evaluator;
     std::vector<double> fx_, fy_, fz_;
-    std::vector<std::size_t> run_begin_, run_end_;  // pass 1: spans that may carry force
+    // pass 1: spans that may carry force, and spans of those near the free surface
+    std::vector<std::size_t> run_begin_, run_end_, band_begin_, band_end_;
     bool store_ = false;
   };
 
