@@ -411,14 +411,15 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
     // Leading and submerged, as a 0/1 double: "bool && bool" here makes GCC choose byte-wide
     // vectors (factor 64) and give the loop up.
     const double on = (leads<Law>(ndv) ? 1.0 : 0.0) * sel;
-    const Stress3 k = law.along_x(a, b, nz);
-    const double wgt = on * wgt0;
-    const double ka = on * k.x, kb = on * k.z;
+    // The mask folded into the law's last product (its outputs are finite for any unit normal).
+    const Stress3 k = law.along_x(a, b, nz, on);
+    const double wgt = wgt0;
+    const double ka = k.x, kb = k.z;
     double kc = 0.0;
     if constexpr (Law::lateral) {
       // Three directions: k_B = a u_B + c w_B + b z_B and six sums (F_B, M_B) take fewer
       // registers than the twelve scalar-weight sums.
-      kc = on * k.y;
+      kc = k.y;
       const double bkx = ka * u0 + kc * c0 + kb * z0, bky = ka * u1 + kc * c1 + kb * z1,
                    bkz = ka * u2 + kc * c2 + kb * z2;
       Wa += wgt * bkx;

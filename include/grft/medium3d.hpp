@@ -90,13 +90,14 @@ class PlateTable3D {
     return {k.f * ux, k.f * uy, k.z};
   }
 
-  /// The stress for the unit velocity (1, 0, 0), (a, b, n_z) the element's normal: the law in
-  /// the motion frame of a horizontally translating body (x along the motion, z up; every law
-  /// here is invariant under rotations about z). No lateral part: k_y = 0.
+  /// The stress for the unit velocity (1, 0, 0), (a, b, n_z) the element's normal, times
+  /// scale: the law in the motion frame of a horizontally translating body (x along the motion,
+  /// z up; every law here is invariant under rotations about z). The evaluator passes its 0/1
+  /// mask as the scale, folded into the law's last product. No lateral part: k_y = 0.
   static constexpr bool lateral = false;
-  GRFT_ALWAYS_INLINE Stress3 along_x(double a, double b, double nz) const {
+  GRFT_ALWAYS_INLINE Stress3 along_x(double a, double b, double nz, double scale = 1.0) const {
     (void)b;
-    const Pair<double> k = in_plane(a, nz);
+    const Pair<double> k = in_plane(a, nz, scale);
     return {k.f, 0.0, k.z};
   }
 
@@ -108,14 +109,15 @@ class PlateTable3D {
   /// element with a = n . u and n_z: the whole law but the direction u. The evaluator's
   /// translating kernel sums it in the body frame.
   template <class T>
-  GRFT_ALWAYS_INLINE Pair<T> in_plane(T a, T nz) const {  // by value: see the evaluator's simd loops
+  GRFT_ALWAYS_INLINE Pair<T> in_plane(T a, T nz, double scale = 1.0) const {  // by value: see the evaluator's simd loops
     using detail::pick;
     using std::abs;
     const T ap = pick<T>(a > 0.0, a, 0.0), den = ap + abs(nz);
     const T q = pick<T>(den > 0.0, ap / pick<T>(den > 0.0, den, 1.0), 0.0);
     const T p = pick<T>(nz <= 0.0, q, T(2.0 - q));
     const Pair<T> k = at_diamond(p);
-    return {den * k.f, den * k.z};
+    const T m = scale * den;
+    return {m * k.f, m * k.z};
   }
 
   /// (k_fwd, k_z) / (sin alpha + |cos alpha|) at diamond angle p: linear in the resampled grid
@@ -199,15 +201,17 @@ class Li3D {
     return {z * (side * e1x - f23 * ax * e2x), z * (side * e1y - f23 * ax * e2y), z * f23 * az};
   }
 
-  /// The stress for the unit velocity (1, 0, 0) (the motion frame: see PlateTable3D::along_x).
-  /// stress() with v = x: v1 = e2_y, v2 = e2_x, v3 = 0, so gamma = 0 (cos gamma = 1 after the
-  /// fold, sin gamma = 0) and Li's series keeps five of its ten terms; one square root and one
-  /// division fewer.
+  /// The stress for the unit velocity (1, 0, 0), times scale (the motion frame: see
+  /// PlateTable3D::along_x). stress() with v = x: v1 = e2_y, v2 = e2_x, v3 = 0, so gamma = 0
+  /// (cos gamma = 1 after the fold, sin gamma = 0) and Li's series keeps five of its ten terms;
+  /// one square root and one division fewer.
   static constexpr bool lateral = true;
-  GRFT_ALWAYS_INLINE Stress3 along_x(double nx, double ny, double nz) const {
+  GRFT_ALWAYS_INLINE Stress3 along_x(double nx, double ny, double nz, double scale = 1.0) const {
     const double nh2 = nx * nx + ny * ny, nh = std::sqrt(nh2);
-    const bool use_n = nh > 1e-12;
-    const double inh = 1.0 / (use_n ? nh : 1.0);
+    const bool use_n = nh2 > 1e-24;  // |n_h| > 1e-12
+    // 1/|n_h| = |n_h| / |n_h|^2: the square root and the division run side by side (the
+    // lookups below wait for this value; 1/sqrt would chain them).
+    const double inh = nh * (1.0 / (use_n ? nh2 : 1.0));
     const double e2x = use_n ? nx * inh : 1.0, e2y = use_n ? ny * inh : 0.0;  // e1 = (e2y, -e2x)
     // cos beta = -n_z, sin beta = n . e2 = |n_h| (stress() forms n . e2, which differs from it
     // by rounding, or by at most 1e-12 for a vertical normal).
@@ -220,7 +224,7 @@ class Li3D {
     const double ax = sx * (C.C01 + (C.C11 + C.Cm11) * c2b + C.D10 * s2b);
     const double f23 = f23_unclamped(std::abs(e2x)), fax = f23 * ax;  // e2 is a unit vector
     const double side = -alpha_y_ * f1_odd_unclamped(e2y);
-    const double z = law_.zeta();
+    const double z = scale * law_.zeta();
     return {z * (side * e2y - fax * e2x), z * (-side * e2x - fax * e2y), z * f23 * az};
   }
 
@@ -348,11 +352,11 @@ class Rft3D {
     return {cn * nx + cv * vx, cn * ny + cv * vy, cn * nz + cz};
   }
 
-  /// The stress for the unit velocity (1, 0, 0) (the motion frame: see PlateTable3D::along_x).
-  /// stress() with v = x: |v_h| = 1, n . v_h = n_x, sin gamma = 0, so x1 = 0 and each row of the
-  /// basis keeps the ten terms without x1.
+  /// The stress for the unit velocity (1, 0, 0), times scale (the motion frame: see
+  /// PlateTable3D::along_x). stress() with v = x: |v_h| = 1, n . v_h = n_x, sin gamma = 0, so
+  /// x1 = 0 and each row of the basis keeps the ten terms without x1.
   static constexpr bool lateral = true;
-  GRFT_ALWAYS_INLINE Stress3 along_x(double nx, double ny, double nz) const {
+  GRFT_ALWAYS_INLINE Stress3 along_x(double nx, double ny, double nz, double scale = 1.0) const {
     const bool nr_pos = nx + 1e-12 >= 0.0;  // n . r >= -1e-12, as in stress()
     const double nze = std::abs(nz) <= 1e-12 ? 0.0 : nz;
     const double s = -(nr_pos ? 1.0 : -1.0) * (nze >= 0.0 ? 1.0 : -1.0);
@@ -364,7 +368,8 @@ class Rft3D {
     const double at_norm = std::sqrt(t2 > 0.0 ? t2 : 0.0);
     const double lim = p_.mu_surface * std::abs(an);
     const double cap = at_norm > lim ? lim / (at_norm > lim ? at_norm : 1.0) : 1.0;
-    const double cn = xi_n_ * ((1.0 - cap) * an + cap * An), cv = xi_n_ * (cap * Av), cz = xi_n_ * (cap * Az);
+    const double xs = scale * xi_n_;
+    const double cn = xs * ((1.0 - cap) * an + cap * An), cv = xs * (cap * Av), cz = xs * (cap * Az);
     return {cn * nx + cv, cn * ny, cn * nz + cz};
   }
 
