@@ -82,6 +82,16 @@ Li3D::Li3D(const Li2013& law, int grid) : law_(law) {
   }
   f23_.resize(grid);
   for (int i = 0; i < grid; ++i) f23_[i] = f23_exact(double(i) / (grid - 1));
+  q1_.resize(grid1);
+  q23_.resize(grid1);
+  for (int j = 0; j < grid1; ++j) {
+    const double q = double(j) / (grid - 1) - 1.0;  // e2 along (1 - |q|, q)
+    const double r = std::hypot(1.0 - std::abs(q), q), ex = (1.0 - std::abs(q)) / r, ey = q / r;
+    q1_[j] = ey < 0.0 ? -f1_exact(-ey) : f1_exact(ey);
+    q23_[j] = f23_exact(ex);
+  }
+  dq1_ = differences(q1_);
+  dq23_ = differences(q23_);
   df1_ = differences(f1_);
   df23_ = differences(f23_);
   grid_last_ = grid - 1;

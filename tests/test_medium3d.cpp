@@ -25,6 +25,20 @@ Vector3d random_unit(std::mt19937& g) {
   Vector3d v(d(g), d(g), d(g));
   return v.normalized();
 }
+// Edge normals (vertical, in the plane of motion x-z, along z x x, on the 3D-RFT's tie-breaks),
+// then 2000 random ones.
+constexpr std::size_t kEdgeNormals = 11;
+std::vector<Vector3d> test_normals(std::mt19937& g) {
+  std::vector<Vector3d> n = {{0, 0, 1},     {0, 0, -1},         {1, 0, 0},         {-1, 0, 0},
+                             {0, 1, 0},     {0, -1, 0},         {1e-13, 0, 1},     {-1e-13, 1, 0},
+                             {1, 0, 1e-13}, {1, 1e-13, -1e-13}, {-1e-12, 0.6, 0.8}};
+  for (auto& v : n) v.normalize();
+  for (int k = 0; k < 2000; ++k) n.push_back(random_unit(g));
+  return n;
+}
+// Li's tabulated speed fractions against the exact ones, as a fraction of the law's scale
+// |k(x, x)| (derived in the test "both tabulated forms against the published angle rules").
+constexpr double kLiTables = 1.1e-4;
 }  // namespace
 
 TEST_CASE("3D-RFT: published generic values", "[medium3d][rft3d]") {
@@ -159,41 +173,79 @@ TEST_CASE("plate table in 3D: projection rule and resampling error", "[medium3d]
 
 TEST_CASE("every 3D law: the motion-frame form equals the law at v = x, and the law turns with the yaw", "[medium3d]") {
   // The evaluator's horizontally translating kernel evaluates Law::along_x(n) in the frame whose
-  // x axis is the motion, which rests on two facts checked here: along_x(n) is stress(n, x)
-  // (the same formulas with v = x; only the summation order of the series differs, so a
-  // rounding tolerance kRound of the law's scale), and each law is invariant under rotations
-  // about z: stress(Q n, Q x) = Q stress(n, x) for any yaw Q (kRound again: the rotated inputs
-  // differ by rounding, and every law is Lipschitz away from its tie-break at n . v = -1e-12
-  // and |n_z| = 1e-12, which random normals do not meet). The edge normals (vertical, in the
-  // plane of motion, along z x v, on the tie-breaks) are checked against stress(n, x) only.
+  // x axis is the motion, which rests on two facts checked here: along_x(n) is stress(n, x),
+  // and each law is invariant under rotations about z: stress(Q n, Q x) = Q stress(n, x) for
+  // any yaw Q. Tolerances: kRound of the law's scale where the same formulas and tables are
+  // evaluated (the series is summed in another order, the rotated inputs differ by rounding, and
+  // every law is Lipschitz away from its tie-break at n . v = -1e-12 and |n_z| = 1e-12, which
+  // random normals do not meet). Li's along_x reads its speed fractions from tables in the
+  // diamond angle of e2 instead of in e2's components: see the next test. The edge normals
+  // (vertical, in the plane of motion, along z x v, on the tie-breaks) skip the yaw check.
   const PlateTable3D table(WedgeModel().to_table(1.0));
   const Li3D li;
   const Rft3D rft;
   constexpr double kRound = 1e-12;
   std::mt19937 g(21);
   std::uniform_real_distribution<double> yaw(-kPi, kPi);
-  std::vector<Vector3d> normals = {{0, 0, 1},     {0, 0, -1},         {1, 0, 0},         {-1, 0, 0},
-                                   {0, 1, 0},     {0, -1, 0},         {1e-13, 0, 1},     {-1e-13, 1, 0},
-                                   {1, 0, 1e-13}, {1, 1e-13, -1e-13}, {-1e-12, 0.6, 0.8}};
-  for (auto& n : normals) n.normalize();
-  const std::size_t edges = normals.size();
-  for (int k = 0; k < 2000; ++k) normals.push_back(random_unit(g));
   const Vector3d x(1, 0, 0);
-  auto check = [&](const auto& law, double scale, const char* name) {
+  const std::vector<Vector3d> normals = test_normals(g);
+  auto check = [&](const auto& law, double scale, double tol, const char* name) {
     for (std::size_t i = 0; i < normals.size(); ++i) {
       const Vector3d& n = normals[i];
       INFO(name << ", n = " << n.transpose());
       const Stress3 a = law.along_x(n.x(), n.y(), n.z());
       const Vector3d ka(a.x, a.y, a.z), k = eval(law, n, x);
-      CHECK((ka - k).norm() <= kRound * scale);
-      if (i < edges) continue;
+      CHECK((ka - k).norm() <= tol * scale);
+      if (i < kEdgeNormals) continue;
       const Eigen::Matrix3d Q = Eigen::AngleAxisd(yaw(g), Vector3d::UnitZ()).toRotationMatrix();
       CHECK((eval(law, Q * n, Q * x) - Q * k).norm() <= kRound * scale);
     }
   };
-  check(table, eval(table, x, x).norm(), "table");
-  check(li, eval(li, x, x).norm(), "Li");
-  check(rft, eval(rft, x, x).norm(), "3D-RFT");
+  check(table, eval(table, x, x).norm(), kRound, "table");
+  check(rft, eval(rft, x, x).norm(), kRound, "3D-RFT");
+  // Li: both forms within their tables' bounds of the exact law (next test), so of each other.
+  check(li, eval(li, x, x).norm(), 2 * kLiTables, "Li");
+}
+
+TEST_CASE("Li 2013 in 3D: both tabulated forms against the published angle rules at v = x", "[medium3d][li2013]") {
+  // Reference: the Treers decomposition with atan2 angles, Li's generic(beta, gamma) and the
+  // exact tanh/atanh speed fractions, for leading normals (n_x > 0, so gamma = 0). stress(n, x)
+  // reads f1 and f23 from tables in e2_y and |e2_x|; along_x from tables in the diamond angle
+  // of e2. Their linear interpolation errors, sampled offline at 2e5 points: f1 6.4e-7 and
+  // 1.8e-6, f23 7.3e-5 and 7.0e-5 (f23's steep end next to zero speed; 1025 nodes per unit in
+  // both). So |k - k_exact| <= zeta (|alpha_y| df1 + |(alpha_x, alpha_z)| df23), which with
+  // df1 = 2e-6, df23 = 7.5e-5 and the largest |(alpha_x, alpha_z)| over beta is kLiTables of
+  // the scale (asserted below), plus rounding.
+  const Li3D li;
+  const Li2013& L = li.law();
+  const double ay = L.generic(0.0, 0.0)[0];
+  double amax = 0;
+  for (int i = 0; i <= 3600; ++i) {
+    const auto a = L.generic(-kPi + 2 * kPi * i / 3600, 0.0);
+    amax = std::max(amax, std::hypot(a[0], a[1]));
+  }
+  const Vector3d x(1, 0, 0);
+  const double scale = eval(li, x, x).norm();
+  const double bound = L.zeta() * (std::abs(ay) * 2e-6 + amax * 7.5e-5);
+  REQUIRE(bound <= kLiTables * scale);
+  std::mt19937 g(22);
+  int checked = 0;
+  for (const Vector3d& n : test_normals(g)) {
+    const double nh = std::hypot(n.x(), n.y());
+    if (!(n.x() > 0) || nh <= 1e-12) continue;
+    const double e2x = n.x() / nh, e2y = n.y() / nh;
+    const auto a = L.generic(std::atan2(n.z(), nh) + kPi / 2, 0.0);
+    const double f1 = Li3D::f1_exact(std::abs(e2y)), f23 = Li3D::f23_exact(e2x);
+    const double side = -(e2y > 0 ? 1.0 : (e2y < 0 ? -1.0 : 0.0)) * f1 * ay;  // s1 = v . e1 = e2_y
+    const Vector3d exact =
+        L.zeta() * Vector3d(side * e2y - f23 * a[0] * e2x, -side * e2x - f23 * a[0] * e2y, f23 * a[1]);
+    INFO("n = " << n.transpose());
+    const Stress3 q = li.along_x(n.x(), n.y(), n.z());
+    CHECK((Vector3d(q.x, q.y, q.z) - exact).norm() <= bound + 1e-12 * scale);
+    CHECK((eval(li, n, x) - exact).norm() <= bound + 1e-12 * scale);
+    ++checked;
+  }
+  CHECK(checked > 900);
 }
 
 TEST_CASE("every 3D law: a vertical plate moving horizontally feels drag against the motion",

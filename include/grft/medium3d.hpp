@@ -203,8 +203,9 @@ class Li3D {
 
   /// The stress for the unit velocity (1, 0, 0), times scale (the motion frame: see
   /// PlateTable3D::along_x). stress() with v = x: v1 = e2_y, v2 = e2_x, v3 = 0, so gamma = 0
-  /// (cos gamma = 1 after the fold, sin gamma = 0) and Li's series keeps five of its ten terms;
-  /// one square root and one division fewer.
+  /// (cos gamma = 1 after the fold, sin gamma = 0) and Li's series keeps five of its ten terms.
+  /// The speed fractions come from tables in the diamond angle of e2 (within the same
+  /// resampling error of the exact ones as stress()'s tables; tests/test_medium3d.cpp).
   static constexpr bool lateral = true;
   GRFT_ALWAYS_INLINE Stress3 along_x(double nx, double ny, double nz, double scale = 1.0) const {
     const double nh2 = nx * nx + ny * ny, nh = std::sqrt(nh2);
@@ -222,8 +223,17 @@ class Li3D {
     const Li2013Coefficients& C = law_.coefficients();
     const double az = C.A00 + C.A10 * c2b + (C.B11 - C.Bm11) * s2b;
     const double ax = sx * (C.C01 + (C.C11 + C.Cm11) * c2b + C.D10 * s2b);
-    const double f23 = f23_unclamped(std::abs(e2x)), fax = f23 * ax;  // e2 is a unit vector
-    const double side = -alpha_y_ * f1_odd_unclamped(e2y);
+    // The speed fractions f23(|e2_x|) and f1(e2_y) tabulated at the diamond angle of e2,
+    // q = n_y / (|n_x| + |n_y|) in [-1, 1]: one index for both, and no square root on the
+    // lookups' path (the kernel waits for these gathers; measured 8% faster than looking up
+    // e2's components).
+    const double den = std::abs(nx) + std::abs(ny);
+    const double q = use_n ? ny / (use_n ? den : 1.0) : 0.0;
+    const double t = (q + 1.0) * grid_last_;  // >= 0: a slightly negative t truncates to 0
+    const std::int64_t t0 = static_cast<std::int64_t>(t), iq = t0 < last1_ ? t0 : last1_;
+    const double fq = t - static_cast<double>(iq);
+    const double f23 = q23_[iq] + fq * dq23_[iq], fax = f23 * ax;
+    const double side = -alpha_y_ * (q1_[iq] + fq * dq1_[iq]);
     const double z = scale * law_.zeta();
     return {z * (side * e2y - fax * e2x), z * (-side * e2x - fax * e2y), z * f23 * az};
   }
@@ -232,17 +242,10 @@ class Li3D {
   /// linear in the tabulation for double; exact, with derivative, for an autodiff scalar
   /// (src/gradient3d.cpp).
   GRFT_ALWAYS_INLINE double f1_odd(double s) const {
-    return f1_odd_unclamped(std::min(std::max(s, -1.0), 1.0));
+    return lookup(f1_.data(), df1_.data(), (std::min(std::max(s, -1.0), 1.0) + 1.0) * grid_last_, last1_);
   }
-  GRFT_ALWAYS_INLINE double f23_at(double x) const { return f23_unclamped(std::min(std::max(x, 0.0), 1.0)); }
-  /// The same for arguments known to lie in [-1, 1] ([0, 1]) up to a few rounding errors (the
-  /// components of a unit vector): an index just outside the grid is clamped to its end
-  /// interval (a slightly negative t truncates to 0), so no lookup leaves the tables.
-  GRFT_ALWAYS_INLINE double f1_odd_unclamped(double s) const {
-    return lookup(f1_.data(), df1_.data(), (s + 1.0) * grid_last_, last1_);
-  }
-  GRFT_ALWAYS_INLINE double f23_unclamped(double x) const {
-    return lookup(f23_.data(), df23_.data(), x * grid_last_, last23_);
+  GRFT_ALWAYS_INLINE double f23_at(double x) const {
+    return lookup(f23_.data(), df23_.data(), std::min(std::max(x, 0.0), 1.0) * grid_last_, last23_);
   }
   template <class T>
   T f1_odd(const T& s) const;
@@ -262,6 +265,9 @@ class Li3D {
   // f1's odd extension on [-1, 1] (2 grid - 1 nodes, one at 0) and f23 on [0, 1] (grid nodes),
   // node values and the differences to the next node, both at spacing 1 / (grid - 1).
   std::vector<double> f1_, df1_, f23_, df23_;
+  // f1(e2_y) and f23(|e2_x|) at the diamond angle q in [-1, 1] of a unit horizontal e2
+  // (along_x), 2 grid - 1 nodes.
+  std::vector<double> q1_, dq1_, q23_, dq23_;
   double grid_last_;                  ///< grid - 1: intervals per unit of x
   std::int64_t last1_ = 0, last23_ = 0;  ///< the last interval of each table: 2 grid - 3, grid - 2
 };
