@@ -351,15 +351,16 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
 // reads the horizontal velocity only): every element moves with the same unit velocity u, so
 // each law is evaluated in the motion frame (u, w = z x u, z), where the velocity is x and the
 // normal is (a, b, n_z) = (n_B . u_B, n_B . w_B, n_B . z_B) (each law is invariant under
-// rotations about z; Law::along_x). The stress is k_i = a_i u + c_i w + b_i z, so the whole
-// sum is taken in the body frame with scalar weights:
-//   F = u sum w_i a_i + w sum w_i c_i + z sum w_i b_i,                       w_i = A_i d_i,
-//   M = R [S_a x u_B + S_c x w_B + S_b x z_B] + (p - q) x F,  S_a = sum a_i l_i,  l_i as in
-// sweep(), and no normal, centroid, second moment or stress is rotated per element. The plate
-// table has no lateral part (c_i = 0, Law::lateral). Same candidates and the same surface clip
-// as sweep().
+// rotations about z; Law::along_x), and no normal is rotated per element. The stress is
+// k_i = a_i u + c_i w + b_i z. The plate table has no lateral part (c_i = 0, Law::lateral), and
+// its sums take scalar weights:
+//   F = u sum w_i a_i + z sum w_i b_i,                       w_i = A_i d_i,
+//   M = R [S_a x u_B + S_b x z_B] + (p - q) x F,  S_a = sum a_i l_i,  l_i as in sweep();
+// Li and the 3D-RFT sum k_B = a_i u_B + c_i w_B + b_i z_B in the body frame, as sweep() does
+// (six sums take fewer registers than the twelve scalar-weight ones would).
 struct MotionSums {
-  double Wa = 0, Wb = 0, Wc = 0, Sa[3] = {0, 0, 0}, Sb[3] = {0, 0, 0}, Sc[3] = {0, 0, 0};
+  double Wa = 0, Wb = 0, Sa[3] = {0, 0, 0}, Sb[3] = {0, 0, 0};  // the table
+  double FB[3] = {0, 0, 0}, MB[3] = {0, 0, 0};                  // Li and the 3D-RFT
 };
 
 // The motion frame in world (W) and body (B) components; v = the unit velocity in the body
@@ -394,15 +395,16 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
   // read here: a masked load of them in the loop fails
   const double uW0 = m.uW[0], uW1 = m.uW[1], wW0 = m.wW[0], wW1 = m.wW[1];
   const bool vertical = std::abs(vz) > 1e-9 * std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
-  double Wa = 0, Wb = 0, Wc = 0, Sa0 = 0, Sa1 = 0, Sa2 = 0, Sb0 = 0, Sb1 = 0, Sb2 = 0, Sc0 = 0, Sc1 = 0, Sc2 = 0;
+  double Wa = 0, Wb = 0, Sa0 = 0, Sa1 = 0, Sa2 = 0, Sb0 = 0, Sb1 = 0, Sb2 = 0;  // the table
+  double Fx = 0, Fy = 0, Fz = 0, Mx = 0, My = 0, Mz = 0;                          // lateral laws
   std::int64_t lead_n = 0, clip_n = 0;  // 64-bit: see PlateTable3D::at_diamond
-#pragma omp simd reduction(+ : Wa, Wb, Wc, Sa0, Sa1, Sa2, Sb0, Sb1, Sb2, Sc0, Sc1, Sc2, lead_n, clip_n)
+#pragma omp simd reduction(+ : Wa, Wb, Sa0, Sa1, Sa2, Sb0, Sb1, Sb2, Fx, Fy, Fz, Mx, My, Mz, lead_n, clip_n)
   for (std::size_t i = begin; i < end; ++i) {
     const double bx = nxa[i], by = nya[i], bz = nza[i], cx = cxa[i], cy = cya[i], cz = cza[i];
     const double d = zc - (z0 * cx + z1 * cy + z2 * cz);
     // The load and its body-frame moment (element_load: as in sweep()).
     const ElementLoad E = element_load<Band>(LA, z0, z1, z2, zc, d, cx, cy, cz, i);
-    const double wgt0 = E.w, lx = E.l[0], ly = E.l[1], lz = E.l[2], sel = E.sel, cutf = E.cut;
+    const double wgt = E.w, lx = E.l[0], ly = E.l[1], lz = E.l[2], sel = E.sel, cutf = E.cut;
     const double a = bx * u0 + by * u1 + bz * u2, nz = bx * z0 + by * z1 + bz * z2;
     const double b = Law::lateral ? bx * c0 + by * c1 + bz * c2 : 0.0;
     // n . v: the table's velocity may have a vertical part; the other laws come here only
@@ -413,21 +415,16 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
     const double on = (leads<Law>(ndv) ? 1.0 : 0.0) * sel;
     // The mask folded into the law's last product (its outputs are finite for any unit normal).
     const Stress3 k = law.along_x(a, b, nz, on);
-    const double wgt = wgt0;
-    const double ka = k.x, kb = k.z;
-    double kc = 0.0;
+    const double ka = k.x, kb = k.z, kc = Law::lateral ? k.y : 0.0;
     if constexpr (Law::lateral) {
-      // Three directions: k_B = a u_B + c w_B + b z_B and six sums (F_B, M_B) take fewer
-      // registers than the twelve scalar-weight sums.
-      kc = k.y;
       const double bkx = ka * u0 + kc * c0 + kb * z0, bky = ka * u1 + kc * c1 + kb * z1,
                    bkz = ka * u2 + kc * c2 + kb * z2;
-      Wa += wgt * bkx;
-      Wb += wgt * bky;
-      Wc += wgt * bkz;
-      Sa0 += ly * bkz - lz * bky;
-      Sa1 += lz * bkx - lx * bkz;
-      Sa2 += lx * bky - ly * bkx;
+      Fx += wgt * bkx;
+      Fy += wgt * bky;
+      Fz += wgt * bkz;
+      Mx += ly * bkz - lz * bky;
+      My += lz * bkx - lx * bkz;
+      Mz += lx * bky - ly * bkx;
     } else {
       Wa += wgt * ka;
       Wb += wgt * kb;
@@ -442,21 +439,15 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
     lead_n += on_n;
     if (Band) clip_n += cutf > 0.0 ? on_n : 0;
     if (Store && (!Band || std::abs(d) < rho[i])) {  // as in sweep()
-      if constexpr (Law::lateral) {
-        fxo[i] = wgt * (ka * uW0 + kc * wW0);
-        fyo[i] = wgt * (ka * uW1 + kc * wW1);
-      } else {
-        fxo[i] = wgt * ka * uW0;
-        fyo[i] = wgt * ka * uW1;
-      }
+      fxo[i] = wgt * (ka * uW0 + kc * wW0);
+      fyo[i] = wgt * (ka * uW1 + kc * wW1);
       fzo[i] = wgt * kb;
     }
   }
   ms.Wa += Wa;
   ms.Wb += Wb;
-  ms.Wc += Wc;
-  const double Sa[3] = {Sa0, Sa1, Sa2}, Sb[3] = {Sb0, Sb1, Sb2}, Sc[3] = {Sc0, Sc1, Sc2};
-  for (int r = 0; r < 3; ++r) ms.Sa[r] += Sa[r], ms.Sb[r] += Sb[r], ms.Sc[r] += Sc[r];
+  const double Sa[3] = {Sa0, Sa1, Sa2}, Sb[3] = {Sb0, Sb1, Sb2}, FB[3] = {Fx, Fy, Fz}, MB[3] = {Mx, My, Mz};
+  for (int r = 0; r < 3; ++r) ms.Sa[r] += Sa[r], ms.Sb[r] += Sb[r], ms.FB[r] += FB[r], ms.MB[r] += MB[r];
   out.leading += static_cast<int>(lead_n);
   out.clipped += static_cast<int>(clip_n);
   if (Law::horizontal_only && vertical) out.outside += static_cast<int>(lead_n);
@@ -483,9 +474,9 @@ void add_motion(const Frame& f, const MotionFrame& mf, const MotionSums& ms, boo
     return x[(r + 1) % 3] * y[(r + 2) % 3] - x[(r + 2) % 3] * y[(r + 1) % 3];
   };
   double F[3], m[3];
-  if (lateral) {  // (Wa, Wb, Wc) = F_B, Sa = M_B
-    for (int r = 0; r < 3; ++r) F[r] = R[3 * r] * ms.Wa + R[3 * r + 1] * ms.Wb + R[3 * r + 2] * ms.Wc;
-    for (int r = 0; r < 3; ++r) m[r] = ms.Sa[r];
+  if (lateral) {  // F = R F_B, m_B = M_B
+    for (int r = 0; r < 3; ++r) F[r] = R[3 * r] * ms.FB[0] + R[3 * r + 1] * ms.FB[1] + R[3 * r + 2] * ms.FB[2];
+    for (int r = 0; r < 3; ++r) m[r] = ms.MB[r];
   } else {  // F = Wa u + Wb z, m_B = S_a x u_B + S_b x z_B
     const double* z = f.R + 6;
     F[0] = ms.Wa * mf.uW[0];
