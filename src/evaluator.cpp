@@ -166,16 +166,19 @@ GRFT_ALWAYS_INLINE ElementLoad element_load(const LoadArrays& L, double z0, doub
 struct Span {
   std::size_t lo, hi;
 };
-template <bool Depth, bool Lead, bool Inclusive>
+// Full: a whole cluster (e = b + kClusterSize), a compile-time trip count with no remainder.
+template <bool Depth, bool Lead, bool Inclusive, bool Full>
 GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, double R8, double zc, const double* u,
                                        std::size_t b, std::size_t e, std::size_t& first, std::size_t& last,
                                        Span& near) {
-  const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
-  const double* rho = S.radius();
+  const double *cxa = S.cx() + b, *cya = S.cy() + b, *cza = S.cz() + b, *nxa = S.nx() + b, *nya = S.ny() + b,
+               *nza = S.nz() + b;
+  const double* rho = S.radius() + b;
   const double u0 = u[0], u1 = u[1], u2 = u[2];
-  std::size_t lo_i = e, hi_i = b, nlo = e, nhi = b;
+  const std::size_t len = Full ? Surface::kClusterSize : e - b;
+  std::size_t lo_i = len, hi_i = 0, nlo = len, nhi = 0;
 #pragma omp simd reduction(min : lo_i, nlo) reduction(max : hi_i, nhi)
-  for (std::size_t i = b; i < e; ++i) {
+  for (std::size_t i = 0; i < len; ++i) {
     bool cand = true, close = false;
     const double d = Depth ? zc - (R6 * cxa[i] + R7 * cya[i] + R8 * cza[i]) : 0.0;
     if (Depth) cand = d > -rho[i];
@@ -185,14 +188,23 @@ GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, d
       cand = Depth ? cand && lead : lead;
     }
     if (Depth) close = cand && d < rho[i];
-    lo_i = std::min(lo_i, cand ? i : e);
-    hi_i = std::max(hi_i, cand ? i + 1 : b);
-    nlo = std::min(nlo, close ? i : e);
-    nhi = std::max(nhi, close ? i + 1 : b);
+    lo_i = std::min(lo_i, cand ? i : len);
+    hi_i = std::max(hi_i, cand ? i + 1 : 0);
+    nlo = std::min(nlo, close ? i : len);
+    nhi = std::max(nhi, close ? i + 1 : 0);
   }
-  first = lo_i;
-  last = hi_i;
-  near = {nlo, nhi};
+  first = b + lo_i;
+  last = b + hi_i;
+  near = {b + nlo, b + nhi};
+}
+template <bool Depth, bool Lead, bool Inclusive>
+GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, double R8, double zc, const double* u,
+                                       std::size_t b, std::size_t e, std::size_t& first, std::size_t& last,
+                                       Span& near) {
+  if (e - b == Surface::kClusterSize)
+    candidate_span<Depth, Lead, Inclusive, true>(S, R6, R7, R8, zc, u, b, e, first, last, near);
+  else
+    candidate_span<Depth, Lead, Inclusive, false>(S, R6, R7, R8, zc, u, b, e, first, last, near);
 }
 
 // Pass 1's output: spans of candidates, and spans of the candidates near the surface (the
