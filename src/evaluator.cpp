@@ -215,14 +215,22 @@ struct SpanLists {
 struct Runs {
   std::size_t main = 0, band = 0;
 };
-// Appends [lo, hi) to a list of spans, extending the last one when it continues it.
+// Appends [lo, hi) to a list of spans, merged with the last one when they meet or overlap.
+// Each span is lengthened to a multiple of `quantum` elements, the kernel's vector length (not
+// past the surface's size): GCC finishes a vector loop with a scalar remainder loop, which cost
+// 11% of Li's kernel time when the spans ended anywhere. The kernels test every element
+// themselves (depth, leading, band), so the elements added carry exactly their own force, zero
+// or not, and merging keeps the spans disjoint, so none is taken twice.
 GRFT_ALWAYS_INLINE void append_span(std::size_t* begin, std::size_t* end, std::size_t& n, std::size_t lo,
-                                    std::size_t hi) {
-  if (n > 0 && end[n - 1] == lo) {
-    end[n - 1] = hi;
+                                    std::size_t hi, std::size_t size, std::size_t quantum) {
+  auto padded = [size, quantum](std::size_t b, std::size_t e) {
+    return std::min(size, b + (e - b + quantum - 1) / quantum * quantum);
+  };
+  if (n > 0 && lo <= end[n - 1]) {
+    end[n - 1] = padded(begin[n - 1], std::max(end[n - 1], hi));
   } else {
     begin[n] = lo;
-    end[n] = hi;
+    end[n] = padded(lo, hi);
     ++n;
   }
 }
@@ -237,7 +245,7 @@ GRFT_ALWAYS_INLINE void append_span(std::size_t* begin, std::size_t* end, std::s
 // wholly leading. The candidates near the surface (|d| < rho, so in clusters that are not
 // wholly submerged) go to the band pass as well, whose spans are the second list.
 template <bool Inclusive, bool Rotating>
-Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpanLists& sp) {
+Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpanLists& sp, std::size_t quantum) {
   const std::size_t n = S.size();
   const double R6 = f.R[6], R7 = f.R[7], R8 = f.R[8], zc = f.h - f.p[2];
   const double u0 = u_B[0], u1 = u_B[1], u2 = u_B[2];
@@ -273,8 +281,8 @@ Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpanLis
       else candidate_span<true, true, Inclusive>(S, R6, R7, R8, zc, u_B, b, e, first, last, near);
       if (first >= last) continue;
     }
-    append_span(sp.main_begin, sp.main_end, runs.main, first, last);
-    if (near.lo < near.hi) append_span(sp.band_begin, sp.band_end, runs.band, near.lo, near.hi);
+    append_span(sp.main_begin, sp.main_end, runs.main, first, last, n, quantum);
+    if (near.lo < near.hi) append_span(sp.band_begin, sp.band_end, runs.band, near.lo, near.hi, n, quantum);
   }
   return runs;
 }
@@ -563,16 +571,20 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
         // Spans of candidates; the full kernel runs on those only (about a quarter of a
         // half-submerged body moving horizontally).
         const SpanLists sp{ws.run_begin_.data(), ws.run_end_.data(), ws.band_begin_.data(), ws.band_end_.data()};
-        const Runs runs = rotating ? classify<L::inclusive, true>(*surface_, f, u_B, sp)
-                                   : classify<L::inclusive, false>(*surface_, f, u_B, sp);
+        // Translating horizontally (the table: in any direction), in the motion frame.
+        const bool motion_frame = !rotating && (L::horizontal_only || f.v[2] == 0.0);
+        // Spans in multiples of the kernel's vector length: 4 for the table's motion-frame
+        // kernel (GRFT_GATHER_BOUND), 8 for the others (docs/performance.md).
+        const std::size_t quantum = std::is_same_v<L, PlateTable3D> && motion_frame ? 4 : 8;
+        const Runs runs = rotating ? classify<L::inclusive, true>(*surface_, f, u_B, sp, quantum)
+                                   : classify<L::inclusive, false>(*surface_, f, u_B, sp, quantum);
         // Every main pass, then every band pass (which stores only its own elements' forces
         // over those the main passes stored).
         auto passes = [&](auto&& pass) {
           for (std::size_t r = 0; r < runs.main; ++r) pass(sp.main_begin[r], sp.main_end[r], std::false_type{});
           for (std::size_t r = 0; r < runs.band; ++r) pass(sp.band_begin[r], sp.band_end[r], std::true_type{});
         };
-        // Translating horizontally (the table: in any direction), in the motion frame.
-        if (!rotating && (L::horizontal_only || f.v[2] == 0.0)) {
+        if (motion_frame) {
           // u: the unit horizontal velocity (zero for the table's vertical motion, as in the law).
           const double vh = std::hypot(f.v[0], f.v[1]);
           MotionFrame mf;
