@@ -20,7 +20,6 @@ PlateTable3D::PlateTable3D(const PlateTable& table, int grid) : table_(table) {
   require(grid >= 16, "3D table grid must have at least 16 nodes");
   kf_.resize(grid);
   kz_.resize(grid);
-
   for (int i = 0; i < grid; ++i) {
     const double p = 2.0 * i / (grid - 1);
     // invert the diamond angle: p <= 1: q = p, tan(alpha) = q / (1 - q); p > 1: mirrored
@@ -57,6 +56,9 @@ constexpr double kF23[4] = {1.99392673405210, 1.61146827229181, 0.97374639653265
 }  // namespace
 
 double Li3D::f1_exact(double x) { return kF1[0] * (std::tanh(kF1[1] * x - kF1[2]) + std::tanh(kF1[2])) / kF1[3]; }
+namespace {
+double f1_odd_exact(double x) { return x < 0.0 ? -Li3D::f1_exact(-x) : Li3D::f1_exact(x); }
+}  // namespace
 double Li3D::f23_exact(double x) {
   return kF23[0] * (std::atanh(kF23[1] * x - kF23[2]) + std::atanh(kF23[2])) / kF23[3];
 }
@@ -78,7 +80,7 @@ Li3D::Li3D(const Li2013& law, int grid) : law_(law) {
   f1_.resize(grid1);
   for (int j = 0; j < grid1; ++j) {
     const double x = double(j) / (grid - 1) - 1.0;
-    f1_[j] = x < 0.0 ? -f1_exact(-x) : f1_exact(x);
+    f1_[j] = f1_odd_exact(x);
   }
   f23_.resize(grid);
   for (int i = 0; i < grid; ++i) f23_[i] = f23_exact(double(i) / (grid - 1));
@@ -87,7 +89,7 @@ Li3D::Li3D(const Li2013& law, int grid) : law_(law) {
   for (int j = 0; j < grid1; ++j) {
     const double q = double(j) / (grid - 1) - 1.0;  // e2 along (1 - |q|, q)
     const double r = std::hypot(1.0 - std::abs(q), q), ex = (1.0 - std::abs(q)) / r, ey = q / r;
-    q1_[j] = ey < 0.0 ? -f1_exact(-ey) : f1_exact(ey);
+    q1_[j] = f1_odd_exact(ey);
     q23_[j] = f23_exact(ex);
   }
   dq1_ = differences(q1_);

@@ -106,10 +106,10 @@ class PlateTable3D {
     T f, z;
   };
   /// The stress per depth in the plane of motion, (k_fwd, k_z) with k = k_fwd u + k_z z, of an
-  /// element with a = n . u and n_z: the whole law but the direction u. The evaluator's
-  /// translating kernel sums it in the body frame.
+  /// element with a = n . u and n_z, times scale: the whole law but the direction u (along_x).
+  /// Arguments by value: see the evaluator's simd loops.
   template <class T>
-  GRFT_ALWAYS_INLINE Pair<T> in_plane(T a, T nz, double scale = 1.0) const {  // by value: see the evaluator's simd loops
+  GRFT_ALWAYS_INLINE Pair<T> in_plane(T a, T nz, double scale = 1.0) const {
     using detail::pick;
     using std::abs;
     const T ap = pick<T>(a > 0.0, a, 0.0), den = ap + abs(nz);
@@ -152,8 +152,10 @@ class PlateTable3D {
 /// with Li's alpha_x, alpha_z at (beta, gamma), alpha_y = alpha_x(0, 0) (the simplest form in
 /// Treers' code), and the speed-fraction fits f1(x) = c1 (tanh(c2 x - c3) + tanh c3) / c4,
 /// f23(x) = c1 (atanh(c2 x - c3) + atanh c3) / c4 (constants from the authors' code; both are
-/// 0 at x = 0 and 1 at x = 1), tabulated on [0, 1]. Sines and cosines of beta and gamma come
-/// from vector components; 2 beta terms from double-angle identities.
+/// 0 at x = 0 and 1 at x = 1), tabulated at grid - 1 intervals per unit (f1 odd on [-1, 1],
+/// f23 on [0, 1]; along_x reads them from tables in the diamond angle of e2). Sines and
+/// cosines of beta and gamma come from vector components; 2 beta terms from double-angle
+/// identities.
 class Li3D {
  public:
   static constexpr bool inclusive = false;
@@ -225,8 +227,8 @@ class Li3D {
     const double ax = sx * (C.C01 + (C.C11 + C.Cm11) * c2b + C.D10 * s2b);
     // The speed fractions f23(|e2_x|) and f1(e2_y) tabulated at the diamond angle of e2,
     // q = n_y / (|n_x| + |n_y|) in [-1, 1]: one index for both, and no square root on the
-    // lookups' path (the kernel waits for these gathers; measured 8% faster than looking up
-    // e2's components).
+    // lookups' path (the kernel waits for these gathers; measured about 9% faster than
+    // looking up e2's components).
     const double den = std::abs(nx) + std::abs(ny);
     const double q = use_n ? ny / (use_n ? den : 1.0) : 0.0;
     const double t = (q + 1.0) * grid_last_;  // >= 0: a slightly negative t truncates to 0
