@@ -332,7 +332,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     // The element's load and body-frame moment; the sums run in the body frame (k_B = R^T k).
     const ElementLoad E = element_load<Band>(LA, R6, R7, R8, h - pz, d, ax, ay, az, i);
     const double wgt = E.w, lx = E.l[0], ly = E.l[1], lz = E.l[2], sel = E.sel, cutf = E.cut;
-    const bool on = (lead ? 1.0 : 0.0) * sel > 0.0;  // 0/1 doubles: no bool && bool (see sweep_planar)
+    const bool on = (lead ? 1.0 : 0.0) * sel > 0.0;  // 0/1 doubles: no bool && bool (see translating_pass)
     const double kx = on ? k.x : 0.0, ky = on ? k.y : 0.0, kz = on ? k.z : 0.0;
     const double bkx = R0 * kx + R3 * ky + R6 * kz, bky = R1 * kx + R4 * ky + R7 * kz, bkz = R2 * kx + R5 * ky + R8 * kz;
     Fx += wgt * bkx;
