@@ -87,7 +87,7 @@ TEST_CASE("3D gradient: the value is the evaluator's wrench with the exact laws"
         INFO(law_name(which) << " trial " << trial);
         Scene s = random_scene(m, rng, trial == 0);
         // The table is for horizontal motion; trials 0 and 2 translate (the evaluator's motion-frame
-        // body-frame kernel), trial 1 also spins about z (its general kernel).
+        // kernel), trial 1 also spins about z (its general kernel).
         if (which == 0) s.V = Twist{Vector3d(0.1, 0.04, 0), Vector3d(0, 0, trial == 1 ? 1.5 : 0.0)};
         const Medium3D med = law(which);
         const WrenchJacobian3D J = wrench_jacobian(m, med, s.X, s.V, s.opt);
