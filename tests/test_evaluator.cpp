@@ -339,8 +339,9 @@ TEST_CASE("3D: cluster culling and candidate spans change nothing (against the p
   // and of Li's speed fractions (1025), as in test_gradient3d.cpp, and summation rounding for
   // the 3D-RFT. Translating bodies (the culling by normal cone applies then), at random
   // rotations and at depths from fully submerged (every cluster wholly submerged) to barely
-  // touching; horizontally (every law's motion-frame kernel) and, for Li and the 3D-RFT, with
-  // a vertical part (their general kernel).
+  // touching; horizontally (every law's motion-frame kernel) and, for Li and the 3D-RFT on the
+  // ellipsoid, with a vertical part (their general kernel; the reference's cost under the
+  // sanitiser build limits it to the smaller mesh).
   const double tol[3] = {2e-5, 2e-6, 1e-11};
   const Medium3D media[3] = {PlateTable3D(wedge()), Li3D(), Rft3D()};
   const TriMesh bodies[2] = {P::sphere(0.02, 100, 51), P::ellipsoid(0.03, 0.02, 0.01, 48, 25)};
@@ -353,7 +354,7 @@ TEST_CASE("3D: cluster culling and candidate spans change nothing (against the p
       auto ws = ev.make_workspace();
       for (double z : depths)
         for (bool climbing : {false, true}) {
-          if (climbing && m == 0) continue;  // the table is for horizontal motion
+          if (climbing && (m == 0 || &mesh == &bodies[0])) continue;  // the table is for horizontal motion
           INFO("law " << m << ", " << mesh.faces.size() << " faces, z = " << z << ", climbing " << climbing);
           const Matrix3d R = Eigen::Quaterniond(N(rng), N(rng), N(rng), N(rng)).normalized().toRotationMatrix();
           const Pose X = at(0.01 * N(rng), 0.01 * N(rng), z, R);
