@@ -291,10 +291,10 @@ Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpanLis
 // below the surface band (centroid depth d >= rho, so every vertex is submerged). Band = true:
 // the pass over a span of candidates near the surface (classify's second list), which
 // integrates the elements within rho of it exactly: each one's wet part by clip_integrals, cut
-// or not, in the same simd loop. The sums
-// are taken in the body frame, F_B = sum w_i k_B,i and M_B = sum l_i x k_B,i (k_B = R^T k,
-// w_i and l_i the element's load and body-frame first moment), then F = R F_B and
-// M = R M_B + (p - q) x F: no centroid or second moment is rotated per element.
+// or not, in the same simd loop. The sums are taken in the body frame, F_B = sum w_i k_B,i and
+// M_B = sum l_i x k_B,i (k_B = R^T k, w_i and l_i the element's load and body-frame first
+// moment), then F = R F_B and M = R M_B + (p - q) x F: no centroid or second moment is rotated
+// per element.
 template <class Law, bool Rotating, bool Store, bool Band>
 void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, std::size_t end, double* fxo,
            double* fyo, double* fzo, Sums& out) {
@@ -398,6 +398,10 @@ struct MotionFrame {
 #else
 #define GRFT_GATHER_BOUND
 #endif
+// The kernels' vector lengths in doubles with AVX-512 (classify pads spans to them; narrower
+// builds take padded spans too, a multiple of their own length): the table's motion-frame
+// kernel under GRFT_GATHER_BOUND, and every other kernel.
+constexpr std::size_t kGatherBoundLanes = 4, kLanes = 8;
 
 // One pass over [begin, end) (Band: as in sweep()), inlined into the two entry points below,
 // which differ in vector width.
@@ -573,9 +577,8 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
         const SpanLists sp{ws.run_begin_.data(), ws.run_end_.data(), ws.band_begin_.data(), ws.band_end_.data()};
         // Translating horizontally (the table: in any direction), in the motion frame.
         const bool motion_frame = !rotating && (L::horizontal_only || f.v[2] == 0.0);
-        // Spans in multiples of the kernel's vector length: 4 for the table's motion-frame
-        // kernel (GRFT_GATHER_BOUND), 8 for the others (docs/performance.md).
-        const std::size_t quantum = std::is_same_v<L, PlateTable3D> && motion_frame ? 4 : 8;
+        // Spans in multiples of the kernel's vector length (docs/performance.md).
+        const std::size_t quantum = std::is_same_v<L, PlateTable3D> && motion_frame ? kGatherBoundLanes : kLanes;
         const Runs runs = rotating ? classify<L::inclusive, true>(*surface_, f, u_B, sp, quantum)
                                    : classify<L::inclusive, false>(*surface_, f, u_B, sp, quantum);
         // Every main pass, then every band pass (which stores only its own elements' forces
