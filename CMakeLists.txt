@@ -96,7 +96,10 @@ add_dependencies(grft_dem grft_git_commit)
 target_include_directories(grft_dem PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_compile_definitions(grft_dem PRIVATE GRFT_VERSION="${PROJECT_VERSION}")
 target_compile_options(grft_dem PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno>)
-set_source_files_properties(src/dem/world.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>")
+# The pair loop: -O3, `omp simd` honoured, and guarded square roots and selects if-converted
+# (-fno-trapping-math changes no result, only FP-exception semantics, which grft does not use).
+set_source_files_properties(src/dem/world.cpp PROPERTIES COMPILE_OPTIONS
+  "$<$<CONFIG:Release>:-O3>;-fopenmp-simd;-fno-trapping-math")
 if(GRFT_NATIVE)
   set_property(SOURCE src/dem/world.cpp APPEND PROPERTY COMPILE_OPTIONS -march=native)
 endif()

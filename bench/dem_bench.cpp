@@ -1,6 +1,7 @@
 // DEM throughput on the plate scene: particle-steps per second on 1 and 2 threads, median of
 // several repetitions, measured in the same run.
-//   build/release/bench/grft_bench_dem [--bed FILE] [--steps N] [--reps R]
+//   build/release/bench/grft_bench_dem [--bed FILE] [--steps N] [--reps R] [--threads T]
+// (--threads T: that thread count only, no ratio).
 // A bed is prepared (and cached in FILE, default build/dem_bench_bed.grftdem) with the
 // default plate-scene configuration; a plate at 90 degrees is inserted and dragged.
 #include <algorithm>
@@ -22,11 +23,17 @@ int main(int argc, char** argv) {
   std::string bed_path = "dem_bench_bed.grftdem";
   long steps = 3000;
   int reps = 3;
+  int only_threads = 0;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--bed")) bed_path = argv[i + 1];
     else if (!std::strcmp(argv[i], "--steps")) steps = std::atol(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--reps")) reps = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--threads")) only_threads = std::atoi(argv[i + 1]);
     else { std::fprintf(stderr, "unknown option %s\n", argv[i]); return 2; }
+  }
+  if (steps < 1 || reps < 1 || only_threads < 0 || only_threads > 256) {
+    std::fprintf(stderr, "grft_bench_dem: --steps and --reps must be >= 1, --threads in [1, 256]\n");
+    return 2;
   }
   try {
     BedInfo info;
@@ -47,7 +54,8 @@ int main(int argc, char** argv) {
     std::printf("plate scene, %zu grains, dt = %.3g s; %ld steps per repetition, median of %d\n",
                 bed.grains().size(), bed.dt(), steps, reps);
     double base = 0.0;
-    for (int threads : {1, 2}) {
+    const std::vector<int> counts = only_threads > 0 ? std::vector<int>{only_threads} : std::vector<int>{1, 2};
+    for (int threads : counts) {
       std::vector<double> rates;
       for (int r = 0; r < reps; ++r) {
         Numerics num = bed.numerics();
@@ -66,7 +74,7 @@ int main(int argc, char** argv) {
       }
       std::sort(rates.begin(), rates.end());
       const double med = rates[rates.size() / 2];
-      if (threads == 1) base = med;
+      if (base == 0.0) base = med;
       std::printf("threads %d: %.3g particle-steps/s (median of %d; min %.3g, max %.3g); speed-up %.2f\n", threads,
                   med, reps, rates.front(), rates.back(), med / base);
     }

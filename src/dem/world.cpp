@@ -1,10 +1,5 @@
 #include "grft/dem/world.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
-#include <tbb/task_arena.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,6 +7,7 @@
 #include <sstream>
 
 #include "grft/section.hpp"
+#include "team.hpp"
 
 namespace grft::dem {
 
@@ -164,8 +160,8 @@ double Intruder::distance(const Eigen::Vector2d& p, Eigen::Vector2d& normal) con
 // ------------------------------------------------------------------ the world
 
 struct World::Impl {
-  explicit Impl(int threads) : arena(threads), nthreads(threads) {}
-  tbb::task_arena arena;
+  explicit Impl(int threads) : team(threads), nthreads(threads), tiles(threads) {}
+  detail::Team team;
   int nthreads;
   // Forces and torques at the current positions (used by the next half kick).
   std::vector<double> fx, fy, fz, tx, ty, tz;
@@ -175,8 +171,17 @@ struct World::Impl {
   std::vector<double> thread_max_overlap;
   std::vector<double> thread_max_disp, thread_sum;
   // Verlet list (half, CSR) and the periodic image of j: dy = y[j] - y[i] + shift * ly.
-  std::vector<std::int32_t> nb_start, nb_j;
+  std::vector<std::int32_t> nb_start, nb_i, nb_j;  // nb_i: the i of each entry (the tiled loop's)
   std::vector<std::int8_t> nb_shift;
+  // Per-thread scratch of the tiled pair loop: per entry, the force on i and n x F_t.
+  // The list ends with kLanes padding entries (i = j = 0, never read back) so that a tile's
+  // last vector may run past its end.
+  static constexpr std::int32_t kTile = 512, kLanes = 8;
+  struct Tile {
+    static constexpr std::int32_t kCap = kTile + kLanes;
+    alignas(64) double fx[kCap], fy[kCap], fz[kCap], cx[kCap], cy[kCap], cz[kCap];
+  };
+  std::vector<Tile> tiles;
   std::vector<std::int32_t> ranges;  // thread t handles i in [ranges[t], ranges[t+1])
   std::vector<double> x0, y0, z0;    // positions at the last build
   Eigen::Vector2d intruder0{0.0, 0.0};
@@ -190,17 +195,7 @@ struct World::Impl {
 
   template <class F>
   void for_threads(F&& f) {
-    if (nthreads == 1) {
-      f(0);
-      return;
-    }
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(0, nthreads, 1),
-                        [&](const tbb::blocked_range<int>& r) {
-                          for (int t = r.begin(); t != r.end(); ++t) f(t);
-                        },
-                        tbb::static_partitioner());
-    });
+    team.run(f);
   }
 };
 
@@ -317,6 +312,7 @@ void World::rebuild() {
   for (std::size_t i = 0; i < n; ++i) w.cell_of[i] = (cz(g_.z[i]) * ny + cy(g_.y[i])) * nx + cx(g_.x[i]);
   // Half Verlet list.
   w.nb_start.assign(n + 1, 0);
+  w.nb_i.clear();
   w.nb_j.clear();
   w.nb_shift.clear();
   for (std::size_t i = 0; i < n; ++i) {
@@ -340,6 +336,7 @@ void World::rebuild() {
             const double dx = g_.x[k] - xi, dy = g_.y[k] + shift * ly - yi, dz = g_.z[k] - zi;
             const double rc = ri + g_.r[k] + skin;
             if (dx * dx + dy * dy + dz * dz < rc * rc) {
+              w.nb_i.push_back(static_cast<std::int32_t>(i));
               w.nb_j.push_back(k);
               w.nb_shift.push_back(shift);
             }
@@ -349,12 +346,15 @@ void World::rebuild() {
     }
     w.nb_start[i + 1] = static_cast<std::int32_t>(w.nb_j.size());
   }
+  w.nb_i.insert(w.nb_i.end(), Impl::kLanes, 0);
+  w.nb_j.insert(w.nb_j.end(), Impl::kLanes, 0);
+  w.nb_shift.insert(w.nb_shift.end(), Impl::kLanes, 0);
   // Balance the pair loop: thread t gets about 1/T of the pairs (plus a share per grain).
   const int T = w.nthreads;
   w.ranges.assign(T + 1, static_cast<std::int32_t>(n));
   w.ranges[0] = 0;
   {
-    const double total = static_cast<double>(w.nb_j.size()) + 2.0 * static_cast<double>(n);
+    const double total = static_cast<double>(w.nb_start[n]) + 2.0 * static_cast<double>(n);
     int t = 1;
     for (std::size_t i = 0; i < n && t < T; ++i) {
       const double done = static_cast<double>(w.nb_start[i]) + 2.0 * static_cast<double>(i);
@@ -384,7 +384,15 @@ void World::rebuild() {
   ++rebuilds_;
 }
 
-void World::compute_forces() {
+// The pair loop, two ways. Both walk the half Verlet list of thread t's grains in the same
+// order and give the same forces to rounding (tests/dem/test_world.cpp compares them).
+//   reference: one pair at a time, skipping the entries not in contact.
+//   tiled (what step() runs): the entries of a run of grains (at most kTile of them) go
+//     through a vectorised pass that computes every entry's force on i and its torque factor
+//     n x F_t, branch-free (an entry not in contact gets zeros), into the thread's tile; a
+//     scalar pass then adds them to i (in registers) and to j (in the thread's buffer).
+//     The pass's square roots and division run 8 wide (AVX-512) or 4 wide (AVX2).
+void World::pair_forces(int t, bool reference) {
   Impl& w = *impl_;
   const std::size_t n = g_.size();
   const double ly = box_.ly;
@@ -394,16 +402,17 @@ void World::compute_forces() {
   const double* WX = g_.wx.data(); const double* WY = g_.wy.data(); const double* WZ = g_.wz.data();
   const double* R = g_.r.data();
   const std::int32_t* start = w.nb_start.data();
+  const std::int32_t* NI = w.nb_i.data();
   const std::int32_t* NJ = w.nb_j.data();
   const std::int8_t* SH = w.nb_shift.data();
-
-  w.for_threads([&](int t) {
-    double* b = w.buf[t].data();
-    std::fill(b, b + 6 * n, 0.0);
-    double* bfx = b; double* bfy = b + n; double* bfz = b + 2 * n;
-    double* btx = b + 3 * n; double* bty = b + 4 * n; double* btz = b + 5 * n;
-    double dmax = 0.0;
-    for (std::int32_t i = w.ranges[t]; i < w.ranges[t + 1]; ++i) {
+  double* b = w.buf[t].data();
+  std::fill(b, b + 6 * n, 0.0);
+  double* bfx = b; double* bfy = b + n; double* bfz = b + 2 * n;
+  double* btx = b + 3 * n; double* bty = b + 4 * n; double* btz = b + 5 * n;
+  double dmax = 0.0;
+  const std::int32_t r0 = w.ranges[t], r1 = w.ranges[t + 1];
+  if (reference) {
+    for (std::int32_t i = r0; i < r1; ++i) {
       const double xi = X[i], yi = Y[i], zi = Z[i], ri = R[i];
       const double vxi = VX[i], vyi = VY[i], vzi = VZ[i];
       const double wxi = WX[i], wyi = WY[i], wzi = WZ[i];
@@ -444,41 +453,88 @@ void World::compute_forces() {
       btx[i] += txi; bty[i] += tyi; btz[i] += tzi;
     }
     w.thread_max_overlap[t] = dmax;
-  });
-
-  // Reduce, add walls and gravity (frictionless walls: normal force only).
-  w.fx.resize(n); w.fy.resize(n); w.fz.resize(n); w.tx.resize(n); w.ty.resize(n); w.tz.resize(n);
-  const int T = w.nthreads;
-  const double g = gravity_, lx = box_.lx, ceil = ceiling_;
-  const bool has_ceiling = std::isfinite(ceil);
-  std::vector<double>& wall_max = w.thread_sum;  // reused as scratch for the wall overlaps
-  w.for_threads([&](int t) {
-    const std::size_t i0 = n * t / T, i1 = n * (t + 1) / T;
-    double dmax = 0.0;
-    for (std::size_t i = i0; i < i1; ++i) {
-      double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-      for (int u = 0; u < T; ++u) {
-        const double* b = w.buf[u].data();
-        fx += b[i]; fy += b[n + i]; fz += b[2 * n + i];
-        tx += b[3 * n + i]; ty += b[4 * n + i]; tz += b[5 * n + i];
-      }
-      const double x = X[i], z = Z[i], r = R[i];
-      if (x < r) { const double dl = r - x; fx += normal_force(law_, dl, -VX[i]); dmax = std::max(dmax, dl); }
-      if (x > lx - r) { const double dl = x + r - lx; fx -= normal_force(law_, dl, VX[i]); dmax = std::max(dmax, dl); }
-      if (z < r) { const double dl = r - z; fz += normal_force(law_, dl, -VZ[i]); dmax = std::max(dmax, dl); }
-      if (has_ceiling && z > ceil - r) { const double dl = z + r - ceil; fz -= normal_force(law_, dl, VZ[i]); dmax = std::max(dmax, dl); }
-      fz -= g_.m[i] * g;
-      w.fx[i] = fx; w.fy[i] = fy; w.fz[i] = fz; w.tx[i] = tx; w.ty[i] = ty; w.tz[i] = tz;
+    return;
+  }
+  Impl::Tile& tile = w.tiles[t];
+  double* TFX = tile.fx; double* TFY = tile.fy; double* TFZ = tile.fz;
+  double* TCX = tile.cx; double* TCY = tile.cy; double* TCZ = tile.cz;
+  for (std::int32_t ia = r0; ia < r1;) {
+    // The run [ia, ib) of grains whose entries fit in a tile (one grain has far fewer).
+    const std::int32_t qa = start[ia];
+    std::int32_t ib = ia + 1;
+    while (ib < r1 && start[ib + 1] - qa <= Impl::kTile) ++ib;
+    const std::int32_t qb = start[ib];
+    // Whole vectors only: the entries past qb (the next grains', or the list's padding) are
+    // computed and ignored, so no scalar remainder loop runs.
+    const std::int32_t qe = qa + (qb - qa + Impl::kLanes - 1) / Impl::kLanes * Impl::kLanes;
+#pragma omp simd reduction(max : dmax)
+    for (std::int32_t q = qa; q < qe; ++q) {
+      const std::int32_t i = NI[q], j = NJ[q];
+      const double ri = R[i], rj = R[j];
+      const double dx = X[j] - X[i], dy = Y[j] + SH[q] * ly - Y[i], dz = Z[j] - Z[i];
+      const double rs = ri + rj;
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      const bool touch = d2 < rs * rs;
+      const double d = std::sqrt(d2);
+      const double delta = rs - d;
+      const double inv = 1.0 / d;
+      const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
+      const double ax = ri * WX[i] + rj * WX[j], ay = ri * WY[i] + rj * WY[j], az = ri * WZ[i] + rj * WZ[j];
+      const double ux = VX[i] - VX[j] + (ay * nz - az * ny);
+      const double uy = VY[i] - VY[j] + (az * nx - ax * nz);
+      const double uz = VZ[i] - VZ[j] + (ax * ny - ay * nx);
+      const double ddot = ux * nx + uy * ny + uz * nz;
+      const double s = std::sqrt(touch ? delta : 0.0);
+      double fn = (k * delta + gn * ddot) * s;
+      fn = touch && fn > 0.0 ? fn : 0.0;
+      const double tx_ = ux - ddot * nx, ty_ = uy - ddot * ny, tz_ = uz - ddot * nz;
+      const double vt = std::sqrt(tx_ * tx_ + ty_ * ty_ + tz_ * tz_);
+      const double c = mu * fn / (vt > vreg ? vt : vreg);
+      const double ftx = -c * tx_, fty = -c * ty_, ftz = -c * tz_;
+      const std::int32_t u = q - qa;
+      TFX[u] = -fn * nx + ftx; TFY[u] = -fn * ny + fty; TFZ[u] = -fn * nz + ftz;
+      TCX[u] = ny * ftz - nz * fty; TCY[u] = nz * ftx - nx * ftz; TCZ[u] = nx * fty - ny * ftx;
+      const double dl = touch && q < qb ? delta : 0.0;
+      dmax = dl > dmax ? dl : dmax;
     }
-    wall_max[t] = dmax;
-  });
-  double dmax = 0.0;
-  for (int t = 0; t < T; ++t) dmax = std::max({dmax, w.thread_max_overlap[t], wall_max[t]});
+    for (std::int32_t i = ia; i < ib; ++i) {
+      const double ri = R[i];
+      double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
+      for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
+        const std::int32_t j = NJ[q], u = q - qa;
+        const double Fx = TFX[u], Fy = TFY[u], Fz = TFZ[u], cx = TCX[u], cy = TCY[u], cz = TCZ[u];
+        fxi += Fx; fyi += Fy; fzi += Fz;
+        bfx[j] -= Fx; bfy[j] -= Fy; bfz[j] -= Fz;
+        txi += ri * cx; tyi += ri * cy; tzi += ri * cz;
+        btx[j] += R[j] * cx; bty[j] += R[j] * cy; btz[j] += R[j] * cz;
+      }
+      bfx[i] += fxi; bfy[i] += fyi; bfz[i] += fzi;
+      btx[i] += txi; bty[i] += tyi; btz[i] += tzi;
+    }
+    ia = ib;
+  }
+  w.thread_max_overlap[t] = dmax;
+}
 
-  // The intruder (serial: a few hundred candidates).
+void World::compute_forces(bool reference, Kick kick) {
+  Impl& w = *impl_;
+  const std::size_t n = g_.size();
+  const double* X = g_.x.data(); const double* Z = g_.z.data();
+  const double* VX = g_.vx.data(); const double* VY = g_.vy.data(); const double* VZ = g_.vz.data();
+  const double* WX = g_.wx.data(); const double* WY = g_.wy.data(); const double* WZ = g_.wz.data();
+  const double* R = g_.r.data();
+  const double vreg = law_.slip_speed;
+  w.for_threads([&](int t) { pair_forces(t, reference); });
+  double dmax = 0.0;
+  for (int t = 0; t < w.nthreads; ++t) dmax = std::max(dmax, w.thread_max_overlap[t]);
+
+  // The intruder (serial: a few hundred candidates), into thread 0's buffer.
   load_ = IntruderLoad{};
   contacts_.clear();
   if (intruder_) {
+    double* b = w.buf[0].data();
+    double* bfx = b; double* bfy = b + n; double* bfz = b + 2 * n;
+    double* btx = b + 3 * n; double* bty = b + 4 * n; double* btz = b + 5 * n;
     const Intruder& in = *intruder_;
     const double mui = law_.mu_pi;
     for (const std::int32_t i : w.candidates) {
@@ -500,12 +556,12 @@ void World::compute_forces() {
       const double vt = std::sqrt(tx_ * tx_ + ty_ * ty_ + tz_ * tz_);
       const double c = mui * fn / std::max(vt, vreg);
       const double Fx = fn * nx - c * tx_, Fy = -c * ty_, Fz = fn * nz - c * tz_;  // on the grain
-      w.fx[i] += Fx; w.fy[i] += Fy; w.fz[i] += Fz;
+      bfx[i] += Fx; bfy[i] += Fy; bfz[i] += Fz;
       // Torque on the grain: (-r n) x F_t.
       const double ftx = -c * tx_, fty = -c * ty_, ftz = -c * tz_;
-      w.tx[i] += -ri * (0.0 * ftz - nz * fty);
-      w.ty[i] += -ri * (nz * ftx - nx * ftz);
-      w.tz[i] += -ri * (nx * fty - 0.0 * ftx);
+      btx[i] += -ri * (0.0 * ftz - nz * fty);
+      bty[i] += -ri * (nz * ftx - nx * ftz);
+      btz[i] += -ri * (nx * fty - 0.0 * ftx);
       // On the intruder: minus that.
       const Eigen::Vector2d f(-Fx, -Fz);
       if (in.leading_normal.squaredNorm() == 0.0) {
@@ -517,6 +573,59 @@ void World::compute_forces() {
       if (record_) contacts_.push_back({p - d * n2, n2, f});  // the closest outline point
     }
   }
+
+  // One pass over the grains: reduce the buffers, add walls (frictionless: normal force only)
+  // and gravity; then, as `kick` asks, the step's closing half kick
+  //   v = v_half + (dt/2) a_new = v_pred + (dt/2) (a_new - a_old)
+  // and the next step's opening half kick and drift (see step()).
+  w.fx.resize(n); w.fy.resize(n); w.fz.resize(n); w.tx.resize(n); w.ty.resize(n); w.tz.resize(n);
+  const int T = w.nthreads;
+  const double g = gravity_, lx = box_.lx, ceil = ceiling_;
+  const double k = law_.k, gn = law_.gn;
+  const bool has_ceiling = std::isfinite(ceil);
+  const double dt = dt_, h = 0.5 * dt_;
+  // The law's normal force on a wall overlap dl at overlap rate `rate` (few grains touch a
+  // wall: the branch is predictable and saves the square root).
+  auto wall = [k, gn](double dl, double rate) {
+    if (!(dl > 0.0)) return 0.0;
+    const double s = std::sqrt(dl);
+    const double f = k * dl * s + gn * rate * s;
+    return f > 0.0 ? f : 0.0;
+  };
+  w.for_threads([&](int t) {
+    const std::size_t i0 = n * t / T, i1 = n * (t + 1) / T;
+    double dmax_wall = 0.0, dmax2 = 0.0, sum = 0.0;
+    double* fx_ = w.fx.data(); double* fy_ = w.fy.data(); double* fz_ = w.fz.data();
+    double* tx_ = w.tx.data(); double* ty_ = w.ty.data(); double* tz_ = w.tz.data();
+    for (std::size_t i = i0; i < i1; ++i) {
+      double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+      for (int u = 0; u < T; ++u) {
+        const double* b = w.buf[u].data();
+        fx += b[i]; fy += b[n + i]; fz += b[2 * n + i];
+        tx += b[3 * n + i]; ty += b[4 * n + i]; tz += b[5 * n + i];
+      }
+      const double x = X[i], z = Z[i], r = R[i];
+      const double dl0 = r - x, dl1 = x + r - lx, dl2 = r - z;
+      const double dl3 = has_ceiling ? z + r - ceil : -1.0;
+      fx += wall(dl0, -VX[i]) - wall(dl1, VX[i]);
+      fz += wall(dl2, -VZ[i]) - wall(dl3, VZ[i]);
+      dmax_wall = std::max({dmax_wall, dl0, dl1, dl2, dl3});
+      fz -= g_.m[i] * g;
+      fx_[i] = fx; fy_[i] = fy; fz_[i] = fz; tx_[i] = tx; ty_[i] = ty; tz_[i] = tz;
+      if (kick == Kick::kNone) continue;
+      const double im = 1.0 / g_.m[i];
+      const double iI = 2.5 * im / (r * r);  // solid sphere: I = 2/5 m r^2
+      g_.vx[i] += (fx - w.fx_old[i]) * (h * im); g_.vy[i] += (fy - w.fy_old[i]) * (h * im);
+      g_.vz[i] += (fz - w.fz_old[i]) * (h * im);
+      g_.wx[i] += (tx - w.tx_old[i]) * (h * iI); g_.wy[i] += (ty - w.ty_old[i]) * (h * iI);
+      g_.wz[i] += (tz - w.tz_old[i]) * (h * iI);
+      if (kick == Kick::kCloseAndOpen) open_step(i, dt, im, iI, dmax2, sum);
+    }
+    w.thread_max_overlap[t] = dmax_wall;
+    w.thread_max_disp[t] = dmax2;
+    w.thread_sum[t] = sum;
+  });
+  for (int t = 0; t < T; ++t) dmax = std::max(dmax, w.thread_max_overlap[t]);
   max_overlap_ = dmax / spec_.d_small;
 }
 
@@ -531,42 +640,52 @@ void World::check_state() const {
   }
 }
 
+// The opening half kick and drift of a step for grain i: x += dt (v + (dt/2) a_old), and the
+// velocity predicted at the full step, v + dt a_old, at which the velocity-dependent forces
+// (damping, friction) are evaluated, so that they are second-order accurate in dt like the
+// elastic ones; the largest squared displacement since the build and a finiteness sum.
+inline void World::open_step(std::size_t i, double dt, double im, double iI, double& dmax2, double& sum) {
+  const Impl& w = *impl_;
+  const double h = 0.5 * dt;
+  const double ax = h * w.fx[i] * im, ay = h * w.fy[i] * im, az = h * w.fz[i] * im;
+  const double bx = h * w.tx[i] * iI, by = h * w.ty[i] * iI, bz = h * w.tz[i] * iI;
+  g_.x[i] += dt * (g_.vx[i] + ax); g_.y[i] += dt * (g_.vy[i] + ay); g_.z[i] += dt * (g_.vz[i] + az);
+  g_.vx[i] += 2 * ax; g_.vy[i] += 2 * ay; g_.vz[i] += 2 * az;
+  g_.wx[i] += 2 * bx; g_.wy[i] += 2 * by; g_.wz[i] += 2 * bz;
+  const double ex = g_.x[i] - w.x0[i], ey = g_.y[i] - w.y0[i], ez = g_.z[i] - w.z0[i];
+  const double d2 = ex * ex + ey * ey + ez * ez;
+  dmax2 = d2 > dmax2 ? d2 : dmax2;
+  sum += g_.x[i] + g_.z[i] + g_.vx[i] + g_.vy[i] + g_.vz[i] + g_.wx[i] + g_.wy[i] + g_.wz[i];
+}
+
+// Two passes over the grains per step: the pair loop, and one pass that reduces the forces,
+// closes the step (half kick) and opens the next (half kick, drift). The first step of a call
+// opens in a pass of its own, the last closes without opening: between calls the state is
+// that of a completed step.
 void World::step(long nsteps) {
   if (nsteps < 0) throw InputError("World::step: negative step count");  // no string unless thrown
   Impl& w = *impl_;
   const std::size_t n = g_.size();
   if (!w.valid || w.fx.size() != n) {
     rebuild();
-    compute_forces();
+    compute_forces(false, Kick::kNone);
     check_state();
   }
-  const double dt = dt_, h = 0.5 * dt_;
+  if (nsteps == 0) return;
+  const double dt = dt_;
   const double skin = num_.skin * spec_.d_small;
   const int T = w.nthreads;
+  w.for_threads([&](int t) {
+    const std::size_t i0 = n * t / T, i1 = n * (t + 1) / T;
+    double dmax2 = 0.0, sum = 0.0;
+    for (std::size_t i = i0; i < i1; ++i) {
+      const double im = 1.0 / g_.m[i];
+      open_step(i, dt, im, 2.5 * im / (g_.r[i] * g_.r[i]), dmax2, sum);
+    }
+    w.thread_max_disp[t] = dmax2;
+    w.thread_sum[t] = sum;
+  });
   for (long s = 0; s < nsteps; ++s) {
-    // Half kick and drift; then the velocity predicted at the full step (v + dt a_old), at
-    // which the velocity-dependent forces (damping, friction) are evaluated, so that they are
-    // second-order accurate in dt like the elastic ones; the largest displacement since the
-    // build; a finiteness sum.
-    w.for_threads([&](int t) {
-      const std::size_t i0 = n * t / T, i1 = n * (t + 1) / T;
-      double dmax2 = 0.0, sum = 0.0;
-      for (std::size_t i = i0; i < i1; ++i) {
-        const double im = 1.0 / g_.m[i];
-        const double iI = 2.5 * im / (g_.r[i] * g_.r[i]);  // solid sphere: I = 2/5 m r^2
-        const double ax = h * w.fx[i] * im, ay = h * w.fy[i] * im, az = h * w.fz[i] * im;
-        const double bx = h * w.tx[i] * iI, by = h * w.ty[i] * iI, bz = h * w.tz[i] * iI;
-        g_.x[i] += dt * (g_.vx[i] + ax); g_.y[i] += dt * (g_.vy[i] + ay); g_.z[i] += dt * (g_.vz[i] + az);
-        g_.vx[i] += 2 * ax; g_.vy[i] += 2 * ay; g_.vz[i] += 2 * az;
-        g_.wx[i] += 2 * bx; g_.wy[i] += 2 * by; g_.wz[i] += 2 * bz;
-        const double ex = g_.x[i] - w.x0[i], ey = g_.y[i] - w.y0[i], ez = g_.z[i] - w.z0[i];
-        const double d2 = ex * ex + ey * ey + ez * ez;
-        dmax2 = d2 > dmax2 ? d2 : dmax2;
-        sum += g_.x[i] + g_.z[i] + g_.vx[i] + g_.vy[i] + g_.vz[i] + g_.wx[i] + g_.wy[i] + g_.wz[i];
-      }
-      w.thread_max_disp[t] = dmax2;
-      w.thread_sum[t] = sum;
-    });
     double dmax2 = 0.0, sum = 0.0;
     for (int t = 0; t < T; ++t) {
       dmax2 = std::max(dmax2, w.thread_max_disp[t]);
@@ -589,20 +708,8 @@ void World::step(long nsteps) {
     w.fx.swap(w.fx_old); w.fy.swap(w.fy_old); w.fz.swap(w.fz_old);
     w.tx.swap(w.tx_old); w.ty.swap(w.ty_old); w.tz.swap(w.tz_old);
     if (std::sqrt(dmax2) + intr_disp > 0.5 * skin) rebuild();
-    compute_forces();
+    compute_forces(false, s + 1 < nsteps ? Kick::kCloseAndOpen : Kick::kClose);
     check_state();
-    // v = v_half + (dt/2) a_new = v_pred + (dt/2) (a_new - a_old).
-    w.for_threads([&](int t) {
-      const std::size_t i0 = n * t / T, i1 = n * (t + 1) / T;
-      for (std::size_t i = i0; i < i1; ++i) {
-        const double im = h / g_.m[i];
-        const double iI = 2.5 * im / (g_.r[i] * g_.r[i]);
-        g_.vx[i] += (w.fx[i] - w.fx_old[i]) * im; g_.vy[i] += (w.fy[i] - w.fy_old[i]) * im;
-        g_.vz[i] += (w.fz[i] - w.fz_old[i]) * im;
-        g_.wx[i] += (w.tx[i] - w.tx_old[i]) * iI; g_.wy[i] += (w.ty[i] - w.ty_old[i]) * iI;
-        g_.wz[i] += (w.tz[i] - w.tz_old[i]) * iI;
-      }
-    });
   }
 }
 
@@ -639,6 +746,13 @@ Eigen::Vector3d World::momentum() const {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < g_.size(); ++i) p += g_.m[i] * Eigen::Vector3d(g_.vx[i], g_.vy[i], g_.vz[i]);
   return p;
+}
+
+std::array<std::vector<double>, 6> World::forces_now(bool reference) {
+  Impl& w = *impl_;
+  if (!w.valid) rebuild();
+  compute_forces(reference, Kick::kNone);
+  return {w.fx, w.fy, w.fz, w.tx, w.ty, w.tz};
 }
 
 std::vector<std::pair<std::int32_t, std::int32_t>> World::contact_pairs_by_id() {

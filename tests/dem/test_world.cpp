@@ -258,3 +258,63 @@ TEST_CASE("dem world: grains exactly on cell boundaries and on the seam find the
   CHECK(found == brute_force_contacts(w));
   CHECK(found.size() == w.grains().size() / 2);
 }
+
+TEST_CASE("dem world: the vectorised pair loop gives the reference loop's forces", "[dem]") {
+  // The small settled bed with random velocities and spins added, so that every term of the
+  // law (Hertz, damping, friction in both regimes, rotation) is exercised; 1, 2 and 3 threads
+  // (the tiles and the thread ranges cut the list at different places).
+  // Tolerance: both loops add the same terms in the same order; what may differ is the
+  // compiler's fused multiply-adds in the vector and scalar forms, a few ulps of the largest
+  // pair force per term, so 1e-12 of the largest force on any grain is generous.
+  const World& bed = *grft::test::small_bed().world;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-1, 1);
+  Grains g = bed.grains();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    g.vx[i] = 0.05 * U(rng); g.vy[i] = 0.05 * U(rng); g.vz[i] = 0.05 * U(rng);
+    g.wx[i] = 30 * U(rng); g.wy[i] = 30 * U(rng); g.wz[i] = 30 * U(rng);
+  }
+  for (int threads : {1, 2, 3}) {
+    Numerics num = bed.numerics();
+    num.threads = threads;
+    World w(bed.box(), bed.spec(), bed.law(), num, g);
+    const auto ref = w.forces_now(true);
+    const auto fast = w.forces_now(false);
+    double scale = 0.0;
+    for (const auto& c : ref)
+      for (double v : c) scale = std::max(scale, std::abs(v));
+    REQUIRE(scale > 0.0);
+    double worst = 0.0;
+    for (int c = 0; c < 6; ++c) {
+      REQUIRE(fast[c].size() == g.size());
+      for (std::size_t i = 0; i < g.size(); ++i) worst = std::max(worst, std::abs(fast[c][i] - ref[c][i]));
+    }
+    INFO("threads " << threads << ": largest difference " << worst << " of largest force " << scale);
+    CHECK(worst <= 1e-12 * scale);
+    // Not vacuous: most grains of a settled bed are in contact.
+    CHECK(w.contact_pairs_by_id().size() > g.size());
+  }
+}
+
+TEST_CASE("dem world: a run is deterministic for a fixed thread count", "[dem]") {
+  const World& bed = *grft::test::small_bed().world;
+  for (int threads : {1, 2}) {
+    Numerics num = bed.numerics();
+    num.threads = threads;
+    World a(bed.box(), bed.spec(), bed.law(), num, bed.grains());
+    World b(bed.box(), bed.spec(), bed.law(), num, bed.grains());
+    a.set_gravity(20.0);  // a disturbance, so that the grains move
+    b.set_gravity(20.0);
+    a.step(400);
+    b.step(150);
+    b.step(250);  // split calls: the step's fused passes leave the state of a completed step
+    const Grains& ga = a.grains();
+    const Grains& gb = b.grains();
+    bool same = ga.size() == gb.size();
+    for (std::size_t i = 0; same && i < ga.size(); ++i)
+      same = ga.id[i] == gb.id[i] && ga.x[i] == gb.x[i] && ga.z[i] == gb.z[i] && ga.vx[i] == gb.vx[i] &&
+             ga.wy[i] == gb.wy[i];
+    INFO("threads " << threads);
+    CHECK(same);
+  }
+}

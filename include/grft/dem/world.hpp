@@ -21,6 +21,7 @@
 /// and that positions and forces stay finite; a failed check throws SimulationError naming
 /// the check, the step and a fix.
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -184,6 +185,11 @@ class World {
   /// Verlet list: a test compares them with a brute-force search.
   std::vector<std::pair<std::int32_t, std::int32_t>> contact_pairs_by_id();
   long rebuilds() const { return rebuilds_; }
+  /// Force and torque on every grain at the current state (F_x, F_y, F_z, T_x, T_y, T_z, n
+  /// each, in the current grain order), from the vectorised pair loop step() runs or from the
+  /// straightforward one (`reference`): a test compares the two. Rebuilds the neighbour list
+  /// if needed (re-ordering grains); the next step starts from these forces.
+  std::array<std::vector<double>, 6> forces_now(bool reference);
 
  private:
   struct Impl;
@@ -200,8 +206,13 @@ class World {
   IntruderLoad load_;
   bool record_ = false;
   std::vector<IntruderContact> contacts_;
+  // What compute_forces does after the forces: nothing, close the step (half kick), or close
+  // it and open the next (half kick and drift).
+  enum class Kick { kNone, kClose, kCloseAndOpen };
   void rebuild();
-  void compute_forces();
+  void pair_forces(int thread, bool reference);
+  void compute_forces(bool reference, Kick kick);
+  void open_step(std::size_t i, double dt, double im, double iI, double& dmax2, double& sum);
   void check_state() const;
 };
 
