@@ -30,6 +30,7 @@ include(CMakePackageConfigHelpers)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(GSL 2.5 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(Threads REQUIRED)
 option(GRFT_NATIVE "Compile for this machine's CPU (-march=native): faster kernels, non-portable binaries" OFF)
 
 # Warnings for our own targets only.
@@ -84,7 +85,7 @@ add_library(grft_dem src/dem/contact.cpp src/dem/world.cpp src/dem/stats.cpp src
   src/dem/wedge_fit.cpp src/dem/lammps.cpp)
 add_library(grft::dem ALIAS grft_dem)
 set_target_properties(grft_dem PROPERTIES OUTPUT_NAME grft_dem EXPORT_NAME dem)
-target_link_libraries(grft_dem PUBLIC grft_core PRIVATE GSL::gsl TBB::tbb $<BUILD_INTERFACE:grft_warnings>)
+target_link_libraries(grft_dem PUBLIC grft_core PRIVATE GSL::gsl Threads::Threads $<BUILD_INTERFACE:grft_warnings>)
 # Provenance of DEM tables: the commit the library is built from, refreshed at every build
 # (cmake/git_commit.cmake writes generated/grft_git_commit.h only when it changes).
 add_custom_target(grft_git_commit
