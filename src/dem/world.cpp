@@ -179,11 +179,15 @@ struct World::Impl {
   static constexpr std::int32_t kTile = 512, kLanes = 8;
   struct Tile {
     static constexpr std::int32_t kCap = kTile + kLanes;
-    alignas(64) double fx[kCap], fy[kCap], fz[kCap], cx[kCap], cy[kCap], cz[kCap];
+    alignas(64) double fx[kCap], fy[kCap], fz[kCap], cx[kCap], cy[kCap], cz[kCap], jx[kCap], jy[kCap], jz[kCap];
   };
   std::vector<Tile> tiles;
   std::vector<std::int32_t> ranges;  // thread t handles i in [ranges[t], ranges[t+1])
+  // Thread t's pair loop writes its buffer at [ranges[t], written_hi[t]) only (j > i, and the
+  // cell order keeps j within about one layer of cells above i): only that is zeroed and reduced.
+  std::vector<std::int32_t> written_hi;
   std::vector<double> x0, y0, z0;    // positions at the last build
+  std::vector<double> inv_m, inv_i;  // 1/m and 1/I (solid spheres: I = 2/5 m r^2), set at each build
   Eigen::Vector2d intruder0{0.0, 0.0};
   std::vector<std::int32_t> candidates;  // grains near the intruder
   // Scratch for the build.
@@ -361,6 +365,12 @@ void World::rebuild() {
       if (done >= total * t / T) w.ranges[t++] = static_cast<std::int32_t>(i);
     }
   }
+  w.inv_m.resize(n);
+  w.inv_i.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    w.inv_m[i] = 1.0 / g_.m[i];
+    w.inv_i[i] = 2.5 * w.inv_m[i] / (g_.r[i] * g_.r[i]);
+  }
   w.x0 = g_.x;
   w.y0 = g_.y;
   w.z0 = g_.z;
@@ -374,6 +384,12 @@ void World::rebuild() {
       if (g_.x[i] >= lo.x() && g_.x[i] <= hi.x() && g_.z[i] >= lo.y() && g_.z[i] <= hi.y())
         w.candidates.push_back(static_cast<std::int32_t>(i));
     w.intruder0 = intruder_->position;
+  }
+  w.written_hi.assign(T, 0);
+  for (int t = 0; t < T; ++t) {
+    std::int32_t hi = w.ranges[t + 1];
+    for (std::int32_t q = w.nb_start[w.ranges[t]]; q < w.nb_start[w.ranges[t + 1]]; ++q) hi = std::max(hi, w.nb_j[q] + 1);
+    w.written_hi[t] = hi;
   }
   w.buf.resize(T);
   for (auto& b : w.buf) b.assign(6 * n, 0.0);
@@ -406,7 +422,7 @@ void World::pair_forces(int t, bool reference) {
   const std::int32_t* NJ = w.nb_j.data();
   const std::int8_t* SH = w.nb_shift.data();
   double* b = w.buf[t].data();
-  std::fill(b, b + 6 * n, 0.0);
+  for (int c = 0; c < 6; ++c) std::fill(b + c * n + w.ranges[t], b + c * n + w.written_hi[t], 0.0);
   double* bfx = b; double* bfy = b + n; double* bfz = b + 2 * n;
   double* btx = b + 3 * n; double* bty = b + 4 * n; double* btz = b + 5 * n;
   double dmax = 0.0;
@@ -458,6 +474,7 @@ void World::pair_forces(int t, bool reference) {
   Impl::Tile& tile = w.tiles[t];
   double* TFX = tile.fx; double* TFY = tile.fy; double* TFZ = tile.fz;
   double* TCX = tile.cx; double* TCY = tile.cy; double* TCZ = tile.cz;
+  double* TJX = tile.jx; double* TJY = tile.jy; double* TJZ = tile.jz;
   for (std::int32_t ia = r0; ia < r1;) {
     // The run [ia, ib) of grains whose entries fit in a tile (one grain has far fewer).
     const std::int32_t qa = start[ia];
@@ -493,7 +510,9 @@ void World::pair_forces(int t, bool reference) {
       const double ftx = -c * tx_, fty = -c * ty_, ftz = -c * tz_;
       const std::int32_t u = q - qa;
       TFX[u] = -fn * nx + ftx; TFY[u] = -fn * ny + fty; TFZ[u] = -fn * nz + ftz;
-      TCX[u] = ny * ftz - nz * fty; TCY[u] = nz * ftx - nx * ftz; TCZ[u] = nx * fty - ny * ftx;
+      const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
+      TCX[u] = cx; TCY[u] = cy; TCZ[u] = cz;
+      TJX[u] = rj * cx; TJY[u] = rj * cy; TJZ[u] = rj * cz;
       const double dl = touch && q < qb ? delta : 0.0;
       dmax = dl > dmax ? dl : dmax;
     }
@@ -502,11 +521,11 @@ void World::pair_forces(int t, bool reference) {
       double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
       for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
         const std::int32_t j = NJ[q], u = q - qa;
-        const double Fx = TFX[u], Fy = TFY[u], Fz = TFZ[u], cx = TCX[u], cy = TCY[u], cz = TCZ[u];
+        const double Fx = TFX[u], Fy = TFY[u], Fz = TFZ[u];
         fxi += Fx; fyi += Fy; fzi += Fz;
         bfx[j] -= Fx; bfy[j] -= Fy; bfz[j] -= Fz;
-        txi += ri * cx; tyi += ri * cy; tzi += ri * cz;
-        btx[j] += R[j] * cx; bty[j] += R[j] * cy; btz[j] += R[j] * cz;
+        txi += ri * TCX[u]; tyi += ri * TCY[u]; tzi += ri * TCZ[u];
+        btx[j] += TJX[u]; bty[j] += TJY[u]; btz[j] += TJZ[u];
       }
       bfx[i] += fxi; bfy[i] += fyi; bfz[i] += fzi;
       btx[i] += txi; bty[i] += tyi; btz[i] += tzi;
@@ -528,16 +547,19 @@ void World::compute_forces(bool reference, Kick kick) {
   double dmax = 0.0;
   for (int t = 0; t < w.nthreads; ++t) dmax = std::max(dmax, w.thread_max_overlap[t]);
 
-  // The intruder (serial: a few hundred candidates), into thread 0's buffer.
+  // The intruder (serial: a few hundred candidates), into the buffer of the thread whose
+  // range holds the grain (candidates are in increasing order).
   load_ = IntruderLoad{};
   contacts_.clear();
   if (intruder_) {
-    double* b = w.buf[0].data();
-    double* bfx = b; double* bfy = b + n; double* bfz = b + 2 * n;
-    double* btx = b + 3 * n; double* bty = b + 4 * n; double* btz = b + 5 * n;
     const Intruder& in = *intruder_;
     const double mui = law_.mu_pi;
+    int owner = 0;
     for (const std::int32_t i : w.candidates) {
+      while (i >= w.ranges[owner + 1]) ++owner;
+      double* b = w.buf[owner].data();
+      double* bfx = b; double* bfy = b + n; double* bfz = b + 2 * n;
+      double* btx = b + 3 * n; double* bty = b + 4 * n; double* btz = b + 5 * n;
       const Eigen::Vector2d p(X[i] - in.position.x(), Z[i] - in.position.y());
       Eigen::Vector2d n2;
       const double d = in.distance(p, n2);
@@ -577,53 +599,17 @@ void World::compute_forces(bool reference, Kick kick) {
   // One pass over the grains: reduce the buffers, add walls (frictionless: normal force only)
   // and gravity; then, as `kick` asks, the step's closing half kick
   //   v = v_half + (dt/2) a_new = v_pred + (dt/2) (a_new - a_old)
-  // and the next step's opening half kick and drift (see step()).
+  // and the next step's opening half kick and drift (open_step). Vectorised: the buffers of
+  // threads 1.. are first added into thread 0's, and the walls are branch-free.
   w.fx.resize(n); w.fy.resize(n); w.fz.resize(n); w.tx.resize(n); w.ty.resize(n); w.tz.resize(n);
   const int T = w.nthreads;
-  const double g = gravity_, lx = box_.lx, ceil = ceiling_;
-  const double k = law_.k, gn = law_.gn;
-  const bool has_ceiling = std::isfinite(ceil);
-  const double dt = dt_, h = 0.5 * dt_;
-  // The law's normal force on a wall overlap dl at overlap rate `rate` (few grains touch a
-  // wall: the branch is predictable and saves the square root).
-  auto wall = [k, gn](double dl, double rate) {
-    if (!(dl > 0.0)) return 0.0;
-    const double s = std::sqrt(dl);
-    const double f = k * dl * s + gn * rate * s;
-    return f > 0.0 ? f : 0.0;
-  };
   w.for_threads([&](int t) {
-    const std::size_t i0 = n * t / T, i1 = n * (t + 1) / T;
-    double dmax_wall = 0.0, dmax2 = 0.0, sum = 0.0;
-    double* fx_ = w.fx.data(); double* fy_ = w.fy.data(); double* fz_ = w.fz.data();
-    double* tx_ = w.tx.data(); double* ty_ = w.ty.data(); double* tz_ = w.tz.data();
-    for (std::size_t i = i0; i < i1; ++i) {
-      double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-      for (int u = 0; u < T; ++u) {
-        const double* b = w.buf[u].data();
-        fx += b[i]; fy += b[n + i]; fz += b[2 * n + i];
-        tx += b[3 * n + i]; ty += b[4 * n + i]; tz += b[5 * n + i];
-      }
-      const double x = X[i], z = Z[i], r = R[i];
-      const double dl0 = r - x, dl1 = x + r - lx, dl2 = r - z;
-      const double dl3 = has_ceiling ? z + r - ceil : -1.0;
-      fx += wall(dl0, -VX[i]) - wall(dl1, VX[i]);
-      fz += wall(dl2, -VZ[i]) - wall(dl3, VZ[i]);
-      dmax_wall = std::max({dmax_wall, dl0, dl1, dl2, dl3});
-      fz -= g_.m[i] * g;
-      fx_[i] = fx; fy_[i] = fy; fz_[i] = fz; tx_[i] = tx; ty_[i] = ty; tz_[i] = tz;
-      if (kick == Kick::kNone) continue;
-      const double im = 1.0 / g_.m[i];
-      const double iI = 2.5 * im / (r * r);  // solid sphere: I = 2/5 m r^2
-      g_.vx[i] += (fx - w.fx_old[i]) * (h * im); g_.vy[i] += (fy - w.fy_old[i]) * (h * im);
-      g_.vz[i] += (fz - w.fz_old[i]) * (h * im);
-      g_.wx[i] += (tx - w.tx_old[i]) * (h * iI); g_.wy[i] += (ty - w.ty_old[i]) * (h * iI);
-      g_.wz[i] += (tz - w.tz_old[i]) * (h * iI);
-      if (kick == Kick::kCloseAndOpen) open_step(i, dt, im, iI, dmax2, sum);
+    const std::size_t i0 = w.ranges[t], i1 = w.ranges[t + 1];
+    switch (kick) {
+      case Kick::kNone: finish_pass<Kick::kNone>(t, i0, i1); break;
+      case Kick::kClose: finish_pass<Kick::kClose>(t, i0, i1); break;
+      case Kick::kCloseAndOpen: finish_pass<Kick::kCloseAndOpen>(t, i0, i1); break;
     }
-    w.thread_max_overlap[t] = dmax_wall;
-    w.thread_max_disp[t] = dmax2;
-    w.thread_sum[t] = sum;
   });
   for (int t = 0; t < T; ++t) dmax = std::max(dmax, w.thread_max_overlap[t]);
   max_overlap_ = dmax / spec_.d_small;
@@ -640,22 +626,99 @@ void World::check_state() const {
   }
 }
 
-// The opening half kick and drift of a step for grain i: x += dt (v + (dt/2) a_old), and the
-// velocity predicted at the full step, v + dt a_old, at which the velocity-dependent forces
-// (damping, friction) are evaluated, so that they are second-order accurate in dt like the
-// elastic ones; the largest squared displacement since the build and a finiteness sum.
-inline void World::open_step(std::size_t i, double dt, double im, double iI, double& dmax2, double& sum) {
-  const Impl& w = *impl_;
-  const double h = 0.5 * dt;
-  const double ax = h * w.fx[i] * im, ay = h * w.fy[i] * im, az = h * w.fz[i] * im;
-  const double bx = h * w.tx[i] * iI, by = h * w.ty[i] * iI, bz = h * w.tz[i] * iI;
-  g_.x[i] += dt * (g_.vx[i] + ax); g_.y[i] += dt * (g_.vy[i] + ay); g_.z[i] += dt * (g_.vz[i] + az);
-  g_.vx[i] += 2 * ax; g_.vy[i] += 2 * ay; g_.vz[i] += 2 * az;
-  g_.wx[i] += 2 * bx; g_.wy[i] += 2 * by; g_.wz[i] += 2 * bz;
-  const double ex = g_.x[i] - w.x0[i], ey = g_.y[i] - w.y0[i], ez = g_.z[i] - w.z0[i];
-  const double d2 = ex * ex + ey * ey + ez * ez;
-  dmax2 = d2 > dmax2 ? d2 : dmax2;
-  sum += g_.x[i] + g_.z[i] + g_.vx[i] + g_.vy[i] + g_.vz[i] + g_.wx[i] + g_.wy[i] + g_.wz[i];
+template <World::Kick kick>
+void World::finish_pass(int t, std::size_t i0, std::size_t i1) {
+  Impl& w = *impl_;
+  const std::size_t n = g_.size();
+  // This thread's buffer, plus what the threads before it wrote into its range.
+  double* b = w.buf[t].data();
+  for (int u = 0; u < t; ++u) {
+    const double* bu = w.buf[u].data();
+    const std::size_t hi = std::min<std::size_t>(i1, w.written_hi[u]);
+    for (int c = 0; c < 6; ++c)
+#pragma omp simd
+      for (std::size_t i = i0; i < hi; ++i) b[c * n + i] += bu[c * n + i];
+  }
+  const double* bfx = b; const double* bfy = b + n; const double* bfz = b + 2 * n;
+  const double* btx = b + 3 * n; const double* bty = b + 4 * n; const double* btz = b + 5 * n;
+  double* X = g_.x.data(); double* Y = g_.y.data(); double* Z = g_.z.data();
+  double* VX = g_.vx.data(); double* VY = g_.vy.data(); double* VZ = g_.vz.data();
+  double* WX = g_.wx.data(); double* WY = g_.wy.data(); double* WZ = g_.wz.data();
+  const double* R = g_.r.data(); const double* M = g_.m.data();
+  const double* IM = w.inv_m.data(); const double* II = w.inv_i.data();
+  const double* X0 = w.x0.data(); const double* Y0 = w.y0.data(); const double* Z0 = w.z0.data();
+  double* FX = w.fx.data(); double* FY = w.fy.data(); double* FZ = w.fz.data();
+  double* TX = w.tx.data(); double* TY = w.ty.data(); double* TZ = w.tz.data();
+  const double* FXo = w.fx_old.data(); const double* FYo = w.fy_old.data(); const double* FZo = w.fz_old.data();
+  const double* TXo = w.tx_old.data(); const double* TYo = w.ty_old.data(); const double* TZo = w.tz_old.data();
+  const double g = gravity_, lx = box_.lx, k = law_.k, gn = law_.gn;
+  const bool has_ceiling = std::isfinite(ceiling_);
+  const double ceil = has_ceiling ? ceiling_ : std::numeric_limits<double>::max();
+  const double dt = dt_, h = 0.5 * dt_;
+  double dmax_wall = 0.0, dmax2 = 0.0, sum = 0.0;
+#pragma omp simd reduction(max : dmax_wall, dmax2) reduction(+ : sum)
+  for (std::size_t i = i0; i < i1; ++i) {
+    const double x = X[i], z = Z[i], r = R[i];
+    // The law's normal force on the wall overlaps (positive) at their overlap rates.
+    const double dl0 = r - x, dl1 = x + r - lx, dl2 = r - z, dl3 = z + r - ceil;
+    const double s0 = std::sqrt(dl0 > 0.0 ? dl0 : 0.0), s1 = std::sqrt(dl1 > 0.0 ? dl1 : 0.0);
+    const double s2 = std::sqrt(dl2 > 0.0 ? dl2 : 0.0), s3 = std::sqrt(dl3 > 0.0 ? dl3 : 0.0);
+    const double f0 = k * dl0 * s0 - gn * VX[i] * s0, f1 = k * dl1 * s1 + gn * VX[i] * s1;
+    const double f2 = k * dl2 * s2 - gn * VZ[i] * s2, f3 = k * dl3 * s3 + gn * VZ[i] * s3;
+    const double fx = bfx[i] + ((dl0 > 0.0 && f0 > 0.0 ? f0 : 0.0) - (dl1 > 0.0 && f1 > 0.0 ? f1 : 0.0));
+    const double fz = bfz[i] + ((dl2 > 0.0 && f2 > 0.0 ? f2 : 0.0) - (dl3 > 0.0 && f3 > 0.0 ? f3 : 0.0)) - M[i] * g;
+    const double fy = bfy[i], tx = btx[i], ty = bty[i], tz = btz[i];
+    const double dl = std::max(std::max(dl0, dl1), std::max(dl2, dl3));
+    dmax_wall = dl > dmax_wall ? dl : dmax_wall;
+    FX[i] = fx; FY[i] = fy; FZ[i] = fz; TX[i] = tx; TY[i] = ty; TZ[i] = tz;
+    if constexpr (kick != Kick::kNone) {
+      const double him = h * IM[i], hii = h * II[i];
+      double vx = VX[i] + (fx - FXo[i]) * him, vy = VY[i] + (fy - FYo[i]) * him, vz = VZ[i] + (fz - FZo[i]) * him;
+      double wx = WX[i] + (tx - TXo[i]) * hii, wy = WY[i] + (ty - TYo[i]) * hii, wz = WZ[i] + (tz - TZo[i]) * hii;
+      if constexpr (kick == Kick::kCloseAndOpen) {
+        // The next step's opening half kick and drift (see open_step).
+        const double ax = fx * him, ay = fy * him, az = fz * him;
+        const double xn = x + dt * (vx + ax), yn = Y[i] + dt * (vy + ay), zn = z + dt * (vz + az);
+        X[i] = xn; Y[i] = yn; Z[i] = zn;
+        vx += 2 * ax; vy += 2 * ay; vz += 2 * az;
+        wx += 2 * tx * hii; wy += 2 * ty * hii; wz += 2 * tz * hii;
+        const double ex = xn - X0[i], ey = yn - Y0[i], ez = zn - Z0[i];
+        const double d2 = ex * ex + ey * ey + ez * ez;
+        dmax2 = d2 > dmax2 ? d2 : dmax2;
+        sum += xn + zn + vx + vy + vz + wx + wy + wz;
+      }
+      VX[i] = vx; VY[i] = vy; VZ[i] = vz; WX[i] = wx; WY[i] = wy; WZ[i] = wz;
+    }
+  }
+  w.thread_max_overlap[t] = dmax_wall;
+  if constexpr (kick == Kick::kCloseAndOpen) {
+    w.thread_max_disp[t] = dmax2;
+    w.thread_sum[t] = sum;
+  }
+}
+
+// The opening half kick and drift of a step, for the grains [i0, i1): x += dt (v + (dt/2)
+// a_old), and the velocity predicted at the full step, v + dt a_old, at which the
+// velocity-dependent forces (damping, friction) are evaluated, so that they are second-order
+// accurate in dt like the elastic ones; the largest squared displacement since the build and
+// a finiteness sum. The pass that closes a step usually opens the next too (finish_pass).
+void World::open_pass(int t, std::size_t i0, std::size_t i1) {
+  Impl& w = *impl_;
+  const double dt = dt_, h = 0.5 * dt_;
+  double dmax2 = 0.0, sum = 0.0;
+  for (std::size_t i = i0; i < i1; ++i) {
+    const double him = h * w.inv_m[i], hii = h * w.inv_i[i];
+    const double ax = w.fx[i] * him, ay = w.fy[i] * him, az = w.fz[i] * him;
+    g_.x[i] += dt * (g_.vx[i] + ax); g_.y[i] += dt * (g_.vy[i] + ay); g_.z[i] += dt * (g_.vz[i] + az);
+    g_.vx[i] += 2 * ax; g_.vy[i] += 2 * ay; g_.vz[i] += 2 * az;
+    g_.wx[i] += 2 * w.tx[i] * hii; g_.wy[i] += 2 * w.ty[i] * hii; g_.wz[i] += 2 * w.tz[i] * hii;
+    const double ex = g_.x[i] - w.x0[i], ey = g_.y[i] - w.y0[i], ez = g_.z[i] - w.z0[i];
+    const double d2 = ex * ex + ey * ey + ez * ez;
+    dmax2 = d2 > dmax2 ? d2 : dmax2;
+    sum += g_.x[i] + g_.z[i] + g_.vx[i] + g_.vy[i] + g_.vz[i] + g_.wx[i] + g_.wy[i] + g_.wz[i];
+  }
+  w.thread_max_disp[t] = dmax2;
+  w.thread_sum[t] = sum;
 }
 
 // Two passes over the grains per step: the pair loop, and one pass that reduces the forces,
@@ -675,16 +738,7 @@ void World::step(long nsteps) {
   const double dt = dt_;
   const double skin = num_.skin * spec_.d_small;
   const int T = w.nthreads;
-  w.for_threads([&](int t) {
-    const std::size_t i0 = n * t / T, i1 = n * (t + 1) / T;
-    double dmax2 = 0.0, sum = 0.0;
-    for (std::size_t i = i0; i < i1; ++i) {
-      const double im = 1.0 / g_.m[i];
-      open_step(i, dt, im, 2.5 * im / (g_.r[i] * g_.r[i]), dmax2, sum);
-    }
-    w.thread_max_disp[t] = dmax2;
-    w.thread_sum[t] = sum;
-  });
+  w.for_threads([&](int t) { open_pass(t, w.ranges[t], w.ranges[t + 1]); });
   for (long s = 0; s < nsteps; ++s) {
     double dmax2 = 0.0, sum = 0.0;
     for (int t = 0; t < T; ++t) {

@@ -212,7 +212,9 @@ class World {
   void rebuild();
   void pair_forces(int thread, bool reference);
   void compute_forces(bool reference, Kick kick);
-  void open_step(std::size_t i, double dt, double im, double iI, double& dmax2, double& sum);
+  template <Kick kick>
+  void finish_pass(int thread, std::size_t i0, std::size_t i1);
+  void open_pass(int thread, std::size_t i0, std::size_t i1);
   void check_state() const;
 };
 
