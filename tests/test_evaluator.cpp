@@ -414,3 +414,25 @@ TEST_CASE("3D: one triangle in every wet configuration against the polygon clip"
           }
       }
 }
+
+TEST_CASE("3D: the 3D-RFT is continuous where a leading face's n . r changes sign (issue 17)",
+          "[evaluator][continuity]") {
+  // The issue's reproduction: a box rolled by -36.87 deg (atan 3/4) about x, moving 45 degrees
+  // down: two faces' normals, (0, +-0.8, -0.6), have n . r = 0 at yaw 0, and a yaw of
+  // +-1e-4 deg moves them to either side. The law is continuous there, so F changes by
+  // O(yaw): 1e-4 deg is 1.7e-6 rad, and 1e-4 of |F| bounds it generously. (With psi by atan2
+  // F moved from (-2.708, 0.695, 6.520) to (-3.334, 2.961, 7.774) N.)
+  const TriMesh m = P::box(0.02, 0.03, 0.01, 0.0025);
+  auto pose = [](double yaw_deg) {
+    return at(0, 0, -0.05,
+              (Eigen::AngleAxisd(deg2rad(yaw_deg), Vector3d::UnitZ()) *
+               Eigen::AngleAxisd(deg2rad(-36.869898), Vector3d::UnitX()))
+                  .toRotationMatrix());
+  };
+  const Wrench3D a = run(m, Rft3D(), pose(-1e-4), moving({0.1, 0, -0.1}));
+  const Wrench3D b = run(m, Rft3D(), pose(1e-4), moving({0.1, 0, -0.1}));
+  INFO("F(-1e-4 deg) " << a.F.transpose() << ", F(+1e-4 deg) " << b.F.transpose());
+  REQUIRE(a.F.norm() > 1.0);
+  CHECK((a.F - b.F).norm() <= 1e-4 * a.F.norm());
+  CHECK((a.M - b.M).norm() <= 1e-4 * a.F.norm() * 0.03);
+}

@@ -99,7 +99,9 @@ TEST_CASE("3D-RFT: the trig-free kernel equals the published angle rules", "[med
     else beta = -kPi + std::acos(nz);
     double gamma = std::acos(std::min(1.0, v.dot(r)));
     if (v.z() > 0) gamma = -gamma;
-    const double psi = std::atan2(n.dot(th), n.dot(r));
+    // The published implementation's branch: psi = atan(n.theta / n.r) in [-pi/2, pi/2] (at
+    // n.r = 0, atan of +-inf).
+    const double psi = std::atan(n.dot(th) / n.dot(r));
     const auto a = Rft3D::generic(beta, gamma, psi);
     const Vector3d ag = a[0] * r + a[1] * th + a[2] * zh;
     const Vector3d an = ag.dot(n) * n, at = ag - an;
@@ -262,4 +264,58 @@ TEST_CASE("every 3D law: a vertical plate moving horizontally feels drag against
   // Pushed straight down, a horizontal plate is pushed up (Li, 3D-RFT).
   CHECK(eval(li, Vector3d(0, 0, -1), Vector3d(0, 0, -1)).z() > 0);
   CHECK(eval(rft, Vector3d(0, 0, -1), Vector3d(0, 0, -1)).z() > 0);
+}
+
+namespace {
+// |k(n + e) - k(n)| for a step e of size eps in n (renormalised), over the law's scale: a
+// Lipschitz bound of kLipschitz holds wherever the law is continuous (its derivatives in n
+// are O(1-10) times its scale); a jump of the law gives O(1) / eps, 1e7 times more.
+constexpr double kLipschitz = 100.0;
+template <class Law>
+double jump(const Law& law, const Vector3d& n0, const Vector3d& n1, const Vector3d& v, double scale) {
+  return (eval(law, n1.normalized(), v) - eval(law, n0.normalized(), v)).norm() / scale;
+}
+}  // namespace
+
+TEST_CASE("every 3D law: continuous in n at fixed v wherever the face leads (3D-RFT: but at n_z = 0)",
+          "[medium3d][continuity]") {
+  const Rft3D rft;
+  const Li3D li;
+  const PlateTable3D table(test::wedge_table());
+  const double s_rft = rft.xi_n(), s_li = li.law().zeta(),
+               s_tab = eval(table, Vector3d(1, 0, 0), Vector3d(1, 0, 0)).norm();
+  SECTION("across n . r = 0, moving 45 degrees down (issue 17: the published psi branch)") {
+    // A face tilted back (n . r < 0) still leads when it looks down and the motion has a
+    // downward part. With psi by atan2 the 3D-RFT's horizontal term flipped sign here.
+    const double eps = 1e-9;
+    const Vector3d v = Vector3d(1, 0, -1).normalized();
+    for (const Vector3d& base : {Vector3d(0, 0.8, -0.6), Vector3d(0, -0.3, -0.9), Vector3d(0, 0.99, -0.1)}) {
+      const Vector3d a = base + Vector3d(eps, 0, 0), b = base - Vector3d(eps, 0, 0);
+      REQUIRE(a.normalized().dot(v) > 0.05);
+      REQUIRE(b.normalized().dot(v) > 0.05);
+      INFO("n " << base.transpose());
+      CHECK(jump(rft, a, b, v, s_rft) <= kLipschitz * 2 * eps);
+      CHECK(jump(li, a, b, v, s_li) <= kLipschitz * 2 * eps);
+    }
+  }
+  SECTION("random leading faces and velocities, a small step in n") {
+    std::mt19937 g(23);
+    const double eps = 1e-7;
+    int tested = 0;
+    for (int k = 0; k < 4000; ++k) {
+      const Vector3d n = random_unit(g), v = random_unit(g), e = eps * random_unit(g);
+      const Vector3d vh = Vector3d(v.x(), v.y(), 0).normalized();
+      if (n.dot(v) > 0.05 && (n + e).normalized().dot(v) > 0.05) {
+        INFO("n " << n.transpose() << " v " << v.transpose());
+        // The 3D-RFT's fit jumps at n_z = 0 (beta = +-pi/2): documented, stays.
+        if (std::abs(n.z()) > 1e-3) CHECK(jump(rft, n, n + e, v, s_rft) <= kLipschitz * eps);
+        // Li's e2 is undefined for a vertical normal.
+        if (std::hypot(n.x(), n.y()) > 1e-3) CHECK(jump(li, n, n + e, v, s_li) <= kLipschitz * eps);
+        ++tested;
+      }
+      if (n.dot(vh) > 0.05 && (n + e).normalized().dot(vh) > 0.05)
+        CHECK(jump(table, n, n + e, vh, s_tab) <= kLipschitz * eps);
+    }
+    CHECK(tested > 1000);
+  }
 }

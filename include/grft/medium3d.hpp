@@ -296,8 +296,12 @@ struct Rft3DParameters {
 /// (of n if v is vertical, x if both are), theta = z x r. Angles, from vector components:
 ///   cos beta = |n_z|, sin beta = s |n_h| with s = -1 if (n.r >= 0) == (n_z >= 0) else +1
 ///   (the published quadrant rule), cos gamma = |v_h|, sin gamma = -v_z,
-///   cos psi = n.r / |n_h|, sin psi = n.theta / |n_h|.
-/// Tie-break at n_z = 0 (a sphere's equator, a box's sides), where the quadrant rule jumps:
+///   psi = atan(n.theta / n.r) in [-pi/2, pi/2] (the published implementation's branch), so
+///   cos psi = |n.r| / |n_h|, sin psi = sgn(n.r) n.theta / |n_h|.
+/// Then sin beta (cos psi, sin psi) = -sgn(n_z) (n.r, n.theta): the sign of n.r cancels, and
+/// the law is continuous across n.r = 0 (a full-circle psi, atan2, would flip the horizontal
+/// term there: issue 17). What is left is the published fit's own jump across n_z = 0
+/// (beta = +pi/2 against -pi/2). Tie-break there (a sphere's equator, a box's sides):
 /// |n_z| <= 1e-12 counts as n_z = +0, so rounding noise cannot flip the element's force.
 /// alpha_gen from the 20-term basis; the surface friction cap limits the tangential part to
 /// mu_surface times the normal part; the stress is xi_n alpha, xi_n = rho_c g (894 mu^3 -
@@ -323,25 +327,18 @@ class Rft3D {
     using detail::pick;
     using detail::sqrt0;
     using std::abs;
-    // r = v_h / |v_h| and theta = z x r are never formed: with n_h = (n . r) r + (n . theta) theta,
-    //   n . r |v_h| = n_h . v_h,  sin beta cos psi = s n . r,  sin beta sin psi = s n . theta,
+    // r = v_h / |v_h| and theta = z x r are never formed: with n_h = (n . r) r + (n . theta) theta
+    // and sin beta (cos psi, sin psi) = s (n . r, n . theta), s = -sgn(n_z) (class comment),
+    //   n . r |v_h| = n_h . v_h,
     //   x3 = cos psi cos gamma sin beta + sin gamma cos beta = s n_h . v_h + sin gamma cos beta,
     //   alpha_h = (f1 sin beta cos psi + f2 cos gamma) r + f1 sin beta sin psi theta
     //           = f1 s n_h + f2 v_h,
-    // so neither |n_h| nor a division is needed. For a vertical velocity (|v_h| <= 1e-12) the
-    // paper's frame takes r along n_h, so n . r = |n_h| >= 0: the same formulas with the sign +.
+    // so neither |n_h| nor a division is needed, and a vertical velocity (the paper's frame then
+    // takes r along n_h) needs no case of its own.
     // The stress is k = c_n n + c_v v_h + c_z z with scalars of n_z, nv = n . v_h, |v_h|, v_z.
     const T vh = sqrt0(T(vx * vx + vy * vy)), nv = nx * vx + ny * vy;
-    // Tie-break of n . r at 1e-12 (the published quadrant rule jumps there), as for n_z:
-    // n . r >= -1e-12, i.e. nv >= -1e-12 |v_h|; for a vertical velocity (|v_h| <= 1e-12, so
-    // |nv| <= 1e-12) r lies along n_h and n . r >= 0: the bump makes the test pass. One double
-    // comparison: a bool || bool here makes GCC choose byte-wide vectors and give up.
-    const T bump = pick<T>(vh <= 1e-12, 1.0, 0.0);
-    const bool nr_pos = nv + 1e-12 * vh + bump >= 0.0;
     const T nze = pick<T>(abs(nz) <= 1e-12, 0.0, nz);
-    // s = -1 when n.r and n_z have the same sign (>= 0 counts as +), else +1; written with
-    // doubles, since a comparison of two bools makes GCC pick a byte-wide vector type.
-    const double s = -(nr_pos ? 1.0 : -1.0) * (nze >= 0.0 ? 1.0 : -1.0);
+    const double s = nze >= 0.0 ? -1.0 : 1.0;
     const T cb = abs(nze), sg = -vz;
     const T x1 = sg, x2 = cb, x3 = s * nv + sg * cb;
     const T f1 = poly20<0>(x1, x2, x3), f2 = poly20<1>(x1, x2, x3), f3 = poly20<2>(x1, x2, x3);
@@ -365,9 +362,8 @@ class Rft3D {
   /// x1 = 0 and each row of the basis keeps the ten terms without x1.
   static constexpr bool lateral = true;
   GRFT_ALWAYS_INLINE Stress3 along_x(double nx, double ny, double nz, double scale = 1.0) const {
-    const bool nr_pos = nx + 1e-12 >= 0.0;  // n . r >= -1e-12, as in stress()
     const double nze = std::abs(nz) <= 1e-12 ? 0.0 : nz;
-    const double s = -(nr_pos ? 1.0 : -1.0) * (nze >= 0.0 ? 1.0 : -1.0);
+    const double s = nze >= 0.0 ? -1.0 : 1.0;  // as in stress()
     const double cb = std::abs(nze), x3 = s * nx;
     const double f1 = poly20_x1zero<0>(cb, x3), f2 = poly20_x1zero<1>(cb, x3), f3 = poly20_x1zero<2>(cb, x3);
     const double An = s * f1, Av = f2, Az = -f1 * cb - f3 - An * nz;
