@@ -333,7 +333,10 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const ElementLoad E = element_load<Band>(LA, R6, R7, R8, h - pz, d, ax, ay, az, i);
     const double wgt = E.w, lx = E.l[0], ly = E.l[1], lz = E.l[2], sel = E.sel, cutf = E.cut;
     const bool on = (lead ? 1.0 : 0.0) * sel > 0.0;  // 0/1 doubles: no bool && bool (see translating_pass)
-    const double kx = on ? k.x : 0.0, ky = on ? k.y : 0.0, kz = on ? k.z : 0.0;
+    // A horizontal-only law gives an element moving out of the horizontal no force (counted).
+    const double outside = Law::horizontal_only && std::abs(vz) > kHorizontalTolerance ? 1.0 : 0.0;
+    const bool force = (on ? 1.0 : 0.0) * (1.0 - outside) > 0.0;
+    const double kx = force ? k.x : 0.0, ky = force ? k.y : 0.0, kz = force ? k.z : 0.0;
     const double bkx = R0 * kx + R3 * ky + R6 * kz, bky = R1 * kx + R4 * ky + R7 * kz, bkz = R2 * kx + R5 * ky + R8 * kz;
     Fx += wgt * bkx;
     Fy += wgt * bky;
@@ -346,7 +349,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     lead_n += on_n;
     if (Band) clip_n += cutf > 0.0 ? on_n : 0;
     if (!Band) slow_n += (!moving && d > -rho[i]) ? 1 : 0;
-    if (Law::horizontal_only) outside_n += std::abs(vz) > 1e-9 ? on_n : 0;  // no bool && bool: see below
+    if (Law::horizontal_only) outside_n += outside > 0.0 ? on_n : 0;  // no bool && bool: see below
     // The band pass's span also holds elements the main pass stored: only its own.
     if (Store && (!Band || std::abs(d) < rho[i])) {
       fxo[i] = fx;
@@ -418,7 +421,9 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
   const double zc = f.h - f.p[2], vz = f.v[2];  // moving: evaluate() returned earlier at rest
   // read here: a masked load of them in the loop fails
   const double uW0 = m.uW[0], uW1 = m.uW[1], wW0 = m.wW[0], wW1 = m.wW[1];
-  const bool vertical = std::abs(vz) > 1e-9 * std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
+  // Out of the horizontal (kHorizontalTolerance): a horizontal-only law gives no force (counted).
+  const bool vertical = std::abs(vz) > kHorizontalTolerance * std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
+  const double in_model = Law::horizontal_only && vertical ? 0.0 : 1.0;
   double Wa = 0, Wb = 0, Sa0 = 0, Sa1 = 0, Sa2 = 0, Sb0 = 0, Sb1 = 0, Sb2 = 0;  // the table
   double Fx = 0, Fy = 0, Fz = 0, Mx = 0, My = 0, Mz = 0;                          // lateral laws
   std::int64_t lead_n = 0, clip_n = 0;  // 64-bit: see PlateTable3D::at_diamond
@@ -438,7 +443,7 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
     // vectors (factor 64) and give the loop up.
     const double on = (leads<Law>(ndv) ? 1.0 : 0.0) * sel;
     // The mask folded into the law's last product (its outputs are finite for any unit normal).
-    const Stress3 k = law.along_x(a, b, nz, on);
+    const Stress3 k = law.along_x(a, b, nz, on * in_model);
     const double ka = k.x, kb = k.z, kc = Law::lateral ? k.y : 0.0;
     if constexpr (Law::lateral) {
       const double bkx = ka * u0 + kc * c0 + kb * z0, bky = ka * u1 + kc * c1 + kb * z1,

@@ -181,7 +181,10 @@ FaceResult face_wrench(const Law& law, const Eigen::Matrix3d& R0, const Eigen::V
     out.M[2] += mo.z;
   }
   out.active = true;
-  out.outside = Law::horizontal_only && std::abs(vh.z.value()) > 1e-9;
+  // Out of the horizontal under a horizontal-only law: counted, no force (as in the evaluator).
+  out.outside = Law::horizontal_only && std::abs(vh.z.value()) > kHorizontalTolerance;
+  if (out.outside)
+    for (int r = 0; r < 3; ++r) out.F[r] = out.M[r] = AD(0.0, Der::Zero());
   return out;
 }
 

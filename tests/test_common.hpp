@@ -24,4 +24,10 @@ inline const PlateTable& wedge_table() {
   return t;
 }
 
+/// The shipped DEM table (sigma(0) != 0, unlike the wedge model's), read once.
+inline const PlateTable& dem_table() {
+  static const PlateTable t = PlateTable::read_csv(source_path("data/tables/dem_glass_ding2011.csv"));
+  return t;
+}
+
 }  // namespace grft::test

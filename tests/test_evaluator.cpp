@@ -436,3 +436,49 @@ TEST_CASE("3D: the 3D-RFT is continuous where a leading face's n . r changes sig
   CHECK((a.F - b.F).norm() <= 1e-4 * a.F.norm());
   CHECK((a.M - b.M).norm() <= 1e-4 * a.F.norm() * 0.03);
 }
+
+TEST_CASE("3D: the plate table out of the horizontal gives a zero, flagged force (issue 17)",
+          "[evaluator][table][outside]") {
+  // A flat-bottomed foot (a box) pressed straight down, and with a horizontal speed of 1e-6
+  // m/s: both are outside the table (|v_z| / |v| > kHorizontalTolerance). Before, the first
+  // got the table's alpha = 0 row times area times depth, the second the full horizontal drag.
+  const TriMesh foot = P::box(0.04, 0.04, 0.01, 0.005);
+  const Evaluator ev(std::make_shared<const Surface>(foot), PlateTable3D(test::dem_table()));
+  auto ws = ev.make_workspace(true);
+  const Pose X = at(0, 0, -0.03);
+  for (const Vector3d v : {Vector3d(0, 0, -0.1), Vector3d(1e-6, 0, -0.1), Vector3d(0.1, 0, -0.0011)}) {
+    INFO("v " << v.transpose());
+    const Wrench3D w = ev.evaluate(X, moving(v), {}, ws);
+    CHECK((w.flags & kOutsideModel));
+    CHECK(w.outside_model > 0);
+    CHECK(w.outside_model == w.leading);  // every leading element is outside
+    CHECK(w.F.norm() == 0.0);
+    CHECK(w.M.norm() == 0.0);
+    double stored = 0.0;
+    for (std::size_t i = 0; i < ws.fx().size(); ++i) stored += std::abs(ws.fx()[i]) + std::abs(ws.fz()[i]);
+    CHECK(stored == 0.0);
+    // The Jacobian's wrench says the same.
+    const WrenchJacobian3D J = wrench_jacobian(foot, PlateTable3D(test::dem_table()), X, moving(v), {});
+    CHECK((J.wrench.flags & kOutsideModel));
+    CHECK(J.wrench.F.norm() == 0.0);
+    CHECK(J.position.norm() == 0.0);
+  }
+  // Within the tolerance (|v_z| / |v| = 0.9e-2) the motion is horizontal: a sphere feels the
+  // drag of its horizontal motion, unflagged, and its leading half tilts by 0.009 rad, which
+  // moves the force by about that fraction (bounded here by 3%). (A flat bottom would start
+  // to lead: the strict rule's jump, not this tolerance.)
+  const Evaluator es(std::make_shared<const Surface>(P::sphere(0.02, 48, 25)), PlateTable3D(test::dem_table()));
+  auto wss = es.make_workspace();
+  const Wrench3D h0 = es.evaluate(X, moving({0.1, 0, 0}), {}, wss);
+  const Wrench3D h1 = es.evaluate(X, moving({0.1, 0, -0.0009}), {}, wss);
+  CHECK_FALSE((h1.flags & kOutsideModel));
+  CHECK(h1.outside_model == 0);
+  CHECK(h0.F.x() < 0.0);
+  CHECK((h1.F - h0.F).norm() <= 0.03 * h0.F.norm());
+  // A rotating body (the general kernel) decides per element: a wheel-like spin about y at the
+  // surface gives every bottom element a vertical part; with no rotation the drag is whole.
+  const Wrench3D r = ev.evaluate(X, moving({0.1, 0, 0}, {0, 20, 0}), {}, ws);
+  CHECK((r.flags & kOutsideModel));
+  CHECK(r.outside_model > 0);
+  CHECK(r.outside_model <= r.leading);
+}

@@ -32,7 +32,11 @@ struct Twist {
 enum EvalFlags : std::uint32_t {
   kEvalOk = 0,
   kNonFiniteInput = 1u << 0,   ///< pose, twist or surface height not finite: the wrench is zero
-  kOutsideModel = 1u << 1,     ///< some leading elements moved vertically under a horizontal-only law
+  /// Some leading, submerged elements moved out of the horizontal (|v_z| > kHorizontalTolerance
+  /// |v|, 0.57 deg) under a horizontal-only law (the plate table). They feel nothing: the
+  /// wrench is that of the other elements (zero for a body pressed straight down), and
+  /// Wrench3D::outside_model counts them. Li3D and Rft3D cover any motion.
+  kOutsideModel = 1u << 1,
   kSpeedBelowFloor = 1u << 2,  ///< some elements were (nearly) at rest and felt nothing
   kBadRotation = 1u << 3,      ///< R_WB is not a rotation (|R^T R - I| > 1e-6 or det < 0): zero wrench
   kOverflow = 1u << 4,         ///< finite inputs gave a non-finite sum (values near 1e308): zero wrench
@@ -46,7 +50,7 @@ struct Wrench3D {
   std::uint32_t flags = kEvalOk;
   int leading = 0;        ///< elements that were leading and (at least partly) submerged
   int clipped = 0;        ///< elements cut by the free surface
-  int outside_model = 0;  ///< leading, submerged elements outside a horizontal-only law
+  int outside_model = 0;  ///< leading, submerged elements outside a horizontal-only law (no force; in `leading`)
   /// The same wrench about q: M_q = M_p + (p - q) x F.
   Wrench3D about(const Eigen::Vector3d& q) const;
 };

@@ -16,7 +16,14 @@ extern "C" {
 
 enum grft_model { GRFT_MODEL_TABLE = 0, GRFT_MODEL_LI2013 = 1, GRFT_MODEL_RFT3D = 2 };
 
-/* Status bits returned by grft_evaluate (0 = ok); they match grft::EvalFlags. */
+/* Status bits returned by grft_evaluate (0 = ok); they match grft::EvalFlags. What the wrench
+ * holds when one is set:
+ *   GRFT_NONFINITE_INPUT, GRFT_BAD_ROTATION, GRFT_OVERFLOW: zero.
+ *   GRFT_OUTSIDE_MODEL (the plate table only, which covers horizontal motion): the force of the
+ *     elements moving within 0.57 degrees of the horizontal (|v_z| <= 1e-2 |v|); the steeper
+ *     ones feel nothing, so a body pressed straight down gets a zero wrench, never a plausible
+ *     one. Use GRFT_MODEL_LI2013 or GRFT_MODEL_RFT3D for such motion.
+ *   GRFT_SPEED_BELOW_FLOOR: the elements (nearly) at rest feel nothing; the rest is summed. */
 enum grft_status {
   GRFT_NONFINITE_INPUT = 1,
   GRFT_OUTSIDE_MODEL = 2,

@@ -30,6 +30,15 @@ namespace grft {
 /// laws n . v >= -tol. The same number as the 2D engine's kGrazingTolerance.
 inline constexpr double kLeadTolerance = kGrazingTolerance;
 
+/// Horizontal-only laws (the plate table): an element's motion counts as horizontal when
+/// |v_z| <= kHorizontalTolerance |v| (0.57 degrees). Steeper motion is outside the table: such
+/// a leading element feels nothing (it adds no force, and the evaluator counts it in
+/// `outside_model` and sets kOutsideModel), so a foot pressed down gets a zero, flagged wrench,
+/// never a plausible-looking one. Why 1e-2: on Li 2013's maps (the measured direction
+/// dependence closest to the table's), tilting the motion by 0.01 rad moves the stress by 0.2-2.2%
+/// of its size depending on the plate's angle, well inside the table's own error.
+inline constexpr double kHorizontalTolerance = 1e-2;
+
 /// A stress per unit depth (N/m^3), world frame; returned by value so the evaluator's
 /// vectorised loop keeps it in registers. The laws are templates on the scalar: double on the
 /// hot path, a forward-mode autodiff scalar in the gradient (gradient3d.hpp).
@@ -58,8 +67,9 @@ T sqrt0(const T& x);
 /// of area A |n_in| at the angle alpha of n_in (sin a = n.u / |n_in|, cos a = -n_z / |n_in|):
 ///   k = |n_in| (k_fwd(alpha) u + k_z(alpha) z),   (k_fwd, k_z) = table's (f_x, f_z) / d.
 /// Exact for long rods (n in the plane); faces whose normal lies along u x z feel nothing. The
-/// vertical velocity component is outside the table's scope: the evaluator counts elements
-/// that have one (Wrench3D::outside_model).
+/// vertical velocity component is outside the table's scope: stress() ignores it, and the
+/// evaluator gives elements moving more steeply than kHorizontalTolerance no force and counts
+/// them (Wrench3D::outside_model).
 /// Lookup without trigonometry or square roots: k/(s + |c|) is resampled from the table's
 /// Steffen interpolant onto a uniform grid in the "diamond angle" p = s/(s + |c|) (c >= 0) or
 /// 2 - s/(s + |c|) (c < 0), a monotone, rational function of alpha with bounded derivative
