@@ -81,7 +81,7 @@ py::array_t<long long> faces_array(const TriMesh& m) {
 }
 
 Medium3D make_medium(const std::string& model, const PlateTable* table, double zeta, double rft_density, double rft_mu,
-                     double rft_mu_surface) {
+                     double rft_mu_surface, double gravity) {
   if (model == "table") return PlateTable3D(table ? *table : WedgeModel().to_table(1.0));
   if (model == "li2013") return Li3D(Li2013(zeta));
   if (model == "rft3d") {
@@ -89,6 +89,7 @@ Medium3D make_medium(const std::string& model, const PlateTable* table, double z
     p.bulk_density = rft_density;
     p.mu_internal = rft_mu;
     p.mu_surface = rft_mu_surface;
+    p.gravity = gravity;
     return Rft3D(p);
   }
   throw py::value_error("model '" + model + "': expected 'table', 'li2013' or 'rft3d'");
@@ -254,12 +255,13 @@ PYBIND11_MODULE(grft, m) {
 
   py::class_<PyEvaluator>(m, "Evaluator", "The 3D hot path, built once for a body and a medium")
       .def(py::init([](const TriMesh& mesh, const std::string& model, const PlateTable* table, double zeta,
-                       double rft_density, double rft_mu, double rft_mu_surface) {
-             return std::make_unique<PyEvaluator>(mesh, make_medium(model, table, zeta, rft_density, rft_mu, rft_mu_surface));
+                       double rft_density, double rft_mu, double rft_mu_surface, double gravity) {
+             return std::make_unique<PyEvaluator>(
+                 mesh, make_medium(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity));
            }),
            py::arg("mesh"), py::arg("model") = "table", py::arg("table") = nullptr,
            py::arg("zeta") = Li2013::kZetaGlassBeads, py::arg("rft_density") = 1530.0, py::arg("rft_mu") = 0.36,
-           py::arg("rft_mu_surface") = 0.27)
+           py::arg("rft_mu_surface") = 0.27, py::arg("gravity") = 9.81)
       .def_property_readonly("elements", &PyEvaluator::elements)
       .def("evaluate", &PyEvaluator::evaluate, py::arg("R"), py::arg("p"), py::arg("v"),
            py::arg("omega") = CArray(3, std::array<double, 3>{0, 0, 0}.data()), py::arg("surface_z") = 0.0,

@@ -32,6 +32,7 @@ grft::Medium3D medium_of(const grft_medium_params* p) {
       q.bulk_density = p->rft_density;
       q.mu_internal = p->rft_mu;
       q.mu_surface = p->rft_mu_surface;
+      q.gravity = p->gravity;
       return grft::Rft3D(q);
     }
     default:
@@ -64,6 +65,7 @@ void grft_medium_params_default(grft_medium_params* p) {
   p->rft_density = q.bulk_density;
   p->rft_mu = q.mu_internal;
   p->rft_mu_surface = q.mu_surface;
+  p->gravity = q.gravity;
 }
 
 grft_evaluator* grft_evaluator_from_arrays(const double* vertices, size_t nv, const int* faces, size_t nf,

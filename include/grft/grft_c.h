@@ -39,6 +39,7 @@ typedef struct grft_medium_params {
   double rft_density;      /* GRFT_MODEL_RFT3D: bulk density (kg/m^3) */
   double rft_mu;           /* GRFT_MODEL_RFT3D: internal friction */
   double rft_mu_surface;   /* GRFT_MODEL_RFT3D: surface friction cap */
+  double gravity;          /* GRFT_MODEL_RFT3D: g (m/s^2) in xi_n = rho_c g (...); 9.81 by default */
 } grft_medium_params;
 
 typedef struct grft_wrench {
@@ -51,7 +52,8 @@ typedef struct grft_wrench {
 
 typedef struct grft_evaluator grft_evaluator;
 
-/* Defaults: the wedge table, zeta = 3.3e5 N/m^3, rho_c = 1530, mu = 0.36, mu_surface = 0.27. */
+/* Defaults: the wedge table, zeta = 3.3e5 N/m^3, rho_c = 1530, mu = 0.36, mu_surface = 0.27,
+ * gravity = 9.81. Start from these and change what you need: fields added later get defaults. */
 void grft_medium_params_default(grft_medium_params* p);
 
 /* From a triangle mesh: vertices (nv x 3, row-major, m, body frame), faces (nf x 3, 0-based). */

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <limits>
 #include <sstream>
@@ -39,7 +40,14 @@ struct ShapeOptions {
   }
 };
 
+// Puts the options added to app since it had `before` of them into the --help group `name`.
+void group_options(CLI::App* app, std::size_t before, const std::string& name) {
+  auto opts = app->get_options();
+  for (std::size_t i = before; i < opts.size(); ++i) opts[i]->group(name);
+}
+
 void add_shape_options(CLI::App* app, ShapeOptions& o) {
+  const std::size_t before = app->get_options().size();
   app->add_option("--shape", o.shape, "cylinder | square | half-cylinder | plate | ellipse | polygon")
       ->check(CLI::IsMember({"cylinder", "square", "half-cylinder", "plate", "ellipse", "polygon"}))
       ->capture_default_str();
@@ -57,6 +65,7 @@ void add_shape_options(CLI::App* app, ShapeOptions& o) {
   app->add_flag("--flip", o.flip, "half-cylinder: curved side down (default: up, as in the paper)");
   app->add_option("--resolution", o.resolution, "segments per full turn of a curved outline (>= 3)")
       ->capture_default_str();
+  group_options(app, before, "2D: a long intruder's cross-section (--shape)");
 }
 
 // Refuses options that do not belong to the chosen shape and requires those that do.
@@ -135,12 +144,18 @@ struct ModelOptions {
 };
 
 void add_model_options(CLI::App* app, ModelOptions& o) {
+  const std::size_t before = app->get_options().size();
   app->add_option("--model", o.model,
-                  "wedge (the paper's wedge model, its parameters) | li2013 | FILE.csv (a plate table)")
+                  "wedge (the paper's wedge model, its parameters) | li2013 | FILE.csv (a plate table); "
+                  "3D also table (--table FILE) | rft3d")
       ->capture_default_str();
   app->add_option("--zeta", o.zeta, "li2013: medium scale zeta (N/m^3; 0.33e6 = 0.33 N/cm^3, glass beads)")
       ->capture_default_str();
+  group_options(app, before, "Model (2D and 3D)");
 }
+
+// The 2D engine's laws; rft3d (and the 3D spelling "table" with --table FILE) run in 3D only.
+constexpr const char* kModels2D = "wedge, li2013 or a plate table FILE.csv";
 
 Medium2D build_medium(const ModelOptions& o) {
   if (o.model == "wedge") return WedgeModel(WedgeParameters::ding2011()).to_table(1.0);
@@ -148,6 +163,12 @@ Medium2D build_medium(const ModelOptions& o) {
     require_positive(o.zeta, "--zeta");
     return Li2013(o.zeta);
   }
+  if (o.model == "rft3d" || o.model == "table")
+    throw InputError("--model " + o.model + " is a 3D law here: the 2D engine (--shape) takes " + kModels2D +
+                     "; for " + o.model + " give the body in 3D (--body cylinder|half-cylinder|box|... or --mesh FILE)");
+  if (!std::ifstream(o.model).good())
+    throw InputError("--model '" + o.model + "': not a model name, and cannot open '" + o.model +
+                     "' for reading; the 2D engine takes " + kModels2D + " (3D bodies also rft3d)");
   return PlateTable::read_csv(o.model);
 }
 
@@ -372,12 +393,13 @@ struct Body3DOptions {
   int segments = 64;
   double cell = kNaN;
   std::string table;
-  double rft_density = 1530.0, rft_mu = 0.36, rft_mu_surface = 0.27;
+  double rft_density = 1530.0, rft_mu = 0.36, rft_mu_surface = 0.27, gravity = Rft3D::Parameters().gravity;
   std::string vtk;
   bool active() const { return !mesh.empty() || !body.empty(); }
 };
 
 void add_body_options(CLI::App* app, Body3DOptions& o) {
+  const std::size_t before = app->get_options().size();
   app->add_option("--mesh", o.mesh, "3D: body surface from an STL, OBJ, OFF or PLY file");
   app->add_option("--mesh-scale", o.mesh_scale, "3D: factor on the file's coordinates (1e-3 for mm)")->capture_default_str();
   app->add_option("--remesh", o.remesh, "3D: remesh isotropically to this edge length (m)");
@@ -400,7 +422,12 @@ void add_body_options(CLI::App* app, Body3DOptions& o) {
   app->add_option("--rft-density", o.rft_density, "3D --model rft3d: bulk density rho_c (kg/m^3)")->capture_default_str();
   app->add_option("--rft-mu", o.rft_mu, "3D --model rft3d: internal friction mu")->capture_default_str();
   app->add_option("--rft-mu-surface", o.rft_mu_surface, "3D --model rft3d: surface friction cap")->capture_default_str();
+  app->add_option("--gravity", o.gravity,
+                  "3D --model rft3d: gravity g in xi_n = rho_c g (...) (m/s^2; 1.62 Moon, 3.71 Mars). The plate "
+                  "table and li2013 carry the gravity of their measurement in their own scale")
+      ->capture_default_str();
   app->add_option("--vtk", o.vtk, "3D: write the surface with per-element forces (legacy VTK) here");
+  group_options(app, before, "3D: a body (--mesh or --body), its pose and motion");
 }
 
 TriMesh build_body(const Body3DOptions& o, mesh::MeshReport* rep) {
@@ -450,10 +477,40 @@ Medium3D build_medium3d(const ModelOptions& mo, const Body3DOptions& o) {
     p.bulk_density = o.rft_density;
     p.mu_internal = o.rft_mu;
     p.mu_surface = o.rft_mu_surface;
+    p.gravity = o.gravity;
     return Rft3D(p);
   }
   if (mo.model.size() > 4 && mo.model.substr(mo.model.size() - 4) == ".csv") return PlateTable3D(PlateTable::read_csv(mo.model));
   throw InputError("--model '" + mo.model + "' in 3D: expected table, wedge, li2013, rft3d or a table FILE.csv");
+}
+
+// Every parameter of the medium the 3D force used, for the JSON's inputs.
+nlohmann::json medium3d_inputs(const ModelOptions& mo, const Body3DOptions& o, const Medium3D& m) {
+  nlohmann::json j{{"model", mo.model}};
+  std::visit(
+      [&](const auto& law) {
+        using L = std::decay_t<decltype(law)>;
+        if constexpr (std::is_same_v<L, PlateTable3D>) {
+          j["law"] = "plate table";
+          const bool keyword = mo.model == "table" || mo.model == "wedge";
+          j["table"] = !keyword ? mo.model : o.table.empty() ? "wedge model" : o.table;
+          j["table_source"] = law.table().metadata().get("source");
+          j["horizontal_tolerance"] = kHorizontalTolerance;
+        } else if constexpr (std::is_same_v<L, Li3D>) {
+          j["law"] = "Li 2013 (Treers 3D decomposition)";
+          j["zeta"] = law.law().zeta();
+        } else {
+          const auto& p = law.parameters();
+          j["law"] = "3D-RFT (Agarwal 2023)";
+          j["rft_density"] = p.bulk_density;
+          j["rft_mu"] = p.mu_internal;
+          j["rft_mu_surface"] = p.mu_surface;
+          j["gravity"] = p.gravity;
+          j["xi_n"] = law.xi_n();
+        }
+      },
+      m);
+  return j;
 }
 
 Pose pose_from(const std::vector<double>& v, double depth, double surface) {
@@ -540,7 +597,8 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
       j["error_estimate"] = chosen.error_estimate;
     }
     j["inputs"] = {{"mesh", o.mesh}, {"body", o.body}, {"model", mo.model}, {"pose", o.pose},
-                   {"velocity", o.velocity}, {"omega", o.omega}, {"surface", po.surface}};
+                   {"velocity", o.velocity}, {"omega", o.omega}, {"surface", po.surface},
+                   {"medium", medium3d_inputs(mo, o, medium)}};
     std::cout << j.dump(2) << '\n';
   } else {
     std::cout << (o.mesh.empty() ? "body " + o.body : "mesh " + o.mesh) << ", " << ev.surface().size()
@@ -742,6 +800,11 @@ int GRFT_CLI_ENTRY(int argc, char** argv) {
       return 0;
     }
   } catch (const InputError& e) {
+    std::cerr << "grft: error: " << e.what() << '\n';
+    return 2;
+  } catch (const DomainError& e) {
+    // Asked where the model does not apply (a singular wedge parameter set, the plate table
+    // moved vertically): the request is what has to change, so bad input, as the docs say.
     std::cerr << "grft: error: " << e.what() << '\n';
     return 2;
   } catch (const std::exception& e) {

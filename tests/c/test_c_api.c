@@ -42,6 +42,25 @@ int main(void) {
   CHECK(grft_evaluate(ev, I, p, bad, w, 0.0, &out2) == GRFT_NONFINITE_INPUT);
   CHECK(grft_evaluate(ev, NULL, p, v, w, 0.0, &out2) == -1);
   grft_evaluator_free(ev);
+  /* Gravity is a medium parameter: the 3D-RFT's xi_n, hence every stress, is linear in g. */
+  grft_medium_params rp;
+  grft_medium_params_default(&rp);
+  CHECK(rp.gravity == 9.81);
+  rp.model = GRFT_MODEL_RFT3D;
+  grft_evaluator* e1 = grft_evaluator_from_arrays(V, 8, F, 12, &rp);
+  rp.gravity = 3.71;
+  grft_evaluator* e2 = grft_evaluator_from_arrays(V, 8, F, 12, &rp);
+  CHECK(e1 != NULL && e2 != NULL);
+  grft_wrench g1, g2;
+  CHECK(grft_evaluate(e1, I, p, v, w, 0.0, &g1) == 0);
+  CHECK(grft_evaluate(e2, I, p, v, w, 0.0, &g2) == 0);
+  CHECK(fabs(g2.force[0] - g1.force[0] * 3.71 / 9.81) <= 1e-12 * fabs(g1.force[0]));
+  CHECK(fabs(g2.force[2] - g1.force[2] * 3.71 / 9.81) <= 1e-12 * fabs(g1.force[0]));
+  grft_evaluator_free(e1);
+  grft_evaluator_free(e2);
+  rp.gravity = 0.0;
+  CHECK(grft_evaluator_from_arrays(V, 8, F, 12, &rp) == NULL);
+  CHECK(strstr(grft_last_error(), "gravity") != NULL);
   /* Errors come back as NULL plus a message. */
   const int badF[] = {0, 1, 99};
   CHECK(grft_evaluator_from_arrays(V, 8, badF, 1, &mp) == NULL);

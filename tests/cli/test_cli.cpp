@@ -115,7 +115,7 @@ TEST_CASE("table wedge writes the shipped table, and show and check accept it", 
   const std::string bad = std::string(GRFT_TEST_TMP) + "/bad_wedge.csv";
   std::remove(bad.c_str());
   const Run b = run("table wedge --repose-angle 20 -o " + bad);
-  CHECK(b.status == 1);
+  CHECK(b.status == 2);  // a model's domain refusal is bad input (docs/architecture.md, Errors)
   CHECK_THAT(b.out, Contains("cannot tabulate"));
   CHECK_FALSE(std::ifstream(bad).good());
 }
@@ -196,7 +196,7 @@ TEST_CASE("3D: vtk output, mesh check, and refusals", "[cli][3d][errors]") {
   // A table model moved vertically is refused with the reason, and no VTK is written.
   std::remove(vtk.c_str());
   const Run t = run("force --body sphere --radius 0.02 --depth 0.05 --velocity 0.1,0,0.05 --vtk " + vtk);
-  CHECK(t.status == 1);
+  CHECK(t.status == 2);
   CHECK_THAT(t.out, Contains("horizontal motion only"));
   CHECK_FALSE(std::ifstream(vtk).good());
   const std::string off = std::string(GRFT_TEST_TMP) + "/tet.off";
@@ -313,4 +313,52 @@ TEST_CASE("dem commands refuse impossible parameters before running anything", "
   CHECK(r.status == 2);
   CHECK_THAT(r.out, Contains("missing.csv"));
   CHECK_FALSE(std::ifstream(out).good());
+}
+
+TEST_CASE("2D and 3D share model names, or the refusal lists what runs where (issue 17)", "[cli][errors]") {
+  // A 3D law asked of the 2D engine names the models it takes and how to run the law in 3D.
+  const Run r = run("force --shape cylinder --diameter 0.0254 --depth 0.04 --model rft3d");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.out, Contains("wedge, li2013 or a plate table") && Contains("--body"));
+  CHECK(lines(r.out) == 1);
+  const Run t = run("sweep-depth --shape square --side 0.02 --from 0.02 --to 0.04 --step 0.01 --model table");
+  CHECK(t.status == 2);
+  CHECK_THAT(t.out, Contains("3D law"));
+  // A name that is neither a model nor a file says both.
+  const Run m = run("force --shape cylinder --diameter 0.0254 --depth 0.04 --model rtf3d");
+  CHECK(m.status == 2);
+  CHECK_THAT(m.out, Contains("not a model name, and cannot open 'rtf3d'"));
+  // --help groups the 2D and the 3D options.
+  const Run h = run("force --help");
+  CHECK(h.status == 0);
+  CHECK_THAT(h.out, Contains("2D: a long intruder's cross-section") && Contains("3D: a body (--mesh or --body)"));
+  CHECK(h.out.find("2D: a long") < h.out.find("--diameter"));
+  CHECK(h.out.find("3D: a body") < h.out.find("--body-diameter"));
+}
+
+TEST_CASE("3D: gravity is a medium parameter, and the JSON echoes every medium parameter (issue 17)",
+          "[cli][3d]") {
+  const std::string base = "force --body sphere --radius 0.02 --pose 0,0,-0.03 --model rft3d --json";
+  const auto j = nlohmann::json::parse(run(base).out);
+  const auto moon = nlohmann::json::parse(run(base + " --gravity 1.62").out);
+  // xi_n = rho_c g (...) is linear in g, and so is every element's stress.
+  CHECK(moon.at("Fx").get<double>() == Approx(j.at("Fx").get<double>() * 1.62 / 9.81).epsilon(1e-12));
+  CHECK(moon.at("Fz").get<double>() == Approx(j.at("Fz").get<double>() * 1.62 / 9.81).epsilon(1e-12));
+  const auto& m = moon.at("inputs").at("medium");
+  CHECK(m.at("gravity").get<double>() == 1.62);
+  CHECK(m.at("rft_density").get<double>() == 1530.0);
+  CHECK(m.at("rft_mu").get<double>() == 0.36);
+  CHECK(m.at("rft_mu_surface").get<double>() == 0.27);
+  CHECK(m.at("xi_n").get<double>() == Approx(Rft3D(Rft3D::Parameters{1530.0, 0.36, 0.27, 1.62}).xi_n()));
+  const auto li = nlohmann::json::parse(run("force --body sphere --radius 0.02 --pose 0,0,-0.03 --model li2013 --json").out);
+  CHECK(li.at("inputs").at("medium").at("zeta").get<double>() == Li2013::kZetaGlassBeads);
+  const auto tb = nlohmann::json::parse(run("force --body sphere --radius 0.02 --pose 0,0,-0.03 --json").out);
+  CHECK(tb.at("inputs").at("medium").at("table_source") == "wedge");
+  CHECK(tb.at("inputs").at("medium").at("horizontal_tolerance").get<double>() == kHorizontalTolerance);
+  for (const char* g : {"0", "-9.81", "nan"}) {
+    const Run bad = run(base + " --gravity " + g);
+    INFO("--gravity " << g);
+    CHECK(bad.status == 2);
+    CHECK_THAT(bad.out, Contains("gravity"));
+  }
 }

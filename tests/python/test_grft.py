@@ -130,3 +130,13 @@ def test_meshes_tables_and_errors():
         grft.PlateTable.read_csv("/nonexistent.csv")
     with pytest.raises(ValueError, match="shape 'blob'"):
         grft.force_2d("blob", 0.02, 0.04, 0.1)
+
+
+def test_gravity_is_a_medium_parameter():
+    # xi_n = rho_c g (...) is linear in g: the Moon's 1.62 m/s^2 scales every force.
+    mesh = grft.primitives.sphere(0.02, 32)
+    earth = grft.Evaluator(mesh, model="rft3d").evaluate(np.eye(3), [0, 0, -0.03], [0.1, 0, 0])
+    moon = grft.Evaluator(mesh, model="rft3d", gravity=1.62).evaluate(np.eye(3), [0, 0, -0.03], [0.1, 0, 0])
+    assert np.asarray(moon["F"]) == pytest.approx(np.asarray(earth["F"]) * 1.62 / 9.81, rel=1e-12)
+    with pytest.raises(ValueError, match="gravity"):
+        grft.Evaluator(mesh, model="rft3d", gravity=0.0)
