@@ -17,6 +17,16 @@ namespace grft {
 
 using Eigen::Vector3d;
 
+std::uint32_t state_flags(const Pose& X, const Twist& V, const EvalOptions& opt) {
+  const bool finite = X.R_WB.allFinite() && X.p_WB.allFinite() && V.v_WB.allFinite() && V.w_WB.allFinite() &&
+                      std::isfinite(opt.surface_z) && std::isfinite(opt.speed_floor) &&
+                      (!opt.moment_point || opt.moment_point->allFinite());
+  if (!finite) return kNonFiniteInput;
+  const double orth = (X.R_WB.transpose() * X.R_WB - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (!(orth <= kRotationTolerance) || !(X.R_WB.determinant() > 0.0)) return kBadRotation;
+  return kEvalOk;
+}
+
 Wrench3D Wrench3D::about(const Vector3d& q) const {
   Wrench3D w = *this;
   w.M = M + (point - q).cross(F);
@@ -528,17 +538,15 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   Wrench3D w;
   const Vector3d q = opt.moment_point.value_or(X.p_WB);
   w.point = q;
-  bool ok = std::isfinite(opt.surface_z) && finite3(X.p_WB) && finite3(V.v_WB) && finite3(V.w_WB) && finite3(q) &&
-            std::isfinite(opt.speed_floor) && X.R_WB.allFinite() && ws.run_begin_.size() == surface_->clusters() + 1 &&
-            ws.band_begin_.size() == surface_->clusters() + 1;
-  if (!ok) {
+  // A workspace made for another evaluator is a non-finite input too (its spans do not fit).
+  if (ws.run_begin_.size() != surface_->clusters() + 1 || ws.band_begin_.size() != surface_->clusters() + 1) {
     w.flags |= kNonFiniteInput;
     return w;
   }
-  // A controller may pass a drifted or garbage matrix: the laws assume unit normals.
-  const Eigen::Matrix3d RtR = X.R_WB.transpose() * X.R_WB;
-  if (!((RtR - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() <= 1e-6) || !(X.R_WB.determinant() > 0.0)) {
-    w.flags |= kBadRotation;
+  // The one rule for bad states, shared with wrench_jacobian (a controller may pass a drifted
+  // or garbage matrix: the laws assume unit normals).
+  if (const std::uint32_t bad = state_flags(X, V, opt)) {
+    w.flags |= bad;
     return w;
   }
   Frame f;

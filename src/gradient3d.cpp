@@ -188,7 +188,9 @@ FaceResult face_wrench(const Law& law, const Eigen::Matrix3d& R0, const Eigen::V
   return out;
 }
 
-void check_inputs(const TriMesh& mesh, const Pose& X, const Twist& V, const EvalOptions& opt) {
+// The mesh is the caller's construction input: a bad one throws. The state is per call, as
+// for evaluate(): a bad one gives a zero wrench and derivatives with the evaluator's flag.
+void check_mesh(const TriMesh& mesh) {
   require(!mesh.faces.empty(), "wrench_jacobian: the mesh has no faces");
   const int nv = static_cast<int>(mesh.vertices.size());
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
@@ -199,22 +201,21 @@ void check_inputs(const TriMesh& mesh, const Pose& X, const Twist& V, const Eval
       if (mesh.faces[f][k] < 0 || mesh.faces[f][k] >= nv)
         throw InputError("wrench_jacobian: mesh face " + std::to_string(f) + " refers to vertex " +
                          std::to_string(mesh.faces[f][k]) + ", but the mesh has " + std::to_string(nv) + " vertices");
-  const bool finite = X.R_WB.allFinite() && X.p_WB.allFinite() && V.v_WB.allFinite() && V.w_WB.allFinite() &&
-                      std::isfinite(opt.surface_z) && std::isfinite(opt.speed_floor) &&
-                      (!opt.moment_point || opt.moment_point->allFinite());
-  if (!finite)
-    throw InputError("wrench_jacobian: the pose, twist, surface height, speed floor or moment point is not finite");
-  const double orth = (X.R_WB.transpose() * X.R_WB - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (!(orth <= 1e-6) || !(X.R_WB.determinant() > 0.0))
-    throw InputError("wrench_jacobian: R_WB is not a rotation (|R^T R - I| = " + std::to_string(orth) +
-                     ", det = " + std::to_string(X.R_WB.determinant()) + "; expected 1e-6 and +1)");
 }
 
 }  // namespace
 
 WrenchJacobian3D wrench_jacobian(const TriMesh& mesh, const Medium3D& medium, const Pose& X, const Twist& V,
                                  const EvalOptions& opt, bool vertex_derivatives) {
-  check_inputs(mesh, X, V, opt);
+  check_mesh(mesh);
+  if (const std::uint32_t bad = state_flags(X, V, opt)) {
+    WrenchJacobian3D out;
+    out.wrench.flags = bad;
+    out.wrench.point = opt.moment_point.value_or(X.p_WB);
+    for (auto* b : {&out.position, &out.rotation, &out.velocity, &out.omega}) b->setZero();
+    if (vertex_derivatives) out.vertices.setZero(6, 3 * static_cast<Eigen::Index>(mesh.vertices.size()));
+    return out;
+  }
   State s;
   s.p = variables(X.p_WB, 0);
   s.theta = variables(Eigen::Vector3d::Zero(), 3);

@@ -446,7 +446,7 @@ TEST_CASE("3D: the plate table out of the horizontal gives a zero, flagged force
   const Evaluator ev(std::make_shared<const Surface>(foot), PlateTable3D(test::dem_table()));
   auto ws = ev.make_workspace(true);
   const Pose X = at(0, 0, -0.03);
-  for (const Vector3d v : {Vector3d(0, 0, -0.1), Vector3d(1e-6, 0, -0.1), Vector3d(0.1, 0, -0.0011)}) {
+  for (const Vector3d& v : {Vector3d(0, 0, -0.1), Vector3d(1e-6, 0, -0.1), Vector3d(0.1, 0, -0.0011)}) {
     INFO("v " << v.transpose());
     const Wrench3D w = ev.evaluate(X, moving(v), {}, ws);
     CHECK((w.flags & kOutsideModel));

@@ -249,17 +249,50 @@ TEST_CASE("3D gradient: the result does not depend on the thread count", "[gradi
   CHECK(a.vertices == b.vertices);
 }
 
-TEST_CASE("3D gradient: bad input is refused with the reason", "[gradient3d]") {
+TEST_CASE("3D gradient: a bad mesh is refused with the reason, a bad state flagged as evaluate() does",
+          "[gradient3d]") {
   const TriMesh m = P::sphere(0.02, 8, 5);
   const Medium3D med = law(2);
   Pose X;
+  X.p_WB.z() = -0.01;
   const Twist V{Vector3d(0.1, 0, 0), Vector3d::Zero()};
-  Pose skew = X;
+  const Evaluator ev(std::make_shared<const Surface>(m), med);
+  auto ws = ev.make_workspace();
+  // One rule for states (issue 17, finding 6): a skewed R (0.1 off, and just past
+  // kRotationTolerance), a reflection, a NaN: the Jacobian returns the evaluator's flag with a
+  // zero wrench and zero derivatives; just inside the tolerance both compute.
+  Pose skew = X, edge = X, inside = X, mirror = X, nan = X;
   skew.R_WB(0, 1) = 0.1;
-  CHECK_THROWS_WITH(wrench_jacobian(m, med, skew, V), Catch::Contains("not a rotation"));
-  Pose nan = X;
+  edge.R_WB(0, 1) = 1.5 * kRotationTolerance;
+  inside.R_WB(0, 1) = 0.5 * kRotationTolerance;
+  mirror.R_WB(2, 2) = -1;
   nan.p_WB.x() = std::nan("");
-  CHECK_THROWS_WITH(wrench_jacobian(m, med, nan, V), Catch::Contains("not finite"));
+  struct Case {
+    Pose X;
+    std::uint32_t flag;
+  };
+  for (const Case& c : {Case{skew, kBadRotation}, Case{edge, kBadRotation}, Case{mirror, kBadRotation},
+                        Case{nan, kNonFiniteInput}, Case{inside, kEvalOk}}) {
+    INFO("expected flag " << c.flag);
+    const Wrench3D w = ev.evaluate(c.X, V, {}, ws);
+    WrenchJacobian3D J;
+    REQUIRE_NOTHROW(J = wrench_jacobian(m, med, c.X, V));
+    CHECK(w.flags == c.flag);
+    CHECK(J.wrench.flags == c.flag);
+    if (c.flag != kEvalOk) {
+      CHECK(w.F.norm() == 0.0);
+      CHECK(J.wrench.F.norm() == 0.0);
+      CHECK(J.position.norm() + J.rotation.norm() + J.velocity.norm() + J.omega.norm() + J.vertices.norm() == 0.0);
+    } else {
+      // R used as given moves the wrench by O(e), e = 0.5 kRotationTolerance here (the
+      // evaluator's body-frame sums take R^T for R^-1, the Jacobian does not): 10 e bounds it.
+      const Wrench3D exact = ev.evaluate(X, V, {}, ws);
+      const double e = 0.5 * kRotationTolerance;
+      CHECK(w.F.norm() > 0.0);
+      CHECK((w.F - exact.F).norm() <= 10 * e * exact.F.norm());
+      CHECK((J.wrench.F - exact.F).norm() <= 10 * e * exact.F.norm());
+    }
+  }
   TriMesh bad = m;
   bad.faces[3][1] = 999;
   CHECK_THROWS_WITH(wrench_jacobian(bad, med, X, V), Catch::Contains("face 3 refers to vertex 999"));

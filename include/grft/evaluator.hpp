@@ -38,9 +38,17 @@ enum EvalFlags : std::uint32_t {
   /// Wrench3D::outside_model counts them. Li3D and Rft3D cover any motion.
   kOutsideModel = 1u << 1,
   kSpeedBelowFloor = 1u << 2,  ///< some elements were (nearly) at rest and felt nothing
-  kBadRotation = 1u << 3,      ///< R_WB is not a rotation (|R^T R - I| > 1e-6 or det < 0): zero wrench
+  kBadRotation = 1u << 3,      ///< R_WB is not a rotation (kRotationTolerance, det <= 0): zero wrench
   kOverflow = 1u << 4,         ///< finite inputs gave a non-finite sum (values near 1e308): zero wrench
 };
+
+/// R_WB counts as a rotation when max |R^T R - I| <= kRotationTolerance and det R > 0. The
+/// evaluator uses R as given (no re-orthonormalisation on the hot path), so a non-orthogonality
+/// e moves normals, lever arms and hence the wrench by O(e) relative: 1e-4 keeps that at the
+/// laws' own tabulation error (9.5e-5 for the plate table, 1.1e-4 for Li's speed fractions)
+/// and accepts a rotation rebuilt from single-precision data (about 1e-7 off); a matrix
+/// further off is a bug upstream, and gets a zero wrench with kBadRotation.
+inline constexpr double kRotationTolerance = 1e-4;
 
 /// Net force F (N) and torque M (N m) about `point`, in the world frame.
 struct Wrench3D {
@@ -63,6 +71,12 @@ struct EvalOptions {
   /// on the direction of motion only, which is undefined at rest. Named regularisation.
   double speed_floor = 1e-9;
 };
+
+/// The flags of a state before any element is looked at, the one rule evaluate() and
+/// wrench_jacobian() share: kNonFiniteInput if the pose, twist, surface height, speed floor or
+/// moment point is not finite, else kBadRotation if R_WB is not a rotation, else kEvalOk. With
+/// either flag both return a zero wrench (and zero derivatives), never an exception.
+std::uint32_t state_flags(const Pose& X_WB, const Twist& V_WB, const EvalOptions& opt);
 
 class Evaluator {
  public:

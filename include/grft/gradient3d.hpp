@@ -50,8 +50,9 @@ struct WrenchJacobian3D {
 /// Value and derivatives of the wrench on `mesh` (body frame) at the given state, under the
 /// evaluator's conventions (Evaluator::evaluate, EvalOptions). The torque is about
 /// opt.moment_point when given (a fixed world point), else about p_WB (which then moves with
-/// the position). Throws InputError for a non-finite or non-rotation pose, non-finite twist or
-/// options, an empty mesh, a face index out of range or a non-finite vertex. Faces of zero
+/// the position). A state evaluate() flags (state_flags: non-finite pose, twist or options, R_WB
+/// not a rotation) gives the same flag with a zero wrench and zero derivatives; a bad mesh
+/// (empty, a face index out of range, a non-finite vertex) throws InputError. Faces of zero
 /// area carry no force (as in Surface). Not for the hot path: it allocates (the vertex block)
 /// and costs some 170-230 times an evaluate() call (5-6.5 ms on a 10,000-element sphere, one
 /// core; grft_bench_evaluator BM_jacobian); it runs on all cores (TBB).
