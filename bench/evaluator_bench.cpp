@@ -2,6 +2,7 @@
 // submerged), moving horizontally, one core, double precision. For each model: grft's
 // evaluator against a straightforward per-element-trigonometry version of the same law,
 // timed in the same run; time per element is reported as the counter "per_element".
+// BM_face_order: the same sphere with its faces shuffled or reordered (issue 17's target).
 // Also the batch call (64 states) on 1 and 2 threads, and BM_speedup: grft and the
 // straightforward wrench alternated within each iteration (the ratio least exposed to the
 // shared machine's drifts).
@@ -9,8 +10,11 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
+#include <random>
 
 #include "grft/gradient3d.hpp"
 #include "straightforward.hpp"
@@ -37,6 +41,42 @@ Medium3D medium(int m) {
 }
 void per_element(benchmark::State& st) {
   st.counters["per_element"] = benchmark::Counter(static_cast<double>(sphere()->size()),
+                                                  benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+// The sphere's faces in another order: range(1) = 0 as generated (rings), 1 shuffled
+// (a fixed seed), 2 reversed within each ring and rings interleaved (every other ring first).
+// The evaluator clusters its elements from their geometry, so the order should not matter
+// (issue 17: within 15% of the best order's ns/element).
+const std::shared_ptr<const Surface>& sphere_in_order(int order) {
+  static std::shared_ptr<const Surface> s[3];
+  if (!s[order]) {
+    TriMesh m = sphere_mesh();
+    if (order == 1) {
+      std::mt19937 g(5);
+      std::shuffle(m.faces.begin(), m.faces.end(), g);
+    } else if (order == 2) {
+      const std::size_t ring = 2 * 100, n = m.faces.size();
+      std::vector<std::array<int, 3>> f;
+      for (int pass = 0; pass < 2; ++pass)
+        for (std::size_t r0 = pass * ring; r0 < n; r0 += 2 * ring)
+          for (std::size_t i = std::min(n, r0 + ring); i-- > r0;) f.push_back(m.faces[i]);
+      m.faces = f;
+    }
+    s[order] = std::make_shared<const Surface>(m);
+  }
+  return s[order];
+}
+
+void BM_face_order(benchmark::State& st) {
+  const auto& S = sphere_in_order(static_cast<int>(st.range(1)));
+  const Evaluator ev(S, medium(static_cast<int>(st.range(0))));
+  auto ws = ev.make_workspace();
+  Pose X;
+  Twist V;
+  V.v_WB = Eigen::Vector3d(0.1, 0.0, 0.0);
+  for (auto _ : st) benchmark::DoNotOptimize(ev.evaluate(X, V, {}, ws));
+  st.counters["per_element"] = benchmark::Counter(static_cast<double>(S->size()),
                                                   benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
@@ -171,6 +211,7 @@ void report_agreement() {
 }  // namespace
 
 BENCHMARK(BM_grft)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
+BENCHMARK(BM_face_order)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->ArgNames({"model", "order"});
 BENCHMARK(BM_straightforward)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"model", "torque"});
 BENCHMARK(BM_speedup)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
 BENCHMARK(BM_jacobian)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"model", "vertices"});

@@ -51,6 +51,7 @@ Evaluator::Workspace Evaluator::make_workspace(bool store_elements) const {
     ws.fx_.assign(n, 0.0);
     ws.fy_.assign(n, 0.0);
     ws.fz_.assign(n, 0.0);
+    ws.scratch_.assign(n, 0.0);
   }
   return ws;
 }
@@ -641,6 +642,14 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
         });
       },
       medium_);
+  if (store) {
+    // The kernels stored at array positions; the workspace's arrays are by input index.
+    const Surface& S = *surface_;
+    for (auto* v : {&ws.fx_, &ws.fy_, &ws.fz_}) {
+      for (std::size_t i = 0; i < v->size(); ++i) ws.scratch_[S.input_index(i)] = (*v)[i];
+      v->swap(ws.scratch_);
+    }
+  }
   w.F = Vector3d(s.F[0], s.F[1], s.F[2]);
   w.M = Vector3d(s.M[0], s.M[1], s.M[2]);
   if (!finite3(w.F) || !finite3(w.M)) {

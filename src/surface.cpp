@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 
+#include "grft/angles.hpp"
 #include "grft/error.hpp"
 
 namespace grft {
@@ -51,6 +53,7 @@ Surface::Surface(const TriMesh& mesh) {
     for (int k = 0; k < 6; ++k) j_[k].push_back(js[k]);
   }
   require(!area_.empty(), "mesh has only zero-area faces");
+  order_by_geometry();
   // Clusters of consecutive elements. The centre is the midpoint of the centroids' box; the
   // radius bounds |c_i - centre| + rho_i (so every vertex), enlarged by 1e-12 relative to cover
   // rounding. The cone axis is the normalised mean normal; its half-angle the largest angle to
@@ -87,6 +90,57 @@ Surface::Surface(const TriMesh& mesh) {
     cl_cos_.push_back(cmin);
     cl_sin_.push_back(cmin > 0.0 ? std::sqrt(std::max(0.0, 1.0 - cmin * cmin)) : 1.0);
   }
+}
+
+// Elements sorted by (facing up or down, the body-frame height in bands of two median element
+// radii, the angle around the vertical axis through the centroids' box centre), so that the
+// clusters of consecutive elements are arcs of thin horizontal bands of one side of the body,
+// whatever order the faces came in. Why this key: the free surface is horizontal and a body
+// usually moves near the orientation it was modelled in, so a band's clusters are wholly
+// submerged or dry together and the elements near the surface form long spans; along a band
+// the normals turn slowly, so the clusters' normal cones are narrow; facing up or down keeps
+// the two sides of a thin horizontal body (a plate, a foot's sole and top) apart. Measured on
+// the benchmark sphere (docs/performance.md): a 3D space-filling curve instead made squarer
+// patches and ran 1.6 times slower; bands of half or one element radius split the sphere's
+// rings unevenly (10-60% slower); two radii ran 10-13% faster than the generated rings. Ties
+// keep the input order (stable sort).
+void Surface::order_by_geometry() {
+  const std::size_t n = area_.size();
+  Eigen::Vector3d lo(cx_[0], cy_[0], cz_[0]), hi = lo;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d c(cx_[i], cy_[i], cz_[i]);
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+  }
+  const Eigen::Vector3d mid = 0.5 * (lo + hi);
+  std::vector<double> r = rho_;
+  std::nth_element(r.begin(), r.begin() + n / 2, r.end());
+  const double band = std::max(2.0 * r[n / 2], 1e-300);
+  constexpr double kCells = (1 << 20) - 1;
+  std::vector<std::pair<std::uint64_t, std::size_t>> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint64_t side = nz_[i] < 0.0 ? 1 : 0;  // facing down or up
+    const std::uint64_t level = static_cast<std::uint64_t>(std::min((cz_[i] - lo.z()) / band, kCells));
+    // Around the vertical axis through the centroids' box centre: arcs of a band stay together.
+    const double turn = std::atan2(cy_[i] - mid.y(), cx_[i] - mid.x()) / (2.0 * kPi) + 0.5;
+    const std::uint64_t around = static_cast<std::uint64_t>(std::clamp(turn, 0.0, 1.0) * kCells);
+    key[i] = {side << 60 | level << 40 | around << 20, i};
+  }
+  std::stable_sort(key.begin(), key.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+  input_index_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) input_index_[k] = key[k].second;
+  std::vector<double> tmp(n);
+  auto permute = [&](std::vector<double>& v) {
+    for (std::size_t k = 0; k < n; ++k) tmp[k] = v[input_index_[k]];
+    v.swap(tmp);
+  };
+  for (auto* v : {&cx_, &cy_, &cz_, &nx_, &ny_, &nz_, &area_, &rho_}) permute(*v);
+  for (int k = 0; k < 3; ++k) {
+    permute(vx_[k]);
+    permute(vy_[k]);
+    permute(vz_[k]);
+  }
+  for (auto& v : j_) permute(v);
 }
 
 double Surface::total_area() const { return std::accumulate(area_.begin(), area_.end(), 0.0); }

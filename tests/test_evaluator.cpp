@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <random>
 
 #include "grft/angles.hpp"
@@ -481,4 +482,41 @@ TEST_CASE("3D: the plate table out of the horizontal gives a zero, flagged force
   CHECK((r.flags & kOutsideModel));
   CHECK(r.outside_model > 0);
   CHECK(r.outside_model <= r.leading);
+}
+
+TEST_CASE("3D: the face order of a mesh changes neither the wrench nor the per-element output (issue 17)",
+          "[evaluator][order]") {
+  // The Surface clusters its elements by geometry whatever the input order; per-element
+  // outputs stay indexed by input face. A shuffled sphere against the generated one, three
+  // laws, half submerged and crossing the surface: the wrench to summation rounding, each
+  // element's force to rounding of its own (main and band passes give a submerged element the
+  // same integral: 1e-12 of the largest element force).
+  const TriMesh m = P::sphere(0.02, 40, 21);
+  TriMesh shuffled = m;
+  std::vector<std::size_t> perm(m.faces.size());
+  for (std::size_t k = 0; k < perm.size(); ++k) perm[k] = k;
+  std::mt19937 g(3);
+  std::shuffle(perm.begin(), perm.end(), g);
+  for (std::size_t k = 0; k < perm.size(); ++k) shuffled.faces[k] = m.faces[perm[k]];
+  const Surface S(m);
+  REQUIRE(S.dropped_faces() == 0);
+  for (const Medium3D& med : {Medium3D(PlateTable3D(wedge())), Medium3D(Li3D()), Medium3D(Rft3D())}) {
+    const Evaluator a(std::make_shared<const Surface>(m), med), b(std::make_shared<const Surface>(shuffled), med);
+    auto wa = a.make_workspace(true), wb = b.make_workspace(true);
+    for (const double z : {0.0, -0.011}) {
+      const Wrench3D A = a.evaluate(at(0, 0, z), moving({0.1, 0.03, 0}), {}, wa);
+      const Wrench3D B = b.evaluate(at(0, 0, z), moving({0.1, 0.03, 0}), {}, wb);
+      REQUIRE(A.F.norm() > 0.0);
+      CHECK((A.F - B.F).norm() <= 1e-12 * A.F.norm());
+      CHECK((A.M - B.M).norm() <= 1e-12 * A.F.norm() * 0.02);
+      CHECK(A.leading == B.leading);
+      double big = 0.0, worst = 0.0;
+      for (std::size_t k = 0; k < perm.size(); ++k) {
+        big = std::max(big, std::abs(wa.fx()[perm[k]]) + std::abs(wa.fz()[perm[k]]));
+        worst = std::max({worst, std::abs(wb.fx()[k] - wa.fx()[perm[k]]), std::abs(wb.fy()[k] - wa.fy()[perm[k]]),
+                          std::abs(wb.fz()[k] - wa.fz()[perm[k]])});
+      }
+      CHECK(worst <= 1e-12 * big);
+    }
+  }
 }

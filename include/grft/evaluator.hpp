@@ -83,7 +83,8 @@ class Evaluator {
   /// Per-thread scratch, sized for one evaluator's surface. Optional per-element output.
   class Workspace {
    public:
-    /// Per-element world force (N) of the last evaluate() call (zero for inactive elements).
+    /// Per-element world force (N) of the last evaluate() call (zero for inactive elements),
+    /// by input index (Surface: the mesh's faces without the dropped ones).
     const std::vector<double>& fx() const { return fx_; }
     const std::vector<double>& fy() const { return fy_; }
     const std::vector<double>& fz() const { return fz_; }
@@ -91,7 +92,7 @@ class Evaluator {
 
    private:
     friend class Evaluator;
-    std::vector<double> fx_, fy_, fz_;
+    std::vector<double> fx_, fy_, fz_, scratch_;  // scratch_: the reordering to input index
     // pass 1: spans that may carry force, and spans of those near the free surface
     std::vector<std::size_t> run_begin_, run_end_, band_begin_, band_end_;
     bool store_ = false;

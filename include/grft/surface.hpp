@@ -12,15 +12,24 @@ namespace grft {
 /// zero area (or with non-finite area) carry no force and are dropped (counted in
 /// dropped_faces()). Throws InputError for an empty mesh, a face index out of range, or a
 /// non-finite vertex, naming it.
+///
+/// Element order: the arrays below hold the elements sorted by geometry (the side the normal
+/// faces, then a space-filling curve through the centroids), so that the clusters the
+/// evaluator culls are compact patches whatever order the faces came in (a shuffled sphere ran
+/// 4.3 times slower before). The "input index" of an element is its place in the mesh's
+/// faces without the dropped ones; input_index(i) maps array position i to it. Per-element
+/// outputs (Evaluator::Workspace::fx(), ...) are indexed by input index.
 class Surface {
  public:
   explicit Surface(const TriMesh& mesh);
 
   std::size_t size() const { return area_.size(); }
+  /// The input index of the element at array position i (see the class comment).
+  std::size_t input_index(std::size_t i) const { return input_index_[i]; }
   std::size_t dropped_faces() const { return dropped_; }
   double total_area() const;
 
-  // Element arrays, length size(): centroid c, unit outward normal n, area A, and the radius
+  // Element arrays, length size(), in the geometric order: centroid c, unit outward normal n, area A, and the radius
   // rho = max distance from centroid to a vertex (bounds the element's vertical extent).
   const double* cx() const { return cx_.data(); }
   const double* cy() const { return cy_.data(); }
@@ -71,7 +80,9 @@ class Surface {
   std::vector<double> vx_[3], vy_[3], vz_[3];
   std::vector<double> j_[6];
   std::vector<double> cl_cx_, cl_cy_, cl_cz_, cl_r_, cl_ax_, cl_ay_, cl_az_, cl_cos_, cl_sin_;
+  std::vector<std::size_t> input_index_;
   std::size_t dropped_ = 0;
+  void order_by_geometry();
 };
 
 }  // namespace grft
