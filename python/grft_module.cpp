@@ -109,13 +109,17 @@ py::dict wrench_dict(const Wrench3D& w) {
 // A Python-side evaluator: the C++ Evaluator plus the options a call needs.
 class PyEvaluator {
  public:
-  PyEvaluator(const TriMesh& mesh, const Medium3D& medium)
-      : mesh_(mesh), ev_(std::make_shared<const Surface>(mesh), medium), ws_(ev_.make_workspace()) {}
+  PyEvaluator(const TriMesh& mesh, const Medium3D& medium, double lead_ramp)
+      : mesh_(mesh), ev_(std::make_shared<const Surface>(mesh), medium), ws_(ev_.make_workspace()), ramp_(lead_ramp) {
+    if (!(std::isfinite(lead_ramp) && lead_ramp >= 0.0 && lead_ramp < 1.0))
+      throw py::value_error("lead_ramp must be in [0, 1) (a width in n.v/|v|; 0 is the law's own rule)");
+  }
 
   py::dict evaluate(const CArray& R, const CArray& p, const CArray& v, const CArray& w, double surface_z) {
     const auto [X, V] = state(R, p, v, w);
     EvalOptions o;
     o.surface_z = surface_z;
+    o.lead_ramp = ramp_;
     return wrench_dict(ev_.evaluate(X, V, o, ws_));
   }
 
@@ -126,6 +130,7 @@ class PyEvaluator {
     const auto [X, V] = state(R, p, v, w);
     EvalOptions o;
     o.surface_z = surface_z;
+    o.lead_ramp = ramp_;
     WrenchJacobian3D J;
     {
       py::gil_scoped_release free;
@@ -178,6 +183,7 @@ class PyEvaluator {
     std::uint32_t* fl = flags.mutable_data();
     EvalOptions o;
     o.surface_z = surface_z;
+    o.lead_ramp = ramp_;
     {
       py::gil_scoped_release release;
       tbb::enumerable_thread_specific<Evaluator::Workspace> scratch([this] { return ev_.make_workspace(); });
@@ -208,6 +214,7 @@ class PyEvaluator {
   TriMesh mesh_;
   Evaluator ev_;
   Evaluator::Workspace ws_;
+  double ramp_;  // EvalOptions::lead_ramp of every call
 };
 
 }  // namespace
@@ -255,13 +262,13 @@ PYBIND11_MODULE(grft, m) {
 
   py::class_<PyEvaluator>(m, "Evaluator", "The 3D hot path, built once for a body and a medium")
       .def(py::init([](const TriMesh& mesh, const std::string& model, const PlateTable* table, double zeta,
-                       double rft_density, double rft_mu, double rft_mu_surface, double gravity) {
+                       double rft_density, double rft_mu, double rft_mu_surface, double gravity, double lead_ramp) {
              return std::make_unique<PyEvaluator>(
-                 mesh, make_medium(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity));
+                 mesh, make_medium(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity), lead_ramp);
            }),
            py::arg("mesh"), py::arg("model") = "table", py::arg("table") = nullptr,
            py::arg("zeta") = Li2013::kZetaGlassBeads, py::arg("rft_density") = 1530.0, py::arg("rft_mu") = 0.36,
-           py::arg("rft_mu_surface") = 0.27, py::arg("gravity") = 9.81)
+           py::arg("rft_mu_surface") = 0.27, py::arg("gravity") = 9.81, py::arg("lead_ramp") = 0.0)
       .def_property_readonly("elements", &PyEvaluator::elements)
       .def("evaluate", &PyEvaluator::evaluate, py::arg("R"), py::arg("p"), py::arg("v"),
            py::arg("omega") = CArray(3, std::array<double, 3>{0, 0, 0}.data()), py::arg("surface_z") = 0.0,

@@ -21,7 +21,8 @@ std::uint32_t state_flags(const Pose& X, const Twist& V, const EvalOptions& opt)
   const bool finite = X.R_WB.allFinite() && X.p_WB.allFinite() && V.v_WB.allFinite() && V.w_WB.allFinite() &&
                       std::isfinite(opt.surface_z) && std::isfinite(opt.speed_floor) &&
                       (!opt.moment_point || opt.moment_point->allFinite());
-  if (!finite) return kNonFiniteInput;
+  if (!finite || !std::isfinite(opt.lead_ramp)) return kNonFiniteInput;
+  if (!(opt.speed_floor >= 0.0) || !(opt.lead_ramp >= 0.0 && opt.lead_ramp < 1.0)) return kBadOption;
   const double orth = (X.R_WB.transpose() * X.R_WB - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (!(orth <= kRotationTolerance) || !(X.R_WB.determinant() > 0.0)) return kBadRotation;
   return kEvalOk;
@@ -62,6 +63,8 @@ struct Frame {
   double R[9];  // row-major R_WB
   double p[3], v[3], w[3], q[3];
   double h, floor2;
+  LeadWeight lw;   // the leading weight (the law's rule, or its ramp)
+  double lead_lo;  // the prefilter's threshold in n . v_hat: below it no element can lead
 };
 
 struct Sums {
@@ -178,10 +181,10 @@ struct Span {
   std::size_t lo, hi;
 };
 // Full: a whole cluster (e = b + kClusterSize), a compile-time trip count with no remainder.
-template <bool Depth, bool Lead, bool Inclusive, bool Full>
+template <bool Depth, bool Lead, bool Full>
 GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, double R8, double zc, const double* u,
-                                       std::size_t b, std::size_t e, std::size_t& first, std::size_t& last,
-                                       Span& near) {
+                                       double lead_lo, std::size_t b, std::size_t e, std::size_t& first,
+                                       std::size_t& last, Span& near) {
   const double *cxa = S.cx() + b, *cya = S.cy() + b, *cza = S.cz() + b, *nxa = S.nx() + b, *nya = S.ny() + b,
                *nza = S.nz() + b;
   const double* rho = S.radius() + b;
@@ -195,7 +198,7 @@ GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, d
     if (Depth) cand = d > -rho[i];
     if (Lead) {
       const double ndv = nxa[i] * u0 + nya[i] * u1 + nza[i] * u2;
-      const bool lead = Inclusive ? ndv >= -2 * kLeadTolerance : ndv > 0.5 * kLeadTolerance;
+      const bool lead = ndv > lead_lo;
       cand = Depth ? cand && lead : lead;
     }
     if (Depth) close = cand && d < rho[i];
@@ -208,14 +211,14 @@ GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, d
   last = b + hi_i;
   near = {b + nlo, b + nhi};
 }
-template <bool Depth, bool Lead, bool Inclusive>
+template <bool Depth, bool Lead>
 GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, double R8, double zc, const double* u,
-                                       std::size_t b, std::size_t e, std::size_t& first, std::size_t& last,
-                                       Span& near) {
+                                       double lead_lo, std::size_t b, std::size_t e, std::size_t& first,
+                                       std::size_t& last, Span& near) {
   if (e - b == Surface::kClusterSize)
-    candidate_span<Depth, Lead, Inclusive, true>(S, R6, R7, R8, zc, u, b, e, first, last, near);
+    candidate_span<Depth, Lead, true>(S, R6, R7, R8, zc, u, lead_lo, b, e, first, last, near);
   else
-    candidate_span<Depth, Lead, Inclusive, false>(S, R6, R7, R8, zc, u, b, e, first, last, near);
+    candidate_span<Depth, Lead, false>(S, R6, R7, R8, zc, u, lead_lo, b, e, first, last, near);
 }
 
 // Pass 1's output: spans of candidates, and spans of the candidates near the surface (the
@@ -255,12 +258,12 @@ GRFT_ALWAYS_INLINE void append_span(std::size_t* begin, std::size_t* end, std::s
 // (centre depth - radius > 0, so every member has d > rho: none is near the surface) and
 // wholly leading. The candidates near the surface (|d| < rho, so in clusters that are not
 // wholly submerged) go to the band pass as well, whose spans are the second list.
-template <bool Inclusive, bool Rotating>
+template <bool Rotating>
 Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpanLists& sp, std::size_t quantum) {
   const std::size_t n = S.size();
   const double R6 = f.R[6], R7 = f.R[7], R8 = f.R[8], zc = f.h - f.p[2];
   const double u0 = u_B[0], u1 = u_B[1], u2 = u_B[2];
-  const double lo = Inclusive ? -2 * kLeadTolerance : 0.5 * kLeadTolerance;
+  const double lo = f.lead_lo;
   const double *kx = S.cluster_cx(), *ky = S.cluster_cy(), *kz = S.cluster_cz(), *kr = S.cluster_radius();
   const double *ax = S.cluster_ax(), *ay = S.cluster_ay(), *az = S.cluster_az();
   const double *kc = S.cluster_cos(), *ks = S.cluster_sin();
@@ -287,9 +290,9 @@ Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpanLis
     std::size_t first = b, last = e;
     Span near{e, b};
     if (!sub_all || !lead_all) {
-      if (sub_all) candidate_span<false, true, Inclusive>(S, R6, R7, R8, zc, u_B, b, e, first, last, near);
-      else if (lead_all) candidate_span<true, false, Inclusive>(S, R6, R7, R8, zc, u_B, b, e, first, last, near);
-      else candidate_span<true, true, Inclusive>(S, R6, R7, R8, zc, u_B, b, e, first, last, near);
+      if (sub_all) candidate_span<false, true>(S, R6, R7, R8, zc, u_B, lo, b, e, first, last, near);
+      else if (lead_all) candidate_span<true, false>(S, R6, R7, R8, zc, u_B, lo, b, e, first, last, near);
+      else candidate_span<true, true>(S, R6, R7, R8, zc, u_B, lo, b, e, first, last, near);
       if (first >= last) continue;
     }
     append_span(sp.main_begin, sp.main_end, runs.main, first, last, n, quantum);
@@ -338,16 +341,18 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const double is = moving ? 1.0 / std::sqrt(moving ? sp2 : 1.0) : 0.0;
     const double vx = ux * is, vy = uy * is, vz = uz * is;
     const double ndv = nx * vx + ny * vy + nz * vz;
-    const bool lead = moving && leads<Law>(ndv);
+    const double lead = moving ? f.lw(ndv) : 0.0;
     const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
     // The element's load and body-frame moment; the sums run in the body frame (k_B = R^T k).
     const ElementLoad E = element_load<Band>(LA, R6, R7, R8, h - pz, d, ax, ay, az, i);
     const double wgt = E.w, lx = E.l[0], ly = E.l[1], lz = E.l[2], sel = E.sel, cutf = E.cut;
-    const bool on = (lead ? 1.0 : 0.0) * sel > 0.0;  // 0/1 doubles: no bool && bool (see translating_pass)
+    const double onw = lead * sel;  // the leading weight of a submerged element; doubles: no bool && bool
+    const bool on = onw > 0.0;
     // A horizontal-only law gives an element moving out of the horizontal no force (counted).
     const double outside = Law::horizontal_only && std::abs(vz) > kHorizontalTolerance ? 1.0 : 0.0;
-    const bool force = (on ? 1.0 : 0.0) * (1.0 - outside) > 0.0;
-    const double kx = force ? k.x : 0.0, ky = force ? k.y : 0.0, kz = force ? k.z : 0.0;
+    const double force = onw * (1.0 - outside);
+    const double kx = force > 0.0 ? force * k.x : 0.0, ky = force > 0.0 ? force * k.y : 0.0,
+                 kz = force > 0.0 ? force * k.z : 0.0;
     const double bkx = R0 * kx + R3 * ky + R6 * kz, bky = R1 * kx + R4 * ky + R7 * kz, bkz = R2 * kx + R5 * ky + R8 * kz;
     Fx += wgt * bkx;
     Fy += wgt * bky;
@@ -432,6 +437,7 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
   const double zc = f.h - f.p[2], vz = f.v[2];  // moving: evaluate() returned earlier at rest
   // read here: a masked load of them in the loop fails
   const double uW0 = m.uW[0], uW1 = m.uW[1], wW0 = m.wW[0], wW1 = m.wW[1];
+  const LeadWeight lw = f.lw;
   // Out of the horizontal (kHorizontalTolerance): a horizontal-only law gives no force (counted).
   const bool vertical = std::abs(vz) > kHorizontalTolerance * std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
   const double in_model = Law::horizontal_only && vertical ? 0.0 : 1.0;
@@ -452,7 +458,7 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
     const double ndv = Law::horizontal_only ? bx * v0 + by * v1 + bz * v2 : a;
     // Leading and submerged, as a 0/1 double: "bool && bool" here makes GCC choose byte-wide
     // vectors (factor 64) and give the loop up.
-    const double on = (leads<Law>(ndv) ? 1.0 : 0.0) * sel;
+    const double on = lw(ndv) * sel;
     // The mask folded into the law's last product (its outputs are finite for any unit normal).
     const Stress3 k = law.along_x(a, b, nz, on * in_model);
     const double ka = k.x, kb = k.z, kc = Law::lateral ? k.y : 0.0;
@@ -561,6 +567,15 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   }
   f.h = opt.surface_z;
   f.floor2 = opt.speed_floor * opt.speed_floor;
+  // The prefilter's threshold (with margins for the body-frame rounding of n . v): the rule's,
+  // or the ramp's lower end.
+  std::visit(
+      [&](const auto& law) {
+        using L = std::decay_t<decltype(law)>;
+        f.lw = lead_weight<L>(opt.lead_ramp);
+        f.lead_lo = L::inclusive ? -2 * kLeadTolerance - opt.lead_ramp : 0.5 * kLeadTolerance;
+      },
+      medium_);
   const bool rotating = V.w_WB.squaredNorm() > 0.0;
   const bool store = ws.store_;
   double* fx = store ? ws.fx_.data() : nullptr;
@@ -593,8 +608,8 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
         const bool motion_frame = !rotating && (L::horizontal_only || f.v[2] == 0.0);
         // Spans in multiples of the kernel's vector length (docs/performance.md).
         const std::size_t quantum = std::is_same_v<L, PlateTable3D> && motion_frame ? kGatherBoundLanes : kLanes;
-        const Runs runs = rotating ? classify<L::inclusive, true>(*surface_, f, u_B, sp, quantum)
-                                   : classify<L::inclusive, false>(*surface_, f, u_B, sp, quantum);
+        const Runs runs = rotating ? classify<true>(*surface_, f, u_B, sp, quantum)
+                                   : classify<false>(*surface_, f, u_B, sp, quantum);
         // Every main pass, then every band pass (which stores only its own elements' forces
         // over those the main passes stored).
         auto passes = [&](auto&& pass) {

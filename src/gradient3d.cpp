@@ -89,6 +89,7 @@ namespace {
 struct State {
   V3 p, theta, v, w, q;
   double h, floor2;
+  double ramp;  // EvalOptions::lead_ramp
 };
 
 struct FaceResult {
@@ -119,7 +120,9 @@ FaceResult face_wrench(const Law& law, const Eigen::Matrix3d& R0, const Eigen::V
     out.slow = true;
     return out;
   }
-  if (!leads<Law>(crv.normalized().dot(uv.normalized()))) return out;
+  const LeadWeight lw = lead_weight<Law>(s.ramp);
+  const double w0 = lw(crv.normalized().dot(uv.normalized()));
+  if (!(w0 > 0.0)) return out;
 
   V3 P[3];
   for (int k = 0; k < 3; ++k) {
@@ -136,7 +139,11 @@ FaceResult face_wrench(const Law& law, const Eigen::Matrix3d& R0, const Eigen::V
   const V3 c = third * (P[0] + P[1] + P[2]);
   const V3 u = s.v + cross(s.w, c - s.p);
   const V3 vh = (AD(1.0) / detail::sqrt0(dot(u, u))) * u;
-  const Stress3T<AD> k = law.stress(n.x, n.y, n.z, vh.x, vh.y, vh.z);
+  const Stress3T<AD> k0 = law.stress(n.x, n.y, n.z, vh.x, vh.y, vh.z);
+  // The leading weight: 1 under the rule and on the ramp's flat part (derivative 0 there), the
+  // ramp c + s (n . v_hat) inside it, with its derivatives.
+  const AD lwt = s.ramp > 0.0 && w0 < 1.0 ? AD(lw.c) + AD(lw.s) * dot(n, vh) : AD(1.0);
+  const Stress3T<AD> k{lwt * k0.x, lwt * k0.y, lwt * k0.z};
   // Submerged polygon (Sutherland-Hodgman against depth >= 0, at most 4 vertices).
   V3 Q[4];
   AD dq[4];
@@ -224,6 +231,7 @@ WrenchJacobian3D wrench_jacobian(const TriMesh& mesh, const Medium3D& medium, co
   s.q = opt.moment_point ? constant(*opt.moment_point) : s.p;
   s.h = opt.surface_z;
   s.floor2 = opt.speed_floor * opt.speed_floor;
+  s.ramp = opt.lead_ramp;
 
   WrenchJacobian3D out;
   out.wrench.point = opt.moment_point.value_or(X.p_WB);

@@ -520,3 +520,45 @@ TEST_CASE("3D: the face order of a mesh changes neither the wrench nor the per-e
     }
   }
 }
+
+TEST_CASE("3D: a leading ramp makes the force continuous where n . v crosses 0 (issue 17)",
+          "[evaluator][ramp]") {
+  // The issue's foot: a flat sole dragged with v_z = 0 and v_z = -1e-8 m/s. Under the strict
+  // rule (Li, the table) the sole starts to lead and the force jumps (documented, the
+  // default); with a ramp of width 0.05 the sole's weight is 1e-7 / 0.05 = 2e-6 and the
+  // force moves by that order (bounded here by 1e-4 of |F|).
+  const TriMesh foot = P::box(0.04, 0.04, 0.01, 0.005);
+  const Pose X = at(0, 0, -0.03);
+  EvalOptions ramp;
+  ramp.lead_ramp = 0.05;
+  for (const Medium3D& med : {Medium3D(Li3D()), Medium3D(PlateTable3D(test::dem_table())), Medium3D(Rft3D())}) {
+    const Evaluator ev(std::make_shared<const Surface>(foot), med);
+    auto ws = ev.make_workspace();
+    const Wrench3D a = ev.evaluate(X, moving({0.1, 0, 0}), ramp, ws);
+    const Wrench3D b = ev.evaluate(X, moving({0.1, 0, -1e-8}), ramp, ws);
+    // and rising by 1e-8 (the 3D-RFT's inclusive rule: the top face stops leading)
+    const Wrench3D c = ev.evaluate(X, moving({0.1, 0, 1e-8}), ramp, ws);
+    REQUIRE(a.F.norm() > 0.1);
+    CHECK((a.F - b.F).norm() <= 1e-4 * a.F.norm());
+    CHECK((a.F - c.F).norm() <= 1e-4 * a.F.norm());
+    // Without the ramp, each law's own rule, and its jump.
+    const Wrench3D r0 = ev.evaluate(X, moving({0.1, 0, 0}), {}, ws);
+    const Wrench3D rd = ev.evaluate(X, moving({0.1, 0, -1e-8}), {}, ws);
+    const Wrench3D ru = ev.evaluate(X, moving({0.1, 0, 1e-8}), {}, ws);
+    const bool inclusive = std::holds_alternative<Rft3D>(med);
+    CHECK((r0.F - (inclusive ? ru.F : rd.F)).norm() > 0.1 * r0.F.norm());
+    // Horizontal drag of a box: every face has n . v_hat = 1, 0 or -1, where the ramp equals
+    // the rule (strict: weight 0 at 0; inclusive: 1 at 0).
+    CHECK((a.F - r0.F).norm() <= 1e-12 * r0.F.norm());
+  }
+  // Out-of-range ramps are flagged with a zero wrench, never thrown.
+  const Evaluator ev(std::make_shared<const Surface>(foot), Li3D());
+  auto ws = ev.make_workspace();
+  for (const double w : {-0.1, 1.0, std::nan("")}) {
+    EvalOptions bad;
+    bad.lead_ramp = w;
+    const Wrench3D r = ev.evaluate(X, moving({0.1, 0, 0}), bad, ws);
+    CHECK((r.flags & (kBadOption | kNonFiniteInput)));
+    CHECK(r.F.norm() == 0.0);
+  }
+}

@@ -301,3 +301,33 @@ TEST_CASE("3D gradient: a bad mesh is refused with the reason, a bad state flagg
   CHECK_THROWS_WITH(wrench_jacobian(bad, med, X, V), Catch::Contains("vertex 2 has a non-finite"));
   CHECK_THROWS_AS(wrench_jacobian(TriMesh{}, med, X, V), InputError);
 }
+
+TEST_CASE("3D gradient: with a leading ramp the velocity derivatives match central differences",
+          "[gradient3d][ramp]") {
+  // A sphere moving 11 degrees down: the elements near the leading boundary lie inside the
+  // ramp (w = 0.2), so their weight, and the wrench, change smoothly with v; the Jacobian
+  // differentiates the weight too. Central differences of the exact wrench (step 1e-7 m/s on
+  // 0.1 m/s): truncation O(h^2) and rounding 1e-16 / 1e-7, so 1e-5 of the largest entry.
+  const TriMesh m = P::sphere(0.02, 24, 13);
+  Pose X;
+  X.p_WB.z() = -0.005;
+  EvalOptions o;
+  o.lead_ramp = 0.2;
+  for (int which : {1, 2}) {
+    INFO(law_name(which));
+    const Medium3D med = law(which);
+    const Twist V{Vector3d(0.1, 0.01, -0.02), Vector3d::Zero()};
+    const WrenchJacobian3D J = wrench_jacobian(m, med, X, V, o, false);
+    const double h = 1e-7;
+    Eigen::Matrix<double, 6, 3> fd;
+    for (int c = 0; c < 3; ++c) {
+      Twist a = V, b = V;
+      a.v_WB[c] += h;
+      b.v_WB[c] -= h;
+      fd.col(c) = (exact(m, med, X, a, o) - exact(m, med, X, b, o)) / (2 * h);
+    }
+    INFO("J\n" << J.velocity << "\nfd\n" << fd);
+    CHECK((J.velocity - fd).cwiseAbs().maxCoeff() <= 1e-5 * fd.cwiseAbs().maxCoeff());
+    CHECK((J.wrench.F - hot_path(m, med, X, V, o).head<3>()).norm() <= 1e-6 * J.wrench.F.norm());
+  }
+}

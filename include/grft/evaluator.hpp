@@ -40,6 +40,7 @@ enum EvalFlags : std::uint32_t {
   kSpeedBelowFloor = 1u << 2,  ///< some elements were (nearly) at rest and felt nothing
   kBadRotation = 1u << 3,      ///< R_WB is not a rotation (kRotationTolerance, det <= 0): zero wrench
   kOverflow = 1u << 4,         ///< finite inputs gave a non-finite sum (values near 1e308): zero wrench
+  kBadOption = 1u << 5,        ///< an option out of range (speed_floor < 0, lead_ramp not in [0, 1)): zero wrench
 };
 
 /// R_WB counts as a rotation when max |R^T R - I| <= kRotationTolerance and det R > 0. The
@@ -70,11 +71,20 @@ struct EvalOptions {
   /// Elements whose local speed is at or below this (m/s) feel nothing: the RFT stress depends
   /// on the direction of motion only, which is undefined at rest. Named regularisation.
   double speed_floor = 1e-9;
+  /// Width w of a linear ramp of the leading weight in n . v_hat (dimensionless; 0: off). Off,
+  /// each law's own rule applies (strict for the table and Li, n . v_hat > 1.4e-14; inclusive for
+  /// the 3D-RFT, n . v_hat >= -1.4e-14), and a face's force jumps where n . v_hat crosses 0
+  /// (a flat sole dragged with v_z = 0 or -1e-8 m/s). With w > 0 the force is continuous there:
+  /// strict laws weigh an element by clamp(n . v_hat / w, 0, 1), inclusive laws by
+  /// clamp(1 + n . v_hat / w, 0, 1) (LeadWeight); for controllers and optimisers. Its change
+  /// against the rule is measured in docs/model.md. Must be finite, >= 0 and < 1.
+  double lead_ramp = 0.0;
 };
 
 /// The flags of a state before any element is looked at, the one rule evaluate() and
-/// wrench_jacobian() share: kNonFiniteInput if the pose, twist, surface height, speed floor or
-/// moment point is not finite, else kBadRotation if R_WB is not a rotation, else kEvalOk. With
+/// wrench_jacobian() share: kNonFiniteInput if the pose, twist, surface height, speed floor,
+/// lead ramp or moment point is not finite, else kBadOption if an option is out of range, else
+/// kBadRotation if R_WB is not a rotation, else kEvalOk. With
 /// either flag both return a zero wrench (and zero derivatives), never an exception.
 std::uint32_t state_flags(const Pose& X_WB, const Twist& V_WB, const EvalOptions& opt);
 

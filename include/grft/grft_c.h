@@ -29,7 +29,8 @@ enum grft_status {
   GRFT_OUTSIDE_MODEL = 2,
   GRFT_SPEED_BELOW_FLOOR = 4,
   GRFT_BAD_ROTATION = 8,
-  GRFT_OVERFLOW = 16
+  GRFT_OVERFLOW = 16,
+  GRFT_BAD_OPTION = 32
 };
 
 typedef struct grft_medium_params {

@@ -425,6 +425,26 @@ template <class Law>
 GRFT_ALWAYS_INLINE bool leads(double n_dot_v) {
   return Law::inclusive ? n_dot_v >= -kLeadTolerance : n_dot_v > kLeadTolerance;
 }
+/// The leading weight in [0, 1] as c + s (n . v), clamped: the law's rule, or with a ramp of
+/// width w > 0 in n . v (EvalOptions::lead_ramp) a linear weight that reaches the rule's full
+/// weight at the rule's threshold: strict laws clamp(x / w), inclusive laws clamp(1 + x / w).
+/// The ramp is continuous in n and v (the rule jumps at n . v = 0) and differs from the rule
+/// only for 0 < x < w (strict: less force) or -w < x < 0 (inclusive: more). Without a ramp, s is
+/// so steep that the weight is exactly the rule: 0 or 1 except within 1e-300 of the threshold.
+struct LeadWeight {
+  double c, s;
+  GRFT_ALWAYS_INLINE double operator()(double n_dot_v) const {
+    const double x = c + s * n_dot_v;
+    return x < 0.0 ? 0.0 : (x > 1.0 ? 1.0 : x);
+  }
+};
+template <class Law>
+inline LeadWeight lead_weight(double ramp) {
+  constexpr double kSteep = 1e300;
+  if (ramp > 0.0) return {Law::inclusive ? 1.0 : 0.0, 1.0 / ramp};
+  return Law::inclusive ? LeadWeight{1.0 + kLeadTolerance * kSteep, kSteep} : LeadWeight{-kLeadTolerance * kSteep, kSteep};
+}
+
 inline bool leads(const Medium3D& m, double n_dot_v) {
   return std::visit([n_dot_v](const auto& law) { return leads<std::decay_t<decltype(law)>>(n_dot_v); }, m);
 }

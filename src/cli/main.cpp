@@ -394,6 +394,7 @@ struct Body3DOptions {
   double cell = kNaN;
   std::string table;
   double rft_density = 1530.0, rft_mu = 0.36, rft_mu_surface = 0.27, gravity = Rft3D::Parameters().gravity;
+  double lead_ramp = 0.0;
   std::string vtk;
   bool active() const { return !mesh.empty() || !body.empty(); }
 };
@@ -425,6 +426,10 @@ void add_body_options(CLI::App* app, Body3DOptions& o) {
   app->add_option("--gravity", o.gravity,
                   "3D --model rft3d: gravity g in xi_n = rho_c g (...) (m/s^2; 1.62 Moon, 3.71 Mars). The plate "
                   "table and li2013 carry the gravity of their measurement in their own scale")
+      ->capture_default_str();
+  app->add_option("--lead-ramp", o.lead_ramp,
+                  "3D: width w of a linear ramp of the leading weight in n.v/|v|, in [0, 1); 0 (default) is each "
+                  "law's own rule, whose force jumps where n.v crosses 0 (docs/model.md)")
       ->capture_default_str();
   app->add_option("--vtk", o.vtk, "3D: write the surface with per-element forces (legacy VTK) here");
   group_options(app, before, "3D: a body (--mesh or --body), its pose and motion");
@@ -548,6 +553,9 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
   V.w_WB = Eigen::Vector3d(given.omega[0], given.omega[1], given.omega[2]);
   EvalOptions eo;
   eo.surface_z = po.surface;
+  require(std::isfinite(given.lead_ramp) && given.lead_ramp >= 0.0 && given.lead_ramp < 1.0,
+          "--lead-ramp must be in [0, 1) (a width in n.v/|v|; 0 is the law's own rule)");
+  eo.lead_ramp = given.lead_ramp;
   if (!po.about.empty()) {
     if (po.about.size() != 3) throw InputError("3D --about takes X,Y,Z");
     eo.moment_point = Eigen::Vector3d(po.about[0], po.about[1], po.about[2]);
@@ -598,7 +606,7 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
     }
     j["inputs"] = {{"mesh", o.mesh}, {"body", o.body}, {"model", mo.model}, {"pose", o.pose},
                    {"velocity", o.velocity}, {"omega", o.omega}, {"surface", po.surface},
-                   {"medium", medium3d_inputs(mo, o, medium)}};
+                   {"lead_ramp", o.lead_ramp}, {"medium", medium3d_inputs(mo, o, medium)}};
     std::cout << j.dump(2) << '\n';
   } else {
     std::cout << (o.mesh.empty() ? "body " + o.body : "mesh " + o.mesh) << ", " << ev.surface().size()

@@ -362,3 +362,20 @@ TEST_CASE("3D: gravity is a medium parameter, and the JSON echoes every medium p
     CHECK_THAT(bad.out, Contains("gravity"));
   }
 }
+
+TEST_CASE("3D: --lead-ramp is validated, echoed and makes the force continuous (issue 17)", "[cli][3d]") {
+  const std::string foot = "force --body box --size 0.04,0.04,0.01 --cell 0.005 --pose 0,0,-0.03 --model li2013 --json";
+  const auto fz = [&](const std::string& extra) {
+    return nlohmann::json::parse(run(foot + extra).out).at("Fz").get<double>();
+  };
+  const double a = fz(" --lead-ramp 0.05 --velocity 0.1,0,0"), b = fz(" --lead-ramp 0.05 --velocity 0.1,0,-1e-8");
+  CHECK(std::abs(a - b) <= 1e-4 * std::abs(a));
+  CHECK(std::abs(fz(" --velocity 0.1,0,0") - fz(" --velocity 0.1,0,-1e-8")) > 0.1 * std::abs(a));
+  CHECK(nlohmann::json::parse(run(foot + " --lead-ramp 0.05").out).at("inputs").at("lead_ramp").get<double>() == 0.05);
+  for (const char* w : {"-0.1", "1", "nan"}) {
+    const Run r = run(foot + " --lead-ramp " + w);
+    INFO("--lead-ramp " << w);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.out, Contains("--lead-ramp"));
+  }
+}

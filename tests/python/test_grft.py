@@ -140,3 +140,18 @@ def test_gravity_is_a_medium_parameter():
     assert np.asarray(moon["F"]) == pytest.approx(np.asarray(earth["F"]) * 1.62 / 9.81, rel=1e-12)
     with pytest.raises(ValueError, match="gravity"):
         grft.Evaluator(mesh, model="rft3d", gravity=0.0)
+
+
+def test_lead_ramp_makes_the_force_continuous():
+    # A flat sole dragged with v_z = 0 and -1e-8 m/s: Li's strict rule jumps as the sole starts
+    # to lead; with lead_ramp=0.05 the force moves by O(1e-7 / 0.05).
+    foot = grft.primitives.box(0.04, 0.04, 0.01, 0.005)
+    rule, ramp = grft.Evaluator(foot, model="li2013"), grft.Evaluator(foot, model="li2013", lead_ramp=0.05)
+    p = [0, 0, -0.03]
+    a, b = (np.asarray(ramp.evaluate(np.eye(3), p, [0.1, 0, vz])["F"]) for vz in (0.0, -1e-8))
+    assert np.linalg.norm(a - b) <= 1e-4 * np.linalg.norm(a)
+    c, d = (np.asarray(rule.evaluate(np.eye(3), p, [0.1, 0, vz])["F"]) for vz in (0.0, -1e-8))
+    assert np.linalg.norm(c - d) > 0.1 * np.linalg.norm(c)
+    for bad in (-0.1, 1.0, float("nan")):
+        with pytest.raises(ValueError, match="lead_ramp"):
+            grft.Evaluator(foot, model="li2013", lead_ramp=bad)
