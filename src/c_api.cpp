@@ -4,15 +4,26 @@
 #include <new>
 #include <string>
 
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+
+#include <vector>
+
 #include "grft/error.hpp"
 #include "grft/evaluator.hpp"
+#include "grft/gradient3d.hpp"
+#include "grft/section.hpp"
+#include "grft/trimesh.hpp"
 #include "grft/mesh/mesh_io.hpp"
 #include "grft/wedge_model.hpp"
 
 struct grft_evaluator {
+  grft::TriMesh mesh;  // for the Jacobian (shared vertices)
   grft::Evaluator ev;
   grft::Evaluator::Workspace ws;
-  grft_evaluator(std::shared_ptr<const grft::Surface> s, grft::Medium3D m) : ev(std::move(s), std::move(m)), ws(ev.make_workspace()) {}
+  grft_evaluator(grft::TriMesh m, grft::Medium3D med)
+      : mesh(std::move(m)), ev(std::make_shared<const grft::Surface>(mesh), std::move(med)), ws(ev.make_workspace()) {}
 };
 
 namespace {
@@ -38,6 +49,43 @@ grft::Medium3D medium_of(const grft_medium_params* p) {
     default:
       throw grft::InputError("unknown model " + std::to_string(p->model) + "; expected 0 (table), 1 (li2013) or 2 (rft3d)");
   }
+}
+
+grft::Pose pose_of(const double* R, const double* p) {
+  grft::Pose X;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) X.R_WB(r, c) = R[3 * r + c];
+  X.p_WB = Eigen::Vector3d(p[0], p[1], p[2]);
+  return X;
+}
+
+grft::Twist twist_of(const double* v, const double* w) {
+  grft::Twist V;
+  V.v_WB = Eigen::Vector3d(v[0], v[1], v[2]);
+  V.w_WB = Eigen::Vector3d(w[0], w[1], w[2]);
+  return V;
+}
+
+grft::EvalOptions options_of(const grft_options* c) {
+  grft::EvalOptions o;
+  if (!c) return o;
+  o.surface_z = c->surface_z;
+  if (c->use_moment_point) o.moment_point = Eigen::Vector3d(c->moment_point[0], c->moment_point[1], c->moment_point[2]);
+  o.speed_floor = c->speed_floor;
+  o.lead_ramp = c->lead_ramp;
+  return o;
+}
+
+void write_wrench(const grft::Wrench3D& r, grft_wrench* out) {
+  for (int k = 0; k < 3; ++k) {
+    out->force[k] = r.F[k];
+    out->torque[k] = r.M[k];
+    out->point[k] = r.point[k];
+  }
+  out->leading = r.leading;
+  out->clipped = r.clipped;
+  out->outside_model = r.outside_model;
+  out->flags = r.flags;
 }
 
 template <class F>
@@ -75,7 +123,7 @@ grft_evaluator* grft_evaluator_from_arrays(const double* vertices, size_t nv, co
     grft::TriMesh m;
     for (size_t i = 0; i < nv; ++i) m.vertices.emplace_back(vertices[3 * i], vertices[3 * i + 1], vertices[3 * i + 2]);
     for (size_t f = 0; f < nf; ++f) m.faces.push_back({faces[3 * f], faces[3 * f + 1], faces[3 * f + 2]});
-    return new grft_evaluator(std::make_shared<const grft::Surface>(m), medium_of(medium));
+    return new grft_evaluator(std::move(m), medium_of(medium));
   });
 }
 
@@ -84,7 +132,7 @@ grft_evaluator* grft_evaluator_from_file(const char* path, double scale, const g
     if (!path) throw grft::InputError("path must not be NULL");
     grft::mesh::MeshLoadOptions o;
     o.scale = scale;
-    return new grft_evaluator(std::make_shared<const grft::Surface>(grft::mesh::load_mesh(path, o)), medium_of(medium));
+    return new grft_evaluator(grft::mesh::load_mesh(path, o), medium_of(medium));
   });
 }
 
@@ -94,28 +142,109 @@ size_t grft_evaluator_elements(const grft_evaluator* ev) { return ev ? ev->ev.su
 
 int grft_evaluate(grft_evaluator* ev, const double R[9], const double p[3], const double v[3], const double w[3],
                   double surface_z, grft_wrench* out) {
+  grft_options o;
+  grft_options_default(&o);
+  o.surface_z = surface_z;
+  return grft_evaluate_ex(ev, R, p, v, w, &o, out);
+}
+
+void grft_options_default(grft_options* o) {
+  if (!o) return;
+  const grft::EvalOptions d;
+  o->surface_z = d.surface_z;
+  o->use_moment_point = 0;
+  o->moment_point[0] = o->moment_point[1] = o->moment_point[2] = 0.0;
+  o->speed_floor = d.speed_floor;
+  o->lead_ramp = d.lead_ramp;
+}
+
+grft_evaluator* grft_evaluator_sphere(double radius, int segments, const grft_medium_params* medium) {
+  return guarded([&] {
+    grft::require_positive(radius, "sphere radius");
+    grft::require(segments >= 4, "sphere segments must be at least 4");
+    return new grft_evaluator(grft::primitives::sphere(radius, segments, segments / 2 + 1), medium_of(medium));
+  });
+}
+
+grft_evaluator* grft_evaluator_box(double lx, double ly, double lz, double cell, const grft_medium_params* medium) {
+  return guarded([&] { return new grft_evaluator(grft::primitives::box(lx, ly, lz, cell), medium_of(medium)); });
+}
+
+grft_evaluator* grft_evaluator_cylinder(double diameter, double length, int segments,
+                                        const grft_medium_params* medium) {
+  return guarded([&] {
+    grft::require(segments >= 3, "cylinder segments must be at least 3");
+    return new grft_evaluator(grft::primitives::cylinder(diameter, length, segments), medium_of(medium));
+  });
+}
+
+grft_evaluator* grft_evaluator_extrude(const double* xz, size_t n, double length, const grft_medium_params* medium) {
+  return guarded([&] {
+    if (!xz) throw grft::InputError("xz must not be NULL");
+    std::vector<Eigen::Vector2d> pts;
+    for (size_t i = 0; i < n; ++i) pts.emplace_back(xz[2 * i], xz[2 * i + 1]);
+    return new grft_evaluator(grft::primitives::extrude(grft::CrossSection::polygon(std::move(pts)), length, 64),
+                              medium_of(medium));
+  });
+}
+
+int grft_evaluate_ex(grft_evaluator* ev, const double R[9], const double p[3], const double v[3], const double w[3],
+                     const grft_options* options, grft_wrench* out) {
   if (!ev || !R || !p || !v || !w || !out) {
     g_error = "grft_evaluate: a NULL argument";
     return -1;
   }
-  grft::Pose X;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) X.R_WB(r, c) = R[3 * r + c];
-  X.p_WB = Eigen::Vector3d(p[0], p[1], p[2]);
-  grft::Twist V;
-  V.v_WB = Eigen::Vector3d(v[0], v[1], v[2]);
-  V.w_WB = Eigen::Vector3d(w[0], w[1], w[2]);
-  grft::EvalOptions o;
-  o.surface_z = surface_z;
-  const grft::Wrench3D r = ev->ev.evaluate(X, V, o, ev->ws);
-  for (int k = 0; k < 3; ++k) {
-    out->force[k] = r.F[k];
-    out->torque[k] = r.M[k];
-    out->point[k] = r.point[k];
-  }
-  out->leading = r.leading;
-  out->clipped = r.clipped;
+  const grft::Wrench3D r = ev->ev.evaluate(pose_of(R, p), twist_of(v, w), options_of(options), ev->ws);
+  write_wrench(r, out);
   return static_cast<int>(r.flags);
+}
+
+int grft_evaluate_batch(const grft_evaluator* ev, size_t n, const double* R, const double* p, const double* v,
+                        const double* w, const double* surface_z, const grft_options* options, grft_wrench* out) {
+  if (!ev || !R || !p || !v || !w || !out) {
+    g_error = "grft_evaluate_batch: a NULL argument";
+    return -1;
+  }
+  const grft::EvalOptions base = options_of(options);
+  tbb::enumerable_thread_specific<grft::Evaluator::Workspace> scratch([ev] { return ev->ev.make_workspace(); });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& range) {
+    grft::Evaluator::Workspace& ws = scratch.local();
+    grft::EvalOptions o = base;
+    for (size_t i = range.begin(); i != range.end(); ++i) {
+      if (surface_z) o.surface_z = surface_z[i];
+      write_wrench(ev->ev.evaluate(pose_of(R + 9 * i, p + 3 * i), twist_of(v + 3 * i, w + 3 * i), o, ws), out + i);
+    }
+  });
+  return 0;
+}
+
+int grft_jacobian(const grft_evaluator* ev, const double R[9], const double p[3], const double v[3], const double w[3],
+                  const grft_options* options, double value[6], double d_position[18], double d_rotation[18],
+                  double d_velocity[18], double d_omega[18]) {
+  if (!ev || !R || !p || !v || !w) {
+    g_error = "grft_jacobian: a NULL argument";
+    return -1;
+  }
+  try {
+    g_error.clear();
+    const grft::WrenchJacobian3D J =
+        grft::wrench_jacobian(ev->mesh, ev->ev.medium(), pose_of(R, p), twist_of(v, w), options_of(options), false);
+    if (value)
+      for (int k = 0; k < 3; ++k) value[k] = J.wrench.F[k], value[3 + k] = J.wrench.M[k];
+    const auto put = [](double* d, const grft::WrenchJacobianBlock& b) {
+      if (d)
+        for (int r = 0; r < 6; ++r)
+          for (int c = 0; c < 3; ++c) d[3 * r + c] = b(r, c);
+    };
+    put(d_position, J.position);
+    put(d_rotation, J.rotation);
+    put(d_velocity, J.velocity);
+    put(d_omega, J.omega);
+    return static_cast<int>(J.wrench.flags);
+  } catch (const std::exception& e) {
+    g_error = e.what();
+    return -1;
+  }
 }
 
 const char* grft_last_error(void) { return g_error.c_str(); }

@@ -44,12 +44,23 @@ typedef struct grft_medium_params {
 } grft_medium_params;
 
 typedef struct grft_wrench {
-  double force[3];   /* N, world */
-  double torque[3];  /* N m, about point */
-  double point[3];   /* the body origin */
-  int leading;       /* leading, submerged elements */
-  int clipped;       /* elements cut by the free surface */
+  double force[3];    /* N, world */
+  double torque[3];   /* N m, about point */
+  double point[3];    /* the torque point: the body origin, or grft_options.moment_point */
+  int leading;        /* leading, submerged elements */
+  int clipped;        /* elements cut by the free surface */
+  int outside_model;  /* leading elements the model does not cover (the table moved vertically) */
+  unsigned flags;     /* the status bits, as returned */
 } grft_wrench;
+
+/* Per-call options (grft::EvalOptions). Start from grft_options_default. */
+typedef struct grft_options {
+  double surface_z;        /* height of the free surface (m); default 0 */
+  int use_moment_point;    /* 0: torque about the body origin; 1: about moment_point */
+  double moment_point[3];  /* world point for the torque (m) */
+  double speed_floor;      /* elements at or below this speed (m/s) feel nothing; default 1e-9 */
+  double lead_ramp;        /* width of the leading ramp in n.v/|v|, [0, 1); 0 (default): the law's rule */
+} grft_options;
 
 typedef struct grft_evaluator grft_evaluator;
 
@@ -69,6 +80,40 @@ size_t grft_evaluator_elements(const grft_evaluator* ev);
  * (world). Returns the status bits (>= 0), or -1 for a NULL argument. */
 int grft_evaluate(grft_evaluator* ev, const double R[9], const double p[3], const double v[3], const double w[3],
                   double surface_z, grft_wrench* out);
+
+void grft_options_default(grft_options* o);
+
+/* Primitives (body frame, m): a UV sphere of radius r centred at the origin (segments around,
+ * segments / 2 + 1 rings); a box centred at the origin with cells of about `cell` on its faces;
+ * a cylinder (rod) along y, centre at the origin, with end caps; the extrusion along y (length,
+ * centred) of a simple polygon in the x-z plane given by n vertices xz (2n doubles, x then z,
+ * counter-clockwise or clockwise). NULL plus grft_last_error() on bad sizes. */
+grft_evaluator* grft_evaluator_sphere(double radius, int segments, const grft_medium_params* medium);
+grft_evaluator* grft_evaluator_box(double lx, double ly, double lz, double cell, const grft_medium_params* medium);
+grft_evaluator* grft_evaluator_cylinder(double diameter, double length, int segments,
+                                        const grft_medium_params* medium);
+grft_evaluator* grft_evaluator_extrude(const double* xz, size_t n, double length, const grft_medium_params* medium);
+
+/* grft_evaluate with options (NULL: the defaults). Returns the status bits (>= 0), or -1 for a
+ * NULL argument. Allocates nothing. */
+int grft_evaluate_ex(grft_evaluator* ev, const double R[9], const double p[3], const double v[3], const double w[3],
+                     const grft_options* options, grft_wrench* out);
+
+/* n states at once, on all cores: R (n x 9), p, v, w (n x 3 each), row-major; surface_z (n), or
+ * NULL for options->surface_z in every state; out (n). Returns 0 (each out[i].flags holds that
+ * state's bits), or -1 for a NULL argument. Safe to call from several threads on one handle
+ * (it does not use the handle's workspace); it allocates per-thread workspaces. */
+int grft_evaluate_batch(const grft_evaluator* ev, size_t n, const double* R, const double* p, const double* v,
+                        const double* w, const double* surface_z, const grft_options* options, grft_wrench* out);
+
+/* The wrench and its derivatives (grft::wrench_jacobian, the laws' exact forms): value (6: F,
+ * M), and 6 x 3 row-major blocks d(F, M)/d(position), d/d(rotation: small rotation about the
+ * world axes, applied about the world origin), d/d(v), d/d(w); any block pointer may be NULL.
+ * Not for the hot path (it allocates; some 200 times an evaluation). Returns the status bits, or
+ * -1 for a NULL argument or a failure (grft_last_error). */
+int grft_jacobian(const grft_evaluator* ev, const double R[9], const double p[3], const double v[3], const double w[3],
+                  const grft_options* options, double value[6], double d_position[18], double d_rotation[18],
+                  double d_velocity[18], double d_omega[18]);
 
 /* The last error message of this thread ("" if none). */
 const char* grft_last_error(void);

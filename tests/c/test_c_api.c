@@ -61,6 +61,124 @@ int main(void) {
   rp.gravity = 0.0;
   CHECK(grft_evaluator_from_arrays(V, 8, F, 12, &rp) == NULL);
   CHECK(strstr(grft_last_error(), "gravity") != NULL);
+  /* The primitives: the box with one cell per face is the 12-triangle cube above (the same
+   * surface, so the same force to rounding); a sphere's drag is against the motion and its
+   * lift symmetric in y. Bad sizes come back as NULL with the reason. */
+  grft_evaluator* box = grft_evaluator_box(2 * h, 2 * h, 2 * h, 2 * h, &mp);
+  grft_evaluator* cube = grft_evaluator_from_arrays(V, 8, F, 12, &mp);
+  CHECK(box != NULL && cube != NULL);
+  CHECK(grft_evaluator_elements(box) == 12);
+  grft_wrench wb, wc;
+  CHECK(grft_evaluate(box, I, p, v, w, 0.0, &wb) == 0);
+  CHECK(grft_evaluate(cube, I, p, v, w, 0.0, &wc) == 0);
+  CHECK(fabs(wb.force[0] - wc.force[0]) <= 1e-12 * fabs(wc.force[0]));
+  CHECK(fabs(wb.force[2] - wc.force[2]) <= 1e-12 * fabs(wc.force[0]));
+  grft_evaluator* sph = grft_evaluator_sphere(0.02, 32, &mp);
+  grft_evaluator* cyl = grft_evaluator_cylinder(0.0254, 0.1, 32, &mp);
+  const double tri[] = {-0.01, -0.01, 0.01, -0.01, 0.0, 0.01}; /* a wedge pointing up, x-z */
+  grft_evaluator* ext = grft_evaluator_extrude(tri, 3, 0.05, &mp);
+  CHECK(sph != NULL && cyl != NULL && ext != NULL);
+  grft_wrench ws_, wy, we;
+  CHECK(grft_evaluate(sph, I, p, v, w, 0.0, &ws_) == 0);
+  CHECK(grft_evaluate(cyl, I, p, v, w, 0.0, &wy) == 0);
+  CHECK(grft_evaluate(ext, I, p, v, w, 0.0, &we) == 0);
+  CHECK(ws_.force[0] < 0 && wy.force[0] < 0 && we.force[0] < 0);
+  CHECK(fabs(ws_.force[1]) <= 1e-12 * fabs(ws_.force[0]));
+  CHECK(grft_evaluator_sphere(-1.0, 32, &mp) == NULL);
+  CHECK(strstr(grft_last_error(), "radius") != NULL);
+  CHECK(grft_evaluator_extrude(tri, 2, 0.05, &mp) == NULL);
+  /* Options: the torque about another point moves by (p - q) x F; the speed floor and the
+   * leading ramp reach the evaluator; counts and flags come back in the wrench. */
+  grft_options op;
+  grft_options_default(&op);
+  CHECK(op.speed_floor == 1e-9 && op.lead_ramp == 0.0 && op.use_moment_point == 0);
+  grft_wrench a0, a1;
+  CHECK(grft_evaluate_ex(sph, I, p, v, w, &op, &a0) == 0);
+  op.use_moment_point = 1;
+  op.moment_point[0] = 0.1;
+  op.moment_point[1] = 0.0;
+  op.moment_point[2] = 0.2;
+  CHECK(grft_evaluate_ex(sph, I, p, v, w, &op, &a1) == 0);
+  {
+    const double d[3] = {p[0] - 0.1, p[1] - 0.0, p[2] - 0.2}; /* p - q */
+    const double m1[3] = {a0.torque[0] + d[1] * a0.force[2] - d[2] * a0.force[1],
+                          a0.torque[1] + d[2] * a0.force[0] - d[0] * a0.force[2],
+                          a0.torque[2] + d[0] * a0.force[1] - d[1] * a0.force[0]};
+    const double scale = fabs(a0.force[0]) * 0.3;
+    for (int k = 0; k < 3; ++k) CHECK(fabs(a1.torque[k] - m1[k]) <= 1e-12 * scale);
+    CHECK(a1.point[0] == 0.1 && a1.point[2] == 0.2);
+  }
+  CHECK(a0.leading > 0 && a0.flags == 0 && a0.outside_model == 0);
+  grft_options_default(&op);
+  op.speed_floor = 1.0; /* above the body's speed: nothing moves fast enough */
+  CHECK(grft_evaluate_ex(sph, I, p, v, w, &op, &a1) == GRFT_SPEED_BELOW_FLOOR);
+  CHECK(a1.force[0] == 0.0);
+  grft_options_default(&op);
+  op.lead_ramp = 2.0;
+  CHECK(grft_evaluate_ex(sph, I, p, v, w, &op, &a1) == GRFT_BAD_OPTION);
+  /* The table moved vertically: flagged, counted, no force from the outside elements. */
+  const double down[3] = {0, 0, -0.1};
+  CHECK(grft_evaluate_ex(sph, I, p, down, w, NULL, &a1) == GRFT_OUTSIDE_MODEL);
+  CHECK(a1.outside_model > 0 && a1.outside_model == a1.leading && a1.force[2] == 0.0);
+  /* The batch: each state as a single call gives it, bit for bit; per-state surface heights. */
+  {
+    enum { N = 5 };
+    double Rb[9 * N], pb[3 * N], vb[3 * N], wbb[3 * N], zs[N];
+    grft_wrench ob[N], one;
+    for (int i = 0; i < N; ++i) {
+      for (int k = 0; k < 9; ++k) Rb[9 * i + k] = I[k];
+      pb[3 * i] = 0.01 * i, pb[3 * i + 1] = 0.0, pb[3 * i + 2] = -0.01 - 0.005 * i;
+      vb[3 * i] = 0.1, vb[3 * i + 1] = 0.01 * i, vb[3 * i + 2] = 0.0;
+      wbb[3 * i] = 0.0, wbb[3 * i + 1] = 2.0 * i, wbb[3 * i + 2] = 0.0;
+      zs[i] = 0.002 * i;
+    }
+    grft_options_default(&op);
+    CHECK(grft_evaluate_batch(sph, N, Rb, pb, vb, wbb, zs, &op, ob) == 0);
+    for (int i = 0; i < N; ++i) {
+      op.surface_z = zs[i];
+      const int st = grft_evaluate_ex(sph, Rb + 9 * i, pb + 3 * i, vb + 3 * i, wbb + 3 * i, &op, &one);
+      CHECK(st == (int)ob[i].flags);
+      for (int k = 0; k < 3; ++k) CHECK(ob[i].force[k] == one.force[k] && ob[i].torque[k] == one.torque[k]);
+    }
+    CHECK(grft_evaluate_batch(sph, N, NULL, pb, vb, wbb, zs, &op, ob) == -1);
+  }
+  /* The Jacobian: its value is the evaluator's wrench (the 3D-RFT, whose kernel is exact to
+   * rounding), and d/dv matches central differences of grft_evaluate (step 1e-7 m/s; truncation
+   * and rounding well below 1e-5 of the largest entry). */
+  {
+    grft_medium_params rp;
+    grft_medium_params_default(&rp);
+    rp.model = GRFT_MODEL_RFT3D;
+    grft_evaluator* js = grft_evaluator_sphere(0.02, 16, &rp);
+    CHECK(js != NULL);
+    const double pj[3] = {0, 0, -0.005}, vj[3] = {0.1, 0.02, -0.03};
+    double val[6], dv[18];
+    CHECK(grft_jacobian(js, I, pj, vj, w, NULL, val, NULL, NULL, dv, NULL) == 0);
+    grft_wrench e0, ep, em;
+    CHECK(grft_evaluate_ex(js, I, pj, vj, w, NULL, &e0) == 0);
+    for (int k = 0; k < 3; ++k) CHECK(fabs(val[k] - e0.force[k]) <= 1e-9 * fabs(e0.force[0]));
+    double big = 0.0, worst = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      double a[3] = {vj[0], vj[1], vj[2]}, b[3] = {vj[0], vj[1], vj[2]};
+      a[c] += 1e-7;
+      b[c] -= 1e-7;
+      grft_evaluate_ex(js, I, pj, a, w, NULL, &ep);
+      grft_evaluate_ex(js, I, pj, b, w, NULL, &em);
+      for (int r = 0; r < 3; ++r) {
+        const double fd = (ep.force[r] - em.force[r]) / 2e-7;
+        big = fabs(fd) > big ? fabs(fd) : big;
+        worst = fabs(fd - dv[3 * r + c]) > worst ? fabs(fd - dv[3 * r + c]) : worst;
+      }
+    }
+    CHECK(big > 0.0 && worst <= 1e-5 * big);
+    CHECK(grft_jacobian(js, NULL, pj, vj, w, NULL, val, NULL, NULL, dv, NULL) == -1);
+    grft_evaluator_free(js);
+  }
+  grft_evaluator_free(box);
+  grft_evaluator_free(cube);
+  grft_evaluator_free(sph);
+  grft_evaluator_free(cyl);
+  grft_evaluator_free(ext);
   /* Errors come back as NULL plus a message. */
   const int badF[] = {0, 1, 99};
   CHECK(grft_evaluator_from_arrays(V, 8, badF, 1, &mp) == NULL);
