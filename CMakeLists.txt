@@ -172,20 +172,28 @@ if(GRFT_BUILD_PYTHON AND GRFT_HAVE_MESH)
 endif()
 
 # ---------------------------------------------------------------- install + package config
-set(_grft_targets grft_core grft_dem)
-if(GRFT_HAVE_MESH)
-  list(APPEND _grft_targets grft_mesh grft_c)
-endif()
-install(TARGETS ${_grft_targets} EXPORT grftTargets
-  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY include/grft DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/grft)
+# Components (cmake/grftConfig.cmake.in): core and dem always (Eigen, GSL, TBB only), mesh and c
+# (CGAL) and mujoco (libmujoco) only when asked for, each in an export set of its own, so that
+# find_package(grft) for grft::core never needs CGAL, GMP, MPFR or Boost.
+set(_grft_lib_dirs ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+    INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS grft_core grft_dem EXPORT grftTargets ${_grft_lib_dirs})
 install(EXPORT grftTargets NAMESPACE grft:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/grft)
+if(GRFT_HAVE_MESH)
+  install(TARGETS grft_mesh grft_c EXPORT grftMeshTargets ${_grft_lib_dirs})
+  install(EXPORT grftMeshTargets NAMESPACE grft:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/grft)
+endif()
+if(GRFT_HAVE_MUJOCO)
+  install(TARGETS grft_mujoco EXPORT grftMujocoTargets ${_grft_lib_dirs})
+  install(EXPORT grftMujocoTargets NAMESPACE grft:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/grft)
+endif()
+set(GRFT_DATA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/grft)
+install(DIRECTORY include/grft DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY data/ DESTINATION ${GRFT_DATA_INSTALL_DIR})
 configure_package_config_file(cmake/grftConfig.cmake.in
   ${PROJECT_BINARY_DIR}/grftConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/grft)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/grft
+  PATH_VARS GRFT_DATA_INSTALL_DIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/grftConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/grftConfig.cmake ${PROJECT_BINARY_DIR}/grftConfigVersion.cmake

@@ -47,10 +47,11 @@ if(TARGET grft)
   catch_discover_tests(grft_cli_tests TEST_PREFIX "cli: ")
 endif()
 
-# An outside project finds the installed package and links grft::core.
+# Outside projects find the installed package: grft::core with CGAL hidden, and grft::mesh.
 if(GRFT_TEST_PACKAGE)
 add_test(NAME "package: find_package(grft) from an installed tree"
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
+          -DHAVE_MESH=${GRFT_HAVE_MESH}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
 set_tests_properties("package: find_package(grft) from an installed tree" PROPERTIES TIMEOUT 300)
 endif()
