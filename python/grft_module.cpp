@@ -10,8 +10,12 @@
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
+#include <cstdlib>
+#include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
+#include <type_traits>
 
 #include "grft/grft.hpp"
 #include "grft/mesh/mesh_io.hpp"
@@ -95,14 +99,21 @@ Medium3D make_medium(const std::string& model, const PlateTable* table, double z
   throw py::value_error("model '" + model + "': expected 'table', 'li2013' or 'rft3d'");
 }
 
+// A str or any os.PathLike (pathlib.Path) as a file name.
+std::string fspath(const py::object& path) { return py::str(py::module_::import("os").attr("fspath")(path)); }
+
+// grft.Flags, an enum.IntFlag of the evaluator's status bits (made once at import).
+py::object g_flags;
+
 py::dict wrench_dict(const Wrench3D& w) {
   py::dict d;
   d["F"] = py::array_t<double>(3, w.F.data());
   d["M"] = py::array_t<double>(3, w.M.data());
   d["point"] = py::array_t<double>(3, w.point.data());
-  d["flags"] = w.flags;
+  d["flags"] = g_flags(w.flags);
   d["leading"] = w.leading;
   d["clipped"] = w.clipped;
+  d["outside_model"] = w.outside_model;
   return d;
 }
 
@@ -115,12 +126,42 @@ class PyEvaluator {
       throw py::value_error("lead_ramp must be in [0, 1) (a width in n.v/|v|; 0 is the law's own rule)");
   }
 
-  py::dict evaluate(const CArray& R, const CArray& p, const CArray& v, const CArray& w, double surface_z) {
-    const auto [X, V] = state(R, p, v, w);
+  py::dict evaluate(const CArray& R, const CArray& p, const CArray& v, const std::optional<CArray>& w, double surface_z,
+                    const std::optional<CArray>& moment_point, bool per_element) {
+    const auto [X, V] = state(R, p, v, w ? *w : zeros3());
     EvalOptions o;
     o.surface_z = surface_z;
     o.lead_ramp = ramp_;
-    return wrench_dict(ev_.evaluate(X, V, o, ws_));
+    if (moment_point) {
+      require_shape(*moment_point, {3}, "moment_point");
+      o.moment_point = Eigen::Map<const Vector3d>(moment_point->data());
+    }
+    if (!per_element) return wrench_dict(ev_.evaluate(X, V, o, ws_));
+    if (!store_ws_) store_ws_ = std::make_unique<Evaluator::Workspace>(ev_.make_workspace(true));
+    py::dict d = wrench_dict(ev_.evaluate(X, V, o, *store_ws_));
+    const py::ssize_t n = static_cast<py::ssize_t>(store_ws_->fx().size());
+    py::array_t<double> f({n, py::ssize_t(3)});
+    auto A = f.mutable_unchecked<2>();
+    for (py::ssize_t i = 0; i < n; ++i) {
+      A(i, 0) = store_ws_->fx()[static_cast<std::size_t>(i)];
+      A(i, 1) = store_ws_->fy()[static_cast<std::size_t>(i)];
+      A(i, 2) = store_ws_->fz()[static_cast<std::size_t>(i)];
+    }
+    d["element_forces"] = f;
+    return d;
+  }
+
+  static CArray zeros3() { return CArray(3, std::array<double, 3>{0, 0, 0}.data()); }
+
+  std::string repr() const {
+    const char* law = std::visit(
+        [](const auto& l) {
+          using L = std::decay_t<decltype(l)>;
+          return std::is_same_v<L, PlateTable3D> ? "plate table" : std::is_same_v<L, Li3D> ? "Li 2013" : "3D-RFT";
+        },
+        ev_.medium());
+    return "<grft.Evaluator: " + std::to_string(ev_.surface().size()) + " elements, " + law +
+           (ramp_ > 0.0 ? ", lead_ramp " + std::to_string(ramp_) : std::string()) + ">";
   }
 
   // Value and derivatives (wrench_jacobian, exact laws): 6 x 3 blocks with rows
@@ -169,20 +210,28 @@ class PyEvaluator {
   // n states: R (n, 3, 3), p, v, omega (n, 3). Inputs are read in place (C-contiguous doubles;
   // anything else is converted once by NumPy); F, M (n, 3) and flags (n,) are new arrays
   // written by the worker threads with the GIL released.
-  py::tuple evaluate_batch(const CArray& R, const CArray& p, const CArray& v, const CArray& w, double surface_z) {
+  py::tuple evaluate_batch(const CArray& R, const CArray& p, const CArray& v, const std::optional<CArray>& omega,
+                           const CArray& surface_z) {
     if (R.ndim() != 3) throw py::value_error("R: expected an array of shape (n, 3, 3)");
     const py::ssize_t n = R.shape(0);
     require_shape(R, {n, 3, 3}, "R");
     require_shape(p, {n, 3}, "p");
     require_shape(v, {n, 3}, "v");
+    CArray w = omega ? *omega : CArray(std::vector<py::ssize_t>{n, 3});
+    if (!omega) std::fill(w.mutable_data(), w.mutable_data() + 3 * n, 0.0);
     require_shape(w, {n, 3}, "omega");
+    // surface_z: one height for every state, or one per state.
+    const bool per_state = surface_z.ndim() == 1;
+    if (per_state) require_shape(surface_z, {n}, "surface_z");
+    else if (surface_z.ndim() != 0) throw py::value_error("surface_z: expected a number or an array of shape (n,)");
+    const double* zd = surface_z.data();
     py::array_t<double> F({n, py::ssize_t(3)}), M({n, py::ssize_t(3)});
     py::array_t<std::uint32_t> flags(n);
     const double *Rd = R.data(), *pd = p.data(), *vd = v.data(), *wd = w.data();
     double *Fd = F.mutable_data(), *Md = M.mutable_data();
     std::uint32_t* fl = flags.mutable_data();
     EvalOptions o;
-    o.surface_z = surface_z;
+    o.surface_z = per_state ? 0.0 : zd[0];
     o.lead_ramp = ramp_;
     {
       py::gil_scoped_release release;
@@ -196,7 +245,9 @@ class PyEvaluator {
           Twist V;
           V.v_WB = Eigen::Map<const Vector3d>(vd + 3 * i);
           V.w_WB = Eigen::Map<const Vector3d>(wd + 3 * i);
-          const Wrench3D res = ev_.evaluate(X, V, o, ws);
+          EvalOptions oi = o;
+          if (per_state) oi.surface_z = zd[i];
+          const Wrench3D res = ev_.evaluate(X, V, oi, ws);
           for (int k = 0; k < 3; ++k) {
             Fd[3 * i + k] = res.F[k];
             Md[3 * i + k] = res.M[k];
@@ -214,6 +265,7 @@ class PyEvaluator {
   TriMesh mesh_;
   Evaluator ev_;
   Evaluator::Workspace ws_;
+  std::unique_ptr<Evaluator::Workspace> store_ws_;  // made on the first per_element call
   double ramp_;  // EvalOptions::lead_ramp of every call
 };
 
@@ -222,6 +274,38 @@ class PyEvaluator {
 PYBIND11_MODULE(grft, m) {
   m.doc() = "grft: granular resistive force theory (drag and lift in dry granular media)";
   m.attr("__version__") = GRFT_VERSION;
+  {
+    py::list members;
+    const std::pair<const char*, std::uint32_t> bits[] = {
+        {"OK", kEvalOk}, {"NONFINITE_INPUT", kNonFiniteInput}, {"OUTSIDE_MODEL", kOutsideModel},
+        {"SPEED_BELOW_FLOOR", kSpeedBelowFloor}, {"BAD_ROTATION", kBadRotation}, {"OVERFLOW", kOverflow},
+        {"BAD_OPTION", kBadOption}};
+    for (const auto& [name, bit] : bits) members.append(py::make_tuple(name, bit));
+    g_flags = py::module_::import("enum").attr("IntFlag")("Flags", members, py::arg("module") = "grft");
+    g_flags.attr("__doc__") =
+        "Status bits of an evaluation (grft::EvalFlags). NONFINITE_INPUT, BAD_ROTATION, BAD_OPTION, OVERFLOW: the "
+        "wrench is zero. OUTSIDE_MODEL: the plate table saw elements moving more than 0.57 deg out of the "
+        "horizontal; they feel nothing (a body pressed down gets zero). SPEED_BELOW_FLOOR: elements at rest felt "
+        "nothing.";
+    m.attr("Flags") = g_flags;
+    // Keep the enum alive past the interpreter's clean-up of the module's globals.
+    py::module_::import("atexit").attr("register")(py::cpp_function([] { g_flags = py::object(); }));
+  }
+  m.def("data_path", [](const py::object& rel) {
+        const std::string r = fspath(rel);
+        const char* env = std::getenv("GRFT_DATA_DIR");
+        for (const std::string& dir : {env ? std::string(env) : std::string(), std::string(GRFT_INSTALL_DATA_DIR),
+                                       std::string(GRFT_SOURCE_DATA_DIR)}) {
+          if (dir.empty()) continue;
+          const std::string path = dir + "/" + r;
+          if (std::ifstream(path).good()) return path;
+        }
+        throw py::value_error("data_path: no '" + r + "' in $GRFT_DATA_DIR, " + GRFT_INSTALL_DATA_DIR + " or " +
+                              GRFT_SOURCE_DATA_DIR);
+      }, py::arg("relative"),
+      "The path of a file of grft's data folder (e.g. 'tables/dem_glass_ding2011.csv'): $GRFT_DATA_DIR, the "
+      "installed share/grft, or the source tree's data/, the first that has it");
+
   // pybind11 tries translators last-registered first: the base class goes first.
   py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
@@ -229,7 +313,12 @@ PYBIND11_MODULE(grft, m) {
   py::register_exception<NumericalError>(m, "NumericalError", PyExc_ArithmeticError);
 
   py::class_<PlateTable>(m, "PlateTable", "Plate stresses sigma(alpha), tau(alpha) at a reference depth")
-      .def_static("read_csv", &PlateTable::read_csv, py::arg("path"))
+      .def_static("read_csv", [](const py::object& path) { return PlateTable::read_csv(fspath(path)); },
+                  py::arg("path"), "Read a plate table CSV (str or path-like); docs/model.md has the format")
+      .def("__repr__", [](const PlateTable& t) {
+        return "<grft.PlateTable: " + std::to_string(t.rows().size()) + " rows, depth " + std::to_string(t.depth()) +
+               " m, source " + t.metadata().get("source") + ">";
+      })
       .def_static("wedge", [] { return WedgeModel().to_table(1.0); },
                   "The paper's wedge model (default parameters) tabulated every degree")
       .def_property_readonly("depth", &PlateTable::depth)
@@ -240,8 +329,12 @@ PYBIND11_MODULE(grft, m) {
       .def(py::init(&mesh_from_arrays), py::arg("vertices"), py::arg("faces"))
       .def_property_readonly("vertices", &vertices_array)
       .def_property_readonly("faces", &faces_array)
-      .def("write_stl", [](const TriMesh& t, const std::string& path) { write_stl(t, path); }, py::arg("path"),
-           "Write as binary STL (atomically)")
+      .def("write_stl", [](const TriMesh& t, const py::object& path) { write_stl(t, fspath(path)); }, py::arg("path"),
+           "Write as binary STL (atomically; str or path-like)")
+      .def("__repr__", [](const TriMesh& t) {
+        return "<grft.TriMesh: " + std::to_string(t.vertices.size()) + " vertices, " + std::to_string(t.faces.size()) +
+               " faces>";
+      })
       .def("area", &TriMesh::area)
       .def("volume", &TriMesh::volume);
 
@@ -253,11 +346,25 @@ PYBIND11_MODULE(grft, m) {
            py::arg("diameter"), py::arg("length"), py::arg("segments") = 64);
   prim.def("half_cylinder", [](double d, double l, int seg, bool up) { return primitives::half_cylinder(d, l, seg, up); },
            py::arg("diameter"), py::arg("length"), py::arg("segments") = 64, py::arg("curved_side_up") = true);
+  prim.def("cone", [](double r, double h, int seg) { return primitives::cone(r, h, seg); }, py::arg("radius"),
+           py::arg("height"), py::arg("segments") = 64, "Cone, apex down (m)");
+  prim.def("ellipsoid", [](double a, double b, double c, int seg) { return primitives::ellipsoid(a, b, c, seg, seg / 2 + 1); },
+           py::arg("a"), py::arg("b"), py::arg("c"), py::arg("segments") = 64, "Ellipsoid with semi-axes a, b, c (m)");
+  prim.def("plate", &primitives::plate, py::arg("width"), py::arg("length"), py::arg("thickness"),
+           py::arg("alpha_rad"), py::arg("cell"), "Plate at tangent angle alpha from +x (m, rad)");
+  prim.def("extrude", [](const CArray& xz, double length, int segments) {
+        require_shape(xz, {-1, 2}, "xz");
+        std::vector<Eigen::Vector2d> pts;
+        const auto A = xz.unchecked<2>();
+        for (py::ssize_t i = 0; i < A.shape(0); ++i) pts.emplace_back(A(i, 0), A(i, 1));
+        return primitives::extrude(CrossSection::polygon(std::move(pts)), length, segments);
+      }, py::arg("xz"), py::arg("length"), py::arg("segments") = 64,
+      "A simple polygon in the x-z plane, xz (n, 2) in m, extruded along y over length (m), centred");
 
-  m.def("load_mesh", [](const std::string& path, double scale) {
+  m.def("load_mesh", [](const py::object& path, double scale) {
         mesh::MeshLoadOptions o;
         o.scale = scale;
-        return mesh::load_mesh(path, o);
+        return mesh::load_mesh(fspath(path), o);
       }, py::arg("path"), py::arg("scale") = 1.0, "Read and check an STL, OBJ, OFF or PLY file (CGAL repair)");
 
   py::class_<PyEvaluator>(m, "Evaluator", "The 3D hot path, built once for a body and a medium")
@@ -271,15 +378,24 @@ PYBIND11_MODULE(grft, m) {
            py::arg("rft_mu_surface") = 0.27, py::arg("gravity") = 9.81, py::arg("lead_ramp") = 0.0)
       .def_property_readonly("elements", &PyEvaluator::elements)
       .def("evaluate", &PyEvaluator::evaluate, py::arg("R"), py::arg("p"), py::arg("v"),
-           py::arg("omega") = CArray(3, std::array<double, 3>{0, 0, 0}.data()), py::arg("surface_z") = 0.0,
-           "Wrench (dict: F, M about p, point, flags, leading, clipped) for one state")
+           py::arg("omega") = py::none(), py::arg("surface_z") = 0.0, py::arg("moment_point") = py::none(),
+           py::arg("per_element") = false,
+           "Wrench on the body for one state. R (3, 3) body to world; p (3,) body origin (m); v (3,) its "
+           "velocity (m/s); omega (3,) angular velocity (rad/s, default 0); surface_z the free surface's height "
+           "(m); moment_point (3,) the world point of the torque (m, default p). Returns a dict: F (N), M (N m) "
+           "about point, flags (grft.Flags), leading, clipped, outside_model (element counts), and with "
+           "per_element=True element_forces (n, 3) in N, by input face index.")
+      .def("__repr__", &PyEvaluator::repr)
       .def("jacobian", &PyEvaluator::jacobian, py::arg("R"), py::arg("p"), py::arg("v"),
            py::arg("omega") = CArray(3, std::array<double, 3>{0, 0, 0}.data()), py::arg("surface_z") = 0.0,
            py::arg("vertices") = true,
            "Wrench and its derivatives (exact laws; dict adds position, rotation, velocity, omega: 6 x 3, "
            "rows Fx..Mz; vertices: 6 x 3n). Rotation: R = exp([theta]x) R, theta about world axes.")
-      .def("evaluate_batch", &PyEvaluator::evaluate_batch, py::arg("R"), py::arg("p"), py::arg("v"), py::arg("omega"),
-           py::arg("surface_z") = 0.0, "(F, M, flags) for n states, on all cores, GIL released");
+      .def("evaluate_batch", &PyEvaluator::evaluate_batch, py::arg("R"), py::arg("p"), py::arg("v"),
+           py::arg("omega") = py::none(), py::arg("surface_z") = 0.0,
+           "(F (n, 3) N, M (n, 3) N m about each p, flags (n,) uint32 of grft.Flags bits) for n states: R (n, 3, "
+           "3), p, v, omega (n, 3; omega default 0), surface_z a number or (n,) heights (m). On all cores, GIL "
+           "released");
 
   m.def("force_2d", [](const std::string& shape, double size, double depth, double length, const PlateTable* table,
                        int resolution) {

@@ -155,3 +155,58 @@ def test_lead_ramp_makes_the_force_continuous():
     for bad in (-0.1, 1.0, float("nan")):
         with pytest.raises(ValueError, match="lead_ramp"):
             grft.Evaluator(foot, model="li2013", lead_ramp=bad)
+
+
+def test_flags_options_and_per_element_forces():
+    # Flags are an IntFlag; the torque about another point follows M_q = M_p + (p - q) x F;
+    # per-element forces (by input face) sum to F; omega defaults to zero.
+    ev = grft.Evaluator(grft.primitives.sphere(0.02, 32), model="table")
+    assert grft.Flags.OUTSIDE_MODEL == 2 and isinstance(grft.Flags(3), grft.Flags)
+    p, q = np.array([0.0, 0.0, -0.01]), np.array([0.1, 0.0, 0.2])
+    a = ev.evaluate(np.eye(3), p, [0.1, 0, 0])
+    b = ev.evaluate(np.eye(3), p, [0.1, 0, 0], moment_point=q, per_element=True)
+    assert a["flags"] == grft.Flags.OK
+    assert np.asarray(b["M"]) == pytest.approx(np.asarray(a["M"]) + np.cross(p - q, a["F"]), rel=1e-12, abs=1e-15)
+    assert b["element_forces"].shape == (ev.elements, 3)
+    assert b["element_forces"].sum(axis=0) == pytest.approx(a["F"], rel=1e-12, abs=1e-15)
+    down = ev.evaluate(np.eye(3), p, [0, 0, -0.1])
+    assert down["flags"] & grft.Flags.OUTSIDE_MODEL and down["outside_model"] > 0
+    assert np.linalg.norm(down["F"]) == 0.0
+
+
+def test_batch_per_state_surface_and_default_omega():
+    ev = grft.Evaluator(grft.primitives.cylinder(0.0254, 0.1, 32), model="li2013")
+    n = 4
+    R = np.stack([np.eye(3)] * n)
+    p = np.zeros((n, 3))
+    v = np.tile([0.1, 0.0, 0.0], (n, 1))
+    z = np.array([0.0, 0.005, 0.01, 0.02])
+    F, M, flags = ev.evaluate_batch(R, p, v, surface_z=z)
+    for i in range(n):
+        w = ev.evaluate(R[i], p[i], v[i], surface_z=z[i])
+        assert F[i] == pytest.approx(w["F"], rel=0, abs=0)
+        assert flags[i] == w["flags"]
+    assert abs(F[3, 0]) > abs(F[0, 0])  # deeper: more drag
+    with pytest.raises(ValueError, match="surface_z"):
+        ev.evaluate_batch(R, p, v, surface_z=np.zeros(n + 1))
+
+
+def test_primitives_paths_reprs_and_data():
+    # Every 3D primitive builds a closed outward mesh (positive volume); paths may be path-like;
+    # the shipped data is found.
+    import pathlib
+    prims = [grft.primitives.sphere(0.02, 16), grft.primitives.box(0.02, 0.03, 0.01, 0.005),
+             grft.primitives.cylinder(0.02, 0.05, 16), grft.primitives.half_cylinder(0.02, 0.05, 16),
+             grft.primitives.cone(0.01, 0.02, 16), grft.primitives.ellipsoid(0.02, 0.01, 0.015, 16),
+             grft.primitives.plate(0.02, 0.05, 0.002, 0.5, 0.005),
+             grft.primitives.extrude(np.array([[-0.01, -0.01], [0.01, -0.01], [0.0, 0.01]]), 0.05)]
+    for m in prims:
+        assert m.volume() > 0 and "grft.TriMesh" in repr(m)
+    tri = prims[-1]
+    assert tri.volume() == pytest.approx(0.5 * 0.02 * 0.02 * 0.05, rel=1e-12)
+    path = pathlib.Path(grft.data_path("tables/dem_glass_ding2011.csv"))
+    t = grft.PlateTable.read_csv(path)
+    assert "13 rows" in repr(t) and "source dem" in repr(t)
+    assert "3D-RFT" in repr(grft.Evaluator(prims[0], model="rft3d"))
+    with pytest.raises(ValueError, match="data_path"):
+        grft.data_path("tables/no_such_table.csv")
