@@ -12,6 +12,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -117,9 +118,58 @@ py::dict wrench_dict(const Wrench3D& w) {
   return d;
 }
 
+// f applied to a number (a float back) or to every element of an array (an array of its shape).
+template <class F>
+py::object elementwise(const py::object& a, F&& f) {
+  if (py::isinstance<py::float_>(a) || py::isinstance<py::int_>(a)) return py::float_(f(a.cast<double>()));
+  const CArray in = a.cast<CArray>();
+  py::array_t<double> out(std::vector<py::ssize_t>(in.shape(), in.shape() + in.ndim()));
+  const double* x = in.data();
+  double* y = out.mutable_data();
+  for (py::ssize_t i = 0; i < in.size(); ++i) y[i] = f(x[i]);
+  return std::move(out);
+}
+
+TableMetadata metadata_of(const py::dict& d) {
+  TableMetadata m;
+  for (const auto& kv : d) m.set(py::str(kv.first), py::str(kv.second));
+  return m;
+}
+
+py::array_t<double> table_rows(const PlateTable& t) {
+  py::array_t<double> a({static_cast<py::ssize_t>(t.rows().size()), py::ssize_t(5)});
+  auto A = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < t.rows().size(); ++i) {
+    const PlateRow& r = t.rows()[i];
+    const double v[5] = {r.alpha_deg, r.sigma_Pa, r.tau_Pa, r.sigma_err_Pa, r.tau_err_Pa};
+    for (int k = 0; k < 5; ++k) A(static_cast<py::ssize_t>(i), k) = v[k];
+  }
+  return a;
+}
+
+PlateTable table_from_arrays(const CArray& alpha, const CArray& sigma, const CArray& tau, const py::dict& meta,
+                             const std::optional<CArray>& sigma_err, const std::optional<CArray>& tau_err) {
+  if (alpha.ndim() != 1) throw py::value_error("alpha_deg: expected an array of shape (n,)");
+  const py::ssize_t n = alpha.shape(0);
+  require_shape(sigma, {n}, "sigma_Pa");
+  require_shape(tau, {n}, "tau_Pa");
+  if (sigma_err) require_shape(*sigma_err, {n}, "sigma_err_Pa");
+  if (tau_err) require_shape(*tau_err, {n}, "tau_err_Pa");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<PlateRow> rows;
+  for (py::ssize_t i = 0; i < n; ++i)
+    rows.push_back({alpha.data()[i], sigma.data()[i], tau.data()[i], sigma_err ? sigma_err->data()[i] : nan,
+                    tau_err ? tau_err->data()[i] : nan});
+  return PlateTable(std::move(rows), metadata_of(meta));
+}
+
 // A Python-side evaluator: the C++ Evaluator plus the options a call needs.
 class PyEvaluator {
  public:
+  // What the Python constructor was given, for pickling (model, table or None, zeta, rft_density,
+  // rft_mu, rft_mu_surface, gravity).
+  py::tuple args;
+
   PyEvaluator(const TriMesh& mesh, const Medium3D& medium, double lead_ramp)
       : mesh_(mesh), ev_(std::make_shared<const Surface>(mesh), medium), ws_(ev_.make_workspace()), ramp_(lead_ramp) {
     if (!(std::isfinite(lead_ramp) && lead_ramp >= 0.0 && lead_ramp < 1.0))
@@ -260,6 +310,8 @@ class PyEvaluator {
   }
 
   std::size_t elements() const { return ev_.surface().size(); }
+  const TriMesh& mesh() const { return mesh_; }
+  double ramp() const { return ramp_; }
 
  private:
   TriMesh mesh_;
@@ -321,9 +373,39 @@ PYBIND11_MODULE(grft, m) {
       })
       .def_static("wedge", [] { return WedgeModel().to_table(1.0); },
                   "The paper's wedge model (default parameters) tabulated every degree")
-      .def_property_readonly("depth", &PlateTable::depth)
-      .def("sigma", [](const PlateTable& t, double a) { return t.sigma(a); }, py::arg("alpha_rad"))
-      .def("tau", [](const PlateTable& t, double a) { return t.tau(a); }, py::arg("alpha_rad"));
+      .def_static("from_arrays", &table_from_arrays, py::arg("alpha_deg"), py::arg("sigma_Pa"), py::arg("tau_Pa"),
+                  py::arg("metadata"), py::arg("sigma_err_Pa") = py::none(), py::arg("tau_err_Pa") = py::none(),
+                  "A table from arrays: alpha (deg, 0 to 180), sigma and tau (Pa) at the reference depth, and a "
+                  "metadata dict of str (depth_m and source required; docs/model.md); optional standard errors")
+      .def_property_readonly("depth", &PlateTable::depth, "reference depth d (m)")
+      .def_property_readonly("rows", &table_rows,
+                             "(n, 5) array: alpha_deg, sigma_Pa, tau_Pa, sigma_err_Pa, tau_err_Pa (NaN: none)")
+      .def_property_readonly("metadata", [](const PlateTable& t) {
+        py::dict d;
+        for (const auto& [k, v] : t.metadata().entries()) d[py::str(k)] = v;
+        return d;
+      }, "the provenance, key to value (str)")
+      .def("sigma", [](const PlateTable& t, const py::object& a) { return elementwise(a, [&](double x) { return t.sigma(x); }); },
+           py::arg("alpha_rad"), "normal stress (Pa) at the reference depth; alpha (rad), a number or an array")
+      .def("tau", [](const PlateTable& t, const py::object& a) { return elementwise(a, [&](double x) { return t.tau(x); }); },
+           py::arg("alpha_rad"), "tangential stress (Pa) at the reference depth; alpha (rad), a number or an array")
+      .def("write_csv", [](const PlateTable& t, const py::object& path) { t.write_csv(fspath(path)); }, py::arg("path"),
+           "Write the table as CSV (atomically)")
+      .def(py::pickle([](const PlateTable& t) { return py::make_tuple(table_rows(t), py::cast(t).attr("metadata")); },
+                      [](const py::tuple& st) {
+                        const auto rows = st[0].cast<CArray>();
+                        require_shape(rows, {-1, 5}, "PlateTable pickle rows");
+                        const auto R = rows.unchecked<2>();
+                        std::vector<PlateRow> v;
+                        for (py::ssize_t i = 0; i < R.shape(0); ++i) v.push_back({R(i, 0), R(i, 1), R(i, 2), R(i, 3), R(i, 4)});
+                        return PlateTable(std::move(v), metadata_of(st[1].cast<py::dict>()));
+                      }));
+
+  py::class_<Li2013>(m, "Li2013", "Li, Zhang & Goldman 2013: any motion in the vertical plane")
+      .def(py::init<double>(), py::arg("zeta") = Li2013::kZetaGlassBeads, "zeta: the medium's scale (N/m^3)")
+      .def_property_readonly("zeta", &Li2013::zeta, "N/m^3")
+      .def("to_table", &Li2013::to_table, py::arg("depth_m"), py::arg("step_deg") = 1.0,
+           "The plate table of horizontal motion at depth d (m), every step_deg degrees");
 
   py::class_<TriMesh>(m, "TriMesh", "Triangle mesh (outward, counter-clockwise faces)")
       .def(py::init(&mesh_from_arrays), py::arg("vertices"), py::arg("faces"))
@@ -335,6 +417,11 @@ PYBIND11_MODULE(grft, m) {
         return "<grft.TriMesh: " + std::to_string(t.vertices.size()) + " vertices, " + std::to_string(t.faces.size()) +
                " faces>";
       })
+      .def(py::pickle([](const TriMesh& t) { return py::make_tuple(vertices_array(t), faces_array(t)); },
+                      [](const py::tuple& st) {
+                        return mesh_from_arrays(st[0].cast<CArray>(),
+                                                st[1].cast<py::array_t<long long, py::array::c_style | py::array::forcecast>>());
+                      }))
       .def("area", &TriMesh::area)
       .def("volume", &TriMesh::volume);
 
@@ -370,8 +457,11 @@ PYBIND11_MODULE(grft, m) {
   py::class_<PyEvaluator>(m, "Evaluator", "The 3D hot path, built once for a body and a medium")
       .def(py::init([](const TriMesh& mesh, const std::string& model, const PlateTable* table, double zeta,
                        double rft_density, double rft_mu, double rft_mu_surface, double gravity, double lead_ramp) {
-             return std::make_unique<PyEvaluator>(
+             auto e = std::make_unique<PyEvaluator>(
                  mesh, make_medium(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity), lead_ramp);
+             e->args = py::make_tuple(model, table ? py::cast(*table) : py::none(), zeta, rft_density, rft_mu,
+                                      rft_mu_surface, gravity);
+             return e;
            }),
            py::arg("mesh"), py::arg("model") = "table", py::arg("table") = nullptr,
            py::arg("zeta") = Li2013::kZetaGlassBeads, py::arg("rft_density") = 1530.0, py::arg("rft_mu") = 0.36,
@@ -386,6 +476,20 @@ PYBIND11_MODULE(grft, m) {
            "about point, flags (grft.Flags), leading, clipped, outside_model (element counts), and with "
            "per_element=True element_forces (n, 3) in N, by input face index.")
       .def("__repr__", &PyEvaluator::repr)
+      .def(py::pickle(
+          [](const PyEvaluator& e) { return py::make_tuple(e.mesh(), e.args, e.ramp()); },
+          [](const py::tuple& t) {
+            if (t.size() != 3) throw py::value_error("Evaluator pickle: expected (mesh, medium args, lead_ramp)");
+            const py::tuple a = t[1].cast<py::tuple>();
+            const PlateTable* table = a[1].is_none() ? nullptr : a[1].cast<const PlateTable*>();
+            auto e = std::make_unique<PyEvaluator>(
+                t[0].cast<TriMesh>(),
+                make_medium(a[0].cast<std::string>(), table, a[2].cast<double>(), a[3].cast<double>(),
+                            a[4].cast<double>(), a[5].cast<double>(), a[6].cast<double>()),
+                t[2].cast<double>());
+            e->args = a;
+            return e;
+          }))
       .def("jacobian", &PyEvaluator::jacobian, py::arg("R"), py::arg("p"), py::arg("v"),
            py::arg("omega") = CArray(3, std::array<double, 3>{0, 0, 0}.data()), py::arg("surface_z") = 0.0,
            py::arg("vertices") = true,
@@ -396,6 +500,60 @@ PYBIND11_MODULE(grft, m) {
            "(F (n, 3) N, M (n, 3) N m about each p, flags (n,) uint32 of grft.Flags bits) for n states: R (n, 3, "
            "3), p, v, omega (n, 3; omega default 0), surface_z a number or (n,) heights (m). On all cores, GIL "
            "released");
+
+  py::class_<CrossSection>(m, "Section", "A long intruder's exact cross-section in the x-z plane (m), reference point at "
+                                          "its bounding-box centre")
+      .def_static("cylinder", &CrossSection::cylinder, py::arg("diameter"))
+      .def_static("square", &CrossSection::square, py::arg("side"))
+      .def_static("half_cylinder", &CrossSection::half_cylinder, py::arg("diameter"), py::arg("curved_side_up") = true)
+      .def_static("plate", &CrossSection::plate, py::arg("width"), py::arg("thickness"), py::arg("alpha_rad"),
+                  "A flat plate of width w in the plane of motion and thickness (0: a slit) at tangent angle alpha")
+      .def_static("ellipse", &CrossSection::ellipse, py::arg("width"), py::arg("height"))
+      .def_static("polygon", [](const CArray& xz) {
+        require_shape(xz, {-1, 2}, "xz");
+        std::vector<Eigen::Vector2d> pts;
+        const auto A = xz.unchecked<2>();
+        for (py::ssize_t i = 0; i < A.shape(0); ++i) pts.emplace_back(A(i, 0), A(i, 1));
+        return CrossSection::polygon(std::move(pts));
+      }, py::arg("xz"), "A simple polygon from an (n, 2) array of x, z vertices (m)")
+      .def_property_readonly("name", &CrossSection::name)
+      .def_property_readonly("area", &CrossSection::area, "m^2")
+      .def("__repr__", [](const CrossSection& c) {
+        return "<grft.Section " + c.name() + ": area " + std::to_string(c.area()) + " m^2>";
+      });
+
+  m.def("integrate_2d", [](const CrossSection& cs, const py::object& depth, double length, const std::string& model,
+                           const PlateTable* table, double zeta, double pitch, int resolution, double surface_z) {
+        if (resolution < 3) throw py::value_error("resolution: expected at least 3 segments per turn");
+        const Medium2D med = model == "li2013" ? Medium2D(Li2013(zeta))
+                             : model == "table" || model == "wedge"
+                                 ? (table ? Medium2D(*table) : Medium2D(WedgeModel().to_table(1.0)))
+                                 : throw py::value_error("model '" + model + "': the 2D engine takes 'wedge', 'table' "
+                                                         "(table=...) or 'li2013' (rft3d runs in 3D: grft.Evaluator)");
+        Polygon2 poly = cs.discretise(resolution);
+        const double c = std::cos(pitch), sn = std::sin(pitch);
+        for (auto& q : poly.vertices) q = Eigen::Vector2d(c * q.x() - sn * q.y(), sn * q.x() + c * q.y());
+        const auto one = [&](double d) { return integrate(med, poly, Placement2D{d, length, surface_z}); };
+        if (py::isinstance<py::float_>(depth) || py::isinstance<py::int_>(depth)) {
+          const Wrench2D w = one(depth.cast<double>());
+          return py::make_tuple(w.Fx, w.Fz, w.My);
+        }
+        const CArray d = depth.cast<CArray>();
+        const std::vector<py::ssize_t> shape(d.shape(), d.shape() + d.ndim());
+        py::array_t<double> fx(shape), fz(shape), my(shape);
+        for (py::ssize_t i = 0; i < d.size(); ++i) {
+          const Wrench2D w = one(d.data()[i]);
+          fx.mutable_data()[i] = w.Fx;
+          fz.mutable_data()[i] = w.Fz;
+          my.mutable_data()[i] = w.My;
+        }
+        return py::make_tuple(fx, fz, my);
+      }, py::arg("section"), py::arg("depth"), py::arg("length"), py::arg("model") = "wedge", py::arg("table") = nullptr,
+      py::arg("zeta") = Li2013::kZetaGlassBeads, py::arg("pitch_rad") = 0.0, py::arg("resolution") = 256,
+      py::arg("surface_z") = 0.0,
+      "(Fx, Fz, My) in N and N m (about the reference point) on a long intruder moving along +x: the section's "
+      "reference point depth (m) below the surface at surface_z, a number or an array (then arrays of its "
+      "shape), extrusion length (m), turned by pitch_rad counter-clockwise in x-z about the reference point");
 
   m.def("force_2d", [](const std::string& shape, double size, double depth, double length, const PlateTable* table,
                        int resolution) {

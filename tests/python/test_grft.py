@@ -210,3 +210,54 @@ def test_primitives_paths_reprs_and_data():
     assert "3D-RFT" in repr(grft.Evaluator(prims[0], model="rft3d"))
     with pytest.raises(ValueError, match="data_path"):
         grft.data_path("tables/no_such_table.csv")
+
+
+def test_sections_laws_pitch_and_depth_arrays_in_2d():
+    # Every 2D section and law against the command on the same inputs; a rectangle pitched by
+    # 90 degrees is the rectangle with its sides swapped; an array of depths equals the calls.
+    cases = [(grft.Section.ellipse(0.03, 0.015), ["--shape", "ellipse", "--width", "0.03", "--height", "0.015"]),
+             (grft.Section.plate(0.02, 0.002, np.radians(30)),
+              ["--shape", "plate", "--width", "0.02", "--thickness", "0.002", "--angle", "30"]),
+             (grft.Section.half_cylinder(0.0254, False), ["--shape", "half-cylinder", "--diameter", "0.0254", "--flip"])]
+    for sec, args in cases:
+        for model in ("wedge", "li2013"):
+            fx, fz, my = grft.integrate_2d(sec, 0.04, 0.1, model=model)
+            j = cli_json("force", *args, "--depth", "0.04", "--length", "0.1", "--model", model)
+            assert [fx, fz, my] == pytest.approx([j["Fx"], j["Fz"], j["My"]], rel=1e-12, abs=1e-15)
+    wide = grft.Section.polygon(np.array([[-0.02, -0.005], [0.02, -0.005], [0.02, 0.005], [-0.02, 0.005]]))
+    tall = grft.Section.polygon(np.array([[-0.005, -0.02], [0.005, -0.02], [0.005, 0.02], [-0.005, 0.02]]))
+    assert grft.integrate_2d(wide, 0.05, 0.1, pitch_rad=np.pi / 2) == pytest.approx(
+        grft.integrate_2d(tall, 0.05, 0.1), rel=1e-9, abs=1e-12)
+    depths = np.array([0.02, 0.03, 0.05])
+    fx, fz, my = grft.integrate_2d(grft.Section.cylinder(0.0254), depths, 0.1)
+    for i, d in enumerate(depths):
+        assert (fx[i], fz[i], my[i]) == grft.integrate_2d(grft.Section.cylinder(0.0254), float(d), 0.1)
+    with pytest.raises(ValueError, match="rft3d runs in 3D"):
+        grft.integrate_2d(grft.Section.cylinder(0.0254), 0.04, 0.1, model="rft3d")
+
+
+def test_tables_from_arrays_li_tables_and_pickling(tmp_path):
+    import copy
+    import pickle
+    t = grft.PlateTable.read_csv(grft.data_path("tables/dem_glass_ding2011.csv"))
+    rows = t.rows
+    u = grft.PlateTable.from_arrays(rows[:, 0], rows[:, 1], rows[:, 2], t.metadata, rows[:, 3], rows[:, 4])
+    a = np.linspace(0, np.pi, 37)
+    assert np.array_equal(u.sigma(a), t.sigma(a)) and np.array_equal(u.tau(a), t.tau(a))
+    assert u.sigma(0.5) == t.sigma(0.5) and t.metadata["source"] == "dem"
+    with pytest.raises(ValueError):
+        grft.PlateTable.from_arrays(rows[:, 0], rows[:, 1], rows[:, 2], {"source": "file"})  # no depth_m
+    # Li 2013's table equals the command's.
+    out = tmp_path / "li.csv"
+    subprocess.run([GRFT_CLI, "table", "li2013", "-o", str(out)], check=True, capture_output=True)
+    assert np.array_equal(grft.Li2013().to_table(0.04).rows[:, :3], grft.PlateTable.read_csv(out).rows[:, :3])
+    # Meshes, tables and evaluators survive pickling and copying with the same results.
+    mesh = grft.primitives.sphere(0.02, 24)
+    ev = grft.Evaluator(mesh, model="table", table=t, lead_ramp=0.02)
+    for clone in (pickle.loads(pickle.dumps(ev)), copy.deepcopy(ev)):
+        assert clone.evaluate(np.eye(3), [0, 0, -0.01], [0.1, 0, 0])["F"] == pytest.approx(
+            ev.evaluate(np.eye(3), [0, 0, -0.01], [0.1, 0, 0])["F"], rel=0, abs=0)
+    m2 = pickle.loads(pickle.dumps(mesh))
+    assert np.array_equal(m2.vertices, mesh.vertices) and np.array_equal(m2.faces, mesh.faces)
+    t2 = copy.copy(t)
+    assert np.array_equal(t2.rows, t.rows, equal_nan=True)
