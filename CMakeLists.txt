@@ -167,6 +167,11 @@ if(GRFT_BUILD_PYTHON AND GRFT_HAVE_MESH)
     target_compile_definitions(grft_python PRIVATE GRFT_VERSION="${PROJECT_VERSION}"
       GRFT_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data" GRFT_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/grft")
     set(GRFT_HAVE_PYTHON ON)
+    # Installed where Debian's /usr/bin/python3 looks for it: with --prefix /usr/local (the
+    # default), /usr/local/lib/python3.X/dist-packages (tests/python: "install layout").
+    set(GRFT_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
+        CACHE STRING "where cmake --install puts the Python module, relative to the prefix")
+    install(TARGETS grft_python LIBRARY DESTINATION ${GRFT_PYTHON_INSTALL_DIR})
   else()
     message(STATUS "pybind11 not found (Debian: pybind11-dev): the Python module is not built")
   endif()

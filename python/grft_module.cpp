@@ -201,6 +201,18 @@ class PyEvaluator {
     return d;
   }
 
+  // The surface with per-element forces at one state, as legacy VTK (ParaView), atomically.
+  void write_vtk(const py::object& path, const CArray& R, const CArray& p, const CArray& v,
+                 const std::optional<CArray>& w, double surface_z) {
+    const auto [X, V] = state(R, p, v, w ? *w : zeros3());
+    EvalOptions o;
+    o.surface_z = surface_z;
+    o.lead_ramp = ramp_;
+    if (!store_ws_) store_ws_ = std::make_unique<Evaluator::Workspace>(ev_.make_workspace(true));
+    ev_.evaluate(X, V, o, *store_ws_);
+    grft::write_vtk(fspath(path), ev_, X, *store_ws_, surface_z);
+  }
+
   static CArray zeros3() { return CArray(3, std::array<double, 3>{0, 0, 0}.data()); }
 
   std::string repr() const {
@@ -404,6 +416,7 @@ PYBIND11_MODULE(grft, m) {
   py::class_<Li2013>(m, "Li2013", "Li, Zhang & Goldman 2013: any motion in the vertical plane")
       .def(py::init<double>(), py::arg("zeta") = Li2013::kZetaGlassBeads, "zeta: the medium's scale (N/m^3)")
       .def_property_readonly("zeta", &Li2013::zeta, "N/m^3")
+      .def("__repr__", [](const Li2013& l) { return "<grft.Li2013: zeta " + std::to_string(l.zeta()) + " N/m^3>"; })
       .def("to_table", &Li2013::to_table, py::arg("depth_m"), py::arg("step_deg") = 1.0,
            "The plate table of horizontal motion at depth d (m), every step_deg degrees");
 
@@ -476,6 +489,10 @@ PYBIND11_MODULE(grft, m) {
            "about point, flags (grft.Flags), leading, clipped, outside_model (element counts), and with "
            "per_element=True element_forces (n, 3) in N, by input face index.")
       .def("__repr__", &PyEvaluator::repr)
+      .def("write_vtk", &PyEvaluator::write_vtk, py::arg("path"), py::arg("R"), py::arg("p"), py::arg("v"),
+           py::arg("omega") = py::none(), py::arg("surface_z") = 0.0,
+           "Write the surface at this state with per-element forces (N), stresses (Pa), normals and depths (m) as "
+           "legacy VTK for ParaView (str or path-like), atomically")
       .def(py::pickle(
           [](const PyEvaluator& e) { return py::make_tuple(e.mesh(), e.args, e.ramp()); },
           [](const py::tuple& t) {

@@ -84,7 +84,8 @@ if(GRFT_HAVE_PYTHON)
   add_test(NAME "python: pytest tests/python" COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
            ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties("python: pytest tests/python" PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRFT_CLI=$<TARGET_FILE:grft>" TIMEOUT 300)
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRFT_CLI=$<TARGET_FILE:grft>;GRFT_BUILD_DIR=${PROJECT_BINARY_DIR};GRFT_PYTHON_INSTALL_DIR=${GRFT_PYTHON_INSTALL_DIR}"
+    TIMEOUT 300)
 endif()
 
 # The MuJoCo adapter against direct grft calls.

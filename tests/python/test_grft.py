@@ -261,3 +261,29 @@ def test_tables_from_arrays_li_tables_and_pickling(tmp_path):
     assert np.array_equal(m2.vertices, mesh.vertices) and np.array_equal(m2.faces, mesh.faces)
     t2 = copy.copy(t)
     assert np.array_equal(t2.rows, t.rows, equal_nan=True)
+
+
+def test_vtk_output(tmp_path):
+    ev = grft.Evaluator(grft.primitives.sphere(0.02, 16), model="li2013")
+    out = tmp_path / "sphere.vtk"
+    ev.write_vtk(out, np.eye(3), [0, 0, -0.01], [0.1, 0, 0])
+    text = out.read_text()
+    assert "DATASET POLYDATA" in text and f"CELL_DATA {ev.elements}" in text and "VECTORS force double" in text
+
+
+def test_install_layout_is_where_debians_python_looks(tmp_path):
+    # cmake --install puts the module under <prefix>/lib/python3.X/dist-packages; with the
+    # default prefix /usr/local that directory is on /usr/bin/python3's path, and the installed
+    # module imports and computes.
+    build, rel = os.environ["GRFT_BUILD_DIR"], os.environ["GRFT_PYTHON_INSTALL_DIR"]
+    subprocess.run(["cmake", "--install", build, "--prefix", str(tmp_path)], check=True, capture_output=True)
+    site = tmp_path / rel
+    assert any(p.name.startswith("grft") and p.suffix == ".so" for p in site.iterdir())
+    paths = subprocess.run(["/usr/bin/python3", "-c", "import sys; print('\\n'.join(sys.path))"], check=True,
+                           capture_output=True, text=True).stdout.split()
+    assert "/usr/local/" + rel in paths
+    code = "import grft, numpy as np; print(grft.__file__); " \
+           "print(grft.Evaluator(grft.primitives.sphere(0.02, 16)).evaluate(np.eye(3), [0, 0, -0.01], [0.1, 0, 0])['F'][0])"
+    env = dict(os.environ, PYTHONPATH=str(site))
+    r = subprocess.run(["/usr/bin/python3", "-c", code], check=True, capture_output=True, text=True, env=env)
+    assert r.stdout.splitlines()[0].startswith(str(site)) and float(r.stdout.splitlines()[1]) < 0
