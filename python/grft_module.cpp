@@ -435,17 +435,20 @@ PYBIND11_MODULE(grft, m) {
                         return mesh_from_arrays(st[0].cast<CArray>(),
                                                 st[1].cast<py::array_t<long long, py::array::c_style | py::array::forcecast>>());
                       }))
-      .def("area", &TriMesh::area)
-      .def("volume", &TriMesh::volume);
+      .def("area", &TriMesh::area, "surface area (m^2)")
+      .def("volume", &TriMesh::volume, "enclosed volume (m^3; positive when the faces point outward)");
 
   py::module_ prim = m.def_submodule("primitives", "3D primitives (body frame: x forward, y along rods, z up)");
   prim.def("sphere", [](double r, int seg) { return primitives::sphere(r, seg, seg / 2 + 1); }, py::arg("radius"),
-           py::arg("segments") = 64);
-  prim.def("box", &primitives::box, py::arg("lx"), py::arg("ly"), py::arg("lz"), py::arg("cell"));
+           py::arg("segments") = 64, "UV sphere of radius r (m) at the origin, segments around");
+  prim.def("box", &primitives::box, py::arg("lx"), py::arg("ly"), py::arg("lz"), py::arg("cell"),
+           "Box lx x ly x lz (m) centred at the origin, faces cut into cells of about `cell` (m)");
   prim.def("cylinder", [](double d, double l, int seg) { return primitives::cylinder(d, l, seg); },
-           py::arg("diameter"), py::arg("length"), py::arg("segments") = 64);
+           py::arg("diameter"), py::arg("length"), py::arg("segments") = 64,
+           "Rod of diameter d and length l (m) along y, centred, with end caps");
   prim.def("half_cylinder", [](double d, double l, int seg, bool up) { return primitives::half_cylinder(d, l, seg, up); },
-           py::arg("diameter"), py::arg("length"), py::arg("segments") = 64, py::arg("curved_side_up") = true);
+           py::arg("diameter"), py::arg("length"), py::arg("segments") = 64, py::arg("curved_side_up") = true,
+           "Half rod (the paper's half cylinder) of diameter d and length l (m) along y");
   prim.def("cone", [](double r, double h, int seg) { return primitives::cone(r, h, seg); }, py::arg("radius"),
            py::arg("height"), py::arg("segments") = 64, "Cone, apex down (m)");
   prim.def("ellipsoid", [](double a, double b, double c, int seg) { return primitives::ellipsoid(a, b, c, seg, seg / 2 + 1); },
@@ -520,12 +523,14 @@ PYBIND11_MODULE(grft, m) {
 
   py::class_<CrossSection>(m, "Section", "A long intruder's exact cross-section in the x-z plane (m), reference point at "
                                           "its bounding-box centre")
-      .def_static("cylinder", &CrossSection::cylinder, py::arg("diameter"))
-      .def_static("square", &CrossSection::square, py::arg("side"))
-      .def_static("half_cylinder", &CrossSection::half_cylinder, py::arg("diameter"), py::arg("curved_side_up") = true)
+      .def_static("cylinder", &CrossSection::cylinder, py::arg("diameter"), "circle of diameter d (m)")
+      .def_static("square", &CrossSection::square, py::arg("side"), "square of the given side (m), faces along x and z")
+      .def_static("half_cylinder", &CrossSection::half_cylinder, py::arg("diameter"), py::arg("curved_side_up") = true,
+                  "half disc of diameter d (m)")
       .def_static("plate", &CrossSection::plate, py::arg("width"), py::arg("thickness"), py::arg("alpha_rad"),
                   "A flat plate of width w in the plane of motion and thickness (0: a slit) at tangent angle alpha")
-      .def_static("ellipse", &CrossSection::ellipse, py::arg("width"), py::arg("height"))
+      .def_static("ellipse", &CrossSection::ellipse, py::arg("width"), py::arg("height"),
+                  "ellipse of extent width along x and height along z (m)")
       .def_static("polygon", [](const CArray& xz) {
         require_shape(xz, {-1, 2}, "xz");
         std::vector<Eigen::Vector2d> pts;
