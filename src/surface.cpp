@@ -15,9 +15,14 @@ namespace grft {
 Surface::Surface(const TriMesh& mesh) {
   require(!mesh.faces.empty(), "mesh has no faces");
   const int nv = static_cast<int>(mesh.vertices.size());
-  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
-    if (!mesh.vertices[i].allFinite())
-      throw InputError("mesh vertex " + std::to_string(i) + " has a non-finite coordinate");
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Eigen::Vector3d& v = mesh.vertices[i];
+    if (!v.allFinite()) throw InputError("mesh vertex " + std::to_string(i) + " has a non-finite coordinate");
+    if (!(v.cwiseAbs().maxCoeff() <= kMaxCoordinate))
+      throw InputError("mesh vertex " + std::to_string(i) + " = (" + std::to_string(v.x()) + ", " + std::to_string(v.y()) +
+                       ", " + std::to_string(v.z()) + ") m lies beyond 1e6 m: not a body in metres (a unit error, or "
+                       "a corrupt vertex)");
+  }
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     const auto& t = mesh.faces[f];
     for (int k = 0; k < 3; ++k)

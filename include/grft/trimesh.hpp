@@ -12,6 +12,12 @@
 
 namespace grft {
 
+/// The largest coordinate magnitude (m) a body's vertex may have: 1000 km. No body grft can
+/// model is larger, and a coordinate beyond it is a unit or file error (a millimetre mesh read
+/// as kilometres, a corrupt vertex at 1e308 whose face areas overflow); Surface and the mesh
+/// readers refuse it, naming the vertex.
+inline constexpr double kMaxCoordinate = 1e6;
+
 struct TriMesh {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<std::array<int, 3>> faces;

@@ -65,6 +65,16 @@ TriMesh finish(std::vector<Point> points, std::vector<std::vector<std::size_t>> 
       if (i >= points.size()) throw InputError(name + ": a face refers to point " + std::to_string(i) + " of " + std::to_string(points.size()));
   if (opt.scale != 1.0)
     for (auto& p : points) p = Point(p.x() * opt.scale, p.y() * opt.scale, p.z() * opt.scale);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Point& p = points[i];
+    if (std::max({std::abs(p.x()), std::abs(p.y()), std::abs(p.z())}) > kMaxCoordinate) {
+      std::ostringstream m;
+      m << name << ": point " << i + 1 << " of " << points.size() << " = (" << p.x() << ", " << p.y() << ", " << p.z()
+        << ") m (after the scale " << opt.scale << ") lies beyond " << kMaxCoordinate
+        << " m: no body is that large; a corrupt vertex, or a unit error (--mesh-scale 1e-3 reads millimetres)";
+      throw InputError(m.str());
+    }
+  }
 
   PMP::repair_polygon_soup(points, polys);
   rep.duplicate_points_merged = rep.points_read - std::min(rep.points_read, points.size());

@@ -180,3 +180,21 @@ TEST_CASE("meshes: isotropic remeshing keeps the shape and the force", "[mesh][r
   const Wrench3D fa = a.evaluate(X, V, {}, wa), fb = b.evaluate(X, V, {}, wb);
   CHECK(fb.F.x() == Approx(fa.F.x()).epsilon(0.05));
 }
+
+TEST_CASE("meshes: a vertex beyond 1000 km is refused, never a force (issue 16, defect 6)", "[mesh][io][errors]") {
+  // A tetrahedron with one vertex at 1e308: its face areas overflow. It was accepted ("area
+  // inf"), then the evaluator dropped the infinite faces and returned a plausible force.
+  write_text(kDir + "/big.off", "OFF\n4 4 0\n0 0 0\n0.01 0 0\n0 0.01 0\n0 0 1e308\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  CHECK_THROWS_WITH(mesh::load_mesh(kDir + "/big.off"), Contains("point 4 of 4") && Contains("beyond"));
+  // A millimetre mesh read as metres stays accepted here (a 2 m body is possible); at a scale
+  // that puts it beyond 1e6 m it is refused, naming the scale.
+  mesh::MeshLoadOptions huge;
+  huge.scale = 1e9;
+  CHECK_THROWS_WITH(mesh::check_mesh(cube(), "cube", huge), Contains("after the scale") && Contains("beyond"));
+  // The evaluator's own entry refuses it too (arrays from C++, C or Python).
+  TriMesh t = cube();
+  t.vertices[3].z() = 1e308;
+  CHECK_THROWS_WITH(Surface(t), Contains("mesh vertex 3") && Contains("beyond 1e6 m"));
+  t.vertices[3].z() = 0.5 * kMaxCoordinate;  // inside the bound: a (very large) body
+  CHECK_NOTHROW(Surface(t));
+}
