@@ -427,47 +427,50 @@ void World::pair_forces(int t, bool reference) {
   double* btx = b + 3 * n; double* bty = b + 4 * n; double* btz = b + 5 * n;
   double dmax = 0.0;
   const std::int32_t r0 = w.ranges[t], r1 = w.ranges[t + 1];
-  if (reference) {
-    for (std::int32_t i = r0; i < r1; ++i) {
-      const double xi = X[i], yi = Y[i], zi = Z[i], ri = R[i];
-      const double vxi = VX[i], vyi = VY[i], vzi = VZ[i];
-      const double wxi = WX[i], wyi = WY[i], wzi = WZ[i];
-      double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-      for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
-        const std::int32_t j = NJ[q];
-        const double dx = X[j] - xi, dy = Y[j] + SH[q] * ly - yi, dz = Z[j] - zi;
-        const double rs = ri + R[j];
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 >= rs * rs) continue;
-        const double d = std::sqrt(d2);
-        const double delta = rs - d;
-        const double inv = 1.0 / d;
-        const double nx = dx * inv, ny = dy * inv, nz = dz * inv;  // from i to j
-        // Relative velocity of i's surface w.r.t. j's at the contact: v_i - v_j + (r_i w_i + r_j w_j) x n.
-        const double ax = ri * wxi + R[j] * WX[j], ay = ri * wyi + R[j] * WY[j], az = ri * wzi + R[j] * WZ[j];
-        const double ux = vxi - VX[j] + (ay * nz - az * ny);
-        const double uy = vyi - VY[j] + (az * nx - ax * nz);
-        const double uz = vzi - VZ[j] + (ax * ny - ay * nx);
-        const double ddot = ux * nx + uy * ny + uz * nz;  // overlap rate
-        const double s = std::sqrt(delta);
-        double fn = (k * delta + gn * ddot) * s;
-        fn = fn > 0.0 ? fn : 0.0;
-        const double tx_ = ux - ddot * nx, ty_ = uy - ddot * ny, tz_ = uz - ddot * nz;
-        const double vt = std::sqrt(tx_ * tx_ + ty_ * ty_ + tz_ * tz_);
-        const double c = mu * fn / (vt > vreg ? vt : vreg);
-        const double ftx = -c * tx_, fty = -c * ty_, ftz = -c * tz_;  // tangential force on i
-        const double Fx = -fn * nx + ftx, Fy = -fn * ny + fty, Fz = -fn * nz + ftz;
-        fxi += Fx; fyi += Fy; fzi += Fz;
-        bfx[j] -= Fx; bfy[j] -= Fy; bfz[j] -= Fz;
-        // Torque n x F_t, times r_i on i and r_j on j.
-        const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-        txi += ri * cx; tyi += ri * cy; tzi += ri * cz;
-        btx[j] += R[j] * cx; bty[j] += R[j] * cy; btz[j] += R[j] * cz;
-        dmax = delta > dmax ? delta : dmax;
-      }
-      bfx[i] += fxi; bfy[i] += fyi; bfz[i] += fzi;
-      btx[i] += txi; bty[i] += tyi; btz[i] += tzi;
+  // One grain's entries, one pair at a time (the reference loop; also the tiled loop's path for a
+  // grain with more entries than a tile holds, as a large grain among small ones may have).
+  auto scalar_grain = [&](std::int32_t i) {
+    const double xi = X[i], yi = Y[i], zi = Z[i], ri = R[i];
+    const double vxi = VX[i], vyi = VY[i], vzi = VZ[i];
+    const double wxi = WX[i], wyi = WY[i], wzi = WZ[i];
+    double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
+    for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
+      const std::int32_t j = NJ[q];
+      const double dx = X[j] - xi, dy = Y[j] + SH[q] * ly - yi, dz = Z[j] - zi;
+      const double rs = ri + R[j];
+      const double d2 = dx * dx + dy * dy + dz * dz;
+      if (d2 >= rs * rs) continue;
+      const double d = std::sqrt(d2);
+      const double delta = rs - d;
+      const double inv = 1.0 / d;
+      const double nx = dx * inv, ny = dy * inv, nz = dz * inv;  // from i to j
+      // Relative velocity of i's surface w.r.t. j's at the contact: v_i - v_j + (r_i w_i + r_j w_j) x n.
+      const double ax = ri * wxi + R[j] * WX[j], ay = ri * wyi + R[j] * WY[j], az = ri * wzi + R[j] * WZ[j];
+      const double ux = vxi - VX[j] + (ay * nz - az * ny);
+      const double uy = vyi - VY[j] + (az * nx - ax * nz);
+      const double uz = vzi - VZ[j] + (ax * ny - ay * nx);
+      const double ddot = ux * nx + uy * ny + uz * nz;  // overlap rate
+      const double s = std::sqrt(delta);
+      double fn = (k * delta + gn * ddot) * s;
+      fn = fn > 0.0 ? fn : 0.0;
+      const double tx_ = ux - ddot * nx, ty_ = uy - ddot * ny, tz_ = uz - ddot * nz;
+      const double vt = std::sqrt(tx_ * tx_ + ty_ * ty_ + tz_ * tz_);
+      const double c = mu * fn / (vt > vreg ? vt : vreg);
+      const double ftx = -c * tx_, fty = -c * ty_, ftz = -c * tz_;  // tangential force on i
+      const double Fx = -fn * nx + ftx, Fy = -fn * ny + fty, Fz = -fn * nz + ftz;
+      fxi += Fx; fyi += Fy; fzi += Fz;
+      bfx[j] -= Fx; bfy[j] -= Fy; bfz[j] -= Fz;
+      // Torque n x F_t, times r_i on i and r_j on j.
+      const double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
+      txi += ri * cx; tyi += ri * cy; tzi += ri * cz;
+      btx[j] += R[j] * cx; bty[j] += R[j] * cy; btz[j] += R[j] * cz;
+      dmax = delta > dmax ? delta : dmax;
     }
+    bfx[i] += fxi; bfy[i] += fyi; bfz[i] += fzi;
+    btx[i] += txi; bty[i] += tyi; btz[i] += tzi;
+  };
+  if (reference) {
+    for (std::int32_t i = r0; i < r1; ++i) scalar_grain(i);
     w.thread_max_overlap[t] = dmax;
     return;
   }
@@ -476,7 +479,11 @@ void World::pair_forces(int t, bool reference) {
   double* TCX = tile.cx; double* TCY = tile.cy; double* TCZ = tile.cz;
   double* TJX = tile.jx; double* TJY = tile.jy; double* TJZ = tile.jz;
   for (std::int32_t ia = r0; ia < r1;) {
-    // The run [ia, ib) of grains whose entries fit in a tile (one grain has far fewer).
+    if (start[ia + 1] - start[ia] > Impl::kTile) {  // more entries than a tile: one at a time
+      scalar_grain(ia++);
+      continue;
+    }
+    // The run [ia, ib) of grains whose entries fit in a tile.
     const std::int32_t qa = start[ia];
     std::int32_t ib = ia + 1;
     while (ib < r1 && start[ib + 1] - qa <= Impl::kTile) ++ib;

@@ -318,3 +318,45 @@ TEST_CASE("dem world: a run is deterministic for a fixed thread count", "[dem]")
     CHECK(same);
   }
 }
+
+TEST_CASE("dem world: a grain with more neighbours than a tile holds gets the reference forces", "[dem]") {
+  // A 20 mm grain on the floor under a shell of 2000 half-millimetre grains (the size ratio a
+  // general medium may have): the big grain's half list has far more than the tile's 512
+  // entries, so the vectorised loop hands it to the one-pair-at-a-time path. Only forces are
+  // compared (the shell overlaps itself; nothing is stepped). Tolerance as above.
+  GrainSpec spec;
+  spec.d_small = 1e-3;
+  spec.d_large = 20e-3;
+  Grains g;
+  const double R = 10e-3, r = 0.5e-3;
+  g.add(0.03, 0.03, R, R, spec.mass(2 * R));
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> U(0, 1);
+  while (g.size() < 2001) {
+    // the upper hemisphere, radius R + 0.2 r .. R + 0.9 r: every small grain touches the big one
+    const double ct = U(rng), phi = 6.283185307179586 * U(rng), st = std::sqrt(1 - ct * ct);
+    const double rad = R + r * (0.2 + 0.7 * U(rng));
+    g.add(0.03 + rad * st * std::cos(phi), 0.03 + rad * st * std::sin(phi), R + rad * ct, r, spec.mass(2 * r));
+    const std::size_t i = g.size() - 1;
+    g.vx[i] = 0.01 * (2 * U(rng) - 1);
+    g.wy[i] = 20 * (2 * U(rng) - 1);
+  }
+  for (int threads : {1, 2}) {
+    Numerics num;
+    num.threads = threads;
+    World w(Box{0.1, 0.07}, spec, ContactLaw{}, num, g);
+    const auto ref = w.forces_now(true);
+    const auto fast = w.forces_now(false);
+    std::size_t with_big = 0;
+    for (const auto& pr : w.contact_pairs_by_id()) with_big += pr.first == 0 ? 1 : 0;
+    REQUIRE(with_big > 1000);
+    double scale = 0.0, worst = 0.0;
+    for (int c = 0; c < 6; ++c)
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        scale = std::max(scale, std::abs(ref[c][i]));
+        worst = std::max(worst, std::abs(fast[c][i] - ref[c][i]));
+      }
+    INFO("threads " << threads << ": largest difference " << worst << " of largest force " << scale);
+    CHECK(worst <= 1e-12 * scale);
+  }
+}
