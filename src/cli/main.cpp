@@ -386,8 +386,9 @@ PlateTable resample(const PlateTable& t, double step_deg) {
 
 // ------------------------------------------------------------------------------ 3D bodies
 struct Body3DOptions {
-  std::string mesh, body;
+  std::string mesh, body, unit;
   double mesh_scale = 1.0, remesh = 0.0;
+  bool remesh_given = false;
   double radius = kNaN, diameter = kNaN, length = kNaN, height = kNaN;
   std::vector<double> size, axes, pose, velocity{0.1, 0.0, 0.0}, omega{0.0, 0.0, 0.0};
   int segments = 64;
@@ -399,11 +400,36 @@ struct Body3DOptions {
   bool active() const { return !mesh.empty() || !body.empty(); }
 };
 
+// The unit of a mesh file: --unit (m, cm, mm, in) or --mesh-scale (a factor to metres), the
+// same two spellings in every command that reads a mesh.
+void add_unit_options(CLI::App* app, double& scale, std::string& unit) {
+  app->add_option("--mesh-scale", scale, "mesh file: factor from its coordinates to metres (1e-3 for mm)")
+      ->capture_default_str();
+  app->add_option("--unit", unit, "mesh file: the unit of its coordinates, m | cm | mm | in (instead of --mesh-scale)");
+}
+
+// The factor to metres, from --unit or --mesh-scale; whether the unit was stated.
+double mesh_scale_of(double scale, const std::string& unit, bool& stated) {
+  stated = !unit.empty() || scale != 1.0;
+  if (unit.empty()) return scale;
+  require(scale == 1.0, "give --unit or --mesh-scale, not both");
+  return mesh::unit_scale(unit);
+}
+
+// A mesh whose size is implausible for metres and whose unit was not stated: a warning on
+// stderr (and in the JSON), never silence.
+std::string unit_warning(const mesh::MeshReport& rep, bool stated) {
+  const std::string w = stated ? std::string() : mesh::size_warning(rep);
+  if (!w.empty()) std::cerr << "grft: warning: " << w << '\n';
+  return w;
+}
+
 void add_body_options(CLI::App* app, Body3DOptions& o) {
   const std::size_t before = app->get_options().size();
   app->add_option("--mesh", o.mesh, "3D: body surface from an STL, OBJ, OFF or PLY file");
-  app->add_option("--mesh-scale", o.mesh_scale, "3D: factor on the file's coordinates (1e-3 for mm)")->capture_default_str();
-  app->add_option("--remesh", o.remesh, "3D: remesh isotropically to this edge length (m)");
+  add_unit_options(app, o.mesh_scale, o.unit);
+  app->add_option("--remesh", o.remesh, "3D: remesh isotropically to this edge length (m, > 0)")
+      ->each([&o](const std::string&) { o.remesh_given = true; });
   app->add_option("--body", o.body, "3D primitive: sphere | box | cylinder | half-cylinder | cone | ellipsoid")
       ->check(CLI::IsMember({"sphere", "box", "cylinder", "half-cylinder", "cone", "ellipsoid"}));
   app->add_option("--radius", o.radius, "3D: sphere or cone radius (m)");
@@ -438,9 +464,10 @@ void add_body_options(CLI::App* app, Body3DOptions& o) {
 TriMesh build_body(const Body3DOptions& o, mesh::MeshReport* rep) {
   if (!o.mesh.empty() && !o.body.empty()) throw InputError("give --mesh or --body, not both");
   mesh::MeshLoadOptions mo;
-  mo.scale = o.mesh_scale;
+  bool stated = false;
+  mo.scale = mesh_scale_of(o.mesh_scale, o.unit, stated);
   mo.remesh_size = o.remesh;
-  require_non_negative(o.remesh, "--remesh");
+  require(!o.remesh_given || (std::isfinite(o.remesh) && o.remesh > 0.0), "--remesh must be a positive edge length (m)");
   if (!o.mesh.empty()) return mesh::load_mesh(o.mesh, mo, rep);
   const auto need = [](double v, const char* n) {
     if (std::isnan(v)) throw InputError("--body needs " + std::string(n));
@@ -585,6 +612,9 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
   }
   mesh::MeshReport rep;
   const TriMesh m = build_body(o, &rep);
+  bool unit_stated = false;
+  mesh_scale_of(o.mesh_scale, o.unit, unit_stated);
+  const std::string warning = o.mesh.empty() ? std::string() : unit_warning(rep, unit_stated);
   const Evaluator ev(std::make_shared<const Surface>(m), medium);
   auto ws = ev.make_workspace(!o.vtk.empty());
   const Wrench3D w = ev.evaluate(X, V, eo, ws);
@@ -597,6 +627,7 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
     j["units"] = {{"F", "N"}, {"M", "N m"}};
     j["moment_point"] = {w.point.x(), w.point.y(), w.point.z()};
     j["elements"] = ev.surface().size();
+    j["warnings"] = warning.empty() ? nlohmann::json::array() : nlohmann::json::array({warning});
     j["leading"] = w.leading;
     j["clipped"] = w.clipped;
     j["speed_below_floor"] = (w.flags & kSpeedBelowFloor) != 0;
@@ -681,12 +712,12 @@ int GRFT_CLI_ENTRY(int argc, char** argv) {
 
   auto* meshcmd = app.add_subcommand("mesh", "Check 3D surface meshes");
   meshcmd->require_subcommand(1);
-  std::string mfile;
+  std::string mfile, munit;
   double mscale = 1.0, mremesh = 0.0;
   auto* mcheck = meshcmd->add_subcommand("check", "Read, check and repair a mesh; print the report");
   mcheck->add_option("file", mfile, "STL, OBJ, OFF or PLY file")->required();
-  mcheck->add_option("--scale", mscale, "factor on the coordinates (1e-3 for mm)")->capture_default_str();
-  mcheck->add_option("--remesh", mremesh, "remesh to this target edge length (m)");
+  add_unit_options(mcheck, mscale, munit);
+  auto* mremesh_opt = mcheck->add_option("--remesh", mremesh, "remesh to this target edge length (m, > 0)");
 
   auto* table = app.add_subcommand("table", "Show, check, convert and generate plate stress tables");
   table->require_subcommand(1);
@@ -767,11 +798,14 @@ int GRFT_CLI_ENTRY(int argc, char** argv) {
     }
     if (*mcheck) {
       mesh::MeshLoadOptions mopt;
-      mopt.scale = mscale;
+      bool stated = false;
+      mopt.scale = mesh_scale_of(mscale, munit, stated);
+      if (mremesh_opt->count()) require(std::isfinite(mremesh) && mremesh > 0.0, "--remesh must be a positive edge length (m)");
       mopt.remesh_size = mremesh;
       mesh::MeshReport rep;
       mesh::load_mesh(mfile, mopt, &rep);
       std::cout << mfile << ":\n" << rep.summary() << '\n';
+      unit_warning(rep, stated);
       return 0;
     }
     if (*sweep) return cmd_sweep(so, mo, po, how, depth_list(from, to, step, depths), out);

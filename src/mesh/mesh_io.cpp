@@ -19,6 +19,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -44,8 +45,27 @@ std::string MeshReport::summary() const {
   if (degenerate_faces) s << "note: " << degenerate_faces << " zero-area triangles (they carry no force)\n";
   if (remeshed) s << "remeshed isotropically\n";
   s << "result: closed, manifold, outward, not self-intersecting; " << vertices << " vertices, " << faces
-    << " triangles, area " << area << " m^2, volume " << volume << " m^3";
+    << " triangles, area " << area << " m^2, volume " << volume << " m^3\n";
+  s << "bounding box (" << lo.x() << ", " << lo.y() << ", " << lo.z() << ") to (" << hi.x() << ", " << hi.y() << ", "
+    << hi.z() << ") m, size " << size() << " m";
   return s.str();
+}
+
+std::string size_warning(const MeshReport& rep) {
+  const double size = rep.size();
+  if (size >= kPlausibleSize[0] && size <= kPlausibleSize[1]) return {};
+  std::ostringstream s;
+  s << "the body is " << size << " m across, outside " << kPlausibleSize[0] << " to " << kPlausibleSize[1]
+    << " m; if the file is not in metres give its unit (--unit mm, cm or in)";
+  return s.str();
+}
+
+double unit_scale(const std::string& unit) {
+  if (unit == "m") return 1.0;
+  if (unit == "cm") return 1e-2;
+  if (unit == "mm") return 1e-3;
+  if (unit == "in") return 0.0254;
+  throw InputError("--unit '" + unit + "': expected m, cm, mm or in");
 }
 
 namespace {
@@ -131,6 +151,11 @@ TriMesh finish(std::vector<Point> points, std::vector<std::vector<std::size_t>> 
   rep.faces = out.faces.size();
   rep.area = out.area();
   rep.volume = out.volume();
+  rep.lo = rep.hi = out.vertices.front();
+  for (const auto& v : out.vertices) {
+    rep.lo = rep.lo.cwiseMin(v);
+    rep.hi = rep.hi.cwiseMax(v);
+  }
   return out;
 }
 
@@ -213,6 +238,9 @@ std::string extension(const std::string& path) {
 TriMesh load_mesh(const std::string& path, const MeshLoadOptions& opt, MeshReport* report) {
   MeshReport rep;
   rep.format = extension(path);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path + ": a directory, not a mesh file (expected an .stl, .obj, .off or .ply file)");
   if (rep.format != "stl" && rep.format != "obj" && rep.format != "off" && rep.format != "ply")
     throw InputError(path + ": unknown mesh format '" + rep.format + "'; expected .stl, .obj, .off or .ply");
   {

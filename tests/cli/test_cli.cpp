@@ -20,8 +20,8 @@ struct Run {
   int status;
   std::string out;  // stdout and stderr together
 };
-Run run(const std::string& args) {
-  const std::string cmd = std::string(GRFT_CLI) + " " + args + " 2>&1";
+Run run(const std::string& args, bool with_stderr = true) {
+  const std::string cmd = std::string(GRFT_CLI) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
   FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p);
   std::string out;
@@ -201,7 +201,7 @@ TEST_CASE("3D: vtk output, mesh check, and refusals", "[cli][3d][errors]") {
   CHECK_FALSE(std::ifstream(vtk).good());
   const std::string off = std::string(GRFT_TEST_TMP) + "/tet.off";
   write_file_atomic(off, [](std::ostream& o) { o << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"; });
-  const Run c = run("mesh check " + off);
+  const Run c = run("mesh check " + off + " --unit m");
   CHECK(c.status == 0);
   CHECK_THAT(c.out, Contains("closed, manifold, outward"));
   const std::string open = std::string(GRFT_TEST_TMP) + "/open.off";
@@ -377,5 +377,51 @@ TEST_CASE("3D: --lead-ramp is validated, echoed and makes the force continuous (
     INFO("--lead-ramp " << w);
     CHECK(r.status == 2);
     CHECK_THAT(r.out, Contains("--lead-ramp"));
+  }
+}
+
+TEST_CASE("meshes in other units: --unit, a size warning, and refusals (issue 16, defects 2 and 7)", "[cli][3d][errors]") {
+  // A 40 mm cube written in millimetres: read as metres it is a 40 m body. grft says so on
+  // stderr and in the JSON, and --unit mm (or --mesh-scale 1e-3) reads it right.
+  const std::string mm = std::string(GRFT_TEST_TMP) + "/cube_mm.off";
+  write_file_atomic(mm, [](std::ostream& o) {
+    o << "OFF\n8 12 0\n-20 -20 -20\n20 -20 -20\n20 20 -20\n-20 20 -20\n-20 -20 20\n20 -20 20\n20 20 20\n-20 20 20\n"
+         "3 0 2 1\n3 0 3 2\n3 4 5 6\n3 4 6 7\n3 0 1 5\n3 0 5 4\n3 1 2 6\n3 1 6 5\n3 2 3 7\n3 2 7 6\n3 3 0 4\n3 3 4 7\n";
+  });
+  const Run c = run("mesh check " + mm);
+  CHECK(c.status == 0);
+  CHECK_THAT(c.out, Contains("size 40 m") && Contains("warning") && Contains("--unit mm"));
+  const Run u = run("mesh check " + mm + " --unit mm");
+  CHECK(u.status == 0);
+  CHECK_THAT(u.out, Contains("size 0.04 m") && Contains("area 0.0096 m^2"));
+  CHECK(u.out.find("warning") == std::string::npos);
+  const std::string f = "force --mesh " + mm + " --pose 0,0,-0.05 --model rft3d --json";
+  const auto jm = nlohmann::json::parse(run(f + " --unit mm", false).out);
+  const auto js = nlohmann::json::parse(run(f + " --mesh-scale 0.001", false).out);
+  CHECK(jm.at("Fx").get<double>() == js.at("Fx").get<double>());
+  CHECK(jm.at("warnings").empty());
+  const auto jw = nlohmann::json::parse(run("force --mesh " + mm + " --pose 0,0,-50 --model rft3d --json", false).out);
+  REQUIRE(jw.at("warnings").size() == 1);
+  CHECK_THAT(jw.at("warnings")[0].get<std::string>(), Contains("40 m across"));
+  // Refusals: an unknown unit, both spellings at once, a directory, a remesh size <= 0.
+  Run r = run("mesh check " + mm + " --unit furlong");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.out, Contains("expected m, cm, mm or in"));
+  r = run("mesh check " + mm + " --unit mm --mesh-scale 0.001");
+  CHECK(r.status == 2);
+  CHECK_THAT(r.out, Contains("not both"));
+  const std::string dir = std::string(GRFT_TEST_TMP) + "/a_directory.stl";
+  std::system(("mkdir -p " + dir).c_str());
+  r = run("mesh check " + dir);
+  CHECK(r.status == 2);
+  CHECK_THAT(r.out, Contains("a directory, not a mesh file"));
+  for (const char* w : {"0", "-1"}) {
+    INFO("--remesh " << w);
+    r = run("mesh check " + mm + " --unit mm --remesh " + w);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.out, Contains("--remesh must be a positive"));
+    r = run("force --mesh " + mm + " --unit mm --pose 0,0,-0.05 --remesh " + w);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.out, Contains("--remesh must be a positive"));
   }
 }

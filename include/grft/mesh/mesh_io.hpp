@@ -26,8 +26,19 @@ struct MeshReport {
   bool remeshed = false;
   std::size_t vertices = 0, faces = 0;      ///< of the result
   double area = 0, volume = 0;              ///< of the result (m^2, m^3)
+  Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();  ///< bounding box of the result (m)
+  double size() const { return (hi - lo).maxCoeff(); }  ///< the box's largest extent (m)
   std::string summary() const;              ///< several lines, for `grft mesh check`
 };
+
+/// The body sizes (m) a mesh in metres plausibly has: 1 mm to 5 m. A body outside them whose
+/// unit was not given is most likely in another unit (a millimetre CAD export read as metres
+/// is 1000 times too large): size_warning says so, and the CLI prints it.
+inline constexpr double kPlausibleSize[2] = {1e-3, 5.0};
+/// A one-line warning when rep.size() is outside kPlausibleSize, else empty.
+std::string size_warning(const MeshReport& rep);
+/// The factor to metres of a length unit: m, cm, mm or in (InputError otherwise).
+double unit_scale(const std::string& unit);
 
 /// Reads STL (ASCII or binary), OBJ, OFF or PLY by extension (OFF: plain ASCII only, checked
 /// line by line before CGAL reads it, since CGAL 5.5's OFF scanner misbehaves on malformed
