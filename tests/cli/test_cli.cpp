@@ -31,6 +31,16 @@ Run run(const std::string& args, bool with_stderr = true) {
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+// `base` with `option` set to each bad value: exit 2 and a message that contains `says`.
+void check_refused(const std::string& base, const std::string& option, std::initializer_list<const char*> values,
+                   const std::string& says) {
+  for (const char* v : values) {
+    const Run r = run(base + " " + option + " " + v);
+    INFO(option << " " << v);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.out, Contains(says));
+  }
+}
 }  // namespace
 
 TEST_CASE("force --json matches the library", "[cli]") {
@@ -355,12 +365,7 @@ TEST_CASE("3D: gravity is a medium parameter, and the JSON echoes every medium p
   const auto tb = nlohmann::json::parse(run("force --body sphere --radius 0.02 --pose 0,0,-0.03 --json").out);
   CHECK(tb.at("inputs").at("medium").at("table_source") == "wedge");
   CHECK(tb.at("inputs").at("medium").at("horizontal_tolerance").get<double>() == kHorizontalTolerance);
-  for (const char* g : {"0", "-9.81", "nan"}) {
-    const Run bad = run(base + " --gravity " + g);
-    INFO("--gravity " << g);
-    CHECK(bad.status == 2);
-    CHECK_THAT(bad.out, Contains("gravity"));
-  }
+  check_refused(base, "--gravity", {"0", "-9.81", "nan"}, "gravity");
 }
 
 TEST_CASE("3D: --lead-ramp is validated, echoed and makes the force continuous (issue 17)", "[cli][3d]") {
@@ -372,12 +377,7 @@ TEST_CASE("3D: --lead-ramp is validated, echoed and makes the force continuous (
   CHECK(std::abs(a - b) <= 1e-4 * std::abs(a));
   CHECK(std::abs(fz(" --velocity 0.1,0,0") - fz(" --velocity 0.1,0,-1e-8")) > 0.1 * std::abs(a));
   CHECK(nlohmann::json::parse(run(foot + " --lead-ramp 0.05").out).at("inputs").at("lead_ramp").get<double>() == 0.05);
-  for (const char* w : {"-0.1", "1", "nan"}) {
-    const Run r = run(foot + " --lead-ramp " + w);
-    INFO("--lead-ramp " << w);
-    CHECK(r.status == 2);
-    CHECK_THAT(r.out, Contains("--lead-ramp"));
-  }
+  check_refused(foot, "--lead-ramp", {"-0.1", "1", "nan"}, "--lead-ramp");
 }
 
 TEST_CASE("meshes in other units: --unit, a size warning, and refusals (issue 16, defects 2 and 7)", "[cli][3d][errors]") {
@@ -415,13 +415,7 @@ TEST_CASE("meshes in other units: --unit, a size warning, and refusals (issue 16
   r = run("mesh check " + dir);
   CHECK(r.status == 2);
   CHECK_THAT(r.out, Contains("a directory, not a mesh file"));
-  for (const char* w : {"0", "-1"}) {
-    INFO("--remesh " << w);
-    r = run("mesh check " + mm + " --unit mm --remesh " + w);
-    CHECK(r.status == 2);
-    CHECK_THAT(r.out, Contains("--remesh must be a positive"));
-    r = run("force --mesh " + mm + " --unit mm --pose 0,0,-0.05 --remesh " + w);
-    CHECK(r.status == 2);
-    CHECK_THAT(r.out, Contains("--remesh must be a positive"));
-  }
+  check_refused("mesh check " + mm + " --unit mm", "--remesh", {"0", "-1"}, "--remesh must be a positive");
+  check_refused("force --mesh " + mm + " --unit mm --pose 0,0,-0.05", "--remesh", {"0", "-1"},
+                "--remesh must be a positive");
 }
