@@ -226,6 +226,90 @@ void read_off(const std::string& path, std::vector<Point>& points, std::vector<s
   }
 }
 
+// OBJ, read by grft for the same reason and to say where a file goes wrong: '#' comments, the
+// vertex lines 'v x y z' (a fourth weight or three colour numbers after them are ignored), the
+// face lines 'f' with indices i, i/t, i/t/n or i//n (1-based; negative counts back from the last
+// vertex), and the statements that carry no geometry grft uses (vt, vn, vp, g, o, s, usemtl,
+// mtllib) skipped. Polylines ('l'), points ('p') and free-form geometry are refused with their
+// line: grft reads surfaces only.
+void read_obj(const std::string& path, std::vector<Point>& points, std::vector<std::vector<std::size_t>>& polys) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t lineno = 0;  // 0: the file as a whole
+  const auto bad = [&](const std::string& what) {
+    throw InputError(path + (lineno ? ":" + std::to_string(lineno) : std::string()) + ": not a valid obj file (" + what + ")");
+  };
+  // Positive indices may name vertices defined further down: checked at the end, with the line.
+  struct Pending {
+    std::size_t poly, slot, line;
+    long long index;
+  };
+  std::vector<Pending> forward;
+  if (text.find('\0') != std::string::npos) {
+    lineno = 1;
+    bad("it contains NUL bytes; grft reads ASCII OBJ");
+  }
+  std::istringstream s(text);
+  for (std::string line; std::getline(s, line);) {
+    ++lineno;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    std::istringstream ts(line);
+    std::string key;
+    if (!(ts >> key)) continue;
+    std::vector<std::string> t;
+    for (std::string w; ts >> w;) t.push_back(w);
+    if (key == "v") {
+      double c[3];
+      if (t.size() != 3 && t.size() != 4 && t.size() != 6) bad("a vertex line must be 'v x y z' (3 numbers, then a weight or a colour)");
+      for (int k = 0; k < 3; ++k)
+        if (!parse_double(t[static_cast<std::size_t>(k)], c[k]) || !std::isfinite(c[k]))
+          bad("vertex " + std::to_string(points.size() + 1) + ": coordinate '" + t[static_cast<std::size_t>(k)] +
+              "' is not a finite number");
+      points.emplace_back(c[0], c[1], c[2]);
+    } else if (key == "f") {
+      if (t.size() < 3) bad("a face needs at least 3 vertices");
+      std::vector<std::size_t> poly;
+      for (const std::string& w : t) {
+        const std::string first = w.substr(0, w.find('/'));
+        char* end = nullptr;
+        errno = 0;
+        const long long idx = std::strtoll(first.c_str(), &end, 10);
+        if (errno != 0 || end == first.c_str() || *end != '\0') bad("face index '" + w + "' is not an integer");
+        if (idx == 0) bad("face index 0: OBJ indices start at 1 (or count back from -1)");
+        const long long n = static_cast<long long>(points.size());
+        if (idx < 0 && n + idx < 0)
+          bad("face index " + std::to_string(idx) + " counts back past the first of the " + std::to_string(n) +
+              " vertices defined before this line");
+        if (idx > n) forward.push_back({polys.size(), poly.size(), lineno, idx});
+        poly.push_back(static_cast<std::size_t>(idx > 0 ? idx - 1 : n + idx));
+      }
+      polys.push_back(std::move(poly));
+    } else if (key == "l" || key == "p") {
+      bad(std::string(key == "l" ? "a polyline ('l')" : "points ('p')") +
+          ": grft reads surfaces (f lines) only; remove the line and point elements or export the surface");
+    } else if (key == "curv" || key == "curv2" || key == "surf" || key == "cstype") {
+      bad("free-form geometry ('" + key + "'): export the surface as triangles or polygons");
+    } else if (key != "vt" && key != "vn" && key != "vp" && key != "g" && key != "o" && key != "s" && key != "usemtl" &&
+               key != "mtllib") {
+      bad("unknown statement '" + key + "'");
+    }
+  }
+  if (points.empty()) {
+    lineno = 0;
+    bad("no vertices (v lines)");
+  }
+  for (const Pending& f : forward)
+    if (f.index > static_cast<long long>(points.size())) {
+      lineno = f.line;
+      bad("face index " + std::to_string(f.index) + ", but the file has " + std::to_string(points.size()) + " vertices");
+    }
+  if (polys.empty()) {
+    lineno = 0;
+    bad(std::to_string(points.size()) + " vertices but no faces (f lines)");
+  }
+}
+
 std::string extension(const std::string& path) {
   const auto dot = path.find_last_of('.');
   std::string e = dot == std::string::npos ? "" : path.substr(dot + 1);
@@ -253,6 +337,8 @@ TriMesh load_mesh(const std::string& path, const MeshLoadOptions& opt, MeshRepor
   std::vector<std::vector<std::size_t>> polys;
   if (rep.format == "off") {
     read_off(path, points, polys);
+  } else if (rep.format == "obj") {
+    read_obj(path, points, polys);
   } else {
     bool ok = false;
     try {

@@ -198,3 +198,37 @@ TEST_CASE("meshes: a vertex beyond 1000 km is refused, never a force (issue 16, 
   t.vertices[3].z() = 0.5 * kMaxCoordinate;  // inside the bound: a (very large) body
   CHECK_NOTHROW(Surface(t));
 }
+
+TEST_CASE("meshes: OBJ errors name the line and the problem (issue 16, defect 4)", "[mesh][io][errors]") {
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+  struct Case {
+    const char* file;
+    std::string text;
+    const char* says;
+  };
+  const Case cases[] = {
+      {"polyline.obj", tri + "l 1 2\n", "polyline.obj:4: not a valid obj file (a polyline ('l')"},
+      {"nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n", "nan.obj:2:"},
+      {"range.obj", tri + "f 1 2 4\n", "range.obj:4: not a valid obj file (face index 4, but the file has 3 vertices"},
+      {"back.obj", tri + "f -1 -2 -4\n", "back.obj:4:"},
+      {"zero.obj", tri + "f 0 1 2\n", "index 0: OBJ indices start at 1"},
+      {"vertices_only.obj", tri, "3 vertices but no faces"},
+      {"word.obj", tri + "f 1 x 3\n", "face index 'x' is not an integer"},
+      {"freeform.obj", tri + "cstype bspline\n", "free-form geometry"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.file);
+    write_text(kDir + "/" + c.file, c.text);
+    CHECK_THROWS_WITH(mesh::load_mesh(kDir + "/" + c.file), Contains(c.says));
+  }
+  // What exporters write besides geometry is read past: comments, groups, smoothing, materials,
+  // texture and normal indices, a vertex colour, quads, and a face naming a vertex defined later.
+  write_text(kDir + "/exported.obj",
+             "# exported\nmtllib a.mtl\no box\nv -1 -1 -1 0.5 0.5 0.5\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\n"
+             "v 1 -1 1\nvt 0 0\nvn 0 0 1\ng side\ns off\nusemtl m\nf 1/1/1 4/1/1 3/1/1 2/1/1\nf 5//1 6//1 7//1 8//1\n"
+             "v 1 1 1\nv -1 1 1\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n");
+  mesh::MeshReport rep;
+  const TriMesh m = mesh::load_mesh(kDir + "/exported.obj", {}, &rep);
+  CHECK(m.faces.size() == 12);
+  CHECK(m.volume() == Approx(8.0).epsilon(1e-12));
+}
