@@ -40,9 +40,10 @@ std::string size_warning(const MeshReport& rep);
 /// The factor to metres of a length unit: m, cm, mm or in (InputError otherwise).
 double unit_scale(const std::string& unit);
 
-/// Reads STL (ASCII or binary), OBJ, OFF or PLY by extension (OFF: plain ASCII only, checked
-/// line by line before CGAL reads it, since CGAL 5.5's OFF scanner misbehaves on malformed
-/// colour, texture and index data); repairs the polygon soup (merges
+/// Reads STL (ASCII or binary), OBJ, OFF or PLY by extension (OFF and OBJ are read by grft
+/// itself, line by line: CGAL 5.5's OFF scanner misbehaves on malformed colour, texture and
+/// index data, and its OBJ reader stops without saying where; grft's errors name the line);
+/// repairs the polygon soup (merges
 /// duplicate points, drops degenerate and duplicate polygons), orients it consistently,
 /// triangulates, checks, orients outward and optionally remeshes. Throws InputError, naming the
 /// file, for: an unreadable or empty file, garbage, non-finite coordinates, a surface that is
