@@ -1,14 +1,10 @@
 // Python bindings (pybind11): tables, meshes and primitives, the 3D evaluator with single and
-// batched wrenches over NumPy arrays (read in place, results written into new arrays, the GIL
+// batched wrenches over NumPy arrays (copied once into poses, results written into new arrays, the GIL
 // released while the batch runs on all cores), and the 2D engine. docs/python.md.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
-
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -269,9 +265,9 @@ class PyEvaluator {
     return {X, V};
   }
 
-  // n states: R (n, 3, 3), p, v, omega (n, 3). Inputs are read in place (C-contiguous doubles;
-  // anything else is converted once by NumPy); F, M (n, 3) and flags (n,) are new arrays
-  // written by the worker threads with the GIL released.
+  // n states: R (n, 3, 3), p, v, omega (n, 3) (C-contiguous doubles; anything else is
+  // converted once by NumPy), copied into poses and twists for Evaluator::evaluate_batch, which
+  // runs with the GIL released; F, M (n, 3) and flags (n,) are new arrays.
   py::tuple evaluate_batch(const CArray& R, const CArray& p, const CArray& v, const std::optional<CArray>& omega,
                            const CArray& surface_z) {
     if (R.ndim() != 3) throw py::value_error("R: expected an array of shape (n, 3, 3)");
@@ -290,33 +286,30 @@ class PyEvaluator {
     py::array_t<double> F({n, py::ssize_t(3)}), M({n, py::ssize_t(3)});
     py::array_t<std::uint32_t> flags(n);
     const double *Rd = R.data(), *pd = p.data(), *vd = v.data(), *wd = w.data();
-    double *Fd = F.mutable_data(), *Md = M.mutable_data();
-    std::uint32_t* fl = flags.mutable_data();
+    std::vector<Pose> X(static_cast<std::size_t>(n));
+    std::vector<Twist> V(static_cast<std::size_t>(n));
+    std::vector<Wrench3D> out(static_cast<std::size_t>(n));
+    for (py::ssize_t i = 0; i < n; ++i) {
+      X[i].R_WB = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(Rd + 9 * i);
+      X[i].p_WB = Eigen::Map<const Vector3d>(pd + 3 * i);
+      V[i].v_WB = Eigen::Map<const Vector3d>(vd + 3 * i);
+      V[i].w_WB = Eigen::Map<const Vector3d>(wd + 3 * i);
+    }
     EvalOptions o;
     o.surface_z = per_state ? 0.0 : zd[0];
     o.lead_ramp = ramp_;
     {
       py::gil_scoped_release release;
-      tbb::enumerable_thread_specific<Evaluator::Workspace> scratch([this] { return ev_.make_workspace(); });
-      tbb::parallel_for(tbb::blocked_range<py::ssize_t>(0, n), [&](const tbb::blocked_range<py::ssize_t>& r) {
-        Evaluator::Workspace& ws = scratch.local();
-        for (py::ssize_t i = r.begin(); i != r.end(); ++i) {
-          Pose X;
-          X.R_WB = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(Rd + 9 * i);
-          X.p_WB = Eigen::Map<const Vector3d>(pd + 3 * i);
-          Twist V;
-          V.v_WB = Eigen::Map<const Vector3d>(vd + 3 * i);
-          V.w_WB = Eigen::Map<const Vector3d>(wd + 3 * i);
-          EvalOptions oi = o;
-          if (per_state) oi.surface_z = zd[i];
-          const Wrench3D res = ev_.evaluate(X, V, oi, ws);
-          for (int k = 0; k < 3; ++k) {
-            Fd[3 * i + k] = res.F[k];
-            Md[3 * i + k] = res.M[k];
-          }
-          fl[i] = res.flags;
-        }
-      });
+      ev_.evaluate_batch(X.data(), V.data(), X.size(), o, out.data(), per_state ? zd : nullptr);
+    }
+    double *Fd = F.mutable_data(), *Md = M.mutable_data();
+    std::uint32_t* fl = flags.mutable_data();
+    for (py::ssize_t i = 0; i < n; ++i) {
+      for (int k = 0; k < 3; ++k) {
+        Fd[3 * i + k] = out[i].F[k];
+        Md[3 * i + k] = out[i].M[k];
+      }
+      fl[i] = out[i].flags;
     }
     return py::make_tuple(F, M, flags);
   }

@@ -3,11 +3,6 @@
 #include <memory>
 #include <new>
 #include <string>
-
-#include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
-
 #include <vector>
 
 #include "grft/error.hpp"
@@ -205,17 +200,21 @@ int grft_evaluate_batch(const grft_evaluator* ev, size_t n, const double* R, con
     g_error = "grft_evaluate_batch: a NULL argument";
     return -1;
   }
-  const grft::EvalOptions base = options_of(options);
-  tbb::enumerable_thread_specific<grft::Evaluator::Workspace> scratch([ev] { return ev->ev.make_workspace(); });
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n), [&](const tbb::blocked_range<size_t>& range) {
-    grft::Evaluator::Workspace& ws = scratch.local();
-    grft::EvalOptions o = base;
-    for (size_t i = range.begin(); i != range.end(); ++i) {
-      if (surface_z) o.surface_z = surface_z[i];
-      write_wrench(ev->ev.evaluate(pose_of(R + 9 * i, p + 3 * i), twist_of(v + 3 * i, w + 3 * i), o, ws), out + i);
+  try {
+    std::vector<grft::Pose> X(n);
+    std::vector<grft::Twist> V(n);
+    std::vector<grft::Wrench3D> W(n);
+    for (size_t i = 0; i < n; ++i) {
+      X[i] = pose_of(R + 9 * i, p + 3 * i);
+      V[i] = twist_of(v + 3 * i, w + 3 * i);
     }
-  });
-  return 0;
+    ev->ev.evaluate_batch(X.data(), V.data(), n, options_of(options), W.data(), surface_z);
+    for (size_t i = 0; i < n; ++i) write_wrench(W[i], out + i);
+    return 0;
+  } catch (const std::exception& e) {  // out of memory for the states: nothing crosses into C
+    g_error = std::string("grft_evaluate_batch: ") + e.what();
+    return -1;
+  }
 }
 
 int grft_jacobian(const grft_evaluator* ev, const double R[9], const double p[3], const double v[3], const double w[3],

@@ -683,11 +683,15 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
 }
 
 void Evaluator::evaluate_batch(const Pose* X, const Twist* V, std::size_t n, const EvalOptions& opt,
-                               Wrench3D* out) const {
+                               Wrench3D* out, const double* surface_z) const {
   tbb::enumerable_thread_specific<Workspace> scratch([this] { return make_workspace(false); });
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& r) {
     Workspace& ws = scratch.local();
-    for (std::size_t i = r.begin(); i != r.end(); ++i) out[i] = evaluate(X[i], V[i], opt, ws);
+    EvalOptions o = opt;
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
+      if (surface_z) o.surface_z = surface_z[i];
+      out[i] = evaluate(X[i], V[i], o, ws);
+    }
   });
 }
 

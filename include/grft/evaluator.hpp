@@ -118,8 +118,10 @@ class Evaluator {
   Wrench3D evaluate(const Pose& X_WB, const Twist& V_WB, const EvalOptions& opt, Workspace& ws) const noexcept;
 
   /// Many states at once (a trajectory, or several bodies sharing this surface), on all cores
-  /// (TBB). out must have room for n wrenches.
-  void evaluate_batch(const Pose* X, const Twist* V, std::size_t n, const EvalOptions& opt, Wrench3D* out) const;
+  /// (TBB). out must have room for n wrenches. surface_z: one free-surface height per state
+  /// (n of them), or nullptr for opt.surface_z in every state. Allocates per-thread workspaces.
+  void evaluate_batch(const Pose* X, const Twist* V, std::size_t n, const EvalOptions& opt, Wrench3D* out,
+                      const double* surface_z = nullptr) const;
 
   const Surface& surface() const { return *surface_; }
   const Medium3D& medium() const { return medium_; }
