@@ -633,6 +633,26 @@ void World::check_state() const {
   }
 }
 
+namespace {
+// One grain's opening half kick and drift (open_pass, and finish_pass for the next step): with
+// him = (dt/2)/m and hii = (dt/2)/I, x += dt (v + him f), v += 2 him f, w += 2 hii T; adds the
+// squared displacement since the build (x0) to the largest and the new state to the finiteness sum.
+inline __attribute__((always_inline)) void open_grain(double& x, double& y, double& z, double& vx, double& vy,
+                                                      double& vz, double& wx, double& wy, double& wz, double fx,
+                                                      double fy, double fz, double tx, double ty, double tz,
+                                                      double him, double hii, double dt, double x0, double y0,
+                                                      double z0, double& dmax2, double& sum) {
+  const double ax = fx * him, ay = fy * him, az = fz * him;
+  x += dt * (vx + ax); y += dt * (vy + ay); z += dt * (vz + az);
+  vx += 2 * ax; vy += 2 * ay; vz += 2 * az;
+  wx += 2 * tx * hii; wy += 2 * ty * hii; wz += 2 * tz * hii;
+  const double ex = x - x0, ey = y - y0, ez = z - z0;
+  const double d2 = ex * ex + ey * ey + ez * ez;
+  dmax2 = d2 > dmax2 ? d2 : dmax2;
+  sum += x + z + vx + vy + vz + wx + wy + wz;
+}
+}  // namespace
+
 template <World::Kick kick>
 void World::finish_pass(int t, std::size_t i0, std::size_t i1) {
   Impl& w = *impl_;
@@ -682,18 +702,9 @@ void World::finish_pass(int t, std::size_t i0, std::size_t i1) {
       const double him = h * IM[i], hii = h * II[i];
       double vx = VX[i] + (fx - FXo[i]) * him, vy = VY[i] + (fy - FYo[i]) * him, vz = VZ[i] + (fz - FZo[i]) * him;
       double wx = WX[i] + (tx - TXo[i]) * hii, wy = WY[i] + (ty - TYo[i]) * hii, wz = WZ[i] + (tz - TZo[i]) * hii;
-      if constexpr (kick == Kick::kCloseAndOpen) {
-        // The next step's opening half kick and drift (see open_step).
-        const double ax = fx * him, ay = fy * him, az = fz * him;
-        const double xn = x + dt * (vx + ax), yn = Y[i] + dt * (vy + ay), zn = z + dt * (vz + az);
-        X[i] = xn; Y[i] = yn; Z[i] = zn;
-        vx += 2 * ax; vy += 2 * ay; vz += 2 * az;
-        wx += 2 * tx * hii; wy += 2 * ty * hii; wz += 2 * tz * hii;
-        const double ex = xn - X0[i], ey = yn - Y0[i], ez = zn - Z0[i];
-        const double d2 = ex * ex + ey * ey + ez * ez;
-        dmax2 = d2 > dmax2 ? d2 : dmax2;
-        sum += xn + zn + vx + vy + vz + wx + wy + wz;
-      }
+      if constexpr (kick == Kick::kCloseAndOpen)  // the next step's opening half kick and drift
+        open_grain(X[i], Y[i], Z[i], vx, vy, vz, wx, wy, wz, fx, fy, fz, tx, ty, tz, him, hii, dt, X0[i], Y0[i], Z0[i],
+                   dmax2, sum);
       VX[i] = vx; VY[i] = vy; VZ[i] = vz; WX[i] = wx; WY[i] = wy; WZ[i] = wz;
     }
   }
@@ -713,17 +724,10 @@ void World::open_pass(int t, std::size_t i0, std::size_t i1) {
   Impl& w = *impl_;
   const double dt = dt_, h = 0.5 * dt_;
   double dmax2 = 0.0, sum = 0.0;
-  for (std::size_t i = i0; i < i1; ++i) {
-    const double him = h * w.inv_m[i], hii = h * w.inv_i[i];
-    const double ax = w.fx[i] * him, ay = w.fy[i] * him, az = w.fz[i] * him;
-    g_.x[i] += dt * (g_.vx[i] + ax); g_.y[i] += dt * (g_.vy[i] + ay); g_.z[i] += dt * (g_.vz[i] + az);
-    g_.vx[i] += 2 * ax; g_.vy[i] += 2 * ay; g_.vz[i] += 2 * az;
-    g_.wx[i] += 2 * w.tx[i] * hii; g_.wy[i] += 2 * w.ty[i] * hii; g_.wz[i] += 2 * w.tz[i] * hii;
-    const double ex = g_.x[i] - w.x0[i], ey = g_.y[i] - w.y0[i], ez = g_.z[i] - w.z0[i];
-    const double d2 = ex * ex + ey * ey + ez * ez;
-    dmax2 = d2 > dmax2 ? d2 : dmax2;
-    sum += g_.x[i] + g_.z[i] + g_.vx[i] + g_.vy[i] + g_.vz[i] + g_.wx[i] + g_.wy[i] + g_.wz[i];
-  }
+  for (std::size_t i = i0; i < i1; ++i)
+    open_grain(g_.x[i], g_.y[i], g_.z[i], g_.vx[i], g_.vy[i], g_.vz[i], g_.wx[i], g_.wy[i], g_.wz[i], w.fx[i], w.fy[i],
+               w.fz[i], w.tx[i], w.ty[i], w.tz[i], h * w.inv_m[i], h * w.inv_i[i], dt, w.x0[i], w.y0[i], w.z0[i], dmax2,
+               sum);
   w.thread_max_disp[t] = dmax2;
   w.thread_sum[t] = sum;
 }
