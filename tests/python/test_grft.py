@@ -287,3 +287,19 @@ def test_install_layout_is_where_debians_python_looks(tmp_path):
     env = dict(os.environ, PYTHONPATH=str(site))
     r = subprocess.run(["/usr/bin/python3", "-c", code], check=True, capture_output=True, text=True, env=env)
     assert r.stdout.splitlines()[0].startswith(str(site)) and float(r.stdout.splitlines()[1]) < 0
+
+
+def test_new_arguments_refuse_bad_values():
+    ev = grft.Evaluator(grft.primitives.sphere(0.02, 16), model="li2013")
+    with pytest.raises(ValueError, match="moment_point"):
+        ev.evaluate(np.eye(3), [0, 0, -0.01], [0.1, 0, 0], moment_point=[0.0, 0.0])
+    with pytest.raises(ValueError, match="omega"):
+        ev.evaluate_batch(np.stack([np.eye(3)] * 2), np.zeros((2, 3)), np.zeros((2, 3)), omega=np.zeros((3, 3)))
+    with pytest.raises(ValueError, match="resolution"):
+        grft.integrate_2d(grft.Section.cylinder(0.02), 0.04, 0.1, resolution=2)
+    with pytest.raises(ValueError, match="xz"):
+        grft.Section.polygon(np.zeros((4, 3)))
+    with pytest.raises(ValueError, match="xz"):
+        grft.primitives.extrude(np.zeros(6), 0.05)
+    nan = ev.evaluate(np.eye(3), [0, 0, -0.01], [0.1, 0, 0], moment_point=[np.nan, 0, 0])
+    assert nan["flags"] & grft.Flags.NONFINITE_INPUT and np.linalg.norm(nan["F"]) == 0.0
