@@ -60,6 +60,7 @@ add_library(grft_core
   src/interp.cpp
   src/medium.cpp
   src/trimesh.cpp
+  src/mesh_topology.cpp
   src/surface.cpp
   src/medium3d.cpp
   src/evaluator.cpp

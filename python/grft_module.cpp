@@ -44,8 +44,14 @@ void require_shape(const CArray& a, std::initializer_list<py::ssize_t> shape, co
   }
 }
 
-TriMesh mesh_from_arrays(const CArray& vertices, const py::array_t<long long, py::array::c_style | py::array::forcecast>& faces) {
+TriMesh mesh_from_arrays(const CArray& vertices, const py::array& face_array) {
   require_shape(vertices, {-1, 3}, "vertices");
+  // Integer indices only: a float array would be truncated (1.7 -> 1) without a word.
+  const char kind = face_array.dtype().kind();
+  if (kind != 'i' && kind != 'u')
+    throw py::value_error("faces: expected integer vertex indices, got an array of dtype " +
+                          py::str(face_array.dtype()).cast<std::string>() + " (use faces.astype(int) if they are whole)");
+  const auto faces = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(face_array);
   if (faces.ndim() != 2 || faces.shape(1) != 3) throw py::value_error("faces: expected an integer array of shape (m, 3)");
   TriMesh m;
   const auto V = vertices.unchecked<2>();
@@ -166,8 +172,14 @@ class PyEvaluator {
   // rft_mu, rft_mu_surface, gravity).
   py::tuple args;
 
-  PyEvaluator(const TriMesh& mesh, const Medium3D& medium, double lead_ramp)
-      : mesh_(mesh), ev_(std::make_shared<const Surface>(mesh), medium), ws_(ev_.make_workspace()), ramp_(lead_ramp) {
+  // The Surface checks the mesh as a body first; mesh_ keeps the faces it kept (inner shells
+  // left out), for the Jacobian and pickling.
+  PyEvaluator(const TriMesh& mesh, const Medium3D& medium, double lead_ramp, bool allow_open)
+      : ev_(std::make_shared<const Surface>(mesh, surface_options(allow_open)), medium),
+        mesh_(outer_body(mesh, analyse_topology(mesh))),
+        ws_(ev_.make_workspace()),
+        ramp_(lead_ramp),
+        allow_open_(allow_open) {
     if (!(std::isfinite(lead_ramp) && lead_ramp >= 0.0 && lead_ramp < 1.0))
       throw py::value_error("lead_ramp must be in [0, 1) (a width in n.v/|v|; 0 is the law's own rule)");
   }
@@ -235,6 +247,7 @@ class PyEvaluator {
       py::gil_scoped_release free;
       J = wrench_jacobian(mesh_, ev_.medium(), X, V, o, vertices);
     }
+    if (ev_.surface().open()) J.wrench.flags |= kOpenSurface;
     py::dict d = wrench_dict(J.wrench);
     const auto block = [](const auto& b) {
       py::array_t<double> a({b.rows(), b.cols()});
@@ -317,13 +330,20 @@ class PyEvaluator {
   std::size_t elements() const { return ev_.surface().size(); }
   const TriMesh& mesh() const { return mesh_; }
   double ramp() const { return ramp_; }
+  bool allow_open() const { return allow_open_; }
 
  private:
-  TriMesh mesh_;
+  static SurfaceOptions surface_options(bool allow_open) {
+    SurfaceOptions so;
+    so.allow_open = allow_open;
+    return so;
+  }
   Evaluator ev_;
+  TriMesh mesh_;
   Evaluator::Workspace ws_;
   std::unique_ptr<Evaluator::Workspace> store_ws_;  // made on the first per_element call
   double ramp_;  // EvalOptions::lead_ramp of every call
+  bool allow_open_ = false;
 };
 
 }  // namespace
@@ -336,14 +356,14 @@ PYBIND11_MODULE(grft, m) {
     const std::pair<const char*, std::uint32_t> bits[] = {
         {"OK", kEvalOk}, {"NONFINITE_INPUT", kNonFiniteInput}, {"OUTSIDE_MODEL", kOutsideModel},
         {"SPEED_BELOW_FLOOR", kSpeedBelowFloor}, {"BAD_ROTATION", kBadRotation}, {"OVERFLOW", kOverflow},
-        {"BAD_OPTION", kBadOption}};
+        {"BAD_OPTION", kBadOption}, {"OPEN_SURFACE", kOpenSurface}};
     for (const auto& [name, bit] : bits) members.append(py::make_tuple(name, bit));
     g_flags = py::module_::import("enum").attr("IntFlag")("Flags", members, py::arg("module") = "grft");
     g_flags.attr("__doc__") =
         "Status bits of an evaluation (grft::EvalFlags). NONFINITE_INPUT, BAD_ROTATION, BAD_OPTION, OVERFLOW: the "
         "wrench is zero. OUTSIDE_MODEL: the plate table saw elements moving more than 0.57 deg out of the "
         "horizontal; they feel nothing (a body pressed down gets zero). SPEED_BELOW_FLOOR: elements at rest felt "
-        "nothing.";
+        "nothing. OPEN_SURFACE: the body has holes (accepted with allow_open=True); its faces as oriented.";
     m.attr("Flags") = g_flags;
     // Keep the enum alive past the interpreter's clean-up of the module's globals.
     py::module_::import("atexit").attr("register")(py::cpp_function([] { g_flags = py::object(); }));
@@ -425,8 +445,7 @@ PYBIND11_MODULE(grft, m) {
       })
       .def(py::pickle([](const TriMesh& t) { return py::make_tuple(vertices_array(t), faces_array(t)); },
                       [](const py::tuple& st) {
-                        return mesh_from_arrays(st[0].cast<CArray>(),
-                                                st[1].cast<py::array_t<long long, py::array::c_style | py::array::forcecast>>());
+                        return mesh_from_arrays(st[0].cast<CArray>(), st[1].cast<py::array>());
                       }))
       .def("area", &TriMesh::area, "surface area (m^2)")
       .def("volume", &TriMesh::volume, "enclosed volume (m^3; positive when the faces point outward)");
@@ -463,18 +482,21 @@ PYBIND11_MODULE(grft, m) {
         return mesh::load_mesh(fspath(path), o);
       }, py::arg("path"), py::arg("scale") = 1.0, "Read and check an STL, OBJ, OFF or PLY file (CGAL repair)");
 
-  py::class_<PyEvaluator>(m, "Evaluator", "The 3D hot path, built once for a body and a medium")
+  py::class_<PyEvaluator>(m, "Evaluator", "The 3D hot path, built once for a body and a medium. The mesh is checked as a body (closed, consistently and outward wound, finite; inner shells and cavities left out): a ValueError says what is wrong and where. allow_open=True accepts holes and flags every result OPEN_SURFACE")
       .def(py::init([](const TriMesh& mesh, const std::string& model, const PlateTable* table, double zeta,
-                       double rft_density, double rft_mu, double rft_mu_surface, double gravity, double lead_ramp) {
+                       double rft_density, double rft_mu, double rft_mu_surface, double gravity, double lead_ramp,
+                       bool allow_open) {
              auto e = std::make_unique<PyEvaluator>(
-                 mesh, make_medium(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity), lead_ramp);
+                 mesh, make_medium(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity), lead_ramp,
+                 allow_open);
              e->args = py::make_tuple(model, table ? py::cast(*table) : py::none(), zeta, rft_density, rft_mu,
                                       rft_mu_surface, gravity);
              return e;
            }),
            py::arg("mesh"), py::arg("model") = "table", py::arg("table") = nullptr,
            py::arg("zeta") = Li2013::kZetaGlassBeads, py::arg("rft_density") = 1530.0, py::arg("rft_mu") = 0.36,
-           py::arg("rft_mu_surface") = 0.27, py::arg("gravity") = 9.81, py::arg("lead_ramp") = 0.0)
+           py::arg("rft_mu_surface") = 0.27, py::arg("gravity") = 9.81, py::arg("lead_ramp") = 0.0,
+           py::arg("allow_open") = false)
       .def_property_readonly("elements", &PyEvaluator::elements)
       .def("evaluate", &PyEvaluator::evaluate, py::arg("R"), py::arg("p"), py::arg("v"),
            py::arg("omega") = py::none(), py::arg("surface_z") = 0.0, py::arg("moment_point") = py::none(),
@@ -490,16 +512,17 @@ PYBIND11_MODULE(grft, m) {
            "Write the surface at this state with per-element forces (N), stresses (Pa), normals and depths (m) as "
            "legacy VTK for ParaView (str or path-like), atomically")
       .def(py::pickle(
-          [](const PyEvaluator& e) { return py::make_tuple(e.mesh(), e.args, e.ramp()); },
+          [](const PyEvaluator& e) { return py::make_tuple(e.mesh(), e.args, e.ramp(), e.allow_open()); },
           [](const py::tuple& t) {
-            if (t.size() != 3) throw py::value_error("Evaluator pickle: expected (mesh, medium args, lead_ramp)");
+            if (t.size() != 3 && t.size() != 4)
+              throw py::value_error("Evaluator pickle: expected (mesh, medium args, lead_ramp[, allow_open])");
             const py::tuple a = t[1].cast<py::tuple>();
             const PlateTable* table = a[1].is_none() ? nullptr : a[1].cast<const PlateTable*>();
             auto e = std::make_unique<PyEvaluator>(
                 t[0].cast<TriMesh>(),
                 make_medium(a[0].cast<std::string>(), table, a[2].cast<double>(), a[3].cast<double>(),
                             a[4].cast<double>(), a[5].cast<double>(), a[6].cast<double>()),
-                t[2].cast<double>());
+                t[2].cast<double>(), t.size() == 4 && t[3].cast<bool>());
             e->args = a;
             return e;
           }))

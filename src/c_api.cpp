@@ -11,14 +11,17 @@
 #include "grft/section.hpp"
 #include "grft/trimesh.hpp"
 #include "grft/mesh/mesh_io.hpp"
+#include "grft/mesh_topology.hpp"
 #include "grft/wedge_model.hpp"
 
 struct grft_evaluator {
-  grft::TriMesh mesh;  // for the Jacobian (shared vertices)
-  grft::Evaluator ev;
+  grft::Evaluator ev;  // its Surface checks the mesh as a body first
+  grft::TriMesh mesh;  // the faces the Surface kept (inner shells left out), for the Jacobian
   grft::Evaluator::Workspace ws;
-  grft_evaluator(grft::TriMesh m, grft::Medium3D med)
-      : mesh(std::move(m)), ev(std::make_shared<const grft::Surface>(mesh), std::move(med)), ws(ev.make_workspace()) {}
+  grft_evaluator(const grft::TriMesh& m, grft::Medium3D med, grft::SurfaceOptions so = {})
+      : ev(std::make_shared<const grft::Surface>(m, so), std::move(med)),
+        mesh(grft::outer_body(m, grft::analyse_topology(m))),
+        ws(ev.make_workspace()) {}
 };
 
 namespace {
@@ -111,15 +114,25 @@ void grft_medium_params_default(grft_medium_params* p) {
   p->gravity = q.gravity;
 }
 
-grft_evaluator* grft_evaluator_from_arrays(const double* vertices, size_t nv, const int* faces, size_t nf,
-                                           const grft_medium_params* medium) {
+grft_evaluator* grft_evaluator_from_arrays_ex(const double* vertices, size_t nv, const int* faces, size_t nf,
+                                              const grft_medium_params* medium, unsigned accept) {
   return guarded([&] {
     if (!vertices || !faces) throw grft::InputError("vertices and faces must not be NULL");
+    if (accept & ~static_cast<unsigned>(GRFT_ALLOW_OPEN))
+      throw grft::InputError("accept: unknown bits " + std::to_string(accept & ~static_cast<unsigned>(GRFT_ALLOW_OPEN)) +
+                             " (expected 0 or GRFT_ALLOW_OPEN)");
     grft::TriMesh m;
     for (size_t i = 0; i < nv; ++i) m.vertices.emplace_back(vertices[3 * i], vertices[3 * i + 1], vertices[3 * i + 2]);
     for (size_t f = 0; f < nf; ++f) m.faces.push_back({faces[3 * f], faces[3 * f + 1], faces[3 * f + 2]});
-    return new grft_evaluator(std::move(m), medium_of(medium));
+    grft::SurfaceOptions so;
+    so.allow_open = (accept & GRFT_ALLOW_OPEN) != 0;
+    return new grft_evaluator(m, medium_of(medium), so);
   });
+}
+
+grft_evaluator* grft_evaluator_from_arrays(const double* vertices, size_t nv, const int* faces, size_t nf,
+                                           const grft_medium_params* medium) {
+  return grft_evaluator_from_arrays_ex(vertices, nv, faces, nf, medium, 0);
 }
 
 grft_evaluator* grft_evaluator_from_file(const char* path, double scale, const grft_medium_params* medium) {
@@ -239,7 +252,7 @@ int grft_jacobian(const grft_evaluator* ev, const double R[9], const double p[3]
     put(d_rotation, J.rotation);
     put(d_velocity, J.velocity);
     put(d_omega, J.omega);
-    return static_cast<int>(J.wrench.flags);
+    return static_cast<int>(J.wrench.flags | (ev->ev.surface().open() ? grft::kOpenSurface : 0u));
   } catch (const std::exception& e) {
     g_error = e.what();
     return -1;

@@ -679,6 +679,7 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   if (s.outside) w.flags |= kOutsideModel;
   // Elements of a spinning body at (nearly) rest: its axis passes through them.
   if (s.slow) w.flags |= kSpeedBelowFloor;
+  if (surface_->open()) w.flags |= kOpenSurface;
   return w;
 }
 

@@ -9,10 +9,11 @@
 
 #include "grft/angles.hpp"
 #include "grft/error.hpp"
+#include "grft/mesh_topology.hpp"
 
 namespace grft {
 
-Surface::Surface(const TriMesh& mesh) {
+Surface::Surface(const TriMesh& mesh, const SurfaceOptions& opt) {
   require(!mesh.faces.empty(), "mesh has no faces");
   const int nv = static_cast<int>(mesh.vertices.size());
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
@@ -23,12 +24,28 @@ Surface::Surface(const TriMesh& mesh) {
                        ", " + std::to_string(v.z()) + ") m lies beyond 1e6 m: not a body in metres (a unit error, or "
                        "a corrupt vertex)");
   }
+  for (std::size_t f = 0; f < mesh.faces.size(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (mesh.faces[f][k] < 0 || mesh.faces[f][k] >= nv)
+        throw InputError("mesh face " + std::to_string(f) + " refers to vertex " + std::to_string(mesh.faces[f][k]) +
+                         ", but the mesh has " + std::to_string(nv) + " vertices");
+  const MeshTopology topo = analyse_topology(mesh);
+  const std::vector<std::string> problems = body_problems(mesh, topo, opt.allow_open);
+  if (!problems.empty()) {
+    std::string msg = "the mesh is not a closed, outward-wound body:";
+    for (const auto& p : problems) msg += "\n  " + p;
+    msg += "\n(grft::mesh::check_mesh, or `grft mesh check --repair`, repairs and orients meshes; an open surface "
+           "can be accepted with SurfaceOptions::allow_open, and its results are flagged)";
+    throw InputError(msg);
+  }
+  for (const auto& p : topo.pieces) open_ = open_ || !p.closed();
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     const auto& t = mesh.faces[f];
-    for (int k = 0; k < 3; ++k)
-      if (t[k] < 0 || t[k] >= nv)
-        throw InputError("mesh face " + std::to_string(f) + " refers to vertex " + std::to_string(t[k]) +
-                         ", but the mesh has " + std::to_string(nv) + " vertices");
+    const int piece = topo.piece_of_face[f];
+    if (piece >= 0 && topo.pieces[piece].depth > 0) {
+      ++excluded_;
+      continue;
+    }
     const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
     const Eigen::Vector3d nn = (b - a).cross(c - a);
     const double a2 = nn.norm();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <map>
 
 #include "grft/angles.hpp"
 #include "grft/error.hpp"
@@ -115,31 +116,43 @@ TriMesh box(double lx, double ly, double lz, double cell) {
   require_positive(ly, "box ly");
   require_positive(lz, "box lz");
   require_positive(cell, "box cell size");
-  const auto cells = [&](double a) { return std::max(1.0, std::ceil(a / cell)); };
+  const auto cells = [&](double a) { return std::max(1.0, std::ceil(a / cell - 1e-9)); };
   need_size(4.0 * (cells(lx) * cells(ly) + cells(ly) * cells(lz) + cells(lz) * cells(lx)), "this box");
   TriMesh m;
-  const Vector3d h(lx / 2, ly / 2, lz / 2);
-  // Each face: origin corner o, edge vectors u, v with u x v outward.
-  const auto face = [&](const Vector3d& o, const Vector3d& u, const Vector3d& v) {
-    const int nu = std::max(1, static_cast<int>(std::ceil(u.norm() / cell - 1e-9)));
-    const int nv = std::max(1, static_cast<int>(std::ceil(v.norm() / cell - 1e-9)));
-    const int base = static_cast<int>(m.vertices.size());
-    for (int j = 0; j <= nv; ++j)
-      for (int i = 0; i <= nu; ++i) m.vertices.push_back(o + u * (double(i) / nu) + v * (double(j) / nv));
-    for (int j = 0; j < nv; ++j)
-      for (int i = 0; i < nu; ++i) {
-        const int a = base + j * (nu + 1) + i;
-        quad(m, a, a + 1, a + nu + 2, a + nu + 1);
+  // One lattice of vertices (i, j, k) over the box, shared by the faces that meet at an edge,
+  // so the surface is closed by index as well as by position.
+  const int n[3] = {static_cast<int>(cells(lx)), static_cast<int>(cells(ly)), static_cast<int>(cells(lz))};
+  const double len[3] = {lx, ly, lz};
+  std::map<std::array<int, 3>, int> lattice;
+  const auto vertex = [&](const std::array<int, 3>& ijk) {
+    const auto it = lattice.find(ijk);
+    if (it != lattice.end()) return it->second;
+    Vector3d p;
+    for (int c = 0; c < 3; ++c) p[c] = ijk[c] == n[c] ? len[c] / 2 : -len[c] / 2 + len[c] * ijk[c] / n[c];
+    m.vertices.push_back(p);
+    return lattice[ijk] = static_cast<int>(m.vertices.size()) - 1;
+  };
+  // Each side: the fixed axis a at lattice index at, the axes u and v it spans (u x v outward).
+  const auto side = [&](int a, int at, int u, bool u_forward, int v) {
+    for (int j = 0; j < n[v]; ++j)
+      for (int i = 0; i < n[u]; ++i) {
+        const auto corner = [&](int di, int dj) {
+          std::array<int, 3> ijk{};
+          ijk[a] = at;
+          ijk[u] = u_forward ? i + di : n[u] - i - di;
+          ijk[v] = j + dj;
+          return vertex(ijk);
+        };
+        quad(m, corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1));
       }
   };
-  const double X = h.x(), Y = h.y(), Z = h.z();
-  face({X, -Y, -Z}, {0, 2 * Y, 0}, {0, 0, 2 * Z});    // +x
-  face({-X, Y, -Z}, {0, -2 * Y, 0}, {0, 0, 2 * Z});   // -x
-  face({X, Y, -Z}, {-2 * X, 0, 0}, {0, 0, 2 * Z});    // +y
-  face({-X, -Y, -Z}, {2 * X, 0, 0}, {0, 0, 2 * Z});   // -y
-  face({-X, -Y, Z}, {2 * X, 0, 0}, {0, 2 * Y, 0});    // +z
-  face({-X, Y, -Z}, {2 * X, 0, 0}, {0, -2 * Y, 0});   // -z
-  return m;  // duplicate vertices along box edges are harmless for RFT (faces only)
+  side(0, n[0], 1, true, 2);   // +x: u = +y, v = +z
+  side(0, 0, 1, false, 2);     // -x: u = -y, v = +z
+  side(1, n[1], 0, false, 2);  // +y: u = -x, v = +z
+  side(1, 0, 0, true, 2);      // -y: u = +x, v = +z
+  side(2, n[2], 0, true, 1);   // +z: u = +x, v = +y
+  side(2, 0, 0, false, 1);     // -z: u = -x, v = +y
+  return m;
 }
 
 TriMesh extrude(const CrossSection& section, double length, int segments_per_turn, int along) {

@@ -8,7 +8,7 @@ target_link_libraries(grft_test_main PUBLIC Catch2::Catch2)
 add_executable(grft_tests
   test_io.cpp test_plate_table.cpp test_wedge_model.cpp test_li2013.cpp test_generic_table.cpp test_motion2d.cpp test_section.cpp
   test_integrate2d.cpp test_reference2d.cpp test_interp.cpp
-  test_trimesh.cpp test_medium3d.cpp test_evaluator.cpp test_hard_cases.cpp test_adaptive2d.cpp
+  test_trimesh.cpp test_mesh_topology.cpp test_medium3d.cpp test_evaluator.cpp test_hard_cases.cpp test_adaptive2d.cpp
   test_adaptive3d.cpp test_gradient2d.cpp test_gradient3d.cpp)
 target_link_libraries(grft_tests PRIVATE grft::core grft_test_main grft_warnings GSL::gsl)
 target_include_directories(grft_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -21,8 +21,9 @@ namespace P = grft::primitives;
 
 namespace {
 const PlateTable& wedge() { return test::wedge_table(); }
-Wrench3D run(const TriMesh& m, const Medium3D& med, const Pose& X, const Twist& V, EvalOptions o = {}) {
-  const Evaluator ev(std::make_shared<const Surface>(m), med);
+Wrench3D run(const TriMesh& m, const Medium3D& med, const Pose& X, const Twist& V, EvalOptions o = {},
+             SurfaceOptions so = {}) {
+  const Evaluator ev(std::make_shared<const Surface>(m, so), med);
   auto ws = ev.make_workspace();
   return ev.evaluate(X, V, o, ws);
 }
@@ -405,8 +406,11 @@ TEST_CASE("3D: one triangle in every wet configuration against the polygon clip"
             const Medium3D& med = media[law];
             INFO("levels " << lv[0] << " " << lv[1] << " " << lv[2] << ", rot " << rot << ", shift " << shift
                            << ", law " << law << ", v_z " << V.v_WB.z());
-            const Wrench3D w = run(m, med, Pose{}, V);
+            SurfaceOptions open;  // one triangle: an open surface, accepted and flagged
+            open.allow_open = true;
+            const Wrench3D w = run(m, med, Pose{}, V, {}, open);
             const Wrench3D ref = wrench_jacobian(m, med, Pose{}, V, {}, false).wrench;
+            CHECK(w.flags == (ref.flags | kOpenSurface));
             CHECK(w.leading == ref.leading);
             CHECK(w.clipped == ref.clipped);
             const double scale = std::max(ref.F.norm(), 1e-300);

@@ -113,18 +113,25 @@ TEST_CASE("hard: tiny and huge bodies scale as the model says (F ~ L^3)", "[hard
 }
 
 TEST_CASE("hard: slivers and nearly degenerate triangles", "[hard][mesh]") {
-  // Each face of a cube split into a fan around a point 1e-8 of the edge length from a corner:
-  // triangles of aspect ratio ~1e8. The force must equal the plain cube's.
+  // Each side of a cube is two triangles (a, b, c), (a, c, d) sharing the diagonal ac; both are
+  // split at q = a + 1e-8 (c - a), giving slivers a-b-q and a-q-d of aspect ratio ~1e8 and a
+  // mesh that stays closed (q is a shared vertex). The force must equal the plain cube's.
   const double h = 0.01;
   TriMesh plain = primitives::box(2 * h, 2 * h, 2 * h, 1.0);
   TriMesh slivers;
-  for (const auto& f : plain.faces) {
-    const Vector3d a = plain.vertices[f[0]], b = plain.vertices[f[1]], c = plain.vertices[f[2]];
-    const Vector3d q = a + 1e-8 * (b - a);  // on edge ab, almost at a
-    const int base = static_cast<int>(slivers.vertices.size());
-    for (const Vector3d& v : {a, b, c, q}) slivers.vertices.push_back(v);
-    slivers.faces.push_back({base + 0, base + 3, base + 2});  // sliver a-q-c
-    slivers.faces.push_back({base + 3, base + 1, base + 2});  // q-b-c
+  slivers.vertices = plain.vertices;
+  REQUIRE(plain.faces.size() == 12);
+  for (std::size_t f = 0; f < plain.faces.size(); f += 2) {
+    const auto& t = plain.faces[f];
+    const int a = t[0], b = t[1], c = t[2], d = plain.faces[f + 1][2];
+    REQUIRE(plain.faces[f + 1][0] == a);
+    REQUIRE(plain.faces[f + 1][1] == c);
+    const int q = static_cast<int>(slivers.vertices.size());
+    slivers.vertices.push_back(plain.vertices[a] + 1e-8 * (plain.vertices[c] - plain.vertices[a]));
+    slivers.faces.push_back({a, b, q});  // sliver
+    slivers.faces.push_back({q, b, c});
+    slivers.faces.push_back({a, q, d});  // sliver
+    slivers.faces.push_back({q, c, d});
   }
   for (const Medium3D& med : {Medium3D(PlateTable3D(wedge())), Medium3D(Li3D()), Medium3D(Rft3D())}) {
     const Vector3d p(0, 0, -0.004), v(0.1, 0.03, 0.0);

@@ -41,6 +41,9 @@ enum EvalFlags : std::uint32_t {
   kBadRotation = 1u << 3,      ///< R_WB is not a rotation (kRotationTolerance, det <= 0): zero wrench
   kOverflow = 1u << 4,         ///< finite inputs gave a non-finite sum (values near 1e308): zero wrench
   kBadOption = 1u << 5,        ///< an option out of range (speed_floor < 0, lead_ramp not in [0, 1)): zero wrench
+  /// The body has holes (accepted by SurfaceOptions::allow_open): the wrench is that of its
+  /// faces as oriented, and the medium's reach into the body through the holes is not modelled.
+  kOpenSurface = 1u << 6,
 };
 
 /// R_WB counts as a rotation when max |R^T R - I| <= kRotationTolerance and det R > 0. The

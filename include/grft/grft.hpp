@@ -18,6 +18,7 @@
 #include "grft/reference2d.hpp"
 #include "grft/reference3d.hpp"
 #include "grft/section.hpp"
+#include "grft/mesh_topology.hpp"
 #include "grft/surface.hpp"
 #include "grft/trimesh.hpp"
 #include "grft/wedge_model.hpp"

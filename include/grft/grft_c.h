@@ -23,14 +23,17 @@ enum grft_model { GRFT_MODEL_TABLE = 0, GRFT_MODEL_LI2013 = 1, GRFT_MODEL_RFT3D 
  *     elements moving within 0.57 degrees of the horizontal (|v_z| <= 1e-2 |v|); the steeper
  *     ones feel nothing, so a body pressed straight down gets a zero wrench, never a plausible
  *     one. Use GRFT_MODEL_LI2013 or GRFT_MODEL_RFT3D for such motion.
- *   GRFT_SPEED_BELOW_FLOOR: the elements (nearly) at rest feel nothing; the rest is summed. */
+ *   GRFT_SPEED_BELOW_FLOOR: the elements (nearly) at rest feel nothing; the rest is summed.
+ *   GRFT_OPEN_SURFACE: the body has holes (accepted with GRFT_ALLOW_OPEN); the wrench is that of
+ *     its faces as oriented. */
 enum grft_status {
   GRFT_NONFINITE_INPUT = 1,
   GRFT_OUTSIDE_MODEL = 2,
   GRFT_SPEED_BELOW_FLOOR = 4,
   GRFT_BAD_ROTATION = 8,
   GRFT_OVERFLOW = 16,
-  GRFT_BAD_OPTION = 32
+  GRFT_BAD_OPTION = 32,
+  GRFT_OPEN_SURFACE = 64
 };
 
 typedef struct grft_medium_params {
@@ -68,9 +71,21 @@ typedef struct grft_evaluator grft_evaluator;
  * gravity = 9.81. Start from these and change what you need: fields added later get defaults. */
 void grft_medium_params_default(grft_medium_params* p);
 
-/* From a triangle mesh: vertices (nv x 3, row-major, m, body frame), faces (nf x 3, 0-based). */
+/* From a triangle mesh: vertices (nv x 3, row-major, m, body frame), faces (nf x 3, 0-based).
+ * The mesh is checked as a body, as grft::Surface does: finite vertices within 1e6 m, indices in
+ * range, closed (no holes, no edge with more than two faces), consistently wound, outward
+ * (positive signed volume). A failed check returns NULL and grft_last_error() says what and
+ * where. Pieces inside another closed piece (inner shells, cavities) are left out: they never
+ * touch the medium. */
 grft_evaluator* grft_evaluator_from_arrays(const double* vertices, size_t nv, const int* faces, size_t nf,
                                            const grft_medium_params* medium);
+/* What grft_evaluator_from_arrays_ex may accept beyond a closed body. */
+enum grft_accept {
+  GRFT_ALLOW_OPEN = 1 /* pieces with holes, as wound; every result then carries GRFT_OPEN_SURFACE */
+};
+/* As grft_evaluator_from_arrays, with accept a combination of enum grft_accept bits (0: none). */
+grft_evaluator* grft_evaluator_from_arrays_ex(const double* vertices, size_t nv, const int* faces, size_t nf,
+                                              const grft_medium_params* medium, unsigned accept);
 /* From an STL/OBJ/OFF/PLY file (checked and repaired as `grft mesh check` does); scale 1e-3 for mm. */
 grft_evaluator* grft_evaluator_from_file(const char* path, double scale, const grft_medium_params* medium);
 void grft_evaluator_free(grft_evaluator* ev);

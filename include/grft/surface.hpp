@@ -8,10 +8,22 @@
 
 namespace grft {
 
+/// What a Surface accepts beyond a closed, consistently and outward wound body.
+struct SurfaceOptions {
+  /// Accept pieces with holes (an open shell, a wheel without its hub): their faces keep the
+  /// winding they are given (grft::mesh's open-surface mode orients them first), and every
+  /// wrench of the body carries kOpenSurface. Off, an open piece is refused.
+  bool allow_open = false;
+};
+
 /// Flat triangular elements of a body, in its own frame. Built once from a TriMesh; faces of
 /// zero area (or with non-finite area) carry no force and are dropped (counted in
-/// dropped_faces()). Throws InputError for an empty mesh, a face index out of range, or a
-/// non-finite vertex, naming it.
+/// dropped_faces()). The mesh is checked as a body (analyse_topology, mesh_topology.hpp):
+/// throws InputError, naming where, for an empty mesh, a face index out of range, a non-finite
+/// or huge vertex, an edge with more than two faces, faces wound against their neighbours, a
+/// closed piece wound inward, or (unless SurfaceOptions::allow_open) a hole. Pieces inside
+/// another closed piece (inner shells, cavities) never touch the medium: their faces are left
+/// out (excluded_faces()). grft::mesh::load_mesh and check_mesh repair what can be repaired.
 ///
 /// Element order: the arrays below hold the elements sorted by geometry (the side the normal
 /// faces, then a space-filling curve through the centroids), so that the clusters the
@@ -21,12 +33,18 @@ namespace grft {
 /// outputs (Evaluator::Workspace::fx(), ...) are indexed by input index.
 class Surface {
  public:
-  explicit Surface(const TriMesh& mesh);
+  explicit Surface(const TriMesh& mesh, const SurfaceOptions& opt = {});
 
   std::size_t size() const { return area_.size(); }
   /// The input index of the element at array position i (see the class comment).
   std::size_t input_index(std::size_t i) const { return input_index_[i]; }
   std::size_t dropped_faces() const { return dropped_; }
+  /// Faces of pieces enclosed by another closed piece (inner shells, cavities): not elements,
+  /// and not counted in the input index either.
+  std::size_t excluded_faces() const { return excluded_; }
+  /// Some piece is open (accepted by SurfaceOptions::allow_open); the evaluator flags its
+  /// wrenches kOpenSurface.
+  bool open() const { return open_; }
   double total_area() const;
 
   // Element arrays, length size(), in the geometric order: centroid c, unit outward normal n, area A, and the radius
@@ -81,7 +99,8 @@ class Surface {
   std::vector<double> j_[6];
   std::vector<double> cl_cx_, cl_cy_, cl_cz_, cl_r_, cl_ax_, cl_ay_, cl_az_, cl_cos_, cl_sin_;
   std::vector<std::size_t> input_index_;
-  std::size_t dropped_ = 0;
+  std::size_t dropped_ = 0, excluded_ = 0;
+  bool open_ = false;
   void order_by_geometry();
 };
 

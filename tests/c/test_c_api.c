@@ -188,6 +188,39 @@ int main(void) {
   CHECK(strstr(grft_last_error(), "unknown model") != NULL);
   CHECK(grft_evaluator_from_file("/nonexistent.stl", 1.0, NULL) == NULL);
   CHECK(strstr(grft_last_error(), "cannot open") != NULL);
+  grft_medium_params_default(&mp);
+  /* Arrays are checked as a body (issue 16, defect 11): the cube wound inward (each face's last
+   * two indices swapped) is refused, naming it; without its last two faces it is open: refused,
+   * or accepted with GRFT_ALLOW_OPEN and flagged in every result. */
+  int inward[36];
+  for (int k = 0; k < 12; ++k) {
+    inward[3 * k] = F[3 * k];
+    inward[3 * k + 1] = F[3 * k + 2];
+    inward[3 * k + 2] = F[3 * k + 1];
+  }
+  CHECK(grft_evaluator_from_arrays(V, 8, inward, 12, &mp) == NULL);
+  CHECK(strstr(grft_last_error(), "wound inward") != NULL);
+  CHECK(grft_evaluator_from_arrays(V, 8, F, 10, &mp) == NULL);
+  CHECK(strstr(grft_last_error(), "open: 1 hole") != NULL);
+  CHECK(grft_evaluator_from_arrays_ex(V, 8, F, 10, &mp, 4) == NULL);
+  CHECK(strstr(grft_last_error(), "unknown bits 4") != NULL);
+  grft_evaluator* open = grft_evaluator_from_arrays_ex(V, 8, F, 10, &mp, GRFT_ALLOW_OPEN);
+  CHECK(open != NULL);
+  if (open) {
+    grft_wrench ow;
+    const int st = grft_evaluate(open, I, p, v, w, 0.0, &ow);
+    CHECK(st >= 0 && (st & GRFT_OPEN_SURFACE) != 0);
+    double val[6];
+    const int sj = grft_jacobian(open, I, p, v, w, NULL, val, NULL, NULL, NULL, NULL);
+    CHECK(sj >= 0 && (sj & GRFT_OPEN_SURFACE) != 0);
+    grft_evaluator_free(open);
+  }
+  grft_evaluator* whole = grft_evaluator_from_arrays(V, 8, F, 12, &mp);
+  CHECK(whole != NULL);
+  if (whole) {
+    CHECK((grft_evaluate(whole, I, p, v, w, 0.0, &out) & GRFT_OPEN_SURFACE) == 0);
+    grft_evaluator_free(whole);
+  }
   printf("%d passed, %d failed\n", passed, failed);
   return failed != 0;
 }

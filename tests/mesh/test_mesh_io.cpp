@@ -193,9 +193,11 @@ TEST_CASE("meshes: a vertex beyond 1000 km is refused, never a force (issue 16, 
   CHECK_THROWS_WITH(mesh::check_mesh(cube(), "cube", huge), Contains("after the scale") && Contains("beyond"));
   // The evaluator's own entry refuses it too (arrays from C++, C or Python).
   TriMesh t = cube();
-  t.vertices[3].z() = 1e308;
-  CHECK_THROWS_WITH(Surface(t), Contains("mesh vertex 3") && Contains("beyond 1e6 m"));
-  t.vertices[3].z() = 0.5 * kMaxCoordinate;  // inside the bound: a (very large) body
+  std::size_t top = 0;  // a corner on the top face: raised, the cube stays an outward body
+  while (t.vertices[top].z() < 0) ++top;
+  t.vertices[top].z() = 1e308;
+  CHECK_THROWS_WITH(Surface(t), Contains("mesh vertex " + std::to_string(top)) && Contains("beyond 1e6 m"));
+  t.vertices[top].z() = 0.5 * kMaxCoordinate;  // inside the bound: a (very large) body
   CHECK_NOTHROW(Surface(t));
 }
 

@@ -132,6 +132,33 @@ def test_meshes_tables_and_errors():
         grft.force_2d("blob", 0.02, 0.04, 0.1)
 
 
+def test_arrays_are_checked_as_a_body():
+    # Issue 16, defect 11: an inward-wound foot pressed down got a third of its force, an open
+    # mesh and float indices were accepted. Now each is refused with what is wrong; holes can be
+    # accepted on request, and then every result is flagged.
+    foot = grft.primitives.box(0.04, 0.06, 0.01, 0.01)
+    V, F = foot.vertices, foot.faces
+    with pytest.raises(ValueError, match="wound inward"):
+        grft.Evaluator(grft.TriMesh(V, F[:, [0, 2, 1]]), model="rft3d")
+    with pytest.raises(ValueError, match="expected integer vertex indices, got an array of dtype float64"):
+        grft.TriMesh(V, F.astype(float) + 0.7)
+    top = [i for i, f in enumerate(F) if (V[f, 2] > 0.004).all()]
+    open_foot = grft.TriMesh(V, np.delete(F, top, axis=0))
+    with pytest.raises(ValueError, match="open: 1 hole"):
+        grft.Evaluator(open_foot, model="rft3d")
+    ev = grft.Evaluator(open_foot, model="rft3d", allow_open=True)
+    r = ev.evaluate(np.eye(3), [0, 0, -0.02], [0, 0, -0.1])
+    assert r["flags"] & grft.Flags.OPEN_SURFACE
+    assert ev.jacobian(np.eye(3), [0, 0, -0.02], [0, 0, -0.1])["flags"] & grft.Flags.OPEN_SURFACE
+    closed = grft.Evaluator(foot, model="rft3d").evaluate(np.eye(3), [0, 0, -0.02], [0, 0, -0.1])
+    assert not closed["flags"] & grft.Flags.OPEN_SURFACE
+    # The sole is what leads when pressed down: the open foot (no top) feels the same force.
+    assert r["F"] == pytest.approx(closed["F"], rel=1e-12)
+    import pickle
+    again = pickle.loads(pickle.dumps(ev))
+    assert again.evaluate(np.eye(3), [0, 0, -0.02], [0, 0, -0.1])["flags"] & grft.Flags.OPEN_SURFACE
+
+
 def test_gravity_is_a_medium_parameter():
     # xi_n = rho_c g (...) is linear in g: the Moon's 1.62 m/s^2 scales every force.
     mesh = grft.primitives.sphere(0.02, 32)
