@@ -176,7 +176,7 @@ class PyEvaluator {
   // left out), for the Jacobian and pickling.
   PyEvaluator(const TriMesh& mesh, const Medium3D& medium, double lead_ramp, bool allow_open)
       : ev_(std::make_shared<const Surface>(mesh, surface_options(allow_open)), medium),
-        mesh_(outer_body(mesh, analyse_topology(mesh))),
+        mesh_(body_faces(mesh)),
         ws_(ev_.make_workspace()),
         ramp_(lead_ramp),
         allow_open_(allow_open) {

@@ -20,7 +20,7 @@ struct grft_evaluator {
   grft::Evaluator::Workspace ws;
   grft_evaluator(const grft::TriMesh& m, grft::Medium3D med, grft::SurfaceOptions so = {})
       : ev(std::make_shared<const grft::Surface>(m, so), std::move(med)),
-        mesh(grft::outer_body(m, grft::analyse_topology(m))),
+        mesh(grft::body_faces(m)),
         ws(ev.make_workspace()) {}
 };
 

@@ -206,8 +206,22 @@ MeshTopology analyse_topology(const TriMesh& m, const TopologyOptions& opt) {
         link(group[x], group[y]);
         paired[x] = paired[y] = 1;
       }
+      // Faces left over (a fin, an odd count) keep the edge a defect, named as such.
+      int left = 0, face = -1;
       for (std::size_t k = 0; k < group.size(); ++k)
-        if (!paired[k]) border[3 * static_cast<std::size_t>(group[k].face) + group[k].slot] = 1;
+        if (!paired[k]) {
+          ++left;
+          if (face < 0) face = group[k].face;
+          for (std::size_t q = 0; q < group.size(); ++q) pieces.unite(group[k].face, group[q].face);
+        }
+      if (left) {
+        NonManifoldEdge e;
+        e.a = static_cast<int>(group[0].key >> 32);
+        e.b = static_cast<int>(group[0].key & 0xffffffffu);
+        e.faces = static_cast<int>(group.size());
+        e.face = face;
+        topo.non_manifold_edges.push_back(e);
+      }
     } else {
       NonManifoldEdge e;
       e.a = static_cast<int>(group[0].key >> 32);
@@ -234,6 +248,7 @@ MeshTopology analyse_topology(const TriMesh& m, const TopologyOptions& opt) {
     topo.piece_of_face[f] = root_piece[r];
   }
   for (const auto& e : topo.non_manifold_edges) ++topo.pieces[topo.piece_of_face[e.face]].non_manifold_edges;
+  topo.paired_non_manifold_edges -= std::min(topo.paired_non_manifold_edges, topo.non_manifold_edges.size());
 
   // Winding: a breadth-first walk over paired edges from each piece's first face (and from
   // the first face of any part joined to it only through non-manifold edges).

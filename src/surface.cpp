@@ -13,6 +13,18 @@
 
 namespace grft {
 
+namespace {
+// Surface's reading of a body: solids touching along an edge are paired by angle, each closed
+// on its own.
+MeshTopology body_topology(const TriMesh& mesh) {
+  TopologyOptions to;
+  to.pair_non_manifold = true;
+  return analyse_topology(mesh, to);
+}
+}  // namespace
+
+TriMesh body_faces(const TriMesh& mesh) { return outer_body(mesh, body_topology(mesh)); }
+
 Surface::Surface(const TriMesh& mesh, const SurfaceOptions& opt) {
   require(!mesh.faces.empty(), "mesh has no faces");
   const int nv = static_cast<int>(mesh.vertices.size());
@@ -29,7 +41,7 @@ Surface::Surface(const TriMesh& mesh, const SurfaceOptions& opt) {
       if (mesh.faces[f][k] < 0 || mesh.faces[f][k] >= nv)
         throw InputError("mesh face " + std::to_string(f) + " refers to vertex " + std::to_string(mesh.faces[f][k]) +
                          ", but the mesh has " + std::to_string(nv) + " vertices");
-  const MeshTopology topo = analyse_topology(mesh);
+  const MeshTopology topo = body_topology(mesh);
   const std::vector<std::string> problems = body_problems(mesh, topo, opt.allow_open);
   if (!problems.empty()) {
     std::string msg = "the mesh is not a closed, outward-wound body:";

@@ -147,8 +147,8 @@ TEST_CASE("topology: an edge with four faces is non-manifold, not open (issue 16
   CHECK(t.non_manifold_edges[0].faces == 4);
   CHECK(t.pieces[0].border_edges == 0);
   CHECK(t.pieces[0].holes.empty());
-  CHECK_THROWS_WITH(Surface(two), Contains("1 edges shared by more than two faces") && !Contains("open:"));
-  // Paired by angle, each cube is closed on its own.
+  // Paired by angle, each cube is closed on its own: Surface pairs, and the force is the two
+  // cubes' own.
   TopologyOptions pair;
   pair.pair_non_manifold = true;
   const MeshTopology tp = analyse_topology(two, pair);
@@ -158,6 +158,19 @@ TEST_CASE("topology: an edge with four faces is non-manifold, not open (issue 16
     CHECK(p.closed());
     CHECK(p.volume == Approx(1e-6).epsilon(1e-9));
   }
+  CHECK((drag(two).F - drag(a).F - drag(b).F).norm() <= 1e-12 * drag(two).F.norm());
+  // A fin (a third face on an edge of a cube) cannot be paired away: named, and refused.
+  TriMesh fin = a;
+  fin.vertices.emplace_back(0.005, 0.0, 0.0);  // beyond the edge x = 0, z = 0 of cube a
+  int e0 = -1, e1 = -1;
+  for (int v = 0; v < static_cast<int>(a.vertices.size()); ++v)
+    if (a.vertices[v].x() == 0.0 && a.vertices[v].z() == 0.0) (e0 < 0 ? e0 : e1) = v;
+  REQUIRE(e1 >= 0);
+  fin.faces.push_back({e0, e1, static_cast<int>(fin.vertices.size()) - 1});
+  const MeshTopology tf = analyse_topology(fin, pair);
+  CHECK(tf.non_manifold_edges.size() == 1);
+  // (its own two other edges are open as well: a fin is a loose face)
+  CHECK_THROWS_WITH(Surface(fin), Contains("1 edges shared by more than two faces"));
 }
 
 TEST_CASE("topology: holes are found with their size and place", "[topology]") {

@@ -65,8 +65,8 @@ struct MeshTopology {
   /// Per face: reverse it to wind its piece like the piece's first face, and a closed piece
   /// outside all others outward (positive volume). Cavities and inner shells keep their winding.
   std::vector<char> flip;
-  std::vector<NonManifoldEdge> non_manifold_edges;  ///< unpaired ones (all, when pairing is off)
-  std::size_t paired_non_manifold_edges = 0;        ///< edges with > 2 faces paired by angle
+  std::vector<NonManifoldEdge> non_manifold_edges;  ///< not (wholly) paired (all, when pairing is off)
+  std::size_t paired_non_manifold_edges = 0;        ///< edges with > 2 faces wholly paired by angle
   std::vector<int> repeated_index_faces;            ///< faces naming a vertex twice (no edges, no force)
   std::vector<int> zero_area_faces;                 ///< faces of zero area (no force)
   std::size_t unused_vertices = 0;

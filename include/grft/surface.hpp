@@ -16,6 +16,10 @@ struct SurfaceOptions {
   bool allow_open = false;
 };
 
+/// The faces of `mesh` a Surface makes elements of (inner shells and cavities left out), as a
+/// mesh over the same vertices: what the Jacobian of an evaluator built from `mesh` integrates.
+TriMesh body_faces(const TriMesh& mesh);
+
 /// Flat triangular elements of a body, in its own frame. Built once from a TriMesh; faces of
 /// zero area (or with non-finite area) carry no force and are dropped (counted in
 /// dropped_faces()). The mesh is checked as a body (analyse_topology, mesh_topology.hpp):

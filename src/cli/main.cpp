@@ -519,10 +519,18 @@ int cmd_coarsen_check(const std::string& file, int every) {
 }
 
 // ------------------------------------------------------------------------------ 3D bodies
-struct Body3DOptions {
-  std::string mesh, body, unit;
-  double mesh_scale = 1.0, remesh = 0.0;
+// How a mesh file is read and repaired: the same options, spelled the same, in every command
+// that reads one (docs/meshes.md).
+struct MeshOptions {
+  std::string unit;
+  double mesh_scale = 1.0, remesh = 0.0, feature_angle = mesh::kFeatureAngleDeg;
   bool remesh_given = false;
+  mesh::MeshLoadOptions load;
+};
+
+struct Body3DOptions {
+  std::string mesh, body;
+  MeshOptions mo;
   double radius = kNaN, diameter = kNaN, length = kNaN, height = kNaN;
   std::vector<double> size, axes, pose, velocity{0.1, 0.0, 0.0}, omega{0.0, 0.0, 0.0};
   int segments = 64;
@@ -550,20 +558,48 @@ double mesh_scale_of(double scale, const std::string& unit, bool& stated) {
   return mesh::unit_scale(unit);
 }
 
-// A mesh whose size is implausible for metres and whose unit was not stated: a warning on
-// stderr (and in the JSON), never silence.
-std::string unit_warning(const mesh::MeshReport& rep, bool stated) {
-  const std::string w = stated ? std::string() : mesh::size_warning(rep);
-  if (!w.empty()) std::cerr << "grft: warning: " << w << '\n';
-  return w;
+// The report's warnings (a unit hint, remeshing's change of area, open-surface mode) on
+// stderr, never silence; they are in the JSON as well.
+void print_warnings(const mesh::MeshReport& rep) {
+  for (const auto& w : rep.warnings) std::cerr << "grft: warning: " << w << '\n';
+}
+
+void add_mesh_options(CLI::App* app, MeshOptions& o) {
+  add_unit_options(app, o.mesh_scale, o.unit);
+  auto& l = o.load;
+  app->add_option("--remesh", o.remesh, "remesh isotropically to this edge length (m, > 0), sharp edges kept")
+      ->each([&o](const std::string&) { o.remesh_given = true; });
+  app->add_option("--feature-angle", o.feature_angle, "--remesh keeps edges sharper than this dihedral angle (deg)")
+      ->capture_default_str();
+  app->add_flag("--repair", l.repair,
+                "the safe repairs: merge near-duplicate points, split non-manifold edges, drop small open pieces");
+  app->add_flag("--merge-vertices{" + format_double(mesh::kNearDuplicateRelative) + "}", l.merge_vertices,
+                "merge points closer than this fraction of the box's diagonal (--merge-vertices=F)");
+  app->add_flag("--drop-small{" + format_double(mesh::kSmallPieceFraction) + "}", l.drop_small,
+                "drop pieces with less than this fraction of the total area (--drop-small=F)");
+  app->add_flag("--split-non-manifold", l.split_non_manifold, "pair the faces around edges with more than two faces");
+  app->add_option("--fill-holes", l.fill_holes, "fill holes up to this fraction of their piece's size (CGAL, faired)");
+  app->add_flag("--union", l.union_overlaps, "unite closed pieces that overlap (CGAL corefinement)");
+  app->add_flag("--open-surface", l.open_surface,
+                "use an open surface as it is, oriented by the winding number; every result is flagged");
+  app->add_flag_function("--light", [&l](std::int64_t) { l.check_intersections = false; },
+                "skip the self-intersection and overlap tests (the costly part on large meshes)");
+}
+
+// The load options from the command line, checked.
+mesh::MeshLoadOptions load_options(const MeshOptions& o) {
+  mesh::MeshLoadOptions l = o.load;
+  l.scale = mesh_scale_of(o.mesh_scale, o.unit, l.unit_stated);
+  require(!o.remesh_given || (std::isfinite(o.remesh) && o.remesh > 0.0), "--remesh must be a positive edge length (m)");
+  l.remesh_size = o.remesh;
+  l.feature_angle_deg = o.feature_angle;
+  return l;
 }
 
 void add_body_options(CLI::App* app, Body3DOptions& o) {
   const std::size_t before = app->get_options().size();
   app->add_option("--mesh", o.mesh, "3D: body surface from an STL, OBJ, OFF or PLY file");
-  add_unit_options(app, o.mesh_scale, o.unit);
-  app->add_option("--remesh", o.remesh, "3D: remesh isotropically to this edge length (m, > 0)")
-      ->each([&o](const std::string&) { o.remesh_given = true; });
+  add_mesh_options(app, o.mo);
   app->add_option("--body", o.body, "3D primitive: sphere | box | cylinder | half-cylinder | cone | ellipsoid")
       ->check(CLI::IsMember({"sphere", "box", "cylinder", "half-cylinder", "cone", "ellipsoid"}));
   app->add_option("--radius", o.radius, "3D: sphere or cone radius (m)");
@@ -600,11 +636,8 @@ void add_body_options(CLI::App* app, Body3DOptions& o) {
 
 TriMesh build_body(const Body3DOptions& o, mesh::MeshReport* rep) {
   if (!o.mesh.empty() && !o.body.empty()) throw InputError("give --mesh or --body, not both");
-  mesh::MeshLoadOptions mo;
-  bool stated = false;
-  mo.scale = mesh_scale_of(o.mesh_scale, o.unit, stated);
-  mo.remesh_size = o.remesh;
-  require(!o.remesh_given || (std::isfinite(o.remesh) && o.remesh > 0.0), "--remesh must be a positive edge length (m)");
+  mesh::MeshLoadOptions mo = load_options(o.mo);
+  mo.unit_stated = mo.unit_stated || o.mesh.empty();
   if (!o.mesh.empty()) return mesh::load_mesh(o.mesh, mo, rep);
   const auto need = [](double v, const char* n) {
     if (std::isnan(v)) throw InputError("--body needs " + std::string(n));
@@ -630,7 +663,7 @@ TriMesh build_body(const Body3DOptions& o, mesh::MeshReport* rep) {
     require_positive(cell, "--cell");
     m = primitives::box(o.size[0], o.size[1], o.size[2], cell);
   }
-  if (o.remesh > 0) return mesh::check_mesh(m, o.body, mo, rep);
+  if (o.mo.remesh > 0) return mesh::check_mesh(m, o.body, mo, rep);
   return m;
 }
 
@@ -732,7 +765,7 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
   if (tolerance > 0.0) {
     if (!o.mesh.empty())
       throw InputError("--tolerance refines a primitive (--body); a mesh file has a fixed resolution (try --remesh SIZE)");
-    if (o.remesh > 0) throw InputError("--tolerance and --remesh exclude each other");
+    if (o.mo.remesh > 0) throw InputError("--tolerance and --remesh exclude each other");
     const bool box = o.body == "box";
     const auto mesh_at = [&](int n) {
       Body3DOptions b = o;
@@ -749,10 +782,10 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
   }
   mesh::MeshReport rep;
   const TriMesh m = build_body(o, &rep);
-  bool unit_stated = false;
-  mesh_scale_of(o.mesh_scale, o.unit, unit_stated);
-  const std::string warning = o.mesh.empty() ? std::string() : unit_warning(rep, unit_stated);
-  const Evaluator ev(std::make_shared<const Surface>(m), medium);
+  print_warnings(rep);
+  SurfaceOptions so;
+  so.allow_open = rep.open_surface;
+  const Evaluator ev(std::make_shared<const Surface>(m, so), medium);
   auto ws = ev.make_workspace(!o.vtk.empty());
   const Wrench3D w = ev.evaluate(X, V, eo, ws);
   if (w.flags & kOutsideModel)
@@ -764,7 +797,10 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
     j["units"] = {{"F", "N"}, {"M", "N m"}};
     j["moment_point"] = {w.point.x(), w.point.y(), w.point.z()};
     j["elements"] = ev.surface().size();
-    j["warnings"] = warning.empty() ? nlohmann::json::array() : nlohmann::json::array({warning});
+    j["warnings"] = rep.warnings;
+    j["open_surface"] = (w.flags & kOpenSurface) != 0;
+    j["mesh_repairs"] = nlohmann::json::array();
+    for (const auto& r : rep.repairs) j["mesh_repairs"].push_back(r.name);
     j["leading"] = w.leading;
     j["clipped"] = w.clipped;
     j["speed_below_floor"] = (w.flags & kSpeedBelowFloor) != 0;
@@ -787,7 +823,33 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
               << "M = (" << fmt(w.M.x()) << ", " << fmt(w.M.y()) << ", " << fmt(w.M.z()) << ") N m about ("
               << fmt(w.point.x()) << ", " << fmt(w.point.y()) << ", " << fmt(w.point.z()) << ") m\n";
     if (w.flags & kSpeedBelowFloor) std::cout << "note: some elements were at rest and felt nothing\n";
+    if (w.flags & kOpenSurface)
+      std::cout << "flag: OPEN SURFACE: the body has holes (--open-surface); its faces as oriented by the winding number\n";
+    for (const auto& r : rep.repairs)
+      if (r.name != "weld") std::cout << "mesh repaired: " << r.name << ": " << r.detail << "\n";
   }
+  return 0;
+}
+
+// grft mesh check: the report (also of a refused mesh), then the verdict.
+int cmd_mesh_check(const std::string& file, const mesh::MeshLoadOptions& opt, const std::string& write, bool json) {
+  if (!write.empty()) {
+    const std::string e = write.substr(write.find_last_of('.') == std::string::npos ? write.size() : write.find_last_of('.'));
+    require(e == ".stl" || e == ".obj" || e == ".off", "--write " + write + ": expected a .stl, .obj or .off file");
+  }
+  mesh::MeshReport rep;
+  try {
+    const TriMesh body = mesh::load_mesh(file, opt, &rep);
+    if (!write.empty()) mesh::write_mesh(body, write);
+  } catch (const mesh::MeshError& e) {
+    if (json) std::cout << e.report().json() << '\n';
+    else std::cout << file << ":\n" << e.report().summary() << '\n';
+    throw InputError(std::string(e.what()) + "\n(the report above has every finding and where it is)");
+  }
+  if (json) std::cout << rep.json() << '\n';
+  else std::cout << file << ":\n" << rep.summary() << '\n';
+  print_warnings(rep);
+  if (!write.empty() && !json) std::cout << "wrote " << write << '\n';
   return 0;
 }
 
@@ -849,12 +911,16 @@ int GRFT_CLI_ENTRY(int argc, char** argv) {
 
   auto* meshcmd = app.add_subcommand("mesh", "Check 3D surface meshes");
   meshcmd->require_subcommand(1);
-  std::string mfile, munit;
-  double mscale = 1.0, mremesh = 0.0;
-  auto* mcheck = meshcmd->add_subcommand("check", "Read, check and repair a mesh; print the report");
+  std::string mfile, mwrite;
+  MeshOptions mopts;
+  bool mjson = false;
+  auto* mcheck = meshcmd->add_subcommand(
+      "check", "Read a mesh, report each piece and every defect with where it is, make the repairs asked for");
   mcheck->add_option("file", mfile, "STL, OBJ, OFF or PLY file")->required();
-  add_unit_options(mcheck, mscale, munit);
-  auto* mremesh_opt = mcheck->add_option("--remesh", mremesh, "remesh to this target edge length (m, > 0)");
+  add_mesh_options(mcheck, mopts);
+  mcheck->add_option("--write", mwrite, "write the repaired body here (.stl binary, .obj or .off; atomically)");
+  mcheck->add_flag("--json", mjson, "print the report as JSON (keys in docs/meshes.md)");
+  mcheck->add_flag("--progress", mopts.load.progress, "progress lines on stderr");
 
   auto* table = app.add_subcommand("table", "Show, check, convert and generate plate stress tables");
   table->require_subcommand(1);
@@ -947,18 +1013,7 @@ int GRFT_CLI_ENTRY(int argc, char** argv) {
       if (!bo.vtk.empty()) throw InputError("--vtk needs a 3D body (--mesh or --body)");
       return cmd_force(so, mo, po, how, json, edges_out, bo.velocity, bo.omega);
     }
-    if (*mcheck) {
-      mesh::MeshLoadOptions mopt;
-      bool stated = false;
-      mopt.scale = mesh_scale_of(mscale, munit, stated);
-      if (mremesh_opt->count()) require(std::isfinite(mremesh) && mremesh > 0.0, "--remesh must be a positive edge length (m)");
-      mopt.remesh_size = mremesh;
-      mesh::MeshReport rep;
-      mesh::load_mesh(mfile, mopt, &rep);
-      std::cout << mfile << ":\n" << rep.summary() << '\n';
-      unit_warning(rep, stated);
-      return 0;
-    }
+    if (*mcheck) return cmd_mesh_check(mfile, load_options(mopts), mwrite, mjson);
     if (*sweep) return cmd_sweep(so, mo, po, how, depth_list(from, to, step, depths), out);
     if (*rods) return cmd_rods(mo, size, rlength, rdepth, rres);
     if (*tfit) return cmd_fit_li2013(tin, tfit_lead, tfit_json);

@@ -1,54 +1,143 @@
-// The only translation unit that includes CGAL's polygon-mesh processing.
+// Reading and diagnosing meshes, and the order of the repairs. The geometry CGAL does
+// (intersections, hole filling, union, remeshing, PLY) is behind mesh_cgal.hpp; the topology
+// is grft's own (mesh_topology.hpp).
 #include "grft/mesh/mesh_io.hpp"
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/IO/polygon_soup_io.h>
-#include <CGAL/Polygon_mesh_processing/measure.h>
-#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
-#include <CGAL/Polygon_mesh_processing/orientation.h>
-#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
-#include <CGAL/Polygon_mesh_processing/remesh.h>
-#include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
-#include <CGAL/Polygon_mesh_processing/self_intersections.h>
-#include <CGAL/Polygon_mesh_processing/shape_predicates.h>
-#include <CGAL/Polygon_mesh_processing/triangulate_faces.h>
-#include <CGAL/Surface_mesh.h>
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <iterator>
+#include <map>
+#include <numeric>
 #include <sstream>
+#include <unordered_map>
 
-#include "grft/error.hpp"
 #include "grft/io.hpp"
+#include "grft/mesh_topology.hpp"
+#include "mesh_cgal.hpp"
 
 namespace grft::mesh {
 
-namespace PMP = CGAL::Polygon_mesh_processing;
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point = K::Point_3;
-using Mesh = CGAL::Surface_mesh<Point>;
+using detail::Soup;
+using Eigen::Vector3d;
+
+namespace {
+
+std::string vec(const Vector3d& v) {
+  std::ostringstream s;
+  s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return s.str();
+}
+
+// How many instances a defect lists by face.
+constexpr std::size_t kListed = 5;
+
+}  // namespace
+
+bool MeshReport::has(const std::string& kind) const {
+  return std::any_of(defects.begin(), defects.end(), [&](const MeshDefect& d) { return d.kind == kind; });
+}
 
 std::string MeshReport::summary() const {
   std::ostringstream s;
-  s << "format " << format << ": " << points_read << " points, " << polygons_read << " polygons read\n";
-  if (duplicate_points_merged) s << "repaired: " << duplicate_points_merged << " duplicate points merged\n";
-  if (polygons_removed) s << "repaired: " << polygons_removed << " degenerate or duplicate polygons removed\n";
-  if (non_manifold_split) s << "repaired: non-manifold vertices duplicated so the surface could be oriented\n";
-  if (reoriented) s << "repaired: inconsistently oriented faces turned to agree\n";
-  if (flipped_outward) s << "repaired: the surface pointed inward; all faces reversed\n";
-  if (degenerate_faces) s << "note: " << degenerate_faces << " zero-area triangles (they carry no force)\n";
-  if (remeshed) s << "remeshed isotropically\n";
-  s << "result: closed, manifold, outward, not self-intersecting; " << vertices << " vertices, " << faces
-    << " triangles, area " << area << " m^2, volume " << volume << " m^3\n";
-  s << "bounding box (" << lo.x() << ", " << lo.y() << ", " << lo.z() << ") to (" << hi.x() << ", " << hi.y() << ", "
-    << hi.z() << ") m, size " << size() << " m";
+  s << "format " << format << ": " << points_read << " points, " << polygons_read << " polygons read";
+  if (scale != 1.0) s << ", coordinates times " << scale;
+  s << " (" << seconds << " s)\n";
+  s << pieces.size() << (pieces.size() == 1 ? " piece" : " pieces") << " as read:\n";
+  for (std::size_t p = 0; p < pieces.size(); ++p) {
+    const PieceReport& r = pieces[p];
+    s << "  piece " << p << ": " << r.faces << " faces, box " << vec(r.lo) << " to " << vec(r.hi) << " m, area "
+      << r.area << " m^2";
+    if (r.closed) s << ", closed, volume " << r.volume << " m^3";
+    else {
+      s << ", not closed (" << r.holes << (r.holes == 1 ? " hole, " : " holes, ") << r.border_edges << " border edges";
+      if (r.non_manifold_edges) s << ", " << r.non_manifold_edges << " edges with more than two faces";
+      s << ")";
+    }
+    s << " [" << r.role << "]\n";
+  }
+  if (!defects.empty()) {
+    s << defects.size() << (defects.size() == 1 ? " finding" : " findings") << ":\n";
+    for (const auto& d : defects) {
+      s << "  " << (d.blocking ? "[refused] " : "[note] ") << d.kind << ": " << d.message;
+      if (!d.faces.empty()) {
+        s << "; faces";
+        for (std::size_t i = 0; i < d.faces.size(); ++i) {
+          s << (i ? ", " : " ") << d.faces[i];
+          if (i < d.lines.size() && d.lines[i] > 0)
+            s << " (" << (format == "stl" ? "facet " : format == "ply" ? "record " : "line ") << d.lines[i] << ")";
+        }
+      }
+      if (!d.fix.empty()) s << "; " << d.fix;
+      s << "\n";
+    }
+  }
+  for (const auto& r : repairs) {
+    s << "repaired: " << r.name << ": " << r.detail << " (faces " << r.faces_before << " -> " << r.faces_after << ", area "
+      << r.area_before << " -> " << r.area_after << " m^2, volume " << r.volume_before << " -> " << r.volume_after
+      << " m^3)\n";
+  }
+  if (!intersections_checked) s << "note: self-intersections and overlaps were not checked (light check)\n";
+  for (const auto& w : warnings) s << "warning: " << w << "\n";
+  if (accepted) {
+    s << "result: " << (open_surface ? "OPEN surface (accepted in open-surface mode; results are flagged)"
+                                      : "closed, consistently and outward wound")
+      << "; " << vertices << " vertices, " << faces << " triangles, area " << area << " m^2, volume " << volume
+      << " m^3\n";
+    s << "bounding box " << vec(lo) << " to " << vec(hi) << " m, size " << size() << " m";
+  } else {
+    s << "result: refused";
+  }
   return s.str();
+}
+
+std::string MeshReport::json() const {
+  using nlohmann::json;
+  const auto v3 = [](const Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); };
+  json j;
+  j["file"] = file;
+  j["format"] = format;
+  j["points_read"] = points_read;
+  j["polygons_read"] = polygons_read;
+  j["scale"] = scale;
+  j["unit_stated"] = unit_stated;
+  j["seconds"] = seconds;
+  j["accepted"] = accepted;
+  j["open_surface"] = open_surface;
+  j["intersections_checked"] = intersections_checked;
+  j["pieces"] = json::array();
+  for (const auto& p : pieces)
+    j["pieces"].push_back({{"faces", p.faces}, {"lo", v3(p.lo)}, {"hi", v3(p.hi)}, {"size", p.size()},
+                           {"area", p.area}, {"volume", p.volume}, {"closed", p.closed}, {"holes", p.holes},
+                           {"border_edges", p.border_edges}, {"non_manifold_edges", p.non_manifold_edges},
+                           {"largest_hole", p.largest_hole}, {"role", p.role}});
+  j["defects"] = json::array();
+  for (const auto& d : defects)
+    j["defects"].push_back({{"kind", d.kind}, {"piece", d.piece}, {"other", d.other}, {"count", d.count},
+                            {"at", v3(d.at)}, {"faces", d.faces}, {"lines", d.lines}, {"blocking", d.blocking},
+                            {"message", d.message}, {"fix", d.fix}});
+  j["repairs"] = json::array();
+  for (const auto& r : repairs)
+    j["repairs"].push_back({{"name", r.name}, {"detail", r.detail}, {"faces_before", r.faces_before},
+                            {"faces_after", r.faces_after}, {"area_before", r.area_before}, {"area_after", r.area_after},
+                            {"volume_before", r.volume_before}, {"volume_after", r.volume_after}});
+  j["warnings"] = warnings;
+  if (accepted)
+    j["result"] = {{"vertices", vertices}, {"faces", faces}, {"area", area}, {"volume", volume},
+                   {"lo", v3(lo)}, {"hi", v3(hi)}, {"size", size()}};
+  return j.dump(2);
 }
 
 std::string size_warning(const MeshReport& rep) {
@@ -70,93 +159,16 @@ double unit_scale(const std::string& unit) {
 
 namespace {
 
-TriMesh finish(std::vector<Point> points, std::vector<std::vector<std::size_t>> polys, const std::string& name,
-               const MeshLoadOptions& opt, MeshReport& rep) {
-  require_positive(opt.scale, "mesh scale");
-  rep.points_read = points.size();
-  rep.polygons_read = polys.size();
-  if (points.empty() || polys.empty()) throw InputError(name + ": the mesh is empty (no points or no faces)");
-  std::size_t bad = 0;
-  for (const auto& p : points)
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z())) ++bad;
-  if (bad) throw InputError(name + ": " + std::to_string(bad) + " points have non-finite (NaN or infinite) coordinates");
-  for (const auto& poly : polys)
-    for (std::size_t i : poly)
-      if (i >= points.size()) throw InputError(name + ": a face refers to point " + std::to_string(i) + " of " + std::to_string(points.size()));
-  if (opt.scale != 1.0)
-    for (auto& p : points) p = Point(p.x() * opt.scale, p.y() * opt.scale, p.z() * opt.scale);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Point& p = points[i];
-    if (std::max({std::abs(p.x()), std::abs(p.y()), std::abs(p.z())}) > kMaxCoordinate) {
-      std::ostringstream m;
-      m << name << ": point " << i + 1 << " of " << points.size() << " = (" << p.x() << ", " << p.y() << ", " << p.z()
-        << ") m (after the scale " << opt.scale << ") lies beyond " << kMaxCoordinate
-        << " m: no body is that large; a corrupt vertex, or a unit error (--mesh-scale 1e-3 reads millimetres)";
-      throw InputError(m.str());
-    }
-  }
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
 
-  PMP::repair_polygon_soup(points, polys);
-  rep.duplicate_points_merged = rep.points_read - std::min(rep.points_read, points.size());
-  rep.polygons_removed = rep.polygons_read - std::min(rep.polygons_read, polys.size());
-  if (polys.empty()) throw InputError(name + ": no valid faces remain after removing degenerate polygons");
-  const std::size_t before = points.size();
-  const std::vector<std::vector<std::size_t>> polys_before = polys;
-  rep.non_manifold_split = !PMP::orient_polygon_soup(points, polys);
-  rep.non_manifold_split = rep.non_manifold_split || points.size() != before;
-  rep.reoriented = false;
-  for (std::size_t i = 0; i < polys.size() && i < polys_before.size() && !rep.reoriented; ++i)
-    rep.reoriented = polys[i] != polys_before[i];
-
-  Mesh m;
-  PMP::polygon_soup_to_polygon_mesh(points, polys, m);
-  if (!CGAL::is_triangle_mesh(m)) PMP::triangulate_faces(m);
-  std::size_t border = 0;
-  for (auto h : m.halfedges())
-    if (m.is_border(h)) ++border;
-  if (border)
-    throw InputError(name + ": the surface is open (" + std::to_string(border) +
-                     " border edges); RFT needs a closed surface around the body");
-  std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
-  PMP::self_intersections(m, std::back_inserter(pairs));
-  if (!pairs.empty())
-    throw InputError(name + ": the surface intersects itself (" + std::to_string(pairs.size()) +
-                     " pairs of faces); repair it in a mesh editor");
-  if (!PMP::is_outward_oriented(m)) {
-    PMP::reverse_face_orientations(m);
-    rep.flipped_outward = true;
-  }
-  if (opt.remesh_size > 0.0) {
-    require_finite(opt.remesh_size, "remesh size");
-    PMP::isotropic_remeshing(faces(m), opt.remesh_size, m, CGAL::parameters::number_of_iterations(opt.remesh_iterations));
-    m.collect_garbage();
-    rep.remeshed = true;
-  }
-  for (auto f : m.faces())
-    if (PMP::is_degenerate_triangle_face(f, m)) ++rep.degenerate_faces;
-  TriMesh out;
-  std::vector<int> index(m.number_of_vertices() + m.number_of_removed_vertices(), -1);
-  for (auto v : m.vertices()) {
-    index[v.idx()] = static_cast<int>(out.vertices.size());
-    const Point& p = m.point(v);
-    out.vertices.emplace_back(p.x(), p.y(), p.z());
-  }
-  for (auto f : m.faces()) {
-    std::array<int, 3> t{};
-    int k = 0;
-    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m)) t[k++] = index[v.idx()];
-    out.faces.push_back(t);
-  }
-  rep.vertices = out.vertices.size();
-  rep.faces = out.faces.size();
-  rep.area = out.area();
-  rep.volume = out.volume();
-  rep.lo = rep.hi = out.vertices.front();
-  for (const auto& v : out.vertices) {
-    rep.lo = rep.lo.cwiseMin(v);
-    rep.hi = rep.hi.cwiseMax(v);
-  }
-  return out;
+bool as_int(const std::string& w, long long& out) {
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtoll(w.c_str(), &end, 10);
+  return errno == 0 && end != w.c_str() && *end == '\0';
 }
 
 // CGAL 5.5's OFF scanner has undefined behaviour on malformed input, found by fuzzing (a
@@ -165,64 +177,68 @@ TriMesh finish(std::vector<Point> points, std::vector<std::vector<std::size_t>> 
 // keyword OFF alone on its line or followed by the counts, '#' comments on their own lines,
 // vertex lines of exactly 3 numbers, face lines of exactly k + 1 integers (k >= 3,
 // 0 <= index < nv). Colours, normals, textures and binary OFF are refused.
-void read_off(const std::string& path, std::vector<Point>& points, std::vector<std::vector<std::size_t>>& polys) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto bad = [&](const std::string& what) { throw InputError(path + ": not a valid off file (" + what + ")"); };
+void read_off(const std::string& path, Soup& soup) {
+  const std::string text = slurp(path);
+  const auto bad = [&](const std::string& what, std::size_t line = 0) {
+    throw InputError(path + (line ? ":" + std::to_string(line) : std::string()) + ": not a valid off file (" + what + ")");
+  };
   if (text.find('\0') != std::string::npos) bad("it contains NUL bytes; grft reads plain ASCII OFF");
   std::istringstream s(text);
-  std::vector<std::vector<std::string>> lines;
+  struct Line {
+    std::vector<std::string> words;
+    std::size_t number;
+  };
+  std::vector<Line> lines;
+  std::size_t number = 0;
   for (std::string line; std::getline(s, line);) {
+    ++number;
     const auto first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
-    if (line.find('#') != std::string::npos) bad("a '#' comment must stand on its own line");
+    if (line.find('#') != std::string::npos) bad("a '#' comment must stand on its own line", number);
     std::istringstream ts(line);
     std::vector<std::string> t;
     for (std::string w; ts >> w;) t.push_back(w);
-    if (!t.empty()) lines.push_back(std::move(t));  // \f or \v only: blank as well (fuzz find)
+    if (!t.empty()) lines.push_back({std::move(t), number});  // \f or \v only: blank as well (fuzz find)
   }
-  if (lines.empty() || lines[0][0] != "OFF")
+  if (lines.empty() || lines[0].words[0] != "OFF")
     bad("grft reads plain ASCII OFF; the first word must be OFF (convert COFF/NOFF/binary files to plain OFF, STL or PLY)");
-  const auto as_int = [](const std::string& w, long long& out) {
-    char* end = nullptr;
-    errno = 0;
-    out = std::strtoll(w.c_str(), &end, 10);
-    return errno == 0 && end != w.c_str() && *end == '\0';
-  };
-  std::vector<std::string> counts(lines[0].begin() + 1, lines[0].end());
+  std::vector<std::string> counts(lines[0].words.begin() + 1, lines[0].words.end());
   std::size_t next = 1;
   if (counts.empty()) {
     if (lines.size() < 2) bad("no counts line");
-    counts = lines[1];
+    counts = lines[1].words;
     next = 2;
   }
   long long nv = -1, nf = -1, ne = 0;
   if (counts.size() != 3 || !as_int(counts[0], nv) || !as_int(counts[1], nf) || !as_int(counts[2], ne))
-    bad("the counts line must be 'vertices faces edges'");
+    bad("the counts line must be 'vertices faces edges'", lines[next - 1].number);
   if (nv <= 0 || nf <= 0 || nv > 100000000 || nf > 100000000) bad("vertex and face counts must be in 1..1e8");
   if (lines.size() < next + static_cast<std::size_t>(nv) + static_cast<std::size_t>(nf))
     bad("fewer lines than the counts announce");
-  points.reserve(static_cast<std::size_t>(nv));
+  soup.points.reserve(static_cast<std::size_t>(nv));
   for (long long v = 0; v < nv; ++v) {
-    const auto& t = lines[next + static_cast<std::size_t>(v)];
+    const auto& L = lines[next + static_cast<std::size_t>(v)];
     double c[3] = {0, 0, 0};
-    if (t.size() != 3 || !parse_double(t[0], c[0]) || !parse_double(t[1], c[1]) || !parse_double(t[2], c[2]))
-      bad("vertex " + std::to_string(v) + " must be a line of 3 numbers");
-    points.emplace_back(c[0], c[1], c[2]);
+    if (L.words.size() != 3 || !parse_double(L.words[0], c[0]) || !parse_double(L.words[1], c[1]) ||
+        !parse_double(L.words[2], c[2]))
+      bad("vertex " + std::to_string(v) + " must be a line of 3 numbers", L.number);
+    soup.points.emplace_back(c[0], c[1], c[2]);
   }
   for (long long f = 0; f < nf; ++f) {
-    const auto& t = lines[next + static_cast<std::size_t>(nv + f)];
+    const auto& L = lines[next + static_cast<std::size_t>(nv + f)];
+    const auto& t = L.words;
     long long k = -1;
     if (t.empty() || !as_int(t[0], k) || k < 3 || k > 1000 || static_cast<long long>(t.size()) != k + 1)
-      bad("face " + std::to_string(f) + " must be a line 'k i1 ... ik' with k >= 3 and nothing after");
+      bad("face " + std::to_string(f) + " must be a line 'k i1 ... ik' with k >= 3 and nothing after", L.number);
     std::vector<std::size_t> poly;
     for (long long j = 1; j <= k; ++j) {
       long long idx = -1;
       if (!as_int(t[static_cast<std::size_t>(j)], idx) || idx < 0 || idx >= nv)
-        bad("face " + std::to_string(f) + " has an index outside 0.." + std::to_string(nv - 1));
+        bad("face " + std::to_string(f) + " has an index outside 0.." + std::to_string(nv - 1), L.number);
       poly.push_back(static_cast<std::size_t>(idx));
     }
-    polys.push_back(std::move(poly));
+    soup.polys.push_back(std::move(poly));
+    soup.origin.push_back(static_cast<long>(L.number));
   }
 }
 
@@ -232,16 +248,15 @@ void read_off(const std::string& path, std::vector<Point>& points, std::vector<s
 // vertex), and the statements that carry no geometry grft uses (vt, vn, vp, g, o, s, usemtl,
 // mtllib) skipped. Polylines ('l'), points ('p') and free-form geometry are refused with their
 // line: grft reads surfaces only.
-void read_obj(const std::string& path, std::vector<Point>& points, std::vector<std::vector<std::size_t>>& polys) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+void read_obj(const std::string& path, Soup& soup) {
+  const std::string text = slurp(path);
   std::size_t lineno = 0;  // 0: the file as a whole
   const auto bad = [&](const std::string& what) {
     throw InputError(path + (lineno ? ":" + std::to_string(lineno) : std::string()) + ": not a valid obj file (" + what + ")");
   };
   // Positive indices may name vertices defined further down: checked at the end, with the line.
   struct Pending {
-    std::size_t poly, slot, line;
+    std::size_t line;
     long long index;
   };
   std::vector<Pending> forward;
@@ -264,27 +279,26 @@ void read_obj(const std::string& path, std::vector<Point>& points, std::vector<s
       if (t.size() != 3 && t.size() != 4 && t.size() != 6) bad("a vertex line must be 'v x y z' (3 numbers, then a weight or a colour)");
       for (int k = 0; k < 3; ++k)
         if (!parse_double(t[static_cast<std::size_t>(k)], c[k]) || !std::isfinite(c[k]))
-          bad("vertex " + std::to_string(points.size() + 1) + ": coordinate '" + t[static_cast<std::size_t>(k)] +
+          bad("vertex " + std::to_string(soup.points.size() + 1) + ": coordinate '" + t[static_cast<std::size_t>(k)] +
               "' is not a finite number");
-      points.emplace_back(c[0], c[1], c[2]);
+      soup.points.emplace_back(c[0], c[1], c[2]);
     } else if (key == "f") {
       if (t.size() < 3) bad("a face needs at least 3 vertices");
       std::vector<std::size_t> poly;
       for (const std::string& w : t) {
         const std::string first = w.substr(0, w.find('/'));
-        char* end = nullptr;
-        errno = 0;
-        const long long idx = std::strtoll(first.c_str(), &end, 10);
-        if (errno != 0 || end == first.c_str() || *end != '\0') bad("face index '" + w + "' is not an integer");
+        long long idx = 0;
+        if (!as_int(first, idx)) bad("face index '" + w + "' is not an integer");
         if (idx == 0) bad("face index 0: OBJ indices start at 1 (or count back from -1)");
-        const long long n = static_cast<long long>(points.size());
+        const long long n = static_cast<long long>(soup.points.size());
         if (idx < 0 && n + idx < 0)
           bad("face index " + std::to_string(idx) + " counts back past the first of the " + std::to_string(n) +
               " vertices defined before this line");
-        if (idx > n) forward.push_back({polys.size(), poly.size(), lineno, idx});
+        if (idx > n) forward.push_back({lineno, idx});
         poly.push_back(static_cast<std::size_t>(idx > 0 ? idx - 1 : n + idx));
       }
-      polys.push_back(std::move(poly));
+      soup.polys.push_back(std::move(poly));
+      soup.origin.push_back(static_cast<long>(lineno));
     } else if (key == "l" || key == "p") {
       bad(std::string(key == "l" ? "a polyline ('l')" : "points ('p')") +
           ": grft reads surfaces (f lines) only; remove the line and point elements or export the surface");
@@ -295,18 +309,106 @@ void read_obj(const std::string& path, std::vector<Point>& points, std::vector<s
       bad("unknown statement '" + key + "'");
     }
   }
-  if (points.empty()) {
+  if (soup.points.empty()) {
     lineno = 0;
     bad("no vertices (v lines)");
   }
   for (const Pending& f : forward)
-    if (f.index > static_cast<long long>(points.size())) {
+    if (f.index > static_cast<long long>(soup.points.size())) {
       lineno = f.line;
-      bad("face index " + std::to_string(f.index) + ", but the file has " + std::to_string(points.size()) + " vertices");
+      bad("face index " + std::to_string(f.index) + ", but the file has " + std::to_string(soup.points.size()) + " vertices");
     }
-  if (polys.empty()) {
+  if (soup.polys.empty()) {
     lineno = 0;
-    bad(std::to_string(points.size()) + " vertices but no faces (f lines)");
+    bad(std::to_string(soup.points.size()) + " vertices but no faces (f lines)");
+  }
+}
+
+// STL, read by grft: binary when the size is 84 + 50 n for the n in its header, else ASCII
+// ('solid', then facets of 'facet normal', 'outer loop', three 'vertex x y z', 'endloop',
+// 'endfacet'; the normals are ignored, the winding is what counts). Each facet's three points
+// are its own; equal points are welded later. Origin: the facet's number (binary) or the line
+// of its 'facet' (ASCII).
+void read_stl(const std::string& path, Soup& soup) {
+  const std::string data = slurp(path);
+  if (data.size() >= 84) {
+    std::uint32_t n = 0;
+    std::memcpy(&n, data.data() + 80, 4);
+    if (data.size() == 84 + 50 * static_cast<std::uint64_t>(n)) {
+      soup.points.reserve(3 * static_cast<std::size_t>(n));
+      soup.polys.reserve(n);
+      soup.origin.reserve(n);
+      for (std::uint32_t f = 0; f < n; ++f) {
+        const char* rec = data.data() + 84 + 50 * static_cast<std::size_t>(f) + 12;
+        const std::size_t base = soup.points.size();
+        for (int k = 0; k < 3; ++k) {
+          float c[3];
+          std::memcpy(c, rec + 12 * k, 12);
+          soup.points.emplace_back(c[0], c[1], c[2]);
+        }
+        soup.polys.push_back({base, base + 1, base + 2});
+        soup.origin.push_back(static_cast<long>(f + 1));
+      }
+      return;
+    }
+  }
+  std::size_t lineno = 0;
+  const auto bad = [&](const std::string& what) {
+    throw InputError(path + (lineno ? ":" + std::to_string(lineno) : std::string()) + ": not a valid stl file (" + what + ")");
+  };
+  if (data.find('\0') != std::string::npos)
+    bad("binary STL must be 84 + 50 n bytes for the n triangles its header announces; this file is neither that nor ASCII");
+  std::istringstream s(data);
+  std::string line;
+  bool solid = false, in_facet = false, in_loop = false;
+  long facet_line = 0;
+  std::vector<std::size_t> loop;
+  while (std::getline(s, line)) {
+    ++lineno;
+    std::istringstream ts(line);
+    std::string key;
+    if (!(ts >> key)) continue;
+    for (char& c : key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (!solid) {
+      if (key != "solid") bad("an ASCII STL starts with 'solid'");
+      solid = true;
+    } else if (key == "facet") {
+      if (in_facet) bad("'facet' inside a facet (missing 'endfacet')");
+      in_facet = true;
+      facet_line = static_cast<long>(lineno);
+    } else if (key == "outer") {
+      if (!in_facet || in_loop) bad("'outer loop' outside a facet");
+      in_loop = true;
+      loop.clear();
+    } else if (key == "vertex") {
+      if (!in_loop) bad("'vertex' outside 'outer loop'");
+      std::string w[3], extra;
+      double c[3];
+      if (!(ts >> w[0] >> w[1] >> w[2]) || (ts >> extra)) bad("a vertex line must be 'vertex x y z'");
+      for (int k = 0; k < 3; ++k)
+        if (!parse_double(w[k], c[k]) || !std::isfinite(c[k])) bad("coordinate '" + w[k] + "' is not a finite number");
+      loop.push_back(soup.points.size());
+      soup.points.emplace_back(c[0], c[1], c[2]);
+    } else if (key == "endloop") {
+      if (!in_loop) bad("'endloop' without 'outer loop'");
+      if (loop.size() < 3) bad("a facet needs at least 3 vertices");
+      in_loop = false;
+    } else if (key == "endfacet") {
+      if (!in_facet || in_loop) bad("'endfacet' without a closed loop");
+      soup.polys.push_back(loop);
+      soup.origin.push_back(facet_line);
+      in_facet = false;
+    } else if (key == "endsolid") {
+      if (in_facet) bad("'endsolid' inside a facet");
+      solid = false;  // a file may hold several solids
+    } else {
+      bad("unknown keyword '" + key + "'");
+    }
+  }
+  if (in_facet) bad("the file ends inside a facet");
+  if (soup.polys.empty()) {
+    lineno = 0;
+    bad("no facets");
   }
 }
 
@@ -317,10 +419,841 @@ std::string extension(const std::string& path) {
   return e;
 }
 
+// Points closer than tol (m) become one: union-find over a grid of cells of side tol (each
+// point against the 27 cells around it). tol = 0: equal coordinates only. Returns for each
+// point its representative (the lowest index of its cluster).
+std::vector<std::size_t> cluster(const std::vector<Vector3d>& pts, double tol) {
+  const std::size_t n = pts.size();
+  std::vector<std::size_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto find = [&](std::size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  const auto unite = [&](std::size_t a, std::size_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  };
+  if (tol <= 0) {
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    const auto less = [&](std::size_t a, std::size_t b) {
+      const Vector3d &p = pts[a], &q = pts[b];
+      return p.x() != q.x() ? p.x() < q.x() : (p.y() != q.y() ? p.y() < q.y() : (p.z() != q.z() ? p.z() < q.z() : a < b));
+    };
+    std::sort(order.begin(), order.end(), less);
+    for (std::size_t i = 1; i < n; ++i)
+      if (pts[order[i]] == pts[order[i - 1]]) unite(order[i], order[i - 1]);
+  } else {
+    struct Key {
+      std::int64_t x, y, z;
+      bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
+    };
+    struct Hash {
+      std::size_t operator()(const Key& k) const {
+        return static_cast<std::size_t>(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
+      }
+    };
+    std::unordered_map<Key, std::vector<std::size_t>, Hash> grid;
+    grid.reserve(n);
+    const auto key = [&](const Vector3d& p) {
+      return Key{static_cast<std::int64_t>(std::floor(p.x() / tol)), static_cast<std::int64_t>(std::floor(p.y() / tol)),
+                 static_cast<std::int64_t>(std::floor(p.z() / tol))};
+    };
+    for (std::size_t i = 0; i < n; ++i) grid[key(pts[i])].push_back(i);
+    const double tol2 = tol * tol;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Key k = key(pts[i]);
+      for (std::int64_t dx = -1; dx <= 1; ++dx)
+        for (std::int64_t dy = -1; dy <= 1; ++dy)
+          for (std::int64_t dz = -1; dz <= 1; ++dz) {
+            const auto it = grid.find(Key{k.x + dx, k.y + dy, k.z + dz});
+            if (it == grid.end()) continue;
+            for (std::size_t j : it->second)
+              if (j > i && (pts[j] - pts[i]).squaredNorm() <= tol2) unite(i, j);
+          }
+    }
+  }
+  std::vector<std::size_t> rep(n);
+  for (std::size_t i = 0; i < n; ++i) rep[i] = find(i);
+  return rep;
+}
+
+double diagonal(const std::vector<Vector3d>& pts) {
+  Vector3d lo = pts.front(), hi = pts.front();
+  for (const auto& p : pts) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return (hi - lo).norm();
+}
+
+// A polygon's triangles by ear clipping in its best-fit plane (Newell's normal); triangles and
+// convex polygons come out as fans. Falls back to a fan if the outline is not simple there.
+void triangulate(const std::vector<Vector3d>& pts, const std::vector<std::size_t>& poly,
+                 std::vector<std::array<int, 3>>& out) {
+  const std::size_t n = poly.size();
+  if (n == 3) {
+    out.push_back({static_cast<int>(poly[0]), static_cast<int>(poly[1]), static_cast<int>(poly[2])});
+    return;
+  }
+  Vector3d normal = Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vector3d &a = pts[poly[i]], &b = pts[poly[(i + 1) % n]];
+    normal += Vector3d((a.y() - b.y()) * (a.z() + b.z()), (a.z() - b.z()) * (a.x() + b.x()), (a.x() - b.x()) * (a.y() + b.y()));
+  }
+  const auto fan = [&] {
+    for (std::size_t i = 1; i + 1 < n; ++i)
+      out.push_back({static_cast<int>(poly[0]), static_cast<int>(poly[i]), static_cast<int>(poly[i + 1])});
+  };
+  if (!(normal.norm() > 0)) return fan();
+  normal.normalize();
+  const Vector3d e1 = normal.unitOrthogonal(), e2 = normal.cross(e1);
+  std::vector<Eigen::Vector2d> p2(n);
+  for (std::size_t i = 0; i < n; ++i) p2[i] = {pts[poly[i]].dot(e1), pts[poly[i]].dot(e2)};
+  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  std::vector<std::size_t> idx(n);
+  std::iota(idx.begin(), idx.end(), 0);
+  std::vector<std::array<int, 3>> tris;
+  while (idx.size() > 3) {
+    bool clipped = false;
+    for (std::size_t i = 0; i < idx.size() && !clipped; ++i) {
+      const std::size_t a = idx[(i + idx.size() - 1) % idx.size()], b = idx[i], c = idx[(i + 1) % idx.size()];
+      if (cross(p2[a], p2[b], p2[c]) <= 0) continue;  // reflex or flat
+      bool empty = true;
+      for (std::size_t j : idx)
+        if (j != a && j != b && j != c && cross(p2[a], p2[b], p2[j]) >= 0 && cross(p2[b], p2[c], p2[j]) >= 0 &&
+            cross(p2[c], p2[a], p2[j]) >= 0)
+          empty = false;
+      if (!empty) continue;
+      tris.push_back({static_cast<int>(poly[a]), static_cast<int>(poly[b]), static_cast<int>(poly[c])});
+      idx.erase(idx.begin() + static_cast<std::ptrdiff_t>(i));
+      clipped = true;
+    }
+    if (!clipped) return fan();
+  }
+  tris.push_back({static_cast<int>(poly[idx[0]]), static_cast<int>(poly[idx[1]]), static_cast<int>(poly[idx[2]])});
+  out.insert(out.end(), tris.begin(), tris.end());
+}
+
+// The mesh without the points no face uses.
+TriMesh compact(const TriMesh& m) {
+  std::vector<int> index(m.vertices.size(), -1);
+  TriMesh out;
+  out.faces.reserve(m.faces.size());
+  for (auto t : m.faces) {
+    for (int& v : t) {
+      int& i = index[static_cast<std::size_t>(v)];
+      if (i < 0) {
+        i = static_cast<int>(out.vertices.size());
+        out.vertices.push_back(m.vertices[static_cast<std::size_t>(v)]);
+      }
+      v = i;
+    }
+    out.faces.push_back(t);
+  }
+  return out;
+}
+
+// The mesh being repaired: triangles over welded points, each with the polygon of the file it
+// came from (-1 for faces a repair made).
+struct Work {
+  TriMesh mesh;
+  std::vector<long> source;
+};
+
+struct Measures {
+  std::size_t faces;
+  double area, volume;
+};
+Measures measure(const Work& w) { return {w.mesh.faces.size(), w.mesh.area(), w.mesh.volume()}; }
+
+class Pipeline {
+ public:
+  Pipeline(Soup soup, std::string name, const MeshLoadOptions& opt, MeshReport& rep)
+      : soup_(std::move(soup)), name_(std::move(name)), opt_(opt), rep_(rep), t0_(std::chrono::steady_clock::now()) {}
+
+  TriMesh run() {
+    validate_soup();
+    weld_and_clean();
+    build_triangles();
+    analyse();
+    record_pieces();
+    if (drop_small_pieces()) analyse();
+    if (fill()) analyse();
+    if (opt_.check_intersections && intersections()) analyse();
+    findings();
+    rep_.seconds = seconds();
+    if (std::any_of(rep_.defects.begin(), rep_.defects.end(), [](const MeshDefect& d) { return d.blocking; })) {
+      std::string msg = name_ + ": refused:";
+      for (const auto& d : rep_.defects)
+        if (d.blocking) msg += "\n  " + d.kind + ": " + d.message + (d.fix.empty() ? "" : "; " + d.fix);
+      throw MeshError(msg, rep_);
+    }
+    TriMesh body = finish();
+    rep_.seconds = seconds();
+    return body;
+  }
+
+ private:
+  Soup soup_;
+  std::string name_;
+  MeshLoadOptions opt_;
+  MeshReport& rep_;
+  std::chrono::steady_clock::time_point t0_;
+  Work w_;
+  MeshTopology topo_;
+  std::vector<int> read_piece_;  // per face of w_ (as built), its piece as read
+  MeshTopology read_topo_;
+  Work read_;
+
+  double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
+  void progress(const std::string& what) const {
+    if (opt_.progress) std::cerr << "[" << seconds() << " s] " << name_ << ": " << what << std::endl;
+  }
+  bool merging() const { return opt_.merge_vertices > 0 || opt_.repair; }
+  bool splitting() const { return opt_.split_non_manifold || opt_.repair; }
+
+  long face_of(int f) const { return w_.source[static_cast<std::size_t>(f)]; }
+  void locate(MeshDefect& d, const std::vector<int>& faces) const {
+    for (int f : faces) {
+      if (d.faces.size() >= kListed) break;
+      const long src = face_of(f);
+      if (src < 0) continue;
+      d.faces.push_back(src);
+      d.lines.push_back(soup_.origin.empty() ? 0 : soup_.origin[static_cast<std::size_t>(src)]);
+    }
+    if (!faces.empty()) {
+      const auto& t = w_.mesh.faces[static_cast<std::size_t>(faces.front())];
+      d.at = (w_.mesh.vertices[t[0]] + w_.mesh.vertices[t[1]] + w_.mesh.vertices[t[2]]) / 3.0;
+    }
+  }
+  // The piece as read of a face of the current mesh (faces a repair made: their neighbour's).
+  int read_piece(int f) const {
+    const long src = face_of(f);
+    if (src < 0) return -1;
+    const auto it = std::lower_bound(read_.source.begin(), read_.source.end(), src);
+    if (it == read_.source.end() || *it != src) return -1;
+    return read_topo_.piece_of_face[static_cast<std::size_t>(it - read_.source.begin())];
+  }
+  MeshRepair repair(const std::string& n, const std::string& detail, const Measures& before) {
+    const Measures after = measure(w_);
+    MeshRepair r;
+    r.name = n;
+    r.detail = detail;
+    r.faces_before = before.faces;
+    r.faces_after = after.faces;
+    r.area_before = before.area;
+    r.area_after = after.area;
+    r.volume_before = before.volume;
+    r.volume_after = after.volume;
+    return r;
+  }
+
+  void validate_soup() {
+    require_positive(opt_.scale, "mesh scale");
+    rep_.points_read = soup_.points.size();
+    rep_.polygons_read = soup_.polys.size();
+    rep_.scale = opt_.scale;
+    rep_.unit_stated = opt_.unit_stated;
+    if (soup_.points.empty() || soup_.polys.empty()) throw InputError(name_ + ": the mesh is empty (no points or no faces)");
+    std::size_t bad = 0, first = 0;
+    for (std::size_t i = 0; i < soup_.points.size(); ++i)
+      if (!soup_.points[i].allFinite() && bad++ == 0) first = i;
+    if (bad)
+      throw InputError(name_ + ": " + std::to_string(bad) + " points have non-finite (NaN or infinite) coordinates (the first: point " +
+                       std::to_string(first + 1) + " of " + std::to_string(soup_.points.size()) + ")");
+    for (std::size_t p = 0; p < soup_.polys.size(); ++p)
+      for (std::size_t i : soup_.polys[p])
+        if (i >= soup_.points.size())
+          throw InputError(name_ + ": face " + std::to_string(p) + " refers to point " + std::to_string(i) + " of " +
+                           std::to_string(soup_.points.size()));
+    for (std::size_t i = 0; i < soup_.points.size(); ++i) {
+      Vector3d& p = soup_.points[i];
+      p *= opt_.scale;
+      if (p.cwiseAbs().maxCoeff() > kMaxCoordinate) {
+        std::ostringstream m;
+        m << name_ << ": point " << i + 1 << " of " << soup_.points.size() << " = " << vec(p) << " m (after the scale "
+          << opt_.scale << ") lies beyond " << kMaxCoordinate
+          << " m: no body is that large; a corrupt vertex, or a unit error (--unit mm or --mesh-scale 1e-3 reads millimetres)";
+        throw InputError(m.str());
+      }
+    }
+    if (opt_.merge_vertices < 0 || !std::isfinite(opt_.merge_vertices))
+      throw InputError("--merge-vertices must be a positive fraction of the bounding box's diagonal");
+    if (opt_.drop_small < 0 || opt_.drop_small >= 1 || !std::isfinite(opt_.drop_small))
+      throw InputError("--drop-small must be a fraction of the total area in (0, 1)");
+    if (opt_.fill_holes < 0 || !std::isfinite(opt_.fill_holes))
+      throw InputError("--fill-holes must be a positive fraction of the piece's size");
+    if (opt_.remesh_size < 0 || !std::isfinite(opt_.remesh_size)) throw InputError("--remesh must be a positive edge length (m)");
+    if (!(opt_.feature_angle_deg > 0 && opt_.feature_angle_deg < 180))
+      throw InputError("--feature-angle must be in (0, 180) degrees");
+    progress("read " + std::to_string(soup_.polys.size()) + " polygons");
+  }
+
+  // Points at the same place (up to rounding) become one; polygons that lose a corner or repeat
+  // another are dropped. Then the near duplicates: reported, merged on request.
+  void weld_and_clean() {
+    const double diag = diagonal(soup_.points);
+    const auto apply = [&](const std::vector<std::size_t>& rep, std::size_t& dropped_degenerate, std::size_t& dropped_dup) {
+      std::map<std::vector<std::size_t>, std::size_t> seen;
+      std::vector<std::vector<std::size_t>> polys;
+      std::vector<long> origin, source;
+      for (std::size_t p = 0; p < soup_.polys.size(); ++p) {
+        std::vector<std::size_t> q;
+        for (std::size_t i : soup_.polys[p]) {
+          const std::size_t r = rep[i];
+          if (q.empty() || q.back() != r) q.push_back(r);
+        }
+        while (q.size() > 1 && q.front() == q.back()) q.pop_back();
+        std::vector<std::size_t> sorted = q;
+        std::sort(sorted.begin(), sorted.end());
+        if (q.size() < 3 || std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
+          ++dropped_degenerate;
+          continue;
+        }
+        if (!seen.emplace(sorted, p).second) {
+          ++dropped_dup;
+          continue;
+        }
+        polys.push_back(std::move(q));
+        source.push_back(poly_source_.empty() ? static_cast<long>(p) : poly_source_[p]);
+      }
+      soup_.polys = std::move(polys);
+      poly_source_ = std::move(source);
+    };
+    const auto unique = [](const std::vector<std::size_t>& rep) {
+      std::size_t u = 0;
+      for (std::size_t i = 0; i < rep.size(); ++i) u += rep[i] == i;
+      return u;
+    };
+    const std::size_t faces0 = soup_.polys.size();
+    const std::vector<std::size_t> weld = cluster(soup_.points, kWeldRelative * diag);
+    std::size_t degenerate = 0, duplicates = 0;
+    const std::size_t welded = soup_.points.size() - unique(weld);
+    apply(weld, degenerate, duplicates);
+    if (welded) {
+      MeshRepair r;
+      r.name = "weld";
+      r.detail = std::to_string(welded) + " points at the place of another (within " + format_double(kWeldRelative) +
+                 " of the box's diagonal: repeated per face, or rounding) made one";
+      r.faces_before = r.faces_after = faces0;
+      rep_.repairs.push_back(r);
+    }
+    // Near duplicates among the welded points.
+    std::vector<Vector3d> kept;
+    std::vector<std::size_t> kept_index;
+    for (std::size_t i = 0; i < weld.size(); ++i)
+      if (weld[i] == i) {
+        kept.push_back(soup_.points[i]);
+        kept_index.push_back(i);
+      }
+    const double near_tol = (opt_.merge_vertices > 0 ? opt_.merge_vertices : kNearDuplicateRelative) * diag;
+    const std::vector<std::size_t> near = cluster(kept, near_tol);
+    const std::size_t n_near = kept.size() - unique(near);
+    if (n_near) {
+      std::size_t first = 0;
+      while (near[first] == first) ++first;
+      if (merging()) {
+        std::vector<std::size_t> rep(soup_.points.size());
+        for (std::size_t i = 0; i < rep.size(); ++i) rep[i] = i;
+        for (std::size_t k = 0; k < kept.size(); ++k) rep[kept_index[k]] = kept_index[near[k]];
+        const std::size_t before = soup_.polys.size();
+        std::size_t d2 = 0, u2 = 0;
+        apply(rep, d2, u2);
+        MeshRepair r;
+        r.name = "merge_vertices";
+        r.detail = std::to_string(n_near) + " points within " + format_double(near_tol) + " m (" +
+                   format_double(near_tol / diag) + " of the diagonal) of another merged; " + std::to_string(d2 + u2) +
+                   " faces that collapsed dropped";
+        r.faces_before = before;
+        r.faces_after = soup_.polys.size();
+        rep_.repairs.push_back(r);
+      } else {
+        MeshDefect d;
+        d.kind = "near_duplicates";
+        d.count = n_near;
+        d.at = kept[first];
+        d.message = std::to_string(n_near) + " points lie within " + format_double(near_tol) + " m (" +
+                    format_double(kNearDuplicateRelative) + " of the diagonal) of another without being one, first at " +
+                    vec(kept[first]);
+        d.fix = "--merge-vertices (or --repair) merges them";
+        near_dups_ = true;
+        rep_.defects.push_back(d);
+      }
+    }
+    if (degenerate || duplicates) {
+      MeshRepair r;
+      r.name = "drop_degenerate";
+      r.detail = std::to_string(degenerate) + " polygons with a repeated corner and " + std::to_string(duplicates) +
+                 " repeats of another polygon dropped (no area, or counted twice)";
+      r.faces_before = faces0;
+      r.faces_after = faces0 - degenerate - duplicates;
+      rep_.repairs.push_back(r);
+    }
+    if (soup_.polys.empty()) throw InputError(name_ + ": no valid faces remain after removing degenerate polygons");
+    progress("welded " + std::to_string(welded) + " points");
+  }
+  std::vector<long> poly_source_;  // per polygon of soup_ (after cleaning), its index in the file
+  bool near_dups_ = false;
+
+  void build_triangles() {
+    w_.mesh.vertices = soup_.points;
+    for (std::size_t p = 0; p < soup_.polys.size(); ++p) {
+      const std::size_t before = w_.mesh.faces.size();
+      triangulate(soup_.points, soup_.polys[p], w_.mesh.faces);
+      for (std::size_t k = before; k < w_.mesh.faces.size(); ++k) w_.source.push_back(poly_source_[p]);
+    }
+    // poly_source_ is increasing; faces keep the file's order, so `source` is sorted.
+  }
+
+  void analyse() {
+    TopologyOptions to;
+    to.pair_non_manifold = splitting();
+    topo_ = analyse_topology(w_.mesh, to);
+    progress("topology: " + std::to_string(topo_.pieces.size()) + " pieces");
+  }
+
+  void record_pieces() {
+    // The pieces as read are the mesh's connected components before any pairing.
+    read_ = w_;
+    read_topo_ = analyse_topology(read_.mesh);
+    for (const auto& p : read_topo_.pieces) {
+      PieceReport r;
+      r.faces = p.faces;
+      r.lo = p.lo;
+      r.hi = p.hi;
+      r.area = p.area;
+      r.volume = p.volume;
+      r.closed = p.closed();
+      r.holes = p.holes.size();
+      r.border_edges = p.border_edges;
+      r.non_manifold_edges = p.non_manifold_edges;
+      for (const auto& h : p.holes) r.largest_hole = std::max(r.largest_hole, h.size());
+      r.role = p.depth > 0 ? (p.cavity() ? "cavity" : "inner_shell") : (p.closed() ? "body" : "open");
+      rep_.pieces.push_back(r);
+    }
+    if (splitting() && topo_.paired_non_manifold_edges) {
+      MeshRepair r;
+      r.name = "split_non_manifold";
+      r.detail = std::to_string(topo_.paired_non_manifold_edges) +
+                 " edges with more than two faces: the faces around each paired by angle, each pair closing a solid";
+      r.faces_before = r.faces_after = w_.mesh.faces.size();
+      const Measures m = measure(w_);
+      r.area_before = r.area_after = m.area;
+      r.volume_before = r.volume_after = m.volume;
+      rep_.repairs.push_back(r);
+    }
+  }
+
+  std::vector<std::vector<int>> faces_by_piece() const {
+    std::vector<std::vector<int>> out(topo_.pieces.size());
+    for (std::size_t f = 0; f < w_.mesh.faces.size(); ++f)
+      if (topo_.piece_of_face[f] >= 0) out[static_cast<std::size_t>(topo_.piece_of_face[f])].push_back(static_cast<int>(f));
+    return out;
+  }
+  void keep_faces(const std::vector<char>& keep) {
+    Work n;
+    n.mesh.vertices = w_.mesh.vertices;
+    for (std::size_t f = 0; f < w_.mesh.faces.size(); ++f)
+      if (keep[f]) {
+        n.mesh.faces.push_back(w_.mesh.faces[f]);
+        n.source.push_back(w_.source[f]);
+      }
+    w_ = std::move(n);
+  }
+
+  bool drop_small_pieces() {
+    const double frac = opt_.drop_small > 0 ? opt_.drop_small : (opt_.repair ? kSmallPieceFraction : 0.0);
+    if (frac <= 0 || topo_.pieces.size() < 2) return false;
+    std::vector<char> keep(w_.mesh.faces.size(), 1);
+    std::size_t dropped = 0;
+    for (std::size_t f = 0; f < w_.mesh.faces.size(); ++f) {
+      const int p = topo_.piece_of_face[f];
+      if (p < 0) continue;
+      const MeshPiece& piece = topo_.pieces[static_cast<std::size_t>(p)];
+      // --repair alone drops only small pieces that cannot be a body (open ones).
+      if (piece.area < frac * topo_.total_area && (opt_.drop_small > 0 || !piece.closed())) keep[f] = 0;
+    }
+    for (std::size_t p = 0; p < topo_.pieces.size(); ++p) {
+      const MeshPiece& piece = topo_.pieces[p];
+      if (piece.area < frac * topo_.total_area && (opt_.drop_small > 0 || !piece.closed())) ++dropped;
+    }
+    if (!dropped) return false;
+    const Measures before = measure(w_);
+    keep_faces(keep);
+    rep_.repairs.push_back(repair("drop_small", std::to_string(dropped) + " pieces with less than " + format_double(frac) +
+                                                    " of the total area dropped",
+                                  before));
+    for (std::size_t p = 0; p < read_topo_.pieces.size(); ++p)
+      if (read_topo_.pieces[p].area < frac * read_topo_.total_area && (opt_.drop_small > 0 || !read_topo_.pieces[p].closed()))
+        rep_.pieces[p].role = "dropped";
+    return true;
+  }
+
+  bool fill() {
+    if (opt_.fill_holes <= 0) return false;
+    const auto by_piece = faces_by_piece();
+    std::size_t filled = 0, left = 0;
+    const Measures before = measure(w_);
+    Work n;
+    n.mesh.vertices = w_.mesh.vertices;
+    for (std::size_t p = 0; p < topo_.pieces.size(); ++p) {
+      const MeshPiece& piece = topo_.pieces[p];
+      const bool fillable = !piece.holes.empty() && !piece.non_manifold_edges && !piece.inconsistent_edges;
+      if (!fillable) {
+        for (int f : by_piece[p]) {
+          n.mesh.faces.push_back(w_.mesh.faces[static_cast<std::size_t>(f)]);
+          n.source.push_back(w_.source[static_cast<std::size_t>(f)]);
+        }
+        continue;
+      }
+      TriMesh part;
+      part.vertices = w_.mesh.vertices;
+      for (int f : by_piece[p]) {
+        auto t = w_.mesh.faces[static_cast<std::size_t>(f)];
+        if (topo_.flip[static_cast<std::size_t>(f)]) std::swap(t[1], t[2]);
+        part.faces.push_back(t);
+      }
+      std::size_t fi = 0, le = 0;
+      const TriMesh done = detail::fill_holes(compact(part), opt_.fill_holes * piece.size(), fi, le);
+      filled += fi;
+      left += le;
+      // The filled piece's points are appended; its original faces keep their source where
+      // they are unchanged (CGAL keeps them first, in order).
+      const int off = static_cast<int>(n.mesh.vertices.size());
+      n.mesh.vertices.insert(n.mesh.vertices.end(), done.vertices.begin(), done.vertices.end());
+      for (std::size_t k = 0; k < done.faces.size(); ++k) {
+        const auto& t = done.faces[k];
+        n.mesh.faces.push_back({t[0] + off, t[1] + off, t[2] + off});
+        n.source.push_back(k < by_piece[p].size() ? w_.source[static_cast<std::size_t>(by_piece[p][k])] : -1);
+      }
+    }
+    if (!filled) return false;
+    w_ = std::move(n);
+    resort();
+    rep_.repairs.push_back(repair("fill_holes",
+                                  std::to_string(filled) + " holes up to " + format_double(opt_.fill_holes) +
+                                      " of their piece's size filled (CGAL: triangulated, refined, faired); " +
+                                      std::to_string(left) + " larger ones left",
+                                  before));
+    return true;
+  }
+  // Keep faces sorted by source (new faces, -1, first) for read_piece's lookup.
+  void resort() {
+    std::vector<std::size_t> order(w_.mesh.faces.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return w_.source[a] < w_.source[b]; });
+    Work n;
+    n.mesh.vertices = w_.mesh.vertices;
+    for (std::size_t i : order) {
+      n.mesh.faces.push_back(w_.mesh.faces[i]);
+      n.source.push_back(w_.source[i]);
+    }
+    // Points the repairs duplicated at the same place become one again.
+    const std::vector<std::size_t> rep = cluster(n.mesh.vertices, 0.0);
+    for (auto& t : n.mesh.faces)
+      for (int& v : t) v = static_cast<int>(rep[static_cast<std::size_t>(v)]);
+    w_ = std::move(n);
+  }
+
+  // Self-intersections within a piece, and pieces that overlap; --union merges closed ones.
+  bool intersections() {
+    rep_.intersections_checked = true;
+    std::vector<int> faces;
+    for (std::size_t f = 0; f < w_.mesh.faces.size(); ++f) {
+      const int p = topo_.piece_of_face[f];
+      if (p >= 0 && topo_.pieces[static_cast<std::size_t>(p)].depth == 0) faces.push_back(static_cast<int>(f));
+    }
+    std::size_t count = 0;
+    const auto pairs = detail::intersecting_faces(w_.mesh, faces, 100000, count);
+    progress("intersection test: " + std::to_string(count) + " pairs of faces");
+    if (pairs.empty()) return false;
+    std::map<int, std::vector<int>> self;                     // piece -> faces
+    std::map<std::pair<int, int>, std::vector<int>> overlap;  // pieces -> faces
+    for (const auto& [f, g] : pairs) {
+      const int p = topo_.piece_of_face[static_cast<std::size_t>(f)], q = topo_.piece_of_face[static_cast<std::size_t>(g)];
+      if (p == q) {
+        auto& v = self[p];
+        if (v.size() < 2 * kListed) v.insert(v.end(), {f, g});
+      } else {
+        auto& v = overlap[{std::min(p, q), std::max(p, q)}];
+        if (v.size() < 2 * kListed) v.insert(v.end(), {f, g});
+      }
+    }
+    for (const auto& [p, fs] : self) {
+      MeshDefect d;
+      d.kind = "self_intersection";
+      d.piece = read_piece(fs.front());
+      d.blocking = true;
+      std::size_t n = 0;
+      for (const auto& pr : pairs) n += topo_.piece_of_face[static_cast<std::size_t>(pr.first)] == p &&
+                                         topo_.piece_of_face[static_cast<std::size_t>(pr.second)] == p;
+      d.count = n;
+      locate(d, fs);
+      d.message = "piece " + std::to_string(d.piece) + " intersects itself (" + std::to_string(n) + " pairs of faces), at " + vec(d.at);
+      d.fix = topo_.pieces[static_cast<std::size_t>(p)].area < kSmallPieceFraction * topo_.total_area
+                  ? "the piece is small: --drop-small removes it"
+                  : "repair it in a mesh editor (grft does not untangle a surface)";
+      rep_.defects.push_back(d);
+    }
+    if (overlap.empty()) return false;
+    bool all_closed = true;
+    for (const auto& [pq, fs] : overlap)
+      all_closed = all_closed && topo_.pieces[static_cast<std::size_t>(pq.first)].closed() &&
+                   topo_.pieces[static_cast<std::size_t>(pq.second)].closed();
+    if (!opt_.union_overlaps || !all_closed || !self.empty()) {
+      for (const auto& [pq, fs] : overlap) {
+        MeshDefect d;
+        d.kind = "overlap";
+        d.piece = read_piece(fs.front());
+        d.other = read_piece(fs[1]);
+        d.blocking = true;
+        std::size_t n = 0;
+        for (const auto& pr : pairs) {
+          const int a = topo_.piece_of_face[static_cast<std::size_t>(pr.first)], b = topo_.piece_of_face[static_cast<std::size_t>(pr.second)];
+          n += std::minmax(a, b) == std::minmax(pq.first, pq.second);
+        }
+        d.count = n;
+        locate(d, fs);
+        d.message = "pieces " + std::to_string(d.piece) + " and " + std::to_string(d.other) + " overlap (" + std::to_string(n) +
+                    " pairs of faces cross; each piece is clean on its own), at " + vec(d.at) +
+                    ": the faces inside the other would feel the medium";
+        const bool closed = topo_.pieces[static_cast<std::size_t>(pq.first)].closed() &&
+                            topo_.pieces[static_cast<std::size_t>(pq.second)].closed();
+        d.fix = closed ? "--union merges them into one body" : "--union needs both pieces closed";
+        rep_.defects.push_back(d);
+      }
+      return false;
+    }
+    // Union, piece group by piece group.
+    const Measures before = measure(w_);
+    std::vector<int> group(topo_.pieces.size());
+    std::iota(group.begin(), group.end(), 0);
+    const auto find = [&](int x) {
+      while (group[static_cast<std::size_t>(x)] != x) x = group[static_cast<std::size_t>(x)];
+      return x;
+    };
+    for (const auto& [pq, fs] : overlap) {
+      const int a = find(pq.first), b = find(pq.second);
+      if (a != b) group[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+    }
+    const auto by_piece = faces_by_piece();
+    const auto part = [&](std::size_t p) {
+      TriMesh m;
+      m.vertices = w_.mesh.vertices;
+      for (int f : by_piece[p]) {
+        auto t = w_.mesh.faces[static_cast<std::size_t>(f)];
+        if (topo_.flip[static_cast<std::size_t>(f)]) std::swap(t[1], t[2]);
+        m.faces.push_back(t);
+      }
+      return compact(m);
+    };
+    Work n;
+    n.mesh.vertices = w_.mesh.vertices;
+    std::map<int, TriMesh> united;
+    std::size_t merged = 0;
+    for (std::size_t p = 0; p < topo_.pieces.size(); ++p) {
+      const int g = find(static_cast<int>(p));
+      const bool grouped = std::any_of(overlap.begin(), overlap.end(), [&](const auto& kv) {
+        return find(kv.first.first) == g;
+      });
+      if (!grouped) {
+        for (int f : by_piece[p]) {
+          n.mesh.faces.push_back(w_.mesh.faces[static_cast<std::size_t>(f)]);
+          n.source.push_back(w_.source[static_cast<std::size_t>(f)]);
+        }
+        continue;
+      }
+      auto it = united.find(g);
+      if (it == united.end()) united.emplace(g, part(p));
+      else {
+        it->second = detail::unite(it->second, part(p));
+        ++merged;
+      }
+    }
+    for (const auto& [g, m] : united) {
+      const int off = static_cast<int>(n.mesh.vertices.size());
+      n.mesh.vertices.insert(n.mesh.vertices.end(), m.vertices.begin(), m.vertices.end());
+      for (const auto& t : m.faces) {
+        n.mesh.faces.push_back({t[0] + off, t[1] + off, t[2] + off});
+        n.source.push_back(-1);
+      }
+    }
+    w_ = std::move(n);
+    resort();
+    rep_.repairs.push_back(repair("union", std::to_string(merged + united.size()) + " overlapping closed pieces united into " +
+                                               std::to_string(united.size()) + " (CGAL corefinement)",
+                                  before));
+    return true;
+  }
+
+  // What remains: each outer piece must be closed and orientable (or open, in open-surface
+  // mode); inner shells and cavities are left out; windings are made to agree and point out.
+  void findings() {
+    const auto by_piece = faces_by_piece();
+    for (std::size_t p = 0; p < topo_.pieces.size(); ++p) {
+      const MeshPiece& piece = topo_.pieces[p];
+      const int rp = by_piece[p].empty() ? -1 : read_piece(by_piece[p].front());
+      const auto defect = [&](const std::string& kind, bool blocking, const std::vector<int>& at) {
+        MeshDefect d;
+        d.kind = kind;
+        d.piece = rp;
+        d.blocking = blocking;
+        locate(d, at.empty() ? by_piece[p] : at);
+        return d;
+      };
+      if (piece.depth > 0) {
+        MeshDefect d = defect(piece.cavity() ? "cavity" : "inner_shell", false, {});
+        d.other = by_piece[static_cast<std::size_t>(piece.enclosed_by)].empty()
+                      ? -1
+                      : read_piece(by_piece[static_cast<std::size_t>(piece.enclosed_by)].front());
+        d.count = piece.faces;
+        d.message = std::string(piece.cavity() ? "a cavity" : "a piece") + " (" + std::to_string(piece.faces) +
+                    " faces) inside piece " + std::to_string(d.other) +
+                    ": it never touches the medium and is left out of the body";
+        rep_.defects.push_back(d);
+        if (rp >= 0) rep_.pieces[static_cast<std::size_t>(rp)].role = piece.cavity() ? "cavity" : "inner_shell";
+        continue;
+      }
+      if (piece.non_manifold_edges) {
+        std::vector<int> at;
+        for (const auto& e : topo_.non_manifold_edges)
+          if (topo_.piece_of_face[static_cast<std::size_t>(e.face)] == static_cast<int>(p)) at.push_back(e.face);
+        MeshDefect d = defect("non_manifold_edge", true, at);
+        d.count = piece.non_manifold_edges;
+        d.message = "piece " + std::to_string(rp) + ": " + std::to_string(piece.non_manifold_edges) +
+                    " edges are shared by more than two faces (solids touching along an edge, or a fin), first at " + vec(d.at);
+        d.fix = "--split-non-manifold (or --repair) pairs the faces around each such edge";
+        rep_.defects.push_back(d);
+      }
+      if (piece.inconsistent_edges) {
+        MeshDefect d = defect("non_orientable", true, {});
+        d.count = piece.inconsistent_edges;
+        d.message = "piece " + std::to_string(rp) + " cannot be wound consistently (a Moebius-like surface)";
+        rep_.defects.push_back(d);
+      }
+      if (!piece.holes.empty()) {
+        const BorderLoop* big = &piece.holes.front();
+        for (const auto& h : piece.holes)
+          if (h.size() > big->size()) big = &h;
+        MeshDefect d = defect("open", !opt_.open_surface, {big->face});
+        d.count = piece.holes.size();
+        std::ostringstream m;
+        m << "piece " << rp << " is open: " << piece.holes.size() << (piece.holes.size() == 1 ? " hole" : " holes") << " ("
+          << piece.border_edges << " border edges); the largest has " << big->edges << " edges and is " << big->size()
+          << " m across (" << big->size() / std::max(piece.size(), 1e-300) << " of the piece), at " << vec(big->lo)
+          << " to " << vec(big->hi);
+        d.message = m.str();
+        std::vector<std::string> helps;
+        if (near_dups_) helps.emplace_back("--merge-vertices (near-duplicate points may be the seams)");
+        if (piece.area < kSmallPieceFraction * topo_.total_area) helps.emplace_back("--drop-small (the piece is small)");
+        helps.emplace_back("--fill-holes " + format_double(std::ceil(100 * big->size() / std::max(piece.size(), 1e-300)) / 100) +
+                           " (fills holes up to that fraction of the piece)");
+        helps.emplace_back("--open-surface (use it open, flagged)");
+        d.fix = "";
+        for (std::size_t i = 0; i < helps.size(); ++i) d.fix += (i ? ", or " : "") + helps[i];
+        d.fix += " would help";
+        rep_.defects.push_back(d);
+      }
+    }
+    if (!topo_.zero_area_faces.empty()) {
+      MeshDefect d;
+      d.kind = "degenerate";
+      d.count = topo_.zero_area_faces.size();
+      locate(d, topo_.zero_area_faces);
+      d.message = std::to_string(d.count) + " faces of zero area (they carry no force)";
+      rep_.defects.push_back(d);
+    }
+  }
+
+  TriMesh finish() {
+    // Windings: agree within each piece and point out of each closed outer piece.
+    std::size_t agreed = 0, outward = 0;
+    for (const auto& piece : topo_.pieces) {
+      if (piece.depth > 0) continue;
+      agreed += std::min(piece.faces_flipped, piece.faces - piece.faces_flipped);
+      if (piece.closed() && piece.volume < 0) ++outward;
+    }
+    std::vector<int> open_flipped;
+    if (opt_.open_surface) open_flipped = orient_open_pieces(w_.mesh, topo_);
+    const Measures before = measure(w_);
+    const bool inner = std::any_of(topo_.pieces.begin(), topo_.pieces.end(), [](const MeshPiece& p) { return p.depth > 0; });
+    TriMesh body = outer_body(w_.mesh, topo_);
+    Work after;
+    after.mesh = body;
+    const auto record = [&](const std::string& n, const std::string& detail) {
+      MeshRepair r;
+      r.name = n;
+      r.detail = detail;
+      r.faces_before = before.faces;
+      r.faces_after = body.faces.size();
+      r.area_before = before.area;
+      r.area_after = body.area();
+      r.volume_before = before.volume;
+      r.volume_after = body.volume();
+      rep_.repairs.push_back(r);
+    };
+    if (agreed) record("orient", std::to_string(agreed) + " faces wound against their neighbours turned to agree");
+    if (outward) record("outward", std::to_string(outward) + " closed pieces wound inward reversed");
+    if (!open_flipped.empty()) record("orient_open", std::to_string(open_flipped.size()) + " open pieces reversed to face out (winding number)");
+    if (inner) record("drop_inner", "inner shells and cavities left out of the body");
+    for (const auto& p : topo_.pieces) rep_.open_surface = rep_.open_surface || (p.depth == 0 && !p.closed());
+    if (rep_.open_surface)
+      rep_.warnings.push_back("the body is open (open-surface mode): its faces are oriented by the winding number, the medium's "
+                              "reach through the holes is not modelled, and every result is flagged");
+    TriMesh out = compact(body);
+    if (opt_.remesh_size > 0) {
+      if (rep_.open_surface) throw InputError(name_ + ": --remesh needs a closed body (not open-surface mode)");
+      const double a0 = out.area(), v0 = out.volume();
+      std::size_t features = 0;
+      const std::size_t f0 = out.faces.size();
+      out = detail::remesh(out, opt_.remesh_size, opt_.remesh_iterations, opt_.feature_angle_deg, features);
+      MeshRepair r;
+      r.name = "remesh";
+      r.detail = "isotropic, target edge " + format_double(opt_.remesh_size) + " m, " + std::to_string(features) +
+                 " edges sharper than " + format_double(opt_.feature_angle_deg) + " deg kept";
+      r.faces_before = f0;
+      r.faces_after = out.faces.size();
+      r.area_before = a0;
+      r.area_after = out.area();
+      r.volume_before = v0;
+      r.volume_after = out.volume();
+      rep_.repairs.push_back(r);
+      if (std::abs(r.area_after - a0) > kRemeshAreaWarning * a0)
+        rep_.warnings.push_back("remeshing changed the area by " + format_double(100 * (r.area_after - a0) / a0) +
+                                "% (more than " + format_double(100 * kRemeshAreaWarning) +
+                                "%): the target edge is coarse for the body's detail; a smaller --remesh, or a larger "
+                                "--feature-angle keeps less");
+    }
+    rep_.vertices = out.vertices.size();
+    rep_.faces = out.faces.size();
+    rep_.area = out.area();
+    rep_.volume = out.volume();
+    rep_.lo = rep_.hi = out.vertices.front();
+    for (const auto& v : out.vertices) {
+      rep_.lo = rep_.lo.cwiseMin(v);
+      rep_.hi = rep_.hi.cwiseMax(v);
+    }
+    rep_.accepted = true;
+    if (!opt_.unit_stated) {
+      const std::string w = size_warning(rep_);
+      if (!w.empty()) rep_.warnings.push_back(w);
+    }
+    return out;
+  }
+};
+
 }  // namespace
 
 TriMesh load_mesh(const std::string& path, const MeshLoadOptions& opt, MeshReport* report) {
   MeshReport rep;
+  rep.file = path;
   rep.format = extension(path);
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
@@ -333,40 +1266,56 @@ TriMesh load_mesh(const std::string& path, const MeshLoadOptions& opt, MeshRepor
     probe.seekg(0, std::ios::end);
     if (probe.tellg() <= 0) throw InputError(path + ": the file is empty");
   }
-  std::vector<Point> points;
-  std::vector<std::vector<std::size_t>> polys;
-  if (rep.format == "off") {
-    read_off(path, points, polys);
-  } else if (rep.format == "obj") {
-    read_obj(path, points, polys);
-  } else {
-    bool ok = false;
-    try {
-      ok = CGAL::IO::read_polygon_soup(path, points, polys, CGAL::parameters::verbose(false));
-    } catch (const std::exception& e) {
-      throw InputError(path + ": not a valid " + rep.format + " file (" + e.what() + ")");
-    }
-    if (!ok) throw InputError(path + ": not a valid " + rep.format + " file (the reader stopped)");
+  Soup soup;
+  if (rep.format == "off") read_off(path, soup);
+  else if (rep.format == "obj") read_obj(path, soup);
+  else if (rep.format == "stl") read_stl(path, soup);
+  else detail::read_ply(path, soup);
+  try {
+    TriMesh out = Pipeline(std::move(soup), path, opt, rep).run();
+    if (report) *report = rep;
+    return out;
+  } catch (const MeshError& e) {
+    if (report) *report = e.report();
+    throw;
   }
-  TriMesh out = finish(std::move(points), std::move(polys), path, opt, rep);
-  if (report) *report = rep;
-  return out;
+}
+
+void write_mesh(const TriMesh& mesh, const std::string& path) {
+  const std::string e = extension(path);
+  if (e == "stl") return write_stl(mesh, path);
+  if (e != "obj" && e != "off") throw InputError(path + ": grft writes .stl, .obj or .off meshes");
+  write_file_atomic(path, [&](std::ostream& o) {
+    o.precision(17);
+    if (e == "off") o << "OFF\n" << mesh.vertices.size() << " " << mesh.faces.size() << " 0\n";
+    else o << "# written by grft\n";
+    for (const auto& v : mesh.vertices) o << (e == "obj" ? "v " : "") << v.x() << " " << v.y() << " " << v.z() << "\n";
+    for (const auto& f : mesh.faces) {
+      if (e == "obj") o << "f " << f[0] + 1 << " " << f[1] + 1 << " " << f[2] + 1 << "\n";
+      else o << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
+    }
+  });
 }
 
 TriMesh check_mesh(const TriMesh& in, const std::string& name, const MeshLoadOptions& opt, MeshReport* report) {
   MeshReport rep;
+  rep.file = name;
   rep.format = "memory";
-  std::vector<Point> points;
-  for (const auto& v : in.vertices) points.emplace_back(v.x(), v.y(), v.z());
-  std::vector<std::vector<std::size_t>> polys;
+  Soup soup;
+  soup.points = in.vertices;
   for (const auto& f : in.faces) {
     for (int i : f)
       if (i < 0) throw InputError(name + ": a face refers to a negative vertex index");
-    polys.push_back({static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]), static_cast<std::size_t>(f[2])});
+    soup.polys.push_back({static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]), static_cast<std::size_t>(f[2])});
   }
-  TriMesh out = finish(std::move(points), std::move(polys), name, opt, rep);
-  if (report) *report = rep;
-  return out;
+  try {
+    TriMesh out = Pipeline(std::move(soup), name, opt, rep).run();
+    if (report) *report = rep;
+    return out;
+  } catch (const MeshError& e) {
+    if (report) *report = e.report();
+    throw;
+  }
 }
 
 }  // namespace grft::mesh

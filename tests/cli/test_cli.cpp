@@ -232,13 +232,27 @@ TEST_CASE("3D: vtk output, mesh check, and refusals", "[cli][3d][errors]") {
   write_file_atomic(off, [](std::ostream& o) { o << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"; });
   const Run c = run("mesh check " + off + " --unit m");
   CHECK(c.status == 0);
-  CHECK_THAT(c.out, Contains("closed, manifold, outward"));
+  CHECK_THAT(c.out, Contains("closed, consistently and outward wound") && Contains("piece 0: 4 faces"));
   const std::string open = std::string(GRFT_TEST_TMP) + "/open.off";
   write_file_atomic(open, [](std::ostream& o) { o << "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n"; });
+  // A refusal prints the report (the piece, the hole and what would help), then the error.
   const Run b = run("mesh check " + open);
   CHECK(b.status == 2);
-  CHECK_THAT(b.out, Contains("open") && Contains("border edges"));
-  CHECK(lines(b.out) == 1);
+  CHECK_THAT(b.out, Contains("[refused] open: piece 0 is open: 1 hole (3 border edges)") && Contains("--fill-holes") &&
+                        Contains("--open-surface") && Contains("result: refused") && Contains("grft: error:"));
+  const auto bj = nlohmann::json::parse(run("mesh check " + open + " --json", false).out);
+  CHECK_FALSE(bj.at("accepted").get<bool>());
+  CHECK(bj.at("defects").at(0).at("kind") == "open");
+  // A face on the hole, by its line in the file (the faces are lines 7 to 9, all on the hole).
+  const int hole_line = bj.at("defects").at(0).at("lines").at(0).get<int>();
+  CHECK((hole_line >= 7 && hole_line <= 9));
+  // Accepted open, flagged; and the force command says so.
+  CHECK(run("mesh check " + open + " --open-surface").status == 0);
+  const Run fo = run("force --mesh " + open + " --unit m --open-surface --pose 0,0,-0.5 --velocity 0.1,0,0 --model rft3d");
+  CHECK(fo.status == 0);
+  CHECK_THAT(fo.out, Contains("OPEN SURFACE"));
+  CHECK(run("mesh check " + open + " --fill-holes -1").status == 2);
+  CHECK(run("mesh check " + open + " --write " + open + ".xyz").status == 2);
   for (const std::string a : {"force --body sphere --depth 0.05", "force --body box --size 1,2 --depth 0.1",
                               "force --body sphere --radius 0.01 --pose 0,0", "force --body sphere --radius 0.01 --depth 0.1 --model nope",
                               "force --mesh /nonexistent.stl --depth 0.1", "force --body sphere --radius 0.01 --depth 0.1 --velocity 1,nan,0"}) {

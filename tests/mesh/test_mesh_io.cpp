@@ -21,6 +21,13 @@ TriMesh cube() {
   return m;
 }
 
+// The repair of that name in the report, or nullptr.
+const mesh::MeshRepair* repaired(const mesh::MeshReport& rep, const std::string& name) {
+  for (const auto& r : rep.repairs)
+    if (r.name == name) return &r;
+  return nullptr;
+}
+
 void write_text(const std::string& path, const std::string& s) {
   std::ofstream(path, std::ios::binary) << s;
 }
@@ -91,21 +98,22 @@ TEST_CASE("meshes: each format reads a cube, merged and outward", "[mesh][io]") 
     const TriMesh m = mesh::load_mesh(kDir + "/" + f, {}, &rep);
     CHECK(m.faces.size() == 12);
     CHECK(m.volume() == Approx(1e-6).epsilon(1e-5));  // binary STL stores floats
-    CHECK(rep.summary().find("closed, manifold, outward") != std::string::npos);
+    CHECK(rep.summary().find("closed, consistently and outward wound") != std::string::npos);
   }
-  // STL repeats each corner once per facet; CGAL's STL reader merges equal points, so the
-  // result has the cube's 8 corners.
+  // STL repeats each corner once per facet; equal points are welded, so the result has the
+  // cube's 8 corners.
   mesh::MeshReport rep;
   mesh::load_mesh(kDir + "/cube_ascii.stl", {}, &rep);
   CHECK(rep.vertices == 8);
-  // Points repeated in an OFF file are merged by the soup repair, and reported.
+  // Points repeated in an OFF file are welded, and reported.
   TriMesh dup = c;
   const int extra = static_cast<int>(dup.vertices.size());
   dup.vertices.push_back(dup.vertices[dup.faces[0][0]]);
   dup.faces[0][0] = extra;
   write_text(kDir + "/cube_dup.off", off(dup));
   mesh::load_mesh(kDir + "/cube_dup.off", {}, &rep);
-  CHECK(rep.duplicate_points_merged == c.vertices.size() + 1 - 8);  // box() repeats corners per face
+  REQUIRE(repaired(rep, "weld"));
+  CHECK(repaired(rep, "weld")->detail.rfind("1 points", 0) == 0);
   CHECK(rep.vertices == 8);
   // Millimetre files: the scale option.
   TriMesh mm = c;
@@ -122,12 +130,13 @@ TEST_CASE("meshes: inward and inconsistent orientation are repaired and reported
   mesh::MeshReport rep;
   TriMesh m = mesh::check_mesh(in, "inward");
   m = mesh::check_mesh(in, "inward", {}, &rep);
-  CHECK(rep.flipped_outward);
+  CHECK(repaired(rep, "outward"));
   CHECK(m.volume() == Approx(1e-6));
   TriMesh mixed = cube();
   std::swap(mixed.faces[3][1], mixed.faces[3][2]);
   m = mesh::check_mesh(mixed, "mixed", {}, &rep);
-  CHECK(rep.reoriented);
+  REQUIRE(repaired(rep, "orient"));
+  CHECK(repaired(rep, "orient")->detail.rfind("1 faces", 0) == 0);
   CHECK(m.volume() == Approx(1e-6));
 }
 
@@ -140,16 +149,19 @@ TEST_CASE("meshes: each broken class gets its own clear error", "[mesh][io][erro
   const int base = static_cast<int>(two.vertices.size());
   for (auto& v : shifted.vertices) two.vertices.push_back(v + Eigen::Vector3d(0.004, 0.003, 0.002));
   for (auto f : shifted.faces) two.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
-  CHECK_THROWS_WITH(mesh::check_mesh(two, "two"), Contains("intersects itself") && Contains("pairs of faces"));
+  // Two clean pieces crossing each other overlap; that is not a self-intersection (defect 5).
+  CHECK_THROWS_WITH(mesh::check_mesh(two, "two"), Contains("overlap") && Contains("pairs of faces") && Contains("--union") &&
+                                                      !Contains("intersects itself"));
   TriMesh nan = cube();
   nan.vertices[0].x() = std::nan("");
   CHECK_THROWS_WITH(mesh::check_mesh(nan, "nan"), Contains("1 points have non-finite"));
   CHECK_THROWS_WITH(mesh::check_mesh(TriMesh{}, "empty"), Contains("empty"));
   TriMesh degenerate = cube();
-  degenerate.faces.push_back({0, 0, 1});  // a repeated index: removed by the soup repair
+  degenerate.faces.push_back({0, 0, 1});  // a repeated index: dropped, and reported
   mesh::MeshReport rep;
   CHECK(mesh::check_mesh(degenerate, "degenerate", {}, &rep).faces.size() == 12);
-  CHECK(rep.polygons_removed == 1);
+  REQUIRE(repaired(rep, "drop_degenerate"));
+  CHECK(repaired(rep, "drop_degenerate")->faces_after == 12);
   write_text(kDir + "/empty.stl", "");
   CHECK_THROWS_WITH(mesh::load_mesh(kDir + "/empty.stl"), Contains("empty"));
   static const char garbage[] = "\x7f\x45\x4c\x46\x02\x01 not a mesh at all \xff\xfe";
@@ -167,7 +179,7 @@ TEST_CASE("meshes: isotropic remeshing keeps the shape and the force", "[mesh][r
   o.remesh_size = 0.002;
   mesh::MeshReport rep;
   const TriMesh r = mesh::check_mesh(sphere, "sphere", o, &rep);
-  CHECK(rep.remeshed);
+  CHECK(repaired(rep, "remesh"));
   CHECK(r.faces.size() > sphere.faces.size());
   CHECK(r.volume() == Approx(sphere.volume()).epsilon(0.02));
   // Remeshing a coarse inscribed sphere keeps its facets' geometry: forces agree to a few %.

@@ -1,0 +1,212 @@
+// The only translation unit that includes CGAL's polygon-mesh processing (mesh_cgal.hpp).
+#include "mesh_cgal.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/polygon_soup_io.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/detect_features.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polygon_mesh_processing/remesh.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/box_intersection_d.h>
+
+#include <algorithm>
+#include <iterator>
+
+#include "grft/error.hpp"
+
+namespace grft::mesh::detail {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+using Mesh = CGAL::Surface_mesh<Point>;
+
+namespace {
+
+Point point(const Eigen::Vector3d& v) { return Point(v.x(), v.y(), v.z()); }
+
+// A TriMesh as a Surface_mesh. Non-manifold vertices (two pieces touching at a point) are
+// duplicated by CGAL's soup orientation first; the winding given is kept where consistent.
+Mesh to_mesh(const TriMesh& m) {
+  std::vector<Point> pts;
+  pts.reserve(m.vertices.size());
+  for (const auto& v : m.vertices) pts.push_back(point(v));
+  std::vector<std::vector<std::size_t>> polys;
+  polys.reserve(m.faces.size());
+  for (const auto& f : m.faces)
+    polys.push_back({static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]), static_cast<std::size_t>(f[2])});
+  PMP::orient_polygon_soup(pts, polys);
+  Mesh out;
+  PMP::polygon_soup_to_polygon_mesh(pts, polys, out);
+  return out;
+}
+
+TriMesh to_trimesh(const Mesh& m) {
+  TriMesh out;
+  std::vector<int> index(m.number_of_vertices() + m.number_of_removed_vertices(), -1);
+  for (auto v : m.vertices()) {
+    index[v.idx()] = static_cast<int>(out.vertices.size());
+    const Point& p = m.point(v);
+    out.vertices.emplace_back(p.x(), p.y(), p.z());
+  }
+  for (auto f : m.faces()) {
+    std::array<int, 3> t{};
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(m.halfedge(f), m)) {
+      if (k == 3) throw NumericalError("grft::mesh: CGAL returned a face that is not a triangle");
+      t[k++] = index[v.idx()];
+    }
+    out.faces.push_back(t);
+  }
+  return out;
+}
+
+}  // namespace
+
+void read_ply(const std::string& path, Soup& soup) {
+  std::vector<Point> pts;
+  std::vector<std::vector<std::size_t>> polys;
+  bool ok = false;
+  try {
+    ok = CGAL::IO::read_polygon_soup(path, pts, polys, CGAL::parameters::verbose(false));
+  } catch (const std::exception& e) {
+    throw InputError(path + ": not a valid ply file (" + e.what() + ")");
+  }
+  if (!ok) throw InputError(path + ": not a valid ply file (CGAL's PLY reader stopped; grft reads ASCII and binary PLY "
+                                   "with a vertex element x, y, z and a face element of index lists)");
+  for (const auto& p : pts) soup.points.emplace_back(p.x(), p.y(), p.z());
+  soup.polys = std::move(polys);
+  soup.origin.resize(soup.polys.size());
+  for (std::size_t i = 0; i < soup.origin.size(); ++i) soup.origin[i] = static_cast<long>(i + 1);
+}
+
+std::vector<std::pair<int, int>> intersecting_faces(const TriMesh& m, const std::vector<int>& faces, std::size_t limit,
+                                                    std::size_t& count) {
+  using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, int, CGAL::Box_intersection_d::ID_EXPLICIT>;
+  std::vector<Point> pts;
+  pts.reserve(m.vertices.size());
+  for (const auto& v : m.vertices) pts.push_back(point(v));
+  std::vector<Box> boxes;
+  const auto add = [&](int f) {
+    const auto& t = m.faces[f];
+    const Point &a = pts[t[0]], &b = pts[t[1]], &c = pts[t[2]];
+    if (CGAL::collinear(a, b, c)) return;  // no area, no force; CGAL's triangle tests need a real triangle
+    boxes.emplace_back(a.bbox() + b.bbox() + c.bbox(), f);
+  };
+  if (faces.empty())
+    for (int f = 0; f < static_cast<int>(m.faces.size()); ++f) add(f);
+  else
+    for (int f : faces) add(f);
+  std::vector<std::pair<int, int>> out;
+  count = 0;
+  const auto test = [&](const Box& bx, const Box& by) {
+    const int f = bx.info(), g = by.info();
+    const auto &s = m.faces[f], &t = m.faces[g];
+    int shared = 0, si = -1, ti = -1;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        if (s[i] == t[j]) {
+          ++shared;
+          si = i;
+          ti = j;
+        }
+    bool hit = false;
+    if (shared >= 3) {
+      hit = true;  // the same triangle twice
+    } else if (shared == 2) {
+      // Sharing an edge: they overlap only if folded onto each other (coplanar, same side).
+      int s3 = -1, t3 = -1;
+      for (int i = 0; i < 3; ++i) {
+        if (s[i] != t[0] && s[i] != t[1] && s[i] != t[2]) s3 = s[i];
+        if (t[i] != s[0] && t[i] != s[1] && t[i] != s[2]) t3 = t[i];
+      }
+      int e0 = -1, e1 = -1;
+      for (int i = 0; i < 3; ++i)
+        if (s[i] != s3) (e0 < 0 ? e0 : e1) = s[i];
+      hit = CGAL::coplanar(pts[e0], pts[e1], pts[s3], pts[t3]) &&
+            CGAL::coplanar_orientation(pts[e0], pts[e1], pts[s3], pts[t3]) == CGAL::POSITIVE;
+    } else if (shared == 1) {
+      // Sharing a vertex: they intersect if the edge opposite it in one meets the other.
+      const K::Triangle_3 ts(pts[s[0]], pts[s[1]], pts[s[2]]), tt(pts[t[0]], pts[t[1]], pts[t[2]]);
+      const K::Segment_3 es(pts[s[(si + 1) % 3]], pts[s[(si + 2) % 3]]), et(pts[t[(ti + 1) % 3]], pts[t[(ti + 2) % 3]]);
+      hit = CGAL::do_intersect(ts, et) || CGAL::do_intersect(tt, es);
+    } else {
+      hit = CGAL::do_intersect(K::Triangle_3(pts[s[0]], pts[s[1]], pts[s[2]]), K::Triangle_3(pts[t[0]], pts[t[1]], pts[t[2]]));
+    }
+    if (!hit) return;
+    ++count;
+    if (out.size() < limit) out.emplace_back(std::min(f, g), std::max(f, g));
+  };
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), test);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TriMesh fill_holes(const TriMesh& piece, double max_size, std::size_t& filled, std::size_t& left) {
+  Mesh m = to_mesh(piece);
+  filled = left = 0;
+  std::vector<Mesh::Halfedge_index> starts;
+  std::vector<char> seen(m.number_of_halfedges(), 0);
+  for (auto h : m.halfedges()) {
+    if (!m.is_border(h) || seen[h.idx()]) continue;
+    for (auto g : CGAL::halfedges_around_face(h, m)) seen[g.idx()] = 1;
+    starts.push_back(h);
+  }
+  for (auto h : starts) {
+    CGAL::Bbox_3 box;
+    for (auto g : CGAL::halfedges_around_face(h, m)) box += m.point(m.target(g)).bbox();
+    const double dx = box.xmax() - box.xmin(), dy = box.ymax() - box.ymin(), dz = box.zmax() - box.zmin();
+    if (std::sqrt(dx * dx + dy * dy + dz * dz) > max_size) {
+      ++left;
+      continue;
+    }
+    std::vector<Mesh::Face_index> new_faces;
+    std::vector<Mesh::Vertex_index> new_vertices;
+    const auto r = PMP::triangulate_refine_and_fair_hole(m, h, std::back_inserter(new_faces),
+                                                         std::back_inserter(new_vertices));
+    if (std::get<0>(r)) ++filled;
+    else ++left;
+  }
+  return to_trimesh(m);
+}
+
+TriMesh unite(const TriMesh& a, const TriMesh& b) {
+  Mesh ma = to_mesh(a), mb = to_mesh(b), out;
+  bool ok = false;
+  try {
+    ok = PMP::corefine_and_compute_union(ma, mb, out);
+  } catch (const std::exception& e) {
+    throw InputError(std::string("the union of overlapping pieces failed in CGAL (") + e.what() + ")");
+  }
+  if (!ok) throw InputError("the union of overlapping pieces failed (CGAL: the result would not bound a volume)");
+  return to_trimesh(out);
+}
+
+TriMesh remesh(const TriMesh& body, double size, int iterations, double feature_angle_deg, std::size_t& features) {
+  Mesh m = to_mesh(body);
+  auto ecm = m.add_property_map<Mesh::Edge_index, bool>("e:feature", false).first;
+  auto vcm = m.add_property_map<Mesh::Vertex_index, bool>("v:corner", false).first;
+  PMP::detect_sharp_edges(m, feature_angle_deg, ecm);
+  features = 0;
+  std::vector<int> degree(m.number_of_vertices() + m.number_of_removed_vertices(), 0);
+  for (auto e : m.edges())
+    if (get(ecm, e)) {
+      ++features;
+      ++degree[m.vertex(e, 0).idx()];
+      ++degree[m.vertex(e, 1).idx()];
+    }
+  // The ends and junctions of feature lines (corners) stay where they are.
+  for (auto v : m.vertices())
+    if (degree[v.idx()] != 0 && degree[v.idx()] != 2) put(vcm, v, true);
+  PMP::isotropic_remeshing(faces(m), size, m,
+                           CGAL::parameters::number_of_iterations(static_cast<unsigned>(iterations))
+                               .edge_is_constrained_map(ecm)
+                               .vertex_is_constrained_map(vcm));
+  m.collect_garbage();
+  return to_trimesh(m);
+}
+
+}  // namespace grft::mesh::detail

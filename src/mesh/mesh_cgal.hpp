@@ -1,0 +1,44 @@
+#pragma once
+// What grft::mesh asks of CGAL, behind plain types: mesh_cgal.cpp is the only translation unit
+// that includes CGAL's polygon-mesh processing (each such unit takes ~20 s to compile).
+#include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "grft/trimesh.hpp"
+
+namespace grft::mesh::detail {
+
+/// A polygon soup as read: points, polygons (indices), and per polygon where it came from in
+/// the file (a 1-based line, or a record number; 0 if unknown).
+struct Soup {
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::vector<std::size_t>> polys;
+  std::vector<long> origin;
+};
+
+/// PLY through CGAL's reader (origin: the face's number, 1-based).
+void read_ply(const std::string& path, Soup& soup);
+
+/// Pairs of faces of m (indices of welded vertices) that intersect beyond sharing a vertex or
+/// an edge (exact predicates). `faces`: the faces to test (all when empty). At most `limit`
+/// pairs are returned; `count` gets how many there are (counting stops at limit as well).
+std::vector<std::pair<int, int>> intersecting_faces(const TriMesh& m, const std::vector<int>& faces, std::size_t limit,
+                                                    std::size_t& count);
+
+/// Fills the holes of a consistently wound piece whose box diagonal is at most max_size (m):
+/// CGAL's triangulate, refine and fair. Returns the piece with the fills; `filled` and
+/// `left` count the holes filled and not.
+TriMesh fill_holes(const TriMesh& piece, double max_size, std::size_t& filled, std::size_t& left);
+
+/// The union of two closed outward pieces (CGAL corefinement). Throws InputError if CGAL
+/// cannot (the pieces self-intersect).
+TriMesh unite(const TriMesh& a, const TriMesh& b);
+
+/// Isotropic remeshing of a closed outward body to `size` (m), the edges sharper than
+/// feature_angle_deg kept as constrained polylines (split, never flipped or moved off) and
+/// their corners fixed. `features` gets how many edges were kept.
+TriMesh remesh(const TriMesh& body, double size, int iterations, double feature_angle_deg, std::size_t& features);
+
+}  // namespace grft::mesh::detail
