@@ -131,16 +131,23 @@ MeshTopology analyse_topology(const TriMesh& m, const TopologyOptions& opt) {
   // Vertices at the same coordinates are one vertex (an STL-like array repeats them per face,
   // a gridded primitive per side): topology by position, not by index.
   std::vector<int> same_as(m.vertices.size());
-  {
-    std::vector<int> order(m.vertices.size());
-    std::iota(order.begin(), order.end(), 0);
-    const auto less = [&](int a, int b) {
-      const Vector3d &p = m.vertices[a], &q = m.vertices[b];
-      return p.x() != q.x() ? p.x() < q.x() : (p.y() != q.y() ? p.y() < q.y() : (p.z() != q.z() ? p.z() < q.z() : a < b));
+  if (opt.welded) {
+    std::iota(same_as.begin(), same_as.end(), 0);
+  } else {
+    struct P {  // copied together: the sort stays in cache
+      double x, y, z;
+      int i;
     };
-    std::sort(order.begin(), order.end(), less);
+    std::vector<P> order(m.vertices.size());
     for (std::size_t i = 0; i < order.size(); ++i)
-      same_as[order[i]] = (i > 0 && m.vertices[order[i]] == m.vertices[order[i - 1]]) ? same_as[order[i - 1]] : order[i];
+      order[i] = {m.vertices[i].x(), m.vertices[i].y(), m.vertices[i].z(), static_cast<int>(i)};
+    std::sort(order.begin(), order.end(), [](const P& p, const P& q) {
+      return p.x != q.x ? p.x < q.x : (p.y != q.y ? p.y < q.y : (p.z != q.z ? p.z < q.z : p.i < q.i));
+    });
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      const bool same = i > 0 && order[i].x == order[i - 1].x && order[i].y == order[i - 1].y && order[i].z == order[i - 1].z;
+      same_as[order[i].i] = same ? same_as[order[i - 1].i] : order[i].i;
+    }
   }
   const auto canonical = [&](int f) {
     const auto& t = m.faces[f];
@@ -313,6 +320,13 @@ MeshTopology analyse_topology(const TriMesh& m, const TopologyOptions& opt) {
         borders.push_back({u, v, f});
       }
   std::sort(borders.begin(), borders.end(), [](const Border& x, const Border& y) { return x.u < y.u; });
+  for (const Border& b : borders) {
+    topo.border_vertices.push_back(b.u);
+    topo.border_vertices.push_back(b.v);
+  }
+  std::sort(topo.border_vertices.begin(), topo.border_vertices.end());
+  topo.border_vertices.erase(std::unique(topo.border_vertices.begin(), topo.border_vertices.end()),
+                             topo.border_vertices.end());
   std::vector<char> walked(borders.size(), 0);
   // The next unwalked border edge from u in the same piece (pieces may touch at a vertex).
   const auto next_from = [&](int u, int piece) -> std::ptrdiff_t {

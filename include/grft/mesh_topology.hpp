@@ -20,6 +20,8 @@ struct TopologyOptions {
   /// each solid is closed on its own (the faces carry no vertex copies: RFT needs none). Off,
   /// such an edge is a defect and its faces are not paired (their piece is not closed).
   bool pair_non_manifold = false;
+  /// The caller has made points at the same place one vertex (grft::mesh does): skip that step.
+  bool welded = false;
 };
 
 /// A closed chain of border edges: a hole.
@@ -67,6 +69,7 @@ struct MeshTopology {
   std::vector<char> flip;
   std::vector<NonManifoldEdge> non_manifold_edges;  ///< not (wholly) paired (all, when pairing is off)
   std::size_t paired_non_manifold_edges = 0;        ///< edges with > 2 faces wholly paired by angle
+  std::vector<int> border_vertices;                 ///< vertices on border edges (sorted, one per position)
   std::vector<int> repeated_index_faces;            ///< faces naming a vertex twice (no edges, no force)
   std::vector<int> zero_area_faces;                 ///< faces of zero area (no force)
   std::size_t unused_vertices = 0;

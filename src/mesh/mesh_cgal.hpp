@@ -14,8 +14,15 @@ namespace grft::mesh::detail {
 /// the file (a 1-based line, or a record number; 0 if unknown).
 struct Soup {
   std::vector<Eigen::Vector3d> points;
-  std::vector<std::vector<std::size_t>> polys;
+  std::vector<std::size_t> index;     ///< every polygon's corners, one after the other
+  std::vector<std::size_t> start{0};  ///< polygon p: index[start[p]] .. index[start[p + 1] - 1]
   std::vector<long> origin;
+  std::size_t polygons() const { return start.size() - 1; }
+  void add(const std::size_t* b, const std::size_t* e, long from) {
+    index.insert(index.end(), b, e);
+    start.push_back(index.size());
+    origin.push_back(from);
+  }
 };
 
 /// PLY through CGAL's reader (origin: the face's number, 1-based).

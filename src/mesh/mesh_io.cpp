@@ -160,8 +160,13 @@ double unit_scale(const std::string& unit) {
 namespace {
 
 std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw InputError("cannot open '" + path + "' for reading");
+  const std::streamoff size = in.tellg();
+  std::string data(static_cast<std::size_t>(std::max<std::streamoff>(size, 0)), '\0');
+  in.seekg(0);
+  if (size > 0 && !in.read(&data[0], size)) throw InputError("cannot read '" + path + "'");
+  return data;
 }
 
 bool as_int(const std::string& w, long long& out) {
@@ -237,8 +242,7 @@ void read_off(const std::string& path, Soup& soup) {
         bad("face " + std::to_string(f) + " has an index outside 0.." + std::to_string(nv - 1), L.number);
       poly.push_back(static_cast<std::size_t>(idx));
     }
-    soup.polys.push_back(std::move(poly));
-    soup.origin.push_back(static_cast<long>(L.number));
+    soup.add(poly.data(), poly.data() + poly.size(), static_cast<long>(L.number));
   }
 }
 
@@ -297,8 +301,7 @@ void read_obj(const std::string& path, Soup& soup) {
         if (idx > n) forward.push_back({lineno, idx});
         poly.push_back(static_cast<std::size_t>(idx > 0 ? idx - 1 : n + idx));
       }
-      soup.polys.push_back(std::move(poly));
-      soup.origin.push_back(static_cast<long>(lineno));
+      soup.add(poly.data(), poly.data() + poly.size(), static_cast<long>(lineno));
     } else if (key == "l" || key == "p") {
       bad(std::string(key == "l" ? "a polyline ('l')" : "points ('p')") +
           ": grft reads surfaces (f lines) only; remove the line and point elements or export the surface");
@@ -318,7 +321,7 @@ void read_obj(const std::string& path, Soup& soup) {
       lineno = f.line;
       bad("face index " + std::to_string(f.index) + ", but the file has " + std::to_string(soup.points.size()) + " vertices");
     }
-  if (soup.polys.empty()) {
+  if (soup.polygons() == 0) {
     lineno = 0;
     bad(std::to_string(soup.points.size()) + " vertices but no faces (f lines)");
   }
@@ -336,7 +339,8 @@ void read_stl(const std::string& path, Soup& soup) {
     std::memcpy(&n, data.data() + 80, 4);
     if (data.size() == 84 + 50 * static_cast<std::uint64_t>(n)) {
       soup.points.reserve(3 * static_cast<std::size_t>(n));
-      soup.polys.reserve(n);
+      soup.index.reserve(3 * static_cast<std::size_t>(n));
+      soup.start.reserve(static_cast<std::size_t>(n) + 1);
       soup.origin.reserve(n);
       for (std::uint32_t f = 0; f < n; ++f) {
         const char* rec = data.data() + 84 + 50 * static_cast<std::size_t>(f) + 12;
@@ -346,8 +350,8 @@ void read_stl(const std::string& path, Soup& soup) {
           std::memcpy(c, rec + 12 * k, 12);
           soup.points.emplace_back(c[0], c[1], c[2]);
         }
-        soup.polys.push_back({base, base + 1, base + 2});
-        soup.origin.push_back(static_cast<long>(f + 1));
+        const std::size_t tri[3] = {base, base + 1, base + 2};
+        soup.add(tri, tri + 3, static_cast<long>(f + 1));
       }
       return;
     }
@@ -395,8 +399,7 @@ void read_stl(const std::string& path, Soup& soup) {
       in_loop = false;
     } else if (key == "endfacet") {
       if (!in_facet || in_loop) bad("'endfacet' without a closed loop");
-      soup.polys.push_back(loop);
-      soup.origin.push_back(facet_line);
+      soup.add(loop.data(), loop.data() + loop.size(), facet_line);
       in_facet = false;
     } else if (key == "endsolid") {
       if (in_facet) bad("'endsolid' inside a facet");
@@ -406,7 +409,7 @@ void read_stl(const std::string& path, Soup& soup) {
     }
   }
   if (in_facet) bad("the file ends inside a facet");
-  if (soup.polys.empty()) {
+  if (soup.polygons() == 0) {
     lineno = 0;
     bad("no facets");
   }
@@ -436,15 +439,34 @@ std::vector<std::size_t> cluster(const std::vector<Vector3d>& pts, double tol) {
     if (a != b) parent[std::max(a, b)] = std::min(a, b);
   };
   if (tol <= 0) {
-    std::vector<std::size_t> order(n);
-    std::iota(order.begin(), order.end(), 0);
-    const auto less = [&](std::size_t a, std::size_t b) {
-      const Vector3d &p = pts[a], &q = pts[b];
-      return p.x() != q.x() ? p.x() < q.x() : (p.y() != q.y() ? p.y() < q.y() : (p.z() != q.z() ? p.z() < q.z() : a < b));
+    // Equal coordinates: an open-addressing hash of their bits (-0 made +0), O(n); each point
+    // maps to the first point at its place.
+    std::size_t cap = 16;
+    while (cap < 2 * n) cap *= 2;
+    std::vector<std::int64_t> slot(cap, -1);
+    const auto bits = [](double v) {
+      v += 0.0;  // -0.0 -> +0.0
+      std::uint64_t b;
+      std::memcpy(&b, &v, sizeof b);
+      return b;
     };
-    std::sort(order.begin(), order.end(), less);
-    for (std::size_t i = 1; i < n; ++i)
-      if (pts[order[i]] == pts[order[i - 1]]) unite(order[i], order[i - 1]);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vector3d& p = pts[i];
+      std::uint64_t h = bits(p.x()) * 0x9E3779B97F4A7C15ULL;
+      h ^= bits(p.y()) + 0x7F4A7C159E3779B9ULL + (h << 6) + (h >> 2);
+      h ^= bits(p.z()) * 0xC2B2AE3D27D4EB4FULL + (h << 6) + (h >> 2);
+      for (std::size_t k = (h ^ (h >> 29)) & (cap - 1);; k = (k + 1) & (cap - 1)) {
+        if (slot[k] < 0) {
+          slot[k] = static_cast<std::int64_t>(i);
+          break;
+        }
+        if (pts[static_cast<std::size_t>(slot[k])] == p) {
+          parent[i] = static_cast<std::size_t>(slot[k]);
+          break;
+        }
+      }
+    }
+    return parent;
   } else {
     struct Key {
       std::int64_t x, y, z;
@@ -578,14 +600,15 @@ class Pipeline {
 
   TriMesh run() {
     validate_soup();
-    weld_and_clean();
-    build_triangles();
+    weld_and_build();
     analyse();
+    if (weld_borders()) analyse();
     record_pieces();
     if (drop_small_pieces()) analyse();
     if (fill()) analyse();
     if (opt_.check_intersections && intersections()) analyse();
     findings();
+    progress("findings: " + std::to_string(rep_.defects.size()));
     rep_.seconds = seconds();
     if (std::any_of(rep_.defects.begin(), rep_.defects.end(), [](const MeshDefect& d) { return d.blocking; })) {
       std::string msg = name_ + ": refused:";
@@ -595,6 +618,7 @@ class Pipeline {
     }
     TriMesh body = finish();
     rep_.seconds = seconds();
+    progress("done: " + std::to_string(body.faces.size()) + " faces");
     return body;
   }
 
@@ -608,7 +632,7 @@ class Pipeline {
   MeshTopology topo_;
   std::vector<int> read_piece_;  // per face of w_ (as built), its piece as read
   MeshTopology read_topo_;
-  Work read_;
+  std::vector<long> read_source_;  // the faces' sources when the pieces as read were found
 
   double seconds() const {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
@@ -637,9 +661,9 @@ class Pipeline {
   int read_piece(int f) const {
     const long src = face_of(f);
     if (src < 0) return -1;
-    const auto it = std::lower_bound(read_.source.begin(), read_.source.end(), src);
-    if (it == read_.source.end() || *it != src) return -1;
-    return read_topo_.piece_of_face[static_cast<std::size_t>(it - read_.source.begin())];
+    const auto it = std::lower_bound(read_source_.begin(), read_source_.end(), src);
+    if (it == read_source_.end() || *it != src) return -1;
+    return read_topo_.piece_of_face[static_cast<std::size_t>(it - read_source_.begin())];
   }
   MeshRepair repair(const std::string& n, const std::string& detail, const Measures& before) {
     const Measures after = measure(w_);
@@ -658,21 +682,21 @@ class Pipeline {
   void validate_soup() {
     require_positive(opt_.scale, "mesh scale");
     rep_.points_read = soup_.points.size();
-    rep_.polygons_read = soup_.polys.size();
+    rep_.polygons_read = soup_.polygons();
     rep_.scale = opt_.scale;
     rep_.unit_stated = opt_.unit_stated;
-    if (soup_.points.empty() || soup_.polys.empty()) throw InputError(name_ + ": the mesh is empty (no points or no faces)");
+    if (soup_.points.empty() || soup_.polygons() == 0) throw InputError(name_ + ": the mesh is empty (no points or no faces)");
     std::size_t bad = 0, first = 0;
     for (std::size_t i = 0; i < soup_.points.size(); ++i)
       if (!soup_.points[i].allFinite() && bad++ == 0) first = i;
     if (bad)
       throw InputError(name_ + ": " + std::to_string(bad) + " points have non-finite (NaN or infinite) coordinates (the first: point " +
                        std::to_string(first + 1) + " of " + std::to_string(soup_.points.size()) + ")");
-    for (std::size_t p = 0; p < soup_.polys.size(); ++p)
-      for (std::size_t i : soup_.polys[p])
-        if (i >= soup_.points.size())
-          throw InputError(name_ + ": face " + std::to_string(p) + " refers to point " + std::to_string(i) + " of " +
-                           std::to_string(soup_.points.size()));
+    for (std::size_t p = 0; p < soup_.polygons(); ++p)
+      for (std::size_t k = soup_.start[p]; k < soup_.start[p + 1]; ++k)
+        if (soup_.index[k] >= soup_.points.size())
+          throw InputError(name_ + ": face " + std::to_string(p) + " refers to point " + std::to_string(soup_.index[k]) +
+                           " of " + std::to_string(soup_.points.size()));
     for (std::size_t i = 0; i < soup_.points.size(); ++i) {
       Vector3d& p = soup_.points[i];
       p *= opt_.scale;
@@ -693,136 +717,162 @@ class Pipeline {
     if (opt_.remesh_size < 0 || !std::isfinite(opt_.remesh_size)) throw InputError("--remesh must be a positive edge length (m)");
     if (!(opt_.feature_angle_deg > 0 && opt_.feature_angle_deg < 180))
       throw InputError("--feature-angle must be in (0, 180) degrees");
-    progress("read " + std::to_string(soup_.polys.size()) + " polygons");
+    progress("read " + std::to_string(soup_.polygons()) + " polygons");
   }
 
-  // Points at the same place (up to rounding) become one; polygons that lose a corner or repeat
-  // another are dropped. Then the near duplicates: reported, merged on request.
-  void weld_and_clean() {
-    const double diag = diagonal(soup_.points);
-    const auto apply = [&](const std::vector<std::size_t>& rep, std::size_t& dropped_degenerate, std::size_t& dropped_dup) {
-      std::map<std::vector<std::size_t>, std::size_t> seen;
-      std::vector<std::vector<std::size_t>> polys;
-      std::vector<long> origin, source;
-      for (std::size_t p = 0; p < soup_.polys.size(); ++p) {
-        std::vector<std::size_t> q;
-        for (std::size_t i : soup_.polys[p]) {
-          const std::size_t r = rep[i];
-          if (q.empty() || q.back() != r) q.push_back(r);
-        }
-        while (q.size() > 1 && q.front() == q.back()) q.pop_back();
-        std::vector<std::size_t> sorted = q;
-        std::sort(sorted.begin(), sorted.end());
-        if (q.size() < 3 || std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) {
-          ++dropped_degenerate;
-          continue;
-        }
-        if (!seen.emplace(sorted, p).second) {
-          ++dropped_dup;
-          continue;
-        }
-        polys.push_back(std::move(q));
-        source.push_back(poly_source_.empty() ? static_cast<long>(p) : poly_source_[p]);
-      }
-      soup_.polys = std::move(polys);
-      poly_source_ = std::move(source);
-    };
-    const auto unique = [](const std::vector<std::size_t>& rep) {
-      std::size_t u = 0;
-      for (std::size_t i = 0; i < rep.size(); ++i) u += rep[i] == i;
-      return u;
-    };
-    const std::size_t faces0 = soup_.polys.size();
-    const std::vector<std::size_t> weld = cluster(soup_.points, kWeldRelative * diag);
-    std::size_t degenerate = 0, duplicates = 0;
-    const std::size_t welded = soup_.points.size() - unique(weld);
-    apply(weld, degenerate, duplicates);
+  // Points at exactly the same place are one (STL repeats them per facet); polygons lose
+  // repeated corners and are triangulated; triangles that repeat a corner or another triangle
+  // are dropped.
+  void weld_and_build() {
+    const std::vector<std::size_t> same = cluster(soup_.points, 0.0);
+    std::size_t welded = 0;
+    for (std::size_t i = 0; i < same.size(); ++i) welded += same[i] != i;
     if (welded) {
       MeshRepair r;
       r.name = "weld";
-      r.detail = std::to_string(welded) + " points at the place of another (within " + format_double(kWeldRelative) +
-                 " of the box's diagonal: repeated per face, or rounding) made one";
-      r.faces_before = r.faces_after = faces0;
+      r.detail = std::to_string(welded) + " points at the place of another (repeated per face) made one";
+      r.faces_before = r.faces_after = soup_.polygons();
       rep_.repairs.push_back(r);
     }
-    // Near duplicates among the welded points.
-    std::vector<Vector3d> kept;
-    std::vector<std::size_t> kept_index;
-    for (std::size_t i = 0; i < weld.size(); ++i)
-      if (weld[i] == i) {
-        kept.push_back(soup_.points[i]);
-        kept_index.push_back(i);
+    // One point per place (an STL file's 3 per facet become about a sixth as many).
+    std::vector<int> to(same.size(), -1);
+    w_.mesh.vertices.reserve(same.size() - welded);
+    for (std::size_t i = 0; i < same.size(); ++i)
+      if (same[i] == i) {
+        to[i] = static_cast<int>(w_.mesh.vertices.size());
+        w_.mesh.vertices.push_back(soup_.points[i]);
       }
-    const double near_tol = (opt_.merge_vertices > 0 ? opt_.merge_vertices : kNearDuplicateRelative) * diag;
-    const std::vector<std::size_t> near = cluster(kept, near_tol);
-    const std::size_t n_near = kept.size() - unique(near);
-    if (n_near) {
-      std::size_t first = 0;
-      while (near[first] == first) ++first;
-      if (merging()) {
-        std::vector<std::size_t> rep(soup_.points.size());
-        for (std::size_t i = 0; i < rep.size(); ++i) rep[i] = i;
-        for (std::size_t k = 0; k < kept.size(); ++k) rep[kept_index[k]] = kept_index[near[k]];
-        const std::size_t before = soup_.polys.size();
-        std::size_t d2 = 0, u2 = 0;
-        apply(rep, d2, u2);
-        MeshRepair r;
-        r.name = "merge_vertices";
-        r.detail = std::to_string(n_near) + " points within " + format_double(near_tol) + " m (" +
-                   format_double(near_tol / diag) + " of the diagonal) of another merged; " + std::to_string(d2 + u2) +
-                   " faces that collapsed dropped";
-        r.faces_before = before;
-        r.faces_after = soup_.polys.size();
-        rep_.repairs.push_back(r);
-      } else {
-        MeshDefect d;
-        d.kind = "near_duplicates";
-        d.count = n_near;
-        d.at = kept[first];
-        d.message = std::to_string(n_near) + " points lie within " + format_double(near_tol) + " m (" +
-                    format_double(kNearDuplicateRelative) + " of the diagonal) of another without being one, first at " +
-                    vec(kept[first]);
-        d.fix = "--merge-vertices (or --repair) merges them";
-        near_dups_ = true;
-        rep_.defects.push_back(d);
+    std::vector<Vector3d>().swap(soup_.points);
+    w_.mesh.faces.reserve(soup_.polygons());
+    w_.source.reserve(soup_.polygons());
+    std::vector<std::size_t> q;
+    std::size_t degenerate = 0;
+    for (std::size_t p = 0; p < soup_.polygons(); ++p) {
+      q.clear();
+      for (std::size_t k = soup_.start[p]; k < soup_.start[p + 1]; ++k) {
+        const auto v = static_cast<std::size_t>(to[same[soup_.index[k]]]);
+        if (q.empty() || q.back() != v) q.push_back(v);
       }
+      while (q.size() > 1 && q.front() == q.back()) q.pop_back();
+      if (q.size() < 3) {
+        ++degenerate;
+        continue;
+      }
+      const std::size_t before = w_.mesh.faces.size();
+      triangulate(w_.mesh.vertices, q, w_.mesh.faces);
+      w_.source.insert(w_.source.end(), w_.mesh.faces.size() - before, static_cast<long>(p));
     }
-    if (degenerate || duplicates) {
+    const std::size_t faces0 = soup_.polygons();
+    const auto [repeated, duplicates] = clean_triangles();
+    if (degenerate + repeated || duplicates) {
       MeshRepair r;
       r.name = "drop_degenerate";
-      r.detail = std::to_string(degenerate) + " polygons with a repeated corner and " + std::to_string(duplicates) +
-                 " repeats of another polygon dropped (no area, or counted twice)";
+      r.detail = std::to_string(degenerate + repeated) + " faces with a repeated corner and " + std::to_string(duplicates) +
+                 " repeats of another face dropped (no area, or counted twice)";
       r.faces_before = faces0;
-      r.faces_after = faces0 - degenerate - duplicates;
+      r.faces_after = w_.mesh.faces.size();
       rep_.repairs.push_back(r);
     }
-    if (soup_.polys.empty()) throw InputError(name_ + ": no valid faces remain after removing degenerate polygons");
-    progress("welded " + std::to_string(welded) + " points");
+    if (w_.mesh.faces.empty()) throw InputError(name_ + ": no valid faces remain after removing degenerate polygons");
+    progress("welded " + std::to_string(welded) + " points, " + std::to_string(w_.mesh.faces.size()) + " triangles");
   }
-  std::vector<long> poly_source_;  // per polygon of soup_ (after cleaning), its index in the file
-  bool near_dups_ = false;
 
-  void build_triangles() {
-    w_.mesh.vertices = soup_.points;
-    for (std::size_t p = 0; p < soup_.polys.size(); ++p) {
-      const std::size_t before = w_.mesh.faces.size();
-      triangulate(soup_.points, soup_.polys[p], w_.mesh.faces);
-      for (std::size_t k = before; k < w_.mesh.faces.size(); ++k) w_.source.push_back(poly_source_[p]);
+  // Drops triangles with a repeated corner, and repeats of another triangle (the same three
+  // corners in any order). Returns how many of each.
+  std::pair<std::size_t, std::size_t> clean_triangles() {
+    struct Key {
+      std::array<int, 3> v;
+      std::size_t face;
+    };
+    std::vector<Key> keys;
+    keys.reserve(w_.mesh.faces.size());
+    std::vector<char> keep(w_.mesh.faces.size(), 1);
+    std::size_t repeated = 0, duplicates = 0;
+    for (std::size_t f = 0; f < w_.mesh.faces.size(); ++f) {
+      auto t = w_.mesh.faces[f];
+      if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0]) {
+        keep[f] = 0;
+        ++repeated;
+        continue;
+      }
+      std::sort(t.begin(), t.end());
+      keys.push_back({t, f});
     }
-    // poly_source_ is increasing; faces keep the file's order, so `source` is sorted.
+    std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) { return a.v != b.v ? a.v < b.v : a.face < b.face; });
+    for (std::size_t i = 1; i < keys.size(); ++i)
+      if (keys[i].v == keys[i - 1].v) {
+        keep[keys[i].face] = 0;
+        ++duplicates;
+      }
+    if (repeated || duplicates) keep_faces(keep);
+    return {repeated, duplicates};
   }
+
+  // Points near each other on the borders of holes (elsewhere two points a hair apart change
+  // nothing): a rounding apart (kWeldRelative of the box's diagonal) they are welded; nearer than
+  // kNearDuplicateRelative they are reported, and merged on request. True if faces changed.
+  bool weld_borders() {
+    if (topo_.border_vertices.empty()) return false;
+    const double diag = diagonal(w_.mesh.vertices);
+    std::vector<Vector3d> pts;
+    for (int v : topo_.border_vertices) pts.push_back(w_.mesh.vertices[static_cast<std::size_t>(v)]);
+    const double near_tol = (opt_.merge_vertices > 0 ? opt_.merge_vertices : kNearDuplicateRelative) * diag;
+    const std::vector<std::size_t> round = cluster(pts, kWeldRelative * diag), near = cluster(pts, near_tol);
+    std::size_t n_round = 0, n_near = 0, first = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      n_round += round[i] != i;
+      if (near[i] != i && n_near++ == 0) first = i;
+    }
+    const std::vector<std::size_t>& use = merging() ? near : round;
+    std::vector<int> to(w_.mesh.vertices.size());
+    std::iota(to.begin(), to.end(), 0);
+    std::size_t merged = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      if (use[i] != i) {
+        to[static_cast<std::size_t>(topo_.border_vertices[i])] = topo_.border_vertices[use[i]];
+        ++merged;
+      }
+    if (n_near > n_round && !merging()) {
+      MeshDefect d;
+      d.kind = "near_duplicates";
+      d.count = n_near - n_round;
+      d.at = pts[first];
+      d.message = std::to_string(d.count) + " points on the borders of holes lie within " + format_double(near_tol) + " m (" +
+                  format_double(kNearDuplicateRelative) + " of the diagonal) of another without being one, first at " +
+                  vec(pts[first]);
+      d.fix = "--merge-vertices (or --repair) merges them";
+      near_dups_ = true;
+      rep_.defects.push_back(d);
+    }
+    if (!merged) return false;
+    const Measures before = measure(w_);
+    for (auto& t : w_.mesh.faces)
+      for (int& v : t) v = to[static_cast<std::size_t>(v)];
+    const auto [repeated, duplicates] = clean_triangles();
+    const std::string what = merging() ? "merge_vertices" : "weld";
+    rep_.repairs.push_back(repair(what,
+                                  std::to_string(merged) + " points on the borders of holes within " +
+                                      format_double(merging() ? near_tol : kWeldRelative * diag) + " m of another merged; " +
+                                      std::to_string(repeated + duplicates) + " faces that collapsed dropped",
+                                  before));
+    return true;
+  }
+  bool near_dups_ = false;
 
   void analyse() {
     TopologyOptions to;
     to.pair_non_manifold = splitting();
+    to.welded = true;
     topo_ = analyse_topology(w_.mesh, to);
     progress("topology: " + std::to_string(topo_.pieces.size()) + " pieces");
   }
 
   void record_pieces() {
     // The pieces as read are the mesh's connected components before any pairing.
-    read_ = w_;
-    read_topo_ = analyse_topology(read_.mesh);
+    read_source_ = w_.source;
+    TopologyOptions plain;
+    plain.welded = true;
+    read_topo_ = splitting() ? analyse_topology(w_.mesh, plain) : topo_;
     for (const auto& p : read_topo_.pieces) {
       PieceReport r;
       r.faces = p.faces;
@@ -1226,10 +1276,15 @@ class Pipeline {
       r.volume_after = out.volume();
       rep_.repairs.push_back(r);
       if (std::abs(r.area_after - a0) > kRemeshAreaWarning * a0)
-        rep_.warnings.push_back("remeshing changed the area by " + format_double(100 * (r.area_after - a0) / a0) +
-                                "% (more than " + format_double(100 * kRemeshAreaWarning) +
-                                "%): the target edge is coarse for the body's detail; a smaller --remesh, or a larger "
-                                "--feature-angle keeps less");
+      {
+        std::ostringstream m;
+        m.precision(2);
+        m << "remeshing changed the area by " << 100 * (r.area_after - a0) / a0 << "% (more than "
+          << 100 * kRemeshAreaWarning
+          << "%): the target edge is coarse for the body's detail; a smaller --remesh, or a smaller --feature-angle "
+             "(more edges kept), changes it less";
+        rep_.warnings.push_back(m.str());
+      }
     }
     rep_.vertices = out.vertices.size();
     rep_.faces = out.faces.size();
@@ -1306,7 +1361,8 @@ TriMesh check_mesh(const TriMesh& in, const std::string& name, const MeshLoadOpt
   for (const auto& f : in.faces) {
     for (int i : f)
       if (i < 0) throw InputError(name + ": a face refers to a negative vertex index");
-    soup.polys.push_back({static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]), static_cast<std::size_t>(f[2])});
+    const std::size_t tri[3] = {static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]), static_cast<std::size_t>(f[2])};
+    soup.add(tri, tri + 3, 0);
   }
   try {
     TriMesh out = Pipeline(std::move(soup), name, opt, rep).run();
