@@ -9,6 +9,7 @@
 // for itself); run it both ways:
 //   grft_bench_mesh_ingest [work_dir]   (writes two STL files there, 0.8 and 120 MB)
 //   GLIBC_TUNABLES=glibc.malloc.hugetlb=1 grft_bench_mesh_ingest [work_dir]
+#include <malloc.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -51,10 +52,15 @@ Result measure(const std::string& path, bool light, int runs, bool evaluate) {
   std::vector<double> t, r;
   grft::TriMesh body;
   for (int i = 0; i < runs; ++i) {
-    const double t0 = now();
-    std::ifstream in(path, std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    r.push_back(now() - t0);
+    {
+      const double t0 = now();
+      std::ifstream in(path, std::ios::binary | std::ios::ate);
+      std::string bytes(static_cast<std::size_t>(in.tellg()), '\0');
+      in.seekg(0);
+      in.read(&bytes[0], static_cast<std::streamsize>(bytes.size()));
+      r.push_back(now() - t0);
+    }
+    body = grft::TriMesh();  // only one mesh alive at a time: the peak is one load's
     const double t1 = now();
     body = grft::mesh::load_mesh(path, o);
     t.push_back(now() - t1);
@@ -91,7 +97,7 @@ int main(int argc, char** argv) {
   const char* tunables = std::getenv("GLIBC_TUNABLES");
   const bool huge = tunables != nullptr && std::string(tunables).find("glibc.malloc.hugetlb=1") != std::string::npos;
   std::printf("triangles,check,median_s,min_s,peak_rss_MB,read_bytes_s,load_over_read,evaluation_ns,load_over_evaluation,"
-              "runs,machine\n");
+              "huge_pages,runs,machine\n");
   for (const Case& c : cases) {
     const std::string path = dir + "/grft_ingest_" + std::to_string(c.segments) + ".stl";
     std::size_t triangles = 0;
@@ -100,6 +106,7 @@ int main(int argc, char** argv) {
       triangles = m.faces.size();
       grft::write_stl(m, path);
     }
+    malloc_trim(0);  // the children's peak memory is their own, not the generated mesh's
     for (bool light : {false, true}) {
       int fd[2];
       if (pipe(fd) != 0) return 1;
