@@ -121,7 +121,8 @@ endif()
 # ---------------------------------------------------------------- grft::mesh (the only CGAL user)
 find_package(CGAL 5.0 QUIET)
 if(CGAL_FOUND)
-  add_library(grft_mesh src/mesh/polygon_file.cpp src/mesh/mesh_io.cpp src/mesh/mesh_cgal.cpp)
+  add_library(grft_mesh src/mesh/polygon_file.cpp src/mesh/mesh_io.cpp src/mesh/mesh_readers.cpp src/mesh/mesh_report.cpp
+              src/mesh/mesh_cgal.cpp)
   add_library(grft::mesh ALIAS grft_mesh)
   set_target_properties(grft_mesh PROPERTIES OUTPUT_NAME grft_mesh EXPORT_NAME mesh)
   target_link_libraries(grft_mesh PUBLIC grft_core PRIVATE CGAL::CGAL $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>

@@ -1,5 +1,8 @@
-// Fuzz target: 3D mesh files through the library's loading path (CGAL readers, soup repair,
-// checks). The first byte picks the format; the rest is the file.
+// Fuzz target: 3D mesh files through the library's loading path (grft's STL, OBJ and OFF
+// readers, CGAL's PLY reader, the diagnosis and the repairs). The first byte picks the format
+// (its low 2 bits) and the repairs (its upper bits: --repair, --open-surface, --light,
+// --fill-holes, --union, --split-non-manifold); the rest is the file. The report is rendered
+// both ways, accepted or refused.
 #include <unistd.h>
 
 #include <cstdint>
@@ -19,13 +22,29 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::ofstream o(path, std::ios::binary);
     o.write(reinterpret_cast<const char*>(data + 1), static_cast<std::streamsize>(size - 1));
   }
+  grft::mesh::MeshLoadOptions o;
+  const std::uint8_t bits = data[0];
+  o.repair = bits & 4;
+  o.open_surface = bits & 8;
+  o.check_intersections = !(bits & 16);
+  o.fill_holes = (bits & 32) ? 0.3 : 0.0;
+  o.union_overlaps = bits & 64;
+  o.split_non_manifold = bits & 128;
   try {
-    const grft::TriMesh m = grft::mesh::load_mesh(path);
-    const grft::Evaluator ev(std::make_shared<const grft::Surface>(m), grft::Rft3D());
+    grft::mesh::MeshReport rep;
+    const grft::TriMesh m = grft::mesh::load_mesh(path, o, &rep);
+    (void)rep.summary();
+    (void)rep.json();
+    grft::SurfaceOptions so;
+    so.allow_open = rep.open_surface;
+    const grft::Evaluator ev(std::make_shared<const grft::Surface>(m, so), grft::Rft3D());
     auto ws = ev.make_workspace();
     grft::Twist v;
     v.v_WB.x() = 0.1;
     (void)ev.evaluate(grft::Pose{}, v, {}, ws);
+  } catch (const grft::mesh::MeshError& e) {
+    (void)e.report().summary();
+    (void)e.report().json();
   } catch (const grft::Error&) {
   }
   std::remove(path.c_str());

@@ -1,5 +1,5 @@
-// The only translation unit that includes CGAL's polygon-mesh processing (mesh_cgal.hpp).
-#include "mesh_cgal.hpp"
+// The only translation unit that includes CGAL's polygon-mesh processing (mesh_internal.hpp).
+#include "mesh_internal.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/IO/polygon_soup_io.h>

@@ -1,24 +1,19 @@
-// Reading and diagnosing meshes, and the order of the repairs. The geometry CGAL does
-// (intersections, hole filling, union, remeshing, PLY) is behind mesh_cgal.hpp; the topology
-// is grft's own (mesh_topology.hpp).
+// The diagnosis and the order of the repairs (the pipeline behind load_mesh and check_mesh).
+// The readers are in mesh_readers.cpp, the report's text and JSON in mesh_report.cpp, the
+// geometry CGAL does (intersections, hole filling, union, remeshing, PLY) behind
+// mesh_internal.hpp in mesh_cgal.cpp; the topology is grft's own (mesh_topology.hpp).
 #include "grft/mesh/mesh_io.hpp"
-
-#include <nlohmann/json.hpp>
 
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <cctype>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -26,401 +21,18 @@
 
 #include "grft/io.hpp"
 #include "grft/mesh_topology.hpp"
-#include "mesh_cgal.hpp"
+#include "mesh_internal.hpp"
 
 namespace grft::mesh {
 
+using detail::point_text;
 using detail::Soup;
 using Eigen::Vector3d;
 
 namespace {
 
-std::string vec(const Vector3d& v) {
-  std::ostringstream s;
-  s << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
-  return s.str();
-}
-
 // How many instances a defect lists by face.
 constexpr std::size_t kListed = 5;
-
-}  // namespace
-
-bool MeshReport::has(const std::string& kind) const {
-  return std::any_of(defects.begin(), defects.end(), [&](const MeshDefect& d) { return d.kind == kind; });
-}
-
-std::string MeshReport::summary() const {
-  std::ostringstream s;
-  s << "format " << format << ": " << points_read << " points, " << polygons_read << " polygons read";
-  if (scale != 1.0) s << ", coordinates times " << scale;
-  s << " (" << seconds << " s)\n";
-  s << pieces.size() << (pieces.size() == 1 ? " piece" : " pieces") << " as read:\n";
-  for (std::size_t p = 0; p < pieces.size(); ++p) {
-    const PieceReport& r = pieces[p];
-    s << "  piece " << p << ": " << r.faces << " faces, box " << vec(r.lo) << " to " << vec(r.hi) << " m, area "
-      << r.area << " m^2";
-    if (r.closed) s << ", closed, volume " << r.volume << " m^3";
-    else {
-      s << ", not closed (" << r.holes << (r.holes == 1 ? " hole, " : " holes, ") << r.border_edges << " border edges";
-      if (r.non_manifold_edges) s << ", " << r.non_manifold_edges << " edges with more than two faces";
-      s << ")";
-    }
-    s << " [" << r.role << "]\n";
-  }
-  if (!defects.empty()) {
-    s << defects.size() << (defects.size() == 1 ? " finding" : " findings") << ":\n";
-    for (const auto& d : defects) {
-      s << "  " << (d.blocking ? "[refused] " : "[note] ") << d.kind << ": " << d.message;
-      if (!d.faces.empty()) {
-        s << "; faces";
-        for (std::size_t i = 0; i < d.faces.size(); ++i) {
-          s << (i ? ", " : " ") << d.faces[i];
-          if (i < d.lines.size() && d.lines[i] > 0)
-            s << " (" << (format == "stl" ? "facet " : format == "ply" ? "record " : "line ") << d.lines[i] << ")";
-        }
-      }
-      if (!d.fix.empty()) s << "; " << d.fix;
-      s << "\n";
-    }
-  }
-  for (const auto& r : repairs) {
-    s << "repaired: " << r.name << ": " << r.detail << " (faces " << r.faces_before << " -> " << r.faces_after << ", area "
-      << r.area_before << " -> " << r.area_after << " m^2, volume " << r.volume_before << " -> " << r.volume_after
-      << " m^3)\n";
-  }
-  if (!intersections_checked) s << "note: self-intersections and overlaps were not checked (light check)\n";
-  for (const auto& w : warnings) s << "warning: " << w << "\n";
-  if (accepted) {
-    s << "result: " << (open_surface ? "OPEN surface (accepted in open-surface mode; results are flagged)"
-                                      : "closed, consistently and outward wound")
-      << "; " << vertices << " vertices, " << faces << " triangles, area " << area << " m^2, volume " << volume
-      << " m^3\n";
-    s << "bounding box " << vec(lo) << " to " << vec(hi) << " m, size " << size() << " m";
-  } else {
-    s << "result: refused";
-  }
-  return s.str();
-}
-
-std::string MeshReport::json() const {
-  using nlohmann::json;
-  const auto v3 = [](const Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); };
-  json j;
-  j["file"] = file;
-  j["format"] = format;
-  j["points_read"] = points_read;
-  j["polygons_read"] = polygons_read;
-  j["scale"] = scale;
-  j["unit_stated"] = unit_stated;
-  j["seconds"] = seconds;
-  j["accepted"] = accepted;
-  j["open_surface"] = open_surface;
-  j["intersections_checked"] = intersections_checked;
-  j["pieces"] = json::array();
-  for (const auto& p : pieces)
-    j["pieces"].push_back({{"faces", p.faces}, {"lo", v3(p.lo)}, {"hi", v3(p.hi)}, {"size", p.size()},
-                           {"area", p.area}, {"volume", p.volume}, {"closed", p.closed}, {"holes", p.holes},
-                           {"border_edges", p.border_edges}, {"non_manifold_edges", p.non_manifold_edges},
-                           {"largest_hole", p.largest_hole}, {"role", p.role}});
-  j["defects"] = json::array();
-  for (const auto& d : defects)
-    j["defects"].push_back({{"kind", d.kind}, {"piece", d.piece}, {"other", d.other}, {"count", d.count},
-                            {"at", v3(d.at)}, {"faces", d.faces}, {"lines", d.lines}, {"blocking", d.blocking},
-                            {"message", d.message}, {"fix", d.fix}});
-  j["repairs"] = json::array();
-  for (const auto& r : repairs)
-    j["repairs"].push_back({{"name", r.name}, {"detail", r.detail}, {"faces_before", r.faces_before},
-                            {"faces_after", r.faces_after}, {"area_before", r.area_before}, {"area_after", r.area_after},
-                            {"volume_before", r.volume_before}, {"volume_after", r.volume_after}});
-  j["warnings"] = warnings;
-  if (accepted)
-    j["result"] = {{"vertices", vertices}, {"faces", faces}, {"area", area}, {"volume", volume},
-                   {"lo", v3(lo)}, {"hi", v3(hi)}, {"size", size()}};
-  return j.dump(2);
-}
-
-std::string size_warning(const MeshReport& rep) {
-  const double size = rep.size();
-  if (size >= kPlausibleSize[0] && size <= kPlausibleSize[1]) return {};
-  std::ostringstream s;
-  s << "the body is " << size << " m across, outside " << kPlausibleSize[0] << " to " << kPlausibleSize[1]
-    << " m; if the file is not in metres give its unit (--unit mm, cm or in)";
-  return s.str();
-}
-
-double unit_scale(const std::string& unit) {
-  if (unit == "m") return 1.0;
-  if (unit == "cm") return 1e-2;
-  if (unit == "mm") return 1e-3;
-  if (unit == "in") return 0.0254;
-  throw InputError("--unit '" + unit + "': expected m, cm, mm or in");
-}
-
-namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw InputError("cannot open '" + path + "' for reading");
-  const std::streamoff size = in.tellg();
-  std::string data(static_cast<std::size_t>(std::max<std::streamoff>(size, 0)), '\0');
-  in.seekg(0);
-  if (size > 0 && !in.read(&data[0], size)) throw InputError("cannot read '" + path + "'");
-  return data;
-}
-
-bool as_int(const std::string& w, long long& out) {
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtoll(w.c_str(), &end, 10);
-  return errno == 0 && end != w.c_str() && *end == '\0';
-}
-
-// CGAL 5.5's OFF scanner has undefined behaviour on malformed input, found by fuzzing (a
-// negative polygon size, a garbled keyword, texture coordinates, a '#' inside the header:
-// fuzz/corpus/mesh_off/regression-*). grft therefore reads OFF itself: plain ASCII only, the
-// keyword OFF alone on its line or followed by the counts, '#' comments on their own lines,
-// vertex lines of exactly 3 numbers, face lines of exactly k + 1 integers (k >= 3,
-// 0 <= index < nv). Colours, normals, textures and binary OFF are refused.
-void read_off(const std::string& path, Soup& soup) {
-  const std::string text = slurp(path);
-  const auto bad = [&](const std::string& what, std::size_t line = 0) {
-    throw InputError(path + (line ? ":" + std::to_string(line) : std::string()) + ": not a valid off file (" + what + ")");
-  };
-  if (text.find('\0') != std::string::npos) bad("it contains NUL bytes; grft reads plain ASCII OFF");
-  std::istringstream s(text);
-  struct Line {
-    std::vector<std::string> words;
-    std::size_t number;
-  };
-  std::vector<Line> lines;
-  std::size_t number = 0;
-  for (std::string line; std::getline(s, line);) {
-    ++number;
-    const auto first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
-    if (line.find('#') != std::string::npos) bad("a '#' comment must stand on its own line", number);
-    std::istringstream ts(line);
-    std::vector<std::string> t;
-    for (std::string w; ts >> w;) t.push_back(w);
-    if (!t.empty()) lines.push_back({std::move(t), number});  // \f or \v only: blank as well (fuzz find)
-  }
-  if (lines.empty() || lines[0].words[0] != "OFF")
-    bad("grft reads plain ASCII OFF; the first word must be OFF (convert COFF/NOFF/binary files to plain OFF, STL or PLY)");
-  std::vector<std::string> counts(lines[0].words.begin() + 1, lines[0].words.end());
-  std::size_t next = 1;
-  if (counts.empty()) {
-    if (lines.size() < 2) bad("no counts line");
-    counts = lines[1].words;
-    next = 2;
-  }
-  long long nv = -1, nf = -1, ne = 0;
-  if (counts.size() != 3 || !as_int(counts[0], nv) || !as_int(counts[1], nf) || !as_int(counts[2], ne))
-    bad("the counts line must be 'vertices faces edges'", lines[next - 1].number);
-  if (nv <= 0 || nf <= 0 || nv > 100000000 || nf > 100000000) bad("vertex and face counts must be in 1..1e8");
-  if (lines.size() < next + static_cast<std::size_t>(nv) + static_cast<std::size_t>(nf))
-    bad("fewer lines than the counts announce");
-  soup.points.reserve(static_cast<std::size_t>(nv));
-  for (long long v = 0; v < nv; ++v) {
-    const auto& L = lines[next + static_cast<std::size_t>(v)];
-    double c[3] = {0, 0, 0};
-    if (L.words.size() != 3 || !parse_double(L.words[0], c[0]) || !parse_double(L.words[1], c[1]) ||
-        !parse_double(L.words[2], c[2]))
-      bad("vertex " + std::to_string(v) + " must be a line of 3 numbers", L.number);
-    soup.points.emplace_back(c[0], c[1], c[2]);
-  }
-  for (long long f = 0; f < nf; ++f) {
-    const auto& L = lines[next + static_cast<std::size_t>(nv + f)];
-    const auto& t = L.words;
-    long long k = -1;
-    if (t.empty() || !as_int(t[0], k) || k < 3 || k > 1000 || static_cast<long long>(t.size()) != k + 1)
-      bad("face " + std::to_string(f) + " must be a line 'k i1 ... ik' with k >= 3 and nothing after", L.number);
-    std::vector<std::size_t> poly;
-    for (long long j = 1; j <= k; ++j) {
-      long long idx = -1;
-      if (!as_int(t[static_cast<std::size_t>(j)], idx) || idx < 0 || idx >= nv)
-        bad("face " + std::to_string(f) + " has an index outside 0.." + std::to_string(nv - 1), L.number);
-      poly.push_back(static_cast<std::size_t>(idx));
-    }
-    soup.add(poly.data(), poly.data() + poly.size(), static_cast<long>(L.number));
-  }
-}
-
-// OBJ, read by grft for the same reason and to say where a file goes wrong: '#' comments, the
-// vertex lines 'v x y z' (a fourth weight or three colour numbers after them are ignored), the
-// face lines 'f' with indices i, i/t, i/t/n or i//n (1-based; negative counts back from the last
-// vertex), and the statements that carry no geometry grft uses (vt, vn, vp, g, o, s, usemtl,
-// mtllib) skipped. Polylines ('l'), points ('p') and free-form geometry are refused with their
-// line: grft reads surfaces only.
-void read_obj(const std::string& path, Soup& soup) {
-  const std::string text = slurp(path);
-  std::size_t lineno = 0;  // 0: the file as a whole
-  const auto bad = [&](const std::string& what) {
-    throw InputError(path + (lineno ? ":" + std::to_string(lineno) : std::string()) + ": not a valid obj file (" + what + ")");
-  };
-  // Positive indices may name vertices defined further down: checked at the end, with the line.
-  struct Pending {
-    std::size_t line;
-    long long index;
-  };
-  std::vector<Pending> forward;
-  if (text.find('\0') != std::string::npos) {
-    lineno = 1;
-    bad("it contains NUL bytes; grft reads ASCII OBJ");
-  }
-  std::istringstream s(text);
-  for (std::string line; std::getline(s, line);) {
-    ++lineno;
-    const auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    std::istringstream ts(line);
-    std::string key;
-    if (!(ts >> key)) continue;
-    std::vector<std::string> t;
-    for (std::string w; ts >> w;) t.push_back(w);
-    if (key == "v") {
-      double c[3];
-      if (t.size() != 3 && t.size() != 4 && t.size() != 6) bad("a vertex line must be 'v x y z' (3 numbers, then a weight or a colour)");
-      for (int k = 0; k < 3; ++k)
-        if (!parse_double(t[static_cast<std::size_t>(k)], c[k]) || !std::isfinite(c[k]))
-          bad("vertex " + std::to_string(soup.points.size() + 1) + ": coordinate '" + t[static_cast<std::size_t>(k)] +
-              "' is not a finite number");
-      soup.points.emplace_back(c[0], c[1], c[2]);
-    } else if (key == "f") {
-      if (t.size() < 3) bad("a face needs at least 3 vertices");
-      std::vector<std::size_t> poly;
-      for (const std::string& w : t) {
-        const std::string first = w.substr(0, w.find('/'));
-        long long idx = 0;
-        if (!as_int(first, idx)) bad("face index '" + w + "' is not an integer");
-        if (idx == 0) bad("face index 0: OBJ indices start at 1 (or count back from -1)");
-        const long long n = static_cast<long long>(soup.points.size());
-        if (idx < 0 && n + idx < 0)
-          bad("face index " + std::to_string(idx) + " counts back past the first of the " + std::to_string(n) +
-              " vertices defined before this line");
-        if (idx > n) forward.push_back({lineno, idx});
-        poly.push_back(static_cast<std::size_t>(idx > 0 ? idx - 1 : n + idx));
-      }
-      soup.add(poly.data(), poly.data() + poly.size(), static_cast<long>(lineno));
-    } else if (key == "l" || key == "p") {
-      bad(std::string(key == "l" ? "a polyline ('l')" : "points ('p')") +
-          ": grft reads surfaces (f lines) only; remove the line and point elements or export the surface");
-    } else if (key == "curv" || key == "curv2" || key == "surf" || key == "cstype") {
-      bad("free-form geometry ('" + key + "'): export the surface as triangles or polygons");
-    } else if (key != "vt" && key != "vn" && key != "vp" && key != "g" && key != "o" && key != "s" && key != "usemtl" &&
-               key != "mtllib") {
-      bad("unknown statement '" + key + "'");
-    }
-  }
-  if (soup.points.empty()) {
-    lineno = 0;
-    bad("no vertices (v lines)");
-  }
-  for (const Pending& f : forward)
-    if (f.index > static_cast<long long>(soup.points.size())) {
-      lineno = f.line;
-      bad("face index " + std::to_string(f.index) + ", but the file has " + std::to_string(soup.points.size()) + " vertices");
-    }
-  if (soup.polygons() == 0) {
-    lineno = 0;
-    bad(std::to_string(soup.points.size()) + " vertices but no faces (f lines)");
-  }
-}
-
-// STL, read by grft: binary when the size is 84 + 50 n for the n in its header, else ASCII
-// ('solid', then facets of 'facet normal', 'outer loop', three 'vertex x y z', 'endloop',
-// 'endfacet'; the normals are ignored, the winding is what counts). Each facet's three points
-// are its own; equal points are welded later. Origin: the facet's number (binary) or the line
-// of its 'facet' (ASCII).
-void read_stl(const std::string& path, Soup& soup) {
-  const std::string data = slurp(path);
-  if (data.size() >= 84) {
-    std::uint32_t n = 0;
-    std::memcpy(&n, data.data() + 80, 4);
-    if (data.size() == 84 + 50 * static_cast<std::uint64_t>(n)) {
-      soup.points.reserve(3 * static_cast<std::size_t>(n));
-      soup.index.reserve(3 * static_cast<std::size_t>(n));
-      soup.start.reserve(static_cast<std::size_t>(n) + 1);
-      soup.origin.reserve(n);
-      for (std::uint32_t f = 0; f < n; ++f) {
-        const char* rec = data.data() + 84 + 50 * static_cast<std::size_t>(f) + 12;
-        const std::size_t base = soup.points.size();
-        for (int k = 0; k < 3; ++k) {
-          float c[3];
-          std::memcpy(c, rec + 12 * k, 12);
-          soup.points.emplace_back(c[0], c[1], c[2]);
-        }
-        const std::size_t tri[3] = {base, base + 1, base + 2};
-        soup.add(tri, tri + 3, static_cast<long>(f + 1));
-      }
-      return;
-    }
-  }
-  std::size_t lineno = 0;
-  const auto bad = [&](const std::string& what) {
-    throw InputError(path + (lineno ? ":" + std::to_string(lineno) : std::string()) + ": not a valid stl file (" + what + ")");
-  };
-  if (data.find('\0') != std::string::npos)
-    bad("binary STL must be 84 + 50 n bytes for the n triangles its header announces; this file is neither that nor ASCII");
-  std::istringstream s(data);
-  std::string line;
-  bool solid = false, in_facet = false, in_loop = false;
-  long facet_line = 0;
-  std::vector<std::size_t> loop;
-  while (std::getline(s, line)) {
-    ++lineno;
-    std::istringstream ts(line);
-    std::string key;
-    if (!(ts >> key)) continue;
-    for (char& c : key) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (!solid) {
-      if (key != "solid") bad("an ASCII STL starts with 'solid'");
-      solid = true;
-    } else if (key == "facet") {
-      if (in_facet) bad("'facet' inside a facet (missing 'endfacet')");
-      in_facet = true;
-      facet_line = static_cast<long>(lineno);
-    } else if (key == "outer") {
-      if (!in_facet || in_loop) bad("'outer loop' outside a facet");
-      in_loop = true;
-      loop.clear();
-    } else if (key == "vertex") {
-      if (!in_loop) bad("'vertex' outside 'outer loop'");
-      std::string w[3], extra;
-      double c[3];
-      if (!(ts >> w[0] >> w[1] >> w[2]) || (ts >> extra)) bad("a vertex line must be 'vertex x y z'");
-      for (int k = 0; k < 3; ++k)
-        if (!parse_double(w[k], c[k]) || !std::isfinite(c[k])) bad("coordinate '" + w[k] + "' is not a finite number");
-      loop.push_back(soup.points.size());
-      soup.points.emplace_back(c[0], c[1], c[2]);
-    } else if (key == "endloop") {
-      if (!in_loop) bad("'endloop' without 'outer loop'");
-      if (loop.size() < 3) bad("a facet needs at least 3 vertices");
-      in_loop = false;
-    } else if (key == "endfacet") {
-      if (!in_facet || in_loop) bad("'endfacet' without a closed loop");
-      soup.add(loop.data(), loop.data() + loop.size(), facet_line);
-      in_facet = false;
-    } else if (key == "endsolid") {
-      if (in_facet) bad("'endsolid' inside a facet");
-      solid = false;  // a file may hold several solids
-    } else {
-      bad("unknown keyword '" + key + "'");
-    }
-  }
-  if (in_facet) bad("the file ends inside a facet");
-  if (soup.polygons() == 0) {
-    lineno = 0;
-    bad("no facets");
-  }
-}
-
-std::string extension(const std::string& path) {
-  const auto dot = path.find_last_of('.');
-  std::string e = dot == std::string::npos ? "" : path.substr(dot + 1);
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
 
 // Points closer than tol (m) become one: union-find over a grid of cells of side tol (each
 // point against the 27 cells around it). tol = 0: equal coordinates only. Returns for each
@@ -702,7 +314,7 @@ class Pipeline {
       p *= opt_.scale;
       if (p.cwiseAbs().maxCoeff() > kMaxCoordinate) {
         std::ostringstream m;
-        m << name_ << ": point " << i + 1 << " of " << soup_.points.size() << " = " << vec(p) << " m (after the scale "
+        m << name_ << ": point " << i + 1 << " of " << soup_.points.size() << " = " << point_text(p) << " m (after the scale "
           << opt_.scale << ") lies beyond " << kMaxCoordinate
           << " m: no body is that large; a corrupt vertex, or a unit error (--unit mm or --mesh-scale 1e-3 reads millimetres)";
         throw InputError(m.str());
@@ -727,6 +339,7 @@ class Pipeline {
     const std::vector<std::size_t> same = cluster(soup_.points, 0.0);
     std::size_t welded = 0;
     for (std::size_t i = 0; i < same.size(); ++i) welded += same[i] != i;
+    const std::size_t weld_entry = rep_.repairs.size();
     if (welded) {
       MeshRepair r;
       r.name = "weld";
@@ -774,6 +387,12 @@ class Pipeline {
       rep_.repairs.push_back(r);
     }
     if (w_.mesh.faces.empty()) throw InputError(name_ + ": no valid faces remain after removing degenerate polygons");
+    if (welded) {  // welding moves nothing: the measures are the mesh's, before and after
+      const Measures m = measure(w_);
+      MeshRepair& r = rep_.repairs[weld_entry];
+      r.area_before = r.area_after = m.area;
+      r.volume_before = r.volume_after = m.volume;
+    }
     progress("welded " + std::to_string(welded) + " points, " + std::to_string(w_.mesh.faces.size()) + " triangles");
   }
 
@@ -839,7 +458,7 @@ class Pipeline {
       d.at = pts[first];
       d.message = std::to_string(d.count) + " points on the borders of holes lie within " + format_double(near_tol) + " m (" +
                   format_double(kNearDuplicateRelative) + " of the diagonal) of another without being one, first at " +
-                  vec(pts[first]);
+                  point_text(pts[first]);
       d.fix = "--merge-vertices (or --repair) merges them";
       near_dups_ = true;
       rep_.defects.push_back(d);
@@ -1046,7 +665,7 @@ class Pipeline {
                                          topo_.piece_of_face[static_cast<std::size_t>(pr.second)] == p;
       d.count = n;
       locate(d, fs);
-      d.message = "piece " + std::to_string(d.piece) + " intersects itself (" + std::to_string(n) + " pairs of faces), at " + vec(d.at);
+      d.message = "piece " + std::to_string(d.piece) + " intersects itself (" + std::to_string(n) + " pairs of faces), at " + point_text(d.at);
       d.fix = topo_.pieces[static_cast<std::size_t>(p)].area < kSmallPieceFraction * topo_.total_area
                   ? "the piece is small: --drop-small removes it"
                   : "repair it in a mesh editor (grft does not untangle a surface)";
@@ -1072,7 +691,7 @@ class Pipeline {
         d.count = n;
         locate(d, fs);
         d.message = "pieces " + std::to_string(d.piece) + " and " + std::to_string(d.other) + " overlap (" + std::to_string(n) +
-                    " pairs of faces cross; each piece is clean on its own), at " + vec(d.at) +
+                    " pairs of faces cross; each piece is clean on its own), at " + point_text(d.at) +
                     ": the faces inside the other would feel the medium";
         const bool closed = topo_.pieces[static_cast<std::size_t>(pq.first)].closed() &&
                             topo_.pieces[static_cast<std::size_t>(pq.second)].closed();
@@ -1178,7 +797,7 @@ class Pipeline {
         MeshDefect d = defect("non_manifold_edge", true, at);
         d.count = piece.non_manifold_edges;
         d.message = "piece " + std::to_string(rp) + ": " + std::to_string(piece.non_manifold_edges) +
-                    " edges are shared by more than two faces (solids touching along an edge, or a fin), first at " + vec(d.at);
+                    " edges are shared by more than two faces (solids touching along an edge, or a fin), first at " + point_text(d.at);
         d.fix = "--split-non-manifold (or --repair) pairs the faces around each such edge";
         rep_.defects.push_back(d);
       }
@@ -1197,8 +816,8 @@ class Pipeline {
         std::ostringstream m;
         m << "piece " << rp << " is open: " << piece.holes.size() << (piece.holes.size() == 1 ? " hole" : " holes") << " ("
           << piece.border_edges << " border edges); the largest has " << big->edges << " edges and is " << big->size()
-          << " m across (" << big->size() / std::max(piece.size(), 1e-300) << " of the piece), at " << vec(big->lo)
-          << " to " << vec(big->hi);
+          << " m across (" << big->size() / std::max(piece.size(), 1e-300) << " of the piece), at " << point_text(big->lo)
+          << " to " << point_text(big->hi);
         d.message = m.str();
         std::vector<std::string> helps;
         if (near_dups_) helps.emplace_back("--merge-vertices (near-duplicate points may be the seams)");
@@ -1309,7 +928,7 @@ class Pipeline {
 TriMesh load_mesh(const std::string& path, const MeshLoadOptions& opt, MeshReport* report) {
   MeshReport rep;
   rep.file = path;
-  rep.format = extension(path);
+  rep.format = detail::extension(path);
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw InputError(path + ": a directory, not a mesh file (expected an .stl, .obj, .off or .ply file)");
@@ -1322,9 +941,9 @@ TriMesh load_mesh(const std::string& path, const MeshLoadOptions& opt, MeshRepor
     if (probe.tellg() <= 0) throw InputError(path + ": the file is empty");
   }
   Soup soup;
-  if (rep.format == "off") read_off(path, soup);
-  else if (rep.format == "obj") read_obj(path, soup);
-  else if (rep.format == "stl") read_stl(path, soup);
+  if (rep.format == "off") detail::read_off(path, soup);
+  else if (rep.format == "obj") detail::read_obj(path, soup);
+  else if (rep.format == "stl") detail::read_stl(path, soup);
   else detail::read_ply(path, soup);
   try {
     TriMesh out = Pipeline(std::move(soup), path, opt, rep).run();
@@ -1335,23 +954,6 @@ TriMesh load_mesh(const std::string& path, const MeshLoadOptions& opt, MeshRepor
     throw;
   }
 }
-
-void write_mesh(const TriMesh& mesh, const std::string& path) {
-  const std::string e = extension(path);
-  if (e == "stl") return write_stl(mesh, path);
-  if (e != "obj" && e != "off") throw InputError(path + ": grft writes .stl, .obj or .off meshes");
-  write_file_atomic(path, [&](std::ostream& o) {
-    o.precision(17);
-    if (e == "off") o << "OFF\n" << mesh.vertices.size() << " " << mesh.faces.size() << " 0\n";
-    else o << "# written by grft\n";
-    for (const auto& v : mesh.vertices) o << (e == "obj" ? "v " : "") << v.x() << " " << v.y() << " " << v.z() << "\n";
-    for (const auto& f : mesh.faces) {
-      if (e == "obj") o << "f " << f[0] + 1 << " " << f[1] + 1 << " " << f[2] + 1 << "\n";
-      else o << "3 " << f[0] << " " << f[1] << " " << f[2] << "\n";
-    }
-  });
-}
-
 TriMesh check_mesh(const TriMesh& in, const std::string& name, const MeshLoadOptions& opt, MeshReport* report) {
   MeshReport rep;
   rep.file = name;

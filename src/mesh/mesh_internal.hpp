@@ -1,6 +1,7 @@
 #pragma once
-// What grft::mesh asks of CGAL, behind plain types: mesh_cgal.cpp is the only translation unit
-// that includes CGAL's polygon-mesh processing (each such unit takes ~20 s to compile).
+// grft::mesh's insides: the polygon soup the readers fill (mesh_readers.cpp), and what it asks
+// of CGAL behind plain types (mesh_cgal.cpp, the only translation unit that includes CGAL's
+// polygon-mesh processing: each such unit takes ~20 s to compile).
 #include <Eigen/Core>
 #include <string>
 #include <utility>
@@ -24,6 +25,18 @@ struct Soup {
     origin.push_back(from);
   }
 };
+
+/// The readers grft has itself (errors name the line or facet): plain ASCII OFF, OBJ, STL
+/// (binary or ASCII). Each throws InputError naming the file and where.
+void read_off(const std::string& path, Soup& soup);
+void read_obj(const std::string& path, Soup& soup);
+void read_stl(const std::string& path, Soup& soup);
+/// A file's whole contents (InputError if it cannot be read).
+std::string slurp(const std::string& path);
+/// The extension of path, lower case, without the dot.
+std::string extension(const std::string& path);
+/// "(x, y, z)" for reports.
+std::string point_text(const Eigen::Vector3d& v);
 
 /// PLY through CGAL's reader (origin: the face's number, 1-based).
 void read_ply(const std::string& path, Soup& soup);
