@@ -58,7 +58,7 @@ struct DemState {
   double alpha = 90;
   int surface_bins = 18;
   // The medium file and the general intrusion.
-  std::string medium_file, section_file, mesh_file;
+  std::string medium_file, section_file, mesh_file, mesh_unit;
   double mesh_scale = 1;
   double gravity = 9.81, height = 0, angle_deg = 0, omega = 0, duration = 0, section_scale = 1;
   std::vector<double> velocity;
@@ -531,7 +531,14 @@ int run_mesh_intrusion() {
     require(!given("--shape"), "give --mesh FILE or --shape, not both");
     grft::mesh::MeshLoadOptions o;
     o.scale = S.mesh_scale;
-    mesh = grft::mesh::load_mesh(S.mesh_file, o);
+    o.unit_stated = S.mesh_scale != 1.0 || !S.mesh_unit.empty();
+    if (!S.mesh_unit.empty()) {
+      require(S.mesh_scale == 1.0, "give --unit or --mesh-scale, not both");
+      o.scale = grft::mesh::unit_scale(S.mesh_unit);
+    }
+    grft::mesh::MeshReport rep;
+    mesh = grft::mesh::load_mesh(S.mesh_file, o, &rep);
+    for (const auto& w : rep.warnings) std::cerr << "grft: warning: " << w << '\n';
     name = S.mesh_file;
   } else {
     require_positive(S.size, "--size (the sphere's diameter, m)");
@@ -933,6 +940,7 @@ void add_dem_commands(CLI::App& app) {
                          "a closed triangle mesh (STL, OBJ, OFF, PLY) as the intruder, in a 3D bed with walls in y")
       ->check(CLI::ExistingFile);
   S.intruder->add_option("--mesh-scale", S.mesh_scale, "multiply the mesh's coordinates (0.001 for mm)")->capture_default_str();
+  S.intruder->add_option("--unit", S.mesh_unit, "the mesh file's unit, m | cm | mm | in (instead of --mesh-scale)");
   S.intruder->add_option("--section-scale", S.section_scale, "multiply the polygon file's coordinates (e.g. 0.001 for mm)")
       ->capture_default_str();
   S.intruder->add_option("--velocity", S.velocity, "velocity VX,VZ (m/s) in the xz plane, e.g. 0,-0.05 to press down")

@@ -223,6 +223,16 @@ class Pipeline {
     progress("findings: " + std::to_string(rep_.defects.size()));
     rep_.seconds = seconds();
     if (std::any_of(rep_.defects.begin(), rep_.defects.end(), [](const MeshDefect& d) { return d.blocking; })) {
+      // The box of the mesh as read, and the unit hint: a refused millimetre file says so too.
+      rep_.lo = rep_.hi = w_.mesh.vertices.front();
+      for (const auto& v : w_.mesh.vertices) {
+        rep_.lo = rep_.lo.cwiseMin(v);
+        rep_.hi = rep_.hi.cwiseMax(v);
+      }
+      if (!opt_.unit_stated) {
+        const std::string w = size_warning(rep_);
+        if (!w.empty()) rep_.warnings.push_back(w);
+      }
       std::string msg = name_ + ": refused:";
       for (const auto& d : rep_.defects)
         if (d.blocking) msg += "\n  " + d.kind + ": " + d.message + (d.fix.empty() ? "" : "; " + d.fix);
@@ -260,7 +270,7 @@ class Pipeline {
     for (int f : faces) {
       if (d.faces.size() >= kListed) break;
       const long src = face_of(f);
-      if (src < 0) continue;
+      if (src < 0 || std::find(d.faces.begin(), d.faces.end(), src) != d.faces.end()) continue;
       d.faces.push_back(src);
       d.lines.push_back(soup_.origin.empty() ? 0 : soup_.origin[static_cast<std::size_t>(src)]);
     }
@@ -822,8 +832,9 @@ class Pipeline {
         std::vector<std::string> helps;
         if (near_dups_) helps.emplace_back("--merge-vertices (near-duplicate points may be the seams)");
         if (piece.area < kSmallPieceFraction * topo_.total_area) helps.emplace_back("--drop-small (the piece is small)");
-        helps.emplace_back("--fill-holes " + format_double(std::ceil(100 * big->size() / std::max(piece.size(), 1e-300)) / 100) +
-                           " (fills holes up to that fraction of the piece)");
+        const double fraction = std::ceil(100 * big->size() / std::max(piece.size(), 1e-300)) / 100;
+        if (fraction <= 0.5)
+          helps.emplace_back("--fill-holes " + format_double(fraction) + " (fills holes up to that fraction of the piece)");
         helps.emplace_back("--open-surface (use it open, flagged)");
         d.fix = "";
         for (std::size_t i = 0; i < helps.size(); ++i) d.fix += (i ? ", or " : "") + helps[i];

@@ -238,7 +238,7 @@ TEST_CASE("3D: vtk output, mesh check, and refusals", "[cli][3d][errors]") {
   // A refusal prints the report (the piece, the hole and what would help), then the error.
   const Run b = run("mesh check " + open);
   CHECK(b.status == 2);
-  CHECK_THAT(b.out, Contains("[refused] open: piece 0 is open: 1 hole (3 border edges)") && Contains("--fill-holes") &&
+  CHECK_THAT(b.out, Contains("[refused] open: piece 0 is open: 1 hole (3 border edges)") &&
                         Contains("--open-surface") && Contains("result: refused") && Contains("grft: error:"));
   const auto bj = nlohmann::json::parse(run("mesh check " + open + " --json", false).out);
   CHECK_FALSE(bj.at("accepted").get<bool>());

@@ -300,3 +300,18 @@ TEST_CASE("repair: the report is JSON with every finding, and a written mesh rea
   }
   CHECK_THROWS_AS(mesh::write_mesh(body, kDir + "/written.xyz"), InputError);
 }
+
+TEST_CASE("repair: a refused millimetre mesh still gets the unit hint (defect 2)", "[mesh][repair][units]") {
+  TriMesh open = primitives::box(40, 60, 10, 10);  // a foot in millimetres, its top side missing
+  std::vector<std::array<int, 3>> kept;
+  for (const auto& f : open.faces)
+    if (!(open.vertices[f[0]].z() > 4 && open.vertices[f[1]].z() > 4 && open.vertices[f[2]].z() > 4)) kept.push_back(f);
+  open.faces = kept;
+  const mesh::MeshReport r = refusal(open);
+  REQUIRE(r.warnings.size() == 1);
+  CHECK_THAT(r.warnings[0], Contains("60 m across") && Contains("--unit mm"));
+  CHECK_THAT(r.summary(), Contains("warning: the body is 60 m across"));
+  mesh::MeshLoadOptions stated;
+  stated.unit_stated = true;
+  CHECK(refusal(open, stated).warnings.empty());
+}
