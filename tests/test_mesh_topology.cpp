@@ -13,30 +13,16 @@
 #include "grft/mesh_topology.hpp"
 #include "grft/surface.hpp"
 #include "grft/trimesh.hpp"
+#include "mesh_helpers.hpp"
 
 using namespace grft;
+using grft::test::joined;
+using grft::test::moved;
+using grft::test::reversed;
 using Catch::Contains;
 using Eigen::Vector3d;
 
 namespace {
-
-TriMesh reversed(TriMesh m) {
-  for (auto& f : m.faces) std::swap(f[1], f[2]);
-  return m;
-}
-
-TriMesh moved(TriMesh m, const Vector3d& d, double s = 1.0) {
-  for (auto& v : m.vertices) v = s * v + d;
-  return m;
-}
-
-TriMesh joined(const TriMesh& a, const TriMesh& b) {
-  TriMesh m = a;
-  const int off = static_cast<int>(a.vertices.size());
-  m.vertices.insert(m.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (auto f : b.faces) m.faces.push_back({f[0] + off, f[1] + off, f[2] + off});
-  return m;
-}
 
 // Every face with its own three vertices, as an STL file or an unindexed array holds them.
 TriMesh unindexed(const TriMesh& m) {

@@ -204,6 +204,20 @@ struct Measures {
   double area, volume;
 };
 Measures measure(const Work& w) { return {w.mesh.faces.size(), w.mesh.area(), w.mesh.volume()}; }
+Measures measure(const TriMesh& m) { return {m.faces.size(), m.area(), m.volume()}; }
+
+MeshRepair make_repair(const std::string& name, const std::string& detail, const Measures& before, const Measures& after) {
+  MeshRepair r;
+  r.name = name;
+  r.detail = detail;
+  r.faces_before = before.faces;
+  r.faces_after = after.faces;
+  r.area_before = before.area;
+  r.area_after = after.area;
+  r.volume_before = before.volume;
+  r.volume_after = after.volume;
+  return r;
+}
 
 class Pipeline {
  public:
@@ -287,18 +301,8 @@ class Pipeline {
     if (it == read_source_.end() || *it != src) return -1;
     return read_topo_.piece_of_face[static_cast<std::size_t>(it - read_source_.begin())];
   }
-  MeshRepair repair(const std::string& n, const std::string& detail, const Measures& before) {
-    const Measures after = measure(w_);
-    MeshRepair r;
-    r.name = n;
-    r.detail = detail;
-    r.faces_before = before.faces;
-    r.faces_after = after.faces;
-    r.area_before = before.area;
-    r.area_after = after.area;
-    r.volume_before = before.volume;
-    r.volume_after = after.volume;
-    return r;
+  MeshRepair repair(const std::string& n, const std::string& detail, const Measures& before) const {
+    return make_repair(n, detail, before, measure(w_));
   }
 
   void validate_soup() {
@@ -518,15 +522,12 @@ class Pipeline {
       rep_.pieces.push_back(r);
     }
     if (splitting() && topo_.paired_non_manifold_edges) {
-      MeshRepair r;
-      r.name = "split_non_manifold";
-      r.detail = std::to_string(topo_.paired_non_manifold_edges) +
-                 " edges with more than two faces: the faces around each paired by angle, each pair closing a solid";
-      r.faces_before = r.faces_after = w_.mesh.faces.size();
-      const Measures m = measure(w_);
-      r.area_before = r.area_after = m.area;
-      r.volume_before = r.volume_after = m.volume;
-      rep_.repairs.push_back(r);
+      const Measures m = measure(w_);  // pairing moves nothing
+      rep_.repairs.push_back(make_repair("split_non_manifold",
+                                         std::to_string(topo_.paired_non_manifold_edges) +
+                                             " edges with more than two faces: the faces around each paired by angle, "
+                                             "each pair closing a solid",
+                                         m, m));
     }
   }
 
@@ -865,19 +866,9 @@ class Pipeline {
     const Measures before = measure(w_);
     const bool inner = std::any_of(topo_.pieces.begin(), topo_.pieces.end(), [](const MeshPiece& p) { return p.depth > 0; });
     TriMesh body = outer_body(w_.mesh, topo_);
-    Work after;
-    after.mesh = body;
+    const Measures after_orient = measure(body);
     const auto record = [&](const std::string& n, const std::string& detail) {
-      MeshRepair r;
-      r.name = n;
-      r.detail = detail;
-      r.faces_before = before.faces;
-      r.faces_after = body.faces.size();
-      r.area_before = before.area;
-      r.area_after = body.area();
-      r.volume_before = before.volume;
-      r.volume_after = body.volume();
-      rep_.repairs.push_back(r);
+      rep_.repairs.push_back(make_repair(n, detail, before, after_orient));
     };
     if (agreed) record("orient", std::to_string(agreed) + " faces wound against their neighbours turned to agree");
     if (outward) record("outward", std::to_string(outward) + " closed pieces wound inward reversed");
@@ -890,20 +881,15 @@ class Pipeline {
     TriMesh out = compact(body);
     if (opt_.remesh_size > 0) {
       if (rep_.open_surface) throw InputError(name_ + ": --remesh needs a closed body (not open-surface mode)");
-      const double a0 = out.area(), v0 = out.volume();
+      const Measures m0 = measure(out);
+      const double a0 = m0.area;
       std::size_t features = 0;
-      const std::size_t f0 = out.faces.size();
       out = detail::remesh(out, opt_.remesh_size, opt_.remesh_iterations, opt_.feature_angle_deg, features);
-      MeshRepair r;
-      r.name = "remesh";
-      r.detail = "isotropic, target edge " + format_double(opt_.remesh_size) + " m, " + std::to_string(features) +
-                 " edges sharper than " + format_double(opt_.feature_angle_deg) + " deg kept";
-      r.faces_before = f0;
-      r.faces_after = out.faces.size();
-      r.area_before = a0;
-      r.area_after = out.area();
-      r.volume_before = v0;
-      r.volume_after = out.volume();
+      const MeshRepair r = make_repair("remesh",
+                                       "isotropic, target edge " + format_double(opt_.remesh_size) + " m, " +
+                                           std::to_string(features) + " edges sharper than " +
+                                           format_double(opt_.feature_angle_deg) + " deg kept",
+                                       m0, measure(out));
       rep_.repairs.push_back(r);
       if (std::abs(r.area_after - a0) > kRemeshAreaWarning * a0)
       {
@@ -936,6 +922,20 @@ class Pipeline {
 
 }  // namespace
 
+namespace {
+// The pipeline on a soup; the report goes to `report` whether the mesh is accepted or refused.
+TriMesh run_pipeline(Soup soup, const std::string& name, const MeshLoadOptions& opt, MeshReport& rep, MeshReport* report) {
+  try {
+    TriMesh out = Pipeline(std::move(soup), name, opt, rep).run();
+    if (report) *report = rep;
+    return out;
+  } catch (const MeshError& e) {
+    if (report) *report = e.report();
+    throw;
+  }
+}
+}  // namespace
+
 TriMesh load_mesh(const std::string& path, const MeshLoadOptions& opt, MeshReport* report) {
   MeshReport rep;
   rep.file = path;
@@ -956,15 +956,9 @@ TriMesh load_mesh(const std::string& path, const MeshLoadOptions& opt, MeshRepor
   else if (rep.format == "obj") detail::read_obj(path, soup);
   else if (rep.format == "stl") detail::read_stl(path, soup);
   else detail::read_ply(path, soup);
-  try {
-    TriMesh out = Pipeline(std::move(soup), path, opt, rep).run();
-    if (report) *report = rep;
-    return out;
-  } catch (const MeshError& e) {
-    if (report) *report = e.report();
-    throw;
-  }
+  return run_pipeline(std::move(soup), path, opt, rep, report);
 }
+
 TriMesh check_mesh(const TriMesh& in, const std::string& name, const MeshLoadOptions& opt, MeshReport* report) {
   MeshReport rep;
   rep.file = name;
@@ -977,14 +971,7 @@ TriMesh check_mesh(const TriMesh& in, const std::string& name, const MeshLoadOpt
     const std::size_t tri[3] = {static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]), static_cast<std::size_t>(f[2])};
     soup.add(tri, tri + 3, 0);
   }
-  try {
-    TriMesh out = Pipeline(std::move(soup), name, opt, rep).run();
-    if (report) *report = rep;
-    return out;
-  } catch (const MeshError& e) {
-    if (report) *report = e.report();
-    throw;
-  }
+  return run_pipeline(std::move(soup), name, opt, rep, report);
 }
 
 }  // namespace grft::mesh

@@ -16,8 +16,12 @@
 #include "grft/section.hpp"
 #include "grft/surface.hpp"
 #include "grft/trimesh.hpp"
+#include "../mesh_helpers.hpp"
 
 using namespace grft;
+using grft::test::joined;
+using grft::test::moved;
+using grft::test::reversed;
 using Catch::Contains;
 using Eigen::Vector3d;
 
@@ -25,21 +29,6 @@ namespace {
 
 const std::string kDir = GRFT_TEST_TMP;
 
-TriMesh reversed(TriMesh m) {
-  for (auto& f : m.faces) std::swap(f[1], f[2]);
-  return m;
-}
-TriMesh moved(TriMesh m, const Vector3d& d) {
-  for (auto& v : m.vertices) v += d;
-  return m;
-}
-TriMesh joined(const TriMesh& a, const TriMesh& b) {
-  TriMesh m = a;
-  const int off = static_cast<int>(a.vertices.size());
-  m.vertices.insert(m.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (auto f : b.faces) m.faces.push_back({f[0] + off, f[1] + off, f[2] + off});
-  return m;
-}
 const mesh::MeshRepair* repaired(const mesh::MeshReport& rep, const std::string& name) {
   for (const auto& r : rep.repairs)
     if (r.name == name) return &r;
