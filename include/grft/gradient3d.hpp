@@ -53,7 +53,10 @@ struct WrenchJacobian3D {
 /// the position). A state evaluate() flags (state_flags: non-finite pose, twist or options, R_WB
 /// not a rotation) gives the same flag with a zero wrench and zero derivatives; a bad mesh
 /// (empty, a face index out of range, a non-finite vertex) throws InputError. Faces of zero
-/// area carry no force (as in Surface). Not for the hot path: it allocates (the vertex block)
+/// area carry no force (as in Surface). Every face given is integrated: the body checks
+/// Surface makes (closed, outward, inner shells left out) are not repeated here, so pass the
+/// faces an evaluator of the same mesh uses, body_faces(mesh) (surface.hpp), as the C API and
+/// Python do. Not for the hot path: it allocates (the vertex block)
 /// and costs some 170-230 times an evaluate() call (5-6.5 ms on a 10,000-element sphere, one
 /// core; grft_bench_evaluator BM_jacobian); it runs on all cores (TBB).
 WrenchJacobian3D wrench_jacobian(const TriMesh& mesh, const Medium3D& medium, const Pose& X_WB, const Twist& V_WB,

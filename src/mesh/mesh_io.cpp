@@ -84,16 +84,22 @@ std::vector<std::size_t> cluster(const std::vector<Vector3d>& pts, double tol) {
       std::int64_t x, y, z;
       bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
     };
-    struct Hash {
+    struct Hash {  // unsigned arithmetic: wraps, never overflows
       std::size_t operator()(const Key& k) const {
-        return static_cast<std::size_t>(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
+        return static_cast<std::size_t>(static_cast<std::uint64_t>(k.x) * 73856093ULL ^
+                                        static_cast<std::uint64_t>(k.y) * 19349663ULL ^
+                                        static_cast<std::uint64_t>(k.z) * 83492791ULL);
       }
     };
     std::unordered_map<Key, std::vector<std::size_t>, Hash> grid;
     grid.reserve(n);
-    const auto key = [&](const Vector3d& p) {
-      return Key{static_cast<std::int64_t>(std::floor(p.x() / tol)), static_cast<std::int64_t>(std::floor(p.y() / tol)),
-                 static_cast<std::int64_t>(std::floor(p.z() / tol))};
+    // Cells counted from the box's low corner: at most (diagonal / tol) of them per axis,
+    // which the callers keep below 1e13 (tol >= 1e-12 of the diagonal), well inside int64.
+    Vector3d lo = pts.empty() ? Vector3d::Zero() : pts.front();
+    for (const auto& p : pts) lo = lo.cwiseMin(p);
+    const auto key = [&, lo](const Vector3d& p) {
+      const Vector3d c = ((p - lo) / tol).array().floor();
+      return Key{static_cast<std::int64_t>(c.x()), static_cast<std::int64_t>(c.y()), static_cast<std::int64_t>(c.z())};
     };
     for (std::size_t i = 0; i < n; ++i) grid[key(pts[i])].push_back(i);
     const double tol2 = tol * tol;
@@ -334,8 +340,10 @@ class Pipeline {
         throw InputError(m.str());
       }
     }
-    if (opt_.merge_vertices < 0 || !std::isfinite(opt_.merge_vertices))
-      throw InputError("--merge-vertices must be a positive fraction of the bounding box's diagonal");
+    if (opt_.merge_vertices < 0 || !std::isfinite(opt_.merge_vertices) ||
+        (opt_.merge_vertices > 0 && opt_.merge_vertices < kWeldRelative))
+      throw InputError("--merge-vertices must be a fraction of the bounding box's diagonal of at least " +
+                       format_double(kWeldRelative) + " (points nearer than that are welded anyway)");
     if (opt_.drop_small < 0 || opt_.drop_small >= 1 || !std::isfinite(opt_.drop_small))
       throw InputError("--drop-small must be a fraction of the total area in (0, 1)");
     if (opt_.fill_holes < 0 || !std::isfinite(opt_.fill_holes))

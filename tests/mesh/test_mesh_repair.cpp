@@ -133,7 +133,7 @@ TEST_CASE("repair: overlapping clean pieces are an overlap, and --union unites t
   CHECK(found(refusal(folded), "self_intersection"));
 }
 
-TEST_CASE("repair: points a rounding apart are welded; near duplicates are found and merged (defect 9)", "[mesh][repair]") {
+TEST_CASE("repair: points a rounding apart are welded, near duplicates found and merged (defect 9)", "[mesh][repair]") {
   // A UV sphere whose north pole is written once per face, 1e-18 m apart: welded at once.
   TriMesh pole = primitives::sphere(0.02, 16, 9);
   const int north = static_cast<int>(pole.vertices.size()) - 1;
@@ -226,7 +226,7 @@ TEST_CASE("repair: holes are filled on request, and open surfaces used only in o
 
 TEST_CASE("repair: remeshing keeps sharp features (defect 8)", "[mesh][repair][remesh]") {
   // A wheel section with 12 grousers (5 mm by 6 mm on a 50 mm radius), 30 mm wide. Remeshed
-  // to 4 mm edges, it lost 9% of its area and 14% of its lift when its sharp edges could move.
+  // to 5 mm edges, it lost 9% of its area and 14% of its lift when its sharp edges could move.
   std::vector<Eigen::Vector2d> outline;
   const double R = 0.05, h = 0.005, w = 0.006;
   for (int k = 0; k < 12; ++k) {
@@ -240,9 +240,9 @@ TEST_CASE("repair: remeshing keeps sharp features (defect 8)", "[mesh][repair][r
       outline.emplace_back(R * std::cos(t), R * std::sin(t));
     }
   }
-  const TriMesh wheel = primitives::extrude(CrossSection::polygon(outline, "wheel"), 0.03, 64, 4);
+  const TriMesh wheel = primitives::extrude(CrossSection::polygon(outline, "wheel"), 0.03, 64, 2);
   mesh::MeshLoadOptions o;
-  o.remesh_size = 0.004;
+  o.remesh_size = 0.005;
   mesh::MeshReport rep;
   const TriMesh r = mesh::check_mesh(wheel, "wheel", o, &rep);
   REQUIRE(repaired(rep, "remesh"));
