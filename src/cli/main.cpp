@@ -858,6 +858,7 @@ int cmd_mesh_check(const std::string& file, const mesh::MeshLoadOptions& opt, co
 
 }  // namespace
 
+#ifndef GRFT_CLI_ENTRY  // the command itself, not the fuzz harness (which renames the entry)
 namespace {
 // glibc's malloc backs large arrays with transparent huge pages only when asked, and this
 // kernel's THP mode is "madvise": first touches of fresh pages then dominate a large mesh's
@@ -871,6 +872,7 @@ void prefer_huge_pages(char** argv) {
   unsetenv("GLIBC_TUNABLES");  // exec failed: carry on as we are
 }
 }  // namespace
+#endif
 
 // The fuzz harness (fuzz/fuzz_cli.cpp) compiles this file with GRFT_CLI_ENTRY renamed.
 #ifndef GRFT_CLI_ENTRY
