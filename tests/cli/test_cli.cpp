@@ -375,6 +375,11 @@ TEST_CASE("dem intruder checks every option before it prepares a bed (issue 18)"
       {"--section /nonexistent.txt", "nonexistent"},
       {"--medium /nonexistent.json", "nonexistent"},
       {"--shape hexagon", "--shape must be"}});
+  // A mesh file's unit: the same --unit as force and mesh check, checked before the bed.
+  const std::string tet = std::string(GRFT_TEST_TMP) + "/dem_tet.off";
+  std::ofstream(tet) << "OFF\n4 4 0\n0 0 0\n10 0 0\n0 10 0\n0 0 10\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const std::string both = "--mesh " + tet + " --unit mm --mesh-scale 0.001", feet = "--mesh " + tet + " --unit ft";
+  refused_before_bed(base, {{both.c_str(), "not both"}, {feet.c_str(), "expected m, cm, mm or in"}});
   // --k on a medium whose stiffness comes from the material is refused, not silently ignored.
   const std::string mat = std::string(GRFT_TEST_TMP) + "/material.json";
   std::ofstream(mat) << R"({"name": "m", "source": "s", "grains": {"diameters_m": [0.003], "density_kg_m3": 2500},
