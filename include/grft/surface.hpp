@@ -24,8 +24,9 @@ TriMesh body_faces(const TriMesh& mesh);
 /// zero area (or with non-finite area) carry no force and are dropped (counted in
 /// dropped_faces()). The mesh is checked as a body (analyse_topology, mesh_topology.hpp):
 /// throws InputError, naming where, for an empty mesh, a face index out of range, a non-finite
-/// or huge vertex, an edge with more than two faces, faces wound against their neighbours, a
-/// closed piece wound inward, or (unless SurfaceOptions::allow_open) a hole. Pieces inside
+/// or huge vertex, an edge with more than two faces that cannot be paired by angle (solids
+/// touching along an edge are paired, each closed on its own), faces wound against their
+/// neighbours, a closed piece wound inward, or (unless SurfaceOptions::allow_open) a hole. Pieces inside
 /// another closed piece (inner shells, cavities) never touch the medium: their faces are left
 /// out (excluded_faces()). grft::mesh::load_mesh and check_mesh repair what can be repaired.
 ///
