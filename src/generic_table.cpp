@@ -232,7 +232,6 @@ GenericTable GenericTable::parse_csv(const std::string& text, const std::string&
     const auto it = std::find(doc.header.begin(), doc.header.end(), c);
     return it == doc.header.end() ? -1 : static_cast<long>(it - doc.header.begin());
   };
-  if (face == GenericFace::automatic) face = col("lead_alpha_x_N_m3") >= 0 ? GenericFace::leading : GenericFace::whole;
   const std::string pre = face == GenericFace::leading ? "lead_" : "";
   doc.meta.set("columns_read", face == GenericFace::leading ? "leading" : "whole");
   const long cx = col(pre + "alpha_x_N_m3"), cz = col(pre + "alpha_z_N_m3");

@@ -122,9 +122,9 @@ TEST_CASE("generic table: CSV round trip, the leading-face columns, and refusals
   const std::string dem = small_csv(true);
   const GenericTable whole = GenericTable::parse_csv(dem, "d.csv", GenericFace::whole),
                      lead = GenericTable::parse_csv(dem, "d.csv", GenericFace::leading);
-  // The default reads the leading face where the file has it, else the whole plate.
-  CHECK(GenericTable::parse_csv(dem, "d.csv").alpha(0, 0)[1] == Approx(7.0));
-  CHECK(GenericTable::parse_csv(dem, "d.csv").metadata().get("columns_read") == "leading");
+  // The default reads the whole plate (decided by docs/model_error.md).
+  CHECK(GenericTable::parse_csv(dem, "d.csv").alpha(0, 0)[1] == Approx(105.0));
+  CHECK(GenericTable::parse_csv(dem, "d.csv").metadata().get("columns_read") == "whole");
   CHECK(GenericTable::parse_csv(small_csv(), "s.csv").metadata().get("columns_read") == "whole");
   CHECK(whole.alpha(0, 0)[1] == Approx(105.0));
   CHECK(lead.alpha(0, 0)[1] == Approx(7.0));

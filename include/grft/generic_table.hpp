@@ -40,12 +40,12 @@ struct GenericRow {
 };
 
 /// Which columns of a DEM generic table to read: the whole plate (both faces and its thin
-/// edges, what Li 2013 measured and fitted) or its leading face only; `automatic` takes the
-/// leading face where the file has its columns, else the whole plate. The leading face is the
-/// default for RFT by evidence: against direct DEM on five bodies and motions the table was not
-/// made from (scripts/generic-vs-dem, docs/dem.md 5c) its mean force error is 9% against the
-/// whole plate's 15%. Fits against Li's form use the whole plate.
-enum class GenericFace { whole, leading, automatic };
+/// edges, what Li 2013 measured and fitted) or its leading face only (the `lead_` columns).
+/// The whole plate is the default, by evidence: against direct DEM on the 13 two-dimensional
+/// cases of scripts/model-error (docs/model_error.md) its median error |F_RFT - F_DEM| /
+/// |F_DEM| is 15.1% against the leading face's 19.9% (mean 20.2% against 20.9%; better in 8
+/// cases of 13). Five earlier cases (scripts/generic-vs-dem) had favoured the leading face.
+enum class GenericFace { whole, leading };
 
 class GenericTable {
  public:
@@ -63,8 +63,8 @@ class GenericTable {
   /// the columns the table holds; the metadata key `columns_read` (whole | leading) records the
   /// choice. Errors name the file and the line.
   static GenericTable parse_csv(const std::string& text, const std::string& name = "<table>",
-                                GenericFace face = GenericFace::automatic);
-  static GenericTable read_csv(const std::string& path, GenericFace face = GenericFace::automatic);
+                                GenericFace face = GenericFace::whole);
+  static GenericTable read_csv(const std::string& path, GenericFace face = GenericFace::whole);
   /// Li 2013's fit sampled every step_deg degrees (which must divide 90): the reference the
   /// interpolant is tested against; source li2013.
   static GenericTable from_li2013(const Li2013& law, double step_deg = 15.0);

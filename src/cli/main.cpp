@@ -150,8 +150,8 @@ void add_model_options(CLI::App* app, ModelOptions& o) {
   const std::size_t before = app->get_options().size();
   app->add_option("--model", o.model,
                   "wedge (the paper's wedge model, its parameters) | li2013 | FILE.csv (a plate table, or a generic "
-                  "table of any direction: grft dem generic-sweep) | generic:FILE (its leading-face columns where it "
-                  "has them: the better law against direct DEM) | generic-whole:FILE | generic-leading:FILE; "
+                  "table of any direction: grft dem generic-sweep) | generic:FILE (its whole-plate columns: the better "
+                  "law against direct DEM, docs/model_error.md) | generic-whole:FILE (the same) | generic-leading:FILE; "
                   "3D also table (--table FILE) | rft3d")
       ->capture_default_str();
   app->add_option("--zeta", o.zeta, "li2013: medium scale zeta (N/m^3; 0.33e6 = 0.33 N/cm^3, glass beads)")
@@ -183,7 +183,7 @@ Medium2D build_medium(const ModelOptions& o) {
   if (o.model == "rft3d" || o.model == "table")
     throw InputError("--model " + o.model + " is a 3D law here: the 2D engine (--shape) takes " + kModels2D +
                      "; for " + o.model + " give the body in 3D (--body cylinder|half-cylinder|box|... or --mesh FILE)");
-  for (const auto& [prefix, face] : {std::pair<std::string, GenericFace>{"generic:", GenericFace::automatic},
+  for (const auto& [prefix, face] : {std::pair<std::string, GenericFace>{"generic:", GenericFace::whole},
                                      {"generic-whole:", GenericFace::whole},
                                      {"generic-leading:", GenericFace::leading}})
     if (o.model.rfind(prefix, 0) == 0) {

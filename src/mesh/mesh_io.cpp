@@ -209,8 +209,8 @@ struct Measures {
   std::size_t faces;
   double area, volume;
 };
-Measures measure(const Work& w) { return {w.mesh.faces.size(), w.mesh.area(), w.mesh.volume()}; }
 Measures measure(const TriMesh& m) { return {m.faces.size(), m.area(), m.volume()}; }
+Measures measure(const Work& w) { return measure(w.mesh); }
 
 MeshRepair make_repair(const std::string& name, const std::string& detail, const Measures& before, const Measures& after) {
   MeshRepair r;

@@ -108,7 +108,7 @@ TEST_CASE("dem generic sweep: a plate pushed down, pulled up and dragged, the re
   // The table: read back with both faces; the fold lines hold exactly.
   const GenericTable whole = GenericTable::read_csv(out, GenericFace::whole),
                      lead = GenericTable::read_csv(out, GenericFace::leading);
-  CHECK(GenericTable::read_csv(out).metadata().get("columns_read") == "leading");  // the default, by evidence
+  CHECK(GenericTable::read_csv(out).metadata().get("columns_read") == "whole");  // the default, by evidence (docs/model_error.md)
   CHECK(whole.alpha(0.0, M_PI / 2)[1] == Approx(down.az));
   CHECK(lead.alpha(M_PI / 2, 0.0)[0] == Approx(drag.lead_ax));
   CHECK(whole.metadata().get("source") == "dem");

@@ -263,7 +263,9 @@ TEST_CASE("repair: remeshing keeps sharp features (defect 8)", "[mesh][repair][r
 
 TEST_CASE("repair: each repair option refuses a bad value", "[mesh][repair][errors]") {
   const TriMesh c = primitives::box(0.01, 0.01, 0.01, 1.0);
-  for (auto set : {+[](mesh::MeshLoadOptions& o) { o.merge_vertices = -1; }, +[](mesh::MeshLoadOptions& o) { o.drop_small = 1.5; },
+  for (auto set : {+[](mesh::MeshLoadOptions& o) { o.merge_vertices = -1; },
+                   +[](mesh::MeshLoadOptions& o) { o.merge_vertices = 1e-20; },  // below the weld: the grid would overflow
+                   +[](mesh::MeshLoadOptions& o) { o.drop_small = 1.5; },
                    +[](mesh::MeshLoadOptions& o) { o.fill_holes = std::nan(""); },
                    +[](mesh::MeshLoadOptions& o) { o.feature_angle_deg = 0; },
                    +[](mesh::MeshLoadOptions& o) { o.remesh_size = -0.1; }}) {
