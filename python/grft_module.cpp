@@ -87,9 +87,25 @@ py::array_t<long long> faces_array(const TriMesh& m) {
   return a;
 }
 
-Medium3D make_medium(const std::string& model, const PlateTable* table, double zeta, double rft_density, double rft_mu,
-                     double rft_mu_surface, double gravity) {
-  if (model == "table") return PlateTable3D(table ? *table : WedgeModel().to_table(1.0));
+// The Evaluator's table argument: a PlateTable for model "table" (None: the wedge model), a
+// GenericTable for model "generic" (required).
+Medium3D make_medium(const std::string& model, const py::object& table, double zeta, double rft_density,
+                     double rft_mu, double rft_mu_surface, double gravity) {
+  const auto wrong_table = [&](const char* expected) {
+    return py::type_error("model '" + model + "': table must be " + expected + ", not " +
+                          std::string(py::str(py::type::of(table).attr("__name__"))));
+  };
+  if (model == "table") {
+    if (table.is_none()) return PlateTable3D(WedgeModel().to_table(1.0));
+    if (!py::isinstance<PlateTable>(table)) throw wrong_table("a grft.PlateTable or None");
+    return PlateTable3D(table.cast<const PlateTable&>());
+  }
+  if (model == "generic") {
+    if (!py::isinstance<GenericTable>(table))
+      throw wrong_table("a grft.GenericTable (GenericTable.read_csv, or GenericTable.li2013)");
+    return Generic3D(table.cast<const GenericTable&>());
+  }
+  if (!table.is_none()) throw py::value_error("model '" + model + "' takes no table (table is for 'table' and 'generic')");
   if (model == "li2013") return Li3D(Li2013(zeta));
   if (model == "rft3d") {
     Rft3D::Parameters p;
@@ -99,7 +115,7 @@ Medium3D make_medium(const std::string& model, const PlateTable* table, double z
     p.gravity = gravity;
     return Rft3D(p);
   }
-  throw py::value_error("model '" + model + "': expected 'table', 'li2013' or 'rft3d'");
+  throw py::value_error("model '" + model + "': expected 'table', 'li2013', 'rft3d' or 'generic'");
 }
 
 // A str or any os.PathLike (pathlib.Path) as a file name.
@@ -227,7 +243,10 @@ class PyEvaluator {
     const char* law = std::visit(
         [](const auto& l) {
           using L = std::decay_t<decltype(l)>;
-          return std::is_same_v<L, PlateTable3D> ? "plate table" : std::is_same_v<L, Li3D> ? "Li 2013" : "3D-RFT";
+          return std::is_same_v<L, PlateTable3D> ? "plate table"
+                 : std::is_same_v<L, Li3D>       ? "Li 2013"
+                 : std::is_same_v<L, Generic3D>  ? "generic table"
+                                                 : "3D-RFT";
         },
         ev_.medium());
     return "<grft.Evaluator: " + std::to_string(ev_.surface().size()) + " elements, " + law +
@@ -426,6 +445,39 @@ PYBIND11_MODULE(grft, m) {
                         return PlateTable(std::move(v), metadata_of(st[1].cast<py::dict>()));
                       }));
 
+  py::class_<GenericTable>(m, "GenericTable",
+                           "Generic plate stresses alpha_x, alpha_z(beta, gamma) for any direction of motion (N/m^3, "
+                           "Li 2013's frame; grft dem generic-sweep makes them); Evaluator(model='generic', table=...)")
+      .def_static("read_csv", [](const py::object& path, bool leading) {
+                    return GenericTable::read_csv(fspath(path), leading ? GenericFace::leading : GenericFace::whole);
+                  }, py::arg("path"), py::arg("leading") = false,
+                  "Read a generic table CSV (str or path-like; docs/model.md section 6): its whole-plate columns, or "
+                  "with leading=True its leading-face columns")
+      .def_static("li2013", [](double zeta, double step_deg) { return GenericTable::from_li2013(Li2013(zeta), step_deg); },
+                  py::arg("zeta") = Li2013::kZetaGlassBeads, py::arg("step_deg") = 15.0,
+                  "Li 2013's fit sampled every step_deg degrees (a divisor of 90)")
+      .def("__repr__", [](const GenericTable& t) {
+        return "<grft.GenericTable: " + std::to_string(t.betas_deg().size()) + " x " +
+               std::to_string(t.gammas_deg().size()) + " nodes, source " + t.metadata().get("source") + ">";
+      })
+      .def("alpha", [](const GenericTable& t, double beta, double gamma) {
+             const auto a = t.alpha(beta, gamma);
+             return py::make_tuple(a[0], a[1]);
+           }, py::arg("beta_rad"), py::arg("gamma_rad"),
+           "(alpha_x, alpha_z) in N/m^3 at attack angle beta and direction gamma (rad, any: folded into the domain)")
+      .def_property_readonly("metadata", [](const GenericTable& t) {
+        py::dict d;
+        for (const auto& [k, v] : t.metadata().entries()) d[py::str(k)] = v;
+        return d;
+      }, "the provenance, key to value (str)")
+      .def("write_csv", [](const GenericTable& t, const py::object& path) { t.write_csv(fspath(path)); }, py::arg("path"),
+           "Write the table as CSV (atomically)")
+      .def(py::pickle([](const GenericTable& t) { return py::make_tuple(t.to_csv()); },
+                      [](const py::tuple& st) {
+                        if (st.size() != 1) throw py::value_error("GenericTable pickle: expected (csv text,)");
+                        return GenericTable::parse_csv(st[0].cast<std::string>(), "<pickle>");
+                      }));
+
   py::class_<Li2013>(m, "Li2013", "Li, Zhang & Goldman 2013: any motion in the vertical plane")
       .def(py::init<double>(), py::arg("zeta") = Li2013::kZetaGlassBeads, "zeta: the medium's scale (N/m^3)")
       .def_property_readonly("zeta", &Li2013::zeta, "N/m^3")
@@ -483,17 +535,16 @@ PYBIND11_MODULE(grft, m) {
       }, py::arg("path"), py::arg("scale") = 1.0, "Read and check an STL, OBJ, OFF or PLY file (CGAL repair)");
 
   py::class_<PyEvaluator>(m, "Evaluator", "The 3D hot path, built once for a body and a medium. The mesh is checked as a body (closed, consistently and outward wound, finite; inner shells and cavities left out): a ValueError says what is wrong and where. allow_open=True accepts holes and flags every result OPEN_SURFACE")
-      .def(py::init([](const TriMesh& mesh, const std::string& model, const PlateTable* table, double zeta,
+      .def(py::init([](const TriMesh& mesh, const std::string& model, const py::object& table, double zeta,
                        double rft_density, double rft_mu, double rft_mu_surface, double gravity, double lead_ramp,
                        bool allow_open) {
              auto e = std::make_unique<PyEvaluator>(
                  mesh, make_medium(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity), lead_ramp,
                  allow_open);
-             e->args = py::make_tuple(model, table ? py::cast(*table) : py::none(), zeta, rft_density, rft_mu,
-                                      rft_mu_surface, gravity);
+             e->args = py::make_tuple(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity);
              return e;
            }),
-           py::arg("mesh"), py::arg("model") = "table", py::arg("table") = nullptr,
+           py::arg("mesh"), py::arg("model") = "table", py::arg("table") = py::none(),
            py::arg("zeta") = Li2013::kZetaGlassBeads, py::arg("rft_density") = 1530.0, py::arg("rft_mu") = 0.36,
            py::arg("rft_mu_surface") = 0.27, py::arg("gravity") = 9.81, py::arg("lead_ramp") = 0.0,
            py::arg("allow_open") = false)
@@ -517,10 +568,9 @@ PYBIND11_MODULE(grft, m) {
             if (t.size() != 3 && t.size() != 4)
               throw py::value_error("Evaluator pickle: expected (mesh, medium args, lead_ramp[, allow_open])");
             const py::tuple a = t[1].cast<py::tuple>();
-            const PlateTable* table = a[1].is_none() ? nullptr : a[1].cast<const PlateTable*>();
             auto e = std::make_unique<PyEvaluator>(
                 t[0].cast<TriMesh>(),
-                make_medium(a[0].cast<std::string>(), table, a[2].cast<double>(), a[3].cast<double>(),
+                make_medium(a[0].cast<std::string>(), a[1], a[2].cast<double>(), a[3].cast<double>(),
                             a[4].cast<double>(), a[5].cast<double>(), a[6].cast<double>()),
                 t[2].cast<double>(), t.size() == 4 && t[3].cast<bool>());
             e->args = a;

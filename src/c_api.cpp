@@ -44,8 +44,12 @@ grft::Medium3D medium_of(const grft_medium_params* p) {
       q.gravity = p->gravity;
       return grft::Rft3D(q);
     }
+    case GRFT_MODEL_GENERIC:
+      if (!p->table_csv) throw grft::InputError("GRFT_MODEL_GENERIC needs table_csv, the generic table's file");
+      return grft::Generic3D(grft::GenericTable::read_csv(p->table_csv));
     default:
-      throw grft::InputError("unknown model " + std::to_string(p->model) + "; expected 0 (table), 1 (li2013) or 2 (rft3d)");
+      throw grft::InputError("unknown model " + std::to_string(p->model) +
+                             "; expected 0 (table), 1 (li2013), 2 (rft3d) or 3 (generic)");
   }
 }
 

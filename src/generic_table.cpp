@@ -28,6 +28,11 @@ double hermite(double x0, double x1, double y0, double y1, double m0, double m1,
   const double h = x1 - x0, t = (x - x0) / h, t2 = t * t, t3 = t2 * t;
   return (2 * t3 - 3 * t2 + 1) * y0 + (t3 - 2 * t2 + t) * h * m0 + (-2 * t3 + 3 * t2) * y1 + (t3 - t2) * h * m1;
 }
+// Its derivative in x.
+double hermite_slope(double x0, double x1, double y0, double y1, double m0, double m1, double x) {
+  const double h = x1 - x0, t = (x - x0) / h, t2 = t * t;
+  return ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * h * m0 + (-6 * t2 + 6 * t) * y1 + (3 * t2 - 2 * t) * h * m1) / h;
+}
 }  // namespace
 
 struct GenericTable::Impl {
@@ -170,6 +175,25 @@ std::array<double, 2> GenericTable::alpha_at(double beta, double gamma) const {
   require_finite(beta, "generic table beta");
   require_finite(gamma, "generic table gamma");
   const double sx = fold_generic(beta, gamma);
+  const auto a = interpolate(beta, gamma, false);
+  return {sx * a[0], a[1]};
+}
+
+std::array<double, 6> GenericTable::alpha_slopes(double beta, double gamma) const {
+  require_finite(beta, "generic table beta");
+  require_finite(gamma, "generic table gamma");
+  constexpr double kSlack = 1e-12;  // rounding of an angle computed at the domain's edge
+  if (!(std::abs(beta) <= kPi / 2 + kSlack && std::abs(gamma) <= kPi / 2 + kSlack))
+    throw DomainError("generic table slopes: (beta, gamma) = (" + format_double(beta) + ", " + format_double(gamma) +
+                      ") rad is outside the domain [-pi/2, pi/2]^2; fold it first");
+  return interpolate(std::clamp(beta, -kPi / 2, kPi / 2), std::clamp(gamma, -kPi / 2, kPi / 2), true);
+}
+
+// The tensor Hermite interpolant at (beta, gamma) in the domain: (alpha_x, alpha_z) and, with
+// slopes, their derivatives in beta and then in gamma. The gamma pass is linear in its four row
+// values (three-point slopes are linear in the values), so the beta derivative is the same pass
+// over the rows' beta derivatives.
+std::array<double, 6> GenericTable::interpolate(double beta, double gamma, bool slopes) const {
   const Impl& m = *impl_;
   const long nb = static_cast<long>(m.beta.size()), ng = static_cast<long>(m.gamma.size());
   // The cells [b_i, b_i+1] x [g_j, g_j+1] (node indices 0-based, ghosts at -1 and n).
@@ -184,24 +208,33 @@ std::array<double, 2> GenericTable::alpha_at(double beta, double gamma) const {
   const long i = cell(m.b, nb, beta), j = cell(m.g, ng, gamma);
   const auto B = [&](long k) { return m.b[static_cast<std::size_t>(k + 1)]; };
   const auto G = [&](long k) { return m.g[static_cast<std::size_t>(k + 1)]; };
-  std::array<double, 2> out{};
+  // Along gamma through four values at nodes j - 1 .. j + 2 (ghosts exist at -1 and ng).
+  const auto along_gamma = [&](const double (&r)[4], bool derivative) {
+    const double m0 = three_point_slope(G(j - 1), r[0], G(j), r[1], G(j + 1), r[2]);
+    const double m1 = three_point_slope(G(j), r[1], G(j + 1), r[2], G(j + 2), r[3]);
+    return derivative ? hermite_slope(G(j), G(j + 1), r[1], r[2], m0, m1, gamma)
+                      : hermite(G(j), G(j + 1), r[1], r[2], m0, m1, gamma);
+  };
+  std::array<double, 6> out{};
   for (int c = 0; c < 2; ++c) {
     const std::vector<double>& v = c == 0 ? m.ax : m.az;
     // Along beta in the rows j - 1 .. j + 2 (each a Hermite cubic with three-point slopes).
-    double row[4];
+    double row[4], drow[4];
     for (int q = 0; q < 4; ++q) {
       const long jj = j - 1 + q;  // in [-1, ng]: ghosts included
       const double y0 = m.at(v, i, jj), y1 = m.at(v, i + 1, jj);
       const double m0 = three_point_slope(B(i - 1), m.at(v, i - 1, jj), B(i), y0, B(i + 1), y1);
       const double m1 = three_point_slope(B(i), y0, B(i + 1), y1, B(i + 2), m.at(v, i + 2, jj));
       row[q] = hermite(B(i), B(i + 1), y0, y1, m0, m1, beta);
+      drow[q] = slopes ? hermite_slope(B(i), B(i + 1), y0, y1, m0, m1, beta) : 0.0;
     }
-    // Along gamma through those four values (nodes j - 1 .. j + 2; ghosts exist at -1 and ng).
-    const double m0 = three_point_slope(G(j - 1), row[0], G(j), row[1], G(j + 1), row[2]);
-    const double m1 = three_point_slope(G(j), row[1], G(j + 1), row[2], G(j + 2), row[3]);
-    out[static_cast<std::size_t>(c)] = hermite(G(j), G(j + 1), row[1], row[2], m0, m1, gamma);
+    const auto k = static_cast<std::size_t>(c);
+    out[k] = along_gamma(row, false);
+    if (slopes) {
+      out[2 + k] = along_gamma(drow, false);
+      out[4 + k] = along_gamma(row, true);
+    }
   }
-  out[0] *= sx;
   return out;
 }
 

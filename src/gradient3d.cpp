@@ -70,7 +70,7 @@ PlateTable3D::Pair<AD> PlateTable3D::at_diamond<AD>(const AD& p) const {
 }
 
 template <>
-AD Li3D::f1_odd<AD>(const AD& s) const {
+AD TreersFractions::f1_odd<AD>(const AD& s) const {
   // sgn(s) f1(|s|) has slope f1'(|s|) on both sides (f1(0) = 0): C1 through s = 0.
   const double a = std::min(std::abs(s.value()), 1.0), sgn = s.value() > 0 ? 1.0 : (s.value() < 0 ? -1.0 : 0.0);
   const double slope = std::abs(s.value()) <= 1.0 ? f1_slope(a) : 0.0;
@@ -78,10 +78,20 @@ AD Li3D::f1_odd<AD>(const AD& s) const {
 }
 
 template <>
-AD Li3D::f23_at<AD>(const AD& x) const {
+AD TreersFractions::f23_at<AD>(const AD& x) const {
   const double a = std::clamp(x.value(), 0.0, 1.0);
   const double slope = x.value() >= 0.0 && x.value() <= 1.0 ? f23_slope(a) : 0.0;
   return AD(f23_exact(a), Der(slope * x.derivatives()));
+}
+
+template <>
+Generic3D::Pair<AD> Generic3D::at_diamond<AD>(const AD& pb, const AD& pg) const {
+  // The angles of the diamond angles (as the constructor's grid does), then the table's own
+  // interpolant and its slopes.
+  const AD beta = atan2(pb, AD(1.0 - abs(pb))), gamma = atan2(pg, AD(1.0 - abs(pg)));
+  const auto a = table_.alpha_slopes(beta.value(), gamma.value());
+  return {AD(a[0], Der(a[2] * beta.derivatives() + a[4] * gamma.derivatives())),
+          AD(a[1], Der(a[3] * beta.derivatives() + a[5] * gamma.derivatives()))};
 }
 
 namespace {

@@ -3,6 +3,8 @@
 #include "grft/angles.hpp"
 #include "grft/error.hpp"
 
+#include <string>
+
 namespace grft {
 
 namespace {
@@ -48,33 +50,31 @@ std::array<double, 3> PlateTable3D::stress_exact(const double* n, const double* 
   return {m * k[0] * ux, m * k[0] * uy, m * k[1]};
 }
 
-// ------------------------------------------------------------------ Li 2013 via Treers 2021
+// ------------------------------------------------------------------ Treers 2021 speed fractions
 namespace {
 // Speed-fraction fits of Treers, Cao & Stuart (2021), from the authors' public code.
 constexpr double kF1[4] = {0.440850096954369, 3.62263982880971, 1.60910808139526, 0.832324700111401};
 constexpr double kF23[4] = {1.99392673405210, 1.61146827229181, 0.973746396532650, 5.81083560370960};
+double f1_odd_exact(double x) { return x < 0.0 ? -TreersFractions::f1_exact(-x) : TreersFractions::f1_exact(x); }
 }  // namespace
 
-double Li3D::f1_exact(double x) { return kF1[0] * (std::tanh(kF1[1] * x - kF1[2]) + std::tanh(kF1[2])) / kF1[3]; }
-namespace {
-double f1_odd_exact(double x) { return x < 0.0 ? -Li3D::f1_exact(-x) : Li3D::f1_exact(x); }
-}  // namespace
-double Li3D::f23_exact(double x) {
+double TreersFractions::f1_exact(double x) {
+  return kF1[0] * (std::tanh(kF1[1] * x - kF1[2]) + std::tanh(kF1[2])) / kF1[3];
+}
+double TreersFractions::f23_exact(double x) {
   return kF23[0] * (std::atanh(kF23[1] * x - kF23[2]) + std::atanh(kF23[2])) / kF23[3];
 }
-double Li3D::f1_slope(double x) {
+double TreersFractions::f1_slope(double x) {
   const double t = std::tanh(kF1[1] * x - kF1[2]);
   return kF1[0] * kF1[1] * (1.0 - t * t) / kF1[3];
 }
-double Li3D::f23_slope(double x) {
+double TreersFractions::f23_slope(double x) {
   const double u = kF23[1] * x - kF23[2];
   return kF23[0] * kF23[1] / ((1.0 - u * u) * kF23[3]);
 }
 
-Li3D::Li3D(const Li2013& law, int grid) : law_(law) {
-  require(grid >= 16, "Li 3D speed-fraction grid must have at least 16 nodes");
-  const Li2013 unit(1.0, law.coefficients());
-  alpha_y_ = unit.generic(0.0, 0.0)[0];
+TreersFractions::TreersFractions(int grid) {
+  require(grid >= 16, "Treers speed-fraction grid must have at least 16 nodes");
   // f1 odd on [-1, 1]: node j at x = j / (grid - 1) - 1 (exact for these grids), f1(0) = 0.
   const int grid1 = 2 * grid - 1;
   f1_.resize(grid1);
@@ -99,6 +99,47 @@ Li3D::Li3D(const Li2013& law, int grid) : law_(law) {
   grid_last_ = grid - 1;
   last1_ = grid1 - 2;
   last23_ = grid - 2;
+}
+
+// ------------------------------------------------------------------ Li 2013 via Treers 2021
+Li3D::Li3D(const Li2013& law, int grid) : law_(law), fr_(grid) {
+  const Li2013 unit(1.0, law.coefficients());
+  alpha_y_ = unit.generic(0.0, 0.0)[0];
+}
+
+// ------------------------------------------------------------------ generic table via Treers 2021
+Generic3D::Generic3D(const GenericTable& table, int cells, int fraction_grid)
+    : table_(table), fr_(fraction_grid), alpha_y_(table.alpha(0.0, 0.0)[0]) {
+  require(cells >= 8 && cells % 2 == 0, "Generic3D: cells per angle must be even and at least 8 (" +
+                                            std::to_string(cells) + " given)");
+  cells_ = cells;
+  last_ = cells - 1;
+  half_ = 0.5 * cells;
+  // Node values at the diamond angles p = 2 k / cells - 1 (exact in binary), k = 0 .. cells.
+  const std::size_t n = static_cast<std::size_t>(cells) + 1;
+  std::vector<double> ax(n * n), az(n * n);
+  for (std::size_t j = 0; j < n; ++j) {
+    const double g = angle_of(2.0 * double(j) / cells - 1.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto a = table.alpha(angle_of(2.0 * double(i) / cells - 1.0), g);
+      ax[j * n + i] = a[0];
+      az[j * n + i] = a[1];
+    }
+  }
+  cell_.resize(8 * static_cast<std::size_t>(cells) * cells);
+  for (std::size_t j = 0; j + 1 < n; ++j)
+    for (std::size_t i = 0; i + 1 < n; ++i) {
+      double* c = cell_.data() + 8 * (j * cells + i);
+      for (int v = 0; v < 2; ++v) {
+        const std::vector<double>& a = v == 0 ? ax : az;
+        const double a00 = a[j * n + i], a10 = a[j * n + i + 1], a01 = a[(j + 1) * n + i], a11 = a[(j + 1) * n + i + 1];
+        c[4 * v + 0] = a00;
+        c[4 * v + 1] = a10 - a00;
+        c[4 * v + 2] = a01 - a00;
+        c[4 * v + 3] = a11 - a10 - a01 + a00;
+      }
+    }
+  row0_ = 8 * (cells / 2) * static_cast<std::int64_t>(cells);
 }
 
 // ------------------------------------------------------------------ 3D-RFT

@@ -4,6 +4,7 @@
 #include <limits>
 #include <string>
 
+#include "grft/generic_table.hpp"
 #include "grft/wedge_model.hpp"
 
 namespace grft::test {
@@ -27,6 +28,12 @@ inline const PlateTable& wedge_table() {
 /// The shipped DEM table (sigma(0) != 0, unlike the wedge model's), read once.
 inline const PlateTable& dem_table() {
   static const PlateTable t = PlateTable::read_csv(source_path("data/tables/dem_glass_ding2011.csv"));
+  return t;
+}
+
+/// The shipped DEM generic table (any direction of motion; its whole-plate columns), read once.
+inline const GenericTable& dem_generic() {
+  static const GenericTable t = GenericTable::read_csv(source_path("data/tables/generic_glass_ding2011.csv"));
   return t;
 }
 

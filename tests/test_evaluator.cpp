@@ -70,7 +70,7 @@ TEST_CASE("3D: a long rod meshed in 3D gives the 2D engine's result times its le
 TEST_CASE("3D: horizontal shifts and turns about the vertical move the wrench with the body", "[evaluator][invariance]") {
   const TriMesh m = P::cone(0.02, 0.05, 48, 6);
   Matrix3d tilt = (Eigen::AngleAxisd(0.4, Vector3d::UnitX()) * Eigen::AngleAxisd(-0.3, Vector3d::UnitY())).toRotationMatrix();
-  const Medium3D media[] = {PlateTable3D(wedge()), Li3D(), Rft3D()};
+  const Medium3D media[] = {PlateTable3D(wedge()), Li3D(), Rft3D(), Generic3D(test::dem_generic())};
   std::mt19937 g(2);
   std::uniform_real_distribution<double> u(-1, 1);
   for (const auto& med : media) {
@@ -95,7 +95,7 @@ TEST_CASE("3D: mirror across the vertical plane of motion flips F_y, M_x, M_z on
   TriMesh mm = m;  // mirror y -> -y; reverse faces to stay outward
   for (auto& v : mm.vertices) v.y() = -v.y();
   for (auto& f : mm.faces) std::swap(f[1], f[2]);
-  for (const Medium3D& med : {Medium3D(PlateTable3D(wedge())), Medium3D(Li3D()), Medium3D(Rft3D())}) {
+  for (const Medium3D& med : {Medium3D(PlateTable3D(wedge())), Medium3D(Li3D()), Medium3D(Rft3D()), Medium3D(Generic3D(test::dem_generic()))}) {
     const Wrench3D a = run(m, med, at(0, 0, -0.005), moving({0.1, 0, 0}));
     const Wrench3D b = run(mm, med, at(0, 0, -0.005), moving({0.1, 0, 0}));
     const double s = a.F.norm();
@@ -249,7 +249,7 @@ TEST_CASE("3D: rotation gives each element its own velocity", "[evaluator][motio
   // push opposite ways, so the horizontal force cancels and the torque resists the spin (the
   // lift of the two halves adds up: F_z does not cancel).
   const TriMesh m = P::box(0.002, 0.06, 0.03, 0.005);
-  for (const Medium3D& med : {Medium3D(Li3D()), Medium3D(Rft3D())}) {
+  for (const Medium3D& med : {Medium3D(Li3D()), Medium3D(Rft3D()), Medium3D(Generic3D(test::dem_generic()))}) {
     const Wrench3D w = run(m, med, at(0, 0, -0.05), moving({0, 0, 0}, {0, 0, 2.0}));
     CHECK(std::hypot(w.F.x(), w.F.y()) < 1e-9 * std::abs(w.M.z()) / 0.03);
     CHECK(w.M.z() < 0);
@@ -296,9 +296,9 @@ TEST_CASE("3D: torque about another point, per-element output and batch agree", 
   // Each law translating horizontally (the motion-frame kernel), translating with a vertical
   // part (Li and the 3D-RFT: the general kernel; the table: the motion-frame kernel) and
   // spinning (the general kernel), tilted and cut by the surface.
-  const Medium3D media[3] = {PlateTable3D(wedge()), Li3D(), Rft3D()};
+  const Medium3D media[4] = {PlateTable3D(wedge()), Li3D(), Rft3D(), Generic3D(test::dem_generic())};
   const Pose X = at(0.1, 0.2, -0.005, Eigen::AngleAxisd(0.4, Vector3d(1, 2, 3).normalized()).toRotationMatrix());
-  for (int m = 0; m < 3; ++m)
+  for (int m = 0; m < 4; ++m)
     for (const Twist& V : {moving({0.1, 0.02, 0.0}), moving({0.1, 0.02, m == 0 ? 0.0 : -0.01}),
                            moving({0.1, 0.02, 0.0}, {0.3, -0.2, 1.0})}) {
       INFO("law " << m << ", v_z " << V.v_WB.z() << ", spinning " << (V.w_WB.norm() > 0));
@@ -344,13 +344,14 @@ TEST_CASE("3D: cluster culling and candidate spans change nothing (against the p
   // touching; horizontally (every law's motion-frame kernel) and, for Li and the 3D-RFT on the
   // ellipsoid, with a vertical part (their general kernel; the reference's cost under the
   // sanitiser build limits it to the smaller mesh).
-  const double tol[3] = {2e-5, 2e-6, 1e-11};
-  const Medium3D media[3] = {PlateTable3D(wedge()), Li3D(), Rft3D()};
+  // A generic table: its bilinear grid against the Hermite interpolant (test_gradient3d.cpp).
+  const double tol[4] = {2e-5, 2e-6, 1e-11, 1e-3};
+  const Medium3D media[4] = {PlateTable3D(wedge()), Li3D(), Rft3D(), Generic3D(test::dem_generic())};
   const TriMesh bodies[2] = {P::sphere(0.02, 100, 51), P::ellipsoid(0.03, 0.02, 0.01, 48, 25)};
   const double depths[3] = {-0.03, -0.004, 0.008};  // body origin's z; the surface is z = 0
   std::mt19937 rng(11);
   std::normal_distribution<double> N;
-  for (int m = 0; m < 3; ++m)
+  for (int m = 0; m < 4; ++m)
     for (const TriMesh& mesh : bodies) {
       const Evaluator ev(std::make_shared<const Surface>(mesh), media[m]);
       auto ws = ev.make_workspace();
@@ -504,7 +505,7 @@ TEST_CASE("3D: the face order of a mesh changes neither the wrench nor the per-e
   for (std::size_t k = 0; k < perm.size(); ++k) shuffled.faces[k] = m.faces[perm[k]];
   const Surface S(m);
   REQUIRE(S.dropped_faces() == 0);
-  for (const Medium3D& med : {Medium3D(PlateTable3D(wedge())), Medium3D(Li3D()), Medium3D(Rft3D())}) {
+  for (const Medium3D& med : {Medium3D(PlateTable3D(wedge())), Medium3D(Li3D()), Medium3D(Rft3D()), Medium3D(Generic3D(test::dem_generic()))}) {
     const Evaluator a(std::make_shared<const Surface>(m), med), b(std::make_shared<const Surface>(shuffled), med);
     auto wa = a.make_workspace(true), wb = b.make_workspace(true);
     for (const double z : {0.0, -0.011}) {
@@ -535,7 +536,7 @@ TEST_CASE("3D: a leading ramp makes the force continuous where n . v crosses 0 (
   const Pose X = at(0, 0, -0.03);
   EvalOptions ramp;
   ramp.lead_ramp = 0.05;
-  for (const Medium3D& med : {Medium3D(Li3D()), Medium3D(PlateTable3D(test::dem_table())), Medium3D(Rft3D())}) {
+  for (const Medium3D& med : {Medium3D(Li3D()), Medium3D(PlateTable3D(test::dem_table())), Medium3D(Rft3D()), Medium3D(Generic3D(test::dem_generic()))}) {
     const Evaluator ev(std::make_shared<const Surface>(foot), med);
     auto ws = ev.make_workspace();
     const Wrench3D a = ev.evaluate(X, moving({0.1, 0, 0}), ramp, ws);

@@ -24,10 +24,15 @@ Medium3D law(int which) {
   switch (which) {
     case 0: return PlateTable3D(test::wedge_table());
     case 1: return Li3D();
-    default: return Rft3D();
+    case 2: return Rft3D();
+    default: return Generic3D(test::dem_generic());
   }
 }
-const char* law_name(int which) { return which == 0 ? "table" : (which == 1 ? "li2013" : "rft3d"); }
+constexpr int kLaws = 4;  // table, li2013, rft3d, generic (the shipped DEM generic table)
+const char* law_name(int which) {
+  static const char* const names[kLaws] = {"table", "li2013", "rft3d", "generic"};
+  return names[which];
+}
 
 Vec6 stack(const Wrench3D& w) {
   Vec6 y;
@@ -77,11 +82,14 @@ TEST_CASE("3D gradient: the value is the evaluator's wrench with the exact laws"
   // The hot path resamples the table law on a 2049-point grid and Li's speed fractions on 1025
   // points (medium3d.hpp); the gradient evaluates the exact laws. Named tolerances: the
   // resampling errors measured by the evaluator bench (1.3e-6 and 1.4e-7 of |F|) with headroom,
-  // and for the 3D-RFT (the same formulas) summation rounding.
-  const double tol[3] = {2e-5, 2e-6, 1e-11};
+  // and for the 3D-RFT (the same formulas) summation rounding. A generic table: its bilinear
+  // grid against its Hermite interpolant, per element within Generic3D::kResampleBound of the
+  // table's largest |alpha|; on these bodies the sums came within 4.4e-4 of |F| and |M| (the
+  // per-element errors partly cancel), so 1e-3.
+  const double tol[kLaws] = {2e-5, 2e-6, 1e-11, 1e-3};
   std::mt19937 rng(5);
   const TriMesh meshes[2] = {P::sphere(0.02, 24, 13), P::cylinder(0.02, 0.06, 24, 3)};
-  for (int which = 0; which < 3; ++which)
+  for (int which = 0; which < kLaws; ++which)
     for (const TriMesh& m : meshes)
       for (int trial = 0; trial < 3; ++trial) {
         INFO(law_name(which) << " trial " << trial);
@@ -117,7 +125,7 @@ TEST_CASE("3D gradient: pose and twist derivatives against central differences",
   std::mt19937 rng(17);
   const TriMesh meshes[2] = {P::sphere(0.02, 20, 11), P::ellipsoid(0.025, 0.015, 0.01, 20, 11)};
   int checked = 0;
-  for (int which = 0; which < 3; ++which)
+  for (int which = 0; which < kLaws; ++which)
     for (const TriMesh& m : meshes)
       for (int trial = 0; trial < 2; ++trial) {
         Scene s = random_scene(m, rng, trial == 0);
@@ -170,7 +178,7 @@ TEST_CASE("3D gradient: pose and twist derivatives against central differences",
     CHECK((J.omega.col(2) - fd).cwiseAbs().maxCoeff() <= kFdTol * scale(J.omega));
     ++checked;
   }
-  CHECK(checked == 2 * 2 * 6 + 2 * 2 * 2 * 12 + 2 * 3);
+  CHECK(checked == 2 * 2 * 6 + (kLaws - 1) * 2 * 2 * 12 + 2 * 3);
 }
 
 TEST_CASE("3D gradient: vertex derivatives against central differences of the hot path", "[gradient3d]") {
@@ -183,7 +191,7 @@ TEST_CASE("3D gradient: vertex derivatives against central differences of the ho
   const double kFdTol = 1e-6, h = 1e-7;
   std::mt19937 rng(23);
   const TriMesh meshes[2] = {P::sphere(0.02, 12, 7), P::cone(0.015, 0.03, 12, 3)};
-  for (int which = 0; which < 3; ++which)
+  for (int which = 0; which < kLaws; ++which)
     for (const TriMesh& m : meshes) {
       Scene s = random_scene(m, rng, which != 1);
       if (which == 0) {
@@ -313,7 +321,7 @@ TEST_CASE("3D gradient: with a leading ramp the velocity derivatives match centr
   X.p_WB.z() = -0.005;
   EvalOptions o;
   o.lead_ramp = 0.2;
-  for (int which : {1, 2}) {
+  for (int which : {1, 2, 3}) {
     INFO(law_name(which));
     const Medium3D med = law(which);
     const Twist V{Vector3d(0.1, 0.01, -0.02), Vector3d::Zero()};
@@ -328,6 +336,8 @@ TEST_CASE("3D gradient: with a leading ramp the velocity derivatives match centr
     }
     INFO("J\n" << J.velocity << "\nfd\n" << fd);
     CHECK((J.velocity - fd).cwiseAbs().maxCoeff() <= 1e-5 * fd.cwiseAbs().maxCoeff());
-    CHECK((J.wrench.F - hot_path(m, med, X, V, o).head<3>()).norm() <= 1e-6 * J.wrench.F.norm());
+    // The hot path's value: Li's resampled speed fractions (1e-6); a generic table's bilinear
+    // grid (1e-3, as in the first test).
+    CHECK((J.wrench.F - hot_path(m, med, X, V, o).head<3>()).norm() <= (which == 3 ? 1e-3 : 1e-6) * J.wrench.F.norm());
   }
 }

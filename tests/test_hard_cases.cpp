@@ -133,7 +133,8 @@ TEST_CASE("hard: slivers and nearly degenerate triangles", "[hard][mesh]") {
     slivers.faces.push_back({a, q, d});  // sliver
     slivers.faces.push_back({q, c, d});
   }
-  for (const Medium3D& med : {Medium3D(PlateTable3D(wedge())), Medium3D(Li3D()), Medium3D(Rft3D())}) {
+  for (const Medium3D& med : {Medium3D(PlateTable3D(wedge())), Medium3D(Li3D()), Medium3D(Rft3D()),
+                              Medium3D(Generic3D(test::dem_generic()))}) {
     const Vector3d p(0, 0, -0.004), v(0.1, 0.03, 0.0);
     const Wrench3D a = run3d(plain, med, p, v), b = run3d(slivers, med, p, v);
     CHECK((a.F - b.F).norm() <= 1e-9 * a.F.norm());

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "grft/angles.hpp"
+#include "grft/error.hpp"
 #include "grft/io.hpp"
 #include "grft/medium3d.hpp"
 #include "grft/wedge_model.hpp"
@@ -207,6 +208,10 @@ TEST_CASE("every 3D law: the motion-frame form equals the law at v = x, and the 
   check(rft, eval(rft, x, x).norm(), kRound, "3D-RFT");
   // Li: both forms within their tables' bounds of the exact law (next test), so of each other.
   check(li, eval(li, x, x).norm(), 2 * kLiTables, "Li");
+  // A generic table: the same speed-fraction tables as Li (2 kLiTables of a scale of the same
+  // size) and the same grid row (gamma = 0) in both forms.
+  const Generic3D gen(test::dem_generic());
+  check(gen, eval(gen, x, x).norm(), 2 * kLiTables, "generic");
 }
 
 TEST_CASE("Li 2013 in 3D: both tabulated forms against the published angle rules at v = x", "[medium3d][li2013]") {
@@ -255,12 +260,15 @@ TEST_CASE("every 3D law: a vertical plate moving horizontally feels drag against
   const PlateTable3D table(WedgeModel().to_table(1.0));
   const Li3D li;
   const Rft3D rft;
+  const Generic3D gen(test::dem_generic());
   for (double yaw : {0.0, 0.7, 2.0, -2.9}) {
     const Vector3d v(std::cos(yaw), std::sin(yaw), 0);
     CHECK(eval(table, v, v).dot(v) < 0);
     CHECK(eval(li, v, v).dot(v) < 0);
     CHECK(eval(rft, v, v).dot(v) < 0);
+    CHECK(eval(gen, v, v).dot(v) < 0);
   }
+  CHECK(eval(gen, Vector3d(0, 0, -1), Vector3d(0, 0, -1)).z() > 0);
   // Pushed straight down, a horizontal plate is pushed up (Li, 3D-RFT).
   CHECK(eval(li, Vector3d(0, 0, -1), Vector3d(0, 0, -1)).z() > 0);
   CHECK(eval(rft, Vector3d(0, 0, -1), Vector3d(0, 0, -1)).z() > 0);
@@ -282,6 +290,8 @@ TEST_CASE("every 3D law: continuous in n at fixed v wherever the face leads (3D-
   const Rft3D rft;
   const Li3D li;
   const PlateTable3D table(test::wedge_table());
+  const Generic3D gen(test::dem_generic());
+  const double s_gen = eval(gen, Vector3d(1, 0, 0), Vector3d(1, 0, 0)).norm();
   const double s_rft = rft.xi_n(), s_li = li.law().zeta(),
                s_tab = eval(table, Vector3d(1, 0, 0), Vector3d(1, 0, 0)).norm();
   SECTION("across n . r = 0, moving 45 degrees down (issue 17: the published psi branch)") {
@@ -310,7 +320,10 @@ TEST_CASE("every 3D law: continuous in n at fixed v wherever the face leads (3D-
         // The 3D-RFT's fit jumps at n_z = 0 (beta = +-pi/2): documented, stays.
         if (std::abs(n.z()) > 1e-3) CHECK(jump(rft, n, n + e, v, s_rft) <= kLipschitz * eps);
         // Li's e2 is undefined for a vertical normal.
-        if (std::hypot(n.x(), n.y()) > 1e-3) CHECK(jump(li, n, n + e, v, s_li) <= kLipschitz * eps);
+        if (std::hypot(n.x(), n.y()) > 1e-3) {
+          CHECK(jump(li, n, n + e, v, s_li) <= kLipschitz * eps);
+          CHECK(jump(gen, n, n + e, v, s_gen) <= kLipschitz * eps);  // bilinear: continuous
+        }
         ++tested;
       }
       if (n.dot(vh) > 0.05 && (n + e).normalized().dot(vh) > 0.05)
@@ -318,4 +331,113 @@ TEST_CASE("every 3D law: continuous in n at fixed v wherever the face leads (3D-
     }
     CHECK(tested > 1000);
   }
+}
+
+// ------------------------------------------------------------------ generic tables in 3D
+
+namespace {
+// Largest |(alpha_x, alpha_z)| of a generic table over a fine sweep of its domain: the scale
+// its interpolation and resampling errors are stated in.
+double largest_alpha(const GenericTable& t) {
+  double a = 0;
+  for (int i = 0; i <= 180; ++i)
+    for (int j = 0; j <= 180; ++j) {
+      const auto v = t.alpha(deg2rad(i - 90.0), deg2rad(j - 90.0));
+      a = std::max(a, std::hypot(v[0], v[1]));
+    }
+  return a;
+}
+}  // namespace
+
+TEST_CASE("generic table in 3D: the resampled grid against the table's own interpolant", "[medium3d][generic]") {
+  // Generic3D reads alpha_x, alpha_z bilinearly from a grid uniform in the diamond angles of
+  // beta and gamma; the reference is the table's Hermite interpolant at the same angles
+  // (GenericTable::alpha). Exact at the grid's nodes (the values are copied); between them
+  // within the stated kResampleBound of the table's largest |alpha|, on Li's smooth form and
+  // on the DEM's measured table (steeper: it holds noise).
+  const GenericTable li = GenericTable::from_li2013(Li2013(), 15.0);
+  for (const GenericTable* t : {&li, &test::dem_generic()}) {
+    const Generic3D g(*t);
+    const double scale = largest_alpha(*t);
+    INFO("table source " << t->metadata().get("source") << ", largest |alpha| " << scale);
+    const int n = g.cells();
+    double at_nodes = 0;
+    for (int i = 0; i <= n; i += 3)
+      for (int j = 0; j <= n; j += 5) {
+        const double pb = 2.0 * i / n - 1, pg = 2.0 * j / n - 1;
+        const auto a = g.at_diamond(pb, pg);
+        const auto e = t->alpha(Generic3D::angle_of(pb), Generic3D::angle_of(pg));
+        at_nodes = std::max({at_nodes, std::abs(a.x - e[0]), std::abs(a.z - e[1])});
+      }
+    CHECK(at_nodes <= 1e-14 * scale);
+    std::mt19937 rng(31);
+    std::uniform_real_distribution<double> U(-1.0, 1.0);
+    double worst = 0;
+    for (int k = 0; k < 20000; ++k) {
+      const double pb = U(rng), pg = U(rng);
+      const auto a = g.at_diamond(pb, pg);
+      const auto e = t->alpha(Generic3D::angle_of(pb), Generic3D::angle_of(pg));
+      worst = std::max(worst, std::hypot(a.x - e[0], a.z - e[1]) / scale);
+    }
+    INFO("largest resampling error " << worst << " of the largest |alpha|");
+    CHECK(worst <= Generic3D::kResampleBound);
+  }
+}
+
+TEST_CASE("generic table in 3D: Li 2013's formula tabulated gives Li3D in every direction", "[medium3d][generic]") {
+  // The issue's test: a generic table made from Li's own formula reproduces Li3D everywhere,
+  // to the table's interpolation bound (test_generic_table.cpp: 3.5e-3 zeta at 15 degrees)
+  // plus the resampling bound, times the speed fraction f23 <= 1; the lateral term (alpha_y =
+  // alpha_x(0, 0), a node of the table) and the speed-fraction tables are the same in both.
+  const Li2013 law;
+  const Li3D li(law);
+  const GenericTable t = GenericTable::from_li2013(law, 15.0);
+  const Generic3D g(t);
+  const double bound = 3.5e-3 * law.zeta() + Generic3D::kResampleBound * largest_alpha(t);
+  std::mt19937 rng(32);
+  int leading = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Vector3d n = random_unit(rng), v = random_unit(rng);
+    if (n.dot(v) <= 0) continue;  // the laws' leading elements
+    ++leading;
+    INFO("n " << n.transpose() << " v " << v.transpose());
+    CHECK((eval(g, n, v) - eval(li, n, v)).norm() <= bound);
+  }
+  CHECK(leading > 9000);
+  // The edge normals too (vertical, in the plane of motion, along z x v, the tie-breaks).
+  for (const Vector3d& n : test_normals(rng))
+    for (const Vector3d& v : {Vector3d(1, 0, 0), Vector3d(0, 0, -1), Vector3d(0.6, 0, -0.8), Vector3d(0, 1, 0)}) {
+      INFO("edge n " << n.transpose() << " v " << v.transpose());
+      CHECK((eval(g, n, v) - eval(li, n, v)).norm() <= bound);
+    }
+}
+
+TEST_CASE("generic table in 3D: the plane of motion is the 2D law, and the mirror holds", "[medium3d][generic]") {
+  // A long rod's element in the plane of motion (n and v in x-z) feels the 2D law of the same
+  // table: (f_x, f_z) = (-alpha_x, alpha_z)(beta, gamma) (medium.hpp's per_depth), where beta
+  // is the element's plate angle and gamma the motion's direction; f23(1) = 1 from a 1025-node
+  // table (2e-6), and the resampling bound. Moving in the mirrored direction, the mirrored
+  // element feels the mirrored force to rounding (the fold is exact).
+  const GenericTable& t = test::dem_generic();
+  const Generic3D g(t);
+  const double scale = largest_alpha(t), tol = 2e-6 * scale + Generic3D::kResampleBound * scale;
+  for (int ib = -18; ib <= 18; ++ib)
+    for (int ig = -6; ig <= 6; ++ig) {
+      const double beta = deg2rad(10.0 * ib), gamma = deg2rad(15.0 * ig);
+      const Vector3d n(std::sin(beta), 0, -std::cos(beta)), v(std::cos(gamma), 0, -std::sin(gamma));
+      if (n.dot(v) <= 1e-9) continue;
+      const auto a = t.alpha(beta, gamma);
+      const Vector3d k = eval(g, n, v);
+      INFO("beta " << 10 * ib << " gamma " << 15 * ig);
+      CHECK(std::abs(k.x() - -a[0]) <= tol);
+      CHECK(std::abs(k.z() - a[1]) <= tol);
+      CHECK(std::abs(k.y()) <= 1e-12 * scale);
+      const Vector3d m(-n.x(), 0, n.z()), w(-v.x(), 0, v.z());
+      const Vector3d km = eval(g, m, w);
+      CHECK(std::abs(km.x() + k.x()) <= 1e-12 * scale);
+      CHECK(std::abs(km.z() - k.z()) <= 1e-12 * scale);
+    }
+  // Refused: an odd or too small grid.
+  CHECK_THROWS_AS(Generic3D(t, 7), InputError);
+  CHECK_THROWS_AS(Generic3D(t, 33), InputError);
 }

@@ -92,52 +92,85 @@ CrossSection subdivided(const CrossSection& cs, int facets, int per_edge) {
 }
 }  // namespace
 
-TEST_CASE("2D any motion: the extruded section in the 3D evaluator (Li via Treers) gives the same wrench",
+TEST_CASE("2D any motion: the extruded section in the 3D evaluator (Treers) gives the same wrench",
           "[motion2d][evaluator][2d3d]") {
+  // Li 2013 (Li3D) and the shipped DEM generic table (Generic3D) against the 2D engine with the
+  // same law. Named floors, relative to the wrench's scale: Li3D's speed fraction f23(1) = 1
+  // from a 1025-node table, 2e-6. A generic table in 3D reads a bilinear grid of its
+  // interpolant, which the 2D engine evaluates exactly: each element's stress is within
+  // Generic3D::kResampleBound of the table's largest |alpha|, so the sum is within that times
+  // the depth integral over the whole outline (perimeter x length x depth, an upper bound);
+  // against a wrench that nearly cancels (a spinning cylinder) that bound is what is left.
+  // The 8-point Gauss rule on a whole face of a turning body: Li's law is smooth in gamma
+  // (1e-5); a generic table is cubic between its gamma nodes with C1 joins, which limits the
+  // rule on faces whose direction sweeps across nodes (measured 6.2e-4), so 1e-3.
   const double D = 0.0254, L = 0.1, depth = 0.04;
   const Li2013 li;
-  const auto wrench3 = [&](const CrossSection& cs, const Motion& mo) {
-    const Evaluator ev(std::make_shared<const Surface>(primitives::extrude(cs, L, 128, 1)), Li3D(li));
-    auto ws = ev.make_workspace();
-    Pose X;
-    X.p_WB = Vector3d(0, 0, -depth);
-    Twist V;
-    V.v_WB = Vector3d(mo.v.x(), 0, mo.v.y());
-    V.w_WB = Vector3d(0, mo.omega, 0);  // about +y: the 2D sense (+x turns towards -z)
-    return ev.evaluate(X, V, {}, ws);
+  const GenericTable& gen = test::dem_generic();
+  double amax = 0;
+  for (int i = -90; i <= 90; ++i)
+    for (int j = -90; j <= 90; ++j) {
+      const auto a = gen.alpha(deg2rad(i), deg2rad(j));
+      amax = std::max(amax, std::hypot(a[0], a[1]));
+    }
+  struct Law {
+    const char* name;
+    Medium2D m2;
+    Medium3D m3;
+    double floor_abs;  // N, per unit of outline length (times the perimeter below)
+    double floor_rel, gauss;
   };
-  for (const auto& cs : {CrossSection::cylinder(D), CrossSection::square(D), CrossSection::half_cylinder(D)}) {
-    for (const Motion& mo : kMotions) {
-      INFO(cs.name() << "; " << mo.what);
-      const Wrench2D w2 = integrate(li, cs.discretise(128), {depth, L}, moving(mo));
-      const double sc = scale_of(w2);
-      if (mo.omega == 0.0) {
-        // A translation: the same elements and the same closed form (the caps have n . v = 0
-        // and do not lead); Li3D's speed fraction f23(1) = 1 from a 1025-node table: 2e-6.
-        const Wrench3D w3 = wrench3(cs, mo);
-        CHECK(std::abs(w3.F.x() - w2.Fx) < 2e-6 * sc);
-        CHECK(std::abs(w3.F.z() - w2.Fz) < 2e-6 * sc);
-        CHECK(std::abs(w3.F.y()) < 1e-9 * sc);
-        CHECK(std::abs(w3.M.y() - w2.My) < 2e-6 * sc * D);
-        continue;
+  const Law laws[] = {{"li2013", li, Li3D(li), 0.0, 2e-6, 1e-5},
+                      {"generic", gen, Generic3D(gen), Generic3D::kResampleBound * amax * L * depth, 2e-6, 1e-3}};
+  for (const Law& law : laws) {
+    const auto wrench3 = [&](const CrossSection& cs, const Motion& mo) {
+      const Evaluator ev(std::make_shared<const Surface>(primitives::extrude(cs, L, 128, 1)), law.m3);
+      auto ws = ev.make_workspace();
+      Pose X;
+      X.p_WB = Vector3d(0, 0, -depth);
+      Twist V;
+      V.v_WB = Vector3d(mo.v.x(), 0, mo.v.y());
+      V.w_WB = Vector3d(0, mo.omega, 0);  // about +y: the 2D sense (+x turns towards -z)
+      return ev.evaluate(X, V, {}, ws);
+    };
+    for (const auto& cs : {CrossSection::cylinder(D), CrossSection::square(D), CrossSection::half_cylinder(D)}) {
+      for (const Motion& mo : kMotions) {
+        INFO(law.name << "; " << cs.name() << "; " << mo.what);
+        const Polygon2 outline = cs.discretise(128);
+        const Wrench2D w2 = integrate(law.m2, outline, {depth, L}, moving(mo));
+        const double sc = scale_of(w2);
+        double perimeter = 0;
+        for (std::size_t k = 0; k < outline.vertices.size(); ++k)
+          perimeter += (outline.vertices[(k + 1) % outline.vertices.size()] - outline.vertices[k]).norm();
+        const double floor = law.floor_rel + law.floor_abs * perimeter / sc;
+        if (mo.omega == 0.0) {
+          // A translation: the same elements and the same closed form (the caps have n . v = 0
+          // and do not lead).
+          const Wrench3D w3 = wrench3(cs, mo);
+          CHECK(std::abs(w3.F.x() - w2.Fx) < floor * sc);
+          CHECK(std::abs(w3.F.z() - w2.Fz) < floor * sc);
+          CHECK(std::abs(w3.F.y()) < 1e-9 * sc);
+          CHECK(std::abs(w3.M.y() - w2.My) < floor * sc * D);
+          continue;
+        }
+        // A turning body: 3D takes each element at its centroid's velocity, 2D integrates along
+        // each edge (split where it starts to lead); on the same body with every edge cut into
+        // k pieces, the 3D sum converges to the 2D one as the element straddling each leading
+        // boundary shrinks (first order: error halves per doubling of k), down to the floor.
+        double e[2];
+        int i = 0;
+        for (const int k : {8, 32}) {
+          const CrossSection fine = subdivided(cs, 128, k);
+          const Wrench2D f2 = integrate(law.m2, fine.discretise(3), {depth, L}, moving(mo));
+          // The same body in 2D, to the 8-point Gauss rule along a whole face of a turning body.
+          CHECK(std::abs(f2.Fx - w2.Fx) < law.gauss * sc);
+          const Wrench3D w3 = wrench3(fine, mo);
+          e[i++] = (std::abs(w3.F.x() - w2.Fx) + std::abs(w3.F.z() - w2.Fz) + std::abs(w3.M.y() - w2.My) / D) / sc;
+        }
+        INFO("3D - 2D at 8 and 32 pieces per edge: " << e[0] << ", " << e[1]);
+        CHECK(e[1] < 1e-2);
+        CHECK(e[1] < 0.5 * e[0] + floor);
       }
-      // A turning body: 3D takes each element at its centroid's velocity, 2D integrates along
-      // each edge (split where it starts to lead); on the same body with every edge cut into
-      // k pieces, the 3D sum converges to the 2D one as the element straddling each leading
-      // boundary shrinks (first order: error halves per doubling of k).
-      double e[2];
-      int i = 0;
-      for (const int k : {8, 32}) {
-        const CrossSection fine = subdivided(cs, 128, k);
-        const Wrench2D f2 = integrate(li, fine.discretise(3), {depth, L}, moving(mo));
-        // The same body in 2D, to the 8-point Gauss rule along a whole face of a turning body.
-        CHECK(std::abs(f2.Fx - w2.Fx) < 1e-5 * sc);
-        const Wrench3D w3 = wrench3(fine, mo);
-        e[i++] = (std::abs(w3.F.x() - w2.Fx) + std::abs(w3.F.z() - w2.Fz) + std::abs(w3.M.y() - w2.My) / D) / sc;
-      }
-      INFO("3D - 2D at 8 and 32 pieces per edge: " << e[0] << ", " << e[1]);
-      CHECK(e[1] < 1e-2);
-      CHECK(e[1] < 0.5 * e[0] + 1e-6);
     }
   }
 }

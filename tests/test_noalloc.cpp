@@ -40,7 +40,9 @@ using namespace grft;
 
 TEST_CASE("evaluator: evaluate() allocates nothing, for every law, moving and rotating, clipped", "[evaluator][noalloc]") {
   auto surf = std::make_shared<const Surface>(primitives::sphere(0.02, 64, 33));
-  for (const Medium3D& med : {Medium3D(PlateTable3D(WedgeModel().to_table(1.0))), Medium3D(Li3D()), Medium3D(Rft3D())}) {
+  const Generic3D generic(GenericTable::from_li2013(Li2013(), 15.0));
+  for (const Medium3D& med : {Medium3D(PlateTable3D(WedgeModel().to_table(1.0))), Medium3D(Li3D()), Medium3D(Rft3D()),
+                              Medium3D(generic)}) {
     const Evaluator ev(surf, med);
     auto ws = ev.make_workspace(true);
     Pose X;

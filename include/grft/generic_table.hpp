@@ -75,6 +75,11 @@ class GenericTable {
 
   /// (alpha_x, alpha_z) in N/m^3 at any beta, gamma (radians), folded into the domain.
   std::array<double, 2> alpha(double beta, double gamma) const { return alpha_at(beta, gamma); }
+  /// (alpha_x, alpha_z, d alpha_x / d beta, d alpha_z / d beta, d alpha_x / d gamma,
+  /// d alpha_z / d gamma) at (beta, gamma) inside the domain [-pi/2, pi/2]^2 (radians; N/m^3
+  /// per rad): the interpolant and its exact derivatives. Outside the domain it throws
+  /// DomainError: fold first (the fold's signs are the caller's).
+  std::array<double, 6> alpha_slopes(double beta, double gamma) const;
 
   /// (f_x, f_z) per unit depth (N/m^3) in grft's frame on a leading element of plate angle
   /// alpha moving along +x (gamma = 0): (-alpha_x, alpha_z)(alpha, 0), as PlateTable gives it.
@@ -94,6 +99,7 @@ class GenericTable {
 
  private:
   std::array<double, 2> alpha_at(double beta, double gamma) const;
+  std::array<double, 6> interpolate(double beta, double gamma, bool slopes) const;
   struct Impl;
   std::shared_ptr<const Impl> impl_;
 };

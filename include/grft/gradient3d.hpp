@@ -8,15 +8,18 @@
 /// What is differentiated: the evaluator's sum (the same leading test, centroid velocity,
 /// exact free-surface clip, exact lever arm) with each law in its exact form: the plate table
 /// through its Steffen interpolant at the angle alpha (not the hot path's resampled grid), Li
-/// 2013 with its exact speed fractions (tanh, atanh), the 3D-RFT as on the hot path. The value
-/// returned therefore differs from Evaluator::evaluate by the resampling error only (table about
-/// 1e-6, Li about 1e-7 relative; 3D-RFT to rounding).
+/// 2013 with its exact speed fractions (tanh, atanh), a generic table through its own Hermite
+/// interpolant (not the hot path's bilinear grid) with the same exact speed fractions, the
+/// 3D-RFT as on the hot path. The value returned therefore differs from Evaluator::evaluate by
+/// the resampling error only (table about 1e-6, Li about 1e-7 relative, a generic table within
+/// Generic3D::kResampleBound; 3D-RFT to rounding).
 ///
 /// Non-smooth places (docs/embedding.md), where the derivative returned is one-sided:
 /// - the leading switch: an element whose n . v crosses the grazing tolerance adds or removes
 ///   a finite force (a jump); the gradient is that of the current leading set;
 /// - the free surface: the submerged integral of depth is C1 in the vertices (no kink);
-/// - table rows: the Steffen interpolant is C1, so the derivative is continuous;
+/// - table rows: the Steffen interpolant is C1, so the derivative is continuous; a generic
+///   table's Hermite interpolant is C1 as well, across its fold lines included;
 /// - the 3D-RFT quadrant rule (n_z = 0 or n . r = 0) jumps, and its friction cap has a kink
 ///   (C0): the derivative of the active branch;
 /// - Li 2013's gamma fold at a vertical element velocity, and the choice of e2 for a vertical

@@ -14,7 +14,9 @@
 extern "C" {
 #endif
 
-enum grft_model { GRFT_MODEL_TABLE = 0, GRFT_MODEL_LI2013 = 1, GRFT_MODEL_RFT3D = 2 };
+/* GRFT_MODEL_GENERIC: a generic table (alpha_x, alpha_z of any direction of motion, grft dem
+ * generic-sweep) read from table_csv, its whole-plate columns, in 3D by Treers' decomposition. */
+enum grft_model { GRFT_MODEL_TABLE = 0, GRFT_MODEL_LI2013 = 1, GRFT_MODEL_RFT3D = 2, GRFT_MODEL_GENERIC = 3 };
 
 /* Status bits returned by grft_evaluate (0 = ok); they match grft::EvalFlags. What the wrench
  * holds when one is set:
@@ -22,7 +24,7 @@ enum grft_model { GRFT_MODEL_TABLE = 0, GRFT_MODEL_LI2013 = 1, GRFT_MODEL_RFT3D 
  *   GRFT_OUTSIDE_MODEL (the plate table only, which covers horizontal motion): the force of the
  *     elements moving within 0.57 degrees of the horizontal (|v_z| <= 1e-2 |v|); the steeper
  *     ones feel nothing, so a body pressed straight down gets a zero wrench, never a plausible
- *     one. Use GRFT_MODEL_LI2013 or GRFT_MODEL_RFT3D for such motion.
+ *     one. Use GRFT_MODEL_LI2013, GRFT_MODEL_RFT3D or GRFT_MODEL_GENERIC for such motion.
  *   GRFT_SPEED_BELOW_FLOOR: the elements (nearly) at rest feel nothing; the rest is summed.
  *   GRFT_OPEN_SURFACE: the body has holes (accepted with GRFT_ALLOW_OPEN); the wrench is that of
  *     its faces as oriented. */
@@ -38,7 +40,8 @@ enum grft_status {
 
 typedef struct grft_medium_params {
   int model;               /* enum grft_model */
-  const char* table_csv;   /* GRFT_MODEL_TABLE: plate table file, or NULL for the paper's wedge model */
+  const char* table_csv;   /* GRFT_MODEL_TABLE: plate table file, or NULL for the paper's wedge model;
+                              GRFT_MODEL_GENERIC: the generic table file (required) */
   double zeta;             /* GRFT_MODEL_LI2013: medium scale (N/m^3) */
   double rft_density;      /* GRFT_MODEL_RFT3D: bulk density (kg/m^3) */
   double rft_mu;           /* GRFT_MODEL_RFT3D: internal friction */

@@ -14,6 +14,7 @@
 #include <variant>
 #include <vector>
 
+#include "grft/generic_table.hpp"
 #include "grft/leading.hpp"
 #include "grft/li2013.hpp"
 #include "grft/plate_table.hpp"
@@ -155,62 +156,136 @@ class PlateTable3D {
   std::int64_t last_;
 };
 
-/// Li, Zhang & Goldman 2013 in 3D by the decomposition of Treers, Cao & Stuart (RA-L 2021):
-/// e2 = unit horizontal part of n (of v if n is vertical, x if both are), e1 = e2 x z;
-/// v = v1 e1 + v23; beta = atan2(n_z, n . e2) + pi/2, gamma = -atan2(v23_z, v23 . e2);
+/// The speed fractions of Treers, Cao & Stuart (RA-L 2021), shared by the laws that use their
+/// decomposition (Li3D, Generic3D): f1(x) = c1 (tanh(c2 x - c3) + tanh c3) / c4 and
+/// f23(x) = c1 (atanh(c2 x - c3) + atanh c3) / c4 (constants from the authors' code; both are 0
+/// at x = 0 and 1 at x = 1), tabulated at grid - 1 intervals per unit: f1 odd on [-1, 1], f23 on
+/// [0, 1], and both at the diamond angle q = e_y / (|e_x| + |e_y|) of a unit horizontal e2 (the
+/// motion frame's lookups, along_x).
+class TreersFractions {
+ public:
+  explicit TreersFractions(int grid = 1025);
+  static double f1_exact(double x);
+  static double f23_exact(double x);
+  static double f1_slope(double x);   ///< f1'(x)
+  static double f23_slope(double x);  ///< f23'(x)
+
+  /// sgn(s) f1(|s|) (odd, C1 through s = 0) and f23(x), x in [0, 1]: linear in the tabulation
+  /// for double; exact, with derivative, for an autodiff scalar (src/gradient3d.cpp).
+  GRFT_ALWAYS_INLINE double f1_odd(double s) const {
+    return lookup(f1_.data(), df1_.data(), (std::min(std::max(s, -1.0), 1.0) + 1.0) * grid_last_, last1_);
+  }
+  GRFT_ALWAYS_INLINE double f23_at(double x) const {
+    return lookup(f23_.data(), df23_.data(), std::min(std::max(x, 0.0), 1.0) * grid_last_, last23_);
+  }
+  template <class T>
+  T f1_odd(const T& s) const;
+  template <class T>
+  T f23_at(const T& x) const;
+
+  /// f1(e2_y) and f23(|e2_x|) for the unit horizontal e2 along (n_x, n_y), n_h = |(n_x, n_y)| >
+  /// 1e-12 (use_n; else e2 = x: f1 = 0, f23 = 1), from one index in the diamond angle of e2:
+  /// no square root on the lookups' path (the kernel waits for these gathers; measured about 9%
+  /// faster than looking up e2's components).
+  struct Horizontal {
+    double f1, f23;
+  };
+  GRFT_ALWAYS_INLINE Horizontal horizontal(double nx, double ny, bool use_n) const {
+    const double den = std::abs(nx) + std::abs(ny);
+    const double q = use_n ? ny / (use_n ? den : 1.0) : 0.0;
+    const double t = (q + 1.0) * grid_last_;  // >= 0: a slightly negative t truncates to 0
+    const std::int64_t t0 = static_cast<std::int64_t>(t), iq = t0 < last1_ ? t0 : last1_;
+    const double fq = t - static_cast<double>(iq);
+    return {q1_[iq] + fq * dq1_[iq], q23_[iq] + fq * dq23_[iq]};
+  }
+
+ private:
+  // Linear in the node values v and differences dv at t = x / (node spacing), t >= 0 or just
+  // below (grid units from the first node).
+  GRFT_ALWAYS_INLINE static double lookup(const double* v, const double* dv, double t, std::int64_t last) {
+    const std::int64_t t0 = static_cast<std::int64_t>(t), i = t0 < last ? t0 : last;  // 64-bit: as above
+    const double f = t - static_cast<double>(i);
+    return v[i] + f * dv[i];
+  }
+  // f1's odd extension on [-1, 1] (2 grid - 1 nodes, one at 0) and f23 on [0, 1] (grid nodes),
+  // node values and the differences to the next node, both at spacing 1 / (grid - 1).
+  std::vector<double> f1_, df1_, f23_, df23_;
+  // f1(e2_y) and f23(|e2_x|) at the diamond angle q in [-1, 1] of a unit horizontal e2, 2 grid -
+  // 1 nodes.
+  std::vector<double> q1_, dq1_, q23_, dq23_;
+  double grid_last_;                     ///< grid - 1: intervals per unit of x
+  std::int64_t last1_ = 0, last23_ = 0;  ///< the last interval of each table: 2 grid - 3, grid - 2
+};
+
+namespace detail {
+/// The frame of Treers' decomposition for an element with unit normal n and unit velocity v
+/// (world frame, z up): e2 = unit horizontal part of n (of v if n is vertical, x if both are),
+/// e1 = e2 x z; v = v1 e1 + v23 with v23 in the plane (e2, z); beta = atan2(n_z, n . e2) + pi/2,
+/// gamma = -atan2(v23_z, v23 . e2), given by their cosines and sines (cb, sb) and (cg, sg), the
+/// latter folded by the mirror x -> -x into cos gamma >= 0: sx = -1 where it was folded (then
+/// beta -> -beta and alpha_x -> -alpha_x).
+template <class T>
+struct TreersFrame {
+  T e2x, e2y, e1x, e1y, s1, v23, cb, sb, cg, sg;
+  double sx;
+};
+template <class T>
+GRFT_ALWAYS_INLINE TreersFrame<T> treers_frame(const T& nx, const T& ny, const T& nz, const T& vx, const T& vy,
+                                               const T& vz) {
+  TreersFrame<T> f;
+  const T nh = sqrt0(T(nx * nx + ny * ny)), vh = sqrt0(T(vx * vx + vy * vy));
+  const bool use_n = nh > 1e-12, use_v = vh > 1e-12;
+  const T inh = T(1.0) / pick<T>(use_n, nh, 1.0), ivh = T(1.0) / pick<T>(use_v, vh, 1.0);
+  f.e2x = pick<T>(use_n, nx * inh, pick<T>(use_v, vx * ivh, 1.0));
+  f.e2y = pick<T>(use_n, ny * inh, pick<T>(use_v, vy * ivh, 0.0));
+  f.e1x = f.e2y;
+  f.e1y = -f.e2x;  // e2 x z
+  f.s1 = vx * f.e1x + vy * f.e1y;
+  const T v2 = vx * f.e2x + vy * f.e2y, v3 = vz;
+  f.v23 = sqrt0(T(v2 * v2 + v3 * v3));
+  // n is a unit vector and n . e1 = 0 (or |n_h| <= 1e-12), so (n . e2, n_z) is already unit:
+  // cos beta = -n_z, sin beta = n . e2 with no normalisation.
+  f.cb = -nz;
+  f.sb = nx * f.e2x + ny * f.e2y;
+  const T iv = pick<T>(f.v23 > 1e-300, T(1.0) / pick<T>(f.v23 > 1e-300, f.v23, 1.0), 0.0);
+  f.cg = pick<T>(f.v23 > 1e-300, v2 * iv, 1.0);
+  f.sg = -v3 * iv;
+  f.sx = f.cg < 0.0 ? -1.0 : 1.0;
+  f.cg *= f.sx;
+  return f;
+}
+}  // namespace detail
+
+/// Li, Zhang & Goldman 2013 in 3D by the decomposition of Treers, Cao & Stuart (RA-L 2021),
+/// in the frame of detail::treers_frame:
 ///   k = zeta [ -f1(|v1|) alpha_y sgn(v . e1) e1 - f23(|v23|) alpha_x e2 + f23(|v23|) alpha_z z ]
 /// with Li's alpha_x, alpha_z at (beta, gamma), alpha_y = alpha_x(0, 0) (the simplest form in
-/// Treers' code), and the speed-fraction fits f1(x) = c1 (tanh(c2 x - c3) + tanh c3) / c4,
-/// f23(x) = c1 (atanh(c2 x - c3) + atanh c3) / c4 (constants from the authors' code; both are
-/// 0 at x = 0 and 1 at x = 1), tabulated at grid - 1 intervals per unit (f1 odd on [-1, 1],
-/// f23 on [0, 1]; along_x reads them from tables in the diamond angle of e2). Sines and
-/// cosines of beta and gamma come from vector components; 2 beta terms from double-angle
-/// identities.
+/// Treers' code), and the speed fractions of TreersFractions. Sines and cosines of beta and
+/// gamma come from vector components; 2 beta terms from double-angle identities.
 class Li3D {
  public:
   static constexpr bool inclusive = false;
   static constexpr bool horizontal_only = false;
   explicit Li3D(const Li2013& law = Li2013(), int grid = 1025);
   const Li2013& law() const { return law_; }
-  static double f1_exact(double x);
-  static double f23_exact(double x);
-  static double f1_slope(double x);   ///< f1'(x)
-  static double f23_slope(double x);  ///< f23'(x)
+  const TreersFractions& fractions() const { return fr_; }
+  static double f1_exact(double x) { return TreersFractions::f1_exact(x); }
+  static double f23_exact(double x) { return TreersFractions::f23_exact(x); }
 
   template <class T>
   GRFT_ALWAYS_INLINE Stress3T<T> stress(const T& nx, const T& ny, const T& nz, const T& vx, const T& vy,
                                         const T& vz) const {
-    using detail::pick;
-    using detail::sqrt0;
-    const T nh = sqrt0(T(nx * nx + ny * ny)), vh = sqrt0(T(vx * vx + vy * vy));
-    const bool use_n = nh > 1e-12, use_v = vh > 1e-12;
-    const T inh = T(1.0) / pick<T>(use_n, nh, 1.0), ivh = T(1.0) / pick<T>(use_v, vh, 1.0);
-    const T e2x = pick<T>(use_n, nx * inh, pick<T>(use_v, vx * ivh, 1.0));
-    const T e2y = pick<T>(use_n, ny * inh, pick<T>(use_v, vy * ivh, 0.0));
-    const T e1x = e2y, e1y = -e2x;  // e2 x z
-    const T s1 = vx * e1x + vy * e1y;
-    const T v2 = vx * e2x + vy * e2y, v3 = vz;
-    const T v23 = sqrt0(T(v2 * v2 + v3 * v3));
-    // beta
-    // n is a unit vector and n . e1 = 0 (or |n_h| <= 1e-12), so (n . e2, n_z) is already unit:
-    // cos beta = -n_z, sin beta = n . e2 with no normalisation.
-    const T cb = -nz, sb = nx * e2x + ny * e2y;
-    const T c2b = cb * cb - sb * sb;
-    T s2b = 2.0 * sb * cb;
-    // gamma, folded into [-pi/2, pi/2]
-    const T iv = pick<T>(v23 > 1e-300, T(1.0) / pick<T>(v23 > 1e-300, v23, 1.0), 0.0);
-    T cg = pick<T>(v23 > 1e-300, v2 * iv, 1.0);
-    const T sg = -v3 * iv;
-    const double sx = cg < 0.0 ? -1.0 : 1.0;
-    s2b *= sx;
-    cg *= sx;
+    const detail::TreersFrame<T> f = detail::treers_frame(nx, ny, nz, vx, vy, vz);
+    const T c2b = f.cb * f.cb - f.sb * f.sb;
+    const T s2b = f.sx * (2.0 * f.sb * f.cb);
+    const T &cg = f.cg, &sg = f.sg;
     const Li2013Coefficients& C = law_.coefficients();
     const T az = C.A00 + C.A10 * c2b + C.B11 * (s2b * cg + c2b * sg) + C.B01 * sg + C.Bm11 * (sg * c2b - cg * s2b);
-    const T ax = sx * (C.C11 * (c2b * cg - s2b * sg) + C.C01 * cg + C.Cm11 * (cg * c2b + sg * s2b) + C.D10 * s2b);
-    const T f23 = f23_at(v23);
-    const T side = -alpha_y_ * f1_odd(s1);
+    const T ax = f.sx * (C.C11 * (c2b * cg - s2b * sg) + C.C01 * cg + C.Cm11 * (cg * c2b + sg * s2b) + C.D10 * s2b);
+    const T f23 = fr_.f23_at(f.v23);
+    const T side = -alpha_y_ * fr_.f1_odd(f.s1);
     const double z = law_.zeta();
-    return {z * (side * e1x - f23 * ax * e2x), z * (side * e1y - f23 * ax * e2y), z * f23 * az};
+    return {z * (side * f.e1x - f23 * ax * f.e2x), z * (side * f.e1y - f23 * ax * f.e2y), z * f23 * az};
   }
 
   /// The stress for the unit velocity (1, 0, 0), times scale (the motion frame: see
@@ -235,53 +310,120 @@ class Li3D {
     const Li2013Coefficients& C = law_.coefficients();
     const double az = C.A00 + C.A10 * c2b + (C.B11 - C.Bm11) * s2b;
     const double ax = sx * (C.C01 + (C.C11 + C.Cm11) * c2b + C.D10 * s2b);
-    // The speed fractions f23(|e2_x|) and f1(e2_y) tabulated at the diamond angle of e2,
-    // q = n_y / (|n_x| + |n_y|) in [-1, 1]: one index for both, and no square root on the
-    // lookups' path (the kernel waits for these gathers; measured about 9% faster than
-    // looking up e2's components).
-    const double den = std::abs(nx) + std::abs(ny);
-    const double q = use_n ? ny / (use_n ? den : 1.0) : 0.0;
-    const double t = (q + 1.0) * grid_last_;  // >= 0: a slightly negative t truncates to 0
-    const std::int64_t t0 = static_cast<std::int64_t>(t), iq = t0 < last1_ ? t0 : last1_;
-    const double fq = t - static_cast<double>(iq);
-    const double f23 = q23_[iq] + fq * dq23_[iq], fax = f23 * ax;
-    const double side = -alpha_y_ * (q1_[iq] + fq * dq1_[iq]);
+    const TreersFractions::Horizontal h = fr_.horizontal(nx, ny, use_n);
+    const double fax = h.f23 * ax;
+    const double side = -alpha_y_ * h.f1;
     const double z = scale * law_.zeta();
-    return {z * (side * e2y - fax * e2x), z * (-side * e2x - fax * e2y), z * f23 * az};
+    return {z * (side * e2y - fax * e2x), z * (-side * e2x - fax * e2y), z * h.f23 * az};
   }
-
-  /// The speed fractions: sgn(s) f1(|s|) (odd, C1 through s = 0) and f23(x), x in [0, 1];
-  /// linear in the tabulation for double; exact, with derivative, for an autodiff scalar
-  /// (src/gradient3d.cpp).
-  GRFT_ALWAYS_INLINE double f1_odd(double s) const {
-    return lookup(f1_.data(), df1_.data(), (std::min(std::max(s, -1.0), 1.0) + 1.0) * grid_last_, last1_);
-  }
-  GRFT_ALWAYS_INLINE double f23_at(double x) const {
-    return lookup(f23_.data(), df23_.data(), std::min(std::max(x, 0.0), 1.0) * grid_last_, last23_);
-  }
-  template <class T>
-  T f1_odd(const T& s) const;
-  template <class T>
-  T f23_at(const T& x) const;
 
  private:
-  // Linear in the node values v and differences dv at t = x / (node spacing), t >= 0 or just
-  // below (grid units from the first node).
-  GRFT_ALWAYS_INLINE static double lookup(const double* v, const double* dv, double t, std::int64_t last) {
-    const std::int64_t t0 = static_cast<std::int64_t>(t), i = t0 < last ? t0 : last;  // 64-bit: as above
-    const double f = t - static_cast<double>(i);
-    return v[i] + f * dv[i];
-  }
   Li2013 law_;
   double alpha_y_;
-  // f1's odd extension on [-1, 1] (2 grid - 1 nodes, one at 0) and f23 on [0, 1] (grid nodes),
-  // node values and the differences to the next node, both at spacing 1 / (grid - 1).
-  std::vector<double> f1_, df1_, f23_, df23_;
-  // f1(e2_y) and f23(|e2_x|) at the diamond angle q in [-1, 1] of a unit horizontal e2
-  // (along_x), 2 grid - 1 nodes.
-  std::vector<double> q1_, dq1_, q23_, dq23_;
-  double grid_last_;                  ///< grid - 1: intervals per unit of x
-  std::int64_t last1_ = 0, last23_ = 0;  ///< the last interval of each table: 2 grid - 3, grid - 2
+  TreersFractions fr_;
+};
+
+/// A generic table (GenericTable: the DEM's `grft dem generic-sweep`, or any measured
+/// alpha_x, alpha_z(beta, gamma)) in 3D by the same decomposition as Li3D:
+///   k = -f1(|v1|) alpha_y sgn(v . e1) e1 - f23(|v23|) alpha_x e2 + f23(|v23|) alpha_z z,
+/// alpha_x, alpha_z the table's at (beta, gamma) and alpha_y = the table's alpha_x(0, 0) (as
+/// Li3D takes Li's). With the table made from Li's formula it is Li3D, to the interpolation
+/// error (tests/test_medium3d.cpp).
+/// Lookup without trigonometry: beta is folded into [-pi/2, pi/2] by its 180-degree period
+/// (cos beta >= 0) and the mirror (beta -> -beta where gamma was folded), and both angles are
+/// taken as diamond angles p = s / (|s| + c) in [-1, 1] (c >= 0), monotone in the angle; the
+/// table's interpolant is resampled onto `cells` x `cells` uniform cells in (p_beta, p_gamma),
+/// each holding the bilinear form of alpha_x and alpha_z (8 doubles, one 64-byte line), and
+/// read bilinearly. The motion frame (gamma = 0) reads the row p_gamma = 0 only, linearly.
+/// Stated resampling error: kResampleBound (tests/test_medium3d.cpp checks it on the shipped
+/// table and on Li's).
+class Generic3D {
+ public:
+  static constexpr bool inclusive = false;
+  static constexpr bool horizontal_only = false;
+  static constexpr bool lateral = true;
+  /// `cells` per angle (even, at least 8); `fraction_grid` as TreersFractions.
+  explicit Generic3D(const GenericTable& table, int cells = 96, int fraction_grid = 1025);
+  const GenericTable& table() const { return table_; }
+  const TreersFractions& fractions() const { return fr_; }
+  int cells() const { return static_cast<int>(cells_); }
+  /// The resampled grid's largest departure from the table's interpolant at the default
+  /// cells, as a fraction of the table's largest |alpha|: measured 4.4e-4 on Li's form
+  /// tabulated every 15 degrees and 2.0e-3 on the shipped DEM table, whose measured values bend
+  /// more sharply (20,000 random points; tests/test_medium3d.cpp). That is some 25 times below
+  /// the DEM table's own statistical error (about 5% of its zeta).
+  static constexpr double kResampleBound = 2.5e-3;
+
+  template <class T>
+  GRFT_ALWAYS_INLINE Stress3T<T> stress(const T& nx, const T& ny, const T& nz, const T& vx, const T& vy,
+                                        const T& vz) const {
+    using std::abs;
+    const detail::TreersFrame<T> f = detail::treers_frame(nx, ny, nz, vx, vy, vz);
+    // beta into [-pi/2, pi/2] (period pi: (cos, sin) -> -(cos, sin) where cos < 0), mirrored
+    // where gamma was folded.
+    const double t = f.cb < 0.0 ? -1.0 : 1.0;
+    const T cbf = t * f.cb, sbf = (t * f.sx) * f.sb;
+    const T pb = sbf / T(abs(sbf) + cbf), pg = f.sg / T(abs(f.sg) + f.cg);  // denominators >= 1
+    const Pair<T> a = at_diamond(pb, pg);
+    const T ax = f.sx * a.x;
+    const T f23 = fr_.f23_at(f.v23);
+    const T side = -alpha_y_ * fr_.f1_odd(f.s1);
+    return {side * f.e1x - f23 * ax * f.e2x, side * f.e1y - f23 * ax * f.e2y, f23 * a.z};
+  }
+
+  /// The stress for the unit velocity (1, 0, 0), times scale (the motion frame: see
+  /// PlateTable3D::along_x): gamma = 0, so the row p_gamma = 0 of the grid.
+  GRFT_ALWAYS_INLINE Stress3 along_x(double nx, double ny, double nz, double scale = 1.0) const {
+    const double nh2 = nx * nx + ny * ny, nh = std::sqrt(nh2);
+    const bool use_n = nh2 > 1e-24;  // |n_h| > 1e-12
+    const double inh = nh * (1.0 / (use_n ? nh2 : 1.0));
+    const double e2x = use_n ? nx * inh : 1.0, e2y = use_n ? ny * inh : 0.0;  // e1 = (e2y, -e2x)
+    // cos beta = -n_z, sin beta = |n_h|; folded (as in stress()): sin -> t sx |n_h|, cos -> |n_z|.
+    const double sx = e2x < 0.0 ? -1.0 : 1.0;
+    const double anz = std::abs(nz), sbf = (nz > 0.0 ? -sx : sx) * nh;
+    const double pb = sbf / (nh + anz);
+    const double tb = (pb + 1.0) * half_;
+    const std::int64_t t0 = static_cast<std::int64_t>(tb), ib = t0 < last_ ? t0 : last_;
+    const double fb = tb - static_cast<double>(ib);
+    const double* c = cell_.data() + row0_ + 8 * ib;
+    const double ax = sx * (c[0] + fb * c[1]), az = c[4] + fb * c[5];
+    const TreersFractions::Horizontal h = fr_.horizontal(nx, ny, use_n);
+    const double fax = h.f23 * ax;
+    const double side = -alpha_y_ * h.f1;
+    return {scale * (side * e2y - fax * e2x), scale * (-side * e2x - fax * e2y), scale * (h.f23 * az)};
+  }
+
+  template <class T>
+  struct Pair {
+    T x, z;
+  };
+  /// (alpha_x, alpha_z) at diamond angles (p_beta, p_gamma), beta and gamma in the domain:
+  /// bilinear in the resampled grid for double; for an autodiff scalar (src/gradient3d.cpp) the
+  /// table's own interpolant with its derivatives.
+  GRFT_ALWAYS_INLINE Pair<double> at_diamond(double pb, double pg) const {
+    const double tb = (pb + 1.0) * half_, tg = (pg + 1.0) * half_;
+    const std::int64_t b0 = static_cast<std::int64_t>(tb), ib = b0 < last_ ? b0 : last_;
+    const std::int64_t g0 = static_cast<std::int64_t>(tg), ig = g0 < last_ ? g0 : last_;
+    const double fb = tb - static_cast<double>(ib), fg = tg - static_cast<double>(ig);
+    const double* c = cell_.data() + 8 * (ig * cells_ + ib);
+    return {c[0] + fb * c[1] + fg * (c[2] + fb * c[3]), c[4] + fb * c[5] + fg * (c[6] + fb * c[7])};
+  }
+  template <class T>
+  Pair<T> at_diamond(const T& pb, const T& pg) const;
+
+  /// The angle of a diamond angle p in [-1, 1]: atan2(p, 1 - |p|).
+  static double angle_of(double p) { return std::atan2(p, 1.0 - std::abs(p)); }
+
+ private:
+  GenericTable table_;
+  TreersFractions fr_;
+  double alpha_y_;
+  std::int64_t cells_, last_;
+  double half_;  ///< cells / 2: grid units per unit of p
+  // Cell (ib, ig) at 8 (ig cells + ib): alpha_x's a00, a10 - a00, a01 - a00, a11 - a10 - a01 +
+  // a00, then alpha_z's.
+  std::vector<double> cell_;
+  std::int64_t row0_ = 0;  ///< the offset of the row p_gamma = 0 (ig = cells / 2) in cell_
 };
 
 /// The 3D-RFT fitting coefficients c_ik (rows f1, f2, f3; 20 basis terms), full precision, from
@@ -416,7 +558,7 @@ class Rft3D {
   double xi_n_;
 };
 
-using Medium3D = std::variant<PlateTable3D, Li3D, Rft3D>;
+using Medium3D = std::variant<PlateTable3D, Li3D, Rft3D, Generic3D>;
 
 /// The leading test of a law, from its rule: n . v > tol (strict) or n . v >= -tol (inclusive),
 /// n . v the element normal against the unit local velocity. The one place the rule is written;

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "dem_commands.hpp"
@@ -152,7 +153,7 @@ void add_model_options(CLI::App* app, ModelOptions& o) {
                   "wedge (the paper's wedge model, its parameters) | li2013 | FILE.csv (a plate table, or a generic "
                   "table of any direction: grft dem generic-sweep) | generic:FILE (its whole-plate columns: the better "
                   "law against direct DEM, docs/model_error.md) | generic-whole:FILE (the same) | generic-leading:FILE; "
-                  "3D also table (--table FILE) | rft3d")
+                  "3D also table (--table FILE) | rft3d, and a generic table in 3D by Treers' decomposition")
       ->capture_default_str();
   app->add_option("--zeta", o.zeta, "li2013: medium scale zeta (N/m^3; 0.33e6 = 0.33 N/cm^3, glass beads)")
       ->capture_default_str();
@@ -174,6 +175,20 @@ bool is_generic_file(const std::string& path) {
   return false;
 }
 
+// A generic table named by --model generic:FILE, generic-whole:FILE or generic-leading:FILE;
+// nothing if the model is not spelled so.
+std::optional<GenericTable> generic_model(const std::string& model) {
+  for (const auto& [prefix, face] : {std::pair<std::string, GenericFace>{"generic:", GenericFace::whole},
+                                     {"generic-whole:", GenericFace::whole},
+                                     {"generic-leading:", GenericFace::leading}})
+    if (model.rfind(prefix, 0) == 0) {
+      const std::string file = model.substr(prefix.size());
+      require(std::ifstream(file).good(), "--model " + model + ": cannot open '" + file + "' for reading");
+      return GenericTable::read_csv(file, face);
+    }
+  return std::nullopt;
+}
+
 Medium2D build_medium(const ModelOptions& o) {
   if (o.model == "wedge") return WedgeModel(WedgeParameters::ding2011()).to_table(1.0);
   if (o.model == "li2013") {
@@ -183,14 +198,7 @@ Medium2D build_medium(const ModelOptions& o) {
   if (o.model == "rft3d" || o.model == "table")
     throw InputError("--model " + o.model + " is a 3D law here: the 2D engine (--shape) takes " + kModels2D +
                      "; for " + o.model + " give the body in 3D (--body cylinder|half-cylinder|box|... or --mesh FILE)");
-  for (const auto& [prefix, face] : {std::pair<std::string, GenericFace>{"generic:", GenericFace::whole},
-                                     {"generic-whole:", GenericFace::whole},
-                                     {"generic-leading:", GenericFace::leading}})
-    if (o.model.rfind(prefix, 0) == 0) {
-      const std::string file = o.model.substr(prefix.size());
-      require(std::ifstream(file).good(), "--model " + o.model + ": cannot open '" + file + "' for reading");
-      return GenericTable::read_csv(file, face);
-    }
+  if (auto g = generic_model(o.model)) return std::move(*g);
   if (!std::ifstream(o.model).good())
     throw InputError("--model '" + o.model + "': not a model name, and cannot open '" + o.model +
                      "' for reading; the 2D engine takes " + kModels2D + " (3D bodies also rft3d)");
@@ -685,8 +693,15 @@ Medium3D build_medium3d(const ModelOptions& mo, const Body3DOptions& o) {
     p.gravity = o.gravity;
     return Rft3D(p);
   }
-  if (mo.model.size() > 4 && mo.model.substr(mo.model.size() - 4) == ".csv") return PlateTable3D(PlateTable::read_csv(mo.model));
-  throw InputError("--model '" + mo.model + "' in 3D: expected table, wedge, li2013, rft3d or a table FILE.csv");
+  if (auto g = generic_model(mo.model)) return Generic3D(*g);
+  if (mo.model.size() > 4 && mo.model.substr(mo.model.size() - 4) == ".csv") {
+    require(std::ifstream(mo.model).good(), "--model " + mo.model + ": cannot open it for reading");
+    if (is_generic_file(mo.model)) return Generic3D(GenericTable::read_csv(mo.model));
+    return PlateTable3D(PlateTable::read_csv(mo.model));
+  }
+  throw InputError("--model '" + mo.model +
+                   "' in 3D: expected table, wedge, li2013, rft3d, a plate table FILE.csv or a generic table "
+                   "(generic:FILE, generic-leading:FILE)");
 }
 
 // Every parameter of the medium the 3D force used, for the JSON's inputs.
@@ -704,6 +719,13 @@ nlohmann::json medium3d_inputs(const ModelOptions& mo, const Body3DOptions& o, c
         } else if constexpr (std::is_same_v<L, Li3D>) {
           j["law"] = "Li 2013 (Treers 3D decomposition)";
           j["zeta"] = law.law().zeta();
+        } else if constexpr (std::is_same_v<L, Generic3D>) {
+          j["law"] = "generic table (Treers 3D decomposition)";
+          j["table"] = mo.model;
+          j["table_source"] = law.table().metadata().get("source");
+          const TableMetadata& md = law.table().metadata();
+          if (md.has("columns_read")) j["columns_read"] = md.get("columns_read");
+          j["resample_cells"] = law.cells();
         } else {
           const auto& p = law.parameters();
           j["law"] = "3D-RFT (Agarwal 2023)";
@@ -793,7 +815,7 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
   const Wrench3D w = ev.evaluate(X, V, eo, ws);
   if (w.flags & kOutsideModel)
     throw DomainError("the plate-table model covers horizontal motion only, but " + std::to_string(w.outside_model) +
-                      " leading elements move vertically; use --model li2013 or rft3d");
+                      " leading elements move vertically; use --model li2013, rft3d or a generic table (generic:FILE)");
   if (!o.vtk.empty()) write_vtk(o.vtk, ev, X, ws, po.surface);
   if (json) {
     nlohmann::json j{{"Fx", w.F.x()}, {"Fy", w.F.y()}, {"Fz", w.F.z()}, {"Mx", w.M.x()}, {"My", w.M.y()}, {"Mz", w.M.z()}};

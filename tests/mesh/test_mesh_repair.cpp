@@ -140,7 +140,7 @@ TEST_CASE("repair: points a rounding apart are welded, near duplicates found and
   for (auto& f : pole.faces)
     for (int& v : f)
       if (v == north) {
-        pole.vertices.push_back(pole.vertices[north] + Vector3d(1e-18 * (pole.vertices.size() % 3), 0, 0));
+        pole.vertices.push_back(pole.vertices[north] + Vector3d(1e-18 * static_cast<double>(pole.vertices.size() % 3), 0, 0));
         v = static_cast<int>(pole.vertices.size()) - 1;
       }
   mesh::MeshReport rep;
