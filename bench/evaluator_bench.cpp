@@ -2,7 +2,8 @@
 // submerged), moving horizontally, one core, double precision. For each model: grft's
 // evaluator against a straightforward per-element-trigonometry version of the same law,
 // timed in the same run; time per element is reported as the counter "per_element".
-// BM_face_order: the same sphere with its faces shuffled or reordered (issue 17's target).
+// Model 3 is the shipped DEM generic table (Generic3D); BM_motion times every law but the
+// plate table in three motions. BM_face_order: the same sphere with its faces shuffled or reordered (issue 17's target).
 // Also the batch call (64 states) on 1 and 2 threads, and BM_speedup: grft and the
 // straightforward wrench alternated within each iteration (the ratio least exposed to the
 // shared machine's drifts).
@@ -34,9 +35,16 @@ const PlateTable& table() {
   static const PlateTable t = WedgeModel().to_table(1.0);
   return t;
 }
+// The shipped DEM generic table (model 3): Li's decomposition with a measured table instead of
+// Li's series.
+const Generic3D& generic() {
+  static const Generic3D g(GenericTable::read_csv(std::string(GRFT_SOURCE_DIR) + "/data/tables/generic_glass_ding2011.csv"));
+  return g;
+}
 Medium3D medium(int m) {
   if (m == 0) return PlateTable3D(table());
   if (m == 1) return Li3D();
+  if (m == 3) return generic();
   return Rft3D();
 }
 void per_element(benchmark::State& st) {
@@ -88,6 +96,50 @@ void BM_grft(benchmark::State& st) {
   V.v_WB = Eigen::Vector3d(0.1, 0.0, 0.0);
   for (auto _ : st) benchmark::DoNotOptimize(ev.evaluate(X, V, {}, ws));
   per_element(st);
+}
+
+// Every law in three motions of the same half-submerged sphere: range(1) = 0 horizontal (the
+// motion-frame kernel), 1 moving 45 degrees down, 2 translating and spinning (both the general
+// kernel, where each element's direction gamma differs for the table lookups). The generic
+// table's target (issue 19): at Li's cost, at most 2 ns per element.
+void BM_motion(benchmark::State& st) {
+  const Evaluator ev(sphere(), medium(static_cast<int>(st.range(0))));
+  auto ws = ev.make_workspace();
+  Pose X;
+  Twist V;
+  const int motion = static_cast<int>(st.range(1));
+  V.v_WB = motion == 1 ? Eigen::Vector3d(0.0707, 0.0, -0.0707) : Eigen::Vector3d(0.1, 0.0, 0.0);
+  if (motion == 2) V.w_WB = Eigen::Vector3d(0.5, -2.0, 1.0);
+  for (auto _ : st) benchmark::DoNotOptimize(ev.evaluate(X, V, {}, ws));
+  per_element(st);
+}
+
+// The generic table against Li 2013 (the issue's baseline: "at Li's cost"), alternated within
+// every iteration so that the shared machine's drifts fall on both: counters generic and li
+// (ns per element) and their ratio. range(0) the motion, as BM_motion.
+void BM_generic_vs_li(benchmark::State& st) {
+  using clock = std::chrono::steady_clock;
+  const Evaluator eg(sphere(), medium(3)), el(sphere(), medium(1));
+  auto wg = eg.make_workspace(), wl = el.make_workspace();
+  Pose X;
+  Twist V;
+  const int motion = static_cast<int>(st.range(0));
+  V.v_WB = motion == 1 ? Eigen::Vector3d(0.0707, 0.0, -0.0707) : Eigen::Vector3d(0.1, 0.0, 0.0);
+  if (motion == 2) V.w_WB = Eigen::Vector3d(0.5, -2.0, 1.0);
+  double tg = 0, tl = 0;
+  for (auto _ : st) {
+    const auto t0 = clock::now();
+    for (int r = 0; r < 4; ++r) benchmark::DoNotOptimize(eg.evaluate(X, V, {}, wg));
+    const auto t1 = clock::now();
+    for (int r = 0; r < 4; ++r) benchmark::DoNotOptimize(el.evaluate(X, V, {}, wl));
+    const auto t2 = clock::now();
+    tg += std::chrono::duration<double, std::nano>(t1 - t0).count() / 4;
+    tl += std::chrono::duration<double, std::nano>(t2 - t1).count() / 4;
+  }
+  const double per = static_cast<double>(st.iterations()) * static_cast<double>(sphere()->size());
+  st.counters["generic"] = tg / per;
+  st.counters["li"] = tl / per;
+  st.counters["ratio"] = tg / tl;
 }
 
 // The straightforward version of the same law: range(0) the model, range(1) = 1 with the torque
@@ -210,11 +262,13 @@ void report_agreement() {
 }
 }  // namespace
 
-BENCHMARK(BM_grft)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
+BENCHMARK(BM_grft)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->ArgName("model");
+BENCHMARK(BM_motion)->ArgsProduct({{1, 2, 3}, {0, 1, 2}})->ArgNames({"model", "motion"});
+BENCHMARK(BM_generic_vs_li)->Arg(0)->Arg(1)->Arg(2)->ArgName("motion");
 BENCHMARK(BM_face_order)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->ArgNames({"model", "order"});
 BENCHMARK(BM_straightforward)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"model", "torque"});
 BENCHMARK(BM_speedup)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
-BENCHMARK(BM_jacobian)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"model", "vertices"});
+BENCHMARK(BM_jacobian)->ArgsProduct({{0, 1, 2, 3}, {0, 1}})->ArgNames({"model", "vertices"});
 BENCHMARK(BM_batch)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime();
 
 int main(int argc, char** argv) {

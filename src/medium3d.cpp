@@ -3,6 +3,7 @@
 #include "grft/angles.hpp"
 #include "grft/error.hpp"
 
+#include <cstring>
 #include <string>
 
 namespace grft {
@@ -73,6 +74,14 @@ double TreersFractions::f23_slope(double x) {
   return kF23[0] * kF23[1] / ((1.0 - u * u) * kF23[3]);
 }
 
+std::uint64_t TreersFractions::pack_ends(double lo, double hi) {
+  const float a = static_cast<float>(lo), b = static_cast<float>(hi);
+  std::uint32_t ua, ub;
+  std::memcpy(&ua, &a, sizeof ua);
+  std::memcpy(&ub, &b, sizeof ub);
+  return static_cast<std::uint64_t>(ua) | (static_cast<std::uint64_t>(ub) << 32);
+}
+
 TreersFractions::TreersFractions(int grid) {
   require(grid >= 16, "Treers speed-fraction grid must have at least 16 nodes");
   // f1 odd on [-1, 1]: node j at x = j / (grid - 1) - 1 (exact for these grids), f1(0) = 0.
@@ -92,8 +101,11 @@ TreersFractions::TreersFractions(int grid) {
     q1_[j] = f1_odd_exact(ey);
     q23_[j] = f23_exact(ex);
   }
-  dq1_ = differences(q1_);
-  dq23_ = differences(q23_);
+  for (int j = 0; j < grid1; ++j) {
+    const int k = j + 1 < grid1 ? j + 1 : j;
+    pq1_.push_back(pack_ends(q1_[j], q1_[k]));
+    pq23_.push_back(pack_ends(q23_[j], q23_[k]));
+  }
   df1_ = differences(f1_);
   df23_ = differences(f23_);
   grid_last_ = grid - 1;
@@ -139,7 +151,12 @@ Generic3D::Generic3D(const GenericTable& table, int cells, int fraction_grid)
         c[4 * v + 3] = a11 - a10 - a01 + a00;
       }
     }
-  row0_ = 8 * (cells / 2) * static_cast<std::int64_t>(cells);
+  const std::size_t j0 = static_cast<std::size_t>(cells / 2);  // p_gamma = 0
+  for (std::size_t i = 0; i < static_cast<std::size_t>(cells); ++i) {
+    const double* c = cell_.data() + 8 * (j0 * cells + i);
+    r_x_.push_back(TreersFractions::pack_ends(c[0], c[0] + c[1]));
+    r_z_.push_back(TreersFractions::pack_ends(c[4], c[4] + c[5]));
+  }
 }
 
 // ------------------------------------------------------------------ 3D-RFT

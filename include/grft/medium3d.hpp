@@ -192,12 +192,28 @@ class TreersFractions {
   };
   GRFT_ALWAYS_INLINE Horizontal horizontal(double nx, double ny, bool use_n) const {
     const double den = std::abs(nx) + std::abs(ny);
-    const double q = use_n ? ny / (use_n ? den : 1.0) : 0.0;
+    return at_diamond(use_n ? ny / (use_n ? den : 1.0) : 0.0);
+  }
+  /// The same at the diamond angle q = e2_y / (|e2_x| + |e2_y|) in [-1, 1].
+  GRFT_ALWAYS_INLINE Horizontal at_diamond(double q) const {
     const double t = (q + 1.0) * grid_last_;  // >= 0: a slightly negative t truncates to 0
     const std::int64_t t0 = static_cast<std::int64_t>(t), iq = t0 < last1_ ? t0 : last1_;
     const double fq = t - static_cast<double>(iq);
-    return {q1_[iq] + fq * dq1_[iq], q23_[iq] + fq * dq23_[iq]};
+    const Ends a = ends(pq1_[iq]), b = ends(pq23_[iq]);
+    return {a.lo + fq * (a.hi - a.lo), b.lo + fq * (b.hi - b.lo)};
   }
+
+  /// A node's value and the next node's, as two floats in one 64-bit word: one gather gives
+  /// both ends of the interval (a gather costs per element loaded, so this halves the
+  /// lookups' cost; float's 6e-8 relative rounding is far below any table's error here).
+  struct Ends {
+    double lo, hi;
+  };
+  GRFT_ALWAYS_INLINE static Ends ends(std::uint64_t w) {
+    return {__builtin_bit_cast(float, static_cast<std::uint32_t>(w)),
+            __builtin_bit_cast(float, static_cast<std::uint32_t>(w >> 32))};
+  }
+  static std::uint64_t pack_ends(double lo, double hi);
 
  private:
   // Linear in the node values v and differences dv at t = x / (node spacing), t >= 0 or just
@@ -212,7 +228,8 @@ class TreersFractions {
   std::vector<double> f1_, df1_, f23_, df23_;
   // f1(e2_y) and f23(|e2_x|) at the diamond angle q in [-1, 1] of a unit horizontal e2, 2 grid -
   // 1 nodes.
-  std::vector<double> q1_, dq1_, q23_, dq23_;
+  std::vector<double> q1_, q23_;
+  std::vector<std::uint64_t> pq1_, pq23_;  ///< q1_, q23_ as pack_ends(node, next node)
   double grid_last_;                     ///< grid - 1: intervals per unit of x
   std::int64_t last1_ = 0, last23_ = 0;  ///< the last interval of each table: 2 grid - 3, grid - 2
 };
@@ -334,7 +351,8 @@ class Li3D {
 /// taken as diamond angles p = s / (|s| + c) in [-1, 1] (c >= 0), monotone in the angle; the
 /// table's interpolant is resampled onto `cells` x `cells` uniform cells in (p_beta, p_gamma),
 /// each holding the bilinear form of alpha_x and alpha_z (8 doubles, one 64-byte line), and
-/// read bilinearly. The motion frame (gamma = 0) reads the row p_gamma = 0 only, linearly.
+/// read bilinearly. The motion frame (gamma = 0) reads the row p_gamma = 0 only, linearly, from
+/// arrays of its own, in float pairs (TreersFractions::Ends).
 /// Stated resampling error: kResampleBound (tests/test_medium3d.cpp checks it on the shipped
 /// table and on Li's).
 class Generic3D {
@@ -376,18 +394,23 @@ class Generic3D {
   GRFT_ALWAYS_INLINE Stress3 along_x(double nx, double ny, double nz, double scale = 1.0) const {
     const double nh2 = nx * nx + ny * ny, nh = std::sqrt(nh2);
     const bool use_n = nh2 > 1e-24;  // |n_h| > 1e-12
-    const double inh = nh * (1.0 / (use_n ? nh2 : 1.0));
+    // Three quotients from one division (the kernel's divisions cost as much as its lookups):
+    // 1 / |n_h|^2, 1 / (|n_x| + |n_y|) (the diamond angle of e2) and 1 / (|n_h| + |n_z|) (that
+    // of beta; >= 1 for a unit normal).
+    const double anz = std::abs(nz), a = use_n ? nh2 : 1.0, b = use_n ? std::abs(nx) + std::abs(ny) : 1.0;
+    const double c = nh + anz, r = 1.0 / (a * b * c);
+    const double inh = nh * (r * (b * c));
     const double e2x = use_n ? nx * inh : 1.0, e2y = use_n ? ny * inh : 0.0;  // e1 = (e2y, -e2x)
     // cos beta = -n_z, sin beta = |n_h|; folded (as in stress()): sin -> t sx |n_h|, cos -> |n_z|.
     const double sx = e2x < 0.0 ? -1.0 : 1.0;
-    const double anz = std::abs(nz), sbf = (nz > 0.0 ? -sx : sx) * nh;
-    const double pb = sbf / (nh + anz);
+    const double sbf = (nz > 0.0 ? -sx : sx) * nh;
+    const double pb = sbf * (r * (a * b));
     const double tb = (pb + 1.0) * half_;
     const std::int64_t t0 = static_cast<std::int64_t>(tb), ib = t0 < last_ ? t0 : last_;
     const double fb = tb - static_cast<double>(ib);
-    const double* c = cell_.data() + row0_ + 8 * ib;
-    const double ax = sx * (c[0] + fb * c[1]), az = c[4] + fb * c[5];
-    const TreersFractions::Horizontal h = fr_.horizontal(nx, ny, use_n);
+    const TreersFractions::Ends x = TreersFractions::ends(r_x_[ib]), z = TreersFractions::ends(r_z_[ib]);
+    const double ax = sx * (x.lo + fb * (x.hi - x.lo)), az = z.lo + fb * (z.hi - z.lo);
+    const TreersFractions::Horizontal h = fr_.at_diamond(use_n ? ny * (r * (a * c)) : 0.0);
     const double fax = h.f23 * ax;
     const double side = -alpha_y_ * h.f1;
     return {scale * (side * e2y - fax * e2x), scale * (-side * e2x - fax * e2y), scale * (h.f23 * az)};
@@ -405,8 +428,10 @@ class Generic3D {
     const std::int64_t b0 = static_cast<std::int64_t>(tb), ib = b0 < last_ ? b0 : last_;
     const std::int64_t g0 = static_cast<std::int64_t>(tg), ig = g0 < last_ ? g0 : last_;
     const double fb = tb - static_cast<double>(ib), fg = tg - static_cast<double>(ig);
-    const double* c = cell_.data() + 8 * (ig * cells_ + ib);
-    return {c[0] + fb * c[1] + fg * (c[2] + fb * c[3]), c[4] + fb * c[5] + fg * (c[6] + fb * c[7])};
+    const std::int64_t c = 8 * (ig * cells_ + ib);
+    const double* q = cell_.data();
+    return {q[c] + fb * q[c + 1] + fg * (q[c + 2] + fb * q[c + 3]),
+            q[c + 4] + fb * q[c + 5] + fg * (q[c + 6] + fb * q[c + 7])};
   }
   template <class T>
   Pair<T> at_diamond(const T& pb, const T& pg) const;
@@ -423,7 +448,10 @@ class Generic3D {
   // Cell (ib, ig) at 8 (ig cells + ib): alpha_x's a00, a10 - a00, a01 - a00, a11 - a10 - a01 +
   // a00, then alpha_z's.
   std::vector<double> cell_;
-  std::int64_t row0_ = 0;  ///< the offset of the row p_gamma = 0 (ig = cells / 2) in cell_
+  // The row p_gamma = 0 (the motion frame's): alpha_x and alpha_z at each node p_beta and the
+  // next, TreersFractions::pack_ends (one gather each; GCC does not gather from an offset
+  // into the interleaved cells).
+  std::vector<std::uint64_t> r_x_, r_z_;
 };
 
 /// The 3D-RFT fitting coefficients c_ik (rows f1, f2, f3; 20 basis terms), full precision, from
