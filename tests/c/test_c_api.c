@@ -221,6 +221,34 @@ int main(void) {
     CHECK((grft_evaluate(whole, I, p, v, w, 0.0, &out) & GRFT_OPEN_SURFACE) == 0);
     grft_evaluator_free(whole);
   }
+  /* A generic table (any direction of motion) from its file: the box pushed straight down is
+   * pushed up, dragged it feels drag; moving the other way the mirror image (F_x flips, F_z
+   * stays; the cube is mirror-symmetric) to rounding. Without a file, or with a plate table's
+   * file, no evaluator and the reason. */
+  grft_medium_params gp;
+  grft_medium_params_default(&gp);
+  gp.model = GRFT_MODEL_GENERIC;
+  gp.table_csv = GRFT_SOURCE_DIR "/data/tables/generic_glass_ding2011.csv";
+  grft_evaluator* gen = grft_evaluator_from_arrays(V, 8, F, 12, &gp);
+  CHECK(gen != NULL);
+  if (gen) {
+    const double down[3] = {0, 0, -0.1}, back[3] = {-0.1, 0, 0};
+    grft_wrench gd, gf, gb;
+    CHECK(grft_evaluate(gen, I, p, down, w, 0.0, &gd) == 0);
+    CHECK(gd.force[2] > 0);
+    CHECK(grft_evaluate(gen, I, p, v, w, 0.0, &gf) == 0);
+    CHECK(gf.force[0] < 0);
+    CHECK(grft_evaluate(gen, I, p, back, w, 0.0, &gb) == 0);
+    CHECK(fabs(gb.force[0] + gf.force[0]) <= 1e-12 * fabs(gf.force[0]));
+    CHECK(fabs(gb.force[2] - gf.force[2]) <= 1e-12 * fabs(gf.force[0]));
+    grft_evaluator_free(gen);
+  }
+  gp.table_csv = NULL;
+  CHECK(grft_evaluator_from_arrays(V, 8, F, 12, &gp) == NULL);
+  CHECK(strstr(grft_last_error(), "table_csv") != NULL);
+  gp.table_csv = GRFT_SOURCE_DIR "/data/tables/dem_glass_ding2011.csv";
+  CHECK(grft_evaluator_from_arrays(V, 8, F, 12, &gp) == NULL);
+  CHECK(strstr(grft_last_error(), "beta_deg") != NULL);
   printf("%d passed, %d failed\n", passed, failed);
   return failed != 0;
 }

@@ -549,6 +549,36 @@ TEST_CASE("force: a 2D shape in any direction and turning, with li2013 and a gen
   check_refused(shape, "--model", {"generic:/nonexistent.csv"}, "cannot open");
 }
 
+TEST_CASE("force: a 3D body under a generic table, as the library gives it, and refusals (issue 19)", "[cli]") {
+  // --model generic:FILE (and a generic table's bare file name) on a 3D body: Generic3D of the
+  // same table, to the bit (the same code path); the JSON names the law and its table.
+  const std::string gen = test::source_path("data/tables/generic_glass_ding2011.csv");
+  const std::string base = "force --body sphere --radius 0.02 --segments 32 --pose 0,0,-0.01 --json --velocity 0.06,0.02,-0.08";
+  const Evaluator ev(std::make_shared<const Surface>(primitives::sphere(0.02, 32, 17)), Generic3D(GenericTable::read_csv(gen)));
+  auto ws = ev.make_workspace();
+  Pose X;
+  X.p_WB = Eigen::Vector3d(0, 0, -0.01);
+  Twist V;
+  V.v_WB = Eigen::Vector3d(0.06, 0.02, -0.08);
+  const Wrench3D w = ev.evaluate(X, V, {}, ws);
+  REQUIRE(w.F.z() > 0);
+  for (const std::string& model : {"generic:" + gen, gen}) {
+    const Run r = run(base + " --model " + model);
+    INFO(model << "\n" << r.out);
+    REQUIRE(r.status == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    CHECK(j.at("Fx").get<double>() == w.F.x());
+    CHECK(j.at("Fz").get<double>() == w.F.z());
+    CHECK(j.at("inputs").at("medium").at("law").get<std::string>() == "generic table (Treers 3D decomposition)");
+    CHECK(j.at("inputs").at("medium").at("table_source").get<std::string>() == "dem");
+  }
+  const std::string body = "force --body sphere --radius 0.02 --pose 0,0,-0.01";
+  check_refused(body, "--model", {"generic:/nonexistent.csv"}, "cannot open");
+  check_refused(body, "--model", {"/nonexistent.csv"}, "cannot open");
+  const std::string plate = "generic-leading:" + test::source_path("data/tables/dem_glass_ding2011.csv");
+  check_refused(body, "--model", {plate.c_str()}, "beta_deg");
+}
+
 TEST_CASE("table fit-li2013: Li's own table fitted gives Li's coefficients and zeta, and its shape distance is 0 "
           "(issue 19)", "[cli]") {
   const std::string gen = std::string(GRFT_TEST_TMP) + "/generic_fit.csv";

@@ -50,46 +50,50 @@ struct Model {
 }  // namespace
 
 TEST_CASE("MuJoCo: the applied wrench is grft's on the same state, and the steady drag is grft's", "[mujoco]") {
-  Model sim(write_scene(GRFT_TEST_TMP));
-  const PlateTable table = WedgeModel().to_table(1.0);
-  mujoco::Adapter adapter(sim.m, {{"rod", PlateTable3D(table)}});
-  adapter.install();
-  sim.d->ctrl[0] = 0.1;
-  const Evaluator direct(std::make_shared<const Surface>(mujoco::geom_mesh(sim.m, adapter.state()[0].geom)),
-                         PlateTable3D(table));
-  auto ws = direct.make_workspace();
-  for (int step = 0; step < 400; ++step) {
-    mj_step(sim.m, sim.d);
+  // The paper's plate table, and the shipped DEM generic table (any direction of motion).
+  const Medium3D media[2] = {PlateTable3D(WedgeModel().to_table(1.0)),
+                             Generic3D(GenericTable::read_csv(GRFT_SOURCE_DIR "/data/tables/generic_glass_ding2011.csv"))};
+  for (const Medium3D& medium : media) {
+    INFO("law " << medium.index());
+    Model sim(write_scene(GRFT_TEST_TMP));
+    mujoco::Adapter adapter(sim.m, {{"rod", medium}});
+    adapter.install();
+    sim.d->ctrl[0] = 0.1;
+    const Evaluator direct(std::make_shared<const Surface>(mujoco::geom_mesh(sim.m, adapter.state()[0].geom)), medium);
+    auto ws = direct.make_workspace();
+    for (int step = 0; step < 400; ++step) {
+      mj_step(sim.m, sim.d);
+      const mujoco::GeomState& s = adapter.state()[0];
+      // 1. The adapter's wrench is a direct grft call on the state it read (same mesh, same law).
+      const Wrench3D w = direct.evaluate(s.pose, s.twist, adapter.options(), ws);
+      REQUIRE((w.F - s.wrench.F).norm() <= 1e-12 * s.wrench.F.norm() + 1e-15);
+      REQUIRE((w.M - s.wrench.M).norm() <= 1e-12 * s.wrench.M.norm() + 1e-15);
+      // 2. It reached the dynamics: the slide joint's passive force is its x component.
+      REQUIRE(sim.d->qfrc_passive[0] == Approx(s.wrench.F.x()).epsilon(1e-12));
+    }
     const mujoco::GeomState& s = adapter.state()[0];
-    // 1. The adapter's wrench is a direct grft call on the state it read (same mesh, same law).
-    const Wrench3D w = direct.evaluate(s.pose, s.twist, adapter.options(), ws);
-    REQUIRE((w.F - s.wrench.F).norm() <= 1e-12 * s.wrench.F.norm() + 1e-15);
-    REQUIRE((w.M - s.wrench.M).norm() <= 1e-12 * s.wrench.M.norm() + 1e-15);
-    // 2. It reached the dynamics: the slide joint's passive force is its x component.
-    REQUIRE(sim.d->qfrc_passive[0] == Approx(s.wrench.F.x()).epsilon(1e-12));
+    // 3. The state MuJoCo reported is the rod's: geom origin at the body's (the mesh is centred),
+    //    moving at the servo's steady speed 0.1 + F_x / kv.
+    CHECK(std::abs(s.pose.p_WB.z() + kDepth) < 1e-9);
+    // 4. Against grft's own primitive in its own frame at the same place and velocity (not
+    //    through MuJoCo's mesh): equal up to MuJoCo's float32 vertices (1e-5 relative) - the
+    //    re-centring and re-orientation are accounted for. The caps do not lead (both laws are
+    //    strict), so this is also the 2D engine's rod force times L.
+    const Evaluator own(std::make_shared<const Surface>(primitives::cylinder(D, L, 64)), medium);
+    auto ws2 = own.make_workspace();
+    Pose X;
+    X.p_WB = s.pose.p_WB;
+    Twist V;
+    V.v_WB = s.twist.v_WB;
+    const Wrench3D ref = own.evaluate(X, V, {}, ws2);
+    CHECK((s.wrench.F - ref.F).norm() < 1e-5 * ref.F.norm());
+    CHECK(std::abs(s.wrench.M.y() - ref.M.y()) < 1e-5 * ref.F.norm() * D);
+    // 5. Steady drag: the servo holds the speed, so its force balances grft's drag (the rod's
+    //    acceleration is zero to 1e-6 of the force after 400 steps = 80 servo time constants).
+    CHECK(s.twist.v_WB.x() == Approx(0.1 + ref.F.x() / 2000).epsilon(1e-4));
+    CHECK(sim.d->actuator_force[0] == Approx(-ref.F.x()).epsilon(1e-4));
+    mujoco::Adapter::uninstall();
   }
-  const mujoco::GeomState& s = adapter.state()[0];
-  // 3. The state MuJoCo reported is the rod's: geom origin at the body's (the mesh is centred),
-  //    moving at the servo's steady speed 0.1 + F_x / kv.
-  CHECK(std::abs(s.pose.p_WB.z() + kDepth) < 1e-9);
-  // 4. Against grft's own primitive in its own frame at the same place and velocity (not
-  //    through MuJoCo's mesh): equal up to MuJoCo's float32 vertices (1e-5 relative) - the
-  //    re-centring and re-orientation are accounted for. The caps do not lead (table law), so
-  //    this is also the 2D engine's rod force times L.
-  const Evaluator own(std::make_shared<const Surface>(primitives::cylinder(D, L, 64)), PlateTable3D(table));
-  auto ws2 = own.make_workspace();
-  Pose X;
-  X.p_WB = s.pose.p_WB;
-  Twist V;
-  V.v_WB = s.twist.v_WB;
-  const Wrench3D ref = own.evaluate(X, V, {}, ws2);
-  CHECK((s.wrench.F - ref.F).norm() < 1e-5 * ref.F.norm());
-  CHECK(std::abs(s.wrench.M.y() - ref.M.y()) < 1e-5 * ref.F.norm() * D);
-  // 5. Steady drag: the servo holds the speed, so its force balances grft's drag (the rod's
-  //    acceleration is zero to 1e-6 of the force after 400 steps = 80 servo time constants).
-  CHECK(s.twist.v_WB.x() == Approx(0.1 + ref.F.x() / 2000).epsilon(1e-4));
-  CHECK(sim.d->actuator_force[0] == Approx(-ref.F.x()).epsilon(1e-4));
-  mujoco::Adapter::uninstall();
 }
 
 TEST_CASE("MuJoCo: bad geoms are refused with their name", "[mujoco][errors]") {

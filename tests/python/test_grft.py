@@ -330,3 +330,48 @@ def test_new_arguments_refuse_bad_values():
         grft.primitives.extrude(np.zeros(6), 0.05)
     nan = ev.evaluate(np.eye(3), [0, 0, -0.01], [0.1, 0, 0], moment_point=[np.nan, 0, 0])
     assert nan["flags"] & grft.Flags.NONFINITE_INPUT and np.linalg.norm(nan["F"]) == 0.0
+
+
+GENERIC_TABLE = os.path.join(os.path.dirname(__file__), "..", "..", "data", "tables", "generic_glass_ding2011.csv")
+
+
+def test_generic_table_in_3d():
+    # Li's own formula tabulated as a generic table gives Li 2013's wrench, to the table's
+    # interpolation (3.5e-3 zeta per element at 15 degrees) and resampling bounds: both are
+    # per-element stress errors, so the force is within them times the depth-weighted area of
+    # the leading elements, well under 1% of |F| here. The measured table reads from a file
+    # (str or path), pickles, and refuses a table of the wrong kind by name.
+    import pickle
+    import pathlib
+
+    sphere = grft.primitives.sphere(0.02, 48)
+    R, p = np.eye(3), np.array([0.0, 0.0, -0.01])
+    li = grft.Evaluator(sphere, model="li2013")
+    tab = grft.Evaluator(sphere, model="generic", table=grft.GenericTable.li2013(step_deg=15.0))
+    for v in ([0.1, 0.0, 0.0], [0.07, 0.02, -0.07], [0.0, 0.0, -0.1]):
+        a, b = li.evaluate(R, p, np.array(v))["F"], tab.evaluate(R, p, np.array(v))["F"]
+        assert np.linalg.norm(a - b) <= 1e-2 * np.linalg.norm(a)
+    t = grft.GenericTable.read_csv(pathlib.Path(GENERIC_TABLE))
+    assert t.metadata["source"] == "dem"
+    ax, az = t.alpha(0.0, np.pi / 2)  # a horizontal plate pushed down: pushed up
+    assert az > 0
+    ev = grft.Evaluator(sphere, model="generic", table=t)
+    F = ev.evaluate(R, p, np.array([0.1, 0.0, 0.0]))["F"]
+    assert F[0] < 0
+    # The same table through the command (--model generic:FILE in 3D): the same C++ path.
+    w = ev.evaluate(R, p, np.array([0.07, 0.02, -0.07]))
+    j = cli_json("force", "--body", "sphere", "--radius", "0.02", "--segments", "48", "--pose", "0,0,-0.01",
+                 "--velocity", "0.07,0.02,-0.07", "--model", "generic:" + GENERIC_TABLE)
+    assert w["F"] == pytest.approx([j["Fx"], j["Fy"], j["Fz"]], rel=1e-12, abs=1e-15)
+    assert j["inputs"]["medium"]["law"].startswith("generic table")
+    again = pickle.loads(pickle.dumps(ev))
+    assert np.array_equal(again.evaluate(R, p, np.array([0.1, 0.0, 0.0]))["F"], F)
+    assert "generic table" in repr(ev)
+    with pytest.raises(TypeError, match="GenericTable"):
+        grft.Evaluator(sphere, model="generic", table=grft.PlateTable.wedge())
+    with pytest.raises(TypeError, match="GenericTable"):
+        grft.Evaluator(sphere, model="generic")
+    with pytest.raises(TypeError, match="PlateTable"):
+        grft.Evaluator(sphere, model="table", table=t)
+    with pytest.raises(ValueError, match="takes no table"):
+        grft.Evaluator(sphere, model="li2013", table=t)
