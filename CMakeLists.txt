@@ -42,29 +42,29 @@ target_compile_options(grft_warnings INTERFACE
 add_library(grft_core
   src/error.cpp
   src/io.cpp
-  src/plate_table.cpp
-  src/table_csv.cpp
-  src/generic_table.cpp
-  src/generic_fit.cpp
-  src/wedge_model.cpp
-  src/li2013.cpp
-  src/section.cpp
-  src/integrate2d.cpp
-  src/adaptive2d.cpp
-  src/adaptive3d.cpp
-  src/gradient2d.cpp
-  src/gradient3d.cpp
-  src/reference2d.cpp
-  src/reference3d.cpp
+  src/media/plate_table.cpp
+  src/media/table_csv.cpp
+  src/media/generic_table.cpp
+  src/media/generic_fit.cpp
+  src/media/wedge_model.cpp
+  src/media/li2013.cpp
+  src/plane/section.cpp
+  src/plane/integrate2d.cpp
+  src/plane/adaptive2d.cpp
+  src/body/adaptive3d.cpp
+  src/plane/gradient2d.cpp
+  src/body/gradient3d.cpp
+  src/plane/reference2d.cpp
+  src/body/reference3d.cpp
   src/gsl_support.cpp
-  src/interp.cpp
-  src/medium.cpp
-  src/trimesh.cpp
-  src/mesh_topology.cpp
-  src/surface.cpp
-  src/medium3d.cpp
-  src/evaluator.cpp
-  src/vtk.cpp)
+  src/media/interp.cpp
+  src/media/medium.cpp
+  src/body/trimesh.cpp
+  src/body/mesh_topology.cpp
+  src/body/surface.cpp
+  src/media/medium3d.cpp
+  src/body/evaluator.cpp
+  src/body/vtk.cpp)
 add_library(grft::core ALIAS grft_core)
 set_target_properties(grft_core PROPERTIES OUTPUT_NAME grft_core EXPORT_NAME core)
 target_include_directories(grft_core PUBLIC
@@ -81,10 +81,10 @@ target_compile_options(grft_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-mat
 target_compile_options(grft_core PRIVATE $<$<CONFIG:Sanitize>:-O1>)
 # The evaluator: -O3, and -fno-trapping-math so GCC may if-convert guarded divisions and
 # square roots (it changes no result, only FP-exception semantics, which grft does not use).
-set_source_files_properties(src/evaluator.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>;-fno-trapping-math")
+set_source_files_properties(src/body/evaluator.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>;-fno-trapping-math")
 if(GRFT_NATIVE)
   # Only the hot kernel: the rest of the library (tables, quadrature) stays bit-reproducible.
-  set_property(SOURCE src/evaluator.cpp APPEND PROPERTY COMPILE_OPTIONS -march=native)
+  set_property(SOURCE src/body/evaluator.cpp APPEND PROPERTY COMPILE_OPTIONS -march=native)
 endif()
 
 # ---------------------------------------------------------------- grft::dem

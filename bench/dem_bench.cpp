@@ -15,7 +15,7 @@
 
 #include "grft/dem/checkpoint.hpp"
 #include "grft/dem/scene.hpp"
-#include "grft/section.hpp"
+#include "grft/plane/section.hpp"
 
 using namespace grft::dem;
 

@@ -17,7 +17,7 @@
 #include <cstdio>
 #include <random>
 
-#include "grft/gradient3d.hpp"
+#include "grft/body/gradient3d.hpp"
 #include "straightforward.hpp"
 
 namespace {

@@ -24,11 +24,11 @@
 #include <string>
 #include <vector>
 
-#include "grft/evaluator.hpp"
-#include "grft/medium3d.hpp"
+#include "grft/body/evaluator.hpp"
+#include "grft/media/medium3d.hpp"
 #include "grft/mesh/mesh_io.hpp"
-#include "grft/surface.hpp"
-#include "grft/trimesh.hpp"
+#include "grft/body/surface.hpp"
+#include "grft/body/trimesh.hpp"
 #include "timing.hpp"
 
 namespace {

@@ -1,5 +1,5 @@
 // Speed against error for the 3D evaluator: mesh sum at increasing resolution against the GSL
-// quadrature over the exact surface (grft/reference3d.hpp), per model (plate table from the
+// quadrature over the exact surface (grft/body/reference3d.hpp), per model (plate table from the
 // wedge model, Li 2013 via Treers, 3D-RFT), on
 //   sphere-half   a sphere (R 2 cm) half submerged, moving +x (UV mesh, rings = segments/2 + 1)
 //   sphere-deep   the same sphere 5 cm deep

@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "grft/evaluator.hpp"
-#include "grft/wedge_model.hpp"
+#include "grft/body/evaluator.hpp"
+#include "grft/media/wedge_model.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   static const auto surf = std::make_shared<const grft::Surface>(grft::primitives::sphere(0.02, 12, 7));

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "grft/error.hpp"
-#include "grft/evaluator.hpp"
+#include "grft/body/evaluator.hpp"
 #include "grft/mesh/mesh_io.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "grft/error.hpp"
-#include "grft/integrate2d.hpp"
+#include "grft/plane/integrate2d.hpp"
 #include "grft/mesh/polygon_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

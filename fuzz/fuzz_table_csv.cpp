@@ -6,7 +6,7 @@
 #include <string>
 
 #include "grft/error.hpp"
-#include "grft/plate_table.hpp"
+#include "grft/media/plate_table.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

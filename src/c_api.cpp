@@ -6,13 +6,13 @@
 #include <vector>
 
 #include "grft/error.hpp"
-#include "grft/evaluator.hpp"
-#include "grft/gradient3d.hpp"
-#include "grft/section.hpp"
-#include "grft/trimesh.hpp"
+#include "grft/body/evaluator.hpp"
+#include "grft/body/gradient3d.hpp"
+#include "grft/plane/section.hpp"
+#include "grft/body/trimesh.hpp"
 #include "grft/mesh/mesh_io.hpp"
-#include "grft/mesh_topology.hpp"
-#include "grft/wedge_model.hpp"
+#include "grft/body/mesh_topology.hpp"
+#include "grft/media/wedge_model.hpp"
 
 struct grft_evaluator {
   grft::Evaluator ev;  // its Surface checks the mesh as a body first

@@ -6,12 +6,15 @@ target_link_libraries(grft_test_main PUBLIC Catch2::Catch2)
 
 # Unit tests mirror include/grft/.
 add_executable(grft_tests
-  test_io.cpp test_plate_table.cpp test_wedge_model.cpp test_li2013.cpp test_generic_table.cpp test_motion2d.cpp test_section.cpp
-  test_integrate2d.cpp test_reference2d.cpp test_interp.cpp
-  test_trimesh.cpp test_mesh_topology.cpp test_medium3d.cpp test_evaluator.cpp test_hard_cases.cpp test_adaptive2d.cpp
-  test_adaptive3d.cpp test_gradient2d.cpp test_gradient3d.cpp)
+  test_io.cpp test_hard_cases.cpp
+  media/test_plate_table.cpp media/test_wedge_model.cpp media/test_li2013.cpp media/test_generic_table.cpp
+  media/test_interp.cpp media/test_medium3d.cpp
+  plane/test_section.cpp plane/test_integrate2d.cpp plane/test_reference2d.cpp plane/test_adaptive2d.cpp
+  plane/test_gradient2d.cpp plane/test_motion2d.cpp
+  body/test_trimesh.cpp body/test_mesh_topology.cpp body/test_evaluator.cpp body/test_adaptive3d.cpp
+  body/test_gradient3d.cpp)
 target_link_libraries(grft_tests PRIVATE grft::core grft_test_main grft_warnings GSL::gsl)
-target_include_directories(grft_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(grft_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(grft_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(grft_tests TEST_PREFIX "core: ")
 

@@ -1,9 +1,9 @@
 #pragma once
-// Small mesh edits the topology and repair tests share (tests/test_mesh_topology.cpp,
+// Small mesh edits the topology and repair tests share (tests/body/test_mesh_topology.cpp,
 // tests/mesh/test_mesh_repair.cpp).
 #include <utility>
 
-#include "grft/trimesh.hpp"
+#include "grft/body/trimesh.hpp"
 
 namespace grft::test {
 

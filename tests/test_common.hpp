@@ -4,8 +4,8 @@
 #include <limits>
 #include <string>
 
-#include "grft/generic_table.hpp"
-#include "grft/wedge_model.hpp"
+#include "grft/media/generic_table.hpp"
+#include "grft/media/wedge_model.hpp"
 
 namespace grft::test {
 

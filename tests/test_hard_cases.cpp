@@ -7,9 +7,9 @@
 #include <limits>
 
 #include "grft/angles.hpp"
-#include "grft/evaluator.hpp"
-#include "grft/integrate2d.hpp"
-#include "grft/wedge_model.hpp"
+#include "grft/body/evaluator.hpp"
+#include "grft/plane/integrate2d.hpp"
+#include "grft/media/wedge_model.hpp"
 #include "test_common.hpp"
 
 using namespace grft;

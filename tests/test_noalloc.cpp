@@ -7,11 +7,11 @@
 #include <new>
 
 #include "grft/dem/world.hpp"
-#include "grft/evaluator.hpp"
-#include "grft/section.hpp"
+#include "grft/body/evaluator.hpp"
+#include "grft/plane/section.hpp"
 
 #include <cmath>
-#include "grft/wedge_model.hpp"
+#include "grft/media/wedge_model.hpp"
 
 namespace {
 std::atomic<long> g_news{0};

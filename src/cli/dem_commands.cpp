@@ -15,15 +15,15 @@
 #include "grft/dem/medium.hpp"
 #include "grft/dem/sweep.hpp"
 #include "grft/dem/wedge_fit.hpp"
-#include "grft/integrate2d.hpp"
+#include "grft/plane/integrate2d.hpp"
 #include "grft/io.hpp"
-#include "grft/medium.hpp"
+#include "grft/media/medium.hpp"
 #include "grft/mesh/mesh_io.hpp"
 #include "grft/mesh/polygon_file.hpp"
-#include "grft/trimesh.hpp"
-#include "grft/plate_table.hpp"
-#include "grft/section.hpp"
-#include "grft/wedge_model.hpp"
+#include "grft/body/trimesh.hpp"
+#include "grft/media/plate_table.hpp"
+#include "grft/plane/section.hpp"
+#include "grft/media/wedge_model.hpp"
 
 namespace grft::cli {
 

@@ -17,7 +17,7 @@
 #include <sstream>
 
 #include "dem_commands.hpp"
-#include "grft/adaptive2d.hpp"
+#include "grft/plane/adaptive2d.hpp"
 #include "grft/grft.hpp"
 #include "grft/mesh/mesh_io.hpp"
 #include "grft/mesh/polygon_file.hpp"

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "grft/error.hpp"
-#include "grft/section.hpp"
+#include "grft/plane/section.hpp"
 #include "merge_contacts.hpp"
 
 namespace grft::dem {

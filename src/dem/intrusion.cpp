@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "grft/error.hpp"
-#include "grft/section.hpp"
+#include "grft/plane/section.hpp"
 
 namespace grft::dem {
 

@@ -14,7 +14,7 @@
 #include <sstream>
 
 #include "grft/io.hpp"
-#include "grft/section.hpp"
+#include "grft/plane/section.hpp"
 
 namespace grft::dem {
 

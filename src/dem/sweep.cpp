@@ -10,7 +10,7 @@
 
 #include "grft/dem/checkpoint.hpp"
 #include "grft/io.hpp"
-#include "grft/section.hpp"
+#include "grft/plane/section.hpp"
 #include "grft_git_commit.h"
 
 namespace grft::dem {

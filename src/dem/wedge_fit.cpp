@@ -9,7 +9,7 @@
 #include "../gsl_support.hpp"
 #include "grft/error.hpp"
 #include "grft/io.hpp"
-#include "grft/wedge_model.hpp"
+#include "grft/media/wedge_model.hpp"
 
 namespace grft::dem {
 

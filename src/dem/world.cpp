@@ -7,7 +7,7 @@
 #include <numeric>
 #include <sstream>
 
-#include "grft/section.hpp"
+#include "grft/plane/section.hpp"
 #include "team.hpp"
 
 namespace grft::dem {

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "grft/trimesh.hpp"
+#include "grft/body/trimesh.hpp"
 
 namespace grft::mesh::detail {
 

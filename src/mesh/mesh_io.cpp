@@ -20,7 +20,7 @@
 #include <unordered_map>
 
 #include "grft/io.hpp"
-#include "grft/mesh_topology.hpp"
+#include "grft/body/mesh_topology.hpp"
 #include "mesh_internal.hpp"
 
 namespace grft::mesh {

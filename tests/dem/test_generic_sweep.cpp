@@ -11,7 +11,7 @@
 #include "grft/dem/generic_sweep.hpp"
 #include "grft/error.hpp"
 #include "grft/io.hpp"
-#include "grft/section.hpp"
+#include "grft/plane/section.hpp"
 
 using namespace grft::dem;
 using grft::GenericFace;

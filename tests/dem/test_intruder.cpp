@@ -8,7 +8,7 @@
 
 #include "grft/dem/intruder.hpp"
 #include "grft/error.hpp"
-#include "grft/section.hpp"
+#include "grft/plane/section.hpp"
 
 using namespace grft::dem;
 using grft::CrossSection;

@@ -7,7 +7,7 @@
 #include "dem_fixtures.hpp"
 #include "grft/dem/intrusion.hpp"
 #include "grft/error.hpp"
-#include "grft/section.hpp"
+#include "grft/plane/section.hpp"
 
 using namespace grft::dem;
 using grft::CrossSection;

@@ -9,7 +9,7 @@
 #include "dem_fixtures.hpp"
 #include "grft/dem/lammps.hpp"
 #include "grft/io.hpp"
-#include "grft/section.hpp"
+#include "grft/plane/section.hpp"
 #include "lammps_scene.hpp"
 
 using namespace grft;

@@ -11,8 +11,8 @@
 #include "grft/dem/intrusion.hpp"
 #include "grft/dem/world.hpp"
 #include "grft/error.hpp"
-#include "grft/section.hpp"
-#include "grft/trimesh.hpp"
+#include "grft/plane/section.hpp"
+#include "grft/body/trimesh.hpp"
 
 using namespace grft::dem;
 using grft::CrossSection;

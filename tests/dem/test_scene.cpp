@@ -12,8 +12,8 @@
 #include "grft/dem/sweep.hpp"
 #include "grft/dem/wedge_fit.hpp"
 #include "grft/io.hpp"
-#include "grft/section.hpp"
-#include "grft/wedge_model.hpp"
+#include "grft/plane/section.hpp"
+#include "grft/media/wedge_model.hpp"
 
 using namespace grft::dem;
 using grft::test::small_bed;

@@ -9,7 +9,7 @@
 
 #include "dem_fixtures.hpp"
 #include "grft/dem/world.hpp"
-#include "grft/section.hpp"
+#include "grft/plane/section.hpp"
 
 using namespace grft::dem;
 using grft::test::world_of;

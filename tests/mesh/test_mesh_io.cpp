@@ -5,9 +5,9 @@
 #include <fstream>
 
 #include "grft/error.hpp"
-#include "grft/evaluator.hpp"
+#include "grft/body/evaluator.hpp"
 #include "grft/mesh/mesh_io.hpp"
-#include "grft/trimesh.hpp"
+#include "grft/body/trimesh.hpp"
 
 using namespace grft;
 using Catch::Contains;

@@ -10,12 +10,12 @@
 
 #include "grft/angles.hpp"
 #include "grft/error.hpp"
-#include "grft/evaluator.hpp"
-#include "grft/medium3d.hpp"
+#include "grft/body/evaluator.hpp"
+#include "grft/media/medium3d.hpp"
 #include "grft/mesh/mesh_io.hpp"
-#include "grft/section.hpp"
-#include "grft/surface.hpp"
-#include "grft/trimesh.hpp"
+#include "grft/plane/section.hpp"
+#include "grft/body/surface.hpp"
+#include "grft/body/trimesh.hpp"
 #include "../mesh_helpers.hpp"
 
 using namespace grft;

@@ -1,7 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include "grft/error.hpp"
-#include "grft/integrate2d.hpp"
+#include "grft/plane/integrate2d.hpp"
 #include "grft/mesh/polygon_file.hpp"
 #include "test_common.hpp"
 

@@ -8,7 +8,7 @@
 #include "grft/error.hpp"
 #include "grft/io.hpp"
 #include "grft/mujoco/adapter.hpp"
-#include "grft/wedge_model.hpp"
+#include "grft/media/wedge_model.hpp"
 
 using namespace grft;
 using Eigen::Vector3d;

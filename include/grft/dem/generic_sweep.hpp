@@ -1,7 +1,7 @@
 #pragma once
 /// \file dem/generic_sweep.hpp
 /// Generic plate stresses from the DEM: Li, Zhang & Goldman's (Science 2013) alpha_x, alpha_z
-/// (beta, gamma) for the user's medium, as a GenericTable (grft/generic_table.hpp).
+/// (beta, gamma) for the user's medium, as a GenericTable (grft/media/generic_table.hpp).
 ///
 /// The scene (docs/model.md section 6, docs/dem.md section 5c): the sweep plate (width w, thin,
 /// in the periodic slab) at attack angle beta, moving at constant speed in direction gamma
@@ -29,7 +29,7 @@
 
 #include "grft/dem/intrusion.hpp"
 #include "grft/dem/sweep.hpp"
-#include "grft/generic_table.hpp"
+#include "grft/media/generic_table.hpp"
 
 namespace grft::dem {
 

@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "grft/dem/intruder.hpp"
-#include "grft/trimesh.hpp"
+#include "grft/body/trimesh.hpp"
 
 namespace grft::dem {
 

@@ -13,7 +13,7 @@
 
 #include "grft/dem/checkpoint.hpp"
 #include "grft/dem/scene.hpp"
-#include "grft/plate_table.hpp"
+#include "grft/media/plate_table.hpp"
 
 namespace grft::dem {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "grft/plate_table.hpp"
-#include "grft/wedge_model.hpp"
+#include "grft/media/plate_table.hpp"
+#include "grft/media/wedge_model.hpp"
 
 namespace grft::dem {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "grft/error.hpp"
-#include "grft/trimesh.hpp"
+#include "grft/body/trimesh.hpp"
 
 namespace grft::mesh {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "grft/section.hpp"
+#include "grft/plane/section.hpp"
 
 namespace grft::mesh {
 

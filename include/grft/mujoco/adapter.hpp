@@ -16,7 +16,7 @@
 
 #include <mujoco/mujoco.h>
 
-#include "grft/evaluator.hpp"
+#include "grft/body/evaluator.hpp"
 
 namespace grft::mujoco {
 

@@ -1,0 +1,140 @@
+#pragma once
+/// \file media/generic_table.hpp
+/// Generic plate stresses for any direction of motion: a tabulated alpha_x(beta, gamma),
+/// alpha_z(beta, gamma), the stress per unit depth (N/m^3) on a small plate at attack angle
+/// beta moving in direction gamma in the vertical plane, in Li, Zhang & Goldman's frame
+/// (Science 2013; li2013.hpp, docs/model.md section 6): beta the plate's angle from horizontal,
+/// gamma the velocity's angle from horizontal, positive downward; alpha_x > 0 opposes a motion
+/// at gamma = 0. The same quantity as Li2013::generic times zeta, but measured (the DEM's
+/// `grft dem generic-sweep`) instead of fitted.
+///
+/// The domain is [-90, 90] x [-90, 90] degrees. Every other (beta, gamma) folds into it:
+///   a thin plate at beta + 180 is the same plate (beta is 180-periodic);
+///   the mirror x -> -x maps (beta, gamma) to (-beta, +-180 - gamma) and alpha_x to -alpha_x.
+/// So the table must honour the fold lines: the column beta = -90 equals the column beta = 90,
+/// and the rows gamma = +-90 are mirror-symmetric (alpha_z even and alpha_x odd in beta). With
+/// those, the interpolant below is C1 across the folds as well as inside.
+///
+/// Interpolant: tensor-product cubic Hermite (slopes from the three-point parabola at every
+/// node, non-uniform grids allowed), with ghost nodes beyond the domain's edges taken from the
+/// folds; exact at the nodes.
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "grft/media/li2013.hpp"
+#include "grft/media/plate_table.hpp"
+
+namespace grft {
+
+/// One node. Stresses per unit depth in N/m^3, Li's frame; errors one standard error (NaN:
+/// none given).
+struct GenericRow {
+  double beta_deg;
+  double gamma_deg;
+  double alpha_x;
+  double alpha_z;
+  double alpha_x_err;
+  double alpha_z_err;
+};
+
+/// Which columns of a DEM generic table to read: the whole plate (both faces and its thin
+/// edges, what Li 2013 measured and fitted) or its leading face only (the `lead_` columns).
+/// The whole plate is the default, by evidence: against direct DEM on the 13 two-dimensional
+/// cases of scripts/model-error (docs/model_error.md) its median error |F_RFT - F_DEM| /
+/// |F_DEM| is 15.1% against the leading face's 19.9% (mean 20.2% against 20.9%; better in 8
+/// cases of 13). Five earlier cases (scripts/generic-vs-dem) had favoured the leading face.
+enum class GenericFace { whole, leading };
+
+class GenericTable {
+ public:
+  /// Validates and builds. Throws InputError naming the row (1-based) and the problem: rows not
+  /// ordered by gamma and then by strictly increasing beta, a (beta, gamma) missing from the
+  /// grid (a hole) or given twice, beta or gamma outside [-90, 90], a grid that does not start
+  /// at -90 and end at 90 in both angles, a beta grid that is not symmetric about 0, fewer than
+  /// 3 nodes in either angle, non-finite values, negative or partly given errors, fold lines
+  /// that disagree (beyond kFoldTolerance of the table's largest stress), a missing `source`.
+  GenericTable(std::vector<GenericRow> rows, TableMetadata meta);
+  /// Parses the CSV format (docs/model.md section 6): `# key: value` metadata, the header, rows.
+  /// Columns: beta_deg, gamma_deg, alpha_x_N_m3, alpha_z_N_m3 (required), and optionally
+  /// alpha_x_err_N_m3, alpha_z_err_N_m3, lead_alpha_{x,z}[_err]_N_m3 (the leading face),
+  /// slope_alpha_{x,z}[_err]_N_m3 (d(stress)/d(depth) where the depth varied). `face` picks
+  /// the columns the table holds; the metadata key `columns_read` (whole | leading) records the
+  /// choice. Errors name the file and the line.
+  static GenericTable parse_csv(const std::string& text, const std::string& name = "<table>",
+                                GenericFace face = GenericFace::whole);
+  static GenericTable read_csv(const std::string& path, GenericFace face = GenericFace::whole);
+  /// Li 2013's fit sampled every step_deg degrees (which must divide 90): the reference the
+  /// interpolant is tested against; source li2013.
+  static GenericTable from_li2013(const Li2013& law, double step_deg = 15.0);
+
+  /// The CSV text of the held columns (metadata, header, rows).
+  std::string to_csv() const;
+  void write_csv(const std::string& path) const;
+
+  /// (alpha_x, alpha_z) in N/m^3 at any beta, gamma (radians), folded into the domain.
+  std::array<double, 2> alpha(double beta, double gamma) const { return alpha_at(beta, gamma); }
+  /// (alpha_x, alpha_z, d alpha_x / d beta, d alpha_z / d beta, d alpha_x / d gamma,
+  /// d alpha_z / d gamma) at (beta, gamma) inside the domain [-pi/2, pi/2]^2 (radians; N/m^3
+  /// per rad): the interpolant and its exact derivatives. Outside the domain it throws
+  /// DomainError: fold first (the fold's signs are the caller's).
+  std::array<double, 6> alpha_slopes(double beta, double gamma) const;
+
+  /// (f_x, f_z) per unit depth (N/m^3) in grft's frame on a leading element of plate angle
+  /// alpha moving along +x (gamma = 0): (-alpha_x, alpha_z)(alpha, 0), as PlateTable gives it.
+  std::array<double, 2> horizontal_per_depth(double alpha) const {
+    const auto a = alpha_at(alpha, 0.0);
+    return {-a[0], a[1]};
+  }
+
+  const std::vector<GenericRow>& rows() const;
+  const std::vector<double>& betas_deg() const;
+  const std::vector<double>& gammas_deg() const;
+  const TableMetadata& metadata() const;
+  bool has_errors() const;
+
+  /// Fold lines must agree to this fraction of the table's largest |alpha|.
+  static constexpr double kFoldTolerance = 1e-9;
+
+ private:
+  std::array<double, 2> alpha_at(double beta, double gamma) const;
+  std::array<double, 6> interpolate(double beta, double gamma, bool slopes) const;
+  struct Impl;
+  std::shared_ptr<const Impl> impl_;
+};
+
+/// Li 2013's nine-term Fourier form fitted to a generic table: linear least squares (GSL
+/// gsl_multifit_wlinear with unit weights) of the nine products zeta * c over the table's
+/// independent nodes (beta = -90 is the beta = 90 column, and at gamma = +-90 only beta >= 0:
+/// the rest are mirror copies), alpha_z's five terms and alpha_x's four separately. Unweighted
+/// because on DEM tables the form's misfit dominates the statistical errors (chi^2 per degree of
+/// freedom far above 1): weighting by those errors would let the quietest nodes (slow upward
+/// motions) decide the fit. zeta = the fit's alpha_z(0, pi/2); the coefficients are the products
+/// over zeta (alpha_z(0, pi/2) = 1, Li's normalisation); their errors by the delta method from
+/// the covariance scaled by the residual variance (misfit and noise together).
+/// Whether a node of a table validated by GenericTable is independent of the others: not at
+/// beta = -90 (the beta = 90 column) and, at gamma = +-90, not at beta < 0 (the mirror copies of
+/// beta > 0). What fits, and checks against other data, should count once.
+inline bool independent_node(const GenericRow& r) {
+  return r.beta_deg != -90.0 && !((r.gamma_deg == 90.0 || r.gamma_deg == -90.0) && r.beta_deg < 0.0);
+}
+
+struct Li2013Fit {
+  Li2013Coefficients coefficients;  ///< normalised
+  Li2013Coefficients errors;        ///< one standard error of each (from the table's errors)
+  double zeta = 0, zeta_err = 0;    ///< N/m^3
+  double rms_x = 0, rms_z = 0;      ///< rms residual of alpha_x and alpha_z over the nodes (N/m^3)
+  double chi2_dof = 0;              ///< chi^2 per degree of freedom (NaN without table errors)
+  std::size_t nodes = 0;
+  /// Universality (Li's recipe): the table's own zeta, its interpolated alpha_z(0, pi/2) (N/m^3),
+  /// and the rms over the independent nodes of (table / zeta_table - Li's published generic
+  /// form) and of (table - this fit) / zeta_table, both in units of zeta_table (NaN if
+  /// zeta_table <= 0).
+  double zeta_table = 0, shape_rms_published = 0, shape_rms_fit = 0;
+  /// The fitted law, for any engine.
+  Li2013 law() const;
+};
+Li2013Fit fit_li2013(const GenericTable& table);
+
+}  // namespace grft

@@ -1,0 +1,279 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+
+#include "grft/angles.hpp"
+#include "grft/error.hpp"
+#include "grft/media/generic_table.hpp"
+#include "grft/media/li2013.hpp"
+#include "grft/media/plate_table.hpp"
+
+using namespace grft;
+using Catch::Contains;
+
+namespace {
+// The interpolation error bound of the tensor cubic Hermite with three-point slopes on a grid
+// of spacing h, for a function whose third and fourth derivatives are at most M3 and M4 along
+// beta and G3, G4 along gamma: the Hermite error with exact slopes is at most h^4 M4 / 384; the
+// three-point slope is off by at most h^2 M3 / 6 and enters the value with weight at most
+// h * 4/27 (the largest of |t (1 - t)^2| and |t^2 (1 - t)|). The beta interpolants feed the gamma
+// one through weights whose absolute sum is at most 1.25 (Catmull-Rom's), hence the factor.
+double hermite_bound(double h, double M3, double M4, double G3, double G4) {
+  const auto along = [h](double m3, double m4) { return 4.0 / 27.0 * h * h * h / 6.0 * m3 + h * h * h * h / 384.0 * m4; };
+  return 1.25 * along(M3, M4) + along(G3, G4);
+}
+
+// A CSV with a 3 x 3 grid (beta, gamma in {-90, 0, 90}) of values that honour the folds
+// (beta = +-90 equal; alpha_x odd and alpha_z even in beta at gamma = +-90); with `lead`, the
+// leading-face columns too (alpha_z there 7, alpha_x as the whole plate's).
+std::string small_csv(bool lead = false) {
+  std::ostringstream s;
+  s << (lead ? "# source: dem\n" : "# source: file\n") << "beta_deg,gamma_deg,alpha_x_N_m3,alpha_z_N_m3"
+    << (lead ? ",lead_alpha_x_N_m3,lead_alpha_z_N_m3\n" : "\n");
+  for (int g : {-90, 0, 90})
+    for (int b : {-90, 0, 90}) {
+      const int ax = g == 0 ? (b == 0 ? 20 : 11) : 0, az = 100 + g + (b == 0 ? 5 : 0);
+      s << b << ',' << g << ',' << ax << ',' << az;
+      if (lead) s << ',' << ax << ",7";
+      s << '\n';
+    }
+  return s.str();
+}
+}  // namespace
+
+TEST_CASE("generic table: Li 2013's own formula sampled into a table reproduces Li2013 everywhere", "[generic]") {
+  const Li2013 li(Li2013::kZetaGlassBeads);
+  const Li2013Coefficients& c = li.coefficients();
+  for (const double step : {15.0, 10.0}) {
+    const GenericTable t = GenericTable::from_li2013(li, step);
+    // Derivative bounds of Li's series, per unit zeta: terms in 2 beta pick up 2^k per k-th
+    // beta derivative, terms in gamma 1.
+    const double b2 = std::abs(c.A10) + std::abs(c.B11) + std::abs(c.Bm11) + std::abs(c.C11) + std::abs(c.Cm11) +
+                      std::abs(c.D10);
+    const double g1 = std::abs(c.B11) + std::abs(c.B01) + std::abs(c.Bm11) + std::abs(c.C11) + std::abs(c.C01) +
+                      std::abs(c.Cm11);
+    const double bound = li.zeta() * hermite_bound(deg2rad(step), 8 * b2, 16 * b2, g1, g1);
+    INFO("step " << step << " deg: bound " << bound << " N/m^3 (" << bound / li.zeta() << " zeta)");
+    double worst = 0.0;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-2.0 * kPi, 2.0 * kPi);  // folds included
+    for (int k = 0; k < 20000; ++k) {
+      const double b = u(rng), g = u(rng);
+      const auto a = t.alpha(b, g), e = li.generic(b, g);
+      worst = std::max({worst, std::abs(a[0] - li.zeta() * e[0]), std::abs(a[1] - li.zeta() * e[1])});
+    }
+    INFO("largest error " << worst << " N/m^3");
+    CHECK(worst <= bound);
+    CHECK(worst > 0.0);  // an interpolant, not the formula
+    // Exact at the nodes (to rounding of the angles).
+    for (const auto& r : t.rows()) {
+      const auto a = t.alpha(deg2rad(r.beta_deg), deg2rad(r.gamma_deg));
+      CHECK(a[0] == Approx(r.alpha_x).margin(1e-9 * li.zeta()));
+      CHECK(a[1] == Approx(r.alpha_z).margin(1e-9 * li.zeta()));
+    }
+  }
+}
+
+TEST_CASE("generic table: the folds are exact and the interpolant is C1 across them", "[generic]") {
+  const GenericTable t = GenericTable::from_li2013(Li2013(1.0), 15.0);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-kPi / 2, kPi / 2);
+  for (int k = 0; k < 200; ++k) {
+    const double b = u(rng), g = u(rng);
+    const auto a = t.alpha(b, g), p = t.alpha(b + kPi, g), m = t.alpha(-b, kPi - g);
+    CHECK(p[0] == Approx(a[0]).margin(1e-12));
+    CHECK(p[1] == Approx(a[1]).margin(1e-12));
+    CHECK(m[0] == Approx(-a[0]).margin(1e-12));
+    CHECK(m[1] == Approx(a[1]).margin(1e-12));
+  }
+  // One-sided difference quotients at the fold lines gamma = 90 deg (the mirror) and beta = 90
+  // deg (the period) agree: h = 1e-5 rad, the quotients differ by O(h) times the second
+  // derivative (|f''| < 10 per unit zeta here), so a tolerance of 1e-3.
+  const double h = 1e-5;
+  for (const double b : {-1.2, -0.3, 0.0, 0.5, 1.1}) {
+    for (int c = 0; c < 2; ++c) {
+      const double f0 = t.alpha(b, kPi / 2)[c];
+      const double in = (f0 - t.alpha(b, kPi / 2 - h)[c]) / h, out = (t.alpha(b, kPi / 2 + h)[c] - f0) / h;
+      CHECK(in == Approx(out).margin(1e-3));
+      const double g = b;  // reuse the values as gammas for the beta fold
+      const double fb = t.alpha(kPi / 2, g)[c];
+      const double bin = (fb - t.alpha(kPi / 2 - h, g)[c]) / h, bout = (t.alpha(kPi / 2 + h, g)[c] - fb) / h;
+      CHECK(bin == Approx(bout).margin(1e-3));
+    }
+  }
+}
+
+TEST_CASE("generic table: CSV round trip, the leading-face columns, and refusals that name the row", "[generic]") {
+  const GenericTable t = GenericTable::from_li2013(Li2013(2e5), 30.0);
+  const GenericTable back = GenericTable::parse_csv(t.to_csv(), "t.csv");
+  for (const double b : {-1.0, 0.2, 1.3})
+    for (const double g : {-0.7, 0.1, 1.5}) {
+      CHECK(back.alpha(b, g)[0] == t.alpha(b, g)[0]);
+      CHECK(back.alpha(b, g)[1] == t.alpha(b, g)[1]);
+    }
+  CHECK(back.metadata().get("source") == "li2013");
+  CHECK_THROWS_AS(t.alpha(std::nan(""), 0.0), InputError);
+  CHECK_THROWS_AS(t.alpha(0.0, std::numeric_limits<double>::infinity()), InputError);
+
+  // A DEM-style file: the whole plate and the leading face; face picks the columns.
+  const std::string dem = small_csv(true);
+  const GenericTable whole = GenericTable::parse_csv(dem, "d.csv", GenericFace::whole),
+                     lead = GenericTable::parse_csv(dem, "d.csv", GenericFace::leading);
+  // The default reads the whole plate (decided by docs/model_error.md).
+  CHECK(GenericTable::parse_csv(dem, "d.csv").alpha(0, 0)[1] == Approx(105.0));
+  CHECK(GenericTable::parse_csv(dem, "d.csv").metadata().get("columns_read") == "whole");
+  CHECK(GenericTable::parse_csv(small_csv(), "s.csv").metadata().get("columns_read") == "whole");
+  CHECK(whole.alpha(0, 0)[1] == Approx(105.0));
+  CHECK(lead.alpha(0, 0)[1] == Approx(7.0));
+  CHECK(lead.alpha(0, 0)[0] == Approx(whole.alpha(0, 0)[0]));
+  CHECK_THROWS_WITH(GenericTable::parse_csv(small_csv(), "s.csv", GenericFace::leading), Contains("lead_alpha_x_N_m3"));
+
+  const auto refuse = [](const std::string& from, const std::string& to, const std::string& says) {
+    std::string text = small_csv();
+    const auto at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), to);
+    INFO(text);
+    CHECK_THROWS_WITH(GenericTable::parse_csv(text, "bad.csv"), Contains("bad.csv:") && Contains(says));
+  };
+  refuse("0,0,20,105\n", "", "hole");                              // a node missing
+  refuse("0,0,20,105\n90,0,11,100\n", "90,0,11,100\n0,0,20,105\n", "beta must increase");  // not monotone
+  refuse("0,90,0,195\n", "0,90,0,195\n0,90,0,195\n", "given twice");
+  refuse("90,90,0,190\n", "95,90,0,190\n", "outside [-90, 90]");
+  refuse("-90,0,11,100\n", "-90,0,12,100\n", "same plate");         // beta = -90 differs from 90
+  refuse("0,90,0,195\n", "0,90,3,195\n", "mirror");                // alpha_x not odd at gamma = 90
+  refuse("0,0,20,105\n", "0,0,x,105\n", "not a number");
+  refuse("alpha_z_N_m3", "alpha_zz_N_m3", "alpha_zz_N_m3");          // an unknown column
+  refuse("# source: file\n", "", "source");
+  // The row named is the file's line (header on line 2; the hole is found at the row after it).
+  std::string text = small_csv();
+  text.replace(text.find("0,0,20,105\n"), 11, "");
+  CHECK_THROWS_WITH(GenericTable::parse_csv(text, "bad.csv"), Contains("bad.csv:7: row 5"));
+}
+
+namespace {
+// Li's form with coefficients of our own, sampled every step degrees, with Gaussian noise of
+// sd `noise` (N/m^3) on the independent nodes (the fold copies follow them) and that sd as the
+// errors.
+GenericTable noisy_table(const Li2013& law, double step, double noise, unsigned seed) {
+  const GenericTable clean = GenericTable::from_li2013(law, step);
+  std::vector<GenericRow> rows = clean.rows();
+  const std::size_t nb = clean.betas_deg().size(), ng = clean.gammas_deg().size();
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, noise);
+  const auto at = [&](std::size_t i, std::size_t j) -> GenericRow& { return rows[j * nb + i]; };
+  for (std::size_t j = 0; j < ng; ++j)
+    for (std::size_t i = 1; i < nb; ++i) {
+      GenericRow& r = at(i, j);
+      r.alpha_x_err = r.alpha_z_err = noise;
+      const bool edge = j == 0 || j == ng - 1;
+      if (edge && r.beta_deg < 0.0) continue;
+      r.alpha_z += n(rng);
+      r.alpha_x = edge && (r.beta_deg == 0.0 || r.beta_deg == 90.0) ? 0.0 : r.alpha_x + n(rng);
+    }
+  for (std::size_t j = 0; j < ng; ++j) {
+    if (j == 0 || j == ng - 1)
+      for (std::size_t i = 1; i < nb / 2; ++i) {
+        at(i, j).alpha_z = at(nb - 1 - i, j).alpha_z;
+        at(i, j).alpha_x = -at(nb - 1 - i, j).alpha_x;
+      }
+    at(0, j) = at(nb - 1, j);
+    at(0, j).beta_deg = -90.0;
+  }
+  TableMetadata m;
+  m.set("source", "file");
+  return GenericTable(rows, m);
+}
+}  // namespace
+
+TEST_CASE("generic table: Li 2013's form fitted to a table recovers known coefficients and zeta", "[generic][fit]") {
+  // Coefficients unlike the published ones (so nothing is assumed), normalised: sum of the
+  // alpha_z terms = 1.
+  const Li2013Coefficients c{0.25, 0.12, 0.18, 0.40, 0.05, -0.10, 0.30, 0.02, 0.11};
+  const Li2013 law(2.1e5, c);
+  // Exact data: recovered to rounding.
+  const Li2013Fit f = fit_li2013(GenericTable::from_li2013(law, 15.0));
+  CHECK(f.zeta == Approx(2.1e5).epsilon(1e-10));
+  const double got[] = {f.coefficients.A00, f.coefficients.A10, f.coefficients.B11, f.coefficients.B01,
+                        f.coefficients.Bm11, f.coefficients.C11, f.coefficients.C01, f.coefficients.Cm11,
+                        f.coefficients.D10};
+  const double want[] = {c.A00, c.A10, c.B11, c.B01, c.Bm11, c.C11, c.C01, c.Cm11, c.D10};
+  for (int i = 0; i < 9; ++i) CHECK(got[i] == Approx(want[i]).margin(1e-10));
+  CHECK(f.rms_z < 1e-6);
+  CHECK(std::isnan(f.chi2_dof));  // no errors in the table
+  // Noisy data with honest errors: chi^2 per degree of freedom near 1 (for 2 x 127 - 9 degrees
+  // of freedom its sd is 0.09: [0.6, 1.4] is beyond 4 sd), every coefficient within 4 of its
+  // standard errors, and the fitted law reproduces the noiseless one.
+  const double noise = 0.01 * law.zeta();
+  const Li2013Fit g = fit_li2013(noisy_table(law, 15.0, noise, 11));
+  INFO("chi2/dof " << g.chi2_dof << ", zeta " << g.zeta << " +- " << g.zeta_err);
+  CHECK(g.chi2_dof > 0.6);
+  CHECK(g.chi2_dof < 1.4);
+  CHECK(std::abs(g.zeta - law.zeta()) < 4 * g.zeta_err);
+  const double gg[] = {g.coefficients.A00, g.coefficients.A10, g.coefficients.B11, g.coefficients.B01,
+                       g.coefficients.Bm11, g.coefficients.C11, g.coefficients.C01, g.coefficients.Cm11,
+                       g.coefficients.D10};
+  const double ge[] = {g.errors.A00, g.errors.A10, g.errors.B11, g.errors.B01, g.errors.Bm11,
+                       g.errors.C11, g.errors.C01, g.errors.Cm11, g.errors.D10};
+  for (int i = 0; i < 9; ++i) {
+    INFO("coefficient " << i << ": " << gg[i] << " +- " << ge[i] << ", true " << want[i]);
+    CHECK(ge[i] > 0.0);
+    CHECK(std::abs(gg[i] - want[i]) < 4 * ge[i]);
+  }
+  CHECK(g.rms_z == Approx(noise).epsilon(0.3));
+  // Universality: the table's own zeta is its alpha_z(0, 90 deg); the shape distance to Li's
+  // published form is the rms over the independent nodes of the two normalised forms'
+  // difference, computed here from the formulas directly; to its own (exact) fit it is 0.
+  {
+    const GenericTable table = GenericTable::from_li2013(law, 15.0);
+    const Li2013Fit u = fit_li2013(table);
+    CHECK(u.zeta_table == Approx(law.zeta()).epsilon(1e-12));
+    const Li2013 pub(1.0), mine(1.0, c);
+    double sum = 0.0;
+    int count = 0;
+    for (const auto& r : table.rows()) {
+      if (!independent_node(r)) continue;
+      const auto a = pub.generic(deg2rad(r.beta_deg), deg2rad(r.gamma_deg));
+      const auto b = mine.generic(deg2rad(r.beta_deg), deg2rad(r.gamma_deg));
+      sum += (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]);
+      count += 2;
+    }
+    CHECK(u.shape_rms_published == Approx(std::sqrt(sum / count)).epsilon(1e-6));
+    CHECK(u.shape_rms_published > 0.01);  // the chosen coefficients are not Li's
+    CHECK(u.shape_rms_fit < 1e-9);
+    // 13 x 13 nodes less the beta = -90 column and the 5 negative betas left in each row gamma = +-90.
+    CHECK(count == 2 * (169 - 13 - 10));
+  }
+  // A zero error (allowed in a table) leaves chi^2 undefined, not infinite.
+  {
+    std::vector<GenericRow> rows = noisy_table(law, 15.0, noise, 12).rows();
+    rows[100].alpha_z_err = 0.0;
+    TableMetadata m;
+    m.set("source", "file");
+    CHECK(std::isnan(fit_li2013(GenericTable(rows, m)).chi2_dof));
+  }
+  // A 90-degree grid cannot tell D10's sin 2 beta from 0: refused, not fitted with huge errors.
+  CHECK_THROWS_WITH(fit_li2013(GenericTable::from_li2013(law, 90.0)), Contains("cannot determine"));
+}
+
+TEST_CASE("generic table: its gamma = 0 row is the plate table of the same plate (alpha = beta)", "[generic]") {
+  // Li's law as a plate table (sigma(alpha), tau(alpha) at depth d, horizontal drag) and as a
+  // generic table: at gamma = 0 the stress per unit depth of a leading element at plate angle
+  // alpha in [0, 180] is the same, with beta = alpha folded into [-90, 90] (docs/model.md 5b),
+  // to the generic table's interpolation bound at 10 degrees (below 2e-3 zeta; the plate table
+  // at 1-degree rows adds its Steffen interpolation, below 1e-4 zeta here).
+  const Li2013 li;
+  const PlateTable plate = li.to_table(0.04, 1.0);
+  const GenericTable generic = GenericTable::from_li2013(li, 10.0);
+  for (double a_deg = 0.0; a_deg <= 180.0; a_deg += 2.5) {
+    const double a = deg2rad(a_deg);
+    const auto p = plate.horizontal_per_depth(a);
+    const auto g = generic.horizontal_per_depth(a);
+    INFO("alpha " << a_deg << " deg");
+    CHECK(std::abs(p[0] - g[0]) < 2e-3 * li.zeta());
+    CHECK(std::abs(p[1] - g[1]) < 2e-3 * li.zeta());
+  }
+}
