@@ -31,6 +31,12 @@ inline const PlateTable& dem_table() {
   return t;
 }
 
+/// Li 2013 as published: tension on faces allowed (the library's default clips it, by the
+/// model-error benchmark). For tests of the published formula and of its tabulations.
+inline Li2013 li_published(double zeta = Li2013::kZetaGlassBeads) {
+  return Li2013(zeta, Li2013Coefficients::generic(), TensionRule::allowed);
+}
+
 /// The shipped DEM generic table (any direction of motion; its whole-plate columns), read once.
 inline const GenericTable& dem_generic() {
   static const GenericTable t = GenericTable::read_csv(source_path("data/tables/generic_glass_ding2011.csv"));

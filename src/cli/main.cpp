@@ -145,6 +145,8 @@ nlohmann::json shape_json(const ShapeOptions& o) {
 struct ModelOptions {
   std::string model = "wedge";
   double zeta = Li2013::kZetaGlassBeads;
+  std::string tension = "clipped";
+  TensionRule tension_rule() const { return tension == "allowed" ? TensionRule::allowed : TensionRule::clipped; }
 };
 
 void add_model_options(CLI::App* app, ModelOptions& o) {
@@ -156,6 +158,11 @@ void add_model_options(CLI::App* app, ModelOptions& o) {
                   "3D also table (--table FILE) | rft3d, and a generic table in 3D by Treers' decomposition")
       ->capture_default_str();
   app->add_option("--zeta", o.zeta, "li2013: medium scale zeta (N/m^3; 0.33e6 = 0.33 N/cm^3, glass beads)")
+      ->capture_default_str();
+  app->add_option("--tension", o.tension,
+                  "li2013: where the law pulls a face outward, clipped (its outward normal part removed; the default, "
+                  "chosen by the model-error benchmark, docs/model_error.md) | allowed (the law as published)")
+      ->check(CLI::IsMember({"clipped", "allowed"}))
       ->capture_default_str();
   group_options(app, before, "Model (2D and 3D)");
 }
@@ -193,7 +200,7 @@ Medium2D build_medium(const ModelOptions& o) {
   if (o.model == "wedge") return WedgeModel(WedgeParameters::ding2011()).to_table(1.0);
   if (o.model == "li2013") {
     require_positive(o.zeta, "--zeta");
-    return Li2013(o.zeta);
+    return Li2013(o.zeta, Li2013Coefficients::generic(), o.tension_rule());
   }
   if (o.model == "rft3d" || o.model == "table")
     throw InputError("--model " + o.model + " is a 3D law here: the 2D engine (--shape) takes " + kModels2D +
@@ -323,7 +330,10 @@ int cmd_force(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions
     }
     nlohmann::json in = shape_json(so);
     in["model"] = mo.model;
-    if (mo.model == "li2013") in["zeta"] = mo.zeta;
+    if (mo.model == "li2013") {
+      in["zeta"] = mo.zeta;
+      in["tension"] = mo.tension;
+    }
     in["medium"] = describe(medium);
     in["depth"] = p.depth;
     in["length"] = p.length;
@@ -683,7 +693,7 @@ Medium3D build_medium3d(const ModelOptions& mo, const Body3DOptions& o) {
     return PlateTable3D(o.table.empty() ? WedgeModel().to_table(1.0) : PlateTable::read_csv(o.table));
   if (mo.model == "li2013") {
     require_positive(mo.zeta, "--zeta");
-    return Li3D(Li2013(mo.zeta));
+    return Li3D(Li2013(mo.zeta, Li2013Coefficients::generic(), mo.tension_rule()));
   }
   if (mo.model == "rft3d") {
     Rft3D::Parameters p;
@@ -719,6 +729,7 @@ nlohmann::json medium3d_inputs(const ModelOptions& mo, const Body3DOptions& o, c
         } else if constexpr (std::is_same_v<L, Li3D>) {
           j["law"] = "Li 2013 (Treers 3D decomposition)";
           j["zeta"] = law.law().zeta();
+          j["tension"] = law.law().tension() == TensionRule::clipped ? "clipped" : "allowed";
         } else if constexpr (std::is_same_v<L, Generic3D>) {
           j["law"] = "generic table (Treers 3D decomposition)";
           j["table"] = mo.model;

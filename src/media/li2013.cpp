@@ -12,7 +12,7 @@ Li2013Coefficients Li2013Coefficients::generic() {
   return {0.206, 0.169, 0.212, 0.358, 0.055, -0.124, 0.253, 0.007, 0.088};
 }
 
-Li2013::Li2013(double zeta, const Li2013Coefficients& c) : zeta_(zeta), c_(c) {
+Li2013::Li2013(double zeta, const Li2013Coefficients& c, TensionRule tension) : zeta_(zeta), c_(c), tension_(tension) {
   require_positive(zeta, "Li 2013 zeta (N/m^3)");
   for (double v : {c.A00, c.A10, c.B11, c.B01, c.Bm11, c.C11, c.C01, c.Cm11, c.D10})
     require_finite(v, "Li 2013 coefficient");
@@ -51,10 +51,22 @@ std::array<double, 2> Li2013::generic(double beta, double gamma) const {
   return {sx * ax, az};
 }
 
-std::array<double, 2> Li2013::horizontal_per_depth(double alpha) const {
-  const auto a = generic(alpha, 0.0);
-  return {-zeta_ * a[0], zeta_ * a[1]};
+std::array<double, 2> apply_tension_rule(TensionRule rule, double alpha, std::array<double, 2> f) {
+  if (rule == TensionRule::allowed) return f;
+  const double nx = std::sin(alpha), nz = -std::cos(alpha), fn = f[0] * nx + f[1] * nz;
+  if (fn > 0.0) {
+    f[0] -= fn * nx;
+    f[1] -= fn * nz;
+  }
+  return f;
 }
+
+std::array<double, 2> Li2013::per_depth(double alpha, double gamma) const {
+  const auto a = generic(alpha, gamma);
+  return apply_tension_rule(tension_, alpha, {-zeta_ * a[0], zeta_ * a[1]});
+}
+
+std::array<double, 2> Li2013::horizontal_per_depth(double alpha) const { return per_depth(alpha, 0.0); }
 
 PlateTable Li2013::to_table(double depth_m, double step_deg) const {
   require_positive(depth_m, "Li 2013 table depth_m");
@@ -71,6 +83,7 @@ PlateTable Li2013::to_table(double depth_m, double step_deg) const {
   m.set("model", "Li, Zhang & Goldman 2013 generic coefficients, horizontal motion (gamma = 0)");
   m.set("zeta_N_m3", format_double(zeta_));
   m.set("step_deg", format_double(step_deg));
+  m.set("tension", tension_ == TensionRule::clipped ? "clipped" : "allowed");
   return PlateTable(std::move(rows), std::move(m));
 }
 

@@ -8,6 +8,7 @@
 #include "grft/angles.hpp"
 #include "grft/error.hpp"
 #include "grft/media/generic_table.hpp"
+#include "test_common.hpp"
 #include "grft/media/li2013.hpp"
 #include "grft/media/plate_table.hpp"
 
@@ -264,8 +265,9 @@ TEST_CASE("generic table: its gamma = 0 row is the plate table of the same plate
   // generic table: at gamma = 0 the stress per unit depth of a leading element at plate angle
   // alpha in [0, 180] is the same, with beta = alpha folded into [-90, 90] (docs/model.md 5b),
   // to the generic table's interpolation bound at 10 degrees (below 2e-3 zeta; the plate table
-  // at 1-degree rows adds its Steffen interpolation, below 1e-4 zeta here).
-  const Li2013 li;
+  // at 1-degree rows adds its Steffen interpolation, below 1e-4 zeta here). Li as published:
+  // a generic table holds Li's alpha_x, alpha_z, not the per-element tension rule.
+  const Li2013 li = test::li_published();
   const PlateTable plate = li.to_table(0.04, 1.0);
   const GenericTable generic = GenericTable::from_li2013(li, 10.0);
   for (double a_deg = 0.0; a_deg <= 180.0; a_deg += 2.5) {

@@ -61,6 +61,45 @@ TEST_CASE("Li 2013: a sampled table reproduces the law at its rows", "[li2013]")
     CHECK(kt[0] == Approx(k[0]).margin(1e-9 * li.zeta()));
     CHECK(kt[1] == Approx(k[1]).margin(1e-9 * li.zeta()));
   }
-  CHECK(t.sigma(kPi) < 0.0);  // Li's two-sided plate pushes up on an upward-facing leading face
+  // Li's two-sided plate pushes up on an upward-facing leading face (alpha = pi): as published
+  // that pulls the face outward (sigma < 0); the default tension rule removes that normal part
+  // (sigma = 0 to rounding) and keeps the tangential one.
+  const Li2013 published(2.0e5, Li2013Coefficients::generic(), TensionRule::allowed);
+  const PlateTable tp = published.to_table(0.05, 5.0);
+  CHECK(tp.sigma(kPi) < 0.0);
+  CHECK(t.sigma(kPi) == Approx(0.0).margin(1e-12 * std::abs(tp.sigma(kPi))));
+  CHECK(t.tau(kPi) == Approx(tp.tau(kPi)).epsilon(1e-12));
+  CHECK(t.metadata().get("tension") == "clipped");
   CHECK_THROWS_AS(Li2013(-1.0), InputError);
+}
+
+TEST_CASE("Li 2013: the tension rule removes the outward normal part and keeps the rest", "[li2013][tension]") {
+  // Against the published law (TensionRule::allowed) at every 2 degrees of plate angle and 15
+  // of direction: where the published stress pushes the face in (f . n <= 0) the two are the
+  // same; where it pulls (f . n > 0), the clipped one has f . n = 0 and the same tangential part
+  // f . t, to rounding of the published stress's size.
+  const Li2013 clipped, published(Li2013::kZetaGlassBeads, Li2013Coefficients::generic(), TensionRule::allowed);
+  REQUIRE(clipped.tension() == TensionRule::clipped);
+  int pulled = 0;
+  for (int a = -180; a < 180; a += 2)
+    for (int g = -90; g <= 90; g += 15) {
+      const double al = deg2rad(a), ga = deg2rad(g);
+      const auto p = published.per_depth(al, ga), c = clipped.per_depth(al, ga);
+      const double nx = std::sin(al), nz = -std::cos(al), tol = 1e-12 * std::hypot(p[0], p[1]);
+      const double pn = p[0] * nx + p[1] * nz, cn = c[0] * nx + c[1] * nz;
+      const double pt = p[0] * -nz + p[1] * nx, ct = c[0] * -nz + c[1] * nx;
+      INFO("alpha " << a << " gamma " << g);
+      CHECK(std::abs(ct - pt) <= tol);
+      if (pn <= 0.0) {
+        CHECK(cn == pn);
+      } else {
+        ++pulled;
+        CHECK(std::abs(cn) <= tol);
+      }
+    }
+  // Li's fit pulls on faces over a good part of its domain (the reason for the rule).
+  CHECK(pulled > 200);
+  // The horizontal form is the same law at gamma = 0.
+  for (int a = 0; a <= 180; a += 5)
+    CHECK(clipped.horizontal_per_depth(deg2rad(a)) == clipped.per_depth(deg2rad(a), 0.0));
 }

@@ -222,8 +222,9 @@ TEST_CASE("Li 2013 in 3D: both tabulated forms against the published angle rules
   // 1.8e-6, f23 7.3e-5 and 7.0e-5 (f23's steep end next to zero speed; 1025 nodes per unit in
   // both). So |k - k_exact| <= zeta (|alpha_y| df1 + |(alpha_x, alpha_z)| df23), which with
   // df1 = 2e-6, df23 = 7.5e-5 and the largest |(alpha_x, alpha_z)| over beta is kLiTables of
-  // the scale (asserted below), plus rounding.
-  const Li3D li;
+  // the scale (asserted below), plus rounding. Li as published (tension allowed): the
+  // reference is the published formula.
+  const Li3D li(test::li_published());
   const Li2013& L = li.law();
   const double ay = L.generic(0.0, 0.0)[0];
   double amax = 0;
@@ -389,7 +390,8 @@ TEST_CASE("generic table in 3D: Li 2013's formula tabulated gives Li3D in every 
   // to the table's interpolation bound (test_generic_table.cpp: 3.5e-3 zeta at 15 degrees)
   // plus the resampling bound, times the speed fraction f23 <= 1; the lateral term (alpha_y =
   // alpha_x(0, 0), a node of the table) and the speed-fraction tables are the same in both.
-  const Li2013 law;
+  // Li as published: a generic table holds Li's alpha_x, alpha_z, not its tension rule.
+  const Li2013 law = test::li_published();
   const Li3D li(law);
   const GenericTable t = GenericTable::from_li2013(law, 15.0);
   const Generic3D g(t);
@@ -440,4 +442,28 @@ TEST_CASE("generic table in 3D: the plane of motion is the 2D law, and the mirro
   // Refused: an odd or too small grid.
   CHECK_THROWS_AS(Generic3D(t, 7), InputError);
   CHECK_THROWS_AS(Generic3D(t, 33), InputError);
+}
+
+TEST_CASE("Li 2013 in 3D: the tension rule, in both kernels' forms", "[medium3d][li2013][tension]") {
+  // The default law against the published one (TensionRule::allowed) for random leading
+  // elements and velocities: k . n <= 0 always (to rounding of |k|); where the published stress
+  // pushes the face in, the same stress; else the same tangential part. The motion-frame form
+  // (along_x) clips the same way.
+  const Li3D clipped, published(test::li_published());
+  std::mt19937 rng(41);
+  int pulled = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Vector3d n = random_unit(rng), v = random_unit(rng);
+    if (n.dot(v) <= 0) continue;
+    const Vector3d c = eval(clipped, n, v), p = eval(published, n, v);
+    const double tol = 1e-12 * std::max(p.norm(), 1.0);
+    INFO("n " << n.transpose() << " v " << v.transpose());
+    CHECK(c.dot(n) <= tol);
+    CHECK((c - c.dot(n) * n - (p - p.dot(n) * n)).norm() <= tol);
+    if (p.dot(n) <= 0) CHECK((c - p).norm() <= tol);
+    else ++pulled;
+    const Stress3 a = clipped.along_x(n.x(), n.y(), n.z());
+    CHECK(Vector3d(a.x, a.y, a.z).dot(n) <= tol);
+  }
+  CHECK(pulled > 1000);
 }

@@ -75,12 +75,13 @@ TEST_CASE("2D engine: the square rod's faces parallel to the motion carry nothin
   const Polygon2 noisy{{{kD / 2, -kD / 2}, {kD / 2, kD / 2}, {-kD / 2, up}, {-kD / 2, -kD / 2}}};
   CHECK(integrate(m, noisy, {kDepth, kL}).Fz == Approx(w.Fz).epsilon(kSumTol));
   // ...and a zero tolerance would switch the face on at alpha ~ 180 deg. The wedge table has
-  // sigma = tau = 0 there (W = c sin alpha), so it feels nothing; Li 2013 does not vanish at
-  // 180 deg and shows the jump the tolerance exists to avoid.
+  // sigma = tau = 0 there (W = c sin alpha), so it feels nothing; Li 2013 as published does not
+  // vanish at 180 deg and shows the jump the tolerance exists to avoid (with the default
+  // tension rule its push on the top face, which pulls the face outward, is clipped).
   Options2D strict;
   strict.grazing_tolerance = 0.0;
   CHECK(integrate(m, noisy, {kDepth, kL}, strict).Fz == Approx(w.Fz).epsilon(kSumTol));
-  const Medium2D li = Li2013();
+  const Medium2D li = test::li_published();
   const double li_default = integrate(li, noisy, {kDepth, kL}).Fz;
   CHECK(li_default == Approx(integrate(li, CrossSection::square(kD).discretise(4), {kDepth, kL}).Fz).epsilon(kSumTol));
   CHECK(integrate(li, noisy, {kDepth, kL}, strict).Fz > 1.5 * li_default);

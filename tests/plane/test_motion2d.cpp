@@ -206,7 +206,7 @@ TEST_CASE("2D any motion: the mirror x -> -x flips F_x and M_y, for Li 2013 and 
 
 TEST_CASE("2D any motion: the general path equals the paper's +x path at gamma = 0, and a generic table from Li "
           "reproduces Li", "[motion2d]") {
-  const Li2013 li;
+  const Li2013 li = test::li_published();  // a generic table holds Li's alphas, not its tension rule
   const Polygon2 cyl = CrossSection::cylinder(0.0254).discretise(256);
   const Placement2D at{0.04, 0.1};
   // A velocity a hair below horizontal takes the general path; the forces move by O(1e-9).
@@ -261,11 +261,13 @@ TEST_CASE("2D any motion: a circle spinning about its centre, the singular case 
   spin.velocity = {0.0, 0.0};
   spin.omega = 5.0;
   const CrossSection c = CrossSection::cylinder(0.0254);
-  const Wrench2D ref = integrate_reference(Li2013(), c, at, spin);
+  // Li as published (tension allowed), the law these figures are for.
+  const Li2013 li = test::li_published();
+  const Wrench2D ref = integrate_reference(li, c, at, spin);
   CHECK(ref.Fx == 0.0);
   CHECK(ref.Fz == 0.0);
   CHECK(ref.My == 0.0);
-  const Wrench2D a = integrate(Li2013(), c.discretise(1024), at, spin), b = integrate(Li2013(), c.discretise(4096), at, spin);
+  const Wrench2D a = integrate(li, c.discretise(1024), at, spin), b = integrate(li, c.discretise(4096), at, spin);
   CHECK(b.Fz == Approx(a.Fz).epsilon(1e-3));  // a limit, not a discretisation error that vanishes
   CHECK(b.My == Approx(a.My).epsilon(1e-3));
   CHECK(b.Fz > 1.0);

@@ -5,6 +5,7 @@
 #include "grft/angles.hpp"
 #include "grft/plane/integrate2d.hpp"
 #include "grft/plane/reference2d.hpp"
+#include "grft/media/medium.hpp"
 #include "test_common.hpp"
 
 using namespace grft;
@@ -46,8 +47,13 @@ Study converge(const Medium2D& m, const CrossSection& s, const Placement2D& p) {
 }  // namespace
 
 TEST_CASE("reference: the mesh sum converges to the quadrature at second order", "[reference2d][convergence]") {
+  // Li as published (smooth in the plate angle) and with the default tension rule, whose
+  // clip leaves a kink (C0) where the law's normal stress changes sign: the segment holding it
+  // errs by O(h^2) with a sign and size set by where the kink falls, so the observed order
+  // wanders between 1.2 and 2 (measured); the floor for it is 1.0, and the error at 1024
+  // segments the same 2e-5.
   const Medium2D table = wedge_table();
-  const Medium2D li = Li2013();
+  const Medium2D li = test::li_published(), clipped = Li2013();
   const double D = 0.0254;
   struct Case {
     const char* what;
@@ -61,14 +67,15 @@ TEST_CASE("reference: the mesh sum converges to the quadrature at second order",
       {"half cylinder flipped", CrossSection::half_cylinder(D, false), 0.04},
       {"ellipse", CrossSection::ellipse(0.04, 0.015), 0.03},
   };
-  for (const Medium2D* m : {&table, &li})
+  for (const Medium2D* m : {&table, &li, &clipped})
     for (const auto& c : cases) {
-      INFO(c.what << (m == &li ? " (Li 2013)" : " (wedge table)"));
+      INFO(c.what << " (" << describe(*m) << ")");
       const Study st = converge(*m, c.s, {c.depth, 0.1});
       // Inscribed polygons with midpoint-normal edges: O(N^-2) for a smooth integrand.
       // The surface cut and the table's C1 kinks may cost a little; 1.8 is the floor.
-      CHECK(st.order_fx > 1.8);
-      CHECK(st.order_fz > 1.8);
+      const double floor = m == &clipped ? 1.0 : 1.8;
+      CHECK(st.order_fx > floor);
+      CHECK(st.order_fz > floor);
       CHECK(st.err_fx < 2e-5);
       CHECK(st.err_fz < 2e-5);
     }

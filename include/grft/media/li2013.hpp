@@ -24,6 +24,16 @@ struct Li2013Coefficients {
   static Li2013Coefficients generic();
 };
 
+/// What a leading element does where the law pulls its face outward (f . n > 0, n the outward
+/// normal): `allowed` sums the law as published; `clipped` removes the outward normal part, so
+/// the normal stress is clipped to zero in tension and the tangential part is kept:
+/// f -> f - max(f . n, 0) n (continuous in n and v). Li 2013's default is `clipped`, by the DEM
+/// (docs/model_error.md, "Tension on faces"): on the model-error benchmark's 13 two-dimensional
+/// cases, split in two halves, it lowers the mean error from 43.3% to 34.2% (half A) and from
+/// 45.5% to 38.9% (half B). Dropping the whole element in tension (normal and friction) did as
+/// well on half B and worse on half A (36.3%), and it jumps where f . n crosses 0.
+enum class TensionRule { allowed, clipped };
+
 class Li2013 {
  public:
   /// zeta: the medium's scale in N/m^3 (its own alpha_z(0, pi/2)). The default 0.33 N/cm^3 is
@@ -31,7 +41,8 @@ class Li2013 {
   static constexpr double kZetaGlassBeads = 0.33e6;
 
   explicit Li2013(double zeta_N_per_m3 = kZetaGlassBeads,
-                  const Li2013Coefficients& c = Li2013Coefficients::generic());
+                  const Li2013Coefficients& c = Li2013Coefficients::generic(),
+                  TensionRule tension = TensionRule::clipped);
 
   /// (alpha_x, alpha_z) in Li's frame, dimensionless, at any beta and gamma (radians): gamma is
   /// folded into [-pi/2, pi/2] by the mirror beta -> -beta, gamma -> +-pi - gamma,
@@ -39,8 +50,13 @@ class Li2013 {
   std::array<double, 2> generic(double beta, double gamma) const;
 
   /// Stress per unit depth (N/m^3) in grft's frame, (f_x, f_z), on a leading element with
-  /// plate angle alpha in [0, pi], moving horizontally along +x.
+  /// plate angle alpha in [0, pi] (outward normal (sin alpha, -cos alpha)), moving horizontally
+  /// along +x; under the tension rule.
   std::array<double, 2> horizontal_per_depth(double alpha) const;
+  /// The same for any plate angle alpha and direction gamma (Li's angle, positive downward):
+  /// zeta (-alpha_x, alpha_z)(alpha, gamma), under the tension rule.
+  std::array<double, 2> per_depth(double alpha, double gamma) const;
+  TensionRule tension() const { return tension_; }
 
   /// Samples the horizontal-motion law into a plate table at reference depth d (source
   /// li2013): sigma = -f . n, tau = f . t with f = (f_x, f_z) * d, every step_deg degrees.
@@ -52,7 +68,12 @@ class Li2013 {
  private:
   double zeta_;
   Li2013Coefficients c_;
+  TensionRule tension_;
 };
+
+/// f - max(f . n, 0) n for the outward normal n = (sin alpha, -cos alpha) when `rule` clips, f
+/// otherwise: the 2D form of TensionRule::clipped.
+std::array<double, 2> apply_tension_rule(TensionRule rule, double alpha, std::array<double, 2> f);
 
 /// Folds (beta, gamma) in radians into Li's domain [-pi/2, pi/2]^2: gamma beyond +-pi/2 by the
 /// mirror x -> -x (beta -> -beta, gamma -> +-pi - gamma), then beta by the plate's period pi.

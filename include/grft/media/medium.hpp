@@ -38,8 +38,7 @@ inline bool any_direction(const Medium2D& m) { return !std::holds_alternative<Pl
 /// first).
 inline std::array<double, 2> per_depth(const PlateTable& t, double alpha, double gamma);
 inline std::array<double, 2> per_depth(const Li2013& li, double alpha, double gamma) {
-  const auto a = li.generic(alpha, gamma);
-  return {-li.zeta() * a[0], li.zeta() * a[1]};
+  return li.per_depth(alpha, gamma);
 }
 inline std::array<double, 2> per_depth(const GenericTable& g, double alpha, double gamma) {
   const auto a = g.alpha(alpha, gamma);

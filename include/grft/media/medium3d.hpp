@@ -278,7 +278,8 @@ GRFT_ALWAYS_INLINE TreersFrame<T> treers_frame(const T& nx, const T& ny, const T
 ///   k = zeta [ -f1(|v1|) alpha_y sgn(v . e1) e1 - f23(|v23|) alpha_x e2 + f23(|v23|) alpha_z z ]
 /// with Li's alpha_x, alpha_z at (beta, gamma), alpha_y = alpha_x(0, 0) (the simplest form in
 /// Treers' code), and the speed fractions of TreersFractions. Sines and cosines of beta and
-/// gamma come from vector components; 2 beta terms from double-angle identities.
+/// gamma come from vector components; 2 beta terms from double-angle identities. The law's
+/// tension rule (Li2013::tension(), clipped by default) applies to k: clip().
 class Li3D {
  public:
   static constexpr bool inclusive = false;
@@ -302,7 +303,18 @@ class Li3D {
     const T f23 = fr_.f23_at(f.v23);
     const T side = -alpha_y_ * fr_.f1_odd(f.s1);
     const double z = law_.zeta();
-    return {z * (side * f.e1x - f23 * ax * f.e2x), z * (side * f.e1y - f23 * ax * f.e2y), z * f23 * az};
+    return clip({z * (side * f.e1x - f23 * ax * f.e2x), z * (side * f.e1y - f23 * ax * f.e2y), z * f23 * az}, nx, ny,
+                nz);
+  }
+
+  /// The tension rule (TensionRule, li2013.hpp): k - max(k . n, 0) n when clipped. n is the
+  /// element's outward unit normal in the frame of k.
+  template <class T>
+  GRFT_ALWAYS_INLINE Stress3T<T> clip(const Stress3T<T>& k, const T& nx, const T& ny, const T& nz) const {
+    using detail::pick;
+    const T kn = k.x * nx + k.y * ny + k.z * nz;
+    const T c = pick<T>(clip_ && kn > 0.0, kn, 0.0);
+    return {k.x - c * nx, k.y - c * ny, k.z - c * nz};
   }
 
   /// The stress for the unit velocity (1, 0, 0), times scale (the motion frame: see
@@ -331,13 +343,14 @@ class Li3D {
     const double fax = h.f23 * ax;
     const double side = -alpha_y_ * h.f1;
     const double z = scale * law_.zeta();
-    return {z * (side * e2y - fax * e2x), z * (-side * e2x - fax * e2y), z * h.f23 * az};
+    return clip(Stress3{z * (side * e2y - fax * e2x), z * (-side * e2x - fax * e2y), z * h.f23 * az}, nx, ny, nz);
   }
 
  private:
   Li2013 law_;
   double alpha_y_;
   TreersFractions fr_;
+  bool clip_;  ///< law_.tension() == TensionRule::clipped
 };
 
 /// A generic table (GenericTable: the DEM's `grft dem generic-sweep`, or any measured
