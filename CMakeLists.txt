@@ -123,6 +123,13 @@ find_package(CGAL 5.0 QUIET)
 if(CGAL_FOUND)
   add_library(grft_mesh src/mesh/polygon_file.cpp src/mesh/mesh_io.cpp src/mesh/mesh_readers.cpp src/mesh/mesh_report.cpp
               src/mesh/mesh_cgal.cpp)
+  # The sanitizer build checks the CGAL unit for addresses but not for undefined behaviour:
+  # it is CGAL's template code behind a thin layer of plain types, and UBSan's checks took
+  # its compile from 90 s to 133 s (the build's longest unit; CI time). AddressSanitizer must
+  # stay on in every unit: Eigen chooses its aligned allocator by __SANITIZE_ADDRESS__, and a
+  # unit without it frees Eigen's memory the other way (a heap-buffer-overflow report, seen).
+  set_property(SOURCE src/mesh/mesh_cgal.cpp APPEND PROPERTY COMPILE_OPTIONS
+               $<$<CONFIG:Sanitize>:-fno-sanitize=undefined>)
   add_library(grft::mesh ALIAS grft_mesh)
   set_target_properties(grft_mesh PROPERTIES OUTPUT_NAME grft_mesh EXPORT_NAME mesh)
   target_link_libraries(grft_mesh PUBLIC grft_core PRIVATE CGAL::CGAL $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
@@ -141,10 +148,15 @@ endif()
 # ---------------------------------------------------------------- the grft command
 if(GRFT_BUILD_CLI AND GRFT_HAVE_MESH)
   find_package(CLI11 REQUIRED)
-  add_executable(grft src/cli/main.cpp src/cli/dem_commands.cpp)
-  target_link_libraries(grft PRIVATE grft_mesh grft_dem CLI11::CLI11 nlohmann_json::nlohmann_json grft_warnings)
-  target_compile_definitions(grft PRIVATE GRFT_VERSION="${PROJECT_VERSION}"
+  # The command's code, compiled once for the command and the fuzz harness's replay
+  # (fuzz/CMakeLists.txt): both call grft_cli_main.
+  add_library(grft_cli_objects OBJECT src/cli/main.cpp src/cli/dem_commands.cpp)
+  target_link_libraries(grft_cli_objects PUBLIC grft_mesh grft_dem CLI11::CLI11 nlohmann_json::nlohmann_json
+                        PRIVATE grft_warnings)
+  target_compile_definitions(grft_cli_objects PRIVATE GRFT_VERSION="${PROJECT_VERSION}"
     GRFT_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/grft")
+  add_executable(grft src/cli/entry.cpp)
+  target_link_libraries(grft PRIVATE grft_cli_objects grft_warnings)
   install(TARGETS grft RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

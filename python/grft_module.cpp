@@ -148,6 +148,13 @@ py::object elementwise(const py::object& a, F&& f) {
   return std::move(out);
 }
 
+// A table's provenance as a dict of str.
+py::dict metadata_dict(const TableMetadata& m) {
+  py::dict d;
+  for (const auto& [k, v] : m.entries()) d[py::str(k)] = v;
+  return d;
+}
+
 TableMetadata metadata_of(const py::dict& d) {
   TableMetadata m;
   for (const auto& kv : d) m.set(py::str(kv.first), py::str(kv.second));
@@ -424,18 +431,15 @@ PYBIND11_MODULE(grft, m) {
       .def_property_readonly("depth", &PlateTable::depth, "reference depth d (m)")
       .def_property_readonly("rows", &table_rows,
                              "(n, 5) array: alpha_deg, sigma_Pa, tau_Pa, sigma_err_Pa, tau_err_Pa (NaN: none)")
-      .def_property_readonly("metadata", [](const PlateTable& t) {
-        py::dict d;
-        for (const auto& [k, v] : t.metadata().entries()) d[py::str(k)] = v;
-        return d;
-      }, "the provenance, key to value (str)")
+      .def_property_readonly("metadata", [](const PlateTable& t) { return metadata_dict(t.metadata()); },
+                             "the provenance, key to value (str)")
       .def("sigma", [](const PlateTable& t, const py::object& a) { return elementwise(a, [&](double x) { return t.sigma(x); }); },
            py::arg("alpha_rad"), "normal stress (Pa) at the reference depth; alpha (rad), a number or an array")
       .def("tau", [](const PlateTable& t, const py::object& a) { return elementwise(a, [&](double x) { return t.tau(x); }); },
            py::arg("alpha_rad"), "tangential stress (Pa) at the reference depth; alpha (rad), a number or an array")
       .def("write_csv", [](const PlateTable& t, const py::object& path) { t.write_csv(fspath(path)); }, py::arg("path"),
            "Write the table as CSV (atomically)")
-      .def(py::pickle([](const PlateTable& t) { return py::make_tuple(table_rows(t), py::cast(t).attr("metadata")); },
+      .def(py::pickle([](const PlateTable& t) { return py::make_tuple(table_rows(t), metadata_dict(t.metadata())); },
                       [](const py::tuple& st) {
                         const auto rows = st[0].cast<CArray>();
                         require_shape(rows, {-1, 5}, "PlateTable pickle rows");
@@ -465,11 +469,8 @@ PYBIND11_MODULE(grft, m) {
              return py::make_tuple(a[0], a[1]);
            }, py::arg("beta_rad"), py::arg("gamma_rad"),
            "(alpha_x, alpha_z) in N/m^3 at attack angle beta and direction gamma (rad, any: folded into the domain)")
-      .def_property_readonly("metadata", [](const GenericTable& t) {
-        py::dict d;
-        for (const auto& [k, v] : t.metadata().entries()) d[py::str(k)] = v;
-        return d;
-      }, "the provenance, key to value (str)")
+      .def_property_readonly("metadata", [](const GenericTable& t) { return metadata_dict(t.metadata()); },
+                             "the provenance, key to value (str)")
       .def("write_csv", [](const GenericTable& t, const py::object& path) { t.write_csv(fspath(path)); }, py::arg("path"),
            "Write the table as CSV (atomically)")
       .def(py::pickle([](const GenericTable& t) { return py::make_tuple(t.to_csv()); },

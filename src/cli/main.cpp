@@ -891,31 +891,9 @@ int cmd_mesh_check(const std::string& file, const mesh::MeshLoadOptions& opt, co
 
 }  // namespace
 
-#ifndef GRFT_CLI_ENTRY  // the command itself, not the fuzz harness (which renames the entry)
-namespace {
-// glibc's malloc backs large arrays with transparent huge pages only when asked, and this
-// kernel's THP mode is "madvise": first touches of fresh pages then dominate a large mesh's
-// ingestion (13.6 s against 4.5 s for 5 million triangles, docs/performance.md) and cost the
-// DEM as well. The command re-executes itself once with glibc.malloc.hugetlb=1 unless
-// GLIBC_TUNABLES is set already (GLIBC_TUNABLES= keeps glibc's default).
-void prefer_huge_pages(char** argv) {
-  if (std::getenv("GLIBC_TUNABLES") != nullptr) return;
-  if (setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1) != 0) return;
-  execv("/proc/self/exe", argv);
-  unsetenv("GLIBC_TUNABLES");  // exec failed: carry on as we are
-}
-}  // namespace
-#endif
-
-// The fuzz harness (fuzz/fuzz_cli.cpp) compiles this file with GRFT_CLI_ENTRY renamed.
-#ifndef GRFT_CLI_ENTRY
-#define GRFT_CLI_ENTRY main
-#define GRFT_CLI_IS_MAIN 1
-#endif
-int GRFT_CLI_ENTRY(int argc, char** argv) {
-#ifdef GRFT_CLI_IS_MAIN
-  prefer_huge_pages(argv);
-#endif
+// The command's entry (src/cli/entry.cpp calls it from main; the fuzz harness fuzz/fuzz_cli.cpp
+// calls it directly): one object file for both.
+int grft_cli_main(int argc, char** argv) {
   CLI::App app{"grft: granular resistive force theory. Drag and lift on intruders moving through dry granular "
                "media, by the plate-element method of Ding, Gravish & Goldman (PRL 2011). SI units (m, N, Pa); "
                "angles in degrees on the command line. Motion is the paper's, horizontal along +x, unless --velocity "
