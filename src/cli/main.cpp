@@ -145,8 +145,13 @@ nlohmann::json shape_json(const ShapeOptions& o) {
 struct ModelOptions {
   std::string model = "wedge";
   double zeta = Li2013::kZetaGlassBeads;
-  std::string tension = "clipped";
+  std::string tension;  ///< empty: the default (clipped)
   TensionRule tension_rule() const { return tension == "allowed" ? TensionRule::allowed : TensionRule::clipped; }
+  /// Options that belong to another model are refused, not ignored.
+  void check() const {
+    if (!tension.empty() && model != "li2013")
+      throw InputError("--tension is Li 2013's rule: give it with --model li2013 (not '" + model + "')");
+  }
 };
 
 void add_model_options(CLI::App* app, ModelOptions& o) {
@@ -162,8 +167,7 @@ void add_model_options(CLI::App* app, ModelOptions& o) {
   app->add_option("--tension", o.tension,
                   "li2013: where the law pulls a face outward, clipped (its outward normal part removed; the default, "
                   "chosen by the model-error benchmark, docs/model_error.md) | allowed (the law as published)")
-      ->check(CLI::IsMember({"clipped", "allowed"}))
-      ->capture_default_str();
+      ->check(CLI::IsMember({"clipped", "allowed"}));
   group_options(app, before, "Model (2D and 3D)");
 }
 
@@ -197,6 +201,7 @@ std::optional<GenericTable> generic_model(const std::string& model) {
 }
 
 Medium2D build_medium(const ModelOptions& o) {
+  o.check();
   if (o.model == "wedge") return WedgeModel(WedgeParameters::ding2011()).to_table(1.0);
   if (o.model == "li2013") {
     require_positive(o.zeta, "--zeta");
@@ -332,7 +337,7 @@ int cmd_force(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions
     in["model"] = mo.model;
     if (mo.model == "li2013") {
       in["zeta"] = mo.zeta;
-      in["tension"] = mo.tension;
+      in["tension"] = mo.tension.empty() ? "clipped" : mo.tension;
     }
     in["medium"] = describe(medium);
     in["depth"] = p.depth;
@@ -689,6 +694,7 @@ TriMesh build_body(const Body3DOptions& o, mesh::MeshReport* rep) {
 }
 
 Medium3D build_medium3d(const ModelOptions& mo, const Body3DOptions& o) {
+  mo.check();
   if (mo.model == "table" || mo.model == "wedge")
     return PlateTable3D(o.table.empty() ? WedgeModel().to_table(1.0) : PlateTable::read_csv(o.table));
   if (mo.model == "li2013") {

@@ -549,6 +549,34 @@ TEST_CASE("force: a 2D shape in any direction and turning, with li2013 and a gen
   check_refused(shape, "--model", {"generic:/nonexistent.csv"}, "cannot open");
 }
 
+TEST_CASE("force: Li 2013's tension rule, clipped by default, published with --tension allowed (issue 20)", "[cli]") {
+  // The command against the library in 2D (to the bit: the same code path) for both rules; the
+  // published law pulls the cylinder's bottom down, the clipped one does not, so they differ.
+  const Polygon2 poly = CrossSection::cylinder(0.0254).discretise(256);
+  const std::string base = "force --shape cylinder --diameter 0.0254 --depth 0.04 --json --model li2013";
+  double fz[2];
+  int k = 0;
+  for (const auto& [flag, rule] : {std::pair<std::string, TensionRule>{"", TensionRule::clipped},
+                                   {" --tension allowed", TensionRule::allowed}}) {
+    const Run r = run(base + flag);
+    INFO(flag << "\n" << r.out);
+    REQUIRE(r.status == 0);
+    const auto j = nlohmann::json::parse(r.out);
+    const Wrench2D w = integrate(Li2013(Li2013::kZetaGlassBeads, Li2013Coefficients::generic(), rule), poly, {0.04, 0.1});
+    CHECK(j.at("Fx").get<double>() == w.Fx);
+    CHECK(j.at("Fz").get<double>() == w.Fz);
+    CHECK(j.at("inputs").at("tension").get<std::string>() == (rule == TensionRule::clipped ? "clipped" : "allowed"));
+    fz[k++] = w.Fz;
+  }
+  CHECK(std::abs(fz[0] - fz[1]) > 1e-3 * std::abs(fz[1]));
+  // Only Li has the rule; an unknown rule is refused.
+  check_refused("force --shape cylinder --diameter 0.0254 --depth 0.04 --tension allowed", "--model", {"wedge"},
+                "--tension is Li 2013's rule");
+  check_refused("force --body sphere --radius 0.02 --pose 0,0,-0.01 --tension allowed", "--model", {"rft3d"},
+                "--tension is Li 2013's rule");
+  check_refused(base, "--tension", {"off"}, "--tension");
+}
+
 TEST_CASE("force: a 3D body under a generic table, as the library gives it, and refusals (issue 19)", "[cli]") {
   // --model generic:FILE (and a generic table's bare file name) on a 3D body: Generic3D of the
   // same table, to the bit (the same code path); the JSON names the law and its table.
