@@ -89,8 +89,18 @@ py::array_t<long long> faces_array(const TriMesh& m) {
 
 // The Evaluator's table argument: a PlateTable for model "table" (None: the wedge model), a
 // GenericTable for model "generic" (required).
+// Li 2013's tension rule from its Python spelling; only Li takes anything but the default.
+TensionRule tension_of(const std::string& tension, const std::string& model) {
+  if (tension != "clipped" && tension != "allowed")
+    throw py::value_error("tension '" + tension + "': expected 'clipped' (the default) or 'allowed' (Li as published)");
+  if (tension != "clipped" && model != "li2013")
+    throw py::value_error("tension is Li 2013's rule: give it with model 'li2013' (not '" + model + "')");
+  return tension == "allowed" ? TensionRule::allowed : TensionRule::clipped;
+}
+
 Medium3D make_medium(const std::string& model, const py::object& table, double zeta, double rft_density,
-                     double rft_mu, double rft_mu_surface, double gravity) {
+                     double rft_mu, double rft_mu_surface, double gravity, const std::string& tension) {
+  const TensionRule rule = tension_of(tension, model);
   const auto wrong_table = [&](const char* expected) {
     return py::type_error("model '" + model + "': table must be " + expected + ", not " +
                           std::string(py::str(py::type::of(table).attr("__name__"))));
@@ -106,7 +116,7 @@ Medium3D make_medium(const std::string& model, const py::object& table, double z
     return Generic3D(table.cast<const GenericTable&>());
   }
   if (!table.is_none()) throw py::value_error("model '" + model + "' takes no table (table is for 'table' and 'generic')");
-  if (model == "li2013") return Li3D(Li2013(zeta));
+  if (model == "li2013") return Li3D(Li2013(zeta, Li2013Coefficients::generic(), rule));
   if (model == "rft3d") {
     Rft3D::Parameters p;
     p.bulk_density = rft_density;
@@ -538,17 +548,17 @@ PYBIND11_MODULE(grft, m) {
   py::class_<PyEvaluator>(m, "Evaluator", "The 3D hot path, built once for a body and a medium. The mesh is checked as a body (closed, consistently and outward wound, finite; inner shells and cavities left out): a ValueError says what is wrong and where. allow_open=True accepts holes and flags every result OPEN_SURFACE")
       .def(py::init([](const TriMesh& mesh, const std::string& model, const py::object& table, double zeta,
                        double rft_density, double rft_mu, double rft_mu_surface, double gravity, double lead_ramp,
-                       bool allow_open) {
+                       bool allow_open, const std::string& tension) {
              auto e = std::make_unique<PyEvaluator>(
-                 mesh, make_medium(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity), lead_ramp,
-                 allow_open);
-             e->args = py::make_tuple(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity);
+                 mesh, make_medium(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity, tension),
+                 lead_ramp, allow_open);
+             e->args = py::make_tuple(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity, tension);
              return e;
            }),
            py::arg("mesh"), py::arg("model") = "table", py::arg("table") = py::none(),
            py::arg("zeta") = Li2013::kZetaGlassBeads, py::arg("rft_density") = 1530.0, py::arg("rft_mu") = 0.36,
            py::arg("rft_mu_surface") = 0.27, py::arg("gravity") = 9.81, py::arg("lead_ramp") = 0.0,
-           py::arg("allow_open") = false)
+           py::arg("allow_open") = false, py::arg("tension") = "clipped")
       .def_property_readonly("elements", &PyEvaluator::elements)
       .def("evaluate", &PyEvaluator::evaluate, py::arg("R"), py::arg("p"), py::arg("v"),
            py::arg("omega") = py::none(), py::arg("surface_z") = 0.0, py::arg("moment_point") = py::none(),
@@ -571,8 +581,10 @@ PYBIND11_MODULE(grft, m) {
             const py::tuple a = t[1].cast<py::tuple>();
             auto e = std::make_unique<PyEvaluator>(
                 t[0].cast<TriMesh>(),
+                // Pickles from before the tension rule (7 medium arguments) had Li as published.
                 make_medium(a[0].cast<std::string>(), a[1], a[2].cast<double>(), a[3].cast<double>(),
-                            a[4].cast<double>(), a[5].cast<double>(), a[6].cast<double>()),
+                            a[4].cast<double>(), a[5].cast<double>(), a[6].cast<double>(),
+                            a.size() > 7 ? a[7].cast<std::string>() : std::string("allowed")),
                 t[2].cast<double>(), t.size() == 4 && t[3].cast<bool>());
             e->args = a;
             return e;
@@ -612,9 +624,11 @@ PYBIND11_MODULE(grft, m) {
       });
 
   m.def("integrate_2d", [](const CrossSection& cs, const py::object& depth, double length, const std::string& model,
-                           const PlateTable* table, double zeta, double pitch, int resolution, double surface_z) {
+                           const PlateTable* table, double zeta, double pitch, int resolution, double surface_z,
+                           const std::string& tension) {
         if (resolution < 3) throw py::value_error("resolution: expected at least 3 segments per turn");
-        const Medium2D med = model == "li2013" ? Medium2D(Li2013(zeta))
+        const TensionRule rule = tension_of(tension, model);
+        const Medium2D med = model == "li2013" ? Medium2D(Li2013(zeta, Li2013Coefficients::generic(), rule))
                              : model == "table" || model == "wedge"
                                  ? (table ? Medium2D(*table) : Medium2D(WedgeModel().to_table(1.0)))
                                  : throw py::value_error("model '" + model + "': the 2D engine takes 'wedge', 'table' "
@@ -639,10 +653,11 @@ PYBIND11_MODULE(grft, m) {
         return py::make_tuple(fx, fz, my);
       }, py::arg("section"), py::arg("depth"), py::arg("length"), py::arg("model") = "wedge", py::arg("table") = nullptr,
       py::arg("zeta") = Li2013::kZetaGlassBeads, py::arg("pitch_rad") = 0.0, py::arg("resolution") = 256,
-      py::arg("surface_z") = 0.0,
+      py::arg("surface_z") = 0.0, py::arg("tension") = "clipped",
       "(Fx, Fz, My) in N and N m (about the reference point) on a long intruder moving along +x: the section's "
       "reference point depth (m) below the surface at surface_z, a number or an array (then arrays of its "
-      "shape), extrusion length (m), turned by pitch_rad counter-clockwise in x-z about the reference point");
+      "shape), extrusion length (m), turned by pitch_rad counter-clockwise in x-z about the reference point; "
+      "tension: Li 2013's rule, 'clipped' (default) or 'allowed' (as published)");
 
   m.def("force_2d", [](const std::string& shape, double size, double depth, double length, const PlateTable* table,
                        int resolution) {

@@ -375,3 +375,36 @@ def test_generic_table_in_3d():
         grft.Evaluator(sphere, model="table", table=t)
     with pytest.raises(ValueError, match="takes no table"):
         grft.Evaluator(sphere, model="li2013", table=t)
+
+
+def test_li2013_tension_rule():
+    # Li 2013's default clips the outward normal part where the law pulls a face; tension="allowed"
+    # is the law as published. Both against the command (the same C++ path) in 3D and 2D; the two
+    # differ (on the cylinder's bottom in 2D by far more); only Li takes the option; a pickle
+    # keeps the rule.
+    import pickle
+
+    sphere = grft.primitives.sphere(0.02, 32)
+    R, p, v = np.eye(3), np.array([0.0, 0.0, -0.01]), np.array([0.1, 0.0, -0.02])
+    base = ["force", "--body", "sphere", "--radius", "0.02", "--segments", "32", "--pose", "0,0,-0.01",
+            "--velocity", "0.1,0,-0.02", "--model", "li2013"]
+    F = {}
+    for rule, extra in (("clipped", []), ("allowed", ["--tension", "allowed"])):
+        ev = grft.Evaluator(sphere, model="li2013", tension=rule)
+        F[rule] = ev.evaluate(R, p, v)["F"]
+        j = cli_json(*base, *extra)
+        assert F[rule] == pytest.approx([j["Fx"], j["Fy"], j["Fz"]], rel=1e-12, abs=1e-15)
+        assert np.array_equal(pickle.loads(pickle.dumps(ev)).evaluate(R, p, v)["F"], F[rule])
+    # The sphere's pulled elements carry little here (6e-5 of |F|), but they are there.
+    assert np.linalg.norm(F["clipped"] - F["allowed"]) > 1e-5 * np.linalg.norm(F["allowed"])
+    cyl = grft.Section.cylinder(0.0254)
+    a = grft.integrate_2d(cyl, 0.04, 0.1, model="li2013")
+    b = grft.integrate_2d(cyl, 0.04, 0.1, model="li2013", tension="allowed")
+    j = cli_json("force", "--shape", "cylinder", "--diameter", "0.0254", "--depth", "0.04", "--model", "li2013",
+                 "--tension", "allowed")
+    assert b[1] == pytest.approx(j["Fz"], rel=1e-9)
+    assert a[1] != pytest.approx(b[1], rel=1e-3)
+    with pytest.raises(ValueError, match="Li 2013's rule"):
+        grft.Evaluator(sphere, model="rft3d", tension="allowed")
+    with pytest.raises(ValueError, match="expected 'clipped'"):
+        grft.Evaluator(sphere, model="li2013", tension="off")
