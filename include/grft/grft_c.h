@@ -42,7 +42,8 @@ typedef struct grft_medium_params {
   int model;               /* enum grft_model */
   const char* table_csv;   /* GRFT_MODEL_TABLE: plate table file, or NULL for the paper's wedge model;
                               GRFT_MODEL_GENERIC: the generic table file (required) */
-  double zeta;             /* GRFT_MODEL_LI2013: medium scale (N/m^3) */
+  double zeta;             /* GRFT_MODEL_LI2013: medium scale (N/m^3); Li's default tension rule
+                              (grft::TensionRule::clipped, docs/model.md) applies */
   double rft_density;      /* GRFT_MODEL_RFT3D: bulk density (kg/m^3) */
   double rft_mu;           /* GRFT_MODEL_RFT3D: internal friction */
   double rft_mu_surface;   /* GRFT_MODEL_RFT3D: surface friction cap */
