@@ -48,7 +48,7 @@ if(TARGET grft)
   target_compile_definitions(grft_cli_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     GRFT_CLI="$<TARGET_FILE:grft>" GRFT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
   add_dependencies(grft_cli_tests grft)
-  catch_discover_tests(grft_cli_tests TEST_PREFIX "cli: ")
+  catch_discover_tests(grft_cli_tests TEST_PREFIX "cli: " PROPERTIES COST 50)
 endif()
 
 # Outside projects find the installed package: grft::core with CGAL hidden, and grft::mesh.
@@ -67,7 +67,10 @@ target_link_libraries(grft_dem_tests PRIVATE grft::dem grft_test_main grft_warni
 target_include_directories(grft_dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/dem)
 target_compile_definitions(grft_dem_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   GRFT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
-catch_discover_tests(grft_dem_tests TEST_PREFIX "dem: ")
+# COST: ctest starts the DEM's and the command's tests (the longest, under the sanitizers up to
+# a minute each) before the short ones, so no long test is left running alone at the end of a
+# clean run (CI), where ctest has no measured costs yet.
+catch_discover_tests(grft_dem_tests TEST_PREFIX "dem: " PROPERTIES COST 100)
 # The DEM's checks on beds too large for the default suite (`ctest --preset slow`).
 add_test(NAME "dem: slow physics checks on wider beds (slow)" COMMAND grft_dem_tests "[slow]")
 set_tests_properties("dem: slow physics checks on wider beds (slow)" PROPERTIES LABELS slow TIMEOUT 900)
