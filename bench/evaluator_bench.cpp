@@ -142,6 +142,32 @@ void BM_generic_vs_li(benchmark::State& st) {
   st.counters["ratio"] = tg / tl;
 }
 
+// Li 2013 with its default tension rule (clipped) against the law as published (allowed),
+// alternated as BM_generic_vs_li: the rule's cost on the hot path. range(0) the motion.
+void BM_li_tension(benchmark::State& st) {
+  using clock = std::chrono::steady_clock;
+  const Evaluator ec(sphere(), Li3D()),
+      ea(sphere(), Li3D(Li2013(Li2013::kZetaGlassBeads, Li2013Coefficients::generic(), TensionRule::allowed)));
+  auto wc = ec.make_workspace(), wa = ea.make_workspace();
+  Pose X;
+  Twist V;
+  V.v_WB = st.range(0) == 1 ? Eigen::Vector3d(0.0707, 0.0, -0.0707) : Eigen::Vector3d(0.1, 0.0, 0.0);
+  double tc = 0, ta = 0;
+  for (auto _ : st) {
+    const auto t0 = clock::now();
+    for (int r = 0; r < 4; ++r) benchmark::DoNotOptimize(ec.evaluate(X, V, {}, wc));
+    const auto t1 = clock::now();
+    for (int r = 0; r < 4; ++r) benchmark::DoNotOptimize(ea.evaluate(X, V, {}, wa));
+    const auto t2 = clock::now();
+    tc += std::chrono::duration<double, std::nano>(t1 - t0).count() / 4;
+    ta += std::chrono::duration<double, std::nano>(t2 - t1).count() / 4;
+  }
+  const double per = static_cast<double>(st.iterations()) * static_cast<double>(sphere()->size());
+  st.counters["clipped"] = tc / per;
+  st.counters["allowed"] = ta / per;
+  st.counters["ratio"] = tc / ta;
+}
+
 // The straightforward version of the same law: range(0) the model, range(1) = 1 with the torque
 // too (grft's outputs), 0 the force alone.
 void BM_straightforward(benchmark::State& st) {
@@ -265,6 +291,7 @@ void report_agreement() {
 BENCHMARK(BM_grft)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->ArgName("model");
 BENCHMARK(BM_motion)->ArgsProduct({{1, 2, 3}, {0, 1, 2}})->ArgNames({"model", "motion"});
 BENCHMARK(BM_generic_vs_li)->Arg(0)->Arg(1)->Arg(2)->ArgName("motion");
+BENCHMARK(BM_li_tension)->Arg(0)->Arg(1)->ArgName("motion");
 BENCHMARK(BM_face_order)->ArgsProduct({{0, 1, 2}, {0, 1, 2}})->ArgNames({"model", "order"});
 BENCHMARK(BM_straightforward)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"model", "torque"});
 BENCHMARK(BM_speedup)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");

@@ -93,18 +93,16 @@ TreersFractions::TreersFractions(int grid) {
   }
   f23_.resize(grid);
   for (int i = 0; i < grid; ++i) f23_[i] = f23_exact(double(i) / (grid - 1));
-  q1_.resize(grid1);
-  q23_.resize(grid1);
-  for (int j = 0; j < grid1; ++j) {
-    const double q = double(j) / (grid - 1) - 1.0;  // e2 along (1 - |q|, q)
+  // At the diamond angles q of e2, node j and the next (the last node twice).
+  const auto node = [&](int j) {
+    const double q = double(std::min(j, grid1 - 1)) / (grid - 1) - 1.0;  // e2 along (1 - |q|, q)
     const double r = std::hypot(1.0 - std::abs(q), q), ex = (1.0 - std::abs(q)) / r, ey = q / r;
-    q1_[j] = f1_odd_exact(ey);
-    q23_[j] = f23_exact(ex);
-  }
+    return std::array<double, 2>{f1_odd_exact(ey), f23_exact(ex)};
+  };
   for (int j = 0; j < grid1; ++j) {
-    const int k = j + 1 < grid1 ? j + 1 : j;
-    pq1_.push_back(pack_ends(q1_[j], q1_[k]));
-    pq23_.push_back(pack_ends(q23_[j], q23_[k]));
+    const auto a = node(j), b = node(j + 1);
+    pq1_.push_back(pack_ends(a[0], b[0]));
+    pq23_.push_back(pack_ends(a[1], b[1]));
   }
   df1_ = differences(f1_);
   df23_ = differences(f23_);
@@ -114,7 +112,7 @@ TreersFractions::TreersFractions(int grid) {
 }
 
 // ------------------------------------------------------------------ Li 2013 via Treers 2021
-Li3D::Li3D(const Li2013& law, int grid) : law_(law), fr_(grid), clip_(law.tension() == TensionRule::clipped) {
+Li3D::Li3D(const Li2013& law, int grid) : law_(law), fr_(grid), clip_(law.tension() == TensionRule::clipped ? 1.0 : 0.0) {
   const Li2013 unit(1.0, law.coefficients());
   alpha_y_ = unit.generic(0.0, 0.0)[0];
 }

@@ -227,9 +227,8 @@ class TreersFractions {
   // node values and the differences to the next node, both at spacing 1 / (grid - 1).
   std::vector<double> f1_, df1_, f23_, df23_;
   // f1(e2_y) and f23(|e2_x|) at the diamond angle q in [-1, 1] of a unit horizontal e2, 2 grid -
-  // 1 nodes.
-  std::vector<double> q1_, q23_;
-  std::vector<std::uint64_t> pq1_, pq23_;  ///< q1_, q23_ as pack_ends(node, next node)
+  // 1 nodes, each as pack_ends(node, next node).
+  std::vector<std::uint64_t> pq1_, pq23_;
   double grid_last_;                     ///< grid - 1: intervals per unit of x
   std::int64_t last1_ = 0, last23_ = 0;  ///< the last interval of each table: 2 grid - 3, grid - 2
 };
@@ -286,7 +285,6 @@ class Li3D {
   static constexpr bool horizontal_only = false;
   explicit Li3D(const Li2013& law = Li2013(), int grid = 1025);
   const Li2013& law() const { return law_; }
-  const TreersFractions& fractions() const { return fr_; }
   static double f1_exact(double x) { return TreersFractions::f1_exact(x); }
   static double f23_exact(double x) { return TreersFractions::f23_exact(x); }
 
@@ -312,8 +310,10 @@ class Li3D {
   template <class T>
   GRFT_ALWAYS_INLINE Stress3T<T> clip(const Stress3T<T>& k, const T& nx, const T& ny, const T& nz) const {
     using detail::pick;
+    // The rule as a 0/1 factor, not a bool: "bool && bool" here made GCC give up vectorising
+    // the evaluator's loops (Li's motion-frame kernel ran at 6 ns per element instead of 1.6).
     const T kn = k.x * nx + k.y * ny + k.z * nz;
-    const T c = pick<T>(clip_ && kn > 0.0, kn, 0.0);
+    const T c = pick<T>(kn > 0.0, T(clip_ * kn), 0.0);
     return {k.x - c * nx, k.y - c * ny, k.z - c * nz};
   }
 
@@ -350,7 +350,7 @@ class Li3D {
   Li2013 law_;
   double alpha_y_;
   TreersFractions fr_;
-  bool clip_;  ///< law_.tension() == TensionRule::clipped
+  double clip_;  ///< 1 if law_.tension() == TensionRule::clipped, else 0
 };
 
 /// A generic table (GenericTable: the DEM's `grft dem generic-sweep`, or any measured
@@ -376,7 +376,6 @@ class Generic3D {
   /// `cells` per angle (even, at least 8); `fraction_grid` as TreersFractions.
   explicit Generic3D(const GenericTable& table, int cells = 96, int fraction_grid = 1025);
   const GenericTable& table() const { return table_; }
-  const TreersFractions& fractions() const { return fr_; }
   int cells() const { return static_cast<int>(cells_); }
   /// The resampled grid's largest departure from the table's interpolant at the default
   /// cells, as a fraction of the table's largest |alpha|: measured 4.4e-4 on Li's form
