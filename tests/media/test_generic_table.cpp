@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -277,5 +278,39 @@ TEST_CASE("generic table: its gamma = 0 row is the plate table of the same plate
     INFO("alpha " << a_deg << " deg");
     CHECK(std::abs(p[0] - g[0]) < 2e-3 * li.zeta());
     CHECK(std::abs(p[1] - g[1]) < 2e-3 * li.zeta());
+  }
+}
+
+TEST_CASE("generic table: alpha_slopes is the interpolant and its derivatives, inside the domain only", "[generic]") {
+  // Reference: central differences of alpha() (step 1e-6 rad). The interpolant is C1, its
+  // second derivative jumps at the nodes, so a difference straddling a node errs by about
+  // h |jump of f''|; with f'' of order the largest |alpha| per rad^2 (times a few for the DEM
+  // table's bends), 1e-4 of that scale per rad bounds truncation and rounding (1e-16 |alpha| /
+  // 1e-6) alike. Values: alpha() itself, to the bit (the same pass).
+  const GenericTable li = GenericTable::from_li2013(test::li_published(), 15.0);
+  for (const GenericTable* t : {&li, &test::dem_generic()}) {
+    double scale = 0;
+    for (const auto& r : t->rows()) scale = std::max({scale, std::abs(r.alpha_x), std::abs(r.alpha_z)});
+    std::mt19937 rng(51);
+    std::uniform_real_distribution<double> U(-kPi / 2 + 1e-5, kPi / 2 - 1e-5);
+    const double h = 1e-6;
+    for (int k = 0; k < 2000; ++k) {
+      const double b = U(rng), g = U(rng);
+      const auto s = t->alpha_slopes(b, g);
+      const auto a = t->alpha(b, g);
+      INFO(t->metadata().get("source") << " beta " << b << " gamma " << g);
+      CHECK(s[0] == a[0]);
+      CHECK(s[1] == a[1]);
+      const auto bp = t->alpha(b + h, g), bm = t->alpha(b - h, g), gp = t->alpha(b, g + h), gm = t->alpha(b, g - h);
+      for (int c = 0; c < 2; ++c) {
+        CHECK(std::abs(s[2 + c] - (bp[c] - bm[c]) / (2 * h)) <= 1e-4 * scale);
+        CHECK(std::abs(s[4 + c] - (gp[c] - gm[c]) / (2 * h)) <= 1e-4 * scale);
+      }
+    }
+    // The domain's edges are inside (to rounding of an angle computed there); beyond, refused.
+    CHECK_NOTHROW(t->alpha_slopes(kPi / 2, -kPi / 2));
+    CHECK_THROWS_AS(t->alpha_slopes(kPi / 2 + 1e-6, 0.0), DomainError);
+    CHECK_THROWS_AS(t->alpha_slopes(0.0, -2.0), DomainError);
+    CHECK_THROWS_AS(t->alpha_slopes(std::nan(""), 0.0), InputError);
   }
 }
