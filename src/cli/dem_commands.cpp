@@ -45,7 +45,8 @@ struct DemState {
   double lx_pd = 64, ly_pd = 5, depth_pd = 26, fraction = 0.62;
   std::uint64_t seed = 1;
   double k = 2e6, gn = 15, mu_pp = 0.1, mu_pi = 0.27, slip = 5e-3;
-  double impact = 0.5, safety = 40, max_overlap = 0.02;
+  double impact = 0.5, safety = 40, max_overlap = 0.02, sleep_speed = 0, sleep_force = SleepRule{}.force,
+         sleep_time = SleepRule{}.time, sleep_margin = SleepRule{}.margin;
   int threads = 2;
   double speed = 0.1, drag_depth_pd = 12.5, travel_pd = 20, length_pd = 31.3;
   double alpha_step = 15;
@@ -106,6 +107,10 @@ BedConfig bed_config() {
   b.numerics.dt_safety = S.safety;
   b.numerics.max_overlap = S.max_overlap;
   b.numerics.threads = S.threads;
+  b.sleep.speed = S.sleep_speed;
+  b.sleep.force = S.sleep_force;
+  b.sleep.time = S.sleep_time;
+  b.sleep.margin = S.sleep_margin;
   b.validate();
   return b;
 }
@@ -153,6 +158,18 @@ void add_scene_options(CLI::App* c, bool drag) {
   c->add_option("--dt-safety", S.safety, "time steps per Hertz collision time")->capture_default_str();
   c->add_option("--max-overlap", S.max_overlap, "overlap bound / small diameter; exceeded: the run stops")->capture_default_str();
   c->add_option("--threads", S.threads, "worker threads")->capture_default_str();
+  c->add_option("--sleep-speed", S.sleep_speed,
+                "sleeping grains: a grain at rest below this speed (m/s) far from the intruder stops being integrated "
+                "until its net force exceeds --sleep-force of its weight (docs/dem.md, sleeping grains); 0: off")
+      ->capture_default_str();
+  c->add_option("--sleep-force", S.sleep_force,
+                "sleeping grains: the wake threshold, a change of a sleeping grain's net force in its weights")
+      ->capture_default_str();
+  c->add_option("--sleep-time", S.sleep_time, "sleeping grains: how long a grain stays quiet before it sleeps (s)")
+      ->capture_default_str();
+  c->add_option("--sleep-margin", S.sleep_margin,
+                "sleeping grains: the grains within this many mean grain diameters of the intruder stay awake")
+      ->capture_default_str();
   c->add_flag("--quiet", S.quiet, "no progress lines on stderr");
   if (drag) {
     c->add_option("--bed", S.bed_file, "use this prepared bed checkpoint (grft dem bed -o FILE)");
@@ -178,12 +195,14 @@ World bed_for(const BedConfig& bc, BedInfo& info) {
   if (!S.bed_file.empty()) {
     World w = read_checkpoint(S.bed_file, info, S.threads);
     require_bed_matches(w, bc, S.bed_file);
+    w.set_sleep(bc.sleep);
     return w;
   }
   BedReport rep;
   World w = prepare_bed(bc, rep, printer());
   print_bed(rep, w, std::cerr);  // stdout carries the result (and may be JSON)
   info = {rep.surface_z, rep.bulk_fraction, S.seed};
+  w.set_sleep(bc.sleep);
   return w;
 }
 

@@ -426,6 +426,7 @@ Calibration calibrate_zeta(GenericSweepConfig c, const Progress& progress) {
     info = {rep.surface_z, rep.bulk_fraction, c.bed.seed};
     return w;
   }();
+  bed.set_sleep(c.bed.sleep);
   out.bed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.grains = bed.grains().size();
   out.node = generic_point(bed, info.surface_z, c, 0.0, 90.0, progress);

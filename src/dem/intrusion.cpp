@@ -12,6 +12,15 @@
 namespace grft::dem {
 
 namespace {
+// ", asleep 63% (1234 wakes)" while grains sleep (World::set_sleep), else nothing.
+std::string sleep_note(const World& w) {
+  if (!w.sleep().on()) return {};
+  std::ostringstream m;
+  m.precision(3);
+  m << ", asleep " << 100.0 * static_cast<double>(w.asleep_count()) / static_cast<double>(w.grains().size())
+    << "% (" << w.wakes() << " wakes)";
+  return m.str();
+}
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -352,7 +361,7 @@ IntrusionResult intrude(const World& bed, double surface_z, const CrossSection& 
           << in.position.x() << ", " << in.position.y() << ") m, depth " << res.depth.back() / kPD << " PD, F = ("
           << lead.x() + trail.x() + edge.x() << ", " << lead.y() + trail.y() + edge.y() << ") N, "
           << static_cast<double>(done) * static_cast<double>(w.grains().size()) / el << " particle-steps/s, ETA "
-          << el * (1 - frac) / frac << " s";
+          << el * (1 - frac) / frac << " s" << sleep_note(w);
         progress(frac, m.str());
       }
     }
@@ -558,7 +567,7 @@ IntrusionResult intrude_mesh(const World& bed, double surface_z, const TriMesh& 
         m << name << ": " << seg_name(k) << "/" << cfg.motion.size() << ", t = " << w.time() << " s, depth "
           << res.depth.back() / kPD << " PD, F = (" << f.x() << ", " << f.y() << ", " << f.z() << ") N, "
           << static_cast<double>(done) * static_cast<double>(w.grains().size()) / el << " particle-steps/s, ETA "
-          << el * (1 - frac) / frac << " s";
+          << el * (1 - frac) / frac << " s" << sleep_note(w);
         progress(frac, m.str());
       }
     }

@@ -119,6 +119,7 @@ void BedConfig::validate() const {
   grains.validate();
   law.validate();
   numerics.validate();
+  sleep.validate();
   require_positive(lx, "bed lx");
   require_positive(ly, "bed ly");
   require_positive(depth, "bed depth");
@@ -297,6 +298,7 @@ void write_grains_vtk(const std::string& path, const World& w) {
 World copy_world(const World& w) {
   World c(w.box(), w.spec(), w.law(), w.numerics(), w.grains());
   c.set_gravity(w.gravity());
+  c.set_sleep(w.sleep());
   return c;
 }
 

@@ -64,6 +64,9 @@ std::string bed_identity(const BedConfig& b) {
     << "\nskin: " << b.numerics.skin << "\nmax_overlap: " << b.numerics.max_overlap
     << "\nbed_lx_m: " << b.lx << "\nbed_ly_m: " << b.ly << "\nbed_fill_depth_m: " << b.depth
     << "\ntarget_fraction: " << b.target_fraction << "\nseed: " << b.seed << "\nsettle_speed_m_s: " << b.settle_speed;
+  if (b.sleep.on())
+    s << "\nsleep_speed_m_s: " << b.sleep.speed << "\nsleep_force_weights: " << b.sleep.force
+      << "\nsleep_check_steps: " << b.sleep.check_steps;
   return s.str();
 }
 
@@ -237,6 +240,7 @@ World open_sweep_workdir(const std::string& dir, const std::string& ident, const
       << " s (lightest pair at " << bed.numerics().impact_speed << " m/s) / " << bed.numerics().dt_safety;
     progress(0.0, s.str());
   }
+  bed.set_sleep(bed_cfg.sleep);
   rep.grains = bed.grains().size();
   rep.surface_z = info.surface_z;
   rep.bulk_fraction = info.bulk_fraction;

@@ -66,6 +66,14 @@ void Numerics::validate() const {
   require(threads >= 1 && threads <= 256, "numerics threads must be in [1, 256]");
 }
 
+void SleepRule::validate() const {
+  require(std::isfinite(speed) && speed >= 0.0, "sleep speed must be >= 0 m/s (0: no sleeping)");
+  require(std::isfinite(force) && force > 0.0, "sleep force must be > 0 grain weights (the default: 30)");
+  require(check_steps >= 10 && check_steps <= 100000000, "sleep check_steps must be in [10, 1e8]");
+  require(std::isfinite(time) && time >= 0.0, "sleep time must be >= 0 s");
+  require(std::isfinite(margin) && margin >= 0.0, "sleep margin must be >= 0 grain diameters");
+}
+
 void Grains::resize(std::size_t n) {
   for (auto* v : {&x, &y, &z, &vx, &vy, &vz, &wx, &wy, &wz, &r, &m}) v->resize(n, 0.0);
   id.resize(n, 0);
@@ -132,6 +140,31 @@ struct World::Impl {
   std::vector<double> hsave;
   Eigen::Vector2d intruder0{0.0, 0.0};
   double intruder_angle0 = 0.0;
+  // Sleeping grains (SleepRule), per grain in the current order: asleep flags (a wake clears
+  // them), the finish pass's mask (1 awake, 0 asleep), a sleeping grain's force from its frozen
+  // pairs (pairs of two grains asleep at the build: out of the Verlet list), and the buffer the
+  // finish pass adds (6 n: that force, plus the forces and torques of the extra pairs).
+  std::vector<std::uint8_t> asleep;
+  std::vector<double> aw, sx, sy, sz, xb;
+  // A sleeping grain's net force and torque at its first evaluation asleep (NaN until then):
+  // the wake test measures the change from it.
+  std::vector<double> f0x, f0y, f0z, t0x, t0y, t0z;
+  std::vector<double> quiet_since;  // the time since which each grain has been quiet (awake) or its wake
+  // The frozen pairs, both directions, CSR by grain: partner, image shift, force on the grain.
+  std::vector<std::int32_t> fz_start, fz_j;
+  std::vector<std::int8_t> fz_shift;
+  std::vector<double> fz_f;
+  std::vector<std::int32_t> fp_i, fp_j;  // scratch of the build: the frozen pairs, i < j
+  std::vector<std::int8_t> fp_shift;
+  // Extra pairs: each woken grain's pairs with the grains asleep at its wake, one segment per
+  // woken grain (its index, entries [seg_start[s], seg_start[s + 1]) of ex_j, ex_shift), and the
+  // grains whose xb entries they write (reset to the frozen force before each evaluation).
+  std::vector<std::int32_t> seg_i, seg_start, ex_j, touched;
+  std::vector<std::int8_t> ex_shift;
+  std::vector<long> thread_wakes;
+  double extra_max_overlap = 0.0;
+  double t_build = 0.0;
+  long build_step = 0;
   Eigen::Vector3d mesh0 = Eigen::Vector3d::Zero();            // the mesh intruder at the last build
   Eigen::Matrix3d mesh_rot0 = Eigen::Matrix3d::Identity();
   std::vector<std::int32_t> candidates;  // grains near the intruder
@@ -185,7 +218,28 @@ World& World::operator=(World&&) noexcept = default;
 
 Grains& World::grains_mut() {
   impl_->valid = false;
+  impl_->asleep.clear();  // the grains may have changed: all awake
   return g_;
+}
+
+void World::set_sleep(const SleepRule& rule) {
+  rule.validate();
+  require(!rule.on() || !law_.history,
+          "sleeping grains are not supported with the tangential history law (a sleeping pair's spring is not "
+          "kept): set the sleep speed to 0 or use the regularised Coulomb law");
+  sleep_ = rule;
+  impl_->valid = false;
+  if (!rule.on()) impl_->asleep.clear();
+}
+
+std::size_t World::asleep_count() const {
+  const auto& a = impl_->asleep;
+  return a.size() == g_.size() ? static_cast<std::size_t>(std::count(a.begin(), a.end(), std::uint8_t{1})) : 0;
+}
+
+bool World::asleep(std::size_t i) const {
+  require(i < g_.size(), "World::asleep: grain index out of range");
+  return impl_->asleep.size() == g_.size() && impl_->asleep[i] != 0;
 }
 
 void World::set_intruder(std::unique_ptr<Intruder> intr) {
@@ -200,11 +254,37 @@ void World::set_mesh_intruder(std::unique_ptr<MeshIntruder> intr) {
   impl_->valid = false;
 }
 
-void World::rebuild() {
+void World::rebuild(bool in_step) {
   Impl& w = *impl_;
   const std::size_t n = g_.size();
   const double ly = box_.ly;
   const double skin = num_.skin * spec_.d_small;
+  // Sleeping grains: who falls asleep at this build (SleepRule; in the old order, before y is
+  // wrapped), from the state and the last forces (a step swaps them into fx_old before a build).
+  const bool sleeping = sleep_.on();
+  if (!sleeping || w.asleep.size() != n) w.asleep.assign(n, 0);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (sleeping && w.f0x.size() != n) {
+    for (auto* v : {&w.f0x, &w.f0y, &w.f0z, &w.t0x, &w.t0y, &w.t0z}) v->assign(n, nan);
+    w.quiet_since.assign(n, time_);
+  }
+  if (sleeping && in_step && w.x0.size() == n) {
+    const double vs2 = sleep_.speed * sleep_.speed;
+    const double reach = sleep_.speed * (time_ - w.t_build), reach2 = reach * reach;
+    // A grain falling from rest passes `speed` after speed / g: quiet for twice that, it is not falling.
+    const double quiet_time = std::max(sleep_.time, 2.0 * sleep_.speed / std::max(std::abs(gravity_), 1e-300));
+    for (std::size_t i = 0; i < n; ++i) {
+      if (w.asleep[i]) continue;
+      const double v2 = g_.vx[i] * g_.vx[i] + g_.vy[i] * g_.vy[i] + g_.vz[i] * g_.vz[i];
+      const double s2 = g_.r[i] * g_.r[i] * (g_.wx[i] * g_.wx[i] + g_.wy[i] * g_.wy[i] + g_.wz[i] * g_.wz[i]);
+      const double ex = g_.x[i] - w.x0[i], ey = g_.y[i] - w.y0[i], ez = g_.z[i] - w.z0[i];
+      // Quiet over this build interval; asleep once quiet for the rule's time.
+      const bool quiet = v2 < vs2 && s2 < vs2 && ex * ex + ey * ey + ez * ez < reach2;
+      if (!quiet) w.quiet_since[i] = time_;
+      w.asleep[i] = quiet && time_ - w.quiet_since[i] >= quiet_time;
+      if (w.asleep[i]) w.f0x[i] = w.f0y[i] = w.f0z[i] = w.t0x[i] = w.t0y[i] = w.t0z[i] = nan;  // set at the next pass
+    }
+  }
   // The history law: keep the touching pairs' springs by their grains' ids (the build renumbers
   // the grains and the entries), oriented from the smaller id to the larger.
   w.hkeys.clear();
@@ -277,12 +357,69 @@ void World::rebuild() {
     for (auto* v : {&w.fx, &w.fy, &w.fz, &w.tx, &w.ty, &w.tz}) permute(*v);
   if (w.fx_old.size() == n)
     for (auto* v : {&w.fx_old, &w.fy_old, &w.fz_old, &w.tx_old, &w.ty_old, &w.tz_old}) permute(*v);
+  if (sleeping)
+    for (auto* v : {&w.f0x, &w.f0y, &w.f0z, &w.t0x, &w.t0y, &w.t0z, &w.quiet_since}) permute(*v);
   w.tmp_i.resize(n);
   for (std::size_t k = 0; k < n; ++k) w.tmp_i[k] = g_.id[w.order[k]];
   g_.id.swap(w.tmp_i);
+  for (std::size_t k = 0; k < n; ++k) w.tmp_i[k] = w.asleep[w.order[k]];
+  for (std::size_t k = 0; k < n; ++k) w.asleep[k] = static_cast<std::uint8_t>(w.tmp_i[k]);
   // Cells in the new order.
   for (std::size_t i = 0; i < n; ++i) w.cell_of[i] = (cz(g_.z[i]) * ny + cy(g_.y[i])) * nx + cx(g_.x[i]);
-  // Half Verlet list.
+  // Intruder candidates; while grains sleep, the grains near the intruder are woken.
+  const double wake_margin = sleep_.margin * spec_.mean_diameter();
+  auto wake_near = [&](std::size_t i) {
+    wakes_ += w.asleep[i];
+    if (w.asleep[i]) w.quiet_since[i] = time_;
+    w.asleep[i] = 0;
+  };
+  w.candidates.clear();
+  if (intruder_) {
+    // The outline's world box at this build, grown by a grain radius and the skin; a turning
+    // intruder by its bounding circle (it may turn until the next build).
+    const double margin = 0.5 * spec_.d_large + skin;
+    Eigen::Vector2d lo, hi;
+    intruder_->world_bounds(lo, hi);
+    if (intruder_->omega != 0.0) {
+      lo = intruder_->position - Eigen::Vector2d::Constant(intruder_->bounding_radius());
+      hi = intruder_->position + Eigen::Vector2d::Constant(intruder_->bounding_radius());
+    }
+    lo -= Eigen::Vector2d::Constant(margin);
+    hi += Eigen::Vector2d::Constant(margin);
+    for (std::size_t i = 0; i < n; ++i)
+      if (g_.x[i] >= lo.x() && g_.x[i] <= hi.x() && g_.z[i] >= lo.y() && g_.z[i] <= hi.y())
+        w.candidates.push_back(static_cast<std::int32_t>(i));
+    // Sleeping: the grains within the sleep margin of the candidates' box stay awake.
+    lo -= Eigen::Vector2d::Constant(wake_margin);
+    hi += Eigen::Vector2d::Constant(wake_margin);
+    for (std::size_t i = 0; i < n && sleeping; ++i)
+      if (g_.x[i] >= lo.x() && g_.x[i] <= hi.x() && g_.z[i] >= lo.y() && g_.z[i] <= hi.y()) wake_near(i);
+    w.intruder0 = intruder_->position;
+    w.intruder_angle0 = intruder_->angle;
+    check_outside_intruder();
+  }
+  if (mesh_) {  // the bounding sphere, grown by a grain radius and the skin
+    const double reach = mesh_->bounding_radius() + 0.5 * spec_.d_large + skin;
+    const Eigen::Vector3d c = mesh_->position;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double dx = g_.x[i] - c.x(), dy = g_.y[i] - c.y(), dz = g_.z[i] - c.z();
+      if (std::abs(dx) <= reach && std::abs(dy) <= reach && std::abs(dz) <= reach)
+        w.candidates.push_back(static_cast<std::int32_t>(i));
+      const double far = reach + wake_margin;
+      if (sleeping && std::abs(dx) <= far && std::abs(dy) <= far && std::abs(dz) <= far) wake_near(i);
+    }
+    w.mesh0 = mesh_->position;
+    w.mesh_rot0 = mesh_->rotation;
+    check_outside_intruder();
+  }
+  // Sleeping grains are at rest.
+  for (std::size_t i = 0; i < n; ++i)
+    if (w.asleep[i]) g_.vx[i] = g_.vy[i] = g_.vz[i] = g_.wx[i] = g_.wy[i] = g_.wz[i] = 0.0;
+  // Half Verlet list; the pairs of two sleeping grains are kept apart (frozen pairs).
+  w.fp_i.clear();
+  w.fp_j.clear();
+  w.fp_shift.clear();
+  const std::uint8_t* A = w.asleep.data();
   w.nb_start.assign(n + 1, 0);
   w.nb_i.clear();
   w.nb_j.clear();
@@ -309,6 +446,12 @@ void World::rebuild() {
             const double dx = g_.x[k] - xi, dy = g_.y[k] + shift * ly - yi, dz = g_.z[k] - zi;
             const double rc = ri + g_.r[k] + skin;
             if (dx * dx + dy * dy + dz * dz < rc * rc) {
+              if (A[i] & A[k]) {
+                w.fp_i.push_back(static_cast<std::int32_t>(i));
+                w.fp_j.push_back(k);
+                w.fp_shift.push_back(shift);
+                continue;
+              }
               w.nb_i.push_back(static_cast<std::int32_t>(i));
               w.nb_j.push_back(k);
               w.nb_shift.push_back(shift);
@@ -363,39 +506,9 @@ void World::rebuild() {
   w.x0 = g_.x;
   w.y0 = g_.y;
   w.z0 = g_.z;
-  // Intruder candidates.
-  w.candidates.clear();
-  if (intruder_) {
-    // The outline's world box at this build, grown by a grain radius and the skin; a turning
-    // intruder by its bounding circle (it may turn until the next build).
-    const double margin = 0.5 * spec_.d_large + skin;
-    Eigen::Vector2d lo, hi;
-    intruder_->world_bounds(lo, hi);
-    if (intruder_->omega != 0.0) {
-      lo = intruder_->position - Eigen::Vector2d::Constant(intruder_->bounding_radius());
-      hi = intruder_->position + Eigen::Vector2d::Constant(intruder_->bounding_radius());
-    }
-    lo -= Eigen::Vector2d::Constant(margin);
-    hi += Eigen::Vector2d::Constant(margin);
-    for (std::size_t i = 0; i < n; ++i)
-      if (g_.x[i] >= lo.x() && g_.x[i] <= hi.x() && g_.z[i] >= lo.y() && g_.z[i] <= hi.y())
-        w.candidates.push_back(static_cast<std::int32_t>(i));
-    w.intruder0 = intruder_->position;
-    w.intruder_angle0 = intruder_->angle;
-    check_outside_intruder();
-  }
-  if (mesh_) {  // the bounding sphere, grown by a grain radius and the skin
-    const double reach = mesh_->bounding_radius() + 0.5 * spec_.d_large + skin;
-    const Eigen::Vector3d c = mesh_->position;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double dx = g_.x[i] - c.x(), dy = g_.y[i] - c.y(), dz = g_.z[i] - c.z();
-      if (std::abs(dx) <= reach && std::abs(dy) <= reach && std::abs(dz) <= reach)
-        w.candidates.push_back(static_cast<std::int32_t>(i));
-    }
-    w.mesh0 = mesh_->position;
-    w.mesh_rot0 = mesh_->rotation;
-    check_outside_intruder();
-  }
+  if (sleeping) freeze_pairs();
+  w.t_build = time_;
+  w.build_step = steps_;
   w.written_hi.assign(T, 0);
   for (int t = 0; t < T; ++t) {
     std::int32_t hi = w.ranges[t + 1];
@@ -410,8 +523,102 @@ void World::rebuild() {
   w.thread_wall_fz.assign(T, 0.0);
   w.thread_max_disp.assign(T, 0.0);
   w.thread_sum.assign(T, 0.0);
+  w.thread_wakes.assign(T, 0);
   w.valid = true;
   ++rebuilds_;
+}
+
+// The frozen pairs of this build (both grains asleep; fp_*): their forces, which stay as they
+// are while both sleep (at rest the paper's law has no damping and no friction: the elastic
+// normal force alone), summed into each sleeping grain's frozen force (sx, sy, sz) and kept per
+// pair, both directions, for the wake of either (wake_grains).
+void World::freeze_pairs() {
+  Impl& w = *impl_;
+  const std::size_t n = g_.size(), np = w.fp_i.size();
+  const double ly = box_.ly;
+  w.sx.assign(n, 0.0);
+  w.sy.assign(n, 0.0);
+  w.sz.assign(n, 0.0);
+  w.fz_start.assign(n + 1, 0);
+  for (std::size_t p = 0; p < np; ++p) {
+    ++w.fz_start[w.fp_i[p] + 1];
+    ++w.fz_start[w.fp_j[p] + 1];
+  }
+  std::partial_sum(w.fz_start.begin(), w.fz_start.end(), w.fz_start.begin());
+  w.fill.assign(w.fz_start.begin(), w.fz_start.end() - 1);
+  w.fz_j.resize(2 * np);
+  w.fz_shift.resize(2 * np);
+  w.fz_f.resize(6 * np);
+  for (std::size_t p = 0; p < np; ++p) {
+    const std::int32_t i = w.fp_i[p], j = w.fp_j[p];
+    const std::int8_t sh = w.fp_shift[p];
+    const double dx = g_.x[j] - g_.x[i], dy = g_.y[j] + sh * ly - g_.y[i], dz = g_.z[j] - g_.z[i];
+    const double d = std::sqrt(dx * dx + dy * dy + dz * dz), delta = g_.r[i] + g_.r[j] - d;
+    const double fn = delta > 0.0 ? normal_force(law_.pair_k(g_.r[i], g_.r[j]), law_.gn, delta, 0.0) / d : 0.0;
+    const double fx = -fn * dx, fy = -fn * dy, fz = -fn * dz;  // on i (the normal from i to j is d / |d|)
+    w.sx[i] += fx; w.sy[i] += fy; w.sz[i] += fz;
+    w.sx[j] -= fx; w.sy[j] -= fy; w.sz[j] -= fz;
+    const std::int32_t qi = w.fill[i]++, qj = w.fill[j]++;
+    w.fz_j[qi] = j; w.fz_shift[qi] = sh;
+    w.fz_j[qj] = i; w.fz_shift[qj] = static_cast<std::int8_t>(-sh);
+    w.fz_f[3 * qi] = fx; w.fz_f[3 * qi + 1] = fy; w.fz_f[3 * qi + 2] = fz;
+    w.fz_f[3 * qj] = -fx; w.fz_f[3 * qj + 1] = -fy; w.fz_f[3 * qj + 2] = -fz;
+  }
+  w.aw.resize(n);
+  for (std::size_t i = 0; i < n; ++i) w.aw[i] = w.asleep[i] ? 0.0 : 1.0;
+
+  w.xb.assign(6 * n, 0.0);
+  std::copy(w.sx.begin(), w.sx.end(), w.xb.begin());
+  std::copy(w.sy.begin(), w.sy.end(), w.xb.begin() + n);
+  std::copy(w.sz.begin(), w.sz.end(), w.xb.begin() + 2 * n);
+  w.seg_i.clear();
+  w.seg_start.assign(1, 0);
+  w.ex_j.clear();
+  w.ex_shift.clear();
+  w.touched.clear();
+}
+
+// The grains the last finish pass woke (mask 1, still flagged asleep): each one's frozen pairs
+// with grains still asleep become its segment of extra pairs, computed every step from now on,
+// and leave the partners' frozen forces; its own frozen force is now all in its pairs.
+void World::wake_grains() {
+  Impl& w = *impl_;
+  const std::size_t n = g_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!w.asleep[i] || w.aw[i] == 0.0) continue;
+    w.asleep[i] = 0;
+    w.quiet_since[i] = time_;
+    ++wakes_;
+    w.seg_i.push_back(static_cast<std::int32_t>(i));
+    for (std::int32_t q = w.fz_start[i]; q < w.fz_start[i + 1]; ++q) {
+      const std::int32_t k = w.fz_j[q];
+      if (!w.asleep[k]) continue;  // awake: the pair is in the list, or was added at k's wake
+      w.ex_j.push_back(k);
+      w.ex_shift.push_back(w.fz_shift[q]);
+      w.sx[k] += w.fz_f[3 * q];  // the entry holds the force on i; k's is the opposite
+      w.sy[k] += w.fz_f[3 * q + 1];
+      w.sz[k] += w.fz_f[3 * q + 2];
+      w.touched.push_back(k);
+    }
+    w.seg_start.push_back(static_cast<std::int32_t>(w.ex_j.size()));
+    w.sx[i] = w.sy[i] = w.sz[i] = 0.0;
+    w.touched.push_back(static_cast<std::int32_t>(i));
+  }
+}
+
+// The extra pairs' forces into xb (serial: few pairs), after resetting the entries they write
+// to the grains' frozen forces.
+void World::extra_forces(double& dmax) {
+  Impl& w = *impl_;
+  const std::size_t n = g_.size();
+  double* xb = w.xb.data();
+  for (const std::int32_t i : w.touched) {
+    xb[i] = w.sx[i]; xb[n + i] = w.sy[i]; xb[2 * n + i] = w.sz[i];
+    xb[3 * n + i] = xb[4 * n + i] = xb[5 * n + i] = 0.0;
+  }
+  if (w.seg_i.empty()) return;
+  pair_forces(-1, false);
+  dmax = std::max(dmax, w.extra_max_overlap);
 }
 
 namespace {
@@ -477,24 +684,26 @@ void World::pair_forces_law(int t, bool reference) {
   const double* VX = g_.vx.data(); const double* VY = g_.vy.data(); const double* VZ = g_.vz.data();
   const double* WX = g_.wx.data(); const double* WY = g_.wy.data(); const double* WZ = g_.wz.data();
   const double* R = g_.r.data();
+  const bool extra = t < 0;  // the extra pairs of woken grains, into xb (extra_forces)
   const std::int32_t* start = w.nb_start.data();
   const std::int32_t* NI = w.nb_i.data();
-  const std::int32_t* NJ = w.nb_j.data();
-  const std::int8_t* SH = w.nb_shift.data();
-  double* b = w.buf[t].data();
-  for (int c = 0; c < 6; ++c) std::fill(b + c * n + w.ranges[t], b + c * n + w.written_hi[t], 0.0);
+  const std::int32_t* NJ = extra ? w.ex_j.data() : w.nb_j.data();
+  const std::int8_t* SH = extra ? w.ex_shift.data() : w.nb_shift.data();
+  double* b = extra ? w.xb.data() : w.buf[t].data();
+  if (!extra)
+    for (int c = 0; c < 6; ++c) std::fill(b + c * n + w.ranges[t], b + c * n + w.written_hi[t], 0.0);
   double* bfx = b; double* bfy = b + n; double* bfz = b + 2 * n;
   double* btx = b + 3 * n; double* bty = b + 4 * n; double* btz = b + 5 * n;
   double dmax = 0.0;
-  const std::int32_t r0 = w.ranges[t], r1 = w.ranges[t + 1];
-  // One grain's entries, one pair at a time (the reference loop; also the tiled loop's path for a
-  // grain with more entries than a tile holds, as a large grain among small ones may have).
-  auto scalar_grain = [&](std::int32_t i) {
+  // One grain's entries [qa, qb), one pair at a time (the reference loop; also the tiled loop's
+  // path for a grain with more entries than a tile holds, as a large grain among small ones may
+  // have, and the extra pairs' loop).
+  auto scalar_grain = [&](std::int32_t i, std::int32_t qa, std::int32_t qb) {
     const double xi = X[i], yi = Y[i], zi = Z[i], ri = R[i];
     const double vxi = VX[i], vyi = VY[i], vzi = VZ[i];
     const double wxi = WX[i], wyi = WY[i], wzi = WZ[i];
     double fxi = 0, fyi = 0, fzi = 0, txi = 0, tyi = 0, tzi = 0;
-    for (std::int32_t q = start[i]; q < start[i + 1]; ++q) {
+    for (std::int32_t q = qa; q < qb; ++q) {
       const std::int32_t j = NJ[q];
       const double dx = X[j] - xi, dy = Y[j] + SH[q] * ly - yi, dz = Z[j] - zi;
       const double rs = ri + R[j];
@@ -542,8 +751,14 @@ void World::pair_forces_law(int t, bool reference) {
     bfx[i] += fxi; bfy[i] += fyi; bfz[i] += fzi;
     btx[i] += txi; bty[i] += tyi; btz[i] += tzi;
   };
+  if (extra) {
+    for (std::size_t s = 0; s < w.seg_i.size(); ++s) scalar_grain(w.seg_i[s], w.seg_start[s], w.seg_start[s + 1]);
+    w.extra_max_overlap = dmax;
+    return;
+  }
+  const std::int32_t r0 = w.ranges[t], r1 = w.ranges[t + 1];
   if (reference) {
-    for (std::int32_t i = r0; i < r1; ++i) scalar_grain(i);
+    for (std::int32_t i = r0; i < r1; ++i) scalar_grain(i, start[i], start[i + 1]);
     w.thread_max_overlap[t] = dmax;
     return;
   }
@@ -554,7 +769,8 @@ void World::pair_forces_law(int t, bool reference) {
   double* TH[3] = {tile.hx, tile.hy, tile.hz};
   for (std::int32_t ia = r0; ia < r1;) {
     if (start[ia + 1] - start[ia] > Impl::kTile) {  // more entries than a tile: one at a time
-      scalar_grain(ia++);
+      scalar_grain(ia, start[ia], start[ia + 1]);
+      ++ia;
       continue;
     }
     // The run [ia, ib) of grains whose entries fit in a tile.
@@ -648,6 +864,8 @@ void World::compute_forces(bool reference, Kick kick) {
   w.for_threads([&](int t) { pair_forces(t, reference); });
   double dmax = 0.0;
   for (int t = 0; t < w.nthreads; ++t) dmax = std::max(dmax, w.thread_max_overlap[t]);
+  const bool sleeping = sleep_.on() && w.aw.size() == n;
+  if (sleeping) extra_forces(dmax);
 
   // The intruder (serial: a few hundred candidates), into the buffer of the thread whose
   // range holds the grain (candidates are in increasing order).
@@ -728,12 +946,15 @@ void World::compute_forces(bool reference, Kick kick) {
   w.for_threads([&](int t) {
     const std::size_t i0 = w.ranges[t], i1 = w.ranges[t + 1];
     const bool wy = !box_.periodic_y;
+    auto run = [&](auto k) {
+      constexpr Kick K = decltype(k)::value;
+      if (wy) sleeping ? finish_pass<K, true, true>(t, i0, i1) : finish_pass<K, true, false>(t, i0, i1);
+      else sleeping ? finish_pass<K, false, true>(t, i0, i1) : finish_pass<K, false, false>(t, i0, i1);
+    };
     switch (kick) {
-      case Kick::kNone: wy ? finish_pass<Kick::kNone, true>(t, i0, i1) : finish_pass<Kick::kNone, false>(t, i0, i1); break;
-      case Kick::kClose: wy ? finish_pass<Kick::kClose, true>(t, i0, i1) : finish_pass<Kick::kClose, false>(t, i0, i1); break;
-      case Kick::kCloseAndOpen:
-        wy ? finish_pass<Kick::kCloseAndOpen, true>(t, i0, i1) : finish_pass<Kick::kCloseAndOpen, false>(t, i0, i1);
-        break;
+      case Kick::kNone: run(std::integral_constant<Kick, Kick::kNone>{}); break;
+      case Kick::kClose: run(std::integral_constant<Kick, Kick::kClose>{}); break;
+      case Kick::kCloseAndOpen: run(std::integral_constant<Kick, Kick::kCloseAndOpen>{}); break;
     }
   });
   wall_force_ = Eigen::Vector3d::Zero();
@@ -742,6 +963,11 @@ void World::compute_forces(bool reference, Kick kick) {
     wall_force_ += Eigen::Vector3d(w.thread_wall_fx[t], w.thread_wall_fy[t], w.thread_wall_fz[t]);
   }
   max_overlap_ = dmax / spec_.d_small;
+  if (sleeping) {
+    long woke = 0;
+    for (int t = 0; t < T; ++t) woke += w.thread_wakes[t];
+    if (woke > 0) wake_grains();
+  }
 }
 
 // The mesh intruder's contacts (serial, like the section's): the same law in 3D, each contact
@@ -844,7 +1070,7 @@ inline __attribute__((always_inline)) void open_grain(double& x, double& y, doub
 }
 }  // namespace
 
-template <World::Kick kick, bool walls_y>
+template <World::Kick kick, bool walls_y, bool sleeping>
 void World::finish_pass(int t, std::size_t i0, std::size_t i1) {
   Impl& w = *impl_;
   const std::size_t n = g_.size();
@@ -874,8 +1100,15 @@ void World::finish_pass(int t, std::size_t i0, std::size_t i1) {
   const bool has_ceiling = std::isfinite(ceiling_);
   const double ceil = has_ceiling ? ceiling_ : std::numeric_limits<double>::max();
   const double dt = dt_, h = 0.5 * dt_;
+  // Sleeping grains: the frozen forces and the extra pairs (xb), the mask, the wake threshold.
+  const double* XB = sleeping ? w.xb.data() : nullptr;
+  double* AW = sleeping ? w.aw.data() : nullptr;
+  double* F0X = w.f0x.data(); double* F0Y = w.f0y.data(); double* F0Z = w.f0z.data();
+  double* T0X = w.t0x.data(); double* T0Y = w.t0y.data(); double* T0Z = w.t0z.data();
+  const double wake_f = sleep_.force * std::abs(g);
+  long wakes = 0;
   double dmax_wall = 0.0, dmax2 = 0.0, sum = 0.0, wall_x = 0.0, wall_y = 0.0, wall_z = 0.0;
-#pragma omp simd reduction(max : dmax_wall, dmax2) reduction(+ : sum, wall_x, wall_y, wall_z)
+#pragma omp simd reduction(max : dmax_wall, dmax2) reduction(+ : sum, wall_x, wall_y, wall_z, wakes)
   for (std::size_t i = i0; i < i1; ++i) {
     const double x = X[i], z = Z[i], r = R[i];
     // The law's normal force on the wall overlaps (positive) at their overlap rates.
@@ -889,8 +1122,8 @@ void World::finish_pass(int t, std::size_t i0, std::size_t i1) {
     const double wz_ = (dl2 > 0.0 && f2 > 0.0 ? f2 : 0.0) - (dl3 > 0.0 && f3 > 0.0 ? f3 : 0.0);
     wall_x += wx_;
     wall_z += wz_;
-    const double fx = bfx[i] + wx_;
-    const double fz = bfz[i] + wz_ - M[i] * g;
+    double fx = bfx[i] + wx_;
+    double fz = bfz[i] + wz_ - M[i] * g;
     double fy = bfy[i];
     double dl = std::max(std::max(dl0, dl1), std::max(dl2, dl3));
     if constexpr (walls_y) {  // walls at y = 0 and y = ly (3D beds)
@@ -902,16 +1135,38 @@ void World::finish_pass(int t, std::size_t i0, std::size_t i1) {
       fy += wy_;
       dl = std::max(dl, std::max(dl4, dl5));
     }
-    const double tx = btx[i], ty = bty[i], tz = btz[i];
+    double tx = btx[i], ty = bty[i], tz = btz[i];
     dmax_wall = dl > dmax_wall ? dl : dmax_wall;
+    // Sleeping: a ("a"wake) of 1 or 0; act: integrated from here on (awake, or woken now by
+    // its net force or torque at the frozen state: SleepRule).
+    double a = 1.0, act = 1.0;
+    if constexpr (sleeping) {
+      fx += XB[i]; fy += XB[n + i]; fz += XB[2 * n + i];
+      tx += XB[3 * n + i]; ty += XB[4 * n + i]; tz += XB[5 * n + i];
+      a = AW[i];
+      // The change since the grain fell asleep (its first evaluation asleep sets the reference).
+      const bool fresh = F0X[i] != F0X[i];  // NaN
+      const double rx = fresh ? fx : F0X[i], ry = fresh ? fy : F0Y[i], rz = fresh ? fz : F0Z[i];
+      const double qx = fresh ? tx : T0X[i], qy = fresh ? ty : T0Y[i], qz = fresh ? tz : T0Z[i];
+      F0X[i] = rx; F0Y[i] = ry; F0Z[i] = rz; T0X[i] = qx; T0Y[i] = qy; T0Z[i] = qz;
+      const double th = wake_f * M[i], th2 = th * th;
+      const double ex = fx - rx, ey = fy - ry, ez = fz - rz, ux = tx - qx, uy = ty - qy, uz = tz - qz;
+      const double ff = ex * ex + ey * ey + ez * ez, tt = ux * ux + uy * uy + uz * uz;
+      const bool wake = a == 0.0 && (ff > th2 || tt > th2 * r * r);
+      wakes += wake ? 1 : 0;
+      act = a != 0.0 || wake ? 1.0 : 0.0;
+      AW[i] = act;
+    }
     FX[i] = fx; FY[i] = fy; FZ[i] = fz; TX[i] = tx; TY[i] = ty; TZ[i] = tz;
     if constexpr (kick != Kick::kNone) {
       const double him = h * IM[i], hii = h * II[i];
-      double vx = VX[i] + (fx - FXo[i]) * him, vy = VY[i] + (fy - FYo[i]) * him, vz = VZ[i] + (fz - FZo[i]) * him;
-      double wx = WX[i] + (tx - TXo[i]) * hii, wy = WY[i] + (ty - TYo[i]) * hii, wz = WZ[i] + (tz - TZo[i]) * hii;
+      // A sleeping grain's velocities are zero and stay so (the closing kick times a = 0).
+      const double ma = sleeping ? a * him : him, mi = sleeping ? a * hii : hii;
+      double vx = VX[i] + (fx - FXo[i]) * ma, vy = VY[i] + (fy - FYo[i]) * ma, vz = VZ[i] + (fz - FZo[i]) * ma;
+      double wx = WX[i] + (tx - TXo[i]) * mi, wy = WY[i] + (ty - TYo[i]) * mi, wz = WZ[i] + (tz - TZo[i]) * mi;
       if constexpr (kick == Kick::kCloseAndOpen)  // the next step's opening half kick and drift
-        open_grain(X[i], Y[i], Z[i], vx, vy, vz, wx, wy, wz, fx, fy, fz, tx, ty, tz, him, hii, dt, X0[i], Y0[i], Z0[i],
-                   dmax2, sum);
+        open_grain(X[i], Y[i], Z[i], vx, vy, vz, wx, wy, wz, fx, fy, fz, tx, ty, tz, act * him, act * hii, act * dt,
+                   X0[i], Y0[i], Z0[i], dmax2, sum);
       VX[i] = vx; VY[i] = vy; VZ[i] = vz; WX[i] = wx; WY[i] = wy; WZ[i] = wz;
     }
   }
@@ -923,6 +1178,7 @@ void World::finish_pass(int t, std::size_t i0, std::size_t i1) {
     w.thread_max_disp[t] = dmax2;
     w.thread_sum[t] = sum;
   }
+  w.thread_wakes[t] = wakes;
 }
 
 // The opening half kick and drift of a step, for the grains [i0, i1): x += dt (v + (dt/2)
@@ -934,8 +1190,10 @@ void World::open_pass(int t, std::size_t i0, std::size_t i1) {
   Impl& w = *impl_;
   const double dt = dt_, h = 0.5 * dt_;
   double dmax2 = 0.0, sum = 0.0;
+  const bool sleeping = sleep_.on() && w.aw.size() == g_.size();
   for (std::size_t i = i0; i < i1; ++i)
-    open_grain(g_.x[i], g_.y[i], g_.z[i], g_.vx[i], g_.vy[i], g_.vz[i], g_.wx[i], g_.wy[i], g_.wz[i], w.fx[i], w.fy[i],
+    if (!sleeping || w.aw[i] != 0.0)
+      open_grain(g_.x[i], g_.y[i], g_.z[i], g_.vx[i], g_.vy[i], g_.vz[i], g_.wx[i], g_.wy[i], g_.wz[i], w.fx[i], w.fy[i],
                w.fz[i], w.tx[i], w.ty[i], w.tz[i], h * w.inv_m[i], h * w.inv_i[i], dt, w.x0[i], w.y0[i], w.z0[i], dmax2,
                sum);
   w.thread_max_disp[t] = dmax2;
@@ -992,7 +1250,12 @@ void World::step(long nsteps) {
     ++steps_;
     w.fx.swap(w.fx_old); w.fy.swap(w.fy_old); w.fz.swap(w.fz_old);
     w.tx.swap(w.tx_old); w.ty.swap(w.ty_old); w.tz.swap(w.tz_old);
-    if (std::sqrt(dmax2) + intr_disp > 0.5 * skin) rebuild();
+    // A build when the skin is used up; while grains sleep, also at least every check_steps
+    // (to let more fall asleep) and when the woken grains' extra pairs outgrow a sixteenth of
+    // the list (they run serially).
+    const bool sleep_due = sleep_.on() && (steps_ - w.build_step >= sleep_.check_steps ||
+                                           16 * w.ex_j.size() > w.nb_j.size());
+    if (std::sqrt(dmax2) + intr_disp > 0.5 * skin || sleep_due) rebuild(true);
     compute_forces(false, s + 1 < nsteps ? Kick::kCloseAndOpen : Kick::kClose);
     check_state();
 #ifndef NDEBUG
@@ -1060,6 +1323,17 @@ std::vector<std::pair<std::int32_t, std::int32_t>> World::contact_pairs_by_id() 
       if (dx * dx + dy * dy + dz * dz < rs * rs)
         out.emplace_back(std::min(g_.id[i], g_.id[j]), std::max(g_.id[i], g_.id[j]));
     }
+  // The frozen pairs of sleeping grains (each stored both ways: once here).
+  if (sleep_.on() && w.fz_start.size() == g_.size() + 1)
+    for (std::size_t i = 0; i < g_.size(); ++i)
+      for (std::int32_t q = w.fz_start[i]; q < w.fz_start[i + 1]; ++q) {
+        const std::int32_t j = w.fz_j[q];
+        if (static_cast<std::size_t>(j) < i) continue;
+        const double dx = g_.x[j] - g_.x[i], dy = g_.y[j] + w.fz_shift[q] * ly - g_.y[i], dz = g_.z[j] - g_.z[i];
+        const double rs = g_.r[i] + g_.r[j];
+        if (dx * dx + dy * dy + dz * dz < rs * rs)
+          out.emplace_back(std::min(g_.id[i], g_.id[j]), std::max(g_.id[i], g_.id[j]));
+      }
   std::sort(out.begin(), out.end());
   return out;
 }

@@ -42,6 +42,9 @@ struct BedConfig {
   double settle_max_time = 2.0;
   double gravity = 9.81;        ///< m/s^2 along -z (a medium's: planetary regolith settles under its own)
   bool periodic_y = true;       ///< false: walls at y = 0 and y = ly (a 3D bed for mesh intruders)
+  /// Sleeping grains in the runs on this bed (World::set_sleep; off by default; never while the
+  /// bed settles). Part of a sweep's identity when on.
+  SleepRule sleep;
   void validate() const;
 };
 
@@ -166,7 +169,7 @@ PlateStress plate_stress(const DragResult& r, double alpha, double width, double
 /// velocity, id), atomically; the intruder, if any, as field data (its x, z position).
 void write_grains_vtk(const std::string& path, const World& w);
 
-/// A copy of a world (same grains, box, law, numerics; no intruder).
+/// A copy of a world (same grains, box, law, numerics, sleep rule; no intruder; all awake).
 World copy_world(const World& w);
 
 }  // namespace grft::dem

@@ -83,6 +83,36 @@ struct Numerics {
   void validate() const;
 };
 
+/// Sleeping grains (off by default): a grain away from the intruder that has stayed quiet stops
+/// being integrated, and the pairs of two sleeping grains leave the Verlet list, so the part of
+/// a bed that the intruder does not disturb costs little (docs/dem.md, "Sleeping grains").
+///   Falls asleep, at a neighbour build (every few hundred steps while an intruder moves, and
+///   at least every `check_steps`), a grain farther than `margin` mean diameters from the
+///   intruder's contact candidates that has been quiet for `time`: at every build since then
+///   slower than `speed` (its centre and its surface, r |w|) and displaced by less than `speed`
+///   times the interval; `time` is at least 2 speed / |g|, so that a grain falling from rest,
+///   slow at first, is never quiet for long enough. Its velocities are set to zero and it stays where it is, held by its
+///   contacts as they were (its frozen pairs: two sleeping grains' pair force, the elastic
+///   normal force at rest, kept from the build).
+///   Wakes a sleeping grain (i) at a build, when the intruder's margin reaches it: the active
+///   region follows the intruder; (ii) at any step, when its net force or torque has changed
+///   since it fell asleep by more than `force` of its weight (times its radius): an impact, a
+///   collapse. The paper's stiff contacts make a resting bed's contact forces ring by several
+///   weights (a threshold of 10 weights leaves a few grains of a settled bed waking over and
+///   over), hence the default of 30. A woken grain is integrated from rest; its pairs with
+///   sleeping grains are computed again from that step on (serially, as extra pairs, until
+///   the next build).
+/// The history law is not supported (a sleeping pair's spring would have to be kept).
+struct SleepRule {
+  double speed = 0.0;     ///< m/s; 0: no grain sleeps
+  double force = 30.0;      ///< the wake threshold: a change of net force, in the grain's weight
+  double time = 0.01;       ///< s a grain must stay quiet before it falls asleep
+  double margin = 6.0;      ///< mean grain diameters around the intruder's candidates kept awake
+  long check_steps = 1000;  ///< longest interval between two builds while sleeping is on
+  bool on() const { return speed > 0.0; }
+  void validate() const;
+};
+
 /// Force on the intruder from the grains in one step (N, over the slab's period ly: the whole
 /// intruder in the box).
 struct IntruderLoad {
@@ -141,6 +171,15 @@ class World {
 
   void set_gravity(double g) { gravity_ = g; }
   double gravity() const { return gravity_; }
+  /// Sleeping grains (SleepRule); throws InputError for a bad rule or the history law.
+  void set_sleep(const SleepRule& rule);
+  const SleepRule& sleep() const { return sleep_; }
+  /// Grains asleep now, and wake-ups since the world was made.
+  std::size_t asleep_count() const;
+  long wakes() const { return wakes_; }
+  /// Whether grain i (current order) is asleep.
+  bool asleep(std::size_t i) const;
+
   /// A ceiling wall at z = h (frictionless), used while preparing a bed; NaN: none.
   void set_ceiling(double h) { ceiling_ = h; }
 
@@ -188,12 +227,13 @@ class World {
   GrainSpec spec_;
   ContactLaw law_;
   Numerics num_;
+  SleepRule sleep_;
   Grains g_;
   std::unique_ptr<Intruder> intruder_;
   std::unique_ptr<MeshIntruder> mesh_;
   std::unique_ptr<Impl> impl_;
   double dt_ = 0, t_collision_ = 0, time_ = 0, gravity_ = 9.81, ceiling_;
-  long steps_ = 0, rebuilds_ = 0;
+  long steps_ = 0, rebuilds_ = 0, wakes_ = 0;
   double max_overlap_ = 0;
   IntruderLoad load_;
   Eigen::Vector3d wall_force_{0.0, 0.0, 0.0};
@@ -202,12 +242,16 @@ class World {
   // What compute_forces does after the forces: nothing, close the step (half kick), or close
   // it and open the next (half kick and drift).
   enum class Kick { kNone, kClose, kCloseAndOpen };
-  void rebuild();
+  void rebuild(bool in_step = false);
+  void freeze_pairs();
+  void extra_forces(double& dmax);
+  void wake_grains();
   void pair_forces(int thread, bool reference);
+  // thread < 0: the pairs of grains woken since the build with sleeping grains (extra_forces).
   template <bool kMaterial, bool kHistory>
   void pair_forces_law(int thread, bool reference);
   void compute_forces(bool reference, Kick kick);
-  template <Kick kick, bool walls_y>
+  template <Kick kick, bool walls_y, bool sleeping>
   void finish_pass(int thread, std::size_t i0, std::size_t i1);
   void mesh_forces(double& dmax);
   void open_pass(int thread, std::size_t i0, std::size_t i1);
