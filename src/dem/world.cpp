@@ -260,7 +260,7 @@ void World::rebuild(bool in_step) {
   const double ly = box_.ly;
   const double skin = num_.skin * spec_.d_small;
   // Sleeping grains: who falls asleep at this build (SleepRule; in the old order, before y is
-  // wrapped), from the state and the last forces (a step swaps them into fx_old before a build).
+  // wrapped, against the positions of the last build).
   const bool sleeping = sleep_.on();
   if (!sleeping || w.asleep.size() != n) w.asleep.assign(n, 0);
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -566,7 +566,6 @@ void World::freeze_pairs() {
   }
   w.aw.resize(n);
   for (std::size_t i = 0; i < n; ++i) w.aw[i] = w.asleep[i] ? 0.0 : 1.0;
-
   w.xb.assign(6 * n, 0.0);
   std::copy(w.sx.begin(), w.sx.end(), w.xb.begin());
   std::copy(w.sy.begin(), w.sy.end(), w.xb.begin() + n);
