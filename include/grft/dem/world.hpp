@@ -91,9 +91,9 @@ struct Numerics {
 ///   intruder's contact candidates that has been quiet for `time`: at every build since then
 ///   slower than `speed` (its centre and its surface, r |w|) and displaced by less than `speed`
 ///   times the interval; `time` is at least 2 speed / |g|, so that a grain falling from rest,
-///   slow at first, is never quiet for long enough. Its velocities are set to zero and it stays where it is, held by its
-///   contacts as they were (its frozen pairs: two sleeping grains' pair force, the elastic
-///   normal force at rest, kept from the build).
+///   slow at first, is never quiet for long enough. Its velocities are set to zero and it
+///   stays where it is, held by its contacts as they were (its frozen pairs: two sleeping
+///   grains' pair force, the elastic normal force at rest, kept from the build).
 ///   Wakes a sleeping grain (i) at a build, when the intruder's margin reaches it: the active
 ///   region follows the intruder; (ii) at any step, when its net force or torque has changed
 ///   since it fell asleep by more than `force` of its weight (times its radius): an impact, a
@@ -104,7 +104,7 @@ struct Numerics {
 ///   the next build).
 /// The history law is not supported (a sleeping pair's spring would have to be kept).
 struct SleepRule {
-  double speed = 0.0;     ///< m/s; 0: no grain sleeps
+  double speed = 0.0;       ///< m/s; 0: no grain sleeps
   double force = 30.0;      ///< the wake threshold: a change of net force, in the grain's weight
   double time = 0.01;       ///< s a grain must stay quiet before it falls asleep
   double margin = 6.0;      ///< mean grain diameters around the intruder's candidates kept awake
