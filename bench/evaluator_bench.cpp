@@ -114,58 +114,49 @@ void BM_motion(benchmark::State& st) {
   per_element(st);
 }
 
+// Two evaluators timed alternately within every iteration (4 evaluations each), so that the
+// shared machine's drifts fall on both: counters `a` and `b` (ns per element) and their ratio.
+void alternate(benchmark::State& st, const Evaluator& ea, const Evaluator& eb, const Twist& V, const char* a,
+               const char* b) {
+  using clock = std::chrono::steady_clock;
+  auto wa = ea.make_workspace(), wb = eb.make_workspace();
+  const Pose X;
+  double ta = 0, tb = 0;
+  for (auto _ : st) {
+    const auto t0 = clock::now();
+    for (int r = 0; r < 4; ++r) benchmark::DoNotOptimize(ea.evaluate(X, V, {}, wa));
+    const auto t1 = clock::now();
+    for (int r = 0; r < 4; ++r) benchmark::DoNotOptimize(eb.evaluate(X, V, {}, wb));
+    const auto t2 = clock::now();
+    ta += std::chrono::duration<double, std::nano>(t1 - t0).count() / 4;
+    tb += std::chrono::duration<double, std::nano>(t2 - t1).count() / 4;
+  }
+  const double per = static_cast<double>(st.iterations()) * static_cast<double>(sphere()->size());
+  st.counters[a] = ta / per;
+  st.counters[b] = tb / per;
+  st.counters["ratio"] = ta / tb;
+}
+
 // The generic table against Li 2013 (the baseline: "at Li's cost"), alternated within
 // every iteration so that the shared machine's drifts fall on both: counters generic and li
 // (ns per element) and their ratio. range(0) the motion, as BM_motion.
 void BM_generic_vs_li(benchmark::State& st) {
-  using clock = std::chrono::steady_clock;
   const Evaluator eg(sphere(), medium(3)), el(sphere(), medium(1));
-  auto wg = eg.make_workspace(), wl = el.make_workspace();
-  Pose X;
   Twist V;
   const int motion = static_cast<int>(st.range(0));
   V.v_WB = motion == 1 ? Eigen::Vector3d(0.0707, 0.0, -0.0707) : Eigen::Vector3d(0.1, 0.0, 0.0);
   if (motion == 2) V.w_WB = Eigen::Vector3d(0.5, -2.0, 1.0);
-  double tg = 0, tl = 0;
-  for (auto _ : st) {
-    const auto t0 = clock::now();
-    for (int r = 0; r < 4; ++r) benchmark::DoNotOptimize(eg.evaluate(X, V, {}, wg));
-    const auto t1 = clock::now();
-    for (int r = 0; r < 4; ++r) benchmark::DoNotOptimize(el.evaluate(X, V, {}, wl));
-    const auto t2 = clock::now();
-    tg += std::chrono::duration<double, std::nano>(t1 - t0).count() / 4;
-    tl += std::chrono::duration<double, std::nano>(t2 - t1).count() / 4;
-  }
-  const double per = static_cast<double>(st.iterations()) * static_cast<double>(sphere()->size());
-  st.counters["generic"] = tg / per;
-  st.counters["li"] = tl / per;
-  st.counters["ratio"] = tg / tl;
+  alternate(st, eg, el, V, "generic", "li");
 }
 
 // Li 2013 with its default tension rule (clipped) against the law as published (allowed),
 // alternated as BM_generic_vs_li: the rule's cost on the hot path. range(0) the motion.
 void BM_li_tension(benchmark::State& st) {
-  using clock = std::chrono::steady_clock;
   const Evaluator ec(sphere(), Li3D()),
       ea(sphere(), Li3D(Li2013(Li2013::kZetaGlassBeads, Li2013Coefficients::generic(), TensionRule::allowed)));
-  auto wc = ec.make_workspace(), wa = ea.make_workspace();
-  Pose X;
   Twist V;
   V.v_WB = st.range(0) == 1 ? Eigen::Vector3d(0.0707, 0.0, -0.0707) : Eigen::Vector3d(0.1, 0.0, 0.0);
-  double tc = 0, ta = 0;
-  for (auto _ : st) {
-    const auto t0 = clock::now();
-    for (int r = 0; r < 4; ++r) benchmark::DoNotOptimize(ec.evaluate(X, V, {}, wc));
-    const auto t1 = clock::now();
-    for (int r = 0; r < 4; ++r) benchmark::DoNotOptimize(ea.evaluate(X, V, {}, wa));
-    const auto t2 = clock::now();
-    tc += std::chrono::duration<double, std::nano>(t1 - t0).count() / 4;
-    ta += std::chrono::duration<double, std::nano>(t2 - t1).count() / 4;
-  }
-  const double per = static_cast<double>(st.iterations()) * static_cast<double>(sphere()->size());
-  st.counters["clipped"] = tc / per;
-  st.counters["allowed"] = ta / per;
-  st.counters["ratio"] = tc / ta;
+  alternate(st, ec, ea, V, "clipped", "allowed");
 }
 
 // The straightforward version of the same law: range(0) the model, range(1) = 1 with the torque

@@ -125,6 +125,13 @@ DragConfig drag_config() {
   return d;
 }
 
+// A run's sleeping grains (docs/dem.md, "Sleeping grains"): its forces are not a full run's.
+nlohmann::json sleep_json(const SleepReport& r) {
+  if (!r.on) return {{"on", false}};
+  return {{"on", true}, {"speed_m_s", r.speed}, {"force_weights", r.force}, {"time_s", r.time},
+          {"margin_diameters", r.margin}, {"asleep_fraction_at_end", r.asleep_fraction}, {"wakes", r.wakes}};
+}
+
 Progress printer() {
   if (S.quiet) return {};
   auto last = std::make_shared<std::chrono::steady_clock::time_point>();
@@ -505,6 +512,7 @@ int run_general_intrusion() {
   j["segments"] = segs;
   j["max_overlap"] = r.max_overlap;
   j["particle_steps_per_s"] = r.particle_steps_per_second;
+  j["sleep"] = sleep_json(r.sleep);
   j["wall_s"] = r.wall_seconds;
   if (!S.series.empty()) {
     write_file_atomic(S.series, [&](std::ostream& o) {
@@ -618,6 +626,7 @@ int run_mesh_intrusion() {
   j["segments"] = segs;
   j["max_overlap"] = r.max_overlap;
   j["particle_steps_per_s"] = r.particle_steps_per_second;
+  j["sleep"] = sleep_json(r.sleep);
   j["wall_s"] = r.wall_seconds;
   if (S.json) {
     std::cout << j.dump(2) << '\n';
@@ -671,6 +680,7 @@ int run_intruder() {
   j["removed"] = r.removed;
   j["max_overlap"] = r.max_overlap;
   j["particle_steps_per_s"] = r.particle_steps_per_second;
+  j["sleep"] = sleep_json(r.sleep);
   j["wall_s"] = r.wall_seconds;
   j["dt_s"] = bed.dt();
   if (!r.surface.alpha_deg.empty()) {

@@ -95,6 +95,7 @@ void finish_run(IntrusionResult& res, const World& w, long done, double max_ov, 
   if (!snapshot.empty()) write_grains_vtk(snapshot, w);
   res.wall_seconds = seconds_since(t0);
   res.particle_steps_per_second = static_cast<double>(done) * static_cast<double>(res.grains) / res.wall_seconds;
+  res.sleep = w.sleep_report();
 }
 
 std::string fmt(double m, double d) {

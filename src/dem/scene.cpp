@@ -503,6 +503,7 @@ DragResult drag(const World& bed, double surface_z, const CrossSection& section,
   }
   res.wall_seconds = seconds_since(t0);
   res.particle_steps_per_second = double(res.steps) * double(res.grains) / res.wall_seconds;
+  res.sleep = run.sleep;
   return res;
 }
 

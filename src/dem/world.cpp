@@ -237,6 +237,18 @@ std::size_t World::asleep_count() const {
   return a.size() == g_.size() ? static_cast<std::size_t>(std::count(a.begin(), a.end(), std::uint8_t{1})) : 0;
 }
 
+SleepReport World::sleep_report() const {
+  SleepReport r;
+  r.on = sleep_.on();
+  r.speed = sleep_.speed;
+  r.force = sleep_.force;
+  r.time = sleep_.time;
+  r.margin = sleep_.margin;
+  r.asleep_fraction = g_.size() ? static_cast<double>(asleep_count()) / static_cast<double>(g_.size()) : 0.0;
+  r.wakes = wakes_;
+  return r;
+}
+
 bool World::asleep(std::size_t i) const {
   require(i < g_.size(), "World::asleep: grain index out of range");
   return impl_->asleep.size() == g_.size() && impl_->asleep[i] != 0;

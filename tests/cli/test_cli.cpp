@@ -374,7 +374,11 @@ TEST_CASE("dem intruder checks every option before it prepares a bed (issue 18)"
       {"--velocity 0.1,0 --travel 500", "wall"},
       {"--section /nonexistent.txt", "nonexistent"},
       {"--medium /nonexistent.json", "nonexistent"},
-      {"--shape hexagon", "--shape must be"}});
+      {"--shape hexagon", "--shape must be"},
+      {"--sleep-speed -1", "sleep speed"},
+      {"--sleep-speed 0.01 --sleep-force 0", "sleep force"},
+      {"--sleep-speed 0.01 --sleep-time -1", "sleep time"},
+      {"--sleep-speed 0.01 --sleep-margin -2", "sleep margin"}});
   // A mesh file's unit: the same --unit as force and mesh check, checked before the bed.
   const std::string tet = std::string(GRFT_TEST_TMP) + "/dem_tet.off";
   std::ofstream(tet) << "OFF\n4 4 0\n0 0 0\n10 0 0\n0 10 0\n0 0 10\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
@@ -436,6 +440,16 @@ TEST_CASE("dem: the medium preset runs the paper's scene to the bit, and progres
   for (auto* j : {&ja, &jb})
     for (const char* k : {"wall_s", "particle_steps_per_s"}) j->erase(k);
   CHECK(ja == jb);
+  // A run with sleeping grains says so in its JSON (its forces are not a full run's).
+  CHECK(ja["sleep"]["on"] == false);
+  const Run c = run(scene + " --quiet --sleep-speed 0.05 --sleep-margin 2", false);
+  REQUIRE(c.status == 0);
+  const auto jc = nlohmann::json::parse(c.out);
+  CHECK(jc["sleep"]["on"] == true);
+  CHECK(jc["sleep"]["speed_m_s"] == 0.05);
+  CHECK(jc["sleep"]["margin_diameters"] == 2.0);
+  CHECK(jc["sleep"]["asleep_fraction_at_end"].get<double>() >= 0.0);
+  CHECK(jc["sleep"]["asleep_fraction_at_end"].get<double>() <= 1.0);
 }
 
 namespace {

@@ -80,7 +80,9 @@ TEST_CASE("dem sleep: a sleeping bed under gravity stays put", "[dem]") {
   // The settled small bed (rms speed below 1 cm/s) with a threshold above its grains' speeds:
   // after the quiet time the grains sleep, but for a few at the surface, which the paper's law
   // (no friction at rest) lets roll on; from then on the sleeping grains do not move at all,
-  // hardly any wakes (each one may move), and nothing collapses.
+  // hardly any wakes (each one may move), and nothing collapses. Measured: 584 of 607 asleep,
+  // 4 wake-ups in the second phase, 581 asleep throughout, the largest move 0.6 mm (a surface
+  // grain); the bounds (95%, 2%, 0.5 PD) leave room for another bed's surface.
   SleepRule rule;
   rule.speed = 0.02;
   rule.time = 0.002;  // the rule makes it 2 speed / g = 4.1 ms
@@ -169,6 +171,17 @@ TEST_CASE("dem sleep: a bad rule or the history law is refused with the reason",
   bad.speed = 0.01;
   bad.force = 0.0;
   CHECK_THROWS_WITH(w.set_sleep(bad), Catch::Contains("sleep force"));
+  bad.force = 30.0;
+  bad.time = -1.0;
+  CHECK_THROWS_WITH(w.set_sleep(bad), Catch::Contains("sleep time"));
+  bad.time = 0.01;
+  bad.margin = std::nan("");
+  CHECK_THROWS_WITH(w.set_sleep(bad), Catch::Contains("sleep margin"));
+  bad.margin = 20.0;
+  bad.check_steps = 0;
+  CHECK_THROWS_WITH(w.set_sleep(bad), Catch::Contains("check_steps"));
+  bad.check_steps = 1000;
+  CHECK_NOTHROW(w.set_sleep(bad));
   const World& bed = *grft::test::small_bed().world;
   ContactLaw history = bed.law();
   history.history = true;

@@ -122,6 +122,7 @@ struct IntrusionResult {
   double surface_z = 0;
   double max_overlap = 0;
   double wall_seconds = 0, particle_steps_per_second = 0;
+  SleepReport sleep;  ///< sleeping grains in the run (World::set_sleep), at its end
   long steps = 0, per_sample = 0;
   double fx_at(std::size_t s) const { return lead_fx[s] + trail_fx[s] + edge_fx[s]; }
   double fz_at(std::size_t s) const { return lead_fz[s] + trail_fz[s] + edge_fz[s]; }

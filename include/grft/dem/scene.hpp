@@ -126,6 +126,7 @@ struct DragResult {
   std::size_t grains = 0, removed = 0;
   double max_overlap = 0;                       ///< largest overlap / d_small during the drag
   double wall_seconds = 0, particle_steps_per_second = 0;
+  SleepReport sleep;  ///< sleeping grains in the run (World::set_sleep), at its end
   long steps = 0;
 };
 

@@ -103,11 +103,21 @@ struct Numerics {
 ///   sleeping grains are computed again from that step on (serially, as extra pairs, until
 ///   the next build).
 /// The history law is not supported (a sleeping pair's spring would have to be kept).
+/// What sleeping did in a run (a run's provenance: its forces are not a full simulation's).
+struct SleepReport {
+  bool on = false;
+  double speed = 0, force = 0, time = 0, margin = 0;  ///< the rule (SleepRule)
+  double asleep_fraction = 0;                          ///< of the grains, at the end
+  long wakes = 0;                                      ///< wake-ups over the run
+};
+
 struct SleepRule {
   double speed = 0.0;       ///< m/s; 0: no grain sleeps
   double force = 30.0;      ///< the wake threshold: a change of net force, in the grain's weight
   double time = 0.01;       ///< s a grain must stay quiet before it falls asleep
-  double margin = 6.0;      ///< mean grain diameters around the intruder's candidates kept awake
+  /// Mean grain diameters around the intruder's candidates kept awake. 20: on the 3D sphere
+  /// (docs/dem.md) 10 moved the forces by 1.5-2 standard errors, 20 gave the full run's.
+  double margin = 20.0;
   long check_steps = 1000;  ///< longest interval between two builds while sleeping is on
   bool on() const { return speed > 0.0; }
   void validate() const;
@@ -177,6 +187,8 @@ class World {
   /// Grains asleep now, and wake-ups since the world was made.
   std::size_t asleep_count() const;
   long wakes() const { return wakes_; }
+  /// The rule and the state now (asleep fraction, wake-ups), for a run's report.
+  SleepReport sleep_report() const;
   /// Whether grain i (current order) is asleep.
   bool asleep(std::size_t i) const;
 
