@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -313,4 +314,36 @@ TEST_CASE("generic table: alpha_slopes is the interpolant and its derivatives, i
     CHECK_THROWS_AS(t->alpha_slopes(0.0, -2.0), DomainError);
     CHECK_THROWS_AS(t->alpha_slopes(std::nan(""), 0.0), InputError);
   }
+}
+
+TEST_CASE("generic table: the shipped 15-degree table repeats the 30-degree one at their common nodes", "[generic]") {
+  // Two independent DEM sweeps of the same medium and plate (data/tables/generic15_glass_ding2011
+  // and generic_glass_ding2011: beds prepared apart, the runs in other code versions, so other
+  // trajectories): at the 49 nodes both hold, each component's difference over the combined
+  // standard error sqrt(e15^2 + e30^2) is a unit normal if the block errors are honest.
+  // Measured: rms 0.93 over 98 components, largest 3.04. Bounds: rms below 1.5 (the mirror
+  // checks found the run-to-run scatter up to about twice the block errors for alpha_x) and no
+  // component beyond 4.
+  const GenericTable fine = GenericTable::read_csv(test::source_path("data/tables/generic15_glass_ding2011.csv"));
+  const GenericTable& coarse = test::dem_generic();
+  REQUIRE(fine.has_errors());
+  REQUIRE(fine.betas_deg().size() == 13);
+  REQUIRE(fine.gammas_deg().size() == 13);
+  double sum2 = 0.0, worst = 0.0;
+  int n = 0;
+  for (const GenericRow& c : coarse.rows())
+    for (const GenericRow& f : fine.rows()) {
+      if (f.beta_deg != c.beta_deg || f.gamma_deg != c.gamma_deg) continue;
+      for (const auto& [a, b, ea, eb] : {std::array<double, 4>{f.alpha_x, c.alpha_x, f.alpha_x_err, c.alpha_x_err},
+                                         std::array<double, 4>{f.alpha_z, c.alpha_z, f.alpha_z_err, c.alpha_z_err}}) {
+        const double z = (a - b) / std::hypot(ea, eb);
+        sum2 += z * z;
+        worst = std::max(worst, std::abs(z));
+        ++n;
+      }
+    }
+  REQUIRE(n == 98);
+  INFO("rms " << std::sqrt(sum2 / n) << ", largest " << worst << " combined standard errors");
+  CHECK(std::sqrt(sum2 / n) < 1.5);
+  CHECK(worst < 4.0);
 }
