@@ -518,47 +518,99 @@ int cmd_fit_li2013(const std::string& file, bool leading, bool json) {
   return 0;
 }
 
-// Keep every k-th node of a generic table's grid, interpolate the dropped nodes, and compare
-// the interpolation error with the table's own standard error there.
-int cmd_coarsen_check(const std::string& file, int every) {
-  require(every >= 2, "--every must be at least 2");
+// How well a generic table interpolates measured points it does not hold: |interpolated -
+// measured| / (the point's standard error), per component; rms, largest and how many beyond 1.
+struct HeldOut {
+  double rms = 0, worst = 0;
+  std::size_t points = 0, above = 0;
+  GenericRow at{};       // where the largest is
+  const char* of = "";  // in which component
+};
+HeldOut held_out(const GenericTable& t, const std::vector<GenericRow>& pts) {
+  HeldOut h;
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const GenericRow& r : pts) {
+    const auto a = t.alpha(deg2rad(r.beta_deg), deg2rad(r.gamma_deg));
+    for (int c = 0; c < 2; ++c) {
+      const double d = a[static_cast<std::size_t>(c)] - (c == 0 ? r.alpha_x : r.alpha_z);
+      const double e = c == 0 ? r.alpha_x_err : r.alpha_z_err;
+      const double ratio = e > 0.0 ? std::abs(d) / e : 0.0;
+      if (ratio > h.worst) {
+        h.worst = ratio;
+        h.at = r;
+        h.of = c == 0 ? "alpha_x" : "alpha_z";
+      }
+      sum += ratio * ratio;
+      h.above += ratio > 1.0;
+      ++n;
+    }
+    ++h.points;
+  }
+  h.rms = n ? std::sqrt(sum / double(n)) : 0.0;
+  return h;
+}
+
+// The interpolants a grid admits: tensor always, crease on a uniform grid of one step.
+std::vector<std::pair<GenericInterpolant, const char*>> interpolants_of(const GenericTable& t) {
+  std::vector<std::pair<GenericInterpolant, const char*>> out{{GenericInterpolant::tensor, "tensor"}};
+  if (t.with_interpolant(GenericInterpolant::automatic).interpolant() == GenericInterpolant::crease)
+    out.push_back({GenericInterpolant::crease, "crease"});
+  return out;
+}
+
+std::string held_out_line(const char* name, const HeldOut& h) {
+  return std::string("  ") + name + ": rms " + fmt(h.rms, 3) + ", largest " + fmt(h.worst, 3) + " (" + h.of +
+         " at beta " + fmt(h.at.beta_deg, 4) + ", gamma " + fmt(h.at.gamma_deg, 4) + " deg); " +
+         std::to_string(h.above) + " of " + std::to_string(2 * h.points) + " components beyond one standard error\n";
+}
+
+// Keep every k-th node of a generic table's grid, interpolate the dropped nodes, and compare the
+// interpolation error with the table's own standard error there, for each interpolant the
+// coarse grid admits; with --against, the whole table at another file's measured points.
+int cmd_coarsen_check(const std::string& file, int every, const std::vector<std::string>& against) {
+  require(every >= 1, "--every must be at least 1");
+  require(every >= 2 || !against.empty(), "--every must be at least 2 (1, no coarsening, only with --against)");
   const GenericTable t = GenericTable::read_csv(file, GenericFace::whole);  // the main columns
   require(t.has_errors(), file + " has no error columns: nothing to compare the interpolation error with");
   const auto& B = t.betas_deg();
   const auto& G = t.gammas_deg();
-  const auto kept = [&](std::size_t i) { return i % static_cast<std::size_t>(every) == 0; };
-  require((B.size() - 1) % static_cast<std::size_t>(every) == 0 && (G.size() - 1) % static_cast<std::size_t>(every) == 0,
-          "--every " + std::to_string(every) + " must divide the " + std::to_string(B.size() - 1) + " beta and " +
-              std::to_string(G.size() - 1) + " gamma intervals, so that the coarse grid still spans [-90, 90]");
-  std::vector<GenericRow> rows;
-  for (std::size_t j = 0; j < G.size(); ++j)
-    for (std::size_t i = 0; i < B.size(); ++i)
-      if (kept(j) && kept(i)) rows.push_back(t.rows()[j * B.size() + i]);
-  TableMetadata m;
-  m.set("source", t.metadata().get("source"));
-  const GenericTable coarse(rows, m);
-  double worst = 0.0, sum = 0.0;
-  std::size_t n = 0, above = 0;
-  for (std::size_t j = 0; j < G.size(); ++j)
-    for (std::size_t i = 0; i < B.size(); ++i) {
-      if (kept(j) && kept(i)) continue;
-      const GenericRow& r = t.rows()[j * B.size() + i];
-      if (!independent_node(r)) continue;  // fold copies
-      const auto a = coarse.alpha(deg2rad(r.beta_deg), deg2rad(r.gamma_deg));
-      for (const auto& [d, e] : {std::pair{a[0] - r.alpha_x, r.alpha_x_err}, {a[1] - r.alpha_z, r.alpha_z_err}}) {
-        const double ratio = e > 0.0 ? std::abs(d) / e : 0.0;
-        worst = std::max(worst, ratio);
-        sum += ratio * ratio;
-        above += ratio > 1.0;
-        ++n;
+  if (every >= 2) {
+    const auto kept = [&](std::size_t i) { return i % static_cast<std::size_t>(every) == 0; };
+    require((B.size() - 1) % static_cast<std::size_t>(every) == 0 && (G.size() - 1) % static_cast<std::size_t>(every) == 0,
+            "--every " + std::to_string(every) + " must divide the " + std::to_string(B.size() - 1) + " beta and " +
+                std::to_string(G.size() - 1) + " gamma intervals, so that the coarse grid still spans [-90, 90]");
+    std::vector<GenericRow> rows, dropped;
+    for (std::size_t j = 0; j < G.size(); ++j)
+      for (std::size_t i = 0; i < B.size(); ++i) {
+        const GenericRow& r = t.rows()[j * B.size() + i];
+        if (kept(j) && kept(i))
+          rows.push_back(r);
+        else if (independent_node(r))  // not a fold copy
+          dropped.push_back(r);
       }
-    }
-  std::cout << file << ": a grid of " << (B[1] - B[0]) * every << " x " << (G[1] - G[0]) * every << " deg ("
-            << coarse.betas_deg().size() << " x " << coarse.gammas_deg().size() << " nodes) interpolates the " << n / 2
-            << " dropped independent nodes with |error| / (standard error): rms " << fmt(std::sqrt(sum / double(n)), 3)
-            << ", largest " << fmt(worst, 3) << "; " << above << " of " << n
-            << " components beyond one standard error (an interpolation error below the statistical one gives rms "
-               "below 1)\n";
+    TableMetadata m;
+    m.set("source", t.metadata().get("source"));
+    const GenericTable coarse(rows, m, GenericInterpolant::tensor);
+    std::cout << file << ": a grid of " << (B[1] - B[0]) * every << " x " << (G[1] - G[0]) * every << " deg ("
+              << coarse.betas_deg().size() << " x " << coarse.gammas_deg().size() << " nodes) interpolates the "
+              << dropped.size() << " dropped independent nodes with |error| / (standard error)"
+              << " (below 1: the interpolation error is below the statistical one):\n";
+    for (const auto& [how, name] : interpolants_of(coarse))
+      std::cout << held_out_line(name, held_out(coarse.with_interpolant(how), dropped));
+  }
+  for (const std::string& f : against) {
+    const std::vector<GenericRow> pts = read_generic_points(f);
+    std::vector<GenericRow> off;  // points that are not nodes of this table
+    for (const GenericRow& r : pts)
+      if (std::find(B.begin(), B.end(), r.beta_deg) == B.end() || std::find(G.begin(), G.end(), r.gamma_deg) == G.end())
+        off.push_back(r);
+    require(!off.empty(), f + ": every point is a node of " + file + "; nothing is held out");
+    std::cout << file << " at the " << off.size() << " points of " << f << " that are not its nodes, |error| / (their "
+              << "standard error):\n";
+    for (const auto& [how, name] : interpolants_of(t))
+      std::cout << held_out_line(name, held_out(t.with_interpolant(how), off));
+  }
   return 0;
 }
 
@@ -1029,7 +1081,13 @@ int grft_cli_main(int argc, char** argv) {
       "coarsen-check", "How a generic table's interpolation error compares with its own statistical error on a "
                        "coarser grid: keep every K-th node, interpolate the dropped ones");
   tcoarse->add_option("file", tin, "generic table CSV with errors (grft dem generic-sweep)")->required();
-  tcoarse->add_option("--every", tcoarse_every, "keep every K-th node in beta and gamma (K >= 2)")->capture_default_str();
+  tcoarse->add_option("--every", tcoarse_every, "keep every K-th node in beta and gamma (K >= 2; 1: no coarsening, "
+                                              "with --against)")->capture_default_str();
+  std::vector<std::string> tcoarse_against;
+  tcoarse->add_option("--against", tcoarse_against,
+                      "also interpolate the whole table at the measured points of these files (a finer table, or "
+                      "a sweep's OUT.probes.csv) that are not its nodes")
+      ->check(CLI::ExistingFile);
 
   grft::cli::add_dem_commands(app);
 
@@ -1079,7 +1137,7 @@ int grft_cli_main(int argc, char** argv) {
     if (*sweep) return cmd_sweep(so, mo, po, how, depth_list(from, to, step, depths), out);
     if (*rods) return cmd_rods(mo, size, rlength, rdepth, rres);
     if (*tfit) return cmd_fit_li2013(tin, tfit_lead, tfit_json);
-    if (*tcoarse) return cmd_coarsen_check(tin, tcoarse_every);
+    if (*tcoarse) return cmd_coarsen_check(tin, tcoarse_every, tcoarse_against);
     if (*tshow) {
       print_table_summary(PlateTable::read_csv(tin), tin);
       return 0;

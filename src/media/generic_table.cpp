@@ -47,9 +47,32 @@ struct GenericTable::Impl {
   double at(const std::vector<double>& v, long i, long j) const {
     return v[static_cast<std::size_t>(j + 1) * nbg + static_cast<std::size_t>(i + 1)];
   }
+  // The crease interpolant's lattice (a uniform grid of N steps of h radians in both angles):
+  // values at (beta_i, u_k) = (-pi/2 + i h, -pi + k h), i in [-1, N + 1], k in [-1, 2N + 1],
+  // index [(k + 1) * (N + 3) + (i + 1)]. That point's gamma = u - beta is node k - i.
+  GenericInterpolant interpolant = GenericInterpolant::tensor;
+  long N = 0;
+  double h = 0;
+  std::vector<double> cx, cz;
+  double lattice(const std::vector<double>& v, long i, long k) const {
+    return v[static_cast<std::size_t>(k + 1) * static_cast<std::size_t>(N + 3) + static_cast<std::size_t>(i + 1)];
+  }
 };
 
-GenericTable::GenericTable(std::vector<GenericRow> rows, TableMetadata meta) {
+namespace {
+// Whether both grids are uniform with one step (degrees; N steps from -90 to 90).
+bool uniform_equal_grids(const std::vector<double>& betas, const std::vector<double>& gammas) {
+  if (betas.size() != gammas.size()) return false;
+  const double step = 180.0 / double(betas.size() - 1);
+  for (std::size_t i = 0; i < betas.size(); ++i) {
+    const double node = -90.0 + double(i) * step;
+    if (std::abs(betas[i] - node) > kGridToleranceDeg || std::abs(gammas[i] - node) > kGridToleranceDeg) return false;
+  }
+  return true;
+}
+}  // namespace
+
+GenericTable::GenericTable(std::vector<GenericRow> rows, TableMetadata meta, GenericInterpolant interpolant) {
   auto impl = std::make_shared<Impl>();
   const auto fail = [](std::size_t i, const std::string& what) {
     throw InputError("row " + std::to_string(i + 1) + ": " + what);
@@ -163,6 +186,38 @@ GenericTable::GenericTable(std::vector<GenericRow> rows, TableMetadata meta) {
       impl->ax[at] = sx * r.alpha_x;
       impl->az[at] = r.alpha_z;
     }
+  const bool uniform = uniform_equal_grids(betas, gammas);
+  if (interpolant == GenericInterpolant::crease && !uniform)
+    throw InputError("generic table: the crease interpolant needs a uniform grid with the same step in beta and gamma "
+                     "(this one has " + std::to_string(nb) + " beta and " + std::to_string(ng) +
+                     " gamma nodes, not evenly spaced alike); use the tensor interpolant");
+  if (interpolant == GenericInterpolant::crease || (interpolant == GenericInterpolant::automatic && uniform)) {
+    // The lattice (beta_i, u_k): node (i, j = k - i) folded into the grid. gamma beyond +-90 is
+    // the mirror (j -> 2N - j or -j, beta -> -beta, alpha_x negated); beta is 180-periodic
+    // (i -> i mod N; the column i = N is i = 0 by the fold line).
+    const long N = static_cast<long>(nb) - 1;
+    impl->interpolant = GenericInterpolant::crease;
+    impl->N = N;
+    impl->h = kPi / double(N);
+    const std::size_t n = static_cast<std::size_t>((N + 3) * (2 * N + 3));
+    impl->cx.assign(n, 0.0);
+    impl->cz.assign(n, 0.0);
+    for (long ku = -1; ku <= 2 * N + 1; ++ku)
+      for (long i = -1; i <= N + 1; ++i) {
+        long ii = i, jj = ku - i;
+        double sx = 1.0;
+        while (jj < 0 || jj > N) {
+          jj = jj < 0 ? -jj : 2 * N - jj;
+          ii = N - ii;
+          sx = -sx;
+        }
+        ii = ((ii % N) + N) % N;
+        const GenericRow& r = row_at(static_cast<std::size_t>(ii), static_cast<std::size_t>(jj));
+        const std::size_t at = static_cast<std::size_t>(ku + 1) * static_cast<std::size_t>(N + 3) + static_cast<std::size_t>(i + 1);
+        impl->cx[at] = sx * r.alpha_x;
+        impl->cz[at] = r.alpha_z;
+      }
+  }
   impl->rows = std::move(rows);
   impl->meta = std::move(meta);
   impl->beta = std::move(betas);
@@ -175,7 +230,8 @@ std::array<double, 2> GenericTable::alpha_at(double beta, double gamma) const {
   require_finite(beta, "generic table beta");
   require_finite(gamma, "generic table gamma");
   const double sx = fold_generic(beta, gamma);
-  const auto a = interpolate(beta, gamma, false);
+  const auto a = impl_->interpolant == GenericInterpolant::crease ? interpolate_crease(beta, gamma, false)
+                                                                  : interpolate(beta, gamma, false);
   return {sx * a[0], a[1]};
 }
 
@@ -186,7 +242,50 @@ std::array<double, 6> GenericTable::alpha_slopes(double beta, double gamma) cons
   if (!(std::abs(beta) <= kPi / 2 + kSlack && std::abs(gamma) <= kPi / 2 + kSlack))
     throw DomainError("generic table slopes: (beta, gamma) = (" + format_double(beta) + ", " + format_double(gamma) +
                       ") rad is outside the domain [-pi/2, pi/2]^2; fold it first");
-  return interpolate(std::clamp(beta, -kPi / 2, kPi / 2), std::clamp(gamma, -kPi / 2, kPi / 2), true);
+  const double b = std::clamp(beta, -kPi / 2, kPi / 2), g = std::clamp(gamma, -kPi / 2, kPi / 2);
+  return impl_->interpolant == GenericInterpolant::crease ? interpolate_crease(b, g, true) : interpolate(b, g, true);
+}
+
+// The crease interpolant at (beta, gamma) in the domain: the tensor Hermite in (beta, u = beta +
+// gamma) over the lattice, first along beta at fixed u (rows k - 1 .. k + 2), then along u with
+// one-sided slopes at u = 0 so that no pass reaches across the crease (and at u = +-pi, where
+// the plate moves edge-on too: the corners (90, 90) and (-90, -90) deg). Derivatives at fixed
+// gamma: d/dbeta = d/dbeta|u + d/du, d/dgamma = d/du.
+std::array<double, 6> GenericTable::interpolate_crease(double beta, double gamma, bool slopes) const {
+  const Impl& m = *impl_;
+  const long N = m.N;
+  const double h = m.h, u = beta + gamma;
+  const long i = std::clamp(static_cast<long>(std::floor((beta + kPi / 2) / h)), 0L, N - 1);
+  const long k = std::clamp(static_cast<long>(std::floor((u + kPi) / h)), 0L, 2 * N - 1);
+  const double b0 = -kPi / 2 + double(i) * h, u0 = -kPi + double(k) * h;
+  // Uniform steps: the three-point slopes are central differences, one-sided at the crease.
+  const auto along_u = [&](const double (&r)[4], bool derivative) {
+    const bool lo = k == 0 || k == N, hi = k + 1 == N || k + 1 == 2 * N;  // a crease at u_k, u_k+1
+    const double m0 = lo ? (-3 * r[1] + 4 * r[2] - r[3]) / (2 * h) : (r[2] - r[0]) / (2 * h);
+    const double m1 = hi ? (r[0] - 4 * r[1] + 3 * r[2]) / (2 * h) : (r[3] - r[1]) / (2 * h);
+    return derivative ? hermite_slope(u0, u0 + h, r[1], r[2], m0, m1, u) : hermite(u0, u0 + h, r[1], r[2], m0, m1, u);
+  };
+  std::array<double, 6> out{};
+  for (int c = 0; c < 2; ++c) {
+    const std::vector<double>& v = c == 0 ? m.cx : m.cz;
+    double row[4], drow[4];
+    for (int q = 0; q < 4; ++q) {
+      const long kk = k - 1 + q;
+      const double ym = m.lattice(v, i - 1, kk), y0 = m.lattice(v, i, kk), y1 = m.lattice(v, i + 1, kk),
+                   y2 = m.lattice(v, i + 2, kk);
+      const double m0 = (y1 - ym) / (2 * h), m1 = (y2 - y0) / (2 * h);
+      row[q] = hermite(b0, b0 + h, y0, y1, m0, m1, beta);
+      drow[q] = slopes ? hermite_slope(b0, b0 + h, y0, y1, m0, m1, beta) : 0.0;
+    }
+    const auto ck = static_cast<std::size_t>(c);
+    out[ck] = along_u(row, false);
+    if (slopes) {
+      const double du = along_u(row, true);
+      out[2 + ck] = along_u(drow, false) + du;
+      out[4 + ck] = du;
+    }
+  }
+  return out;
 }
 
 // The tensor Hermite interpolant at (beta, gamma) in the domain: (alpha_x, alpha_z) and, with
@@ -238,7 +337,8 @@ std::array<double, 6> GenericTable::interpolate(double beta, double gamma, bool 
   return out;
 }
 
-GenericTable GenericTable::parse_csv(const std::string& text, const std::string& name, GenericFace face) {
+GenericTable GenericTable::parse_csv(const std::string& text, const std::string& name, GenericFace face,
+                                     GenericInterpolant interpolant) {
   static const std::vector<std::string> known{
       "beta_deg",          "gamma_deg",          "alpha_x_N_m3",          "alpha_z_N_m3",
       "alpha_x_err_N_m3",  "alpha_z_err_N_m3",   "lead_alpha_x_N_m3",     "lead_alpha_z_N_m3",
@@ -281,7 +381,7 @@ GenericTable GenericTable::parse_csv(const std::string& text, const std::string&
                     ex < 0 ? nan : v[static_cast<std::size_t>(ex)], ez < 0 ? nan : v[static_cast<std::size_t>(ez)]});
   }
   try {
-    return GenericTable(std::move(rows), std::move(doc.meta));
+    return GenericTable(std::move(rows), std::move(doc.meta), interpolant);
   } catch (const InputError& e) {
     // "row N" is the N-th data row: name its line in the file too.
     std::string what = e.what();
@@ -293,8 +393,34 @@ GenericTable GenericTable::parse_csv(const std::string& text, const std::string&
   }
 }
 
-GenericTable GenericTable::read_csv(const std::string& path, GenericFace face) {
-  return parse_csv(read_file(path), path, face);
+std::vector<GenericRow> read_generic_points(const std::string& path) {
+  static const char* const need[] = {"beta_deg", "gamma_deg", "alpha_x_N_m3", "alpha_z_N_m3", "alpha_x_err_N_m3",
+                                     "alpha_z_err_N_m3"};
+  const auto has_all = [](const std::vector<std::string>& cells) {
+    return std::all_of(std::begin(need), std::end(need), [&](const char* c) {
+      return std::count(cells.begin(), cells.end(), std::string(c)) == 1;
+    });
+  };
+  const detail::CsvDocument doc = detail::parse_table_csv(
+      read_file(path), path, has_all,
+      "a header with beta_deg, gamma_deg, alpha_x_N_m3, alpha_z_N_m3, alpha_x_err_N_m3 and alpha_z_err_N_m3");
+  std::size_t col[6];
+  for (std::size_t c = 0; c < 6; ++c)
+    col[c] = static_cast<std::size_t>(std::find(doc.header.begin(), doc.header.end(), need[c]) - doc.header.begin());
+  std::vector<GenericRow> out;
+  for (const auto& r : doc.rows) {
+    const auto& v = r.values;
+    if (std::abs(v[col[0]]) > 90.0 || std::abs(v[col[1]]) > 90.0 || v[col[4]] < 0.0 || v[col[5]] < 0.0)
+      throw InputError(path + ":" + std::to_string(r.line) +
+                       ": beta_deg and gamma_deg must be in [-90, 90] and the errors >= 0");
+    out.push_back({v[col[0]], v[col[1]], v[col[2]], v[col[3]], v[col[4]], v[col[5]]});
+  }
+  if (out.empty()) throw InputError(path + ": no rows");
+  return out;
+}
+
+GenericTable GenericTable::read_csv(const std::string& path, GenericFace face, GenericInterpolant interpolant) {
+  return parse_csv(read_file(path), path, face, interpolant);
 }
 
 GenericTable GenericTable::from_li2013(const Li2013& law, double step_deg) {
@@ -357,5 +483,9 @@ const std::vector<double>& GenericTable::betas_deg() const { return impl_->beta;
 const std::vector<double>& GenericTable::gammas_deg() const { return impl_->gamma; }
 const TableMetadata& GenericTable::metadata() const { return impl_->meta; }
 bool GenericTable::has_errors() const { return impl_->has_errors; }
+GenericInterpolant GenericTable::interpolant() const { return impl_->interpolant; }
+GenericTable GenericTable::with_interpolant(GenericInterpolant interpolant) const {
+  return GenericTable(impl_->rows, impl_->meta, interpolant);
+}
 
 }  // namespace grft

@@ -119,7 +119,8 @@ Li3D::Li3D(const Li2013& law, int grid) : law_(law), fr_(grid), clip_(law.tensio
 
 // ------------------------------------------------------------------ generic table via Treers 2021
 Generic3D::Generic3D(const GenericTable& table, int cells, int fraction_grid)
-    : table_(table), fr_(fraction_grid), alpha_y_(table.alpha(0.0, 0.0)[0]) {
+    : table_(table), fr_(fraction_grid), alpha_y_(table.alpha(0.0, 0.0)[0]),
+      crease_(table.interpolant() == GenericInterpolant::crease) {
   require(cells >= 8 && cells % 2 == 0, "Generic3D: cells per angle must be even and at least 8 (" +
                                             std::to_string(cells) + " given)");
   cells_ = cells;

@@ -344,8 +344,11 @@ TEST_CASE("3D: cluster culling and candidate spans change nothing (against the p
   // touching; horizontally (every law's motion-frame kernel) and, for Li and the 3D-RFT on the
   // ellipsoid, with a vertical part (their general kernel; the reference's cost under the
   // sanitiser build limits it to the smaller mesh).
-  // A generic table: its bilinear grid against the Hermite interpolant (test_gradient3d.cpp).
-  const double tol[4] = {2e-5, 2e-6, 1e-11, 1e-3};
+  // A generic table: its bilinear grid against the Hermite interpolant, per element within
+  // Generic3D::kResampleBound of the table's largest |alpha| (test_medium3d.cpp), and so the sums
+  // relative to their size where the elements' stresses are near the largest; measured up to
+  // 1.05e-3 (the moment on the ellipsoid barely touching, under the crease interpolant).
+  const double tol[4] = {2e-5, 2e-6, 1e-11, Generic3D::kResampleBound};
   const Medium3D media[4] = {PlateTable3D(wedge()), Li3D(), Rft3D(), Generic3D(test::dem_generic())};
   const TriMesh bodies[2] = {P::sphere(0.02, 100, 51), P::ellipsoid(0.03, 0.02, 0.01, 48, 25)};
   const double depths[3] = {-0.03, -0.004, 0.008};  // body origin's z; the surface is z = 0

@@ -665,11 +665,33 @@ TEST_CASE("table coarsen-check: the interpolation error of a coarser grid agains
     const Run r = run("table coarsen-check --every 2 " + f);
     INFO(r.out);
     REQUIRE(r.status == 0);
-    const auto at = r.out.find("rms ");
-    REQUIRE(at != std::string::npos);
-    const double rms = std::stod(r.out.substr(at + 4));
-    CHECK((rel > 1e-3 ? rms < 1.0 : rms > 10.0));
+    for (const char* how : {"tensor: rms ", "crease: rms "}) {  // the 30-degree grid admits both
+      const auto at = r.out.find(how);
+      REQUIRE(at != std::string::npos);
+      const double rms = std::stod(r.out.substr(at + std::string(how).size()));
+      CHECK((rel > 1e-3 ? rms < 1.0 : rms > 10.0));
+    }
     CHECK_THAT(r.out, Contains("30 x 30 deg"));
+  }
+  // --against: the whole table at another file's points that are not its nodes (here the
+  // 15-degree table's, against its own 30-degree subset written out: 120 such points).
+  {
+    const std::string fine = std::string(GRFT_TEST_TMP) + "/coarsen.csv";
+    const GenericTable t = GenericTable::read_csv(fine);
+    std::vector<GenericRow> rows;
+    for (const GenericRow& r : t.rows())
+      if (std::fmod(r.beta_deg, 30.0) == 0.0 && std::fmod(r.gamma_deg, 30.0) == 0.0) rows.push_back(r);
+    TableMetadata m;
+    m.set("source", "file");
+    const std::string coarse = std::string(GRFT_TEST_TMP) + "/coarsen30.csv";
+    GenericTable(rows, m).write_csv(coarse);
+    const Run r = run("table coarsen-check --every 1 " + coarse + " --against " + fine);
+    INFO(r.out);
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.out, Contains("at the 120 points of"));
+    CHECK_THAT(r.out, Contains("crease: rms "));
+    check_refused("table coarsen-check", "--every 1", {fine.c_str()}, "only with --against");
+    check_refused("table coarsen-check --every 1 " + fine, "--against", {fine.c_str()}, "nothing is held out");
   }
   CHECK(run("table coarsen-check --every 5 " + std::string(GRFT_TEST_TMP) + "/coarsen.csv").status == 2);
   // A table without errors has nothing to compare with; a plate table is not a generic table.

@@ -30,6 +30,37 @@ double hermite_bound(double h, double M3, double M4, double G3, double G4) {
   return 1.25 * along(M3, M4) + along(G3, G4);
 }
 
+// The same bound for the crease interpolant, a tensor Hermite in (beta, u = beta + gamma): M3,
+// M4 bound the derivatives along beta at fixed u, G3, G4 along u. At the crease (u = 0, +-pi)
+// the slope is the one-sided parabola's, off by at most h^2 G3 / 3, and the u pass's weights
+// then sum to at most 1 + (4/27) (3 + 4 + 1) / 2 + (4/27) (1 + 1) / 2 = 1.75 in absolute value.
+double crease_bound(double h, double M3, double M4, double G3, double G4) {
+  const double beta = 4.0 / 27.0 * h * h * h / 6.0 * M3 + h * h * h * h / 384.0 * M4;
+  const double u = 4.0 / 27.0 * h * h * h / 3.0 * G3 + h * h * h * h / 384.0 * G4;
+  return 1.75 * beta + u;
+}
+
+// A table with a crease along gamma = -beta and the folds' symmetries (180-periodic in beta;
+// alpha_z even and alpha_x odd under (beta, gamma) -> (-beta, pi - gamma)): alpha_z = |sin u| +
+// 0.3 sin gamma + 0.2 cos 2 beta, alpha_x = (0.5 |sin u| + 0.1) sin 2 beta, u = beta + gamma.
+std::array<double, 2> creased(double b, double g) {
+  const double k = std::abs(std::sin(b + g));
+  return {(0.5 * k + 0.1) * std::sin(2 * b), k + 0.3 * std::sin(g) + 0.2 * std::cos(2 * b)};
+}
+GenericTable creased_table(double step_deg, GenericInterpolant how) {
+  std::vector<GenericRow> rows;
+  const int n = static_cast<int>(std::lround(180.0 / step_deg));
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const double b = -90.0 + i * step_deg, g = -90.0 + j * step_deg;
+      const auto a = creased(deg2rad(b), deg2rad(g));  // honours the fold lines to rounding
+      rows.push_back({b, g, a[0], a[1], std::nan(""), std::nan("")});
+    }
+  TableMetadata m;
+  m.set("source", "file");
+  return GenericTable(rows, m, how);
+}
+
 // A CSV with a 3 x 3 grid (beta, gamma in {-90, 0, 90}) of values that honour the folds
 // (beta = +-90 equal; alpha_x odd and alpha_z even in beta at gamma = +-90); with `lead`, the
 // leading-face columns too (alpha_z there 7, alpha_x as the whole plate's).
@@ -51,16 +82,23 @@ std::string small_csv(bool lead = false) {
 TEST_CASE("generic table: Li 2013's own formula sampled into a table reproduces Li2013 everywhere", "[generic]") {
   const Li2013 li(Li2013::kZetaGlassBeads);
   const Li2013Coefficients& c = li.coefficients();
-  for (const double step : {15.0, 10.0}) {
-    const GenericTable t = GenericTable::from_li2013(li, step);
+  for (const double step : {15.0, 10.0})
+  for (const GenericInterpolant how : {GenericInterpolant::tensor, GenericInterpolant::crease}) {
+    const GenericTable t = GenericTable::from_li2013(li, step).with_interpolant(how);
     // Derivative bounds of Li's series, per unit zeta: terms in 2 beta pick up 2^k per k-th
     // beta derivative, terms in gamma 1.
     const double b2 = std::abs(c.A10) + std::abs(c.B11) + std::abs(c.Bm11) + std::abs(c.C11) + std::abs(c.Cm11) +
                       std::abs(c.D10);
     const double g1 = std::abs(c.B11) + std::abs(c.B01) + std::abs(c.Bm11) + std::abs(c.C11) + std::abs(c.C01) +
                       std::abs(c.Cm11);
-    const double bound = li.zeta() * hermite_bound(deg2rad(step), 8 * b2, 16 * b2, g1, g1);
-    INFO("step " << step << " deg: bound " << bound << " N/m^3 (" << bound / li.zeta() << " zeta)");
+    // Along beta at fixed u = beta + gamma a term in (2m beta + n gamma) turns at 2m - n, at
+    // most 3 (m, n in {-1, 0, 1}): 3^k times every coefficient's size.
+    const double all = b2 + g1;
+    const double bound =
+        li.zeta() * (how == GenericInterpolant::tensor ? hermite_bound(deg2rad(step), 8 * b2, 16 * b2, g1, g1)
+                                                        : crease_bound(deg2rad(step), 27 * all, 81 * all, g1, g1));
+    INFO("step " << step << " deg, " << (how == GenericInterpolant::tensor ? "tensor" : "crease") << ": bound "
+                 << bound << " N/m^3 (" << bound / li.zeta() << " zeta)");
     double worst = 0.0;
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> u(-2.0 * kPi, 2.0 * kPi);  // folds included
@@ -379,4 +417,59 @@ TEST_CASE("generic table: the shipped refined table reads, and its probes file h
     ++probes;
   }
   CHECK(probes == 4);
+}
+
+TEST_CASE("generic table: the crease interpolant keeps the kink along gamma = -beta that the tensor one smears",
+          "[generic]") {
+  // creased(): a V across u = beta + gamma = 0 (the plate moving edge-on; the DEM's alpha_z
+  // goes from 0.000 to 0.034 N/cm^3 across it, docs/model.md section 6), smooth on each side.
+  // The crease interpolant must stay within crease_bound of it everywhere: along beta at fixed u,
+  // |d^k/dbeta^k| <= 0.3 + 0.2 2^k for alpha_z and 0.6 2^k for alpha_x; along u, 1.3 and 0.5.
+  // The tensor one cannot: across the kink it errs by about h/4 times the jump in slope (2).
+  const double step = 15.0, h = deg2rad(step);
+  const GenericTable crease = creased_table(step, GenericInterpolant::crease);
+  const GenericTable tensor = creased_table(step, GenericInterpolant::tensor);
+  CHECK(crease.interpolant() == GenericInterpolant::crease);
+  CHECK(tensor.interpolant() == GenericInterpolant::tensor);
+  CHECK(creased_table(step, GenericInterpolant::automatic).interpolant() == GenericInterpolant::crease);
+  const double bz = crease_bound(h, 0.3 + 1.6, 0.3 + 3.2, 1.3, 1.3), bx = crease_bound(h, 4.8, 9.6, 0.5, 0.5);
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> U(-kPi / 2, kPi / 2), near(-h, h);
+  double worst_c[2] = {0, 0}, worst_t = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const double b = U(rng), g = k % 2 ? U(rng) : std::clamp(-b + near(rng), -kPi / 2, kPi / 2);  // half near it
+    const auto e = creased(b, g), c = crease.alpha(b, g), t = tensor.alpha(b, g);
+    for (int q = 0; q < 2; ++q) worst_c[q] = std::max(worst_c[q], std::abs(c[q] - e[q]));
+    worst_t = std::max(worst_t, std::abs(t[1] - e[1]));
+  }
+  INFO("crease: largest errors " << worst_c[0] << " (bound " << bx << "), " << worst_c[1] << " (bound " << bz
+                                 << "); tensor alpha_z " << worst_t);
+  CHECK(worst_c[0] <= bx);
+  CHECK(worst_c[1] <= bz);
+  CHECK(worst_t > 0.05);  // h / 4 * 2 = 0.13 at the worst point: the smear the crease removes
+  // On the crease itself the interpolant is the 1D Hermite along it (no smoothing across), and
+  // just off it the two sides' slopes differ: one-sided quotients across u = 0 at (0.3, -0.3).
+  const double d = 1e-6;
+  const double up = (crease.alpha(0.3, -0.3 + d)[1] - crease.alpha(0.3, -0.3)[1]) / d;
+  const double down = (crease.alpha(0.3, -0.3)[1] - crease.alpha(0.3, -0.3 - d)[1]) / d;
+  CHECK(up == Approx(1.0 + 0.3 * std::cos(-0.3)).margin(0.05));  // d/dgamma of |sin u| is +1 just above
+  CHECK(down == Approx(-1.0 + 0.3 * std::cos(-0.3)).margin(0.05));
+  // The slopes follow the interpolant here too (central differences away from the crease).
+  for (int k = 0; k < 500; ++k) {
+    const double b = U(rng) * 0.95, g = U(rng) * 0.95;
+    if (std::abs(b + g) < 1e-3) continue;
+    const auto s = crease.alpha_slopes(b, g);
+    const double e = 1e-6;
+    for (int q = 0; q < 2; ++q) {
+      CHECK(std::abs(s[2 + q] - (crease.alpha(b + e, g)[q] - crease.alpha(b - e, g)[q]) / (2 * e)) <= 1e-4);
+      CHECK(std::abs(s[4 + q] - (crease.alpha(b, g + e)[q] - crease.alpha(b, g - e)[q]) / (2 * e)) <= 1e-4);
+    }
+  }
+  // with_interpolant keeps the rows; crease on a grid that is not uniform alike is refused.
+  CHECK(tensor.with_interpolant(GenericInterpolant::crease).alpha(0.4, -0.1) == crease.alpha(0.4, -0.1));
+  const GenericTable refined = GenericTable::read_csv(test::source_path("data/tables/generic_refined_glass_ding2011.csv"));
+  CHECK(refined.interpolant() == GenericInterpolant::tensor);
+  CHECK_THROWS_WITH(refined.with_interpolant(GenericInterpolant::crease),
+                    Contains("crease interpolant needs a uniform grid with the same step"));
+  CHECK(test::dem_generic().interpolant() == GenericInterpolant::crease);  // the shipped default, 30 degrees
 }

@@ -15,9 +15,24 @@
 /// and the rows gamma = +-90 are mirror-symmetric (alpha_z even and alpha_x odd in beta). With
 /// those, the interpolant below is C1 across the folds as well as inside.
 ///
-/// Interpolant: tensor-product cubic Hermite (slopes from the three-point parabola at every
-/// node, non-uniform grids allowed), with ghost nodes beyond the domain's edges taken from the
-/// folds; exact at the nodes.
+/// Interpolants (GenericInterpolant), both cubic Hermite with slopes from the three-point
+/// parabola at every node and ghost nodes beyond the domain's edges taken from the folds, both
+/// exact at the nodes:
+///   tensor: a tensor product in (beta, gamma); non-uniform grids allowed.
+///   crease: a tensor product in (beta, u = beta + gamma), where the line gamma = -beta (the
+///     plate moving edge-on, along itself) is the grid line u = 0. There the stresses have a
+///     crease, a kink across the line (alpha_z is 0.000 +- 0.001 N/cm^3 at (-52.5, 45) deg and
+///     0.034 at (-45, 52.5) in the DEM table), which a smooth interpolant across it smears by
+///     up to 8 standard errors on the DEM's own probes. The slopes at u = 0 are one-sided, so
+///     each side is C1 and the two meet C0 along the crease. It needs a uniform grid with the
+///     same step in beta and gamma (the lattice (beta_i, u_k) is then made of the table's nodes
+///     and their folds).
+/// The default (automatic) is crease where the grid allows it, by evidence: on DEM points no
+/// table was made from, in units of their standard errors, the 30-degree table misses its six
+/// probes by 2.0 rms (tensor 4.6) and the 15-degree table's 120 extra nodes by 3.9 (5.1); the
+/// 15-degree table misses its probes by 1.4 (4.0) and the refined table's 120 extra nodes by 2.0
+/// (2.5) (docs/model.md section 6, `grft table coarsen-check --against`). On Li's smooth form
+/// it is 15% less accurate than tensor (both below 0.002 zeta at 15 degrees).
 #include <array>
 #include <memory>
 #include <string>
@@ -47,6 +62,10 @@ struct GenericRow {
 /// cases of 13). Five earlier cases (scripts/generic-vs-dem) had favoured the leading face.
 enum class GenericFace { whole, leading };
 
+/// How the table interpolates between its nodes (see the file's comment): automatic is crease
+/// on a uniform grid with one step in both angles, tensor otherwise.
+enum class GenericInterpolant { automatic, tensor, crease };
+
 class GenericTable {
  public:
   /// Validates and builds. Throws InputError naming the row (1-based) and the problem: rows not
@@ -54,8 +73,10 @@ class GenericTable {
   /// grid (a hole) or given twice, beta or gamma outside [-90, 90], a grid that does not start
   /// at -90 and end at 90 in both angles, a beta grid that is not symmetric about 0, fewer than
   /// 3 nodes in either angle, non-finite values, negative or partly given errors, fold lines
-  /// that disagree (beyond kFoldTolerance of the table's largest stress), a missing `source`.
-  GenericTable(std::vector<GenericRow> rows, TableMetadata meta);
+  /// that disagree (beyond kFoldTolerance of the table's largest stress), a missing `source`,
+  /// crease asked of a grid that is not uniform with one step in both angles.
+  GenericTable(std::vector<GenericRow> rows, TableMetadata meta,
+               GenericInterpolant interpolant = GenericInterpolant::automatic);
   /// Parses the CSV format (docs/model.md section 6): `# key: value` metadata, the header, rows.
   /// Columns: beta_deg, gamma_deg, alpha_x_N_m3, alpha_z_N_m3 (required), and optionally
   /// alpha_x_err_N_m3, alpha_z_err_N_m3, lead_alpha_{x,z}[_err]_N_m3 (the leading face),
@@ -63,8 +84,10 @@ class GenericTable {
   /// the columns the table holds; the metadata key `columns_read` (whole | leading) records the
   /// choice. Errors name the file and the line.
   static GenericTable parse_csv(const std::string& text, const std::string& name = "<table>",
-                                GenericFace face = GenericFace::whole);
-  static GenericTable read_csv(const std::string& path, GenericFace face = GenericFace::whole);
+                                GenericFace face = GenericFace::whole,
+                                GenericInterpolant interpolant = GenericInterpolant::automatic);
+  static GenericTable read_csv(const std::string& path, GenericFace face = GenericFace::whole,
+                               GenericInterpolant interpolant = GenericInterpolant::automatic);
   /// Li 2013's fit sampled every step_deg degrees (which must divide 90): the reference the
   /// interpolant is tested against; source li2013.
   static GenericTable from_li2013(const Li2013& law, double step_deg = 15.0);
@@ -93,6 +116,10 @@ class GenericTable {
   const std::vector<double>& gammas_deg() const;
   const TableMetadata& metadata() const;
   bool has_errors() const;
+  /// The interpolant in use: tensor or crease (automatic resolved).
+  GenericInterpolant interpolant() const;
+  /// A copy of this table (same rows and metadata) with another interpolant.
+  GenericTable with_interpolant(GenericInterpolant interpolant) const;
 
   /// Fold lines must agree to this fraction of the table's largest |alpha|.
   static constexpr double kFoldTolerance = 1e-9;
@@ -100,9 +127,16 @@ class GenericTable {
  private:
   std::array<double, 2> alpha_at(double beta, double gamma) const;
   std::array<double, 6> interpolate(double beta, double gamma, bool slopes) const;
+  std::array<double, 6> interpolate_crease(double beta, double gamma, bool slopes) const;
   struct Impl;
   std::shared_ptr<const Impl> impl_;
 };
+
+/// The measured points of a generic table or of its probes file (grft dem generic-sweep's
+/// OUT.probes.csv): the columns beta_deg, gamma_deg, alpha_x_N_m3, alpha_z_N_m3 and their
+/// _err_ columns (required: these are data to check an interpolant against), any others
+/// ignored; no grid is needed. Errors name the file and line.
+std::vector<GenericRow> read_generic_points(const std::string& path);
 
 /// Li 2013's nine-term Fourier form fitted to a generic table: linear least squares (GSL
 /// gsl_multifit_wlinear with unit weights) of the nine products zeta * c over the table's

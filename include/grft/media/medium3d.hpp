@@ -378,10 +378,11 @@ class Generic3D {
   const GenericTable& table() const { return table_; }
   int cells() const { return static_cast<int>(cells_); }
   /// The resampled grid's largest departure from the table's interpolant at the default
-  /// cells, as a fraction of the table's largest |alpha|: measured 4.4e-4 on Li's form
-  /// tabulated every 15 degrees and 2.0e-3 on the shipped DEM table, whose measured values bend
-  /// more sharply (20,000 random points; tests/media/test_medium3d.cpp). That is some 25 times below
-  /// the DEM table's own statistical error (about 5% of its zeta).
+  /// cells, as a fraction of the table's largest |alpha|: measured 4.6e-4 on Li's form
+  /// tabulated every 15 degrees and 1.2e-3 on the shipped DEM table, whose measured values bend
+  /// more sharply (20,000 random points; tests/media/test_medium3d.cpp; 2.0e-3 before the cells
+  /// on the crease were split into triangles). That is some 40 times below the DEM table's own
+  /// statistical error (about 5% of its zeta).
   static constexpr double kResampleBound = 2.5e-3;
 
   template <class T>
@@ -442,8 +443,11 @@ class Generic3D {
     const double fb = tb - static_cast<double>(ib), fg = tg - static_cast<double>(ig);
     const std::int64_t c = 8 * (ig * cells_ + ib);
     const double* q = cell_.data();
-    return {q[c] + fb * q[c + 1] + fg * (q[c + 2] + fb * q[c + 3]),
-            q[c + 4] + fb * q[c + 5] + fg * (q[c + 6] + fb * q[c + 7])};
+    // The twist term: bilinear (fb fg), except in the cells the crease gamma = -beta crosses
+    // (p_gamma = -p_beta: their anti-diagonal) under the crease interpolant, which are two
+    // linear triangles meeting along it (max(0, fb + fg - 1)), so that the kink stays one.
+    const double w = crease_ && ib + ig == last_ ? std::max(0.0, fb + fg - 1.0) : fb * fg;
+    return {q[c] + fb * q[c + 1] + fg * q[c + 2] + w * q[c + 3], q[c + 4] + fb * q[c + 5] + fg * q[c + 6] + w * q[c + 7]};
   }
   template <class T>
   Pair<T> at_diamond(const T& pb, const T& pg) const;
@@ -457,6 +461,7 @@ class Generic3D {
   double alpha_y_;
   std::int64_t cells_, last_;
   double half_;  ///< cells / 2: grid units per unit of p
+  bool crease_;  ///< the table's interpolant is crease: the anti-diagonal cells are two triangles
   // Cell (ib, ig) at 8 (ig cells + ib): alpha_x's a00, a10 - a00, a01 - a00, a11 - a10 - a01 +
   // a00, then alpha_z's.
   std::vector<double> cell_;
