@@ -657,6 +657,17 @@ int run_mesh_intrusion() {
   j["particle_steps_per_s"] = r.particle_steps_per_second;
   j["sleep"] = sleep_json(r.sleep);
   j["wall_s"] = r.wall_seconds;
+  if (!S.series.empty()) {
+    write_file_atomic(S.series, [&](std::ostream& o) {
+      o << "# grft dem intruder " << name << " in a 3D bed (" << medium().name
+        << "): per sample, the whole body's force (N) and torque about its origin (N m)\n";
+      o << "time_s,segment,x_m,y_m,z_m,depth_m,Fx,Fy,Fz,Mx,My,Mz\n" << std::setprecision(10);
+      for (std::size_t k = 0; k < r.time.size(); ++k)
+        o << r.time[k] << ',' << r.segment[k] + 1 << ',' << r.x[k] << ',' << r.y[k] << ',' << r.z[k] << ','
+          << r.depth[k] << ',' << r.lead_fx[k] << ',' << r.fy[k] << ',' << r.lead_fz[k] << ',' << r.mx[k] << ','
+          << r.torque[k] << ',' << r.mz[k] << '\n';
+    });
+  }
   if (S.json) {
     std::cout << j.dump(2) << '\n';
     return 0;

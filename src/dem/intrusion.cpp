@@ -403,9 +403,36 @@ void MeshIntrusionConfig::validate() const {
 }
 
 namespace {
-// The bounding sphere's centres over the motion (the origin at every segment end), from `start`.
-void swept_sphere(const MeshIntrusionConfig& cfg, const Eigen::Vector3d& start, double R, Eigen::Vector3d& lo,
-                  Eigen::Vector3d& hi) {
+// The body's extent about its origin, in the world's axes, for the whole motion: its vertices
+// turned by cfg.rotation when no segment turns it (a plate keeps its long axis), else the
+// bounding sphere (any orientation it may take); and its width along x, which scales the
+// margins as the section's does in 2D.
+struct MeshExtent {
+  Eigen::Vector3d lo, hi;
+  double width = 0;
+};
+MeshExtent mesh_extent(const MeshIntruder& body, const MeshIntrusionConfig& cfg) {
+  const double R = body.bounding_radius();
+  MeshExtent e;
+  e.lo = Eigen::Vector3d::Constant(-R);
+  e.hi = Eigen::Vector3d::Constant(R);
+  bool turns = false;
+  for (const auto& m : cfg.motion) turns = turns || m.omega.squaredNorm() > 0.0;
+  if (!turns) {
+    e.lo = e.hi = cfg.rotation * body.mesh().vertices.front();
+    for (const auto& v : body.mesh().vertices) {
+      const Eigen::Vector3d w = cfg.rotation * v;
+      e.lo = e.lo.cwiseMin(w);
+      e.hi = e.hi.cwiseMax(w);
+    }
+  }
+  e.width = e.hi.x() - e.lo.x();
+  return e;
+}
+
+// The region the body's extent sweeps from `start` over the motion.
+void swept_extent(const MeshIntrusionConfig& cfg, const Eigen::Vector3d& start, const MeshExtent& e,
+                  Eigen::Vector3d& lo, Eigen::Vector3d& hi) {
   Eigen::Vector3d p = start;
   lo = hi = p;
   for (const auto& m : cfg.motion) {
@@ -413,18 +440,19 @@ void swept_sphere(const MeshIntrusionConfig& cfg, const Eigen::Vector3d& start, 
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  lo.array() -= R;
-  hi.array() += R;
+  lo += e.lo;
+  hi += e.hi;
 }
 }  // namespace
 
 SceneSize size_mesh_scene(const TriMesh& mesh, const MeshIntrusionConfig& cfg, const GrainSpec& grains, double& ly) {
   cfg.validate();
   const MeshIntruder body(mesh);
-  const double d = grains.mean_diameter(), R = body.bounding_radius();
+  const double d = grains.mean_diameter();
+  const MeshExtent ext = mesh_extent(body, cfg);
   Eigen::Vector3d lo, hi;
-  swept_sphere(cfg, Eigen::Vector3d(0.0, 0.0, -cfg.depth), R, lo, hi);
-  const double width = 2.0 * R, deepest = std::max(0.0, -lo.z()), ms = cfg.margin_scale;
+  swept_extent(cfg, Eigen::Vector3d(0.0, 0.0, -cfg.depth), ext, lo, hi);
+  const double width = ext.width, deepest = std::max(0.0, -lo.z()), ms = cfg.margin_scale;
   const double behind = ms * std::max(kBehindGrains * d, width), side = std::max(behind, ms * deepest);
   const double ahead = ms * std::max(kAheadDepths * deepest, kAheadGrains * d);
   const double below = ms * std::max(kBelowWidths * width, kBelowGrains * d);
@@ -440,7 +468,8 @@ SceneSize size_mesh_scene(const TriMesh& mesh, const MeshIntrusionConfig& cfg, c
   s.surface_z = deepest + below;
   s.fill_depth = s.surface_z + d;
   std::ostringstream r;
-  r << "3D scene sized for the body (bounding radius " << fmt(R, d) << "): bed " << fmt(s.lx, d)
+  r << "3D scene sized for the body (extent " << fmt(ext.hi.x() - ext.lo.x(), d) << " x "
+    << fmt(ext.hi.y() - ext.lo.y(), d) << " x " << fmt(ext.hi.z() - ext.lo.z(), d) << "): bed " << fmt(s.lx, d)
     << " long, " << fmt(ly, d) << " wide, fill height " << fmt(s.fill_depth, d) << " (margins behind and on each side "
     << fmt(behind, d) << ", ahead " << fmt(ahead, d) << ", below " << fmt(below, d) << ")";
   s.report = r.str();
@@ -457,29 +486,30 @@ IntrusionResult intrude_mesh(const World& bed, double surface_z, const TriMesh& 
   World w = copy_world(bed);
   auto body = std::make_unique<MeshIntruder>(mesh, name);
   const double d = w.spec().mean_diameter(), R = body->bounding_radius();
+  const MeshExtent ext = mesh_extent(*body, cfg);
   const double wall = std::isnan(cfg.wall_margin) ? kWallGrains * d : cfg.wall_margin;
   const Box& box = w.box();
   Eigen::Vector3d start(cfg.start_x, std::isnan(cfg.start_y) ? 0.5 * box.ly : cfg.start_y, surface_z - cfg.depth);
   if (std::isnan(start.x())) {
     Eigen::Vector3d disp = Eigen::Vector3d::Zero();
     for (const auto& m : cfg.motion) disp += m.duration * m.velocity;
-    const double behind = cfg.margin_scale * std::max(kBehindGrains * d, 2.0 * R);
+    const double behind = cfg.margin_scale * std::max(kBehindGrains * d, ext.width);
     Eigen::Vector3d lo, hi;
-    swept_sphere(cfg, Eigen::Vector3d(0.0, start.y(), start.z()), R, lo, hi);
-    start.x() = planned_x(disp.x(), 2.0 * R, behind, box.lx, lo.x(), hi.x());
+    swept_extent(cfg, Eigen::Vector3d(0.0, start.y(), start.z()), ext, lo, hi);
+    start.x() = planned_x(disp.x(), ext.width, behind, box.lx, lo.x(), hi.x());
   }
   {
     Eigen::Vector3d lo, hi;
-    swept_sphere(cfg, start, R, lo, hi);
+    swept_extent(cfg, start, ext, lo, hi);
     std::ostringstream m;
     m.precision(4);
     if (lo.z() < wall) {
-      m << "mesh intrusion: the body's bounding sphere comes within " << std::max(0.0, lo.z()) / d
+      m << "mesh intrusion: the body comes within " << std::max(0.0, lo.z()) / d
         << " grain diameters of the floor (at least " << wall / d << " needed): deepen the bed or shorten the motion";
       throw InputError(m.str());
     }
     if (lo.x() < wall || hi.x() > box.lx - wall || lo.y() < wall || hi.y() > box.ly - wall) {
-      m << "mesh intrusion: the body's bounding sphere sweeps x in [" << lo.x() << ", " << hi.x() << "], y in [" << lo.y()
+      m << "mesh intrusion: the body sweeps x in [" << lo.x() << ", " << hi.x() << "], y in [" << lo.y()
         << ", " << hi.y() << "] m, within " << wall / d << " grain diameters of a wall of the bed [0, " << box.lx
         << "] x [0, " << box.ly << "] m: enlarge the bed (--auto-bed sizes it) or shorten the travel";
       throw InputError(m.str());

@@ -830,11 +830,38 @@ TEST_CASE("dem intruder: a mesh intruder turns about any axis (--omega-axis, iss
       for (int k = 0; k < 9; ++k) g.add((i + 0.5) * lx / 5, (j + 0.5) * ly / 5, r + k * 2.05 * r, r, dem::GrainSpec{}.mass(2 * r));
   const dem::World w(dem::Box{lx, ly, false}, dem::GrainSpec{}, dem::ContactLaw{}, dem::Numerics{}, std::move(g));
   dem::write_checkpoint(bed, w, {(2 + 8 * 2.05) * r, 0.5, 1});  // the surface: the top layer's tops
+  const std::string series = dir + "/spin_series.csv";
   const Run s = run("dem intruder --quiet --json --mesh " + tet + " --unit mm --bed " + bed +
-                    " --lx 14 --ly 14 --depth 2 --omega 5 --omega-axis 0,0,2 --duration 0.02 --threads 1");
+                    " --lx 14 --ly 14 --depth 2 --omega 5 --omega-axis 0,0,2 --duration 0.02 --threads 1 --series " +
+                    series);
   INFO(s.out);
   REQUIRE(s.status == 0);
   const auto j = nlohmann::json::parse(s.out);
+  // --series: one row per sample, the last at the motion's end, the origin turning in place.
+  std::ifstream in(series);
+  std::string line;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line.rfind("time_s,", 0) == 0) {
+      CHECK(line == "time_s,segment,x_m,y_m,z_m,depth_m,Fx,Fy,Fz,Mx,My,Mz");
+      continue;
+    }
+    std::vector<double> v;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) v.push_back(std::stod(c));
+    REQUIRE(v.size() == 12);
+    rows.push_back(v);
+  }
+  REQUIRE(rows.size() == j.at("segments").at(0).at("samples").get<std::size_t>());
+  REQUIRE(rows.size() >= 2);  // the last sample ends within one sample of the motion's end
+  const double interval = rows[1][0] - rows[0][0];
+  CHECK(rows.back()[0] <= 0.02 + 1e-12);
+  CHECK(rows.back()[0] > 0.02 - interval - 1e-12);
+  for (const auto& v : rows) {
+    CHECK(v[2] == rows.front()[2]);  // x and y of the origin: it turns in place
+    CHECK(v[3] == rows.front()[3]);
+  }
   const auto& om = j.at("segments").at(0).at("omega_rad_s");
   CHECK(om.at(0).get<double>() == 0.0);
   CHECK(om.at(1).get<double>() == 0.0);

@@ -8,6 +8,7 @@
 #include "grft/dem/intrusion.hpp"
 #include "grft/error.hpp"
 #include "grft/plane/section.hpp"
+#include "grft/body/trimesh.hpp"
 
 using namespace grft::dem;
 using grft::CrossSection;
@@ -70,6 +71,42 @@ TEST_CASE("dem intrusion: a scene sized for the intruder holds its motion with t
   CHECK(w.start_x == Approx(s.start_x + 0.5 * std::max(kBehindGrains * d, 0.0254)).epsilon(1e-12));
   wide.margin_scale = 0.1;
   CHECK_THROWS_WITH(size_scene(cyl, wide, g), Catch::Contains("margin_scale"));
+}
+
+TEST_CASE("dem intrusion: a 3D scene is sized by the body's extent on each axis, not its bounding sphere", "[dem]") {
+  // The paper's plate as a finite 3D body (2.54 cm chord along x, 10.016 cm span along y, 0.32 mm
+  // thick), dragged 20 PD at 12.5 PD: the closed forms of size_scene's margins with the plate's
+  // own extents. Its bounding sphere (radius 5.2 cm) would make the margins 10.4 cm and the bed
+  // some 964,000 grains. A motion that turns the body takes the sphere.
+  const double c = 0.025408, L = 0.10016, t = 0.00032;
+  const grft::TriMesh plate = grft::primitives::box(c, L, t, c);
+  MeshIntrusionConfig m;
+  m.depth = 12.5 * kPD;
+  m.motion = {{{0.1, 0.0, 0.0}, Eigen::Vector3d::Zero(), 20 * kPD / 0.1}};
+  const GrainSpec g;
+  const double d = g.mean_diameter();
+  double ly = 0;
+  const SceneSize s = size_mesh_scene(plate, m, g, ly);
+  const double deepest = 12.5 * kPD + 0.5 * t, behind = std::max(kBehindGrains * d, c);
+  const double side = std::max(behind, deepest);
+  CHECK(ly == Approx(L + 2 * side).epsilon(1e-12));
+  CHECK(s.lx == Approx(20 * kPD + c + behind + std::max(kAheadDepths * deepest, kAheadGrains * d)).epsilon(1e-12));
+  CHECK(s.fill_depth == Approx(deepest + std::max(kBelowWidths * c, kBelowGrains * d) + d).epsilon(1e-12));
+  CHECK_THAT(s.report, Catch::Contains("extent"));
+  // Turned 90 degrees about z (span along x): the bed follows the turned extent.
+  MeshIntrusionConfig turned = m;
+  turned.rotation << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  double ly2 = 0;
+  const SceneSize s2 = size_mesh_scene(plate, turned, g, ly2);
+  CHECK(ly2 == Approx(c + 2 * std::max({kBehindGrains * d, L, deepest})).epsilon(1e-12));
+  CHECK(s2.lx > s.lx);
+  // Turning about y during the motion: the bounding sphere on every axis.
+  MeshIntrusionConfig spun = m;
+  spun.motion[0].omega = Eigen::Vector3d(0.0, 1.0, 0.0);
+  double ly3 = 0;
+  size_mesh_scene(plate, spun, g, ly3);
+  const double R = 0.5 * std::sqrt(c * c + L * L + t * t);
+  CHECK(ly3 == Approx(2 * R + 2 * std::max({kBehindGrains * d, 2 * R, 12.5 * kPD + R})).epsilon(1e-12));
 }
 
 namespace {

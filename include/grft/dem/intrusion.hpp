@@ -191,8 +191,11 @@ struct MeshIntrusionConfig {
 };
 
 /// A 3D bed with walls on every side for a mesh intruder: length (x) and width (y) from the
-/// region its bounding sphere sweeps with the margins above (behind, ahead, and on each side
-/// kBehindGrains d or one body width), the fill height from the deepest point and kBelowWidths.
+/// region the body sweeps with the margins above (behind, ahead, and on each side kBehindGrains
+/// d or one body width along x), the fill height from the deepest point and kBelowWidths. The
+/// body's extent is that of its turned vertices on each axis (a long plate across the motion
+/// gets a bed as wide as the plate plus the margins, not one sized by its bounding sphere); a
+/// motion that turns the body takes the bounding sphere.
 SceneSize size_mesh_scene(const TriMesh& mesh, const MeshIntrusionConfig& cfg, const GrainSpec& grains, double& ly);
 
 /// Runs a mesh intruder through a copy of a bed with walls in y (grains inside it or touching
