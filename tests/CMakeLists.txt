@@ -63,7 +63,7 @@ set_tests_properties("package: find_package(grft) from an installed tree" PROPER
 endif()
 
 # The DEM: small fast scenes (seconds), sharing one small settled bed per binary.
-add_executable(grft_dem_tests dem/test_contact.cpp dem/test_intruder.cpp dem/test_world.cpp dem/test_world_sleep.cpp dem/test_rolling.cpp dem/test_scene.cpp
+add_executable(grft_dem_tests dem/test_contact.cpp dem/test_intruder.cpp dem/test_world.cpp dem/test_world_sleep.cpp dem/test_rolling.cpp dem/test_body_friction.cpp dem/test_scene.cpp
   dem/test_intrusion.cpp dem/test_medium.cpp dem/test_mesh_intruder.cpp dem/test_generic_sweep.cpp dem/test_lammps.cpp)
 target_link_libraries(grft_dem_tests PRIVATE grft::dem grft_test_main grft_warnings)
 target_include_directories(grft_dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/dem)

@@ -174,6 +174,15 @@ struct World::Impl {
   bool advance_springs = false;  // store the advanced springs: only a step's evaluation does
   std::vector<std::pair<std::uint64_t, std::int32_t>> hkeys;  // key, index into hsave
   std::vector<double> hsave;
+  // The history law on the intruder's contacts: each contact's spring with the grain's id and
+  // the contact's world normal, at the last step (sorted by id, then by insertion) and this one.
+  // A contact continues the spring of its grain whose normal is nearest, within kMergeAngle (a
+  // grain sliding across the flat internal edges of a face grid keeps its spring).
+  struct BodySpring {
+    std::int32_t id, order;
+    double nx, ny, nz, hx, hy, hz;
+  };
+  std::vector<BodySpring> bsp_prev, bsp_cur;
   Eigen::Vector2d intruder0{0.0, 0.0};
   double intruder_angle0 = 0.0;
   // Sleeping grains (SleepRule), per grain in the current order: asleep flags (a wake clears
@@ -740,6 +749,41 @@ inline __attribute__((always_inline)) void history_spring(double& hx, double& hy
 }
 }  // namespace
 
+// The tangential force on grain i (id `id`) at an intruder contact under the history law:
+// the spring its grain had at the last step with the nearest normal (within kMergeAngle; else a
+// new spring), advanced by the slip (vx, vy, vz) over the step and capped at `cap`, stored for
+// the next step when the springs advance.
+Eigen::Vector3d World::body_spring(std::int32_t id, double nx, double ny, double nz, double vx, double vy, double vz,
+                                   double kt, double gt, double cap) {
+  Impl& w = *impl_;
+  const auto first = std::lower_bound(w.bsp_prev.begin(), w.bsp_prev.end(), id,
+                                      [](const Impl::BodySpring& b, std::int32_t v) { return b.id < v; });
+  double hx = 0.0, hy = 0.0, hz = 0.0, best = std::cos(kMergeAngle);
+  for (auto it = first; it != w.bsp_prev.end() && it->id == id; ++it) {
+    const double c = it->nx * nx + it->ny * ny + it->nz * nz;
+    if (c > best) {
+      best = c;
+      hx = it->hx; hy = it->hy; hz = it->hz;
+    }
+  }
+  double fx, fy, fz;
+  history_spring(hx, hy, hz, nx, ny, nz, vx, vy, vz, kt, gt, cap, dt_, fx, fy, fz);
+  if (w.advance_springs)
+    w.bsp_cur.push_back({id, static_cast<std::int32_t>(w.bsp_cur.size()), nx, ny, nz, hx, hy, hz});
+  return {fx, fy, fz};
+}
+
+// At the end of a step's intruder contacts: this step's springs become the last step's.
+void World::advance_body_springs() {
+  Impl& w = *impl_;
+  if (!w.advance_springs) return;
+  std::sort(w.bsp_cur.begin(), w.bsp_cur.end(), [](const Impl::BodySpring& a, const Impl::BodySpring& b) {
+    return a.id != b.id ? a.id < b.id : a.order < b.order;
+  });
+  w.bsp_prev.swap(w.bsp_cur);
+  w.bsp_cur.clear();
+}
+
 // The pair loop, two ways. Both walk the half Verlet list of thread t's grains in the same
 // order and give the same forces to rounding (tests/dem/test_world.cpp compares them).
 //   reference: one pair at a time, skipping the entries not in contact.
@@ -1044,7 +1088,7 @@ void World::compute_forces(bool reference, Kick kick) {
   contacts_.clear();
   if (intruder_) {
     const Intruder& in = *intruder_;
-    const double mui = law_.mu_pi;
+    const double mui = law_.mu_pi, ktr = 1.5 * law_.tangential_ratio;
     const bool convex = in.convex();
     const bool plate = in.leading_normal.squaredNorm() != 0.0;
     OutlineContact oc[kMaxGrainContacts];
@@ -1081,12 +1125,20 @@ void World::compute_forces(bool reference, Kick kick) {
         const double un = ux * nx + uz * nz;
         const double fn = normal_force(w.kwall[i], law_.gn, delta, -un);
         const double tx_ = ux - un * nx, ty_ = uy, tz_ = uz - un * nz;
-        const double vt = std::sqrt(tx_ * tx_ + ty_ * ty_ + tz_ * tz_);
-        const double cf = mui * fn / std::max(vt, vreg);
-        const double Fx = fn * nx - cf * tx_, Fy = -cf * ty_, Fz = fn * nz - cf * tz_;  // on the grain
+        double ftx, fty, ftz;  // the tangential force on the grain
+        if (law_.history) {
+          const double sd = std::sqrt(delta);
+          const Eigen::Vector3d ft = body_spring(g_.id[i], nx, 0.0, nz, tx_, ty_, tz_, ktr * w.kwall[i] * sd,
+                                                 law_.gn * sd, mui * fn);
+          ftx = ft.x(); fty = ft.y(); ftz = ft.z();
+        } else {
+          const double vt = std::sqrt(tx_ * tx_ + ty_ * ty_ + tz_ * tz_);
+          const double cf = mui * fn / std::max(vt, vreg);
+          ftx = -cf * tx_; fty = -cf * ty_; ftz = -cf * tz_;
+        }
+        const double Fx = fn * nx + ftx, Fy = fty, Fz = fn * nz + ftz;  // on the grain
         bfx[i] += Fx; bfy[i] += Fy; bfz[i] += Fz;
         // Torque on the grain: (-r n) x F_t.
-        const double ftx = -cf * tx_, fty = -cf * ty_, ftz = -cf * tz_;
         btx[i] += -ri * (0.0 * ftz - nz * fty);
         bty[i] += -ri * (nz * ftx - nx * ftz);
         btz[i] += -ri * (nx * fty - 0.0 * ftx);
@@ -1112,6 +1164,7 @@ void World::compute_forces(bool reference, Kick kick) {
     load_.torque3 = Eigen::Vector3d(0.0, load_.torque, 0.0);
   }
   if (mesh_) mesh_forces(dmax);
+  if (law_.history && (intruder_ || mesh_)) advance_body_springs();
 
   // One pass over the grains: reduce the buffers, add walls (frictionless: normal force only)
   // and gravity; then, as `kick` asks, the step's closing half kick
@@ -1154,7 +1207,7 @@ void World::mesh_forces(double& dmax) {
   Impl& w = *impl_;
   const std::size_t n = g_.size();
   const MeshIntruder& in = *mesh_;
-  const double mui = law_.mu_pi, vreg = law_.slip_speed;
+  const double mui = law_.mu_pi, vreg = law_.slip_speed, ktr = 1.5 * law_.tangential_ratio;
   MeshContact mc[kMaxGrainContacts];
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
   int owner = 0;
@@ -1175,8 +1228,14 @@ void World::mesh_forces(double& dmax) {
       const double un = u.dot(nw);
       const double fn = normal_force(w.kwall[i], law_.gn, delta, -un);
       const Eigen::Vector3d ut = u - un * nw;
-      const double cf = mui * fn / std::max(ut.norm(), vreg);
-      const Eigen::Vector3d ft = -cf * ut;
+      Eigen::Vector3d ft;
+      if (law_.history) {
+        const double sd = std::sqrt(delta);
+        ft = body_spring(g_.id[i], nw.x(), nw.y(), nw.z(), ut.x(), ut.y(), ut.z(), ktr * w.kwall[i] * sd, law_.gn * sd,
+                         mui * fn);
+      } else {
+        ft = -(mui * fn / std::max(ut.norm(), vreg)) * ut;
+      }
       const Eigen::Vector3d f = fn * nw + ft;  // on the grain
       Eigen::Vector3d tg = (-ri * nw).cross(ft);
       if (law_.mu_roll > 0.0) {  // rolling resistance: a torque on the grain, its opposite on the body

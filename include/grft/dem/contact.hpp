@@ -37,7 +37,10 @@ struct ContactLaw {
   /// slip velocity every step; F_t = -(k_t xi + g_t v_t), k_t = tangential_ratio (3/2) k sqrt(delta)
   /// (the normal law's tangent stiffness times the ratio; Mindlin: 2 (1 - nu) / (2 - nu)),
   /// g_t = G_n sqrt(delta); if |F_t| > mu F_n it is scaled to mu F_n and xi reset to match.
-  /// Grain-intruder contacts keep the regularised Coulomb (walls are frictionless).
+  /// Grain-intruder contacts take the same spring with mu_pi and the grain's stiffness on the
+  /// body (each contact continues its grain's spring of the last step whose normal is within
+  /// kMergeAngle of its own, so a grain sliding over the flat internal edges of a face grid keeps
+  /// it); walls are frictionless.
   bool history = false;
   double tangential_ratio = 6.0 / 7.0;  ///< Mindlin's 2 (1 - nu) / (2 - nu) at nu = 0.25
   /// Rolling resistance, the constant directional torque model (LIGGGHTS's `rolling_friction

@@ -281,6 +281,11 @@ class World {
   template <Kick kick, bool walls_y, bool sleeping>
   void finish_pass(int thread, std::size_t i0, std::size_t i1);
   void mesh_forces(double& dmax);
+  // The history law on intruder contacts (world.cpp): a contact's tangential force from its
+  // grain's spring, and the end of a step's springs.
+  Eigen::Vector3d body_spring(std::int32_t id, double nx, double ny, double nz, double vx, double vy, double vz,
+                              double kt, double gt, double cap);
+  void advance_body_springs();
   void open_pass(int thread, std::size_t i0, std::size_t i1);
   void check_state() const;
   /// Throws SimulationError if an intruder candidate's centre is inside the outline: run at
