@@ -200,6 +200,14 @@ struct World::Impl {
   std::vector<std::int8_t> fz_shift;
   std::vector<double> fz_f;
   std::vector<std::int32_t> fp_i, fp_j;  // scratch of the build: the frozen pairs, i < j
+  // The build's pair search, per thread over a range of grains (in the new order): its list
+  // entries and frozen pairs, and each grain's entry count, concatenated in grain order after
+  // (the same list as one thread's search, so the run does not depend on the thread count).
+  struct BuildPart {
+    std::vector<std::int32_t> nb_i, nb_j, fp_i, fp_j, count;
+    std::vector<std::int8_t> nb_shift, fp_shift;
+  };
+  std::vector<BuildPart> parts;
   std::size_t most_pairs = 0;            // the most pairs (listed and frozen) a build has found
   std::vector<std::int8_t> fp_shift;
   // Extra pairs: each woken grain's pairs with the grains asleep at its wake, one segment per
@@ -493,67 +501,115 @@ void World::rebuild(bool in_step) {
   // Sleeping grains are at rest.
   for (std::size_t i = 0; i < n; ++i)
     if (w.asleep[i]) g_.vx[i] = g_.vy[i] = g_.vz[i] = g_.wx[i] = g_.wy[i] = g_.wz[i] = 0.0;
-  // Half Verlet list; the pairs of two sleeping grains are kept apart (frozen pairs).
-  w.fp_i.clear();
-  w.fp_j.clear();
-  w.fp_shift.clear();
+  // Half Verlet list; the pairs of two sleeping grains are kept apart (frozen pairs). Each
+  // thread searches a range of grains into its part; the parts are then joined in order.
   const std::uint8_t* A = w.asleep.data();
-  w.nb_start.assign(n + 1, 0);
-  w.nb_i.clear();
-  w.nb_j.clear();
-  w.nb_shift.clear();
-  // Both lists get the capacity of the most pairs any build has seen, so that the split between
-  // them (which grains sleep) never makes one grow: the step allocates only when the pair count
-  // itself reaches a new high.
-  if (sleeping) {  // without sleeping grains the frozen list stays empty
-    for (auto* v : {&w.nb_i, &w.nb_j, &w.fp_i, &w.fp_j}) v->reserve(w.most_pairs);
-    w.nb_shift.reserve(w.most_pairs);
-    w.fp_shift.reserve(w.most_pairs);
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const int c = w.cell_of[i];
-    const int ix = c % nx, iy = (c / nx) % ny, iz = c / (nx * ny);
-    const double xi = g_.x[i], yi = g_.y[i], zi = g_.z[i], ri = g_.r[i];
-    for (int oz = -1; oz <= 1; ++oz) {
-      const int jz = iz + oz;
-      if (jz < 0 || jz >= nz) continue;
-      for (int oy = -1; oy <= 1; ++oy) {
-        int jy = iy + oy;
-        std::int8_t shift = 0;
-        if (!box_.periodic_y && (jy < 0 || jy >= ny)) continue;
-        if (jy < 0) { jy += ny; shift = -1; }
-        if (jy >= ny) { jy -= ny; shift = 1; }
-        for (int ox = -1; ox <= 1; ++ox) {
-          const int jx = ix + ox;
-          if (jx < 0 || jx >= nx) continue;
-          const int cj = (jz * ny + jy) * nx + jx;
-          for (int k = w.cell_start[cj]; k < w.cell_start[cj + 1]; ++k) {
-            if (static_cast<std::size_t>(k) <= i) continue;
-            const double dx = g_.x[k] - xi, dy = g_.y[k] + shift * ly - yi, dz = g_.z[k] - zi;
-            const double rc = ri + g_.r[k] + skin;
-            if (dx * dx + dy * dy + dz * dz < rc * rc) {
-              if (A[i] & A[k]) {
-                w.fp_i.push_back(static_cast<std::int32_t>(i));
-                w.fp_j.push_back(k);
-                w.fp_shift.push_back(shift);
-                continue;
+  const int T = w.nthreads;
+  w.parts.resize(static_cast<std::size_t>(T));
+  w.for_threads([&](int t) {
+    Impl::BuildPart& P = w.parts[static_cast<std::size_t>(t)];
+    const std::size_t i0 = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(T);
+    const std::size_t i1 = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(T);
+    P.nb_i.clear(); P.nb_j.clear(); P.nb_shift.clear();
+    P.fp_i.clear(); P.fp_j.clear(); P.fp_shift.clear();
+    // Each part can hold all the pairs of the busiest build so far: a part grows (allocates)
+    // only when the total does, however the grains (and, sleeping, the split) move between parts.
+    for (auto* v : {&P.nb_i, &P.nb_j}) v->reserve(w.most_pairs);
+    P.nb_shift.reserve(w.most_pairs);
+    if (sleeping) {
+      for (auto* v : {&P.fp_i, &P.fp_j}) v->reserve(w.most_pairs);
+      P.fp_shift.reserve(w.most_pairs);
+    }
+    P.count.assign(i1 - i0, 0);
+    for (std::size_t i = i0; i < i1; ++i) {
+      const int c = w.cell_of[i];
+      const int ix = c % nx, iy = (c / nx) % ny, iz = c / (nx * ny);
+      const double xi = g_.x[i], yi = g_.y[i], zi = g_.z[i], ri = g_.r[i];
+      const std::size_t before = P.nb_j.size();
+      for (int oz = -1; oz <= 1; ++oz) {
+        const int jz = iz + oz;
+        if (jz < 0 || jz >= nz) continue;
+        for (int oy = -1; oy <= 1; ++oy) {
+          int jy = iy + oy;
+          std::int8_t shift = 0;
+          if (!box_.periodic_y && (jy < 0 || jy >= ny)) continue;
+          if (jy < 0) { jy += ny; shift = -1; }
+          if (jy >= ny) { jy -= ny; shift = 1; }
+          for (int ox = -1; ox <= 1; ++ox) {
+            const int jx = ix + ox;
+            if (jx < 0 || jx >= nx) continue;
+            const int cj = (jz * ny + jy) * nx + jx;
+            for (int k = w.cell_start[cj]; k < w.cell_start[cj + 1]; ++k) {
+              if (static_cast<std::size_t>(k) <= i) continue;
+              const double dx = g_.x[k] - xi, dy = g_.y[k] + shift * ly - yi, dz = g_.z[k] - zi;
+              const double rc = ri + g_.r[k] + skin;
+              if (dx * dx + dy * dy + dz * dz < rc * rc) {
+                if (A[i] & A[k]) {
+                  P.fp_i.push_back(static_cast<std::int32_t>(i));
+                  P.fp_j.push_back(k);
+                  P.fp_shift.push_back(shift);
+                  continue;
+                }
+                P.nb_i.push_back(static_cast<std::int32_t>(i));
+                P.nb_j.push_back(k);
+                P.nb_shift.push_back(shift);
               }
-              w.nb_i.push_back(static_cast<std::int32_t>(i));
-              w.nb_j.push_back(k);
-              w.nb_shift.push_back(shift);
             }
           }
         }
       }
+      P.count[i - i0] = static_cast<std::int32_t>(P.nb_j.size() - before);
     }
-    w.nb_start[i + 1] = static_cast<std::int32_t>(w.nb_j.size());
+  });
+  // Join: sizes first (the vectors keep their capacity, so a build allocates only when the pair
+  // count reaches a new high), then each part's entries at its offset, in parallel.
+  std::size_t listed = 0, frozen = 0;
+  for (const auto& P : w.parts) {
+    listed += P.nb_j.size();
+    frozen += P.fp_j.size();
   }
-  w.most_pairs = std::max(w.most_pairs, w.nb_i.size() + w.fp_i.size() + Impl::kLanes);
-  for (auto* v : {&w.nb_i, &w.nb_j}) v->reserve(w.most_pairs);
+  w.most_pairs = std::max(w.most_pairs, listed + frozen + Impl::kLanes);
+  for (auto* v : {&w.nb_i, &w.nb_j}) {
+    v->reserve(w.most_pairs);
+    v->resize(listed + Impl::kLanes);
+  }
   w.nb_shift.reserve(w.most_pairs);
-  w.nb_i.insert(w.nb_i.end(), Impl::kLanes, 0);
-  w.nb_j.insert(w.nb_j.end(), Impl::kLanes, 0);
-  w.nb_shift.insert(w.nb_shift.end(), Impl::kLanes, 0);
+  w.nb_shift.resize(listed + Impl::kLanes);
+  if (sleeping) {
+    for (auto* v : {&w.fp_i, &w.fp_j}) v->reserve(w.most_pairs);
+    w.fp_shift.reserve(w.most_pairs);
+  }
+  w.fp_i.resize(frozen);
+  w.fp_j.resize(frozen);
+  w.fp_shift.resize(frozen);
+  w.nb_start.resize(n + 1);
+  w.nb_start[0] = 0;
+  {
+    std::size_t i = 0;
+    for (const auto& P : w.parts)
+      for (const std::int32_t c : P.count) {
+        w.nb_start[i + 1] = w.nb_start[i] + c;
+        ++i;
+      }
+  }
+  w.for_threads([&](int t) {
+    std::size_t at = 0, fat = 0;
+    for (int u = 0; u < t; ++u) {
+      at += w.parts[static_cast<std::size_t>(u)].nb_j.size();
+      fat += w.parts[static_cast<std::size_t>(u)].fp_j.size();
+    }
+    const Impl::BuildPart& P = w.parts[static_cast<std::size_t>(t)];
+    std::copy(P.nb_i.begin(), P.nb_i.end(), w.nb_i.begin() + static_cast<std::ptrdiff_t>(at));
+    std::copy(P.nb_j.begin(), P.nb_j.end(), w.nb_j.begin() + static_cast<std::ptrdiff_t>(at));
+    std::copy(P.nb_shift.begin(), P.nb_shift.end(), w.nb_shift.begin() + static_cast<std::ptrdiff_t>(at));
+    std::copy(P.fp_i.begin(), P.fp_i.end(), w.fp_i.begin() + static_cast<std::ptrdiff_t>(fat));
+    std::copy(P.fp_j.begin(), P.fp_j.end(), w.fp_j.begin() + static_cast<std::ptrdiff_t>(fat));
+    std::copy(P.fp_shift.begin(), P.fp_shift.end(), w.fp_shift.begin() + static_cast<std::ptrdiff_t>(fat));
+  });
+  // The padding entries (i = j = 0, never read back).
+  std::fill(w.nb_i.end() - Impl::kLanes, w.nb_i.end(), 0);
+  std::fill(w.nb_j.end() - Impl::kLanes, w.nb_j.end(), 0);
+  std::fill(w.nb_shift.end() - Impl::kLanes, w.nb_shift.end(), std::int8_t{0});
   if (law_.history) {  // the kept springs into the new list (binary search by the pair's ids)
     w.hx.assign(w.nb_j.size(), 0.0);
     w.hy.assign(w.nb_j.size(), 0.0);
@@ -573,7 +629,6 @@ void World::rebuild(bool in_step) {
     }
   }
   // Balance the pair loop: thread t gets about 1/T of the pairs (plus a share per grain).
-  const int T = w.nthreads;
   w.ranges.assign(T + 1, static_cast<std::int32_t>(n));
   w.ranges[0] = 0;
   {
