@@ -691,6 +691,21 @@ TEST_CASE("table coarsen-check: the interpolation error of a coarser grid agains
     CHECK_THAT(r.out, Contains("at the 120 points of"));
     CHECK_THAT(r.out, Contains("crease: rms "));
     check_refused("table coarsen-check", "--every 1", {fine.c_str()}, "only with --against");
+    // The decision the default rests on (docs/model.md 5b): the shipped 30-degree table at its
+    // own six DEM probes, rms 4.59 standard errors under the tensor interpolant and 2.01 under
+    // the crease one (the probes file's columns in another order than a table's).
+    const std::string shipped = std::string(GRFT_SOURCE_DIR) + "/data/tables/generic_glass_ding2011.csv";
+    const Run p = run("table coarsen-check --every 1 " + shipped + " --against " + shipped + ".probes.csv");
+    INFO(p.out);
+    REQUIRE(p.status == 0);
+    CHECK_THAT(p.out, Contains("at the 6 points of"));
+    const auto rms_of = [&](const std::string& how) {
+      const auto at = p.out.find(how + ": rms ");
+      REQUIRE(at != std::string::npos);
+      return std::stod(p.out.substr(at + how.size() + 6));
+    };
+    CHECK(rms_of("tensor") == Approx(4.59).margin(0.005));
+    CHECK(rms_of("crease") == Approx(2.01).margin(0.005));
     check_refused("table coarsen-check --every 1 " + fine, "--against", {fine.c_str()}, "nothing is held out");
   }
   CHECK(run("table coarsen-check --every 5 " + std::string(GRFT_TEST_TMP) + "/coarsen.csv").status == 2);
