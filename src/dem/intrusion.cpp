@@ -470,8 +470,8 @@ SceneSize size_mesh_scene(const TriMesh& mesh, const MeshIntrusionConfig& cfg, c
   std::ostringstream r;
   r << "3D scene sized for the body (extent " << fmt(ext.hi.x() - ext.lo.x(), d) << " x "
     << fmt(ext.hi.y() - ext.lo.y(), d) << " x " << fmt(ext.hi.z() - ext.lo.z(), d) << "): bed " << fmt(s.lx, d)
-    << " long, " << fmt(ly, d) << " wide, fill height " << fmt(s.fill_depth, d) << " (margins behind and on each side "
-    << fmt(behind, d) << ", ahead " << fmt(ahead, d) << ", below " << fmt(below, d) << ")";
+    << " long, " << fmt(ly, d) << " wide, fill height " << fmt(s.fill_depth, d) << " (margins behind " << fmt(behind, d)
+    << ", on each side " << fmt(side, d) << ", ahead " << fmt(ahead, d) << ", below " << fmt(below, d) << ")";
   s.report = r.str();
   return s;
 }
