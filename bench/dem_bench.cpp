@@ -24,7 +24,14 @@ int main(int argc, char** argv) {
   long steps = 3000;
   int reps = 3;
   int only_threads = 0;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  for (int i = 1; i < argc; i += 2) {
+    const bool known = !std::strcmp(argv[i], "--bed") || !std::strcmp(argv[i], "--steps") ||
+                       !std::strcmp(argv[i], "--reps") || !std::strcmp(argv[i], "--threads");
+    if (!known || i + 1 >= argc) {  // a lone flag such as -h, or an option without its value
+      std::fprintf(stderr, "grft_bench_dem: %s %s; options: --bed FILE --steps N --reps R --threads T\n", argv[i],
+                   known ? "needs a value" : "is not an option");
+      return 2;
+    }
     if (!std::strcmp(argv[i], "--bed")) bed_path = argv[i + 1];
     else if (!std::strcmp(argv[i], "--steps")) steps = std::atol(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--reps")) reps = std::atoi(argv[i + 1]);
