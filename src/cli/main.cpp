@@ -601,9 +601,10 @@ int cmd_coarsen_check(const std::string& file, int every, const std::vector<std:
   }
   for (const std::string& f : against) {
     const std::vector<GenericRow> pts = read_generic_points(f);
-    std::vector<GenericRow> off;  // points that are not nodes of this table
+    std::vector<GenericRow> off;  // points that are not nodes of this table, each counted once
     for (const GenericRow& r : pts)
-      if (std::find(B.begin(), B.end(), r.beta_deg) == B.end() || std::find(G.begin(), G.end(), r.gamma_deg) == G.end())
+      if (independent_node(r) &&
+          (std::find(B.begin(), B.end(), r.beta_deg) == B.end() || std::find(G.begin(), G.end(), r.gamma_deg) == G.end()))
         off.push_back(r);
     require(!off.empty(), f + ": every point is a node of " + file + "; nothing is held out");
     std::cout << file << " at the " << off.size() << " points of " << f << " that are not its nodes, |error| / (their "

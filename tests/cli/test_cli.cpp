@@ -673,8 +673,9 @@ TEST_CASE("table coarsen-check: the interpolation error of a coarser grid agains
     }
     CHECK_THAT(r.out, Contains("30 x 30 deg"));
   }
-  // --against: the whole table at another file's points that are not its nodes (here the
-  // 15-degree table's, against its own 30-degree subset written out: 120 such points).
+  // --against: the whole table at another file's points that are not its nodes, each counted
+  // once (here the 15-degree table's, against its own 30-degree subset written out: 120 such
+  // nodes, 12 of them mirror copies on the rows gamma = +-90, so 108, as --every 2 drops).
   {
     const std::string fine = std::string(GRFT_TEST_TMP) + "/coarsen.csv";
     const GenericTable t = GenericTable::read_csv(fine);
@@ -688,7 +689,7 @@ TEST_CASE("table coarsen-check: the interpolation error of a coarser grid agains
     const Run r = run("table coarsen-check --every 1 " + coarse + " --against " + fine);
     INFO(r.out);
     REQUIRE(r.status == 0);
-    CHECK_THAT(r.out, Contains("at the 120 points of"));
+    CHECK_THAT(r.out, Contains("at the 108 points of"));
     CHECK_THAT(r.out, Contains("crease: rms "));
     check_refused("table coarsen-check", "--every 1", {fine.c_str()}, "only with --against");
     // The decision the default rests on (docs/model.md 5b): the shipped 30-degree table at its

@@ -29,8 +29,8 @@
 ///     and their folds).
 /// The default (automatic) is crease where the grid allows it, by evidence: on DEM points no
 /// table was made from, in units of their standard errors, the 30-degree table misses its six
-/// probes by 2.0 rms (tensor 4.6) and the 15-degree table's 120 extra nodes by 3.9 (5.1); the
-/// 15-degree table misses its probes by 1.4 (4.0) and the refined table's 120 extra nodes by 2.0
+/// probes by 2.0 rms (tensor 4.6) and the 15-degree table's 108 other nodes by 3.6 (4.8); the
+/// 15-degree table misses its probes by 1.4 (4.0) and the refined table's 112 extra nodes by 2.1
 /// (2.5) (docs/model.md section 6, `grft table coarsen-check --against`). On Li's smooth form
 /// it is 15% less accurate than tensor (both below 0.002 zeta at 15 degrees).
 #include <array>
