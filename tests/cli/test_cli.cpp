@@ -708,6 +708,19 @@ TEST_CASE("table coarsen-check: the interpolation error of a coarser grid agains
     CHECK(rms_of("tensor") == Approx(4.59).margin(0.005));
     CHECK(rms_of("crease") == Approx(2.01).margin(0.005));
     check_refused("table coarsen-check --every 1 " + fine, "--against", {fine.c_str()}, "nothing is held out");
+    // A points file that cannot be read as measured points is refused, naming the file and line.
+    const std::string dir = std::string(GRFT_TEST_TMP);
+    const std::string no_err = dir + "/points_no_err.csv", out_of = dir + "/points_out.csv",
+                      negative = dir + "/points_neg.csv", empty = dir + "/points_empty.csv";
+    const std::string head = "beta_deg,gamma_deg,alpha_x_N_m3,alpha_z_N_m3,alpha_x_err_N_m3,alpha_z_err_N_m3\n";
+    std::ofstream(no_err) << "beta_deg,gamma_deg,alpha_x_N_m3,alpha_z_N_m3\n7.5,7.5,1,2\n";
+    std::ofstream(out_of) << head << "7.5,7.5,1,2,0.1,0.1\n100,7.5,1,2,0.1,0.1\n";
+    std::ofstream(negative) << head << "7.5,7.5,1,2,-0.1,0.1\n";
+    std::ofstream(empty) << head;
+    check_refused("table coarsen-check --every 1 " + coarse, "--against", {no_err.c_str()}, "alpha_x_err_N_m3");
+    check_refused("table coarsen-check --every 1 " + coarse, "--against", {out_of.c_str()}, "points_out.csv:3");
+    check_refused("table coarsen-check --every 1 " + coarse, "--against", {negative.c_str()}, "errors >= 0");
+    check_refused("table coarsen-check --every 1 " + coarse, "--against", {empty.c_str()}, "no rows");
   }
   CHECK(run("table coarsen-check --every 5 " + std::string(GRFT_TEST_TMP) + "/coarsen.csv").status == 2);
   // A table without errors has nothing to compare with; a plate table is not a generic table.
