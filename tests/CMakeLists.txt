@@ -64,7 +64,7 @@ endif()
 
 # The DEM: small fast scenes (seconds), sharing one small settled bed per binary.
 add_executable(grft_dem_tests dem/test_contact.cpp dem/test_intruder.cpp dem/test_world.cpp dem/test_world_sleep.cpp dem/test_rolling.cpp dem/test_body_friction.cpp dem/test_scene.cpp
-  dem/test_intrusion.cpp dem/test_medium.cpp dem/test_mesh_intruder.cpp dem/test_generic_sweep.cpp dem/test_lammps.cpp)
+  dem/test_intrusion.cpp dem/test_surface_elements.cpp dem/test_medium.cpp dem/test_mesh_intruder.cpp dem/test_generic_sweep.cpp dem/test_lammps.cpp)
 target_link_libraries(grft_dem_tests PRIVATE grft::dem grft_test_main grft_warnings)
 target_include_directories(grft_dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/dem)
 target_compile_definitions(grft_dem_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

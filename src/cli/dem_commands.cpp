@@ -55,6 +55,8 @@ struct DemState {
   std::string shape = "cylinder";
   double size = 0.0254;
   std::string table, flow, vtk, series;
+  std::string elements_file;  // --elements: the force per surface element (CSV)
+  double element_size_pd = 1.0;
   double collide_speed = 0.4;
   double alpha = 90;
   int surface_bins = 18;
@@ -390,7 +392,7 @@ CrossSection rod_section() {
 // paper's drag along +x.
 bool general_intrusion() {
   return !S.section_file.empty() || S.shape == "ellipse" || given("--velocity") || given("--omega") ||
-         given("--motion") || given("--angle") || given("--duration") || S.auto_bed;
+         given("--motion") || given("--angle") || given("--duration") || S.auto_bed || !S.elements_file.empty();
 }
 
 CrossSection general_section() {
@@ -455,6 +457,42 @@ std::vector<MotionSegment> general_motion() {
 void require_outputs_writable() {
   if (!S.series.empty()) require_writable(S.series, "--series");
   if (!S.vtk.empty()) require_writable(S.vtk, "--vtk");
+  if (!S.elements_file.empty()) require_writable(S.elements_file, "--elements");
+}
+
+// --elements: per motion segment and surface element, the mean force over the window the
+// benchmark compares at (element_window: the steady window, or +-1 PD about a depth fit's
+// middle), with block errors. Body coordinates; written whole or not at all.
+void write_elements(const IntrusionResult& r, const std::string& what) {
+  if (S.elements_file.empty()) return;
+  const SurfaceElements& el = r.elements;
+  write_file_atomic(S.elements_file, [&](std::ostream& o) {
+    o << "# grft dem intruder " << what << ": the DEM's force on each surface element (" << el.size()
+      << (el.dim == 2 ? " outline pieces, forces per length l" : " mesh faces")
+      << "), the mean over each segment's window (the steady window; a segment through depth: the samples within 1 PD "
+         "of the force-depth fit's middle depth), N, with 10-block standard errors; body coordinates (m); "
+      << (el.dim == 2 ? "size: the piece's length (m); a, b: its ends (x z)" : "size: the face's area (m^2)")
+      << "; depth: the centroid's mean depth below the settled surface (m)\n";
+    o << "segment,element,cx_m,cy_m,cz_m,nx,ny,nz,size,ax_m,az_m,bx_m,bz_m,depth_m,Fx_N,Fy_N,Fz_N,Fx_err_N,Fy_err_N,"
+         "Fz_err_N,samples\n"
+      << std::setprecision(10);
+    for (std::size_t k = 0; k < r.segments.size(); ++k) {
+      const std::vector<std::size_t> win = element_window(r, r.segments[k], kPD);
+      const std::vector<ElementMean> m = element_means(el, win);
+      for (std::size_t e = 0; e < el.size(); ++e) {
+        const Eigen::Vector3d& c = el.centroid[e];
+        const Eigen::Vector3d& n = el.normal[e];
+        o << k + 1 << ',' << e << ',' << c.x() << ',' << c.y() << ',' << c.z() << ',' << n.x() << ',' << n.y() << ','
+          << n.z() << ',' << el.area[e] << ',';
+        if (el.dim == 2)
+          o << el.a[e].x() << ',' << el.a[e].z() << ',' << el.b[e].x() << ',' << el.b[e].z() << ',';
+        else
+          o << "nan,nan,nan,nan,";
+        o << m[e].depth << ',' << m[e].force.x() << ',' << m[e].force.y() << ',' << m[e].force.z() << ','
+          << m[e].error.x() << ',' << m[e].error.y() << ',' << m[e].error.z() << ',' << win.size() << '\n';
+      }
+    }
+  });
 }
 
 int run_general_intrusion() {
@@ -468,6 +506,13 @@ int run_general_intrusion() {
   ic.length = S.length_pd * kPD;
   ic.snapshot_vtk = S.vtk;
   ic.margin_scale = S.margin_scale;
+  if (!S.elements_file.empty()) {
+    require(std::isfinite(S.element_size_pd) && S.element_size_pd > 0.0,
+            "--element-size must be a positive length (PD), got " + std::to_string(S.element_size_pd));
+    ic.element_size = S.element_size_pd * kPD;
+  } else {
+    require(!given("--element-size"), "--element-size sizes the pieces of --elements FILE: give --elements");
+  }
   ic.validate();
   const Intruder body(sec);
   BedConfig bc = bed_config();
@@ -487,11 +532,13 @@ int run_general_intrusion() {
   BedInfo info;
   World bed = bed_for(bc, info);
   const IntrusionResult r = intrude(bed, info.surface_z, sec, ic, printer());
+  write_elements(r, r.intruder);
   const DemMedium med = medium();
   nlohmann::json j;
   j["intruder"] = r.intruder;
   j["medium"] = med.name;
   j["section_file"] = S.section_file;
+  if (!S.elements_file.empty()) j["elements_file"] = S.elements_file;
   j["length_m"] = ic.length;
   j["start_depth_m"] = ic.depth;
   j["bed"] = {{"lx_m", bed.box().lx}, {"ly_m", bed.box().ly}, {"surface_z_m", info.surface_z},
@@ -607,6 +654,8 @@ int run_mesh_intrusion() {
   mc.rotation << ca, 0, sa, 0, 1, 0, -sa, 0, ca;
   mc.snapshot_vtk = S.vtk;
   mc.margin_scale = S.margin_scale;
+  mc.record_elements = !S.elements_file.empty();
+  require(!given("--element-size"), "--element-size is for a section's outline: a mesh's elements are its faces");
   mc.validate();
   BedConfig bc = bed_config();
   bc.periodic_y = false;
@@ -630,8 +679,10 @@ int run_mesh_intrusion() {
   BedInfo info;
   World bed = bed_for(bc, info);
   const IntrusionResult r = intrude_mesh(bed, info.surface_z, mesh, name, mc, printer());
+  write_elements(r, name);
   nlohmann::json j;
   j["intruder"] = name;
+  if (!S.elements_file.empty()) j["elements_file"] = S.elements_file;
   j["medium"] = medium().name;
   j["bed"] = {{"lx_m", bed.box().lx}, {"ly_m", bed.box().ly}, {"surface_z_m", info.surface_z}, {"grains", r.grains},
               {"removed", r.removed}, {"dt_s", bed.dt()}, {"walls_in_y", true}, {"sized", sized}};
@@ -1042,6 +1093,12 @@ void add_dem_commands(CLI::App& app) {
   S.intruder->add_option("--surface-bins", S.surface_bins, "bins of alpha for the local surface stress (0: off)")
       ->capture_default_str();
   S.intruder->add_option("--series", S.series, "write the force time series (CSV)");
+  S.intruder->add_option("--elements", S.elements_file,
+                         "write the force on each surface element (CSV: outline pieces of a section, faces of a mesh), "
+                         "the mean over each segment's window: the per-element truth RFT laws are compared with");
+  S.intruder->add_option("--element-size", S.element_size_pd,
+                         "--elements of a section: the pieces' largest length (PD)")
+      ->capture_default_str();
   S.intruder->add_option("--vtk", S.vtk, "write the grains at the end of the drag (legacy VTK, ParaView)");
   S.collide = S.dem->add_subcommand("collide", "Restitution and contact time of head-on collisions (DEM step and ODE)");
   S.collide->add_option("--speed", S.collide_speed, "impact speed (m/s)")->capture_default_str();

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "grft/dem/mesh_intruder.hpp"
 #include "grft/error.hpp"
 #include "grft/plane/section.hpp"
 
@@ -104,6 +105,62 @@ std::string fmt(double m, double d) {
   s << m << " m (" << m / d << " d)";
   return s.str();
 }
+
+// The per-element forces of a run (surface_elements.hpp): each step's contacts summed on the
+// element nearest their surface point, and the elements' centroid depths, averaged per sample.
+class ElementRecorder {
+ public:
+  void start(SurfaceElements el, SurfaceElements& out) {
+    out_ = &out;
+    out = std::move(el);
+    force_.assign(3 * out.size(), 0.0);
+    depth_.assign(out.size(), 0.0);
+  }
+  // A section: contacts in the world frame (x, z), turned back into the body's by its angle
+  // (Intruder::angle's convention); forces scaled to the length l as the body's are.
+  void add_section_step(const World& w, const Intruder& in, double surface_z, double scale) {
+    const double ca = std::cos(in.angle), sa = std::sin(in.angle);
+    for (const IntruderContact& c : w.contacts()) {
+      const double bx = c.point.x() * ca - c.point.y() * sa, bz = c.point.x() * sa + c.point.y() * ca;
+      const std::size_t e = out_->nearest_piece(bx, bz);
+      force_[3 * e] += scale * c.force.x();
+      force_[3 * e + 2] += scale * c.force.y();
+    }
+    for (std::size_t e = 0; e < out_->size(); ++e) {
+      const Eigen::Vector3d& q = out_->centroid[e];
+      depth_[e] += surface_z - (in.position.y() - q.x() * sa + q.z() * ca);
+    }
+  }
+  void add_mesh_step(const World& w, const MeshIntruder& in, double surface_z) {
+    for (const MeshIntruderContact& c : w.mesh_contacts()) {
+      const Eigen::Vector3d p = in.rotation.transpose() * c.point;
+      int f = in.face_at(p, kNearReach);
+      if (f < 0) f = in.face_at(p, in.bounding_radius());  // rounding beyond the near reach
+      require(f >= 0, "surface elements: a contact point is not on the mesh intruder's surface");
+      for (int k = 0; k < 3; ++k) force_[3 * f + k] += c.force[k];
+    }
+    for (std::size_t e = 0; e < out_->size(); ++e)
+      depth_[e] += surface_z - (in.position.z() + in.rotation.row(2).dot(out_->centroid[e]));
+  }
+  void end_sample(long steps) {
+    const double inv = 1.0 / static_cast<double>(steps);
+    for (double& v : force_) {
+      out_->force.push_back(v * inv);
+      v = 0.0;
+    }
+    for (double& v : depth_) {
+      out_->depth.push_back(v * inv);
+      v = 0.0;
+    }
+  }
+
+ private:
+  // A contact's point is on the surface to rounding: a micrometre finds its face in the
+  // grid cells around it.
+  static constexpr double kNearReach = 1e-6;
+  SurfaceElements* out_ = nullptr;
+  std::vector<double> force_, depth_;
+};
 }  // namespace
 
 void IntrusionConfig::validate() const {
@@ -128,6 +185,8 @@ void IntrusionConfig::validate() const {
   require(sample_steps >= 0, "intrusion: sample_steps must be >= 0 (0: 0.05 PD of travel per sample)");
   require_positive(length, "intrusion: length");
   require(leading_normal.allFinite(), "intrusion: leading_normal must be finite");
+  require(std::isfinite(element_size) && element_size >= 0.0,
+          "intrusion: element_size (the surface elements' largest piece, m) must be >= 0 (0: off)");
 }
 
 Eigen::Vector2d IntrusionConfig::displacement() const {
@@ -309,10 +368,13 @@ IntrusionResult intrude(const World& bed, double surface_z, const CrossSection& 
   res.per_sample = per_sample;
   res.removed = remove_overlapping(w.grains_mut(), *intr);
   w.set_intruder(std::move(intr));
-  w.record_contacts(cfg.record_contacts);
+  const bool elements = cfg.element_size > 0.0;
+  w.record_contacts(cfg.record_contacts || elements);
   Intruder& in = *w.intruder();
   res.grains = w.grains().size();
   const double scale = cfg.length / w.box().ly;
+  ElementRecorder rec;
+  if (elements) rec.start(outline_elements(section, cfg.element_size), res.elements);
   double max_ov = 0.0;
   long done = 0;
   for (std::size_t k = 0; k < cfg.motion.size(); ++k) {
@@ -336,8 +398,10 @@ IntrusionResult intrude(const World& bed, double surface_z, const CrossSection& 
         depth += surface_z - in.position.y();
         top += surface_z - hi.y();
         max_ov = std::max(max_ov, w.max_overlap_ratio());
+        if (elements) rec.add_section_step(w, in, surface_z, scale);
         if (hooks.step) hooks.step(w, done);
       }
+      if (elements) rec.end_sample(per_sample);
       const double f = scale / static_cast<double>(per_sample);
       lead *= f;
       trail *= f;
@@ -550,6 +614,9 @@ IntrusionResult intrude_mesh(const World& bed, double surface_z, const TriMesh& 
   w.set_mesh_intruder(std::move(body));
   MeshIntruder& in = *w.mesh_intruder();
   res.grains = w.grains().size();
+  w.record_contacts(cfg.record_elements);
+  ElementRecorder rec;
+  if (cfg.record_elements) rec.start(mesh_elements(in.mesh()), res.elements);
   // The body's highest point over its vertices (for "wholly submerged"), in the world frame.
   auto top_z = [&] {
     double z = -std::numeric_limits<double>::infinity();
@@ -577,7 +644,9 @@ IntrusionResult intrude_mesh(const World& bed, double surface_z, const TriMesh& 
         depth += surface_z - in.position.z();
         top += surface_z - top_z();
         max_ov = std::max(max_ov, w.max_overlap_ratio());
+        if (cfg.record_elements) rec.add_mesh_step(w, in, surface_z);
       }
+      if (cfg.record_elements) rec.end_sample(per_sample);
       const double inv = 1.0 / static_cast<double>(per_sample);
       f *= inv;
       t *= inv;

@@ -1191,6 +1191,7 @@ void World::compute_forces(bool reference, Kick kick) {
   // range holds the grain (candidates are in increasing order).
   load_ = IntruderLoad{};
   contacts_.clear();
+  mesh_contacts_.clear();
   if (intruder_) {
     const Intruder& in = *intruder_;
     const double mui = law_.mu_pi, ktr = 1.5 * law_.tangential_ratio;
@@ -1357,6 +1358,7 @@ void World::mesh_forces(double& dmax) {
       b[3 * n + i] += tg.x(); b[4 * n + i] += tg.y(); b[5 * n + i] += tg.z();
       force -= f;
       torque -= arm.cross(f);
+      if (record_) mesh_contacts_.push_back({arm, nw, -f});
     }
   }
   load_.force3 = force;

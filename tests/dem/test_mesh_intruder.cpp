@@ -287,3 +287,47 @@ TEST_CASE("dem mesh intrusion: a sphere dragged through a 3D bed", "[dem]") {
   const grft::test::SmallBed& slab = grft::test::small_bed();
   CHECK_THROWS_WITH(intrude_mesh(*slab.world, slab.report.surface_z, sphere, "sphere", c), Catch::Contains("periodic"));
 }
+
+TEST_CASE("dem mesh intrusion: a dragged sphere's faces add up to its force in every sample", "[dem]") {
+  // The per-face record (surface_elements.hpp) of the sphere dragged above: the faces' forces are
+  // the body's contacts summed on the face of each contact point, so they add up to the body's
+  // force in every sample (the same sums in another order: rounding), and the front half (faces
+  // facing +x) carries the drag.
+  const Bed3& b = bed3();
+  MeshIntrusionConfig c;
+  c.depth = 3 * kPD;
+  c.start_x = 0.35 * b.world->box().lx;
+  c.motion = {{{0.1, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0.4 * kPD / 0.1}};
+  c.sample_steps = std::lround(c.motion[0].duration / b.world->dt() / 20);
+  c.record_elements = true;
+  const TriMesh sphere = prim::sphere(1.5 * kPD, 16, 8);
+  const IntrusionResult r = intrude_mesh(*b.world, b.report.surface_z, sphere, "sphere", c);
+  const SurfaceElements& el = r.elements;
+  REQUIRE(el.size() == sphere.faces.size());
+  REQUIRE(el.samples() == r.time.size());
+  double scale = 0;
+  for (std::size_t k = 0; k < r.time.size(); ++k)
+    scale = std::max(scale, Eigen::Vector3d(r.lead_fx[k], r.fy[k], r.lead_fz[k]).norm());
+  REQUIRE(scale > 0.0);
+  constexpr double kSumTol = 1e-10;  // relative to the largest per-sample force
+  Eigen::Vector3d front = Eigen::Vector3d::Zero(), back = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < el.samples(); ++k) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::size_t e = 0; e < el.size(); ++e) {
+      sum += el.force_at(k, e);
+      (el.normal[e].x() > 0 ? front : back) += el.force_at(k, e);
+    }
+    INFO("sample " << k);
+    CHECK((sum - Eigen::Vector3d(r.lead_fx[k], r.fy[k], r.lead_fz[k])).norm() < kSumTol * scale);
+  }
+  INFO("front half " << front.transpose() << " N, back half " << back.transpose() << " N (sums over samples)");
+  CHECK(front.x() < 0.0);
+  CHECK(std::abs(back.x()) < std::abs(front.x()));
+  // Area and normals from the faces themselves: the faceted sphere's area, outward normals.
+  double area = 0;
+  for (std::size_t e = 0; e < el.size(); ++e) {
+    area += el.area[e];
+    CHECK(el.normal[e].dot(el.centroid[e]) > 0.0);
+  }
+  CHECK(area == Approx(sphere.area()).epsilon(1e-12));
+}

@@ -18,6 +18,7 @@
 
 #include "grft/dem/scene.hpp"
 #include "grft/dem/stats.hpp"
+#include "grft/dem/surface_elements.hpp"
 #include "grft/dem/world.hpp"
 
 namespace grft {
@@ -72,6 +73,9 @@ struct IntrusionConfig {
   /// in [0.25, 10]. The wall check keeps its own minimum.
   double margin_scale = 1.0;
   std::string snapshot_vtk;                  ///< if set: the grains at the end (legacy VTK)
+  /// > 0: record the force on each piece of the outline, pieces at most this long (m), in
+  /// IntrusionResult::elements (surface_elements.hpp); 0: off.
+  double element_size = 0.0;
   /// Throws InputError naming the segment and the problem (no segment, a non-finite or
   /// > 2 m/s speed, |omega| > 500 rad/s, a non-positive duration, a bad start).
   void validate() const;
@@ -127,6 +131,8 @@ struct IntrusionResult {
   double max_overlap = 0;
   double wall_seconds = 0, particle_steps_per_second = 0;
   SleepReport sleep;  ///< sleeping grains in the run (World::set_sleep), at its end
+  /// Per sample, the force on each surface element (empty unless the config asked for them).
+  SurfaceElements elements;
   long steps = 0, per_sample = 0;
   double fx_at(std::size_t s) const { return lead_fx[s] + trail_fx[s] + edge_fx[s]; }
   double fz_at(std::size_t s) const { return lead_fz[s] + trail_fz[s] + edge_fz[s]; }
@@ -187,6 +193,7 @@ struct MeshIntrusionConfig {
   double wall_margin = std::numeric_limits<double>::quiet_NaN();  ///< NaN: kWallGrains grain diameters
   double margin_scale = 1.0;  ///< as IntrusionConfig::margin_scale
   std::string snapshot_vtk;
+  bool record_elements = false;  ///< record the force on each face in IntrusionResult::elements
   void validate() const;
 };
 

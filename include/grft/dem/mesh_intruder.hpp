@@ -60,6 +60,9 @@ class MeshIntruder {
   double bounding_radius() const { return radius_; }
   const std::string& name() const { return name_; }
   const TriMesh& mesh() const { return mesh_; }
+  /// The face (of mesh()) nearest a body-frame point on or near the surface, as a contact's
+  /// point is: the face of the closest feature within reach (m); -1 if none is that close.
+  int face_at(const Eigen::Vector3d& p, double reach) const { return nearest(p, reach).face; }
 
   Eigen::Vector3d to_body(const Eigen::Vector3d& world) const { return rotation.transpose() * (world - position); }
   Eigen::Vector3d to_world_dir(const Eigen::Vector3d& body) const { return rotation * body; }

@@ -149,6 +149,13 @@ struct IntruderContact {
   Eigen::Vector2d force;    ///< (F_x, F_z) on the intruder (N, in the slab)
 };
 
+/// One grain-mesh-intruder contact of the last force evaluation (recorded on request).
+struct MeshIntruderContact {
+  Eigen::Vector3d point;    ///< the surface point, world offset from the body origin (m)
+  Eigen::Vector3d normal;   ///< unit normal there, towards the grain (world)
+  Eigen::Vector3d force;    ///< on the intruder (N)
+};
+
 /// The grains' state, structure of arrays. `id` is a permanent label (re-ordering permutes it).
 struct Grains {
   std::vector<double> x, y, z, vx, vy, vz, wx, wy, wz, r, m;
@@ -221,6 +228,8 @@ class World {
   /// Keep every grain-intruder contact of each force evaluation (off by default).
   void record_contacts(bool on) { record_ = on; }
   const std::vector<IntruderContact>& contacts() const { return contacts_; }
+  /// The same for a mesh intruder.
+  const std::vector<MeshIntruderContact>& mesh_contacts() const { return mesh_contacts_; }
 
   /// The walls' and floor's (and ceiling's) force on the grains at the last force evaluation
   /// (F_x, F_z; N, in the slab).
@@ -270,6 +279,7 @@ class World {
   Eigen::Vector3d wall_force_{0.0, 0.0, 0.0};
   bool record_ = false;
   std::vector<IntruderContact> contacts_;
+  std::vector<MeshIntruderContact> mesh_contacts_;
   // What compute_forces does after the forces: nothing, close the step (half kick), or close
   // it and open the next (half kick and drift).
   enum class Kick { kNone, kClose, kCloseAndOpen };
