@@ -52,4 +52,29 @@ void write_vtk(const std::string& path, const Evaluator& ev, const Pose& X, cons
   });
 }
 
+void write_elements_csv(const std::string& path, const Evaluator& ev, const Pose& X, const Evaluator::Workspace& ws,
+                        double surface_z) {
+  require(ws.stores_elements(), "write_elements_csv needs a workspace that stores per-element forces (make_workspace(true))");
+  const Surface& S = ev.surface();
+  const std::size_t n = S.size();
+  std::vector<std::size_t> at(n);
+  for (std::size_t i = 0; i < n; ++i) at[S.input_index(i)] = i;
+  write_file_atomic(path, [&](std::ostream& o) {
+    o.precision(12);
+    o << "# grft force: per-element forces of the 3D body at its pose (world frame, m, N); depth below the surface "
+         "z = "
+      << surface_z << " at the centroid; active: the element carried force\n";
+    o << "element,cx_m,cy_m,cz_m,nx,ny,nz,area_m2,depth_m,active,Fx_N,Fy_N,Fz_N\n";
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t e = at[i];
+      const Eigen::Vector3d c = X.R_WB * Eigen::Vector3d(S.cx()[e], S.cy()[e], S.cz()[e]) + X.p_WB;
+      const Eigen::Vector3d nn = X.R_WB * Eigen::Vector3d(S.nx()[e], S.ny()[e], S.nz()[e]);
+      const bool active = ws.fx()[i] != 0.0 || ws.fy()[i] != 0.0 || ws.fz()[i] != 0.0;
+      o << i << ',' << c.x() << ',' << c.y() << ',' << c.z() << ',' << nn.x() << ',' << nn.y() << ',' << nn.z() << ','
+        << S.area()[e] << ',' << surface_z - c.z() << ',' << (active ? 1 : 0) << ',' << ws.fx()[i] << ',' << ws.fy()[i]
+        << ',' << ws.fz()[i] << '\n';
+    }
+  });
+}
+
 }  // namespace grft

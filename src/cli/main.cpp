@@ -870,7 +870,8 @@ double box_cell(const Body3DOptions& o, int n) {
   return std::min({o.size[0], o.size[1], o.size[2]}) / n;
 }
 
-int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceOptions& po, bool json, double tolerance) {
+int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceOptions& po, bool json, double tolerance,
+                const std::string& elements_out) {
   require_finite(po.surface, "--surface");
   const Pose X = pose_from(given.pose, po.depth, po.surface);
   Twist V;
@@ -917,12 +918,13 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
   SurfaceOptions so;
   so.allow_open = rep.open_surface;
   const Evaluator ev(std::make_shared<const Surface>(m, so), medium);
-  auto ws = ev.make_workspace(!o.vtk.empty());
+  auto ws = ev.make_workspace(!o.vtk.empty() || !elements_out.empty());
   const Wrench3D w = ev.evaluate(X, V, eo, ws);
   if (w.flags & kOutsideModel)
     throw DomainError("the plate-table model covers horizontal motion only, but " + std::to_string(w.outside_model) +
                       " leading elements move vertically; use --model li2013, rft3d or a generic table (generic:FILE)");
   if (!o.vtk.empty()) write_vtk(o.vtk, ev, X, ws, po.surface);
+  if (!elements_out.empty()) write_elements_csv(elements_out, ev, X, ws, po.surface);
   if (json) {
     nlohmann::json j{{"Fx", w.F.x()}, {"Fy", w.F.y()}, {"Fz", w.F.z()}, {"Mx", w.M.x()}, {"My", w.M.y()}, {"Mz", w.M.z()}};
     j["units"] = {{"F", "N"}, {"M", "N m"}};
@@ -1016,7 +1018,7 @@ int grft_cli_main(int argc, char** argv) {
   double tolerance = 0.0;
   force->add_option("--tolerance", tolerance,
                     "pick the cheapest resolution (2D: segments; 3D --body: segments, or cells for a box) whose estimated relative error of |F| is below this");
-  force->add_option("--edges", edges_out, "write per-edge contributions to this CSV file");
+  force->add_option("--edges", edges_out, "write per-edge contributions (2D), or per-element forces of a 3D body, to this CSV file");
 
   double from = kNaN, to = kNaN, step = kNaN;
   std::vector<double> depths;
@@ -1145,8 +1147,8 @@ int grft_cli_main(int argc, char** argv) {
       if (bo.active()) {
         for (const auto& g : so.given)
           if (g.second->count() > 0) throw InputError(g.first + " is a 2D shape option; it does not apply to --mesh/--body");
-        if (reference || !edges_out.empty()) throw InputError("--reference and --edges are 2D options");
-        return cmd_force3d(bo, mo, po, json, tolerance);
+        if (reference) throw InputError("--reference is a 2D option");
+        return cmd_force3d(bo, mo, po, json, tolerance, edges_out);
       }
       if (!bo.vtk.empty()) throw InputError("--vtk needs a 3D body (--mesh or --body)");
       return cmd_force(so, mo, po, how, json, edges_out, bo.velocity, bo.omega);

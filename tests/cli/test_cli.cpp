@@ -219,6 +219,41 @@ TEST_CASE("3D force --json has the six wrench keys and matches the library", "[c
   CHECK(j.at("clipped").get<int>() > 0);
 }
 
+TEST_CASE("3D: per-element CSV (--edges) adds up to the body's force", "[cli][3d]") {
+  // The sphere moving obliquely under Li 2013: every element one row, in the wrench's frame;
+  // the rows' forces add up to the JSON's F (the same per-element forces summed in another
+  // order: rounding, 1e-12 of |F|), and the inactive rows carry nothing.
+  const std::string csv = std::string(GRFT_TEST_TMP) + "/sphere_elements.csv";
+  std::remove(csv.c_str());
+  const Run r = run("force --body sphere --radius 0.02 --segments 24 --depth 0.05 --velocity 0.1,0,-0.05 --model li2013 --json --edges " + csv);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  std::istringstream in(read_file(csv));
+  std::string line;
+  std::getline(in, line);
+  CHECK_THAT(line, Contains("per-element forces"));
+  std::getline(in, line);
+  CHECK(line == "element,cx_m,cy_m,cz_m,nx,ny,nz,area_m2,depth_m,active,Fx_N,Fy_N,Fz_N");
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int rows = 0, active = 0;
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::istringstream ls(line);
+    for (std::string item; std::getline(ls, item, ',');) v.push_back(std::stod(item));
+    REQUIRE(v.size() == 13);
+    CHECK(v[8] == Approx(-v[3]).margin(1e-12));  // the centroid's depth below the surface z = 0
+    const Eigen::Vector3d f(v[10], v[11], v[12]);
+    if (v[9] == 0.0) CHECK(f.norm() == 0.0);
+    active += v[9] != 0.0;
+    sum += f;
+    ++rows;
+  }
+  CHECK(rows == j.at("elements").get<int>());
+  CHECK(active == j.at("leading").get<int>());
+  const Eigen::Vector3d F(j.at("Fx").get<double>(), j.at("Fy").get<double>(), j.at("Fz").get<double>());
+  CHECK((sum - F).norm() < 1e-12 * F.norm());
+}
+
 TEST_CASE("3D: vtk output, mesh check, and refusals", "[cli][3d][errors]") {
   const std::string vtk = std::string(GRFT_TEST_TMP) + "/box.vtk";
   std::remove(vtk.c_str());

@@ -15,4 +15,10 @@ namespace grft {
 void write_vtk(const std::string& path, const Evaluator& ev, const Pose& X, const Evaluator::Workspace& ws,
                double surface_z = 0.0);
 
+/// The same per-element data as CSV, one row per element in input order (the mesh's faces
+/// without the dropped ones): element, centroid, outward normal (world), area (m^2), depth
+/// (m), active, force (N). The rows' forces add up to the wrench's force. Same refusals.
+void write_elements_csv(const std::string& path, const Evaluator& ev, const Pose& X, const Evaluator::Workspace& ws,
+                        double surface_z = 0.0);
+
 }  // namespace grft
