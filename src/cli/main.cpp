@@ -640,6 +640,11 @@ struct MeshOptions {
   double mesh_scale = 1.0, remesh = 0.0, feature_angle = mesh::kFeatureAngleDeg;
   bool remesh_given = false;
   mesh::MeshLoadOptions load;
+  // --merge-vertices[=F] and --drop-small[=F]: the text as given ("" when bare), parsed whole
+  // in load_options (a flag with a value would read only its leading integer).
+  std::string merge_text, drop_text;
+  CLI::Option* merge_opt = nullptr;
+  CLI::Option* drop_opt = nullptr;
 };
 
 struct Body3DOptions {
@@ -687,10 +692,14 @@ void add_mesh_options(CLI::App* app, MeshOptions& o) {
       ->capture_default_str();
   app->add_flag("--repair", l.repair,
                 "the safe repairs: merge near-duplicate points, split non-manifold edges, drop small open pieces");
-  app->add_flag("--merge-vertices{" + format_double(mesh::kNearDuplicateRelative) + "}", l.merge_vertices,
-                "merge points closer than this fraction of the box's diagonal (--merge-vertices=F)");
-  app->add_flag("--drop-small{" + format_double(mesh::kSmallPieceFraction) + "}", l.drop_small,
-                "drop pieces with less than this fraction of the total area (--drop-small=F)");
+  o.merge_opt = app->add_option("--merge-vertices", o.merge_text,
+                                 "merge points closer than this fraction of the box's diagonal (--merge-vertices=F, "
+                                 "in (0, 1); bare: " + format_double(mesh::kNearDuplicateRelative) + ")")
+                    ->expected(0, 1);
+  o.drop_opt = app->add_option("--drop-small", o.drop_text,
+                               "drop pieces with less than this fraction of the total area (--drop-small=F, in (0, 1); "
+                               "bare: " + format_double(mesh::kSmallPieceFraction) + ")")
+                   ->expected(0, 1);
   app->add_flag("--split-non-manifold", l.split_non_manifold, "pair the faces around edges with more than two faces");
   app->add_option("--fill-holes", l.fill_holes, "fill holes up to this fraction of their piece's size (CGAL, faired)");
   app->add_flag("--union", l.union_overlaps, "unite closed pieces that overlap (CGAL corefinement)");
@@ -703,6 +712,21 @@ void add_mesh_options(CLI::App* app, MeshOptions& o) {
 // The load options from the command line, checked.
 mesh::MeshLoadOptions load_options(const MeshOptions& o) {
   mesh::MeshLoadOptions l = o.load;
+  // A fraction option given bare takes its default; given a value, the whole value is the
+  // number, or the option is refused.
+  const auto fraction = [](const std::string& text, const std::string& name, double bare) {
+    if (text.empty()) return bare;
+    double v = 0.0;
+    require(parse_double(text, v) && std::isfinite(v) && v > 0.0 && v < 1.0,
+            name + " '" + text + "' is not a fraction in (0, 1): write " + name + "=F (e.g. " + name + "=" +
+                format_double(bare) + "), or " + name + " alone for " + format_double(bare) +
+                " (a file name right after it is read as its value: put the file first)");
+    return v;
+  };
+  if (o.merge_opt && o.merge_opt->count() > 0)
+    l.merge_vertices = fraction(o.merge_text, "--merge-vertices", mesh::kNearDuplicateRelative);
+  if (o.drop_opt && o.drop_opt->count() > 0)
+    l.drop_small = fraction(o.drop_text, "--drop-small", mesh::kSmallPieceFraction);
   l.scale = mesh_scale_of(o.mesh_scale, o.unit, l.unit_stated);
   require(!o.remesh_given || (std::isfinite(o.remesh) && o.remesh > 0.0), "--remesh must be a positive edge length (m)");
   l.remesh_size = o.remesh;

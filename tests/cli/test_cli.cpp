@@ -254,6 +254,51 @@ TEST_CASE("3D: per-element CSV (--edges) adds up to the body's force", "[cli][3d
   CHECK((sum - F).norm() < 1e-12 * F.norm());
 }
 
+TEST_CASE("mesh options: --merge-vertices and --drop-small take their whole value, or refuse it", "[cli][3d][errors]") {
+  // An octahedron (0.05 m) with a seam: one vertex repeated 1e-7 m away for the lower four faces.
+  // Merging at the default 1e-6 of the diagonal (1.7e-7 m) closes it, and its force is then the
+  // seamless octahedron's. Before session 20 the option read only the leading integer of its
+  // value: bare and =1e-5 merged within a whole diagonal (the body collapsed), =0.00001 nothing.
+  const std::string seam = std::string(GRFT_TEST_TMP) + "/seam.off", clean = std::string(GRFT_TEST_TMP) + "/octa.off";
+  const char* pts = "0.05 0 0\n-0.05 0 0\n0 0.05 0\n0 -0.05 0\n0 0 0.05\n0 0 -0.05\n";
+  write_file_atomic(seam, [&](std::ostream& o) {
+    o << "OFF\n7 8 0\n" << pts << "0.0500001 0 0\n"
+      << "3 0 2 4\n3 2 1 4\n3 1 3 4\n3 3 0 4\n3 6 5 2\n3 2 5 1\n3 1 5 3\n3 3 5 6\n";
+  });
+  write_file_atomic(clean, [&](std::ostream& o) {
+    o << "OFF\n6 8 0\n" << pts << "3 0 2 4\n3 2 1 4\n3 1 3 4\n3 3 0 4\n3 0 5 2\n3 2 5 1\n3 1 5 3\n3 3 5 0\n";
+  });
+  const std::string force = " --unit m --depth 0.1 --model li2013 --json";
+  const auto fx = [](const Run& r) { return nlohmann::json::parse(r.out).at("Fx").get<double>(); };
+  const Run ref = run("force --mesh " + clean + force, false);
+  REQUIRE(ref.status == 0);
+  CHECK(run("force --mesh " + seam + force).status == 2);  // open: refused, advising the merge
+  for (const char* opt : {"--merge-vertices", "--merge-vertices=1e-5", "--merge-vertices=0.00001", "--merge-vertices 2e-6"}) {
+    INFO(opt);
+    const Run r = run("force --mesh " + seam + force + " " + opt, false);
+    REQUIRE(r.status == 0);
+    // The seam's 1e-7 m moves the merged vertex by at most that: 1e-5 of the 0.05 m body.
+    CHECK(fx(r) == Approx(fx(ref)).epsilon(1e-5));
+  }
+  for (const char* bad : {"=abc", "=0", "=1", "=-1e-6", "=nan", "=1e-5x"}) {
+    const Run r = run("mesh check " + seam + " --unit m --merge-vertices" + bad);
+    INFO(bad << ": " << r.out);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.out, Contains("--merge-vertices '") && Contains("is not a fraction in (0, 1)"));
+  }
+  // --drop-small: bare and with a value (=1e-3 was refused as "must be in (0,1)" when read as
+  // its leading integer 0); the octahedron has one piece, so nothing is dropped.
+  for (const char* opt : {"--drop-small", "--drop-small=1e-3", "--drop-small=0.01"}) {
+    INFO(opt);
+    const Run r = run("force --mesh " + clean + force + " " + opt, false);
+    REQUIRE(r.status == 0);
+    CHECK(fx(r) == Approx(fx(ref)).epsilon(1e-12));
+  }
+  const Run d = run("mesh check " + clean + " --unit m --drop-small=2");
+  CHECK(d.status == 2);
+  CHECK_THAT(d.out, Contains("--drop-small '2' is not a fraction in (0, 1)"));
+}
+
 TEST_CASE("3D: vtk output, mesh check, and refusals", "[cli][3d][errors]") {
   const std::string vtk = std::string(GRFT_TEST_TMP) + "/box.vtk";
   std::remove(vtk.c_str());
