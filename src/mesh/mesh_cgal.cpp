@@ -67,6 +67,7 @@ TriMesh to_trimesh(const Mesh& m) {
 }  // namespace
 
 void read_ply(const std::string& path, Soup& soup) {
+  check_ply_counts(path);
   std::vector<Point> pts;
   std::vector<std::vector<std::size_t>> polys;
   bool ok = false;

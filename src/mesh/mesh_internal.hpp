@@ -35,6 +35,8 @@ void read_obj(const std::string& path, Soup& soup);
 void read_stl(const std::string& path, Soup& soup);
 /// A file's whole contents (InputError if it cannot be read).
 std::string slurp(const std::string& path);
+/// PLY: refuses a file holding more records than its header announces (mesh_readers.cpp).
+void check_ply_counts(const std::string& path);
 /// The extension of path, lower case, without the dot.
 std::string extension(const std::string& path);
 /// "(x, y, z)" for reports.

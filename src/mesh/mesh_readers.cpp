@@ -110,6 +110,106 @@ void read_off(const std::string& path, Soup& soup) {
     }
     soup.add(poly.data(), poly.data() + poly.size(), static_cast<long>(L.number));
   }
+  // Data past the announced faces: a header whose face count is short would drop the rest of
+  // the body silently (a second piece lost, half the force).
+  const std::size_t used = next + static_cast<std::size_t>(nv) + static_cast<std::size_t>(nf);
+  if (lines.size() > used)
+    bad("the header announces " + std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces, but " +
+            std::to_string(lines.size() - used) + " more non-comment lines follow them; correct the counts line",
+        lines[used].number);
+}
+
+// PLY's header against its body: the records the header announces (every element, in order)
+// must be all the file holds, or the faces past a short count would be dropped silently by the
+// reader. ASCII: one record a line; binary: each record's size from its properties, lists read
+// by their counts. Throws InputError naming what is left over.
+void check_ply_counts(const std::string& path) {
+  const std::string data = slurp(path);
+  const auto bad = [&](const std::string& what) { throw InputError(path + ": not a valid ply file (" + what + ")"); };
+  const std::size_t end = data.find("end_header");
+  if (data.compare(0, 3, "ply") != 0 || end == std::string::npos) return;  // the reader says what is wrong
+  std::size_t body = data.find('\n', end);
+  if (body == std::string::npos) bad("nothing after end_header");
+  ++body;
+  struct Prop { int size = 0, count_size = 0; };  // count_size > 0: a list of items of `size` bytes
+  struct Element { std::string name; long long count = 0; std::vector<Prop> props; };
+  std::vector<Element> elems;
+  std::string format;
+  const auto type_size = [](const std::string& t) {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
+    if (t == "double" || t == "float64") return 8;
+    return 0;
+  };
+  std::istringstream head(data.substr(0, end));
+  for (std::string line; std::getline(head, line);) {
+    std::istringstream w(line);
+    std::string key;
+    w >> key;
+    if (key == "format") {
+      w >> format;
+    } else if (key == "element") {
+      Element e;
+      w >> e.name >> e.count;
+      if (!w || e.count < 0) bad("the header line '" + trim(line) + "' has no valid count");
+      elems.push_back(e);
+    } else if (key == "property" && !elems.empty()) {
+      std::string t;
+      w >> t;
+      Prop p;
+      if (t == "list") {
+        std::string ct, it;
+        w >> ct >> it;
+        p.count_size = type_size(ct);
+        p.size = type_size(it);
+      } else {
+        p.size = type_size(t);
+      }
+      if (p.size == 0 || (t == "list" && p.count_size == 0)) return;  // a type CGAL reports itself
+      elems.back().props.push_back(p);
+    }
+  }
+  long long records = 0;
+  for (const auto& e : elems) records += e.count;
+  if (format == "ascii") {
+    long long lines = 0;
+    std::istringstream in(data.substr(body));
+    for (std::string line; std::getline(in, line);)
+      if (!trim(line).empty()) ++lines;
+    if (lines > records)
+      bad("the header announces " + std::to_string(records) + " records (its element counts), but the file has " +
+          std::to_string(lines) + " data lines; correct the element counts");
+    return;
+  }
+  if (format != "binary_little_endian" && format != "binary_big_endian") return;
+  const bool swap = format == "binary_big_endian";
+  std::size_t at = body;
+  const auto read_count = [&](int size) -> long long {
+    if (at + static_cast<std::size_t>(size) > data.size()) return -1;
+    unsigned char b[8] = {0};
+    for (int k = 0; k < size; ++k) b[k] = static_cast<unsigned char>(data[at + static_cast<std::size_t>(swap ? size - 1 - k : k)]);
+    long long v = 0;
+    for (int k = size - 1; k >= 0; --k) v = (v << 8) | b[k];
+    at += static_cast<std::size_t>(size);
+    return v;
+  };
+  for (const auto& e : elems)
+    for (long long r = 0; r < e.count; ++r)
+      for (const auto& p : e.props) {
+        if (p.count_size == 0) {
+          at += static_cast<std::size_t>(p.size);
+        } else {
+          const long long n = read_count(p.count_size);
+          if (n < 0) return;  // short: the reader reports it
+          at += static_cast<std::size_t>(n) * static_cast<std::size_t>(p.size);
+        }
+        if (at > data.size()) return;
+      }
+  if (data.size() > at)
+    bad("the header's element counts account for " + std::to_string(at) + " bytes, but the file has " +
+        std::to_string(data.size()) + ": " + std::to_string(data.size() - at) +
+        " bytes of records it does not announce; correct the element counts");
 }
 
 // OBJ, read by grft for the same reason and to say where a file goes wrong: '#' comments, the

@@ -246,3 +246,64 @@ TEST_CASE("meshes: OBJ errors name the line and the problem (issue 16, defect 4)
   CHECK(m.faces.size() == 12);
   CHECK(m.volume() == Approx(8.0).epsilon(1e-12));
 }
+
+namespace {
+// Two disjoint cubes as one mesh (the second moved 2 cm along x).
+TriMesh two_cubes() {
+  TriMesh m = cube(), b = cube();
+  const int off = static_cast<int>(m.vertices.size());
+  for (auto v : b.vertices) m.vertices.push_back(v + Eigen::Vector3d(0.02, 0, 0));
+  for (auto f : b.faces) m.faces.push_back({f[0] + off, f[1] + off, f[2] + off});
+  return m;
+}
+// A binary little-endian PLY of m whose header announces `faces_announced` faces.
+void binary_ply(const std::string& path, const TriMesh& m, std::size_t faces_announced) {
+  std::ofstream o(path, std::ios::binary);
+  o << "ply\nformat binary_little_endian 1.0\nelement vertex " << m.vertices.size()
+    << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << faces_announced
+    << "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& v : m.vertices)
+    for (int c = 0; c < 3; ++c) {
+      const float x = static_cast<float>(v[c]);
+      o.write(reinterpret_cast<const char*>(&x), 4);
+    }
+  for (const auto& f : m.faces) {
+    const unsigned char k = 3;
+    o.write(reinterpret_cast<const char*>(&k), 1);
+    for (int c = 0; c < 3; ++c) {
+      const std::int32_t i = f[c];
+      o.write(reinterpret_cast<const char*>(&i), 4);
+    }
+  }
+}
+}  // namespace
+
+TEST_CASE("meshes: a header announcing fewer faces than the file holds is refused", "[mesh][io][errors]") {
+  // Two cubes whose header counts only the first cube's 12 faces: read by the count, the second
+  // cube (half the body) would be lost without a word. OFF, ASCII and binary PLY are refused,
+  // naming the counts; with the right counts the same files read both cubes.
+  const TriMesh m = two_cubes();
+  const std::string all = std::to_string(m.faces.size()), short_count = "12";
+  std::string o = off(m);
+  write_text(kDir + "/two_ok.off", o);
+  o.replace(o.find(" " + all + " 0\n"), all.size() + 4, " " + short_count + " 0\n");
+  write_text(kDir + "/two_short.off", o);
+  std::string p = ply(m);
+  write_text(kDir + "/two_ok.ply", p);
+  p.replace(p.find("element face " + all), 13 + all.size(), "element face " + short_count);
+  write_text(kDir + "/two_short.ply", p);
+  binary_ply(kDir + "/two_ok_bin.ply", m, m.faces.size());
+  binary_ply(kDir + "/two_short_bin.ply", m, 12);
+  for (const char* f : {"two_ok.off", "two_ok.ply", "two_ok_bin.ply"}) {
+    INFO(f);
+    const TriMesh r = mesh::load_mesh(kDir + "/" + f);
+    CHECK(r.faces.size() == 24);
+    CHECK(r.volume() == Approx(2e-6).epsilon(1e-5));  // float coordinates in the binary PLY
+  }
+  CHECK_THROWS_WITH(mesh::load_mesh(kDir + "/two_short.off"),
+                    Contains("announces 16 vertices and 12 faces, but 12 more non-comment lines follow"));
+  CHECK_THROWS_WITH(mesh::load_mesh(kDir + "/two_short.ply"),
+                    Contains("announces 28 records") && Contains("40 data lines"));
+  CHECK_THROWS_WITH(mesh::load_mesh(kDir + "/two_short_bin.ply"),
+                    Contains("bytes of records it does not announce"));
+}
