@@ -955,6 +955,9 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
     j["moment_point"] = {w.point.x(), w.point.y(), w.point.z()};
     j["elements"] = ev.surface().size();
     j["warnings"] = rep.warnings;
+    // What was not checked (--light): a force from a body whose pieces may overlap says so.
+    // (A primitive as built is a clean body; remeshed or read from a file, the check says.)
+    j["intersections_checked"] = rep.intersections_checked || (o.mesh.empty() && o.mo.remesh <= 0.0);
     j["open_surface"] = (w.flags & kOpenSurface) != 0;
     j["mesh_repairs"] = nlohmann::json::array();
     for (const auto& r : rep.repairs) j["mesh_repairs"].push_back(r.name);

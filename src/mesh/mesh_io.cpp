@@ -300,6 +300,11 @@ class Pipeline {
     if (drop_small_pieces()) analyse();
     if (fill()) analyse();
     if (opt_.check_intersections && intersections()) analyse();
+    if (!opt_.check_intersections)
+      rep_.warnings.push_back(
+          "self-intersections and overlaps were not checked (the light check): pieces that overlap, or a surface "
+          "that cuts through itself, are summed as they are and count twice where they overlap; check the mesh without "
+          "the light check once (grft mesh check FILE) before trusting this body's force");
     findings();
     progress("findings: " + std::to_string(rep_.defects.size()));
     rep_.seconds = seconds();

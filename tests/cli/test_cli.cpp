@@ -299,6 +299,38 @@ TEST_CASE("mesh options: --merge-vertices and --drop-small take their whole valu
   CHECK_THAT(d.out, Contains("--drop-small '2' is not a fraction in (0, 1)"));
 }
 
+TEST_CASE("3D: a force from the light check says what it skipped", "[cli][3d]") {
+  // Two overlapping boxes (the second moved half its side): summed as they are, the overlap
+  // counts twice. The full check refuses them, naming the overlap; the light check gives a
+  // force, but flagged: a warning on stderr and intersections_checked false in the JSON.
+  const std::string two = std::string(GRFT_TEST_TMP) + "/two_boxes.off";
+  write_file_atomic(two, [](std::ostream& o) {
+    o << "OFF\n16 12 0\n";
+    for (double dx : {0.0, 0.01})
+      for (int k = 0; k < 8; ++k) o << dx + 0.02 * (k & 1) << ' ' << 0.02 * ((k >> 1) & 1) << ' ' << 0.02 * (k >> 2) << '\n';
+    for (int b : {0, 8})
+      for (const char* q : {"0 2 3 1", "4 5 7 6", "0 1 5 4", "2 6 7 3", "0 4 6 2", "1 3 7 5"}) {
+        std::istringstream in(q);
+        int i[4];
+        in >> i[0] >> i[1] >> i[2] >> i[3];
+        o << "4 " << i[0] + b << ' ' << i[1] + b << ' ' << i[2] + b << ' ' << i[3] + b << '\n';
+      }
+  });
+  const Run full = run("force --mesh " + two + " --unit m --depth 0.05 --json");
+  CHECK(full.status == 2);
+  CHECK_THAT(full.out, Contains("overlap"));
+  const Run light = run("force --mesh " + two + " --unit m --depth 0.05 --json --light", false);
+  REQUIRE(light.status == 0);
+  const auto j = nlohmann::json::parse(light.out);
+  CHECK_FALSE(j.at("intersections_checked").get<bool>());
+  REQUIRE(j.at("warnings").size() >= 1);
+  CHECK_THAT(j.at("warnings").dump(), Contains("not checked") && Contains("count twice"));
+  CHECK_THAT(run("force --mesh " + two + " --unit m --depth 0.05 --light").out, Contains("warning: self-intersections"));
+  // A checked body says it was checked.
+  const Run one = run("force --body box --size 0.02,0.02,0.02 --depth 0.05 --json", false);
+  CHECK(nlohmann::json::parse(one.out).at("intersections_checked").get<bool>());
+}
+
 TEST_CASE("3D: vtk output, mesh check, and refusals", "[cli][3d][errors]") {
   const std::string vtk = std::string(GRFT_TEST_TMP) + "/box.vtk";
   std::remove(vtk.c_str());
