@@ -642,7 +642,8 @@ struct MeshOptions {
   mesh::MeshLoadOptions load;
   // --merge-vertices[=F] and --drop-small[=F]: the text as given ("" when bare), parsed whole
   // in load_options (a flag with a value would read only its leading integer).
-  std::string merge_text, drop_text;
+  std::string merge_text, drop_text, wrap_text;
+  CLI::Option* wrap_opt = nullptr;
   CLI::Option* merge_opt = nullptr;
   CLI::Option* drop_opt = nullptr;
 };
@@ -703,6 +704,11 @@ void add_mesh_options(CLI::App* app, MeshOptions& o) {
   app->add_flag("--split-non-manifold", l.split_non_manifold, "pair the faces around edges with more than two faces");
   app->add_option("--fill-holes", l.fill_holes, "fill holes up to this fraction of their piece's size (CGAL, faired)");
   app->add_flag("--union", l.union_overlaps, "unite closed pieces that overlap (CGAL corefinement)");
+  o.wrap_opt = app->add_option("--wrap", o.wrap_text,
+                               "the last resort for any mesh (self-intersecting, finned, open, overlapping pieces): replace "
+                               "the surface by CGAL's 3D alpha wrap, --wrap=F bridging gaps up to F of the box's diagonal "
+                               "(bare: " + format_double(mesh::kWrapRelative) + ")")
+                   ->expected(0, 1);
   app->add_flag("--open-surface", l.open_surface,
                 "use an open surface as it is, oriented by the winding number; every result is flagged");
   app->add_flag_function("--light", [&l](std::int64_t) { l.check_intersections = false; },
@@ -727,6 +733,7 @@ mesh::MeshLoadOptions load_options(const MeshOptions& o) {
     l.merge_vertices = fraction(o.merge_text, "--merge-vertices", mesh::kNearDuplicateRelative);
   if (o.drop_opt && o.drop_opt->count() > 0)
     l.drop_small = fraction(o.drop_text, "--drop-small", mesh::kSmallPieceFraction);
+  if (o.wrap_opt && o.wrap_opt->count() > 0) l.wrap = fraction(o.wrap_text, "--wrap", mesh::kWrapRelative);
   l.scale = mesh_scale_of(o.mesh_scale, o.unit, l.unit_stated);
   require(!o.remesh_given || (std::isfinite(o.remesh) && o.remesh > 0.0), "--remesh must be a positive edge length (m)");
   l.remesh_size = o.remesh;

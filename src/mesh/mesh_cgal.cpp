@@ -2,6 +2,10 @@
 #include "mesh_internal.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/alpha_wrap_3.h>
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/detect_features.h>
@@ -13,6 +17,7 @@
 
 #include <algorithm>
 #include <iterator>
+#include <limits>
 #include <mutex>
 
 #include "grft/error.hpp"
@@ -238,6 +243,56 @@ TriMesh unite(const TriMesh& a, const TriMesh& b) {
   }
   if (!ok) throw InputError("the union of overlapping pieces failed (CGAL: the result would not bound a volume)");
   return to_trimesh(out);
+}
+
+TriMesh alpha_wrap(const TriMesh& soup, double alpha, double offset, bool project) {
+  std::vector<Point> pts;
+  pts.reserve(soup.vertices.size());
+  for (const auto& v : soup.vertices) pts.push_back(point(v));
+  std::vector<std::array<std::size_t, 3>> tris;
+  tris.reserve(soup.faces.size());
+  for (const auto& f : soup.faces)
+    tris.push_back({static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]), static_cast<std::size_t>(f[2])});
+  Mesh out;
+  CGAL::alpha_wrap_3(pts, tris, alpha, offset, out);
+  if (out.number_of_faces() == 0) throw NumericalError("grft::mesh: CGAL's alpha wrap returned no surface");
+  TriMesh w = to_trimesh(out);
+  if (!project) return w;
+  // The wrap's skin lies about `offset` outside the input, its facets tilted at random on the
+  // input's flat faces: under RFT's leading rule a face parallel to the motion must stay exactly
+  // parallel. Each vertex within kSkin offsets of the input moves to its closest input point, so
+  // the input's flat faces come back flat; vertices farther out (bridging a gap wider than the
+  // skin) stay where the wrap put them.
+  constexpr double kSkin = 2.0;
+  std::vector<K::Triangle_3> faces;
+  faces.reserve(tris.size());
+  for (const auto& t : tris) {
+    K::Triangle_3 tri(pts[t[0]], pts[t[1]], pts[t[2]]);
+    if (!tri.is_degenerate()) faces.push_back(tri);
+  }
+  using Primitive = CGAL::AABB_triangle_primitive<K, std::vector<K::Triangle_3>::const_iterator>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
+  Tree tree(faces.cbegin(), faces.cend());
+  tree.accelerate_distance_queries();
+  const std::vector<Eigen::Vector3d> wrapped = w.vertices;
+  for (auto& v : w.vertices) {
+    const Point q = tree.closest_point(point(v));
+    const Eigen::Vector3d c(q.x(), q.y(), q.z());
+    if ((c - v).norm() <= kSkin * offset) v = c;
+  }
+  // Where moving onto the input made faces cross (a sharp tip, a thin fin), their corners go
+  // back to the wrap's own places, which never cross; a few rounds settle it, and the last
+  // round puts every vertex of a face still crossing back.
+  constexpr int kRounds = 8;
+  for (int round = 0; round < kRounds; ++round) {
+    std::size_t count = 0;
+    const auto pairs = intersecting_faces(w, {}, std::numeric_limits<std::size_t>::max(), count);
+    if (pairs.empty()) break;
+    for (const auto& [f, g] : pairs)
+      for (const int face : {f, g})
+        for (const int v : w.faces[static_cast<std::size_t>(face)]) w.vertices[static_cast<std::size_t>(v)] = wrapped[static_cast<std::size_t>(v)];
+  }
+  return w;
 }
 
 TriMesh remesh(const TriMesh& body, double size, int iterations, double feature_angle_deg, std::size_t& features) {

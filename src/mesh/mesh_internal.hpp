@@ -88,6 +88,14 @@ TriMesh fill_holes(const TriMesh& piece, double max_size, std::size_t& filled, s
 /// cannot (the pieces self-intersect).
 TriMesh unite(const TriMesh& a, const TriMesh& b);
 
+/// CGAL's 3D alpha wrap of a triangle soup (any faces: open, crossing, non-manifold): a
+/// closed, two-manifold, outward surface without self-intersections that strictly contains the
+/// input, alpha the largest gap it bridges and offset its distance outside the input (m).
+/// project: the wrap's vertices within two offsets of the input are moved onto it (its flat
+/// faces come back flat); the result may then self-intersect where the input does, and is
+/// checked by the caller.
+TriMesh alpha_wrap(const TriMesh& soup, double alpha, double offset, bool project);
+
 /// Isotropic remeshing of a closed outward body to `size` (m), the edges sharper than
 /// feature_angle_deg kept as constrained polylines (split, never flipped or moved off) and
 /// their corners fixed. `features` gets how many edges were kept.

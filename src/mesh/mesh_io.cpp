@@ -297,6 +297,7 @@ class Pipeline {
     analyse();
     if (weld_borders()) analyse();
     record_pieces();
+    if (wrap()) analyse();
     if (drop_small_pieces()) analyse();
     if (fill()) analyse();
     if (opt_.check_intersections && intersections()) analyse();
@@ -412,6 +413,8 @@ class Pipeline {
                        format_double(kWeldRelative) + " (points nearer than that are welded anyway)");
     if (opt_.drop_small < 0 || opt_.drop_small >= 1 || !std::isfinite(opt_.drop_small))
       throw InputError("--drop-small must be a fraction of the total area in (0, 1)");
+    if (!(opt_.wrap >= 0.0 && opt_.wrap < 1.0))
+      throw InputError("--wrap must be a fraction of the box's diagonal in (0, 1) (the largest gap the wrap bridges)");
     if (opt_.fill_holes < 0 || !std::isfinite(opt_.fill_holes))
       throw InputError("--fill-holes must be a positive fraction of the piece's size");
     if (opt_.remesh_size < 0 || !std::isfinite(opt_.remesh_size)) throw InputError("--remesh must be a positive edge length (m)");
@@ -650,6 +653,31 @@ class Pipeline {
     return true;
   }
 
+  // The last resort (--wrap): whatever the pieces as read, the surface becomes CGAL's 3D alpha
+  // wrap around them, closed, two-manifold and intersection-free, strictly outside the input by
+  // the offset. Its faces are all new (source -1).
+  bool wrap() {
+    if (opt_.wrap <= 0) return false;
+    Eigen::Vector3d lo = w_.mesh.vertices.front(), hi = lo;
+    for (const auto& v : w_.mesh.vertices) {
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+    }
+    const double diag = (hi - lo).norm(), alpha = opt_.wrap * diag, offset = alpha / kWrapOffsetRatio;
+    progress("alpha wrap: alpha " + format_double(alpha) + " m, offset " + format_double(offset) + " m");
+    const Measures before = measure(w_);
+    Work n;
+    n.mesh = detail::alpha_wrap(w_.mesh, alpha, offset, true);
+    n.source.assign(n.mesh.faces.size(), -1);
+    w_ = std::move(n);
+    std::ostringstream d;
+    d << "the surface replaced by CGAL's 3D alpha wrap (alpha " << alpha << " m = " << opt_.wrap
+      << " of the box's diagonal, the largest gap it bridges; offset " << offset
+      << " m outside the input): closed, two-manifold, without self-intersections";
+    rep_.repairs.push_back(repair("wrap", d.str(), before));
+    return true;
+  }
+
   bool fill() {
     if (opt_.fill_holes <= 0) return false;
     const auto by_piece = faces_by_piece();
@@ -753,7 +781,7 @@ class Pipeline {
       d.message = "piece " + std::to_string(d.piece) + " intersects itself (" + std::to_string(n) + " pairs of faces), at " + point_text(d.at);
       d.fix = topo_.pieces[static_cast<std::size_t>(p)].area < kSmallPieceFraction * topo_.total_area
                   ? "the piece is small: --drop-small removes it"
-                  : "repair it in a mesh editor (grft does not untangle a surface)";
+                  : "--wrap (the last resort: a closed body wrapped around it, docs/meshes.md), or repair it in a mesh editor";
       rep_.defects.push_back(d);
     }
     if (overlap.empty()) return false;
@@ -780,7 +808,8 @@ class Pipeline {
                     ": the faces inside the other would feel the medium";
         const bool closed = topo_.pieces[static_cast<std::size_t>(pq.first)].closed() &&
                             topo_.pieces[static_cast<std::size_t>(pq.second)].closed();
-        d.fix = closed ? "--union merges them into one body" : "--union needs both pieces closed";
+        d.fix = closed ? "--union merges them into one body (or --wrap wraps one body around them)"
+                       : "--wrap wraps one body around them (--union needs both pieces closed)";
         rep_.defects.push_back(d);
       }
       return false;
@@ -884,8 +913,9 @@ class Pipeline {
         d.message = "piece " + std::to_string(rp) + ": " + std::to_string(piece.non_manifold_edges) +
                     " edges are shared by more than two faces (solids touching along an edge, or a fin), first at " + point_text(d.at);
         d.fix = splitting() ? "the faces around these edges do not pair into closed solids (a fin, or a sheet through a solid): "
-                              "remove the extra faces in a mesh editor"
-                            : "--split-non-manifold (or --repair) pairs the faces around each such edge";
+                              "--wrap wraps one body around them, or remove the extra faces in a mesh editor"
+                            : "--split-non-manifold (or --repair) pairs the faces around each such edge, or --wrap wraps one body "
+                              "around them";
         rep_.defects.push_back(d);
       }
       if (piece.inconsistent_edges) {
@@ -913,6 +943,7 @@ class Pipeline {
         if (fraction <= 0.5)
           helps.emplace_back("--fill-holes " + format_double(fraction) + " (fills holes up to that fraction of the piece)");
         helps.emplace_back("--open-surface (use it open, flagged)");
+        helps.emplace_back("--wrap (a closed body wrapped around it)");
         d.fix = "";
         for (std::size_t i = 0; i < helps.size(); ++i) d.fix += (i ? ", or " : "") + helps[i];
         d.fix += " would help";

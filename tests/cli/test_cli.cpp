@@ -326,6 +326,19 @@ TEST_CASE("3D: a force from the light check says what it skipped", "[cli][3d]") 
   REQUIRE(j.at("warnings").size() >= 1);
   CHECK_THAT(j.at("warnings").dump(), Contains("not checked") && Contains("count twice"));
   CHECK_THAT(run("force --mesh " + two + " --unit m --depth 0.05 --light").out, Contains("warning: self-intersections"));
+  // The refusal names the way forward, and --wrap takes it: one body around both boxes.
+  CHECK_THAT(full.out, Contains("--wrap"));
+  const Run wrapped = run("force --mesh " + two + " --unit m --depth 0.05 --json --wrap", false);
+  REQUIRE(wrapped.status == 0);
+  const auto jw = nlohmann::json::parse(wrapped.out);
+  CHECK(jw.at("intersections_checked").get<bool>());
+  CHECK(jw.at("mesh_repairs").dump() == "[\"wrap\"]");
+  for (const char* bad : {"=1", "=0", "=abc", "=0.01x"}) {
+    const Run r = run("force --mesh " + two + " --unit m --depth 0.05 --wrap" + bad);
+    INFO(bad);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.out, Contains("--wrap '") && Contains("is not a fraction in (0, 1)"));
+  }
   // A checked body says it was checked.
   const Run one = run("force --body box --size 0.02,0.02,0.02 --depth 0.05 --json", false);
   CHECK(nlohmann::json::parse(one.out).at("intersections_checked").get<bool>());

@@ -353,3 +353,60 @@ TEST_CASE("repair: dropping repeated faces counts triangles before and after, no
   CHECK(r->faces_after == 12);
   CHECK(body.faces.size() == 12);
 }
+
+TEST_CASE("repair: the wrap gives a body for overlapping pieces, a fin and a self-crossing surface (issue 38)", "[mesh][repair]") {
+  // Two 2 cm cubes overlapping by half their side are, as a body, the 3 x 2 x 2 cm box: the wrap
+  // (at its default alpha, 1% of the diagonal) gives that box's area, volume and RFT force. The
+  // wrap lies `offset` outside the input and is projected back onto it, so what remains is the
+  // rounding of its edges: kWrapTol bounds area and volume, kWrapForceTol the force (the default's
+  // measured change on clean bodies: median 0.09%, scripts/wrap-defaults).
+  constexpr double kWrapTol = 0.005, kWrapForceTol = 0.01;
+  const TriMesh a = primitives::box(0.02, 0.02, 0.02, 0.02);
+  const TriMesh two = joined(a, moved(a, {0.01, 0, 0}));
+  const mesh::MeshDefect* d0 = nullptr;
+  const mesh::MeshReport refused = refusal(two);
+  d0 = found(refused, "overlap");
+  REQUIRE(d0);
+  CHECK_THAT(d0->fix, Contains("--wrap"));
+  mesh::MeshLoadOptions o;
+  o.wrap = mesh::kWrapRelative;
+  mesh::MeshReport rep;
+  const TriMesh body = mesh::check_mesh(two, "two cubes", o, &rep);
+  REQUIRE(repaired(rep, "wrap"));
+  CHECK(rep.intersections_checked);
+  const TriMesh box = moved(primitives::box(0.03, 0.02, 0.02, 0.002), {0.005, 0, 0});
+  CHECK(body.volume() == Approx(box.volume()).epsilon(kWrapTol));
+  CHECK(body.area() == Approx(box.area()).epsilon(kWrapTol));
+  for (const Vector3d& v : {Vector3d(0.1, 0, 0), Vector3d(0.1, 0.02, -0.03), Vector3d(0, 0, -0.1)}) {
+    const Wrench3D wb = drag(body, {0, 0, -0.04}, v), wx = drag(box, {0, 0, -0.04}, v);
+    INFO("v = " << v.transpose() << ": wrapped F = " << wb.F.transpose() << ", box " << wx.F.transpose());
+    CHECK((wb.F - wx.F).norm() < kWrapForceTol * wx.F.norm());
+  }
+  // A fin: a triangle hanging off an edge of a cube (an edge in three faces) is refused, naming
+  // the wrap; wrapped, the body is the cube and a thin sheet around the fin.
+  TriMesh fin = a;
+  fin.vertices.push_back({0.03, 0.0, 0.01});
+  fin.faces.push_back({[&] {
+                         int i = -1;
+                         for (std::size_t k = 0; k < a.vertices.size(); ++k)
+                           if ((a.vertices[k] - Vector3d(0.01, -0.01, 0.01)).norm() < 1e-12) i = static_cast<int>(k);
+                         return i;
+                       }(),
+                       [&] {
+                         int i = -1;
+                         for (std::size_t k = 0; k < a.vertices.size(); ++k)
+                           if ((a.vertices[k] - Vector3d(0.01, 0.01, 0.01)).norm() < 1e-12) i = static_cast<int>(k);
+                         return i;
+                       }(),
+                       static_cast<int>(fin.vertices.size() - 1)});
+  REQUIRE(fin.faces.back()[0] >= 0);
+  REQUIRE(fin.faces.back()[1] >= 0);
+  const mesh::MeshReport rf = refusal(fin, with([](mesh::MeshLoadOptions& x) { x.split_non_manifold = true; }));
+  const mesh::MeshDefect* nm = found(rf, "non_manifold_edge");
+  REQUIRE(nm);
+  CHECK_THAT(nm->fix, Contains("--wrap"));
+  mesh::MeshReport rw;
+  const TriMesh wrapped_fin = mesh::check_mesh(fin, "fin", o, &rw);
+  CHECK(wrapped_fin.volume() == Approx(a.volume()).epsilon(0.02));
+  CHECK_THROWS_AS(mesh::check_mesh(two, "two", with([](mesh::MeshLoadOptions& x) { x.wrap = 1.0; })), InputError);
+}

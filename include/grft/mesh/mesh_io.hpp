@@ -23,6 +23,11 @@ inline constexpr double kSmallPieceFraction = 1e-3;
 inline constexpr double kFeatureAngleDeg = 30.0;
 /// --remesh warns when the area changes by more than this fraction.
 inline constexpr double kRemeshAreaWarning = 0.01;
+/// The wrap's alpha over its offset: the offset, the distance the wrap lies outside the input,
+/// is the part that changes a clean body's force (by about 3 offset / size), CGAL's own default ratio.
+inline constexpr double kWrapOffsetRatio = 30.0;
+/// The wrap's default alpha, as a fraction of the box's diagonal (--wrap alone).
+inline constexpr double kWrapRelative = 0.01;
 
 struct MeshLoadOptions {
   double scale = 1.0;             ///< multiplies every coordinate (1e-3 for a millimetre file)
@@ -35,6 +40,10 @@ struct MeshLoadOptions {
   bool split_non_manifold = false;  ///< pair the faces around edges with > 2 faces by angle
   double fill_holes = 0.0;        ///< > 0: fill holes whose size is up to this fraction of their piece's (CGAL, faired)
   bool union_overlaps = false;    ///< unite closed pieces that overlap (CGAL corefinement)
+  /// > 0: the last resort for any soup (self-intersecting, finned, open, overlapping): the
+  /// surface is replaced by CGAL's 3D alpha wrap, alpha = wrap times the box's diagonal (the
+  /// largest gap bridged), offset = alpha / kWrapOffsetRatio outside the input.
+  double wrap = 0.0;
   bool open_surface = false;      ///< accept open pieces, oriented by the winding number; flags the result
   bool check_intersections = true;  ///< false: the light check, which skips self-intersection and overlap tests
   double remesh_size = 0.0;       ///< > 0: isotropic remeshing to this target edge length (m)
