@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <functional>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -678,10 +679,34 @@ class Pipeline {
     return true;
   }
 
+  // How far the patches a fill added (the faces from `first` on, each hole's patch a connected
+  // set) bulge: the largest over the patches of their area over the area of their flat span
+  // (the length of the patch's vector area, which depends on the hole's loop alone), less one.
+  static double patch_bulge(const TriMesh& m, std::size_t first) {
+    std::vector<int> root(m.vertices.size());
+    std::iota(root.begin(), root.end(), 0);
+    const std::function<int(int)> find = [&](int v) { return root[v] == v ? v : root[v] = find(root[v]); };
+    for (std::size_t f = first; f < m.faces.size(); ++f)
+      for (int k = 1; k < 3; ++k) root[find(m.faces[f][k])] = find(m.faces[f][0]);
+    std::map<int, std::pair<double, Eigen::Vector3d>> patch;  // root -> (area, vector area)
+    for (std::size_t f = first; f < m.faces.size(); ++f) {
+      const auto& t = m.faces[f];
+      const Eigen::Vector3d a = 0.5 * (m.vertices[t[1]] - m.vertices[t[0]]).cross(m.vertices[t[2]] - m.vertices[t[0]]);
+      auto& e = patch.emplace(find(t[0]), std::make_pair(0.0, Eigen::Vector3d::Zero().eval())).first->second;
+      e.first += a.norm();
+      e.second += a;
+    }
+    double worst = 0.0;
+    for (const auto& [r, e] : patch)
+      if (e.second.norm() > 0.0) worst = std::max(worst, e.first / e.second.norm() - 1.0);
+    return worst;
+  }
+
   bool fill() {
     if (opt_.fill_holes <= 0) return false;
     const auto by_piece = faces_by_piece();
     std::size_t filled = 0, left = 0;
+    double bulging = 0.0;
     const Measures before = measure(w_);
     Work n;
     n.mesh.vertices = w_.mesh.vertices;
@@ -703,9 +728,11 @@ class Pipeline {
         part.faces.push_back(t);
       }
       std::size_t fi = 0, le = 0;
+      const std::size_t kept = by_piece[p].size();
       const TriMesh done = detail::fill_holes(compact(part), opt_.fill_holes * piece.size(), fi, le);
       filled += fi;
       left += le;
+      bulging = std::max(bulging, patch_bulge(done, kept));
       // The filled piece's points are appended; its original faces keep their source where
       // they are unchanged (CGAL keeps them first, in order).
       const int off = static_cast<int>(n.mesh.vertices.size());
@@ -724,6 +751,17 @@ class Pipeline {
                                       " of their piece's size filled (CGAL: triangulated, refined, faired); " +
                                       std::to_string(left) + " larger ones left",
                                   before));
+    // A fill should span its hole as the surface around it does: on a flat hole flat, on a
+    // curved body's missing cap about as much more than flat as the cap (a 1.7% cap of a sphere:
+    // 1%). More than kFillBulgeWarning means the fairing bulged the patch.
+    if (bulging > kFillBulgeWarning) {
+      std::ostringstream w;
+      w << "--fill-holes: a patch's area is " << 100 * bulging << "% above its hole's flat span (more than "
+        << 100 * kFillBulgeWarning << "%: the fairing bulged it); the volume changed by "
+        << 100 * (rep_.repairs.back().volume_after / rep_.repairs.back().volume_before - 1.0)
+        << "%. If the hole is flat, the body is now wrong there: close it in a mesh editor, or --wrap";
+      rep_.warnings.push_back(w.str());
+    }
     return true;
   }
   // Keep faces sorted by source (new faces, -1, first) for read_piece's lookup.
@@ -803,7 +841,11 @@ class Pipeline {
         }
         d.count = n;
         locate(d, fs);
-        d.message = "pieces " + std::to_string(d.piece) + " and " + std::to_string(d.other) + " overlap (" + std::to_string(n) +
+        const auto name = [](int piece) { return piece < 0 ? std::string("a piece the repairs made") : "piece " + std::to_string(piece); };
+        d.message = (d.piece == d.other && d.piece >= 0 ? "two parts of piece " + std::to_string(d.piece) + " (split at its "
+                                                                                              "non-manifold edges)"
+                                                         : name(d.piece) + " and " + name(d.other)) +
+                    " overlap (" + std::to_string(n) +
                     " pairs of faces cross; each piece is clean on its own), at " + point_text(d.at) +
                     ": the faces inside the other would feel the medium";
         const bool closed = topo_.pieces[static_cast<std::size_t>(pq.first)].closed() &&
@@ -898,7 +940,7 @@ class Pipeline {
                       : read_piece(by_piece[static_cast<std::size_t>(piece.enclosed_by)].front());
         d.count = piece.faces;
         d.message = std::string(piece.cavity() ? "a cavity" : "a piece") + " (" + std::to_string(piece.faces) +
-                    " faces) inside piece " + std::to_string(d.other) +
+                    " faces) inside " + (d.other < 0 ? std::string("another piece (one the repairs made)") : "piece " + std::to_string(d.other)) +
                     ": it never touches the medium and is left out of the body";
         rep_.defects.push_back(d);
         if (rp >= 0) rep_.pieces[static_cast<std::size_t>(rp)].role = piece.cavity() ? "cavity" : "inner_shell";
@@ -932,7 +974,8 @@ class Pipeline {
         d.count = piece.holes.size();
         std::ostringstream m;
         m << "piece " << rp << " is open: " << piece.holes.size() << (piece.holes.size() == 1 ? " hole" : " holes") << " ("
-          << piece.border_edges << " border edges); the largest has " << big->edges << " edges and is " << big->size()
+          << piece.border_edges << (piece.border_edges == 1 ? " border edge" : " border edges") << "); the largest has "
+          << big->edges << (big->edges == 1 ? " edge" : " edges") << " and is " << big->size()
           << " m across (" << big->size() / std::max(piece.size(), 1e-300) << " of the piece), at " << point_text(big->lo)
           << " to " << point_text(big->hi);
         d.message = m.str();

@@ -52,9 +52,12 @@ std::string MeshReport::summary() const {
     }
   }
   for (const auto& r : repairs) {
-    s << "repaired: " << r.name << ": " << r.detail << " (faces " << r.faces_before << " -> " << r.faces_after << ", area "
-      << r.area_before << " -> " << r.area_after << " m^2, volume " << r.volume_before << " -> " << r.volume_after
-      << " m^3)\n";
+    s << "repaired: " << r.name << ": " << r.detail << " (faces " << r.faces_before << " -> " << r.faces_after;
+    // Repairs that measure nothing (the weld moves no point) have no area to report.
+    if (r.area_before > 0.0 || r.area_after > 0.0)
+      s << ", area " << r.area_before << " -> " << r.area_after << " m^2, volume " << r.volume_before << " -> "
+        << r.volume_after << " m^3";
+    s << ")\n";
   }
   if (!intersections_checked) s << "note: self-intersections and overlaps were not checked (light check)\n";
   for (const auto& w : warnings) s << "warning: " << w << "\n";

@@ -307,3 +307,14 @@ TEST_CASE("meshes: a header announcing fewer faces than the file holds is refuse
   CHECK_THROWS_WITH(mesh::load_mesh(kDir + "/two_short_bin.ply"),
                     Contains("bytes of records it does not announce"));
 }
+
+TEST_CASE("meshes: the report's wording", "[mesh][io]") {
+  // A weld measures nothing (no point moves): its line gives no "area 0 -> 0 m^2" (issue 38).
+  binary_stl(kDir + "/cube_words.stl", cube());
+  mesh::MeshReport rep;
+  mesh::load_mesh(kDir + "/cube_words.stl", {}, &rep);
+  REQUIRE(repaired(rep, "weld"));
+  const std::string s = rep.summary();
+  CHECK_THAT(s, Contains("repaired: weld"));
+  CHECK(s.find("area 0 -> 0") == std::string::npos);
+}

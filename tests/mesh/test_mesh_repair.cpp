@@ -213,6 +213,7 @@ TEST_CASE("repair: holes are filled on request, and open surfaces used only in o
   // of the sphere's volume and area.
   CHECK(filled.volume() == Approx(sphere.volume()).epsilon(0.01));
   CHECK(filled.area() == Approx(sphere.area()).epsilon(0.01));
+  CHECK(rep.warnings.empty());  // the cap's patch bulges as the sphere does: no warning
   // A holed surface used as it is: flagged, oriented by the winding number even when given
   // inward.
   mesh::MeshReport open;
@@ -409,4 +410,36 @@ TEST_CASE("repair: the wrap gives a body for overlapping pieces, a fin and a sel
   const TriMesh wrapped_fin = mesh::check_mesh(fin, "fin", o, &rw);
   CHECK(wrapped_fin.volume() == Approx(a.volume()).epsilon(0.02));
   CHECK_THROWS_AS(mesh::check_mesh(two, "two", with([](mesh::MeshLoadOptions& x) { x.wrap = 1.0; })), InputError);
+}
+
+TEST_CASE("repair: a fill that bulges a flat hole is flagged (issue 38)", "[mesh][repair]") {
+  // A 2 cm box gridded at 2 mm, missing a flat square of its top. A 1.2 cm hole inside the face
+  // is filled flat (the box's volume to rounding) with no warning; the whole top (its rim on
+  // the box's edges) is faired into a dome, +11.6% of volume measured: the patch's area exceeds
+  // its flat span by more than kFillBulgeWarning and the report must say so.
+  constexpr double kFlatFillTol = 1e-9;
+  const TriMesh box = primitives::box(0.02, 0.02, 0.02, 0.002);
+  for (const double half : {0.006, 0.011}) {
+    TriMesh holed = box;
+    holed.faces.clear();
+    for (const auto& f : box.faces) {
+      const Vector3d c = (box.vertices[f[0]] + box.vertices[f[1]] + box.vertices[f[2]]) / 3.0;
+      if (!(c.z() > 0.0099 && std::abs(c.x()) < half && std::abs(c.y()) < half)) holed.faces.push_back(f);
+    }
+    REQUIRE(holed.faces.size() < box.faces.size());
+    mesh::MeshReport rep;
+    const TriMesh filled = mesh::check_mesh(holed, "holed box", with([](mesh::MeshLoadOptions& o) { o.fill_holes = 2.0; }), &rep);
+    REQUIRE(repaired(rep, "fill_holes"));
+    const double dv = filled.volume() / box.volume() - 1.0;
+    bool warned = false;
+    for (const auto& w : rep.warnings) warned = warned || w.find("bulged") != std::string::npos;
+    INFO("hole half-width " << half << ": volume change " << 100 * dv << "%, warned " << warned);
+    if (half < 0.01) {
+      CHECK(std::abs(dv) < kFlatFillTol);
+      CHECK_FALSE(warned);
+    } else {
+      CHECK(dv > 0.05);
+      CHECK(warned);
+    }
+  }
 }

@@ -23,6 +23,8 @@ inline constexpr double kSmallPieceFraction = 1e-3;
 inline constexpr double kFeatureAngleDeg = 30.0;
 /// --remesh warns when the area changes by more than this fraction.
 inline constexpr double kRemeshAreaWarning = 0.01;
+/// --fill-holes warns when a patch's area exceeds its hole's flat span by more than this.
+inline constexpr double kFillBulgeWarning = 0.05;
 /// The wrap's alpha over its offset: the offset, the distance the wrap lies outside the input,
 /// is the part that changes a clean body's force (by about 3 offset / size), CGAL's own default ratio.
 inline constexpr double kWrapOffsetRatio = 30.0;
