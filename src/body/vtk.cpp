@@ -8,15 +8,22 @@
 
 namespace grft {
 
+namespace {
+// Array positions in input order (the mesh's faces without the dropped ones), as the
+// workspace's per-element forces are: cell k is the element at array position at[k].
+std::vector<std::size_t> input_order(const Surface& S) {
+  std::vector<std::size_t> at(S.size());
+  for (std::size_t i = 0; i < S.size(); ++i) at[S.input_index(i)] = i;
+  return at;
+}
+}  // namespace
+
 void write_vtk(const std::string& path, const Evaluator& ev, const Pose& X, const Evaluator::Workspace& ws,
                double surface_z) {
   require(ws.stores_elements(), "write_vtk needs a workspace that stores per-element forces (make_workspace(true))");
   const Surface& S = ev.surface();
   const std::size_t n = S.size();
-  // Cells in input order (the mesh's faces without the dropped ones), as the workspace's
-  // per-element forces are: cell k is the element at array position at[k].
-  std::vector<std::size_t> at(n);
-  for (std::size_t i = 0; i < n; ++i) at[S.input_index(i)] = i;
+  const std::vector<std::size_t> at = input_order(S);
   write_file_atomic(path, [&](std::ostream& o) {
     o.precision(9);
     o << "# vtk DataFile Version 3.0\ngrft surface forces\nASCII\nDATASET POLYDATA\nPOINTS " << 3 * n << " double\n";
@@ -57,8 +64,7 @@ void write_elements_csv(const std::string& path, const Evaluator& ev, const Pose
   require(ws.stores_elements(), "write_elements_csv needs a workspace that stores per-element forces (make_workspace(true))");
   const Surface& S = ev.surface();
   const std::size_t n = S.size();
-  std::vector<std::size_t> at(n);
-  for (std::size_t i = 0; i < n; ++i) at[S.input_index(i)] = i;
+  const std::vector<std::size_t> at = input_order(S);
   write_file_atomic(path, [&](std::ostream& o) {
     o.precision(12);
     o << "# grft force: per-element forces of the 3D body at its pose (world frame, m, N); depth below the surface "

@@ -129,7 +129,24 @@ double unit_scale(const std::string& unit) {
 
 void write_mesh(const TriMesh& mesh, const std::string& path) {
   const std::string e = detail::extension(path);
-  if (e == "stl") return write_stl(mesh, path);
+  if (e == "stl") {
+    // STL stores float32: a body that is clean in double may not be after the rounding (a
+    // union's faces a few ulps apart cross). The rounded body is checked as it will read back,
+    // and refused before anything is written if it would be refused then.
+    TriMesh rounded = mesh;
+    for (auto& v : rounded.vertices)
+      v = Eigen::Vector3d(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z()));
+    try {
+      check_mesh(rounded, path);
+    } catch (const MeshError& err) {
+      std::string why;
+      for (const auto& d : err.report().defects)
+        if (d.blocking) why += (why.empty() ? "" : "; ") + d.kind + ": " + d.message;
+      throw InputError(path + ": not written: the body rounded to STL's float32 coordinates would read back refused (" + why +
+                       "); write it as .obj or .off, which keep full precision");
+    }
+    return write_stl(mesh, path);
+  }
   if (e != "obj" && e != "off") throw InputError(path + ": grft writes .stl, .obj or .off meshes");
   write_file_atomic(path, [&](std::ostream& o) {
     o.precision(17);

@@ -328,7 +328,7 @@ TEST_CASE("3D: a force from the light check says what it skipped", "[cli][3d]") 
   CHECK_THAT(run("force --mesh " + two + " --unit m --depth 0.05 --light").out, Contains("warning: self-intersections"));
   // The refusal names the way forward, and --wrap takes it: one body around both boxes.
   CHECK_THAT(full.out, Contains("--wrap"));
-  const Run wrapped = run("force --mesh " + two + " --unit m --depth 0.05 --json --wrap", false);
+  const Run wrapped = run("force --mesh " + two + " --unit m --depth 0.05 --json --wrap=0.05", false);
   REQUIRE(wrapped.status == 0);
   const auto jw = nlohmann::json::parse(wrapped.out);
   CHECK(jw.at("intersections_checked").get<bool>());

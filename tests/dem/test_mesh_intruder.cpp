@@ -260,17 +260,26 @@ TEST_CASE("dem mesh intrusion: grains centred on the body's surface at insertion
   CHECK(body.surface_distance({0.004, 0.004, -0.001}, r) == Approx(0.001).epsilon(1e-12));
 }
 
+namespace {
+// The small 3D bed's drag: 3 PD deep from 0.35 of its length at 0.1 m/s, over `travel_pd` in
+// `samples` samples.
+MeshIntrusionConfig small_drag3(const Bed3& b, double travel_pd, int samples) {
+  MeshIntrusionConfig c;
+  c.depth = 3 * kPD;
+  c.start_x = 0.35 * b.world->box().lx;
+  c.motion = {{{0.1, 0.0, 0.0}, {0.0, 0.0, 0.0}, travel_pd * kPD / 0.1}};
+  c.sample_steps = std::lround(c.motion[0].duration / b.world->dt() / samples);
+  return c;
+}
+}  // namespace
+
 TEST_CASE("dem mesh intrusion: a sphere dragged through a 3D bed", "[dem]") {
   // A 3 PD sphere (16 x 8 facets) dragged 0.6 PD at 3 PD depth at 0.1 m/s in 25 samples: the
   // grains take power from it
   // (F.v < 0 by 3 standard errors) and, the scene being mirror-symmetric in y, the side force
   // is zero within 3 standard errors; a periodic bed and a sphere too close to a wall are refused.
   const Bed3& b = bed3();
-  MeshIntrusionConfig c;
-  c.depth = 3 * kPD;
-  c.start_x = 0.35 * b.world->box().lx;
-  c.motion = {{{0.1, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0.6 * kPD / 0.1}};
-  c.sample_steps = std::lround(c.motion[0].duration / b.world->dt() / 25);
+  const MeshIntrusionConfig c = small_drag3(b, 0.6, 25);
   const TriMesh sphere = prim::sphere(1.5 * kPD, 16, 8);
   const IntrusionResult r = intrude_mesh(*b.world, b.report.surface_z, sphere, "sphere", c);
   REQUIRE(r.segments.size() == 1);
@@ -294,11 +303,7 @@ TEST_CASE("dem mesh intrusion: a dragged sphere's faces add up to its force in e
   // force in every sample (the same sums in another order: rounding), and the front half (faces
   // facing +x) carries the drag.
   const Bed3& b = bed3();
-  MeshIntrusionConfig c;
-  c.depth = 3 * kPD;
-  c.start_x = 0.35 * b.world->box().lx;
-  c.motion = {{{0.1, 0.0, 0.0}, {0.0, 0.0, 0.0}, 0.4 * kPD / 0.1}};
-  c.sample_steps = std::lround(c.motion[0].duration / b.world->dt() / 20);
+  MeshIntrusionConfig c = small_drag3(b, 0.4, 20);
   c.record_elements = true;
   const TriMesh sphere = prim::sphere(1.5 * kPD, 16, 8);
   const IntrusionResult r = intrude_mesh(*b.world, b.report.surface_z, sphere, "sphere", c);

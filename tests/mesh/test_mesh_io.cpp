@@ -318,3 +318,34 @@ TEST_CASE("meshes: the report's wording", "[mesh][io]") {
   CHECK_THAT(s, Contains("repaired: weld"));
   CHECK(s.find("area 0 -> 0") == std::string::npos);
 }
+
+TEST_CASE("meshes: an STL that would read back refused is not written", "[mesh][io][errors]") {
+  // Two boxes united, the second's top 1e-9 m above the first's (0.12 m up): the union's step
+  // is clean in double, but STL's float32 (spacing 7.5e-9 there) folds it into 8 crossing
+  // pairs. Before session 20 `--write body.stl` wrote it and reading it back refused it; now
+  // the STL is refused before anything is written, naming .obj and .off, which read back clean.
+  const auto box = [](Eigen::Vector3d lo, Eigen::Vector3d hi) {
+    TriMesh m = primitives::box(hi.x() - lo.x(), hi.y() - lo.y(), hi.z() - lo.z(), 1.0);
+    for (auto& v : m.vertices) v += 0.5 * (lo + hi);
+    return m;
+  };
+  TriMesh two = box({0.1, 0.1, 0.1}, {0.12, 0.12, 0.12});
+  const TriMesh b = box({0.11, 0.105, 0.105}, {0.13, 0.115, 0.12 + 1e-9});
+  const int off = static_cast<int>(two.vertices.size());
+  two.vertices.insert(two.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (auto f : b.faces) two.faces.push_back({f[0] + off, f[1] + off, f[2] + off});
+  mesh::MeshLoadOptions o;
+  o.union_overlaps = true;
+  const TriMesh body = mesh::check_mesh(two, "step", o);
+  const std::string stl = kDir + "/step_union.stl", obj = kDir + "/step_union.obj";
+  std::remove(stl.c_str());
+  CHECK_THROWS_WITH(mesh::write_mesh(body, stl), Contains("not written") && Contains(".obj or .off"));
+  CHECK_FALSE(std::ifstream(stl).good());
+  mesh::write_mesh(body, obj);
+  const TriMesh back = mesh::load_mesh(obj);
+  CHECK(back.volume() == Approx(body.volume()).epsilon(1e-12));
+  // A body STL holds cleanly is written, and reads back.
+  const std::string cube_stl = kDir + "/cube_written.stl";
+  mesh::write_mesh(cube(), cube_stl);
+  CHECK(mesh::load_mesh(cube_stl).faces.size() == 12);
+}

@@ -357,7 +357,8 @@ TEST_CASE("repair: dropping repeated faces counts triangles before and after, no
 
 TEST_CASE("repair: the wrap gives a body for overlapping pieces, a fin and a self-crossing surface (issue 38)", "[mesh][repair]") {
   // Two 2 cm cubes overlapping by half their side are, as a body, the 3 x 2 x 2 cm box: the wrap
-  // (at its default alpha, 1% of the diagonal) gives that box's area, volume and RFT force. The
+  // (alpha 2% of the diagonal: a quarter of the default's faces, for the suite's time) gives that
+  // box's area, volume and RFT force. The
   // wrap lies `offset` outside the input and is projected back onto it, so what remains is the
   // rounding of its edges: kWrapTol bounds area and volume, kWrapForceTol the force (the default's
   // measured change on clean bodies: median 0.09%, scripts/wrap-defaults).
@@ -370,7 +371,7 @@ TEST_CASE("repair: the wrap gives a body for overlapping pieces, a fin and a sel
   REQUIRE(d0);
   CHECK_THAT(d0->fix, Contains("--wrap"));
   mesh::MeshLoadOptions o;
-  o.wrap = mesh::kWrapRelative;
+  o.wrap = 2 * mesh::kWrapRelative;
   mesh::MeshReport rep;
   const TriMesh body = mesh::check_mesh(two, "two cubes", o, &rep);
   REQUIRE(repaired(rep, "wrap"));

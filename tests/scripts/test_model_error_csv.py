@@ -22,11 +22,19 @@ def rows(path):
 
 def main():
     committed = rows(os.path.join(ROOT, "bench", "results", "model_error.csv"))
+    # The committed CSV's cases, with its run count: the benchmark has grown (issue 35) while
+    # its new cases' runs are being made; the headline's cases are held here.
+    cases = sorted({c for c, _ in committed})
+    runs = {r["runs"] for r in committed.values()}
+    if len(runs) != 1:
+        print("FAILED: the committed CSV mixes run counts %s" % sorted(runs))
+        return 1
     with tempfile.TemporaryDirectory() as tmp:
         out = os.path.join(tmp, "me.csv")
         env = dict(os.environ, MPLBACKEND="Agg")
-        subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "model-error"), "--runs", "3", "--cached", "--grft", GRFT,
-                        "--out", out], check=True, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "model-error"), "--runs", runs.pop(), "--cached", "--grft", GRFT,
+                        "--cases", ",".join(cases), "--elements-out", "", "--out", out],
+                       check=True, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
         now = rows(out)
     failed = 0
     if set(now) != set(committed):

@@ -144,7 +144,8 @@ double unit_scale(const std::string& unit);
 TriMesh load_mesh(const std::string& path, const MeshLoadOptions& opt = {}, MeshReport* report = nullptr);
 
 /// Writes a mesh by extension: .stl (binary, float32), .obj or .off (text, full precision),
-/// atomically (the file appears whole or not at all). InputError for another extension.
+/// atomically (the file appears whole or not at all). InputError for another extension, and
+/// for an STL whose float32 rounding would make the body read back refused (nothing written).
 void write_mesh(const TriMesh& mesh, const std::string& path);
 
 /// Checks (and repairs) an in-memory mesh the same way.
