@@ -48,6 +48,7 @@ refuses "--wake-fade must be in [0, 1]" "$tmp/me.csv" "$s/model-error" --wake-fa
 refuses "every --weights value must be in (0, 1]" "$tmp/cv.csv" "$s/model-cv" --weights 0.9,1.5 --out "$tmp/cv.csv"
 refuses "--weights takes numbers" "$tmp/cv.csv" "$s/model-cv" --weights a,b --out "$tmp/cv.csv"
 refuses "every --wake-grid value must be" "$tmp/cv.csv" "$s/model-cv" --wake-grid 0,-1 --out "$tmp/cv.csv"
+refuses "every --scales value must be" "$tmp/cv.csv" "$s/model-cv" --scales 1,0 --out "$tmp/cv.csv"
 refuses "invalid choice" "$tmp/mc.csv" "$s/model-choices" --choice nope --out "$tmp/mc.csv"
 refuses "--plate $tmp/none.csv does not exist" "$tmp/mc.csv" "$s/model-choices" --plate "$tmp/none.csv" --out "$tmp/mc.csv" --grft "$GRFT"
 refuses "--generic $tmp/none.csv does not exist" "$tmp/mc.csv" "$s/model-choices" --generic "$tmp/none.csv" --out "$tmp/mc.csv" --grft "$GRFT"
