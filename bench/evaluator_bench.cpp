@@ -276,6 +276,16 @@ void report_agreement() {
     std::printf("# %s: |F_grft - F_straightforward| / |F| = %.2e, |M_grft - M_straightforward| / |M| = %.2e (sphere fully submerged)\n",
                 names[m], (a.F - b[0]).norm() / b[0].norm(), (a.M - b[1]).norm() / b[1].norm());
   }
+  // Li 2013 with tension allowed on both sides: the same comparison without the rule.
+  const Li2013 allowed(Li2013::kZetaGlassBeads, Li2013Coefficients::generic(), TensionRule::allowed);
+  const Evaluator ev(sphere(), Li3D(allowed));
+  auto ws = ev.make_workspace();
+  const Wrench3D a = ev.evaluate(X, V, {}, ws);
+  bench::LiNaive naive;
+  naive.li = allowed;
+  const auto b = bench::wrench(els, p, v, naive);
+  std::printf("# li2013, tension allowed: |F_grft - F_straightforward| / |F| = %.2e, |M_grft - M_straightforward| / |M| = %.2e\n",
+              (a.F - b[0]).norm() / b[0].norm(), (a.M - b[1]).norm() / b[1].norm());
 }
 }  // namespace
 

@@ -93,6 +93,12 @@ struct LiNaive {
     k[0] = li.zeta() * (side * e1[0] - f23 * a[0] * e2[0]);
     k[1] = li.zeta() * (side * e1[1] - f23 * a[0] * e2[1]);
     k[2] = li.zeta() * f23 * a[1];
+    // Li's tension rule (Li2013::tension(), clipped by default, as grft's Li3D): a stress that
+    // pulls the face outward (k . n > 0) loses its normal part. Before session 20 this version
+    // had no rule, and its 1.28e-2 difference from grft's clipped law was that rule alone.
+    const double kn = k[0] * n[0] + k[1] * n[1] + k[2] * n[2];
+    if (li.tension() == grft::TensionRule::clipped && kn > 0.0)
+      for (int c = 0; c < 3; ++c) k[c] -= kn * n[c];
   }
 };
 
