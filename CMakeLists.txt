@@ -64,7 +64,8 @@ add_library(grft_core
   src/body/surface.cpp
   src/media/medium3d.cpp
   src/body/evaluator.cpp
-  src/body/vtk.cpp)
+  src/body/vtk.cpp
+  src/front/model.cpp)
 add_library(grft::core ALIAS grft_core)
 set_target_properties(grft_core PROPERTIES OUTPUT_NAME grft_core EXPORT_NAME core)
 target_include_directories(grft_core PUBLIC
@@ -72,6 +73,10 @@ target_include_directories(grft_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(grft_core PUBLIC Eigen3::Eigen PRIVATE GSL::gsl TBB::tbb $<BUILD_INTERFACE:grft_warnings>)
 target_compile_definitions(grft_core PRIVATE GRFT_VERSION="${PROJECT_VERSION}")
+# Shipped data by name (grft/front/model.hpp find_data_file): after $GRFT_DATA_DIR and the
+# share/grft found from the library's own location, the configured prefix and the source tree.
+set_property(SOURCE src/front/model.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+  GRFT_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/grft" GRFT_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 # math-errno off lets sqrt vectorise; no -ffast-math (it changes results near discontinuities).
 # -fopenmp-simd honours `omp simd reduction` in the evaluator without -ffast-math.
 target_compile_options(grft_core PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno -fopenmp-simd>)

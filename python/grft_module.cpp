@@ -87,45 +87,65 @@ py::array_t<long long> faces_array(const TriMesh& m) {
   return a;
 }
 
-// The Evaluator's table argument: a PlateTable for model "table" (None: the wedge model), a
-// GenericTable for model "generic" (required).
-// Li 2013's tension rule from its Python spelling; only Li takes anything but the default.
-TensionRule tension_of(const std::string& tension, const std::string& model) {
-  if (tension != "clipped" && tension != "allowed")
-    throw py::value_error("tension '" + tension + "': expected 'clipped' (the default) or 'allowed' (Li as published)");
-  if (tension != "clipped" && model != "li2013")
-    throw py::value_error("tension is Li 2013's rule: give it with model 'li2013' (not '" + model + "')");
-  return tension == "allowed" ? TensionRule::allowed : TensionRule::clipped;
+// A str or any os.PathLike (pathlib.Path) as a file name.
+std::string fspath(const py::object& path);
+
+// The law's keywords as the front layer's ModelSpec (grft/front/model.hpp), which reads the
+// name, refuses a keyword the law does not read and builds the medium: the command's rules, in
+// Python's spelling. table: a PlateTable or a file (model 'table'), a GenericTable (model
+// 'generic'), or None.
+ModelSpec spec_of(const std::string& model, const py::object& table, std::optional<double> zeta,
+                  std::optional<double> rft_density, std::optional<double> rft_mu,
+                  std::optional<double> rft_mu_surface, std::optional<double> gravity,
+                  const std::optional<std::string>& tension) {
+  ModelSpec s;
+  s.spelling = Spelling::keyword;
+  s.model = model;
+  if (py::isinstance<PlateTable>(table)) s.plate = table.cast<const PlateTable&>();
+  else if (py::isinstance<GenericTable>(table)) s.generic = table.cast<const GenericTable&>();
+  else if (py::isinstance<py::str>(table) || py::hasattr(table, "__fspath__")) s.table = fspath(table);
+  else if (!table.is_none())
+    throw py::type_error("table must be a grft.PlateTable, a grft.GenericTable, a file name or None, not " +
+                         std::string(py::str(py::type::of(table).attr("__name__"))));
+  s.zeta = zeta;
+  s.tension = tension;
+  s.rft_density = rft_density;
+  s.rft_mu = rft_mu;
+  s.rft_mu_surface = rft_mu_surface;
+  s.gravity = gravity;
+  return s;
 }
 
-Medium3D make_medium(const std::string& model, const py::object& table, double zeta, double rft_density,
-                     double rft_mu, double rft_mu_surface, double gravity, const std::string& tension) {
-  const TensionRule rule = tension_of(tension, model);
-  const auto wrong_table = [&](const char* expected) {
-    return py::type_error("model '" + model + "': table must be " + expected + ", not " +
-                          std::string(py::str(py::type::of(table).attr("__name__"))));
+// The keywords of a spec, for pickling: (model, table, zeta, rft_density, rft_mu,
+// rft_mu_surface, gravity, tension), None where unset.
+py::tuple spec_args(const ModelSpec& s) {
+  const auto opt = [](const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::object(py::none()); };
+  py::object table = s.plate ? py::cast(*s.plate) : s.generic ? py::cast(*s.generic)
+                     : !s.table.empty() ? py::object(py::str(s.table)) : py::object(py::none());
+  return py::make_tuple(s.model, table, opt(s.zeta), opt(s.rft_density), opt(s.rft_mu), opt(s.rft_mu_surface),
+                        opt(s.gravity), s.tension ? py::object(py::str(*s.tension)) : py::object(py::none()));
+}
+
+// A pickle's medium arguments as a spec. Pickles before the front layer hold every keyword as a
+// number (the law's defaults included): a value equal to the old default is read as unset, so
+// the law's own; those from before the tension rule (7 arguments) had Li as published.
+ModelSpec spec_of_pickle(const py::tuple& a) {
+  if (a.size() < 7 || a.size() > 8) throw py::value_error("Evaluator pickle: expected 7 or 8 medium arguments");
+  const auto num = [&](int i, double old_default) -> std::optional<double> {
+    if (a[i].is_none()) return std::nullopt;
+    const double v = a[i].cast<double>();
+    return v == old_default ? std::nullopt : std::optional<double>(v);
   };
-  if (model == "table") {
-    if (table.is_none()) return PlateTable3D(WedgeModel().to_table(1.0));
-    if (!py::isinstance<PlateTable>(table)) throw wrong_table("a grft.PlateTable or None");
-    return PlateTable3D(table.cast<const PlateTable&>());
-  }
-  if (model == "generic") {
-    if (!py::isinstance<GenericTable>(table))
-      throw wrong_table("a grft.GenericTable (GenericTable.read_csv, or GenericTable.li2013)");
-    return Generic3D(table.cast<const GenericTable&>());
-  }
-  if (!table.is_none()) throw py::value_error("model '" + model + "' takes no table (table is for 'table' and 'generic')");
-  if (model == "li2013") return Li3D(Li2013(zeta, Li2013Coefficients::generic(), rule));
-  if (model == "rft3d") {
-    Rft3D::Parameters p;
-    p.bulk_density = rft_density;
-    p.mu_internal = rft_mu;
-    p.mu_surface = rft_mu_surface;
-    p.gravity = gravity;
-    return Rft3D(p);
-  }
-  throw py::value_error("model '" + model + "': expected 'table', 'li2013', 'rft3d' or 'generic'");
+  std::optional<std::string> tension;
+  if (a.size() == 7) tension = "allowed";
+  else if (!a[7].is_none()) tension = a[7].cast<std::string>();
+  const std::string model = a[0].cast<std::string>();
+  if (tension && model != "li2013") tension.reset();
+  std::optional<double> zeta = a[2].is_none() ? std::nullopt : std::optional<double>(a[2].cast<double>());
+  if (model != "li2013") zeta = num(2, Li2013::kZetaGlassBeads);
+  const Rft3D::Parameters d;
+  return spec_of(model, a[1], zeta, num(3, d.bulk_density), num(4, d.mu_internal), num(5, d.mu_surface),
+                 num(6, d.gravity), tension);
 }
 
 // A str or any os.PathLike (pathlib.Path) as a file name.
@@ -217,10 +237,7 @@ class PyEvaluator {
         allow_open_(allow_open) {
     if (!(std::isfinite(lead_ramp) && lead_ramp >= 0.0 && lead_ramp < 1.0))
       throw py::value_error("lead_ramp must be in [0, 1) (a width in n.v/|v|; 0 is the law's own rule)");
-    if (underside_weight && !(std::isfinite(*underside_weight) && *underside_weight > 0.0 && *underside_weight <= 1.0))
-      throw py::value_error("underside_weight must be in (0, 1] (the fraction of its force a face looking down keeps; "
-                            "1 is the plain sum) or None (the law's own: " + format_double(kDemWholeUndersideWeight) +
-                            " for a DEM generic table, else 1)");
+    checked_underside_weight(underside_weight, Spelling::keyword);
   }
 
   // The options of every call: the surface height, and the evaluator's own lead ramp and
@@ -420,19 +437,15 @@ PYBIND11_MODULE(grft, m) {
     py::module_::import("atexit").attr("register")(py::cpp_function([] { g_flags = py::object(); }));
   }
   m.def("data_path", [](const py::object& rel) {
-        const std::string r = fspath(rel);
-        const char* env = std::getenv("GRFT_DATA_DIR");
-        for (const std::string& dir : {env ? std::string(env) : std::string(), std::string(GRFT_INSTALL_DATA_DIR),
-                                       std::string(GRFT_SOURCE_DATA_DIR)}) {
-          if (dir.empty()) continue;
-          const std::string path = dir + "/" + r;
-          if (std::ifstream(path).good()) return path;
-        }
-        throw py::value_error("data_path: no '" + r + "' in $GRFT_DATA_DIR, " + GRFT_INSTALL_DATA_DIR + " or " +
-                              GRFT_SOURCE_DATA_DIR);
+        const std::string r = fspath(rel), found = find_data_file(r);
+        if (found != r || std::ifstream(found).good()) return found;
+        std::string where;
+        for (const auto& d : data_search_path()) where += (where.empty() ? "" : ", ") + d;
+        throw py::value_error("data_path: no '" + r + "' in " + where);
       }, py::arg("relative"),
-      "The path of a file of grft's data folder (e.g. 'tables/dem_glass_ding2011.csv'): $GRFT_DATA_DIR, the "
-      "installed share/grft, or the source tree's data/, the first that has it");
+      "The path of a file of grft's data folder (e.g. 'tables/dem_glass_ding2011.csv'), as the command finds it: "
+      "$GRFT_DATA_DIR, share/grft beside the installed module (so a moved prefix works), the configured prefix, "
+      "the source tree's data/, the first that has it");
 
   // pybind11 tries translators last-registered first: the base class goes first.
   py::register_exception<Error>(m, "Error", PyExc_RuntimeError);
@@ -561,19 +574,24 @@ PYBIND11_MODULE(grft, m) {
       }, py::arg("path"), py::arg("scale") = 1.0, "Read and check an STL, OBJ, OFF or PLY file (CGAL repair)");
 
   py::class_<PyEvaluator>(m, "Evaluator", "The 3D hot path, built once for a body and a medium. The mesh is checked as a body (closed, consistently and outward wound, finite; inner shells and cavities left out): a ValueError says what is wrong and where. allow_open=True accepts holes and flags every result OPEN_SURFACE")
-      .def(py::init([](const TriMesh& mesh, const std::string& model, const py::object& table, double zeta,
-                       double rft_density, double rft_mu, double rft_mu_surface, double gravity, double lead_ramp,
-                       bool allow_open, const std::string& tension, std::optional<double> underside_weight) {
-             auto e = std::make_unique<PyEvaluator>(
-                 mesh, make_medium(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity, tension),
-                 lead_ramp, allow_open, underside_weight);
-             e->args = py::make_tuple(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity, tension);
+      .def(py::init([](const TriMesh& mesh, const std::string& model, const py::object& table,
+                       std::optional<double> zeta, std::optional<double> rft_density, std::optional<double> rft_mu,
+                       std::optional<double> rft_mu_surface, std::optional<double> gravity, double lead_ramp,
+                       bool allow_open, const std::optional<std::string>& tension,
+                       std::optional<double> underside_weight) {
+             const ModelSpec spec = spec_of(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity, tension);
+             auto e = std::make_unique<PyEvaluator>(mesh, medium_3d(spec), lead_ramp, allow_open, underside_weight);
+             e->args = spec_args(spec);
              return e;
            }),
-           py::arg("mesh"), py::arg("model") = "table", py::arg("table") = py::none(),
-           py::arg("zeta") = Li2013::kZetaGlassBeads, py::arg("rft_density") = 1530.0, py::arg("rft_mu") = 0.36,
-           py::arg("rft_mu_surface") = 0.27, py::arg("gravity") = 9.81, py::arg("lead_ramp") = 0.0,
-           py::arg("allow_open") = false, py::arg("tension") = "clipped", py::arg("underside_weight") = py::none())
+           py::arg("mesh"), py::arg("model") = "table", py::arg("table") = py::none(), py::arg("zeta") = py::none(),
+           py::arg("rft_density") = py::none(), py::arg("rft_mu") = py::none(), py::arg("rft_mu_surface") = py::none(),
+           py::arg("gravity") = py::none(), py::arg("lead_ramp") = 0.0, py::arg("allow_open") = false,
+           py::arg("tension") = py::none(), py::arg("underside_weight") = py::none(),
+           "model: the command's names (wedge, table, li2013, rft3d, generic:FILE, generic-leading:FILE, a table "
+           "FILE.csv, a shipped one by its name under data/; 'generic' with table=GenericTable). Keywords the law "
+           "does not read are refused (ValueError naming the law); None: the law's own (zeta 0.33e6 N/m^3, "
+           "rft_density 1530 kg/m^3, rft_mu 0.36, rft_mu_surface 0.27, gravity 9.81 m/s^2, tension 'clipped')")
       .def_property_readonly("elements", &PyEvaluator::elements)
       .def("evaluate", &PyEvaluator::evaluate, py::arg("R"), py::arg("p"), py::arg("v"),
            py::arg("omega") = py::none(), py::arg("surface_z") = 0.0, py::arg("moment_point") = py::none(),
@@ -596,14 +614,11 @@ PYBIND11_MODULE(grft, m) {
             const py::tuple a = t[1].cast<py::tuple>();
             auto e = std::make_unique<PyEvaluator>(
                 t[0].cast<TriMesh>(),
-                // Pickles from before the tension rule (7 medium arguments) had Li as published.
-                make_medium(a[0].cast<std::string>(), a[1], a[2].cast<double>(), a[3].cast<double>(),
-                            a[4].cast<double>(), a[5].cast<double>(), a[6].cast<double>(),
-                            a.size() > 7 ? a[7].cast<std::string>() : std::string("allowed")),
+                medium_3d(spec_of_pickle(a)),
                 t[2].cast<double>(), t.size() >= 4 && t[3].cast<bool>(),
                 // Pickles from before the underside weight had the plain sum.
                 t.size() == 5 ? t[4].cast<std::optional<double>>() : std::optional<double>(1.0));
-            e->args = a;
+            e->args = spec_args(spec_of_pickle(a));
             return e;
           }))
       .def("jacobian", &PyEvaluator::jacobian, py::arg("R"), py::arg("p"), py::arg("v"),
@@ -641,22 +656,57 @@ PYBIND11_MODULE(grft, m) {
       });
 
   m.def("integrate_2d", [](const CrossSection& cs, const py::object& depth, double length, const std::string& model,
-                           const PlateTable* table, double zeta, double pitch, int resolution, double surface_z,
-                           const std::string& tension) {
+                           const py::object& table, std::optional<double> zeta, double pitch, int resolution,
+                           double surface_z, const std::optional<std::string>& tension,
+                           const std::optional<CArray>& velocity, double omega,
+                           const std::optional<CArray>& moment_point, std::optional<double> underside_weight,
+                           bool per_edge) -> py::tuple {
         if (resolution < 3) throw py::value_error("resolution: expected at least 3 segments per turn");
-        const TensionRule rule = tension_of(tension, model);
-        const Medium2D med = model == "li2013" ? Medium2D(Li2013(zeta, Li2013Coefficients::generic(), rule))
-                             : model == "table" || model == "wedge"
-                                 ? (table ? Medium2D(*table) : Medium2D(WedgeModel().to_table(1.0)))
-                                 : throw py::value_error("model '" + model + "': the 2D engine takes 'wedge', 'table' "
-                                                         "(table=...) or 'li2013' (rft3d runs in 3D: grft.Evaluator)");
+        const Medium2D med = medium_2d(spec_of(model, table, zeta, std::nullopt, std::nullopt, std::nullopt,
+                                               std::nullopt, tension));
+        Options2D opt;
+        opt.underside_weight = checked_underside_weight(underside_weight, Spelling::keyword);
+        if (velocity) {
+          require_shape(*velocity, {2}, "velocity (vx, vz)");
+          opt.velocity = Eigen::Vector2d(velocity->data()[0], velocity->data()[1]);
+        }
+        opt.omega = omega;
+        if (moment_point) {
+          require_shape(*moment_point, {2}, "moment_point (x, z)");
+          opt.moment_point = Eigen::Vector2d(moment_point->data()[0], moment_point->data()[1]);
+        }
         Polygon2 poly = cs.discretise(resolution);
         const double c = std::cos(pitch), sn = std::sin(pitch);
         for (auto& q : poly.vertices) q = Eigen::Vector2d(c * q.x() - sn * q.y(), sn * q.x() + c * q.y());
-        const auto one = [&](double d) { return integrate(med, poly, Placement2D{d, length, surface_z}); };
-        if (py::isinstance<py::float_>(depth) || py::isinstance<py::int_>(depth)) {
+        const bool scalar = py::isinstance<py::float_>(depth) || py::isinstance<py::int_>(depth);
+        if (per_edge && !scalar) throw py::value_error("per_edge=True takes one depth (a number), not an array");
+        std::vector<EdgeForce> edges;
+        const auto one = [&](double d) {
+          return integrate(med, poly, Placement2D{d, length, surface_z}, opt, per_edge ? &edges : nullptr);
+        };
+        if (scalar) {
           const Wrench2D w = one(depth.cast<double>());
-          return py::make_tuple(w.Fx, w.Fz, w.My);
+          if (!per_edge) return py::make_tuple(w.Fx, w.Fz, w.My);
+          const auto n = static_cast<py::ssize_t>(edges.size());
+          py::array_t<double> a({n, py::ssize_t(2)}), b({n, py::ssize_t(2)}), alpha(n), sub(n), fx(n), fz(n), my(n);
+          py::array_t<bool> lead(n);
+          for (py::ssize_t i = 0; i < n; ++i) {
+            const EdgeForce& e = edges[static_cast<std::size_t>(i)];
+            for (int k = 0; k < 2; ++k) {
+              a.mutable_at(i, k) = e.a[k];
+              b.mutable_at(i, k) = e.b[k];
+            }
+            lead.mutable_at(i) = e.leading;
+            alpha.mutable_at(i) = e.alpha;
+            sub.mutable_at(i) = e.submerged;
+            fx.mutable_at(i) = e.Fx;
+            fz.mutable_at(i) = e.Fz;
+            my.mutable_at(i) = e.My;
+          }
+          py::dict d;
+          d["a"] = a, d["b"] = b, d["leading"] = lead, d["alpha"] = alpha, d["submerged"] = sub;
+          d["Fx"] = fx, d["Fz"] = fz, d["My"] = my;
+          return py::make_tuple(w.Fx, w.Fz, w.My, d);
         }
         const CArray d = depth.cast<CArray>();
         const std::vector<py::ssize_t> shape(d.shape(), d.shape() + d.ndim());
@@ -668,13 +718,20 @@ PYBIND11_MODULE(grft, m) {
           my.mutable_data()[i] = w.My;
         }
         return py::make_tuple(fx, fz, my);
-      }, py::arg("section"), py::arg("depth"), py::arg("length"), py::arg("model") = "wedge", py::arg("table") = nullptr,
-      py::arg("zeta") = Li2013::kZetaGlassBeads, py::arg("pitch_rad") = 0.0, py::arg("resolution") = 256,
-      py::arg("surface_z") = 0.0, py::arg("tension") = "clipped",
-      "(Fx, Fz, My) in N and N m (about the reference point) on a long intruder moving along +x: the section's "
-      "reference point depth (m) below the surface at surface_z, a number or an array (then arrays of its "
-      "shape), extrusion length (m), turned by pitch_rad counter-clockwise in x-z about the reference point; "
-      "tension: Li 2013's rule, 'clipped' (default) or 'allowed' (as published)");
+      }, py::arg("section"), py::arg("depth"), py::arg("length"), py::arg("model") = "wedge", py::arg("table") = py::none(),
+      py::arg("zeta") = py::none(), py::arg("pitch_rad") = 0.0, py::arg("resolution") = 256,
+      py::arg("surface_z") = 0.0, py::arg("tension") = py::none(), py::arg("velocity") = py::none(),
+      py::arg("omega") = 0.0, py::arg("moment_point") = py::none(), py::arg("underside_weight") = py::none(),
+      py::arg("per_edge") = false,
+      "(Fx, Fz, My) in N and N m on a long intruder: the section's reference point depth (m) below the surface "
+      "at surface_z, a number or an array (then arrays of its shape), extrusion length (m), turned by pitch_rad "
+      "counter-clockwise in x-z about the reference point. model and its keywords as grft.Evaluator and the "
+      "command (wedge, table with table=PlateTable or a file, li2013 with zeta and tension, generic:FILE, "
+      "generic with table=GenericTable, FILE.csv); keywords the law does not read are refused. velocity (vx, vz) "
+      "of the reference point (m/s; default +x), omega about +y (rad/s), moment_point (x, z) world point of My "
+      "(default the reference point), underside_weight in (0, 1] (None: the law's own). per_edge=True (one depth) "
+      "adds a 4th item, a dict of per-edge arrays: a, b (n, 2) endpoints, leading, alpha (rad), submerged (m), "
+      "Fx, Fz, My");
 
   m.def("force_2d", [](const std::string& shape, double size, double depth, double length, const PlateTable* table,
                        int resolution) {

@@ -23,3 +23,4 @@
 #include "grft/body/trimesh.hpp"
 #include "grft/media/wedge_model.hpp"
 #include "grft/body/vtk.hpp"
+#include "grft/front/model.hpp"

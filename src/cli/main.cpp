@@ -142,80 +142,58 @@ nlohmann::json shape_json(const ShapeOptions& o) {
 }
 
 // ------------------------------------------------------------------------------ media
+// The law and its options, as the command spells them; the front layer (grft/front/model.hpp)
+// reads the name, refuses options the law does not read and builds the medium. An option left
+// out stays unset: the law's own value.
 struct ModelOptions {
-  std::string model = "wedge";
-  double zeta = Li2013::kZetaGlassBeads;
-  std::string tension;  ///< empty: the default (clipped)
-  TensionRule tension_rule() const { return tension == "allowed" ? TensionRule::allowed : TensionRule::clipped; }
-  /// Options that belong to another model are refused, not ignored.
-  void check() const {
-    if (!tension.empty() && model != "li2013")
-      throw InputError("--tension is Li 2013's rule: give it with --model li2013 (not '" + model + "')");
+  ModelSpec spec;
+  std::optional<double> zeta, rft_density, rft_mu, rft_mu_surface, gravity;
+  std::optional<std::string> tension;
+  ModelSpec spec_of() const {
+    ModelSpec s = spec;
+    s.zeta = zeta;
+    s.tension = tension;
+    s.rft_density = rft_density;
+    s.rft_mu = rft_mu;
+    s.rft_mu_surface = rft_mu_surface;
+    s.gravity = gravity;
+    s.spelling = Spelling::command;
+    return s;
   }
 };
 
 void add_model_options(CLI::App* app, ModelOptions& o) {
   const std::size_t before = app->get_options().size();
-  app->add_option("--model", o.model,
-                  "wedge (the paper's wedge model, its parameters) | li2013 | FILE.csv (a plate table, or a generic "
-                  "table of any direction: grft dem generic-sweep) | generic:FILE (its whole-plate columns: the better "
-                  "law against direct DEM, docs/model_error.md) | generic-whole:FILE (the same) | generic-leading:FILE; "
-                  "3D also table (--table FILE) | rft3d, and a generic table in 3D by Treers' decomposition")
+  app->add_option("--model", o.spec.model,
+                  "wedge (the paper's wedge model, its parameters) | table (the plate table of --table; none: the "
+                  "wedge model) | li2013 | FILE.csv (a plate table, or a generic table of any direction: grft dem "
+                  "generic-sweep; a shipped one by its name under data/, e.g. tables/dem_glass_ding2011.csv) | "
+                  "generic:FILE (its whole-plate columns: the better law against direct DEM, docs/model_error.md) | "
+                  "generic-whole:FILE (the same) | generic-leading:FILE | rft3d (3D only); a generic table in 3D by "
+                  "Treers' decomposition")
       ->capture_default_str();
-  app->add_option("--zeta", o.zeta, "li2013: medium scale zeta (N/m^3; 0.33e6 = 0.33 N/cm^3, glass beads)")
-      ->capture_default_str();
+  app->add_option("--table", o.spec.table, "--model table: plate table CSV (default: the wedge model)");
+  app->add_option("--zeta", o.zeta, "li2013: medium scale zeta (N/m^3; default 0.33e6 = 0.33 N/cm^3, glass beads)");
   app->add_option("--tension", o.tension,
                   "li2013: where the law pulls a face outward, clipped (its outward normal part removed; the default, "
-                  "chosen by the model-error benchmark, docs/model_error.md) | allowed (the law as published)")
-      ->check(CLI::IsMember({"clipped", "allowed"}));
+                  "chosen by the model-error benchmark, docs/model_error.md) | allowed (the law as published)");
+  app->add_option("--rft-density", o.rft_density, "--model rft3d: bulk density rho_c (kg/m^3; default 1530)");
+  app->add_option("--rft-mu", o.rft_mu, "--model rft3d: internal friction mu (default 0.36)");
+  app->add_option("--rft-mu-surface", o.rft_mu_surface, "--model rft3d: surface friction cap (default 0.27)");
+  app->add_option("--gravity", o.gravity,
+                  "--model rft3d: gravity g in xi_n = rho_c g (...) (m/s^2; default 9.81; 1.62 Moon, 3.71 Mars). The "
+                  "plate table, generic tables and li2013 carry the gravity of their measurement in their own scale: "
+                  "refused with them");
   group_options(app, before, "Model (2D and 3D)");
 }
 
-// The 2D engine's laws; rft3d (and the 3D spelling "table" with --table FILE) run in 3D only.
-constexpr const char* kModels2D = "wedge, li2013, a plate table FILE.csv or a generic table (generic:FILE)";
+Medium2D build_medium(const ModelOptions& o) { return medium_2d(o.spec_of()); }
 
-// Whether a table file holds a generic table (its column header starts with beta_deg).
-bool is_generic_file(const std::string& path) {
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    const std::string t = trim(line);
-    if (t.empty() || t[0] == '#') continue;
-    return t.rfind("beta_deg", 0) == 0;
-  }
-  return false;
-}
-
-// A generic table named by --model generic:FILE, generic-whole:FILE or generic-leading:FILE;
-// nothing if the model is not spelled so.
-std::optional<GenericTable> generic_model(const std::string& model) {
-  for (const auto& [prefix, face] : {std::pair<std::string, GenericFace>{"generic:", GenericFace::whole},
-                                     {"generic-whole:", GenericFace::whole},
-                                     {"generic-leading:", GenericFace::leading}})
-    if (model.rfind(prefix, 0) == 0) {
-      const std::string file = model.substr(prefix.size());
-      require(std::ifstream(file).good(), "--model " + model + ": cannot open '" + file + "' for reading");
-      return GenericTable::read_csv(file, face);
-    }
-  return std::nullopt;
-}
-
-Medium2D build_medium(const ModelOptions& o) {
-  o.check();
-  if (o.model == "wedge") return WedgeModel(WedgeParameters::ding2011()).to_table(1.0);
-  if (o.model == "li2013") {
-    require_positive(o.zeta, "--zeta");
-    return Li2013(o.zeta, Li2013Coefficients::generic(), o.tension_rule());
-  }
-  if (o.model == "rft3d" || o.model == "table")
-    throw InputError("--model " + o.model + " is a 3D law here: the 2D engine (--shape) takes " + kModels2D +
-                     "; for " + o.model + " give the body in 3D (--body cylinder|half-cylinder|box|... or --mesh FILE)");
-  if (auto g = generic_model(o.model)) return std::move(*g);
-  if (!std::ifstream(o.model).good())
-    throw InputError("--model '" + o.model + "': not a model name, and cannot open '" + o.model +
-                     "' for reading; the 2D engine takes " + kModels2D + " (3D bodies also rft3d)");
-  if (is_generic_file(o.model)) return GenericTable::read_csv(o.model);
-  return PlateTable::read_csv(o.model);
+// A model report (grft/front/model.hpp) as JSON.
+nlohmann::json report_json(const ModelReport& r) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : r) std::visit([&, key = k](const auto& x) { j[key] = x; }, v);
+  return j;
 }
 
 // ------------------------------------------------------------------------------ placement
@@ -227,11 +205,7 @@ struct PlaceOptions {
 
 // --underside-weight, checked once for both engines.
 std::optional<double> underside_weight(const PlaceOptions& o) {
-  if (o.underside)
-    require(std::isfinite(*o.underside) && *o.underside > 0.0 && *o.underside <= 1.0,
-            "--underside-weight must be in (0, 1] (the fraction of its force a face looking down keeps; 1: the plain "
-            "sum), got " + format_double(*o.underside));
-  return o.underside;
+  return checked_underside_weight(o.underside, Spelling::command);
 }
 
 
@@ -367,12 +341,7 @@ int cmd_force(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions
       j["error_estimate"] = chosen.error_estimate;
     }
     nlohmann::json in = shape_json(so);
-    in["model"] = mo.model;
-    if (mo.model == "li2013") {
-      in["zeta"] = mo.zeta;
-      in["tension"] = mo.tension.empty() ? "clipped" : mo.tension;
-    }
-    in["medium"] = describe(medium);
+    in.update(report_json(model_report(mo.spec_of(), medium)));
     in["depth"] = p.depth;
     in["length"] = p.length;
     in["surface"] = p.surface_z;
@@ -655,8 +624,6 @@ struct Body3DOptions {
   std::vector<double> size, axes, pose, velocity{0.1, 0.0, 0.0}, omega{0.0, 0.0, 0.0};
   int segments = 64;
   double cell = kNaN;
-  std::string table;
-  double rft_density = 1530.0, rft_mu = 0.36, rft_mu_surface = 0.27, gravity = Rft3D::Parameters().gravity;
   double lead_ramp = 0.0;
   std::string vtk;
   bool active() const { return !mesh.empty() || !body.empty(); }
@@ -763,14 +730,6 @@ void add_body_options(CLI::App* app, Body3DOptions& o) {
       ->expected(3)->delimiter(',')->capture_default_str();
   app->add_option("--omega", o.omega, "WX,WY,WZ angular velocity (rad/s); a 2D shape turns about y (0,WY,0)")
       ->expected(3)->delimiter(',')->capture_default_str();
-  app->add_option("--table", o.table, "3D --model table: plate table CSV (default: the wedge model)");
-  app->add_option("--rft-density", o.rft_density, "3D --model rft3d: bulk density rho_c (kg/m^3)")->capture_default_str();
-  app->add_option("--rft-mu", o.rft_mu, "3D --model rft3d: internal friction mu")->capture_default_str();
-  app->add_option("--rft-mu-surface", o.rft_mu_surface, "3D --model rft3d: surface friction cap")->capture_default_str();
-  app->add_option("--gravity", o.gravity,
-                  "3D --model rft3d: gravity g in xi_n = rho_c g (...) (m/s^2; 1.62 Moon, 3.71 Mars). The plate "
-                  "table and li2013 carry the gravity of their measurement in their own scale")
-      ->capture_default_str();
   app->add_option("--lead-ramp", o.lead_ramp,
                   "3D: width w of a linear ramp of the leading weight in n.v/|v|, in [0, 1); 0 (default) is each "
                   "law's own rule, whose force jumps where n.v crosses 0 (docs/model.md)")
@@ -812,69 +771,7 @@ TriMesh build_body(const Body3DOptions& o, mesh::MeshReport* rep) {
   return m;
 }
 
-Medium3D build_medium3d(const ModelOptions& mo, const Body3DOptions& o) {
-  mo.check();
-  if (mo.model == "table" || mo.model == "wedge")
-    return PlateTable3D(o.table.empty() ? WedgeModel().to_table(1.0) : PlateTable::read_csv(o.table));
-  if (mo.model == "li2013") {
-    require_positive(mo.zeta, "--zeta");
-    return Li3D(Li2013(mo.zeta, Li2013Coefficients::generic(), mo.tension_rule()));
-  }
-  if (mo.model == "rft3d") {
-    Rft3D::Parameters p;
-    p.bulk_density = o.rft_density;
-    p.mu_internal = o.rft_mu;
-    p.mu_surface = o.rft_mu_surface;
-    p.gravity = o.gravity;
-    return Rft3D(p);
-  }
-  if (auto g = generic_model(mo.model)) return Generic3D(*g);
-  if (mo.model.size() > 4 && mo.model.substr(mo.model.size() - 4) == ".csv") {
-    require(std::ifstream(mo.model).good(), "--model " + mo.model + ": cannot open it for reading");
-    if (is_generic_file(mo.model)) return Generic3D(GenericTable::read_csv(mo.model));
-    return PlateTable3D(PlateTable::read_csv(mo.model));
-  }
-  throw InputError("--model '" + mo.model +
-                   "' in 3D: expected table, wedge, li2013, rft3d, a plate table FILE.csv or a generic table "
-                   "(generic:FILE, generic-leading:FILE)");
-}
-
-// Every parameter of the medium the 3D force used, for the JSON's inputs.
-nlohmann::json medium3d_inputs(const ModelOptions& mo, const Body3DOptions& o, const Medium3D& m) {
-  nlohmann::json j{{"model", mo.model}};
-  std::visit(
-      [&](const auto& law) {
-        using L = std::decay_t<decltype(law)>;
-        if constexpr (std::is_same_v<L, PlateTable3D>) {
-          j["law"] = "plate table";
-          const bool keyword = mo.model == "table" || mo.model == "wedge";
-          j["table"] = !keyword ? mo.model : o.table.empty() ? "wedge model" : o.table;
-          j["table_source"] = law.table().metadata().get("source");
-          j["horizontal_tolerance"] = kHorizontalTolerance;
-        } else if constexpr (std::is_same_v<L, Li3D>) {
-          j["law"] = "Li 2013 (Treers 3D decomposition)";
-          j["zeta"] = law.law().zeta();
-          j["tension"] = law.law().tension() == TensionRule::clipped ? "clipped" : "allowed";
-        } else if constexpr (std::is_same_v<L, Generic3D>) {
-          j["law"] = "generic table (Treers 3D decomposition)";
-          j["table"] = mo.model;
-          j["table_source"] = law.table().metadata().get("source");
-          const TableMetadata& md = law.table().metadata();
-          if (md.has("columns_read")) j["columns_read"] = md.get("columns_read");
-          j["resample_cells"] = law.cells();
-        } else {
-          const auto& p = law.parameters();
-          j["law"] = "3D-RFT (Agarwal 2023)";
-          j["rft_density"] = p.bulk_density;
-          j["rft_mu"] = p.mu_internal;
-          j["rft_mu_surface"] = p.mu_surface;
-          j["gravity"] = p.gravity;
-          j["xi_n"] = law.xi_n();
-        }
-      },
-      m);
-  return j;
-}
+Medium3D build_medium3d(const ModelOptions& mo) { return medium_3d(mo.spec_of()); }
 
 Pose pose_from(const std::vector<double>& v, double depth, double surface) {
   Pose X;
@@ -920,7 +817,7 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
     if (po.about.size() != 3) throw InputError("3D --about takes X,Y,Z");
     eo.moment_point = Eigen::Vector3d(po.about[0], po.about[1], po.about[2]);
   }
-  const Medium3D medium = build_medium3d(mo, given);
+  const Medium3D medium = build_medium3d(mo);
   // --tolerance: refine the primitive (segments, or the box's cell) until the estimate is met,
   // then evaluate (and write) at the chosen resolution.
   Body3DOptions o = given;
@@ -975,10 +872,10 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
       j["resolution"] = chosen.resolution;
       j["error_estimate"] = chosen.error_estimate;
     }
-    j["inputs"] = {{"mesh", o.mesh}, {"body", o.body}, {"model", mo.model}, {"pose", o.pose},
+    j["inputs"] = {{"mesh", o.mesh}, {"body", o.body}, {"model", mo.spec.model}, {"pose", o.pose},
                    {"velocity", o.velocity}, {"omega", o.omega}, {"surface", po.surface},
                    {"lead_ramp", o.lead_ramp},
-                   {"medium", medium3d_inputs(mo, o, medium)}};
+                   {"medium", report_json(model_report(mo.spec_of(), medium))}};
     echo_underside(j["inputs"], eo.underside_weight, default_underside_weight(medium));
     std::cout << j.dump(2) << '\n';
   } else {
@@ -1190,21 +1087,24 @@ int grft_cli_main(int argc, char** argv) {
     if (*mcheck) return cmd_mesh_check(mfile, load_options(mopts), mwrite, mjson);
     if (*sweep) return cmd_sweep(so, mo, po, how, depth_list(from, to, step, depths), out);
     if (*rods) return cmd_rods(mo, size, rlength, rdepth, rres);
+    // A table by its path, or a shipped one by its name under data/ (tables/...).
+    const std::string tname = tin;
+    tin = find_data_file(tin);
     if (*tfit) return cmd_fit_li2013(tin, tfit_lead, tfit_json);
     if (*tcoarse) return cmd_coarsen_check(tin, tcoarse_every, tcoarse_against);
     if (*tshow) {
-      print_table_summary(PlateTable::read_csv(tin), tin);
+      print_table_summary(PlateTable::read_csv(tin), tname);
       return 0;
     }
-    if (*tcheck && is_generic_file(tin)) {
+    if (*tcheck && parse_model_name(tin).kind == LawKind::generic) {
       const GenericTable t = GenericTable::read_csv(tin);
-      std::cout << tin << ": ok (generic table, " << t.betas_deg().size() << " x " << t.gammas_deg().size()
+      std::cout << tname << ": ok (generic table, " << t.betas_deg().size() << " x " << t.gammas_deg().size()
                 << " nodes in beta, gamma, source " << t.metadata().get("source") << ")\n";
       return 0;
     }
     if (*tcheck) {
       const PlateTable t = PlateTable::read_csv(tin);
-      std::cout << tin << ": ok (" << t.rows().size() << " rows, source " << t.metadata().get("source") << ")\n";
+      std::cout << tname << ": ok (" << t.rows().size() << " rows, source " << t.metadata().get("source") << ")\n";
       return 0;
     }
     if (*tconv) {

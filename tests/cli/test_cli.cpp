@@ -863,11 +863,18 @@ TEST_CASE("2D and 3D share model names, or the refusal lists what runs where (is
   // A 3D law asked of the 2D engine names the models it takes and how to run the law in 3D.
   const Run r = run("force --shape cylinder --diameter 0.0254 --depth 0.04 --model rft3d");
   CHECK(r.status == 2);
-  CHECK_THAT(r.out, Contains("wedge, li2013, a plate table FILE.csv or a generic table") && Contains("--body"));
+  CHECK_THAT(r.out, Contains(std::string("takes ") + grft::model_names_2d()) && Contains("--body"));
   CHECK(lines(r.out) == 1);
-  const Run t = run("sweep-depth --shape square --side 0.02 --from 0.02 --to 0.04 --step 0.01 --model table");
-  CHECK(t.status == 2);
-  CHECK_THAT(t.out, Contains("3D law"));
+  // "table" names a plate table in both engines (its --table; none: the wedge model), so the
+  // 2D sweep under it is the wedge model's to the last digit.
+  const std::string sweep = "sweep-depth --shape square --side 0.02 --from 0.02 --to 0.04 --step 0.01 --model ";
+  const Run t = run(sweep + "table"), w = run(sweep + "wedge");
+  CHECK(t.status == 0);
+  CHECK(t.out == w.out);
+  const Run tt = run(sweep + "table --table " + std::string(GRFT_SOURCE_DIR) + "/data/tables/dem_glass_ding2011.csv"),
+            td = run(sweep + std::string(GRFT_SOURCE_DIR) + "/data/tables/dem_glass_ding2011.csv");
+  CHECK(tt.status == 0);
+  CHECK(tt.out.substr(tt.out.find("depth_m")) == td.out.substr(td.out.find("depth_m")));
   // A name that is neither a model nor a file says both.
   const Run m = run("force --shape cylinder --diameter 0.0254 --depth 0.04 --model rtf3d");
   CHECK(m.status == 2);

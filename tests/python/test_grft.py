@@ -294,7 +294,7 @@ def test_sections_laws_pitch_and_depth_arrays_in_2d():
     fx, fz, my = grft.integrate_2d(grft.Section.cylinder(0.0254), depths, 0.1)
     for i, d in enumerate(depths):
         assert (fx[i], fz[i], my[i]) == grft.integrate_2d(grft.Section.cylinder(0.0254), float(d), 0.1)
-    with pytest.raises(ValueError, match="rft3d runs in 3D"):
+    with pytest.raises(ValueError, match="rft3d is a 3D law"):
         grft.integrate_2d(grft.Section.cylinder(0.0254), 0.04, 0.1, model="rft3d")
 
 
@@ -402,14 +402,16 @@ def test_generic_table_in_3d():
     again = pickle.loads(pickle.dumps(ev))
     assert np.array_equal(again.evaluate(R, p, np.array([0.1, 0.0, 0.0]))["F"], F)
     assert "generic table" in repr(ev)
-    with pytest.raises(TypeError, match="GenericTable"):
+    with pytest.raises(ValueError, match="reads a generic table .* not a plate table"):
         grft.Evaluator(sphere, model="generic", table=grft.PlateTable.wedge())
-    with pytest.raises(TypeError, match="GenericTable"):
+    with pytest.raises(ValueError, match="generic needs its table"):
         grft.Evaluator(sphere, model="generic")
-    with pytest.raises(TypeError, match="PlateTable"):
+    with pytest.raises(ValueError, match="generic table object is read by the model generic only"):
         grft.Evaluator(sphere, model="table", table=t)
-    with pytest.raises(ValueError, match="takes no table"):
+    with pytest.raises(ValueError, match="generic table object is read by the model generic only"):
         grft.Evaluator(sphere, model="li2013", table=t)
+    with pytest.raises(TypeError, match="PlateTable, a grft.GenericTable, a file name or None"):
+        grft.Evaluator(sphere, model="table", table=3)
 
 
 def test_li2013_tension_rule():
@@ -441,5 +443,5 @@ def test_li2013_tension_rule():
     assert a[1] != pytest.approx(b[1], rel=1e-3)
     with pytest.raises(ValueError, match="Li 2013's rule"):
         grft.Evaluator(sphere, model="rft3d", tension="allowed")
-    with pytest.raises(ValueError, match="expected 'clipped'"):
+    with pytest.raises(ValueError, match="expected clipped"):
         grft.Evaluator(sphere, model="li2013", tension="off")
