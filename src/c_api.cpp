@@ -14,6 +14,7 @@
 #include "grft/body/trimesh.hpp"
 #include "grft/mesh/mesh_io.hpp"
 #include "grft/body/mesh_topology.hpp"
+#include "grft/front/model.hpp"
 #include "grft/media/wedge_model.hpp"
 
 struct grft_evaluator {
@@ -32,7 +33,7 @@ thread_local std::string g_error;
 // The versioned structs (grft_c.h): a caller's struct holds the fields its struct_size covers.
 // kFirst*Size: each struct's first version (every field it has today); a field appended later
 // is read through GRFT_FIELD, so an older caller's struct gives that field's default.
-constexpr std::size_t kFirstMediumSize = sizeof(grft_medium_params);
+constexpr std::size_t kFirstMediumSize = offsetof(grft_medium_params, tension);
 constexpr std::size_t kFirstOptionsSize = sizeof(grft_options);
 #define GRFT_FIELD(caller, defaults, f) \
   (offsetof(std::remove_reference_t<decltype(caller)>, f) + sizeof((caller).f) <= (caller).struct_size ? (caller).f : (defaults).f)
@@ -53,41 +54,56 @@ std::string struct_size_problem(const S& c, std::size_t first, const char* name)
   return {};
 }
 
+// The caller's medium as the front layer's spec (grft/front/model.hpp), which builds it and
+// refuses what the law does not read, in the words the command and Python use. C has no
+// "unset": a field changed from its default is a field given.
 grft::Medium3D medium_of(const grft_medium_params* caller) {
   grft_medium_params d;
   grft_medium_params_default(&d);
   if (!caller) caller = &d;
   const std::string problem = struct_size_problem(*caller, kFirstMediumSize, "grft_medium_params");
   if (!problem.empty()) throw grft::InputError(problem);
-  grft_medium_params m = d;  // the caller's fields, as far as its struct_size holds them
-  m.model = GRFT_FIELD(*caller, d, model);
-  m.table_csv = GRFT_FIELD(*caller, d, table_csv);
-  m.zeta = GRFT_FIELD(*caller, d, zeta);
-  m.rft_density = GRFT_FIELD(*caller, d, rft_density);
-  m.rft_mu = GRFT_FIELD(*caller, d, rft_mu);
-  m.rft_mu_surface = GRFT_FIELD(*caller, d, rft_mu_surface);
-  m.gravity = GRFT_FIELD(*caller, d, gravity);
-  const grft_medium_params* p = &m;
-  switch (p->model) {
-    case GRFT_MODEL_TABLE:
-      return grft::PlateTable3D(p->table_csv ? grft::PlateTable::read_csv(p->table_csv) : grft::WedgeModel().to_table(1.0));
-    case GRFT_MODEL_LI2013:
-      return grft::Li3D(grft::Li2013(p->zeta));
-    case GRFT_MODEL_RFT3D: {
-      grft::Rft3D::Parameters q;
-      q.bulk_density = p->rft_density;
-      q.mu_internal = p->rft_mu;
-      q.mu_surface = p->rft_mu_surface;
-      q.gravity = p->gravity;
-      return grft::Rft3D(q);
+  const grft_medium_params& c = *caller;
+  grft::ModelSpec s;
+  s.spelling = grft::Spelling::keyword;
+  const char* name = GRFT_FIELD(c, d, model_name);
+  const char* table = GRFT_FIELD(c, d, table_csv);
+  const int model = GRFT_FIELD(c, d, model);
+  if (name) {
+    s.model = name;
+    if (table) s.table = table;
+  } else {
+    switch (model) {
+      case GRFT_MODEL_TABLE:
+        s.model = "table";
+        if (table) s.table = table;
+        break;
+      case GRFT_MODEL_LI2013: s.model = "li2013"; break;
+      case GRFT_MODEL_RFT3D: s.model = "rft3d"; break;
+      case GRFT_MODEL_GENERIC:
+        if (!table) throw grft::InputError("GRFT_MODEL_GENERIC needs table_csv, the generic table's file");
+        s.model = std::string("generic:") + table;
+        break;
+      default:
+        throw grft::InputError("unknown model " + std::to_string(model) +
+                               "; expected 0 (table), 1 (li2013), 2 (rft3d) or 3 (generic), or a model_name");
     }
-    case GRFT_MODEL_GENERIC:
-      if (!p->table_csv) throw grft::InputError("GRFT_MODEL_GENERIC needs table_csv, the generic table's file");
-      return grft::Generic3D(grft::GenericTable::read_csv(p->table_csv));
-    default:
-      throw grft::InputError("unknown model " + std::to_string(p->model) +
-                             "; expected 0 (table), 1 (li2013), 2 (rft3d) or 3 (generic)");
+    if (table && model != GRFT_MODEL_TABLE && model != GRFT_MODEL_GENERIC) s.table = table;  // refused below
   }
+  const auto given = [](double v, double dflt) { return v == dflt ? std::optional<double>() : std::optional<double>(v); };
+  // Li's zeta is its own parameter: always given to li2013, given to another law if changed.
+  const double zeta = GRFT_FIELD(c, d, zeta);
+  s.zeta = s.model == "li2013" ? std::optional<double>(zeta) : given(zeta, d.zeta);
+  s.rft_density = given(GRFT_FIELD(c, d, rft_density), d.rft_density);
+  s.rft_mu = given(GRFT_FIELD(c, d, rft_mu), d.rft_mu);
+  s.rft_mu_surface = given(GRFT_FIELD(c, d, rft_mu_surface), d.rft_mu_surface);
+  s.gravity = given(GRFT_FIELD(c, d, gravity), d.gravity);
+  const int tension = GRFT_FIELD(c, d, tension);
+  if (tension == GRFT_TENSION_ALLOWED) s.tension = "allowed";
+  else if (tension != GRFT_TENSION_CLIPPED)
+    throw grft::InputError("tension " + std::to_string(tension) + ": expected GRFT_TENSION_CLIPPED (0) or "
+                           "GRFT_TENSION_ALLOWED (1)");
+  return grft::medium_3d(s);
 }
 
 grft::Pose pose_of(const double* R, const double* p) {
@@ -179,6 +195,8 @@ void grft_medium_params_default(grft_medium_params* p) {
   p->rft_mu = q.mu_internal;
   p->rft_mu_surface = q.mu_surface;
   p->gravity = q.gravity;
+  p->tension = GRFT_TENSION_CLIPPED;
+  p->model_name = nullptr;
 }
 
 grft_evaluator* grft_evaluator_from_arrays_ex(const double* vertices, size_t nv, const int* faces, size_t nf,

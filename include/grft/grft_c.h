@@ -56,7 +56,23 @@ typedef struct grft_medium_params {
   double rft_mu;           /* GRFT_MODEL_RFT3D: internal friction */
   double rft_mu_surface;   /* GRFT_MODEL_RFT3D: surface friction cap */
   double gravity;          /* GRFT_MODEL_RFT3D: g (m/s^2) in xi_n = rho_c g (...); 9.81 by default */
+  /* Added in the second version (a caller built before them gets the defaults): */
+  int tension;             /* GRFT_MODEL_LI2013: enum grft_tension; GRFT_TENSION_CLIPPED by default */
+  const char* model_name;  /* NULL (default): model and table_csv say the law. Else the law by the
+                              command's name (`grft force --model`): "wedge", "table", "li2013",
+                              "rft3d", "generic:FILE", "generic-leading:FILE", a table FILE.csv, a
+                              shipped table by its name under data/ ("tables/dem_glass_ding2011.csv");
+                              model is then not read. */
 } grft_medium_params;
+
+/* Li 2013's rule where the law pulls a face outward: its outward normal part removed (clipped,
+ * the default, docs/model_error.md), or the law as published (allowed). */
+enum grft_tension { GRFT_TENSION_CLIPPED = 0, GRFT_TENSION_ALLOWED = 1 };
+
+/* A field changed from its default for a law that does not read it (gravity with li2013, zeta
+ * with a table, table_csv with rft3d, a tension rule with anything but li2013) is refused: the
+ * constructor returns NULL and grft_last_error() names the field and the law, with the same
+ * words as the command and Python (the front layer, grft/front/model.hpp). */
 
 typedef struct grft_wrench {
   double force[3];    /* N, world */
@@ -86,7 +102,7 @@ typedef struct grft_options {
 typedef struct grft_evaluator grft_evaluator;
 
 /* Defaults: the wedge table, zeta = 3.3e5 N/m^3, rho_c = 1530, mu = 0.36, mu_surface = 0.27,
- * gravity = 9.81. Start from these and change what you need: fields added later get defaults. */
+ * gravity = 9.81, tension clipped, no model_name. Start from these and change what you need: fields added later get defaults. */
 void grft_medium_params_default(grft_medium_params* p);
 
 /* From a triangle mesh: vertices (nv x 3, row-major, m, body frame), faces (nf x 3, 0-based).

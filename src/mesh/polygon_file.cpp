@@ -1,8 +1,5 @@
 #include "grft/mesh/polygon_file.hpp"
 
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Polygon_2.h>
-
 #include <cmath>
 #include <sstream>
 
@@ -10,8 +7,6 @@
 #include "grft/io.hpp"
 
 namespace grft::mesh {
-
-using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 
 std::string PolygonReport::summary() const {
   std::ostringstream s;
@@ -23,30 +18,24 @@ std::string PolygonReport::summary() const {
 }
 
 CrossSection checked_polygon(const std::vector<Eigen::Vector2d>& v, const std::string& name, PolygonReport* report) {
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (!v[i].allFinite())
-      throw InputError(name + ": vertex " + std::to_string(i + 1) + " has a non-finite coordinate");
-  std::vector<Eigen::Vector2d> u;
-  for (const auto& p : v)
-    if (u.empty() || p != u.back()) u.push_back(p);
-  while (u.size() > 1 && u.front() == u.back()) u.pop_back();
-  if (u.size() < 3)
-    throw InputError(name + ": polygon has " + std::to_string(u.size()) + " distinct vertices; at least 3 are needed");
-  CGAL::Polygon_2<K> poly;
-  for (const auto& p : u) poly.push_back(K::Point_2(p.x(), p.y()));
-  bool all_collinear = true;
-  for (std::size_t i = 2; i < u.size() && all_collinear; ++i)
-    all_collinear = CGAL::collinear(poly[0], poly[1], poly[static_cast<int>(i)]);
-  if (all_collinear) throw InputError(name + ": polygon has zero area (all vertices on one line)");
-  if (!poly.is_simple())
-    throw InputError(name + ": polygon outline intersects itself (not simple); expected one closed, non-crossing loop");
-  if (poly.orientation() == CGAL::COLLINEAR)
-    throw InputError(name + ": polygon has zero area (all vertices on one line)");
-  CrossSection cs = CrossSection::polygon(u, name);
+  // CrossSection::polygon refuses what is not a simple polygon with area (non-finite vertices,
+  // fewer than 3 distinct ones, a zero area, an outline crossing or touching itself), with the
+  // same words whichever front end it came from; the report counts what it changed.
+  CrossSection cs = CrossSection::polygon(v, name);
   if (report) {
+    std::vector<Eigen::Vector2d> u;
+    for (const auto& p : v)
+      if (u.empty() || p != u.back()) u.push_back(p);
+    while (u.size() > 1 && u.front() == u.back()) u.pop_back();
+    double a2 = 0;
+    for (std::size_t i = 0; i < u.size(); ++i) {
+      const auto& p = u[i];
+      const auto& q = u[(i + 1) % u.size()];
+      a2 += p.x() * q.y() - q.x() * p.y();
+    }
     report->vertices_read = v.size();
     report->duplicates_removed = v.size() - u.size();
-    report->reversed = poly.orientation() == CGAL::CLOCKWISE;
+    report->reversed = a2 < 0;
     report->area = cs.area();
   }
   return cs;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include "grft/angles.hpp"
 #include "grft/error.hpp"
@@ -55,22 +57,140 @@ CrossSection CrossSection::plate(double width, double thickness, double alpha) {
   return CrossSection("plate", {Segment{A, B}, Segment{B, C}, Segment{C, D}, Segment{D, A}});
 }
 
+namespace {
+
+// Exact orientation of (a, b, c) for doubles: the sign of (b - a) x (c - a). Shewchuk's filter
+// first (his ccwerrboundA bounds the rounding of the whole double evaluation); where it cannot
+// tell, the determinant's 16 exact products (two-sum, fma two-product) summed as an expansion.
+void two_sum(double a, double b, double& s, double& e) {
+  s = a + b;
+  const double bb = s - a;
+  e = (a - (s - bb)) + (b - bb);
+}
+
+int orient_exact(const Vector2d& a, const Vector2d& b, const Vector2d& c) {
+  double p[2][2], q[2][2];  // (b - a) and (c - a) as exact two-term sums: [x|y][hi, lo]
+  two_sum(b.x(), -a.x(), p[0][0], p[0][1]);
+  two_sum(b.y(), -a.y(), p[1][0], p[1][1]);
+  two_sum(c.x(), -a.x(), q[0][0], q[0][1]);
+  two_sum(c.y(), -a.y(), q[1][0], q[1][1]);
+  double terms[16];
+  int n = 0;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j) {
+      double h = p[0][i] * q[1][j];  // + px qy
+      terms[n++] = h;
+      terms[n++] = std::fma(p[0][i], q[1][j], -h);
+      h = -(p[1][i] * q[0][j]);  // - py qx
+      terms[n++] = h;
+      terms[n++] = std::fma(-p[1][i], q[0][j], -h);
+    }
+  // Shewchuk's grow-expansion: e stays a non-overlapping sum in increasing magnitude, so its
+  // sign is that of its largest non-zero component.
+  double e[17];
+  int m = 0;
+  for (int k = 0; k < n; ++k) {
+    double Q = terms[k];
+    for (int i = 0; i < m; ++i) two_sum(Q, e[i], Q, e[i]);
+    e[m++] = Q;
+  }
+  for (int i = m - 1; i >= 0; --i)
+    if (e[i] != 0.0) return e[i] > 0 ? 1 : -1;
+  return 0;
+}
+
+int orient(const Vector2d& a, const Vector2d& b, const Vector2d& c) {
+  const double l = (b.x() - a.x()) * (c.y() - a.y()), r = (b.y() - a.y()) * (c.x() - a.x());
+  const double det = l - r, bound = 3.3306690738754716e-16 * (std::abs(l) + std::abs(r));
+  if (det > bound) return 1;
+  if (-det > bound) return -1;
+  return orient_exact(a, b, c);
+}
+
+// p on the closed segment [a, b], given that the three are collinear.
+bool within(const Vector2d& a, const Vector2d& b, const Vector2d& p) {
+  return std::min(a.x(), b.x()) <= p.x() && p.x() <= std::max(a.x(), b.x()) && std::min(a.y(), b.y()) <= p.y() &&
+         p.y() <= std::max(a.y(), b.y());
+}
+
+// Whether the closed segments [a, b] and [c, d] share a point.
+bool segments_meet(const Vector2d& a, const Vector2d& b, const Vector2d& c, const Vector2d& d) {
+  const int o1 = orient(a, b, c), o2 = orient(a, b, d), o3 = orient(c, d, a), o4 = orient(c, d, b);
+  if (o1 * o2 < 0 && o3 * o4 < 0) return true;
+  return (o1 == 0 && within(a, b, c)) || (o2 == 0 && within(a, b, d)) || (o3 == 0 && within(c, d, a)) ||
+         (o4 == 0 && within(c, d, b));
+}
+
+// Whether neighbouring edges (p -> v) and (v -> q) fold back onto each other past v.
+bool folds_back(const Vector2d& p, const Vector2d& v, const Vector2d& q) {
+  if (orient(p, v, q) != 0) return false;
+  const bool px = p.x() != v.x();
+  const double s = px ? p.x() - v.x() : p.y() - v.y(), t = px ? q.x() - v.x() : q.y() - v.y();
+  return (s > 0) == (t > 0);
+}
+
+}  // namespace
+
+std::optional<std::pair<std::size_t, std::size_t>> polygon_self_intersection(const std::vector<Vector2d>& v) {
+  const std::size_t n = v.size();
+  if (n < 3) return std::nullopt;
+  // Edges by their least x; each is tested against those that start before it ends in x.
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  const auto lo_x = [&](std::size_t i) { return std::min(v[i].x(), v[(i + 1) % n].x()); };
+  const auto hi_x = [&](std::size_t i) { return std::max(v[i].x(), v[(i + 1) % n].x()); };
+  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return lo_x(i) < lo_x(j); });
+  std::optional<std::pair<std::size_t, std::size_t>> first;
+  for (std::size_t ai = 0; ai < n; ++ai) {
+    const std::size_t i = order[ai];
+    const Vector2d &a = v[i], &b = v[(i + 1) % n];
+    for (std::size_t bj = ai + 1; bj < n && lo_x(order[bj]) <= hi_x(i); ++bj) {
+      const std::size_t j = order[bj];
+      const Vector2d &c = v[j], &d = v[(j + 1) % n];
+      if (std::max(a.y(), b.y()) < std::min(c.y(), d.y()) || std::max(c.y(), d.y()) < std::min(a.y(), b.y())) continue;
+      bool meet;
+      if ((i + 1) % n == j) meet = folds_back(a, b, d);       // j follows i: they share b = c
+      else if ((j + 1) % n == i) meet = folds_back(c, a, b);  // i follows j: they share a = d
+      else meet = segments_meet(a, b, c, d);
+      if (meet) {
+        const std::pair<std::size_t, std::size_t> pair(std::min(i, j), std::max(i, j));
+        if (!first || pair < *first) first = pair;
+      }
+    }
+  }
+  return first;
+}
+
 CrossSection CrossSection::polygon(std::vector<Vector2d> v, std::string name) {
+  // The messages name the polygon's file when it has one ("shape.txt: polygon ...").
+  const std::string who = name == "polygon" ? std::string("polygon") : name + ": polygon";
   for (std::size_t i = 0; i < v.size(); ++i)
     if (!v[i].allFinite())
-      throw InputError("polygon vertex " + std::to_string(i + 1) + " has a non-finite coordinate");
+      throw InputError(who + " vertex " + std::to_string(i + 1) + " has a non-finite coordinate");
   // Drop repeated consecutive vertices, including a closing copy of the first.
   std::vector<Vector2d> u;
   for (const auto& p : v)
     if (u.empty() || p != u.back()) u.push_back(p);
   while (u.size() > 1 && u.front() == u.back()) u.pop_back();
   if (u.size() < 3)
-    throw InputError("polygon has " + std::to_string(u.size()) + " distinct vertices; at least 3 are needed");
+    throw InputError(who + " has " + std::to_string(u.size()) + " distinct vertices; at least 3 are needed");
   double a2 = 0;
   for (std::size_t i = 0; i < u.size(); ++i) {
     const Vector2d& p = u[i];
     const Vector2d& q = u[(i + 1) % u.size()];
     a2 += p.x() * q.y() - q.x() * p.y();
+  }
+  bool collinear = true;
+  for (std::size_t i = 2; i < u.size() && collinear; ++i) collinear = orient(u[0], u[1], u[i]) == 0;
+  if (collinear) throw InputError(who + " has zero area (all vertices on one line)");
+  if (const auto x = polygon_self_intersection(u)) {
+    const auto vertex = [&](std::size_t i) {
+      return "(" + format_double(u[i].x()) + ", " + format_double(u[i].y()) + ")";
+    };
+    const std::size_t n = u.size(), i = x->first, j = x->second;
+    throw InputError(who + " outline intersects itself (not simple): edge " + std::to_string(i + 1) + " " + vertex(i) +
+                     "-" + vertex((i + 1) % n) + " meets edge " + std::to_string(j + 1) + " " + vertex(j) + "-" +
+                     vertex((j + 1) % n) + "; expected one closed loop that neither crosses nor touches itself");
   }
   Vector2d lo = u[0], hi = u[0];
   for (const auto& p : u) {
@@ -79,7 +199,7 @@ CrossSection CrossSection::polygon(std::vector<Vector2d> v, std::string name) {
   }
   const double scale = (hi - lo).norm();
   if (!(std::abs(a2) > 1e-14 * scale * scale))
-    throw InputError("polygon has zero area (all vertices on one line?)");
+    throw InputError(who + " has zero area (all vertices on one line?)");
   if (a2 < 0) std::reverse(u.begin(), u.end());
   const Vector2d c = 0.5 * (lo + hi);
   std::vector<Piece> pieces;

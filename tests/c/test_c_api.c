@@ -334,7 +334,7 @@ int main(void) {
     CHECK(strstr(grft_last_error(), "grft_medium_params.struct_size is 0") != NULL);
     CHECK(grft_evaluator_from_arrays(V, 8, F, 12, &mbig) == NULL);
     CHECK(strstr(grft_last_error(), "newer grft_c.h") != NULL);
-    mbig.struct_size = sizeof(grft_medium_params) - sizeof(double);
+    mbig.struct_size = offsetof(grft_medium_params, tension) - sizeof(double);
     CHECK(grft_evaluator_sphere(0.02, 16, &mbig) == NULL);
     CHECK(strstr(grft_last_error(), "grft_medium_params.struct_size") != NULL &&
           strstr(grft_last_error(), "below the first version") != NULL);

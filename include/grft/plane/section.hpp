@@ -7,6 +7,7 @@
 /// "vertical mid-point"). The engine reads a discretised Polygon2; the quadrature reference
 /// reads the exact pieces.
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <utility>
 #include <variant>
@@ -33,6 +34,12 @@ struct Polygon2 {
   std::vector<Eigen::Vector2d> vertices;
 };
 
+/// The first pair of edges (i < j) of the closed outline v (edge i from v[i] to v[(i + 1) % n],
+/// no two consecutive vertices equal) that meet anywhere but at the vertex two neighbouring
+/// edges share: a crossing, a touch, or an edge folding back onto its neighbour. Nothing if the
+/// outline is simple. Exact orientation predicates (no tolerance); an x-sorted sweep.
+std::optional<std::pair<std::size_t, std::size_t>> polygon_self_intersection(const std::vector<Eigen::Vector2d>& v);
+
 class CrossSection {
  public:
   /// Circle of the given diameter (m).
@@ -48,8 +55,9 @@ class CrossSection {
   static CrossSection ellipse(double width, double height);
   /// Any simple polygon: >= 3 finite vertices with non-zero area. Clockwise input is reversed;
   /// repeated consecutive vertices (and a closing copy of the first) are dropped; the result is
-  /// re-centred on its bounding box. Self-intersection is checked by grft::mesh
-  /// (read_polygon_file), not here. Throws InputError naming the vertex and the problem.
+  /// re-centred on its bounding box. An outline that crosses or touches itself is refused
+  /// (polygon_self_intersection, exact predicates), so every front end refuses the same
+  /// polygons. Throws InputError naming the vertex or the edges and the problem.
   static CrossSection polygon(std::vector<Eigen::Vector2d> vertices, std::string name = "polygon");
 
   const std::string& name() const { return name_; }
