@@ -660,10 +660,13 @@ PYBIND11_MODULE(grft, m) {
                            double surface_z, const std::optional<std::string>& tension,
                            const std::optional<CArray>& velocity, double omega,
                            const std::optional<CArray>& moment_point, std::optional<double> underside_weight,
-                           bool per_edge) -> py::tuple {
+                           bool per_edge, std::optional<double> rft_density, std::optional<double> rft_mu,
+                           std::optional<double> rft_mu_surface, std::optional<double> gravity) -> py::tuple {
         if (resolution < 3) throw py::value_error("resolution: expected at least 3 segments per turn");
-        const Medium2D med = medium_2d(spec_of(model, table, zeta, std::nullopt, std::nullopt, std::nullopt,
-                                               std::nullopt, tension));
+        // The medium keywords of Evaluator too, so a keyword the law does not read gets the
+        // same refusal in 2D as in 3D (rft3d's own are refused here with every 2D law).
+        const Medium2D med =
+            medium_2d(spec_of(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity, tension));
         Options2D opt;
         opt.underside_weight = checked_underside_weight(underside_weight, Spelling::keyword);
         if (velocity) {
@@ -722,7 +725,8 @@ PYBIND11_MODULE(grft, m) {
       py::arg("zeta") = py::none(), py::arg("pitch_rad") = 0.0, py::arg("resolution") = 256,
       py::arg("surface_z") = 0.0, py::arg("tension") = py::none(), py::arg("velocity") = py::none(),
       py::arg("omega") = 0.0, py::arg("moment_point") = py::none(), py::arg("underside_weight") = py::none(),
-      py::arg("per_edge") = false,
+      py::arg("per_edge") = false, py::arg("rft_density") = py::none(), py::arg("rft_mu") = py::none(),
+      py::arg("rft_mu_surface") = py::none(), py::arg("gravity") = py::none(),
       "(Fx, Fz, My) in N and N m on a long intruder: the section's reference point depth (m) below the surface "
       "at surface_z, a number or an array (then arrays of its shape), extrusion length (m), turned by pitch_rad "
       "counter-clockwise in x-z about the reference point. model and its keywords as grft.Evaluator and the "

@@ -145,6 +145,14 @@ bool options_of(const grft_options* caller, grft::EvalOptions& o) {
   o.lead_ramp = GRFT_FIELD(c, d, lead_ramp);
   const double weight = GRFT_FIELD(c, d, underside_weight);
   if (weight != 0.0) o.underside_weight = weight;  // 0: the law's own
+  if (weight != 0.0 && !(weight > 0.0 && weight <= 1.0)) {  // the front layer's words, built only on failure
+    try {
+      grft::checked_underside_weight(weight, grft::Spelling::keyword);
+    } catch (const grft::InputError& e) {
+      g_error = std::string(e.what()) + " (0: the law's own)";
+    }
+    return false;
+  }
   return true;
 }
 

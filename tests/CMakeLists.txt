@@ -12,10 +12,10 @@ add_executable(grft_tests
   plane/test_section.cpp plane/test_integrate2d.cpp plane/test_reference2d.cpp plane/test_adaptive2d.cpp
   plane/test_gradient2d.cpp plane/test_motion2d.cpp
   body/test_trimesh.cpp body/test_mesh_topology.cpp body/test_evaluator.cpp body/test_adaptive3d.cpp
-  body/test_gradient3d.cpp)
-target_link_libraries(grft_tests PRIVATE grft::core grft_test_main grft_warnings GSL::gsl)
+  body/test_gradient3d.cpp front/test_model.cpp)
+target_link_libraries(grft_tests PRIVATE grft::core grft_test_main grft_warnings GSL::gsl nlohmann_json::nlohmann_json)
 target_include_directories(grft_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(grft_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(grft_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRFT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
 catch_discover_tests(grft_tests TEST_PREFIX "core: ")
 
 # Its own binary: it replaces the global operator new to count allocations.
@@ -41,6 +41,11 @@ if(TARGET grft_c)
   target_link_libraries(grft_c_api_test PRIVATE grft::c m)
   target_compile_definitions(grft_c_api_test PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME "c api: a box dragged from C" COMMAND grft_c_api_test)
+  add_executable(grft_c_refusal_tests c/test_c_refusals.cpp)
+  target_link_libraries(grft_c_refusal_tests PRIVATE grft::c grft_test_main nlohmann_json::nlohmann_json grft_warnings)
+  target_include_directories(grft_c_refusal_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(grft_c_refusal_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  catch_discover_tests(grft_c_refusal_tests TEST_PREFIX "c api: ")
 endif()
 
 if(TARGET grft)

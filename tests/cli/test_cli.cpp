@@ -19,6 +19,7 @@
 #include "grft/dem/world.hpp"
 #include "grft/grft.hpp"
 #include "test_common.hpp"
+#include "front/refusal_matrix.hpp"
 
 using namespace grft;
 using Catch::Contains;
@@ -30,6 +31,17 @@ struct Run {
 };
 Run run(const std::string& args, bool with_stderr = true) {
   const std::string cmd = std::string(GRFT_CLI) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p);
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+// The command run from the folder dir (not the source tree's).
+Run run_in(const std::string& dir, const std::string& args) {
+  const std::string cmd = "cd '" + dir + "' && " + std::string(GRFT_CLI) + " " + args + " 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p);
   std::string out;
@@ -1045,4 +1057,35 @@ TEST_CASE("dem intruder: a mesh intruder turns about any axis (--omega-axis, iss
   CHECK(om.at(1).get<double>() == 0.0);
   CHECK(om.at(2).get<double>() == 5.0);
   CHECK(j.at("segments").at(0).at("velocity_m_s").at(0).get<double>() == 0.0);
+}
+
+TEST_CASE("the refusal matrix through the command (issue 37)", "[cli][errors][front]") {
+  // Every case of tests/front/refusals.json, spelt as options of `grft force`: the front
+  // layer's words, after the option as the command spells it. Shipped tables by name, run
+  // from a folder that is not the source tree (the command must find them).
+  int n = 0;
+  for (const auto& c : grft_test::refusal_cases()) {
+    if (!grft_test::door_takes(c, "command")) continue;
+    const std::string name = c.at("name");
+    std::string args = "force --depth 0.05 --model " + c.at("model").get<std::string>();
+    if (c.contains("polygon")) {
+      const std::string file = std::string(GRFT_TEST_TMP) + "/matrix_polygon.txt";
+      std::ofstream f(file);
+      for (const auto& p : c["polygon"]) f << p[0].get<double>() << ' ' << p[1].get<double>() << '\n';
+      f.close();
+      args += " --shape polygon --polygon " + file;
+    } else {
+      args += " --body sphere --radius 0.02";
+    }
+    for (const auto& [k, v] : c.at("options").items())
+      args += " " + grft::option_name(k, grft::Spelling::command) + " " +
+              (v.is_string() ? v.get<std::string>() : format_double(v.get<double>()));
+    INFO(name << ": grft " << args);
+    const Run r = run_in(GRFT_TEST_TMP, args);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.out, Contains("grft: error: ") && Contains(grft_test::expected_refusal(c, grft::Spelling::command)));
+    CHECK(lines(r.out) == 1);
+    ++n;
+  }
+  CHECK(n == 15);
 }

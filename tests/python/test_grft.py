@@ -445,3 +445,40 @@ def test_li2013_tension_rule():
         grft.Evaluator(sphere, model="rft3d", tension="allowed")
     with pytest.raises(ValueError, match="expected clipped"):
         grft.Evaluator(sphere, model="li2013", tension="off")
+
+
+def test_the_refusal_matrix_through_python():
+    # Every case of tests/front/refusals.json as Python's keywords: the front layer's words,
+    # after the keyword. Shipped tables by name, from a folder that is not the source tree.
+    import json
+    with open(os.path.join(os.path.dirname(__file__), "..", "front", "refusals.json")) as f:
+        cases = json.load(f)["cases"]
+    sphere = grft.primitives.sphere(0.02, 16)
+    n = 0
+    here = os.getcwd()
+    os.chdir("/")
+    try:
+        for c in cases:
+            if "python" not in c.get("doors", ["python"]):
+                continue
+            want = c["option"] + c["expect"]
+            kw = dict(c["options"])
+            if "polygon" in c:
+                with pytest.raises(ValueError) as e:
+                    grft.Section.polygon(np.array(c["polygon"], dtype=float))
+                assert want in str(e.value), c["name"]
+                with pytest.raises(ValueError) as e:
+                    grft.primitives.extrude(np.array(c["polygon"], dtype=float), 0.1, 64)
+                assert want in str(e.value), c["name"]
+            else:
+                with pytest.raises(ValueError) as e:
+                    grft.Evaluator(sphere, model=c["model"], **kw)
+                assert want in str(e.value), c["name"]
+                if c["model"] != "rft3d":  # the 2D engine: the same words (rft3d is 3D only)
+                    with pytest.raises(ValueError) as e:
+                        grft.integrate_2d(grft.Section.cylinder(0.0254), 0.05, 0.1, model=c["model"], **kw)
+                    assert want in str(e.value), c["name"]
+            n += 1
+    finally:
+        os.chdir(here)
+    assert n == 15
