@@ -434,6 +434,20 @@ std::vector<MotionSegment> general_motion() {
     return out;
   }
   MotionSegment m;
+  // Each number first, so a NaN or an infinity is named as what it is, not mistaken for a
+  // body at rest.
+  if (given("--speed"))
+    require(std::isfinite(S.speed) && S.speed > 0.0,
+            "--speed, the drag speed, must be positive and finite (m/s), got " + format_double(S.speed));
+  if (given("--velocity"))
+    for (double x : S.velocity) require(std::isfinite(x), "--velocity must be finite (m/s), got " + format_double(x));
+  if (given("--omega")) require(std::isfinite(S.omega), "--omega must be finite (rad/s), got " + format_double(S.omega));
+  if (given("--duration"))
+    require(std::isfinite(S.duration) && S.duration > 0.0,
+            "--duration must be positive and finite (s), got " + format_double(S.duration));
+  if (given("--travel"))
+    require(std::isfinite(S.travel_pd) && S.travel_pd > 0.0,
+            "--travel must be positive and finite (PD), got " + format_double(S.travel_pd));
   if (given("--velocity")) {
     require(S.velocity.size() == 2, "--velocity takes VX,VZ (m/s)");
     require(!given("--speed"), "give --velocity or --speed, not both");

@@ -504,6 +504,14 @@ TEST_CASE("dem intruder checks every option before it prepares a bed (issue 18)"
   refused_before_bed(base, {
       {"--shape ellipse --size 0.02", "--height"},
       {"--speed 0", "drag speed"},
+      // A NaN or an infinity is named as such, not taken for a body at rest (issue 37): on the
+      // plain drag's path and on the motion path (--auto-bed takes it).
+      {"--speed nan", "drag speed must be a finite number, got nan"},
+      {"--speed nan --auto-bed", "--speed, the drag speed, must be positive and finite (m/s), got nan"},
+      {"--velocity nan,0", "--velocity must be finite (m/s), got nan"},
+      {"--omega inf --duration 0.1", "--omega must be finite (rad/s), got inf"},
+      {"--omega 1 --duration nan", "--duration must be positive and finite (s), got nan"},
+      {"--travel -1 --auto-bed", "--travel must be positive and finite (PD), got -1"},
       {"--shape cylinder --alpha 45", "--alpha is for --shape plate"},
       {"--velocity 0,-5", "at most 2 m/s"},
       {"--velocity 0", "VX,VZ"},
