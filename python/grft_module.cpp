@@ -553,7 +553,7 @@ PYBIND11_MODULE(grft, m) {
            py::arg("diameter"), py::arg("length"), py::arg("segments") = 64, py::arg("curved_side_up") = true,
            "Half rod (the paper's half cylinder) of diameter d and length l (m) along y");
   prim.def("cone", [](double r, double h, int seg) { return primitives::cone(r, h, seg); }, py::arg("radius"),
-           py::arg("height"), py::arg("segments") = 64, "Cone, apex down (m)");
+           py::arg("height"), py::arg("segments") = 64, "Cone, axis along z, apex up, base cap down, centred on its mid-height (m)");
   prim.def("ellipsoid", [](double a, double b, double c, int seg) { return primitives::ellipsoid(a, b, c, seg, seg / 2 + 1); },
            py::arg("a"), py::arg("b"), py::arg("c"), py::arg("segments") = 64, "Ellipsoid with semi-axes a, b, c (m)");
   prim.def("plate", &primitives::plate, py::arg("width"), py::arg("length"), py::arg("thickness"),
@@ -625,7 +625,7 @@ PYBIND11_MODULE(grft, m) {
            py::arg("omega") = CArray(3, std::array<double, 3>{0, 0, 0}.data()), py::arg("surface_z") = 0.0,
            py::arg("vertices") = true,
            "Wrench and its derivatives (exact laws; dict adds position, rotation, velocity, omega: 6 x 3, "
-           "rows Fx..Mz; vertices: 6 x 3n). Rotation: R = exp([theta]x) R, theta about world axes.")
+           "rows Fx..Mz; vertices: 6 x 3n). Rotation: R -> exp([theta]x) R with p fixed, theta about world-frame axes through the body origin.")
       .def("evaluate_batch", &PyEvaluator::evaluate_batch, py::arg("R"), py::arg("p"), py::arg("v"),
            py::arg("omega") = py::none(), py::arg("surface_z") = 0.0,
            "(F (n, 3) N, M (n, 3) N m about each p, flags (n,) uint32 of grft.Flags bits) for n states: R (n, 3, "

@@ -156,8 +156,9 @@ int grft_evaluate_batch(const grft_evaluator* ev, size_t n, const double* R, con
                         const double* w, const double* surface_z, const grft_options* options, grft_wrench* out);
 
 /* The wrench and its derivatives (grft::wrench_jacobian, the laws' exact forms): value (6: F,
- * M), and 6 x 3 row-major blocks d(F, M)/d(position), d/d(rotation: small rotation about the
- * world axes, applied about the world origin), d/d(v), d/d(w); any block pointer may be NULL.
+ * M), and 6 x 3 row-major blocks d(F, M)/d(position), d/d(rotation: R -> exp([theta]x) R,
+ * a small rotation theta about world-frame axes through the body origin, p held fixed),
+ * d/d(v), d/d(w); any block pointer may be NULL.
  * Not for the hot path (it allocates; some 200 times an evaluation). Returns the status bits, or
  * -1 for a NULL argument or a failure (grft_last_error). */
 int grft_jacobian(const grft_evaluator* ev, const double R[9], const double p[3], const double v[3], const double w[3],

@@ -3,6 +3,8 @@
 // must get the front layer's words from grft_last_error(). Catch2 calls the C functions.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -97,4 +99,82 @@ TEST_CASE("C: model_name gives the command's laws, and the enum the same media (
   a.tension = 7;
   CHECK(grft_evaluator_sphere(0.02, 16, &a) == nullptr);
   CHECK_THAT(std::string(grft_last_error()), Contains("GRFT_TENSION_CLIPPED (0) or GRFT_TENSION_ALLOWED (1)"));
+}
+
+TEST_CASE("C: the rotation Jacobian turns the body about its own origin, as grft_c.h says (issue 37)", "[c][front]") {
+  // grft_jacobian's d_rotation against central differences of grft_evaluate with R -> exp([t]x) R
+  // and p held fixed (the documented reading), and not with p turned too (a rotation about the
+  // world origin, which the header once said): the body sits 4 cm deep, so the two differ.
+  grft_medium_params m;
+  grft_medium_params_default(&m);
+  m.model = GRFT_MODEL_LI2013;
+  grft_evaluator* ev = grft_evaluator_box(0.03, 0.02, 0.01, 0.0025, &m);
+  REQUIRE(ev);
+  const double p[3] = {0.01, 0.0, -0.04}, v[3] = {0.1, 0.02, -0.03}, w[3] = {0.0, 0.0, 0.0};
+  // R0: turned about all three axes (Rz(0.3) Ry(0.2) Rx(0.25)), so that no face's normal lies
+  // in a coordinate plane, where the laws' angles change branch (the law is smooth here).
+  const double cx = std::cos(0.25), sx = std::sin(0.25), cy = std::cos(0.2), sy = std::sin(0.2),
+               cz = std::cos(0.3), sz = std::sin(0.3);
+  const double R0[9] = {cz * cy, cz * sy * sx - sz * cx, cz * sy * cx + sz * sx,
+                        sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx,
+                        -sy,     cy * sx,                cy * cx};
+  double value[6], drot[18];
+  REQUIRE(grft_jacobian(ev, R0, p, v, w, nullptr, value, nullptr, drot, nullptr, nullptr) == 0);
+  const auto rotated = [&](int axis, double t, double* R, double* q, bool move_origin) {
+    // exp([t e_axis]x) by Rodrigues, applied on the left.
+    double K[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0}, E[9];
+    const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+    K[3 * b + a] = 1, K[3 * a + b] = -1;  // [e]x
+    for (int i = 0; i < 9; ++i) {
+      double k2 = 0;
+      for (int j = 0; j < 3; ++j) k2 += K[3 * (i / 3) + j] * K[3 * j + (i % 3)];
+      E[i] = (i % 4 == 0 ? 1.0 : 0.0) + std::sin(t) * K[i] + (1 - std::cos(t)) * k2;
+    }
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        R[3 * i + j] = 0;
+        for (int k = 0; k < 3; ++k) R[3 * i + j] += E[3 * i + k] * R0[3 * k + j];
+      }
+    for (int i = 0; i < 3; ++i) {
+      q[i] = p[i];
+      if (move_origin) {
+        q[i] = 0;
+        for (int k = 0; k < 3; ++k) q[i] += E[3 * i + k] * p[k];
+      }
+    }
+  };
+  // h: the central difference's truncation (h^2/6 times the third derivative) and rounding
+  // (1e-16 |F| / h) are below 1e-6 of the block (h = 1e-5 and 1e-6 agree to 1e-9). kFdRel: the
+  // agreement asked, relative to the block's largest entry. The Jacobian takes Treers' speed
+  // fractions in their exact form, the evaluator from their 1025-point table (Li3D's grid), so
+  // its derivative in the angles differs by up to 2.5e-4 of the block here: 1e-3 asked, still
+  // far below the gap to the world-origin reading.
+  const double h = 1e-5, kFdRel = 1e-3;
+  double gap = 0, scale = 0;
+  for (int axis = 0; axis < 3; ++axis) {
+    double fd[2][6];
+    for (int moved = 0; moved < 2; ++moved) {
+      grft_wrench plus, minus;
+      double R[9], q[3];
+      rotated(axis, h, R, q, moved == 1);
+      grft_evaluate(ev, R, q, v, w, 0.0, &plus);
+      rotated(axis, -h, R, q, moved == 1);
+      grft_evaluate(ev, R, q, v, w, 0.0, &minus);
+      for (int r = 0; r < 3; ++r) {
+        fd[moved][r] = (plus.force[r] - minus.force[r]) / (2 * h);
+        fd[moved][r + 3] = (plus.torque[r] - minus.torque[r]) / (2 * h);
+      }
+    }
+    double block = 0;
+    for (int r = 0; r < 6; ++r) block = std::max(block, std::abs(drot[3 * r + axis]));
+    scale = std::max(scale, block);
+    for (int r = 0; r < 6; ++r) {
+      INFO("axis " << axis << " row " << r);
+      CHECK(drot[3 * r + axis] == Approx(fd[0][r]).margin(kFdRel * block));
+      gap = std::max(gap, std::abs(fd[1][r] - fd[0][r]));
+    }
+  }
+  CHECK(scale > 0.1);      // the rotation moves the force (N per rad): the check is not idle
+  CHECK(gap > 0.1 * scale);  // and the world-origin reading is far from it
+  grft_evaluator_free(ev);
 }

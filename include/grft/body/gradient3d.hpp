@@ -39,9 +39,10 @@ using WrenchJacobianBlock = Eigen::Matrix<double, 6, 3>;
 struct WrenchJacobian3D {
   Wrench3D wrench;                 ///< the value (exact laws; counts and flags as the evaluator's)
   WrenchJacobianBlock position;    ///< d/d p_WB (per m)
-  /// d/d theta for R_WB = exp([theta]x) R_WB0 at theta = 0: a small rotation theta (rad) about
-  /// the world axes, applied about the world origin after the pose (so the body origin does not
-  /// move: p_WB is a separate variable).
+  /// d/d theta for R_WB = exp([theta]x) R_WB0 at theta = 0, p_WB held fixed: a small rotation
+  /// theta (rad) about world-frame axes through the body origin (the body turns about its own
+  /// origin; p_WB is a separate variable). Not a rotation about the world origin, which would
+  /// move the body origin too (tests/c/test_c_refusals.cpp tells the two apart).
   WrenchJacobianBlock rotation;
   WrenchJacobianBlock velocity;  ///< d/d v_WB (per m/s)
   WrenchJacobianBlock omega;     ///< d/d w_WB (per rad/s)
