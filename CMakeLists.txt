@@ -123,6 +123,14 @@ if(GRFT_NATIVE)
   set_property(SOURCE src/dem/world.cpp src/dem/intruder.cpp src/dem/mesh_intruder.cpp APPEND PROPERTY COMPILE_OPTIONS -march=native)
 endif()
 
+# ---------------------------------------------------------------- grft::c (the C API, grft_c.h)
+# For controllers that are not C++: primitives, arrays, evaluation and Jacobians on grft::core
+# alone (no CGAL, GMP, MPFR or Boost); grft_evaluator_from_file is in grft::c_mesh.
+add_library(grft_c src/c_api.cpp)
+add_library(grft::c ALIAS grft_c)
+set_target_properties(grft_c PROPERTIES OUTPUT_NAME grft_c EXPORT_NAME c)
+target_link_libraries(grft_c PUBLIC grft_core PRIVATE $<BUILD_INTERFACE:grft_warnings>)
+
 # ---------------------------------------------------------------- grft::mesh (the only CGAL user)
 find_package(CGAL 5.0 QUIET)
 if(CGAL_FOUND)
@@ -140,11 +148,11 @@ if(CGAL_FOUND)
   target_link_libraries(grft_mesh PUBLIC grft_core PRIVATE CGAL::CGAL TBB::tbb $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
                         $<BUILD_INTERFACE:grft_warnings>)
   set(GRFT_HAVE_MESH ON)
-  # The C API (grft_c.h) for controllers that are not C++.
-  add_library(grft_c src/c_api.cpp)
-  add_library(grft::c ALIAS grft_c)
-  set_target_properties(grft_c PROPERTIES OUTPUT_NAME grft_c EXPORT_NAME c)
-  target_link_libraries(grft_c PUBLIC grft_mesh PRIVATE $<BUILD_INTERFACE:grft_warnings>)
+  # The C API's mesh files (grft_evaluator_from_file), apart, so that libgrft_c needs no CGAL.
+  add_library(grft_c_mesh src/c_api_mesh.cpp)
+  add_library(grft::c_mesh ALIAS grft_c_mesh)
+  set_target_properties(grft_c_mesh PROPERTIES OUTPUT_NAME grft_c_mesh EXPORT_NAME c_mesh)
+  target_link_libraries(grft_c_mesh PUBLIC grft_c PRIVATE grft_mesh $<BUILD_INTERFACE:grft_warnings>)
 else()
   message(WARNING "CGAL not found: grft::mesh and the grft command are not built")
   set(GRFT_HAVE_MESH OFF)
@@ -214,10 +222,10 @@ endif()
 # find_package(grft) for grft::core never needs CGAL, GMP, MPFR or Boost.
 set(_grft_lib_dirs ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(TARGETS grft_core grft_dem EXPORT grftTargets ${_grft_lib_dirs})
+install(TARGETS grft_core grft_dem grft_c EXPORT grftTargets ${_grft_lib_dirs})
 install(EXPORT grftTargets NAMESPACE grft:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/grft)
 if(GRFT_HAVE_MESH)
-  install(TARGETS grft_mesh grft_c EXPORT grftMeshTargets ${_grft_lib_dirs})
+  install(TARGETS grft_mesh grft_c_mesh EXPORT grftMeshTargets ${_grft_lib_dirs})
   install(EXPORT grftMeshTargets NAMESPACE grft:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/grft)
 endif()
 if(GRFT_HAVE_MUJOCO)
@@ -235,6 +243,28 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/grftConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/grftConfig.cmake ${PROJECT_BINARY_DIR}/grftConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/grft)
+# pkg-config files for the C API (docs/embedding.md): grft-c needs no CGAL; grft-c-mesh adds
+# mesh files. Static libraries (the default) list every library a C program must link; shared
+# ones only their own, the rest in Libs.private.
+set(_grft_c_deps "-lgrft_core -lgsl -lgslcblas -ltbb -lstdc++ -lm -lpthread")
+set(_grft_mesh_deps "-lgrft_mesh -lgmp -lmpfr")
+if(BUILD_SHARED_LIBS)
+  set(GRFT_PC_C_LIBS "-lgrft_c")
+  set(GRFT_PC_C_PRIVATE "${_grft_c_deps}")
+  set(GRFT_PC_MESH_LIBS "-lgrft_c_mesh")
+  set(GRFT_PC_MESH_PRIVATE "${_grft_mesh_deps}")
+else()
+  set(GRFT_PC_C_LIBS "-lgrft_c ${_grft_c_deps}")
+  set(GRFT_PC_C_PRIVATE "")
+  set(GRFT_PC_MESH_LIBS "-lgrft_c_mesh ${_grft_mesh_deps}")
+  set(GRFT_PC_MESH_PRIVATE "")
+endif()
+configure_file(cmake/grft-c.pc.in ${PROJECT_BINARY_DIR}/pkgconfig/grft-c.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/pkgconfig/grft-c.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+if(GRFT_HAVE_MESH)
+  configure_file(cmake/grft-c-mesh.pc.in ${PROJECT_BINARY_DIR}/pkgconfig/grft-c-mesh.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/pkgconfig/grft-c-mesh.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endif()
 
 if(GRFT_BUILD_EXAMPLES)
   add_subdirectory(examples)

@@ -1,5 +1,7 @@
 #include "grft/grft_c.h"
 
+#include "c_api_detail.hpp"
+
 #include <cstddef>
 #include <memory>
 #include <new>
@@ -12,7 +14,6 @@
 #include "grft/body/gradient3d.hpp"
 #include "grft/plane/section.hpp"
 #include "grft/body/trimesh.hpp"
-#include "grft/mesh/mesh_io.hpp"
 #include "grft/body/mesh_topology.hpp"
 #include "grft/front/model.hpp"
 #include "grft/media/wedge_model.hpp"
@@ -190,6 +191,13 @@ grft_evaluator* guarded(F&& make) {
 }
 }  // namespace
 
+namespace grft::c_detail {
+grft_evaluator* make_evaluator(const TriMesh& m, const grft_medium_params* medium) {
+  return new grft_evaluator(m, medium_of(medium));
+}
+grft_evaluator* guarded(const std::function<grft_evaluator*()>& make) { return ::guarded(make); }
+}  // namespace grft::c_detail
+
 extern "C" {
 
 void grft_medium_params_default(grft_medium_params* p) {
@@ -226,15 +234,6 @@ grft_evaluator* grft_evaluator_from_arrays_ex(const double* vertices, size_t nv,
 grft_evaluator* grft_evaluator_from_arrays(const double* vertices, size_t nv, const int* faces, size_t nf,
                                            const grft_medium_params* medium) {
   return grft_evaluator_from_arrays_ex(vertices, nv, faces, nf, medium, 0);
-}
-
-grft_evaluator* grft_evaluator_from_file(const char* path, double scale, const grft_medium_params* medium) {
-  return guarded([&] {
-    if (!path) throw grft::InputError("path must not be NULL");
-    grft::mesh::MeshLoadOptions o;
-    o.scale = scale;
-    return new grft_evaluator(grft::mesh::load_mesh(path, o), medium_of(medium));
-  });
 }
 
 void grft_evaluator_free(grft_evaluator* ev) { delete ev; }

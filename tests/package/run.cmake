@@ -35,3 +35,58 @@ foreach(kind IN LISTS consumers)
   endif()
   message(STATUS "find_package(grft) ${kind} consumer built and passed")
 endforeach()
+
+# A C program through pkg-config (grft-c), with no CGAL, GMP or MPFR on its link line.
+find_program(PKG_CONFIG pkg-config)
+find_program(CC_PROGRAM NAMES cc gcc)
+if(PKG_CONFIG AND CC_PROGRAM)
+  set(ENV{PKG_CONFIG_PATH} ${WORK_DIR}/prefix/lib/pkgconfig)
+  execute_process(COMMAND ${PKG_CONFIG} --cflags --libs grft-c OUTPUT_VARIABLE flags RESULT_VARIABLE rc
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(rc)
+    message(FATAL_ERROR "pkg-config grft-c failed (${rc})")
+  endif()
+  if(flags MATCHES "gmp|mpfr|grft_mesh|CGAL|boost")
+    message(FATAL_ERROR "pkg-config grft-c names a mesh library: ${flags}")
+  endif()
+  separate_arguments(flag_list UNIX_COMMAND "${flags}")
+  execute_process(COMMAND ${CC_PROGRAM} -std=c11 ${SOURCE_DIR}/c_main.c ${flag_list} -o ${WORK_DIR}/c_consumer
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc)
+    message(FATAL_ERROR "compiling the C consumer with `pkg-config grft-c` (${flags}) failed:\n${out}\n${err}")
+  endif()
+  execute_process(COMMAND ${WORK_DIR}/c_consumer RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc)
+    message(FATAL_ERROR "the C consumer failed (exit ${rc}):\n${out}\n${err}")
+  endif()
+  message(STATUS "C consumer through pkg-config (${flags}): ${out}")
+else()
+  message(STATUS "no pkg-config or cc: the C consumer is not tried")
+endif()
+
+# A prefix moved after install: its command and its Python module find the shipped data in the
+# moved share/grft, by name, relative to themselves. A table that only the moved prefix holds
+# (copied in after the move) proves the copy came from there and not the source tree.
+file(RENAME ${WORK_DIR}/prefix ${WORK_DIR}/moved)
+file(COPY_FILE ${WORK_DIR}/moved/share/grft/tables/wedge_ding2011.csv
+     ${WORK_DIR}/moved/share/grft/tables/only_in_the_moved_prefix.csv)
+if(EXISTS ${WORK_DIR}/moved/bin/grft)
+  execute_process(COMMAND ${WORK_DIR}/moved/bin/grft table show tables/only_in_the_moved_prefix.csv
+                  WORKING_DIRECTORY ${WORK_DIR} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc)
+    message(FATAL_ERROR "the moved prefix's grft did not find its shipped data by name:\n${out}\n${err}")
+  endif()
+  message(STATUS "moved prefix: grft table show found tables/only_in_the_moved_prefix.csv")
+endif()
+file(GLOB pydirs ${WORK_DIR}/moved/lib/python3*/dist-packages)
+if(pydirs AND EXISTS /usr/bin/python3)
+  list(GET pydirs 0 pydir)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${pydir} /usr/bin/python3 -c
+                  "import grft; print(grft.data_path('tables/only_in_the_moved_prefix.csv'))"
+                  WORKING_DIRECTORY ${WORK_DIR} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(rc OR NOT out MATCHES "^${WORK_DIR}/moved/share/grft/")
+    message(FATAL_ERROR "the moved prefix's Python module did not find its data (${rc}): ${out}\n${err}")
+  endif()
+  message(STATUS "moved prefix: grft.data_path found ${out}")
+endif()
