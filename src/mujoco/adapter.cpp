@@ -1,17 +1,96 @@
 #include "grft/mujoco/adapter.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <mutex>
+#include <sstream>
 
 #include "grft/error.hpp"
+#include "grft/front/model.hpp"
+#include "grft/io.hpp"
 
 namespace grft::mujoco {
 
 namespace {
-Adapter* g_active = nullptr;
+
+// The adapters installed, by model, and the callback that was there before grft's. MuJoCo has
+// one global mjcb_passive: grft's trampoline runs the earlier callback, then the adapter of
+// the model being stepped, if any. The registry is read under a lock (one uncontended lock per
+// step) so that install and uninstall may run while other threads step.
+std::mutex g_lock;
+std::vector<Adapter*> g_adapters;
+mjfGeneric g_previous = nullptr;
+bool g_installed = false;
+
 void passive_trampoline(const mjModel* m, mjData* d) {
-  if (g_active) g_active->apply(m, d);
+  mjfGeneric previous;
+  Adapter* mine = nullptr;
+  {
+    std::lock_guard<std::mutex> hold(g_lock);
+    previous = g_previous;
+    for (Adapter* a : g_adapters)
+      if (a->model() == m) mine = a;
+  }
+  if (previous) previous(m, d);
+  if (mine) mine->apply(m, d);
 }
+
+// Called with g_lock held.
+void restore_if_empty() {
+  if (!g_adapters.empty() || !g_installed) return;
+  if (mjcb_passive == passive_trampoline) mjcb_passive = g_previous;
+  g_previous = nullptr;
+  g_installed = false;
+}
+
 }  // namespace
+
+std::vector<GeomSpec> geoms_from_model(const mjModel* m) {
+  require(m != nullptr, "geoms_from_model: no model");
+  std::vector<GeomSpec> out;
+  const std::string prefix = "grft:";
+  for (int i = 0; i < m->ntext; ++i) {
+    const std::string name = m->names + m->name_textadr[i];
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string geom = name.substr(prefix.size());
+    const std::string where = "custom text '" + name + "'";
+    require(mj_name2id(m, mjOBJ_GEOM, geom.c_str()) >= 0, where + ": the model has no geom named '" + geom + "'");
+    ModelSpec s;
+    s.spelling = Spelling::keyword;
+    s.model.clear();
+    std::istringstream words(m->text_data + m->text_adr[i]);
+    std::string w;
+    while (words >> w) {
+      const auto eq = w.find('=');
+      require(eq != std::string::npos && eq > 0 && eq + 1 < w.size(),
+              where + ": '" + w + "' is not key=value (expected e.g. model=li2013 zeta=3.3e5)");
+      const std::string key = w.substr(0, eq), value = w.substr(eq + 1);
+      const auto number = [&]() {
+        double x = 0;
+        require(parse_double(value, x), where + ": " + key + "=" + value + " is not a number");
+        return x;
+      };
+      if (key == "model") s.model = value;
+      else if (key == "table") s.table = value;
+      else if (key == "tension") s.tension = value;
+      else if (key == "zeta") s.zeta = number();
+      else if (key == "rft_density") s.rft_density = number();
+      else if (key == "rft_mu") s.rft_mu = number();
+      else if (key == "rft_mu_surface") s.rft_mu_surface = number();
+      else if (key == "gravity") s.gravity = number();
+      else
+        throw InputError(where + ": unknown key '" + key +
+                         "'; expected model, table, zeta, tension, rft_density, rft_mu, rft_mu_surface or gravity");
+    }
+    require(!s.model.empty(), where + ": no model=...; expected e.g. model=generic:tables/generic_glass_ding2011.csv");
+    try {
+      out.push_back({geom, medium_3d(s)});
+    } catch (const InputError& e) {
+      throw InputError(where + ": " + e.what());
+    }
+  }
+  return out;
+}
 
 TriMesh geom_mesh(const mjModel* m, int g) {
   require(g >= 0 && g < m->ngeom, "geom id " + std::to_string(g) + " is out of range");
@@ -33,7 +112,14 @@ TriMesh geom_mesh(const mjModel* m, int g) {
   return t;
 }
 
-Adapter::Adapter(const mjModel* m, std::vector<GeomSpec> geoms, EvalOptions options) : options_(options) {
+Adapter::Adapter(const mjModel* m, EvalOptions options) : Adapter(m, [m] {
+      auto g = geoms_from_model(m);
+      require(!g.empty(), "Adapter: the model declares no grft geoms (custom text fields named grft:GEOM, "
+                          "e.g. <text name=\"grft:foot\" data=\"model=li2013\"/>)");
+      return g;
+    }(), options) {}
+
+Adapter::Adapter(const mjModel* m, std::vector<GeomSpec> geoms, EvalOptions options) : model_(m), options_(options) {
   require(m != nullptr, "Adapter: no model");
   require(!geoms.empty(), "Adapter: no geoms given");
   for (auto& spec : geoms) {
@@ -53,18 +139,31 @@ Adapter::Adapter(const mjModel* m, std::vector<GeomSpec> geoms, EvalOptions opti
   }
 }
 
-Adapter::~Adapter() {
-  if (g_active == this) uninstall();
-}
+Adapter::~Adapter() { detach(); }
 
 void Adapter::install() {
-  g_active = this;
-  mjcb_passive = passive_trampoline;
+  std::lock_guard<std::mutex> hold(g_lock);
+  g_adapters.erase(std::remove_if(g_adapters.begin(), g_adapters.end(),
+                                  [&](Adapter* a) { return a == this || a->model() == model_; }),
+                   g_adapters.end());
+  g_adapters.push_back(this);
+  if (!g_installed) {
+    g_previous = mjcb_passive == passive_trampoline ? nullptr : mjcb_passive;
+    mjcb_passive = passive_trampoline;
+    g_installed = true;
+  }
+}
+
+void Adapter::detach() {
+  std::lock_guard<std::mutex> hold(g_lock);
+  g_adapters.erase(std::remove(g_adapters.begin(), g_adapters.end(), this), g_adapters.end());
+  restore_if_empty();
 }
 
 void Adapter::uninstall() {
-  g_active = nullptr;
-  mjcb_passive = nullptr;
+  std::lock_guard<std::mutex> hold(g_lock);
+  g_adapters.clear();
+  restore_if_empty();
 }
 
 void Adapter::apply(const mjModel* m, mjData* d) noexcept {
