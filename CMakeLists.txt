@@ -182,8 +182,12 @@ if(GRFT_MUJOCO_INCLUDE AND GRFT_MUJOCO_LIB)
   add_library(grft_mujoco src/mujoco/adapter.cpp)
   add_library(grft::mujoco ALIAS grft_mujoco)
   set_target_properties(grft_mujoco PROPERTIES OUTPUT_NAME grft_mujoco EXPORT_NAME mujoco)
-  target_include_directories(grft_mujoco SYSTEM PUBLIC ${GRFT_MUJOCO_INCLUDE})
-  target_link_libraries(grft_mujoco PUBLIC grft_core ${GRFT_MUJOCO_LIB} PRIVATE $<BUILD_INTERFACE:grft_warnings>)
+  # MuJoCo by an imported target's name, not by its paths: the installed package finds it
+  # again on the consumer's machine (cmake/grftConfig.cmake.in), wherever it is there.
+  add_library(grft_mujoco_sdk UNKNOWN IMPORTED)
+  set_target_properties(grft_mujoco_sdk PROPERTIES IMPORTED_LOCATION ${GRFT_MUJOCO_LIB}
+                        INTERFACE_INCLUDE_DIRECTORIES ${GRFT_MUJOCO_INCLUDE})
+  target_link_libraries(grft_mujoco PUBLIC grft_core grft_mujoco_sdk PRIVATE $<BUILD_INTERFACE:grft_warnings>)
   set(GRFT_HAVE_MUJOCO ON)
 else()
   message(STATUS "MuJoCo not found (Debian: libmujoco-dev): grft::mujoco is not built")

@@ -62,7 +62,7 @@ endif()
 if(GRFT_TEST_PACKAGE)
 add_test(NAME "package: find_package(grft) from an installed tree"
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package
-          -DHAVE_MESH=${GRFT_HAVE_MESH}
+          -DHAVE_MESH=${GRFT_HAVE_MESH} -DHAVE_MUJOCO=${GRFT_HAVE_MUJOCO}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
 set_tests_properties("package: find_package(grft) from an installed tree" PROPERTIES TIMEOUT 300)
 endif()
