@@ -307,9 +307,13 @@ class PyEvaluator {
   // Value and derivatives (wrench_jacobian, exact laws): 6 x 3 blocks with rows
   // (Fx, Fy, Fz, Mx, My, Mz), and 6 x 3n_vertices when vertices is true.
   py::dict jacobian(const CArray& R, const CArray& p, const CArray& v, const CArray& w, double surface_z,
-                    bool vertices) {
+                    bool vertices, const std::optional<CArray>& moment_point) {
     const auto [X, V] = state(R, p, v, w);
     EvalOptions o = options(surface_z);
+    if (moment_point) {
+      require_shape(*moment_point, {3}, "moment_point");
+      o.moment_point = Eigen::Map<const Vector3d>(moment_point->data());
+    }
     WrenchJacobian3D J;
     {
       py::gil_scoped_release free;
@@ -350,7 +354,7 @@ class PyEvaluator {
   // converted once by NumPy), copied into poses and twists for Evaluator::evaluate_batch, which
   // runs with the GIL released; F, M (n, 3) and flags (n,) are new arrays.
   py::tuple evaluate_batch(const CArray& R, const CArray& p, const CArray& v, const std::optional<CArray>& omega,
-                           const CArray& surface_z) {
+                           const CArray& surface_z, const std::optional<CArray>& moment_point) {
     if (R.ndim() != 3) throw py::value_error("R: expected an array of shape (n, 3, 3)");
     const py::ssize_t n = R.shape(0);
     require_shape(R, {n, 3, 3}, "R");
@@ -380,6 +384,14 @@ class PyEvaluator {
     {
       py::gil_scoped_release release;
       ev_.evaluate_batch(X.data(), V.data(), X.size(), o, out.data(), per_state ? zd : nullptr);
+    }
+    // moment_point: one world point (3,) for every state, or one per state (n, 3).
+    if (moment_point) {
+      const bool each = moment_point->ndim() == 2;
+      if (each) require_shape(*moment_point, {n, 3}, "moment_point");
+      else require_shape(*moment_point, {3}, "moment_point");
+      const double* q = moment_point->data();
+      for (py::ssize_t i = 0; i < n; ++i) out[i] = out[i].about(Eigen::Map<const Vector3d>(q + (each ? 3 * i : 0)));
     }
     double *Fd = F.mutable_data(), *Md = M.mutable_data();
     std::uint32_t* fl = flags.mutable_data();
@@ -502,11 +514,30 @@ PYBIND11_MODULE(grft, m) {
         return "<grft.GenericTable: " + std::to_string(t.betas_deg().size()) + " x " +
                std::to_string(t.gammas_deg().size()) + " nodes, source " + t.metadata().get("source") + ">";
       })
-      .def("alpha", [](const GenericTable& t, double beta, double gamma) {
-             const auto a = t.alpha(beta, gamma);
-             return py::make_tuple(a[0], a[1]);
+      .def("alpha", [](const GenericTable& t, const py::object& beta, const py::object& gamma) -> py::tuple {
+             const bool scalar = (py::isinstance<py::float_>(beta) || py::isinstance<py::int_>(beta)) &&
+                                 (py::isinstance<py::float_>(gamma) || py::isinstance<py::int_>(gamma));
+             if (scalar) {
+               const auto a = t.alpha(beta.cast<double>(), gamma.cast<double>());
+               return py::make_tuple(a[0], a[1]);
+             }
+             // Arrays broadcast against each other, as numpy does.
+             const py::module_ np = py::module_::import("numpy");
+             const py::tuple bg = np.attr("broadcast_arrays")(np.attr("asarray")(beta, "float64"),
+                                                              np.attr("asarray")(gamma, "float64"));
+             const CArray b = np.attr("ascontiguousarray")(bg[0]).cast<CArray>();
+             const CArray g = np.attr("ascontiguousarray")(bg[1]).cast<CArray>();
+             const std::vector<py::ssize_t> shape(b.shape(), b.shape() + b.ndim());
+             py::array_t<double> ax(shape), az(shape);
+             for (py::ssize_t i = 0; i < b.size(); ++i) {
+               const auto a = t.alpha(b.data()[i], g.data()[i]);
+               ax.mutable_data()[i] = a[0];
+               az.mutable_data()[i] = a[1];
+             }
+             return py::make_tuple(ax, az);
            }, py::arg("beta_rad"), py::arg("gamma_rad"),
-           "(alpha_x, alpha_z) in N/m^3 at attack angle beta and direction gamma (rad, any: folded into the domain)")
+           "(alpha_x, alpha_z) in N/m^3 at attack angle beta and direction gamma (rad, any: folded into the "
+           "domain); numbers, or arrays that broadcast (then two arrays of their shape)")
       .def_property_readonly("metadata", [](const GenericTable& t) { return metadata_dict(t.metadata()); },
                              "the provenance, key to value (str)")
       .def("write_csv", [](const GenericTable& t, const py::object& path) { t.write_csv(fspath(path)); }, py::arg("path"),
@@ -518,8 +549,29 @@ PYBIND11_MODULE(grft, m) {
                       }));
 
   py::class_<Li2013>(m, "Li2013", "Li, Zhang & Goldman 2013: any motion in the vertical plane")
-      .def(py::init<double>(), py::arg("zeta") = Li2013::kZetaGlassBeads, "zeta: the medium's scale (N/m^3)")
+      .def(py::init([](double zeta, const std::string& tension) {
+             ModelSpec s;
+             s.spelling = Spelling::keyword;
+             s.model = "li2013";
+             s.zeta = zeta;
+             s.tension = tension;
+             return std::get<Li2013>(medium_2d(s));
+           }),
+           py::arg("zeta") = Li2013::kZetaGlassBeads, py::arg("tension") = "clipped",
+           "zeta: the medium's scale (N/m^3); tension: 'clipped' (default) or 'allowed' (as published)")
       .def_property_readonly("zeta", &Li2013::zeta, "N/m^3")
+      .def_property_readonly("tension", [](const Li2013& l) {
+        return l.tension() == TensionRule::clipped ? "clipped" : "allowed";
+      })
+      .def(py::pickle(
+          [](const Li2013& l) {
+            return py::make_tuple(l.zeta(), l.tension() == TensionRule::clipped ? "clipped" : "allowed");
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 2) throw py::value_error("Li2013 pickle: expected (zeta, tension)");
+            return Li2013(t[0].cast<double>(), Li2013Coefficients::generic(),
+                          t[1].cast<std::string>() == "allowed" ? TensionRule::allowed : TensionRule::clipped);
+          }))
       .def("__repr__", [](const Li2013& l) { return "<grft.Li2013: zeta " + std::to_string(l.zeta()) + " N/m^3>"; })
       .def("to_table", &Li2013::to_table, py::arg("depth_m"), py::arg("step_deg") = 1.0,
            "The plate table of horizontal motion at depth d (m), every step_deg degrees");
@@ -623,12 +675,12 @@ PYBIND11_MODULE(grft, m) {
           }))
       .def("jacobian", &PyEvaluator::jacobian, py::arg("R"), py::arg("p"), py::arg("v"),
            py::arg("omega") = CArray(3, std::array<double, 3>{0, 0, 0}.data()), py::arg("surface_z") = 0.0,
-           py::arg("vertices") = true,
+           py::arg("vertices") = true, py::arg("moment_point") = py::none(),
            "Wrench and its derivatives (exact laws; dict adds position, rotation, velocity, omega: 6 x 3, "
-           "rows Fx..Mz; vertices: 6 x 3n). Rotation: R -> exp([theta]x) R with p fixed, theta about world-frame axes through the body origin.")
+           "rows Fx..Mz; vertices: 6 x 3n). Rotation: R -> exp([theta]x) R with p fixed, theta about world-frame axes through the body origin. moment_point (3,): the fixed world point of M and its derivatives (default p, which moves with the body).")
       .def("evaluate_batch", &PyEvaluator::evaluate_batch, py::arg("R"), py::arg("p"), py::arg("v"),
-           py::arg("omega") = py::none(), py::arg("surface_z") = 0.0,
-           "(F (n, 3) N, M (n, 3) N m about each p, flags (n,) uint32 of grft.Flags bits) for n states: R (n, 3, "
+           py::arg("omega") = py::none(), py::arg("surface_z") = 0.0, py::arg("moment_point") = py::none(),
+           "(F (n, 3) N, M (n, 3) N m about each p (or moment_point: (3,) one world point, (n, 3) one per state), flags (n,) uint32 of grft.Flags bits) for n states: R (n, 3, "
            "3), p, v, omega (n, 3; omega default 0), surface_z a number or (n,) heights (m). On all cores, GIL "
            "released");
 
@@ -649,6 +701,32 @@ PYBIND11_MODULE(grft, m) {
         for (py::ssize_t i = 0; i < A.shape(0); ++i) pts.emplace_back(A(i, 0), A(i, 1));
         return CrossSection::polygon(std::move(pts));
       }, py::arg("xz"), "A simple polygon from an (n, 2) array of x, z vertices (m)")
+      .def(py::pickle(
+          [](const CrossSection& c) {
+            py::list pieces;
+            for (const Piece& p : c.pieces()) {
+              if (const auto* g = std::get_if<Segment>(&p))
+                pieces.append(py::make_tuple("segment", g->a.x(), g->a.y(), g->b.x(), g->b.y()));
+              else {
+                const auto& e = std::get<EllipticArc>(p);
+                pieces.append(py::make_tuple("arc", e.centre.x(), e.centre.y(), e.rx, e.rz, e.t0, e.t1));
+              }
+            }
+            return py::make_tuple(c.name(), pieces);
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 2) throw py::value_error("Section pickle: expected (name, pieces)");
+            std::vector<Piece> pieces;
+            for (const auto& item : t[1].cast<py::list>()) {
+              const py::tuple q = item.cast<py::tuple>();
+              const std::string kind = q[0].cast<std::string>();
+              const auto d = [&](int i) { return q[i].cast<double>(); };
+              if (kind == "segment" && q.size() == 5) pieces.emplace_back(Segment{{d(1), d(2)}, {d(3), d(4)}});
+              else if (kind == "arc" && q.size() == 7) pieces.emplace_back(EllipticArc{{d(1), d(2)}, d(3), d(4), d(5), d(6)});
+              else throw py::value_error("Section pickle: a piece is ('segment', ax, az, bx, bz) or ('arc', cx, cz, rx, rz, t0, t1)");
+            }
+            return CrossSection::from_pieces(t[0].cast<std::string>(), std::move(pieces));
+          }))
       .def_property_readonly("name", &CrossSection::name)
       .def_property_readonly("area", &CrossSection::area, "m^2")
       .def("__repr__", [](const CrossSection& c) {

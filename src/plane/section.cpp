@@ -207,6 +207,40 @@ CrossSection CrossSection::polygon(std::vector<Vector2d> v, std::string name) {
   return CrossSection(std::move(name), std::move(pieces));
 }
 
+CrossSection CrossSection::from_pieces(std::string name, std::vector<Piece> pieces) {
+  require(!pieces.empty(), "a section needs at least one piece");
+  const auto ends = [](const Piece& p) {
+    if (const auto* s = std::get_if<Segment>(&p)) return std::pair<Vector2d, Vector2d>(s->a, s->b);
+    const auto& e = std::get<EllipticArc>(p);
+    const auto at = [&](double t) { return Vector2d(e.centre.x() + e.rx * std::cos(t), e.centre.y() + e.rz * std::sin(t)); };
+    return std::pair<Vector2d, Vector2d>(at(e.t0), at(e.t1));
+  };
+  double size = 0;
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const std::string which = "section piece " + std::to_string(i + 1);
+    if (const auto* s = std::get_if<Segment>(&pieces[i])) {
+      require(s->a.allFinite() && s->b.allFinite(), which + ": a segment's ends must be finite");
+    } else {
+      const auto& e = std::get<EllipticArc>(pieces[i]);
+      require(e.centre.allFinite() && std::isfinite(e.rx) && std::isfinite(e.rz) && std::isfinite(e.t0) &&
+                  std::isfinite(e.t1),
+              which + ": an arc's centre, radii and angles must be finite");
+      require(e.rx > 0 && e.rz > 0, which + ": an arc's radii must be positive");
+      require(e.t1 > e.t0 && e.t1 - e.t0 <= 2 * kPi + 1e-12, which + ": an arc needs t0 < t1 <= t0 + 2 pi");
+    }
+    const auto [a, b] = ends(pieces[i]);
+    size = std::max({size, a.norm(), b.norm()});
+  }
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const Vector2d end = ends(pieces[i]).second, next = ends(pieces[(i + 1) % pieces.size()]).first;
+    require((end - next).norm() <= 1e-9 * std::max(size, 1e-300),
+            "section piece " + std::to_string(i + 1) + " ends at (" + format_double(end.x()) + ", " +
+                format_double(end.y()) + ") but the next starts at (" + format_double(next.x()) + ", " +
+                format_double(next.y()) + "): the pieces must join into one closed outline");
+  }
+  return CrossSection(std::move(name), std::move(pieces));
+}
+
 bool CrossSection::is_polygonal() const {
   return std::all_of(pieces_.begin(), pieces_.end(), [](const Piece& p) { return std::holds_alternative<Segment>(p); });
 }

@@ -482,3 +482,57 @@ def test_the_refusal_matrix_through_python():
     finally:
         os.chdir(here)
     assert n == 15
+
+
+def test_python_parity_pickles_arrays_and_moment_points():
+    # Li2013 and Section pickle and copy to the same law and outline (the same force to the last
+    # bit); GenericTable.alpha takes arrays that broadcast, equal to the calls one by one;
+    # evaluate_batch and jacobian take the torque point evaluate takes.
+    import copy
+    import pickle
+    li = grft.Li2013(2.5e5, tension="allowed")
+    again = pickle.loads(pickle.dumps(li))
+    assert (again.zeta, again.tension) == (2.5e5, "allowed")
+    assert np.array_equal(again.to_table(0.04).sigma(np.linspace(0.1, 3.0, 7)), li.to_table(0.04).sigma(np.linspace(0.1, 3.0, 7)))
+    with pytest.raises(ValueError, match="expected clipped"):
+        grft.Li2013(tension="off")
+    for sec in (grft.Section.cylinder(0.0254), grft.Section.half_cylinder(0.0254, False),
+                grft.Section.polygon(np.array([[0.0, 0.0], [0.03, 0.0], [0.0, 0.01]]))):
+        for twin in (pickle.loads(pickle.dumps(sec)), copy.deepcopy(sec)):
+            assert twin.name == sec.name and twin.area == sec.area
+            assert grft.integrate_2d(twin, 0.04, 0.1, model="li2013") == grft.integrate_2d(sec, 0.04, 0.1, model="li2013")
+    t = grft.GenericTable.read_csv(GENERIC_TABLE)
+    beta = np.linspace(-np.pi, np.pi, 9)
+    gamma = np.array([[0.0], [0.7], [-1.2]])
+    ax, az = t.alpha(beta, gamma)
+    assert ax.shape == (3, 9) and az.shape == (3, 9)
+    for i in range(3):
+        for j in range(9):
+            assert (ax[i, j], az[i, j]) == t.alpha(float(beta[j]), float(gamma[i, 0]))
+    sphere = grft.primitives.sphere(0.02, 24)
+    ev = grft.Evaluator(sphere, model="li2013")
+    R = np.stack([np.eye(3)] * 2)
+    p = np.array([[0.0, 0.0, -0.03], [0.01, 0.0, -0.04]])
+    v = np.array([[0.1, 0.0, -0.02], [0.05, 0.03, 0.0]])
+    q = np.array([0.02, -0.01, 0.0])
+    F, M, _ = ev.evaluate_batch(R, p, v, moment_point=q)
+    Fe, Me, _ = ev.evaluate_batch(R, p, v, moment_point=np.stack([q, q]))
+    assert np.array_equal(M, Me)
+    for i in range(2):
+        one = ev.evaluate(R[i], p[i], v[i], moment_point=q)
+        assert np.allclose(M[i], one["M"], rtol=1e-13, atol=1e-16) and np.array_equal(F[i], one["F"])
+        assert not np.allclose(M[i], ev.evaluate(R[i], p[i], v[i])["M"], rtol=1e-3)  # q is not p: not idle
+    # The Jacobian about q: its value is evaluate's about q, and its velocity block the central
+    # difference of evaluate's torque about q (the law is smooth in v here; h = 1e-7 m/s:
+    # truncation and rounding both below 1e-6 of the block). Both to 1e-3: the Jacobian takes
+    # Treers' speed fractions exactly, the evaluator from their 1025-point table.
+    J = ev.jacobian(R[0], p[0], v[0], moment_point=q, vertices=False)
+    one = ev.evaluate(R[0], p[0], v[0], moment_point=q)
+    assert np.allclose(J["M"], one["M"], rtol=1e-3)
+    h = 1e-7
+    for k in range(3):
+        dv = np.zeros(3)
+        dv[k] = h
+        dM = (ev.evaluate(R[0], p[0], v[0] + dv, moment_point=q)["M"] - ev.evaluate(R[0], p[0], v[0] - dv, moment_point=q)["M"]) / (2 * h)
+        block = np.abs(J["velocity"][3:, :]).max()
+        assert np.allclose(J["velocity"][3:, k], dM, atol=1e-3 * block), (k, J["velocity"][3:, k], dM)

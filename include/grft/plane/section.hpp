@@ -59,6 +59,10 @@ class CrossSection {
   /// (polygon_self_intersection, exact predicates), so every front end refuses the same
   /// polygons. Throws InputError naming the vertex or the edges and the problem.
   static CrossSection polygon(std::vector<Eigen::Vector2d> vertices, std::string name = "polygon");
+  /// A section from its pieces as pieces() gives them (to copy one exactly, e.g. a pickle).
+  /// Throws InputError unless every number is finite, every arc has positive radii and
+  /// t1 > t0, and the pieces join end to start into one closed outline (to 1e-9 of its size).
+  static CrossSection from_pieces(std::string name, std::vector<Piece> pieces);
 
   const std::string& name() const { return name_; }
   const std::vector<Piece>& pieces() const { return pieces_; }
