@@ -2,7 +2,9 @@
 
 #include "c_api_detail.hpp"
 
+#include <charconv>
 #include <cstddef>
+#include <cstdio>
 #include <memory>
 #include <new>
 #include <string>
@@ -29,7 +31,17 @@ struct grft_evaluator {
 };
 
 namespace {
-thread_local std::string g_error;
+// The thread's last error in a fixed buffer: setting it allocates nothing, so the evaluation
+// calls can refuse a struct or an option on their allocation-free path.
+thread_local char g_error[1024];
+void set_error(const char* s) { std::snprintf(g_error, sizeof g_error, "%s", s); }
+void set_error(const std::string& s) { set_error(s.c_str()); }
+// A number as format_double writes it (shortest round trip), without a string.
+const char* number(double x, char (&buf)[32]) {
+  const auto r = std::to_chars(buf, buf + sizeof buf - 1, x);
+  *r.ptr = '\0';
+  return buf;
+}
 
 // The versioned structs (grft_c.h): a caller's struct holds the fields its struct_size covers.
 // kFirst*Size: each struct's first version (every field it has today); a field appended later
@@ -39,20 +51,24 @@ constexpr std::size_t kFirstOptionsSize = sizeof(grft_options);
 #define GRFT_FIELD(caller, defaults, f) \
   (offsetof(std::remove_reference_t<decltype(caller)>, f) + sizeof((caller).f) <= (caller).struct_size ? (caller).f : (defaults).f)
 
-// "" if the caller's struct_size is one this library reads, else what is wrong with it.
+// Whether the caller's struct_size is one this library reads; if not, the thread's error says
+// what is wrong with it (written in place: no allocation).
 template <class S>
-std::string struct_size_problem(const S& c, std::size_t first, const char* name) {
-  if (c.struct_size >= first && c.struct_size <= sizeof(S)) return {};  // the call path: no strings built
-  const std::string got = std::to_string(c.struct_size), own = std::to_string(sizeof(S));
+bool struct_size_ok(const S& c, std::size_t first, const char* name) {
+  if (c.struct_size >= first && c.struct_size <= sizeof(S)) return true;
   if (c.struct_size == 0)
-    return std::string(name) + ".struct_size is 0: start the struct from " + name + "_default(), then change fields";
-  if (c.struct_size < first)
-    return std::string(name) + ".struct_size " + got + " is below the first version's " + std::to_string(first) +
-           ": not a " + name + " (start it from " + name + "_default())";
-  if (c.struct_size > sizeof(S))
-    return std::string(name) + ".struct_size " + got + " is larger than this library's " + own +
-           ": the caller was built against a newer grft_c.h than the library it runs with";
-  return {};
+    std::snprintf(g_error, sizeof g_error, "%s.struct_size is 0: start the struct from %s_default(), then change fields",
+                  name, name);
+  else if (c.struct_size < first)
+    std::snprintf(g_error, sizeof g_error,
+                  "%s.struct_size %zu is below the first version's %zu: not a %s (start it from %s_default())", name,
+                  c.struct_size, first, name, name);
+  else
+    std::snprintf(g_error, sizeof g_error,
+                  "%s.struct_size %zu is larger than this library's %zu: the caller was built against a newer "
+                  "grft_c.h than the library it runs with",
+                  name, c.struct_size, sizeof(S));
+  return false;
 }
 
 // The caller's medium as the front layer's spec (grft/front/model.hpp), which builds it and
@@ -62,8 +78,7 @@ grft::Medium3D medium_of(const grft_medium_params* caller) {
   grft_medium_params d;
   grft_medium_params_default(&d);
   if (!caller) caller = &d;
-  const std::string problem = struct_size_problem(*caller, kFirstMediumSize, "grft_medium_params");
-  if (!problem.empty()) throw grft::InputError(problem);
+  if (!struct_size_ok(*caller, kFirstMediumSize, "grft_medium_params")) throw grft::InputError(g_error);
   const grft_medium_params& c = *caller;
   grft::ModelSpec s;
   s.spelling = grft::Spelling::keyword;
@@ -129,11 +144,7 @@ void write_wrench(const grft::Wrench3D& r, grft_wrench* out);
 bool options_of(const grft_options* caller, grft::EvalOptions& o) {
   o = grft::EvalOptions{};
   if (!caller) return true;
-  const std::string problem = struct_size_problem(*caller, kFirstOptionsSize, "grft_options");
-  if (!problem.empty()) {
-    g_error = problem;
-    return false;
-  }
+  if (!struct_size_ok(*caller, kFirstOptionsSize, "grft_options")) return false;
   grft_options d;
   grft_options_default(&d);
   const grft_options& c = *caller;
@@ -146,12 +157,10 @@ bool options_of(const grft_options* caller, grft::EvalOptions& o) {
   o.lead_ramp = GRFT_FIELD(c, d, lead_ramp);
   const double weight = GRFT_FIELD(c, d, underside_weight);
   if (weight != 0.0) o.underside_weight = weight;  // 0: the law's own
-  if (weight != 0.0 && !(weight > 0.0 && weight <= 1.0)) {  // the front layer's words, built only on failure
-    try {
-      grft::checked_underside_weight(weight, grft::Spelling::keyword);
-    } catch (const grft::InputError& e) {
-      g_error = std::string(e.what()) + " (0: the law's own)";
-    }
+  if (weight != 0.0 && !(weight > 0.0 && weight <= 1.0)) {  // the front layer's words, written in place
+    char buf[32];
+    std::snprintf(g_error, sizeof g_error, "underside_weight %s, got %s (0: the law's own)", grft::kUndersideWeightRule,
+                  number(weight, buf));
     return false;
   }
   return true;
@@ -180,12 +189,12 @@ void write_wrench(const grft::Wrench3D& r, grft_wrench* out) {
 template <class F>
 grft_evaluator* guarded(F&& make) {
   try {
-    g_error.clear();
+    g_error[0] = '\0';
     return make();
   } catch (const std::exception& e) {
-    g_error = e.what();
+    set_error(e.what());
   } catch (...) {
-    g_error = "unknown error";
+    set_error("unknown error");
   }
   return nullptr;
 }
@@ -293,7 +302,7 @@ grft_evaluator* grft_evaluator_extrude(const double* xz, size_t n, double length
 int grft_evaluate_ex(grft_evaluator* ev, const double R[9], const double p[3], const double v[3], const double w[3],
                      const grft_options* options, grft_wrench* out) {
   if (!ev || !R || !p || !v || !w || !out) {
-    g_error = "grft_evaluate: a NULL argument";
+    set_error("grft_evaluate: a NULL argument");
     return -1;
   }
   grft::EvalOptions o;
@@ -309,7 +318,7 @@ int grft_evaluate_ex(grft_evaluator* ev, const double R[9], const double p[3], c
 int grft_evaluate_batch(const grft_evaluator* ev, size_t n, const double* R, const double* p, const double* v,
                         const double* w, const double* surface_z, const grft_options* options, grft_wrench* out) {
   if (!ev || !R || !p || !v || !w || !out) {
-    g_error = "grft_evaluate_batch: a NULL argument";
+    set_error("grft_evaluate_batch: a NULL argument");
     return -1;
   }
   grft::EvalOptions o;
@@ -329,7 +338,7 @@ int grft_evaluate_batch(const grft_evaluator* ev, size_t n, const double* R, con
     for (size_t i = 0; i < n; ++i) write_wrench(W[i], out + i);
     return 0;
   } catch (const std::exception& e) {  // out of memory for the states: nothing crosses into C
-    g_error = std::string("grft_evaluate_batch: ") + e.what();
+    set_error(std::string("grft_evaluate_batch: ") + e.what());
     return -1;
   }
 }
@@ -338,11 +347,11 @@ int grft_jacobian(const grft_evaluator* ev, const double R[9], const double p[3]
                   const grft_options* options, double value[6], double d_position[18], double d_rotation[18],
                   double d_velocity[18], double d_omega[18]) {
   if (!ev || !R || !p || !v || !w) {
-    g_error = "grft_jacobian: a NULL argument";
+    set_error("grft_jacobian: a NULL argument");
     return -1;
   }
   try {
-    g_error.clear();
+    g_error[0] = '\0';
     grft::EvalOptions o;
     if (!options_of(options, o)) return -1;
     const grft::WrenchJacobian3D J =
@@ -360,11 +369,11 @@ int grft_jacobian(const grft_evaluator* ev, const double R[9], const double p[3]
     put(d_omega, J.omega);
     return static_cast<int>(J.wrench.flags | (ev->ev.surface().open() ? grft::kOpenSurface : 0u));
   } catch (const std::exception& e) {
-    g_error = e.what();
+    set_error(e.what());
     return -1;
   }
 }
 
-const char* grft_last_error(void) { return g_error.c_str(); }
+const char* grft_last_error(void) { return g_error; }
 
 }  // extern "C"

@@ -20,7 +20,7 @@ catch_discover_tests(grft_tests TEST_PREFIX "core: ")
 
 # Its own binary: it replaces the global operator new to count allocations.
 add_executable(grft_noalloc_tests test_noalloc.cpp)
-target_link_libraries(grft_noalloc_tests PRIVATE grft::core grft::dem grft_test_main)
+target_link_libraries(grft_noalloc_tests PRIVATE grft::core grft::dem grft::c grft_test_main)
 target_include_directories(grft_noalloc_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/dem)
 catch_discover_tests(grft_noalloc_tests TEST_PREFIX "core: ")
 

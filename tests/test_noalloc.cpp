@@ -14,6 +14,10 @@
 
 #include <cmath>
 #include "grft/media/wedge_model.hpp"
+#include "grft/front/model.hpp"
+#include "grft/grft_c.h"
+
+#include <string>
 
 namespace {
 std::atomic<long> g_news{0};
@@ -63,6 +67,53 @@ TEST_CASE("evaluator: evaluate() allocates nothing, for every law, moving and ro
     CHECK(w.clipped > 0);
     CHECK(w.F.norm() > 0);
   }
+}
+
+TEST_CASE("C: grft_evaluate_ex allocates nothing, refusals of its options included (issue 37)", "[c][noalloc]") {
+  // A good call, a struct not started from its _default (struct_size 0), one newer than the
+  // library, and an underside weight out of range: each sets its flags and, for the refusals,
+  // grft_last_error, without an operator new (the message is written into a fixed buffer).
+  grft_evaluator* ev = grft_evaluator_sphere(0.02, 32, nullptr);
+  REQUIRE(ev);
+  const double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, p[3] = {0, 0, -0.03}, v[3] = {0.1, 0, 0}, w[3] = {0, 0, 0};
+  grft_options good, zero, newer, weight;
+  grft_options_default(&good);
+  zero = good;
+  zero.struct_size = 0;
+  newer = good;
+  newer.struct_size = sizeof(grft_options) + 8;
+  weight = good;
+  weight.underside_weight = 1.5;
+  grft_wrench out;
+  (void)grft_evaluate_ex(ev, R, p, v, w, &good, &out);  // warm: first-touch of the thread's buffer
+  const long before = g_news.load();
+  const int a = grft_evaluate_ex(ev, R, p, v, w, &good, &out);
+  const double fx = out.force[0];
+  const int b = grft_evaluate_ex(ev, R, p, v, w, &zero, &out);
+  const long after = g_news.load();  // (the messages' strings are built after each count)
+  const std::string msg_zero = grft_last_error();
+  const long before2 = g_news.load();
+  const int c = grft_evaluate_ex(ev, R, p, v, w, &newer, &out);
+  const long after2 = g_news.load();
+  const std::string msg_newer = grft_last_error();
+  const long before3 = g_news.load();
+  const int d = grft_evaluate_ex(ev, R, p, v, w, &weight, &out);
+  const long after3 = g_news.load();
+  const std::string msg_weight = grft_last_error();
+#if GRFT_COUNT_NEW
+  CHECK(after == before);
+  CHECK(after2 == before2);
+  CHECK(after3 == before3);
+#endif
+  CHECK(a == 0);
+  CHECK(fx < 0);
+  CHECK(b == GRFT_BAD_OPTION);
+  CHECK(c == GRFT_BAD_OPTION);
+  CHECK(d == GRFT_BAD_OPTION);
+  CHECK(msg_zero.find("grft_options.struct_size is 0") != std::string::npos);
+  CHECK(msg_newer.find("newer grft_c.h") != std::string::npos);
+  CHECK(msg_weight.find(std::string("underside_weight ") + grft::kUndersideWeightRule + ", got 1.5") != std::string::npos);
+  grft_evaluator_free(ev);
 }
 
 TEST_CASE("dem: World::step allocates nothing once its lists have grown, rebuilds included", "[dem][noalloc]") {

@@ -132,8 +132,7 @@ ModelName parse_model_name(const std::string& model, Spelling spelling) {
 
 std::optional<double> checked_underside_weight(std::optional<double> w, Spelling spelling) {
   if (w && !(std::isfinite(*w) && *w > 0.0 && *w <= 1.0))
-    throw InputError(option_name("underside_weight", spelling) +
-                     " must be in (0, 1] (the fraction of its force a face looking down keeps; 1: the plain sum), got " +
+    throw InputError(option_name("underside_weight", spelling) + " " + kUndersideWeightRule + ", got " +
                      format_double(*w));
   return w;
 }

@@ -73,6 +73,11 @@ void check_model_spec(const ModelSpec& spec, bool three_d);
 /// An option's name as the spec's front end spells it ("zeta" -> "--zeta" or "zeta").
 std::string option_name(const std::string& keyword, Spelling spelling);
 
+/// What an underside weight must be, the words of every front end's refusal (after the option's
+/// name; then ", got VALUE").
+inline constexpr const char* kUndersideWeightRule =
+    "must be in (0, 1] (the fraction of its force a face looking down keeps; 1: the plain sum)";
+
 /// The underside weight, checked for every front end: unset (the law's own) or in (0, 1].
 std::optional<double> checked_underside_weight(std::optional<double> w, Spelling spelling = Spelling::command);
 
