@@ -215,6 +215,8 @@ if(GRFT_BUILD_PYTHON AND GRFT_HAVE_MESH)
     set(GRFT_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages"
         CACHE STRING "where cmake --install puts the Python module, relative to the prefix")
     install(TARGETS grft_python LIBRARY DESTINATION ${GRFT_PYTHON_INSTALL_DIR})
+    # Its type stubs beside it (PEP 561; scripts/python-stubs makes them from the module).
+    install(FILES python/grft.pyi DESTINATION ${GRFT_PYTHON_INSTALL_DIR})
   else()
     message(STATUS "pybind11 not found (Debian: pybind11-dev): the Python module is not built")
   endif()

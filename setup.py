@@ -39,6 +39,8 @@ class CMakeBuild(build_ext):
         dest = self.get_ext_fullpath(ext.name)
         os.makedirs(os.path.dirname(dest), exist_ok=True)
         shutil.copyfile(built[0], dest)
+        # The type stubs beside the module (PEP 561; scripts/python-stubs).
+        shutil.copyfile(os.path.join(ROOT, "python", "grft.pyi"), os.path.join(os.path.dirname(dest), "grft.pyi"))
 
 
 def shipped_data():

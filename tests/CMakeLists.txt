@@ -104,6 +104,12 @@ if(GRFT_HAVE_PYTHON)
   set_tests_properties("python: pytest tests/python" PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;GRFT_CLI=$<TARGET_FILE:grft>;GRFT_BUILD_DIR=${PROJECT_BINARY_DIR};GRFT_PYTHON_INSTALL_DIR=${GRFT_PYTHON_INSTALL_DIR}"
     TIMEOUT 300)
+  # The committed type stubs (python/grft.pyi) are the module's signatures as built.
+  add_test(NAME "python: the type stubs python/grft.pyi are the module's signatures"
+           COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/python-stubs --check
+                   --out ${PROJECT_SOURCE_DIR}/python/grft.pyi)
+  set_tests_properties("python: the type stubs python/grft.pyi are the module's signatures" PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
   # pip install . into a fresh venv, reusing this build; docs/python.md's examples run from it.
   add_test(NAME "python: pip installs the module into a fresh venv and runs docs/python.md's examples"
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/test_pip_install.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}

@@ -13,6 +13,7 @@ mkdir -p "$work"
 mkdir -p "$work/src"
 tar -C "$src" --exclude=./build --exclude=./out --exclude=./.git -cf - . | tar -C "$work/src" -xf -
 GRFT_CMAKE_BUILD_DIR="$build" "$work/venv/bin/pip" install --no-build-isolation --no-deps --no-index -q "$work/src"
+ls "$work"/venv/lib/python3*/site-packages/grft.pyi > /dev/null || { echo "pip did not install the type stubs grft.pyi" >&2; exit 1; }
 found=$(cd / && "$work/venv/bin/python" -c "import grft; print(grft.data_path('tables/dem_glass_ding2011.csv'))")
 case "$found" in
   "$work/venv/share/grft/"*) echo "data found in the venv: $found" ;;
