@@ -46,6 +46,7 @@ add_library(grft_core
   src/media/table_csv.cpp
   src/media/generic_table.cpp
   src/media/generic_fit.cpp
+  src/media/table_stats.cpp
   src/media/wedge_model.cpp
   src/media/li2013.cpp
   src/plane/section.cpp

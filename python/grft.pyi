@@ -45,6 +45,10 @@ class GenericTable:
     def __setstate__(self, arg0: tuple) -> None: ...
     def alpha(self, beta_rad: Any, gamma_rad: Any) -> tuple:
         """(alpha_x, alpha_z) in N/m^3 at attack angle beta and direction gamma (rad, any: folded into the domain); numbers, or arrays that broadcast (then two arrays of their shape)"""
+    def coarsen_check(self, every: int) -> dict:
+        """The table kept at every every-th node in beta and gamma, scored on the independent nodes it drops: for each interpolant the coarse grid admits, a dict of |error| / (standard error): rms, worst, at (beta, gamma deg), component, points, above (components beyond 1). grft table coarsen-check --every"""
+    def held_out(self, points_csv: Any) -> dict:
+        """The table at another file's measured points that are not its nodes (a table or a probes CSV), scored as coarsen_check does. grft table coarsen-check --every 1 --against"""
     @staticmethod
     def li2013(zeta: float = ..., step_deg: float = ...) -> GenericTable:
         """Li 2013's fit sampled every step_deg degrees (a divisor of 90)"""
@@ -89,6 +93,8 @@ class PlateTable:
     @staticmethod
     def read_csv(path: Any) -> PlateTable:
         """Read a plate table CSV (str or path-like); docs/model.md has the format"""
+    def resampled(self, step_deg: float) -> PlateTable:
+        """The table's interpolant sampled every step_deg degrees over [0, 180] (grft table convert)"""
     @property
     def rows(self) -> numpy.ndarray: ...
     def sigma(self, alpha_rad: Any) -> Any:

@@ -178,6 +178,18 @@ py::object elementwise(const py::object& a, F&& f) {
   return std::move(out);
 }
 
+// A held-out score as a dict.
+py::dict held_out_dict(const HeldOutScore& h) {
+  py::dict d;
+  d["rms"] = h.rms;
+  d["worst"] = h.worst;
+  d["at"] = py::make_tuple(h.at.beta_deg, h.at.gamma_deg);
+  d["component"] = h.component;
+  d["points"] = h.points;
+  d["above"] = h.above;
+  return d;
+}
+
 // A table's provenance as a dict of str.
 py::dict metadata_dict(const TableMetadata& m) {
   py::dict d;
@@ -487,6 +499,8 @@ PYBIND11_MODULE(grft, m) {
            py::arg("alpha_rad"), "normal stress (Pa) at the reference depth; alpha (rad), a number or an array")
       .def("tau", [](const PlateTable& t, const py::object& a) { return elementwise(a, [&](double x) { return t.tau(x); }); },
            py::arg("alpha_rad"), "tangential stress (Pa) at the reference depth; alpha (rad), a number or an array")
+      .def("resampled", &resampled, py::arg("step_deg"),
+           "The table's interpolant sampled every step_deg degrees over [0, 180] (grft table convert)")
       .def("write_csv", [](const PlateTable& t, const py::object& path) { t.write_csv(fspath(path)); }, py::arg("path"),
            "Write the table as CSV (atomically)")
       .def(py::pickle([](const PlateTable& t) { return py::make_tuple(table_rows(t), metadata_dict(t.metadata())); },
@@ -540,6 +554,29 @@ PYBIND11_MODULE(grft, m) {
            "domain); numbers, or arrays that broadcast (then two arrays of their shape)")
       .def_property_readonly("metadata", [](const GenericTable& t) { return metadata_dict(t.metadata()); },
                              "the provenance, key to value (str)")
+      .def("coarsen_check", [](const GenericTable& t, int every) {
+             require(t.has_errors(), "coarsen_check: the table has no error columns");
+             const Coarsened c = coarsened(t, every);
+             py::dict d;
+             for (const GenericInterpolant how : admitted_interpolants(c.coarse))
+               d[how == GenericInterpolant::crease ? "crease" : "tensor"] =
+                   held_out_dict(held_out_score(c.coarse.with_interpolant(how), c.dropped));
+             return d;
+           }, py::arg("every"),
+           "The table kept at every every-th node in beta and gamma, scored on the independent nodes it drops: for each "
+           "interpolant the coarse grid admits, a dict of |error| / (standard error): rms, worst, at (beta, gamma deg), "
+           "component, points, above (components beyond 1). grft table coarsen-check --every")
+      .def("held_out", [](const GenericTable& t, const py::object& path) {
+             const std::string f = fspath(path);
+             const std::vector<GenericRow> off = points_off_grid(t, read_generic_points(find_data_file(f)), f);
+             py::dict d;
+             for (const GenericInterpolant how : admitted_interpolants(t))
+               d[how == GenericInterpolant::crease ? "crease" : "tensor"] =
+                   held_out_dict(held_out_score(t.with_interpolant(how), off));
+             return d;
+           }, py::arg("points_csv"),
+           "The table at another file's measured points that are not its nodes (a table or a probes CSV), scored as "
+           "coarsen_check does. grft table coarsen-check --every 1 --against")
       .def("write_csv", [](const GenericTable& t, const py::object& path) { t.write_csv(fspath(path)); }, py::arg("path"),
            "Write the table as CSV (atomically)")
       .def(py::pickle([](const GenericTable& t) { return py::make_tuple(t.to_csv()); },

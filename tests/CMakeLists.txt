@@ -8,7 +8,7 @@ target_link_libraries(grft_test_main PUBLIC Catch2::Catch2)
 add_executable(grft_tests
   test_io.cpp test_hard_cases.cpp
   media/test_plate_table.cpp media/test_wedge_model.cpp media/test_li2013.cpp media/test_generic_table.cpp
-  media/test_interp.cpp media/test_medium3d.cpp
+  media/test_interp.cpp media/test_medium3d.cpp media/test_table_stats.cpp
   plane/test_section.cpp plane/test_integrate2d.cpp plane/test_reference2d.cpp plane/test_adaptive2d.cpp
   plane/test_gradient2d.cpp plane/test_motion2d.cpp
   body/test_trimesh.cpp body/test_mesh_topology.cpp body/test_evaluator.cpp body/test_adaptive3d.cpp

@@ -15,6 +15,7 @@
 #include "grft/media/medium.hpp"
 #include "grft/media/medium3d.hpp"
 #include "grft/media/plate_table.hpp"
+#include "grft/media/table_stats.hpp"
 #include "grft/plane/reference2d.hpp"
 #include "grft/body/reference3d.hpp"
 #include "grft/plane/section.hpp"

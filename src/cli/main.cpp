@@ -450,17 +450,6 @@ void print_table_summary(const PlateTable& t, const std::string& name) {
   }
 }
 
-PlateTable resample(const PlateTable& t, double step_deg) {
-  std::vector<PlateRow> rows;
-  for (const double a : alpha_grid_deg(step_deg, "--step")) {
-    rows.push_back({a, t.sigma(deg2rad(a)), t.tau(deg2rad(a)), kNaN, kNaN});
-  }
-  TableMetadata m = t.metadata();
-  m.set("resampled", "Steffen interpolation every " + format_double(step_deg) + " deg by grft table convert");
-  return PlateTable(std::move(rows), std::move(m));
-}
-
-
 // ------------------------------------------------------------------------------ generic fits
 int cmd_fit_li2013(const std::string& file, bool leading, bool json) {
   const GenericTable t = GenericTable::read_csv(file, leading ? GenericFace::leading : GenericFace::whole);  // Li's: whole
@@ -504,49 +493,10 @@ int cmd_fit_li2013(const std::string& file, bool leading, bool json) {
   return 0;
 }
 
-// How well a generic table interpolates measured points it does not hold: |interpolated -
-// measured| / (the point's standard error), per component; rms, largest and how many beyond 1.
-struct HeldOut {
-  double rms = 0, worst = 0;
-  std::size_t points = 0, above = 0;
-  GenericRow at{};       // where the largest is
-  const char* of = "";  // in which component
-};
-HeldOut held_out(const GenericTable& t, const std::vector<GenericRow>& pts) {
-  HeldOut h;
-  double sum = 0.0;
-  std::size_t n = 0;
-  for (const GenericRow& r : pts) {
-    const auto a = t.alpha(deg2rad(r.beta_deg), deg2rad(r.gamma_deg));
-    for (int c = 0; c < 2; ++c) {
-      const double d = a[static_cast<std::size_t>(c)] - (c == 0 ? r.alpha_x : r.alpha_z);
-      const double e = c == 0 ? r.alpha_x_err : r.alpha_z_err;
-      const double ratio = e > 0.0 ? std::abs(d) / e : 0.0;
-      if (ratio > h.worst) {
-        h.worst = ratio;
-        h.at = r;
-        h.of = c == 0 ? "alpha_x" : "alpha_z";
-      }
-      sum += ratio * ratio;
-      h.above += ratio > 1.0;
-      ++n;
-    }
-    ++h.points;
-  }
-  h.rms = n ? std::sqrt(sum / double(n)) : 0.0;
-  return h;
-}
+const char* interpolant_name(GenericInterpolant i) { return i == GenericInterpolant::crease ? "crease" : "tensor"; }
 
-// The interpolants a grid admits: tensor always, crease on a uniform grid of one step.
-std::vector<std::pair<GenericInterpolant, const char*>> interpolants_of(const GenericTable& t) {
-  std::vector<std::pair<GenericInterpolant, const char*>> out{{GenericInterpolant::tensor, "tensor"}};
-  if (t.with_interpolant(GenericInterpolant::automatic).interpolant() == GenericInterpolant::crease)
-    out.push_back({GenericInterpolant::crease, "crease"});
-  return out;
-}
-
-std::string held_out_line(const char* name, const HeldOut& h) {
-  return std::string("  ") + name + ": rms " + fmt(h.rms, 3) + ", largest " + fmt(h.worst, 3) + " (" + h.of +
+std::string held_out_line(const char* name, const HeldOutScore& h) {
+  return std::string("  ") + name + ": rms " + fmt(h.rms, 3) + ", largest " + fmt(h.worst, 3) + " (" + h.component +
          " at beta " + fmt(h.at.beta_deg, 4) + ", gamma " + fmt(h.at.gamma_deg, 4) + " deg); " +
          std::to_string(h.above) + " of " + std::to_string(2 * h.points) + " components beyond one standard error\n";
 }
@@ -562,41 +512,26 @@ int cmd_coarsen_check(const std::string& file, int every, const std::vector<std:
   const auto& B = t.betas_deg();
   const auto& G = t.gammas_deg();
   if (every >= 2) {
-    const auto kept = [&](std::size_t i) { return i % static_cast<std::size_t>(every) == 0; };
-    require((B.size() - 1) % static_cast<std::size_t>(every) == 0 && (G.size() - 1) % static_cast<std::size_t>(every) == 0,
-            "--every " + std::to_string(every) + " must divide the " + std::to_string(B.size() - 1) + " beta and " +
-                std::to_string(G.size() - 1) + " gamma intervals, so that the coarse grid still spans [-90, 90]");
-    std::vector<GenericRow> rows, dropped;
-    for (std::size_t j = 0; j < G.size(); ++j)
-      for (std::size_t i = 0; i < B.size(); ++i) {
-        const GenericRow& r = t.rows()[j * B.size() + i];
-        if (kept(j) && kept(i))
-          rows.push_back(r);
-        else if (independent_node(r))  // not a fold copy
-          dropped.push_back(r);
+    const Coarsened c = [&] {
+      try {
+        return coarsened(t, every);
+      } catch (const InputError& e) {
+        throw InputError(std::string("--every: ") + e.what());
       }
-    TableMetadata m;
-    m.set("source", t.metadata().get("source"));
-    const GenericTable coarse(rows, m, GenericInterpolant::tensor);
+    }();
     std::cout << file << ": a grid of " << (B[1] - B[0]) * every << " x " << (G[1] - G[0]) * every << " deg ("
-              << coarse.betas_deg().size() << " x " << coarse.gammas_deg().size() << " nodes) interpolates the "
-              << dropped.size() << " dropped independent nodes with |error| / (standard error)"
+              << c.coarse.betas_deg().size() << " x " << c.coarse.gammas_deg().size() << " nodes) interpolates the "
+              << c.dropped.size() << " dropped independent nodes with |error| / (standard error)"
               << " (below 1: the interpolation error is below the statistical one):\n";
-    for (const auto& [how, name] : interpolants_of(coarse))
-      std::cout << held_out_line(name, held_out(coarse.with_interpolant(how), dropped));
+    for (const GenericInterpolant how : admitted_interpolants(c.coarse))
+      std::cout << held_out_line(interpolant_name(how), held_out_score(c.coarse.with_interpolant(how), c.dropped));
   }
   for (const std::string& f : against) {
-    const std::vector<GenericRow> pts = read_generic_points(f);
-    std::vector<GenericRow> off;  // points that are not nodes of this table, each counted once
-    for (const GenericRow& r : pts)
-      if (independent_node(r) &&
-          (std::find(B.begin(), B.end(), r.beta_deg) == B.end() || std::find(G.begin(), G.end(), r.gamma_deg) == G.end()))
-        off.push_back(r);
-    require(!off.empty(), f + ": every point is a node of " + file + "; nothing is held out");
+    const std::vector<GenericRow> off = points_off_grid(t, read_generic_points(f), f);
     std::cout << file << " at the " << off.size() << " points of " << f << " that are not its nodes, |error| / (their "
               << "standard error):\n";
-    for (const auto& [how, name] : interpolants_of(t))
-      std::cout << held_out_line(name, held_out(t.with_interpolant(how), off));
+    for (const GenericInterpolant how : admitted_interpolants(t))
+      std::cout << held_out_line(interpolant_name(how), held_out_score(t.with_interpolant(how), off));
   }
   return 0;
 }
@@ -1108,7 +1043,7 @@ int grft_cli_main(int argc, char** argv) {
       return 0;
     }
     if (*tconv) {
-      resample(PlateTable::read_csv(tin), tstep).write_csv(tout);
+      resampled(PlateTable::read_csv(tin), tstep).write_csv(tout);
       std::cout << "wrote " << tout << '\n';
       return 0;
     }

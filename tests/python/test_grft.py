@@ -536,3 +536,33 @@ def test_python_parity_pickles_arrays_and_moment_points():
         dM = (ev.evaluate(R[0], p[0], v[0] + dv, moment_point=q)["M"] - ev.evaluate(R[0], p[0], v[0] - dv, moment_point=q)["M"]) / (2 * h)
         block = np.abs(J["velocity"][3:, :]).max()
         assert np.allclose(J["velocity"][3:, k], dM, atol=1e-3 * block), (k, J["velocity"][3:, k], dM)
+
+
+def test_table_statistics_match_the_command():
+    # The statistics that were the command's alone, now the library's (grft/media/table_stats.hpp):
+    # the shipped 30-degree table at its DEM probes (the command's figures, rms 4.59 and 2.01
+    # standard errors), a coarsened Li table, and a resampled plate table against the command's.
+    import re
+    import tempfile
+    shipped = grft.data_path("tables/generic_glass_ding2011.csv")
+    t = grft.GenericTable.read_csv(shipped)
+    h = t.held_out(shipped + ".probes.csv")
+    out = subprocess.run([GRFT_CLI, "table", "coarsen-check", "--every", "1", shipped, "--against", shipped + ".probes.csv"],
+                         capture_output=True, text=True, check=True).stdout
+    for name in ("tensor", "crease"):
+        rms = float(re.search(name + r": rms ([0-9.]+)", out).group(1))
+        assert h[name]["rms"] == pytest.approx(rms, rel=5e-3)  # the command prints 3 digits
+    assert h["tensor"]["rms"] == pytest.approx(4.59, abs=0.005) and h["crease"]["rms"] == pytest.approx(2.01, abs=0.005)
+    with pytest.raises(ValueError, match="has no error columns"):
+        grft.GenericTable.li2013(step_deg=15.0).coarsen_check(2)
+    with pytest.raises(ValueError, match="must divide"):
+        t.coarsen_check(4)
+    p = grft.PlateTable.read_csv(grft.data_path("tables/dem_glass_ding2011.csv"))
+    r = p.resampled(5.0)
+    assert r.rows.shape[0] == 37 and np.array_equal(r.rows[:, 0], np.arange(0, 181, 5.0))
+    assert np.array_equal(r.rows[:, 1], p.sigma(np.radians(r.rows[:, 0])))
+    with tempfile.TemporaryDirectory() as d:
+        f = os.path.join(d, "t5.csv")
+        subprocess.run([GRFT_CLI, "table", "convert", grft.data_path("tables/dem_glass_ding2011.csv"), "--step", "5", "--output", f],
+                       capture_output=True, check=True)
+        assert np.array_equal(grft.PlateTable.read_csv(f).rows[:, :3], r.rows[:, :3])
