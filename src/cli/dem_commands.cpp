@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "grft/dem/checkpoint.hpp"
@@ -44,7 +45,10 @@ struct DemState {
   // Scene sizes in PD, as the paper gives them.
   double lx_pd = 64, ly_pd = 5, depth_pd = 26, fraction = 0.62;
   std::uint64_t seed = 1;
-  double k = 2e6, gn = 15, mu_pp = 0.1, mu_pi = 0.27, slip = 5e-3, mu_roll = 0;
+  // The contact law's options: read only when given (medium()); their help defaults are the
+  // library's own, not a copy of them.
+  double k = ContactLaw{}.k, gn = ContactLaw{}.gn, mu_pp = ContactLaw{}.mu_pp, mu_pi = ContactLaw{}.mu_pi,
+         slip = ContactLaw{}.slip_speed, mu_roll = ContactLaw{}.mu_roll;
   double impact = 0.5, safety = 40, max_overlap = 0.02, sleep_speed = 0, sleep_force = SleepRule{}.force,
          sleep_time = SleepRule{}.time, sleep_margin = SleepRule{}.margin;
   int threads = 2;
@@ -63,19 +67,22 @@ struct DemState {
   // The medium file and the general intrusion.
   std::string medium_file, section_file, mesh_file, mesh_unit;
   double mesh_scale = 1;
-  double gravity = 9.81, height = 0, angle_deg = 0, omega = 0, duration = 0, section_scale = 1;
+  double gravity = DemMedium{}.gravity, height = 0, angle_deg = 0, omega = 0, duration = 0, section_scale = 1;
   std::vector<double> velocity, omega_axis;
   std::vector<std::string> motion;
   bool auto_bed = false, press = false;
   double margin_scale = 1.0;
   bool no_rotation = false;
   CLI::App* active = nullptr;  // the scene command being run (for "was this option given")
+  std::optional<DemMedium> medium;  // read once per run (medium())
 } S;
 
 bool given(const char* opt) { return S.active && S.active->count(opt) > 0; }
 
-// The medium: the file's (or the paper's glass beads), then each option given on the command line.
-DemMedium medium() {
+// The medium: the file's (or the paper's glass beads), then each option given on the command
+// line; read and checked once per run, every caller gets the same.
+const DemMedium& medium() {
+  if (S.medium) return *S.medium;
   DemMedium m = S.medium_file.empty() ? glass_beads_ding2011() : read_medium(S.medium_file);
   require(!given("--k") || !m.law.material(),
           "--k sets the paper's one Hertz constant, but the medium " + S.medium_file +
@@ -89,7 +96,8 @@ DemMedium medium() {
   if (S.no_rotation) m.law.grain_rotation = false;
   if (given("--gravity")) m.gravity = S.gravity;
   m.law.validate();
-  return m;
+  S.medium = std::move(m);
+  return *S.medium;
 }
 
 BedConfig bed_config() {
@@ -1147,6 +1155,7 @@ void add_dem_commands(CLI::App& app) {
 
 bool run_dem_commands(int& rc) {
   if (!S.dem || !*S.dem) return false;
+  S.medium.reset();
   for (CLI::App* c : {S.bed, S.sweep, S.generic, S.calibrate, S.intruder, S.lexport})
     if (*c) S.active = c;
   if (*S.bed) rc = run_bed();
