@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -25,16 +26,25 @@ std::string parent_dir(const std::string& path) {
   return slash == std::string::npos ? std::string(".") : slash == 0 ? std::string("/") : path.substr(0, slash);
 }
 
-// The folder of the shared object or program that holds this code (dladdr: the library when
-// grft is linked shared, the program or the Python module when it is linked in statically).
-std::string own_dir() {
-  Dl_info info{};
-  if (::dladdr(reinterpret_cast<void*>(&own_dir), &info) == 0 || !info.dli_fname) return {};
-  char* real = ::realpath(info.dli_fname, nullptr);
+std::string real_dir(const char* path) {
+  if (!path || !*path) return {};
+  char* real = ::realpath(path, nullptr);
   if (!real) return {};
   std::string p(real);
   std::free(real);
   return parent_dir(p);
+}
+
+// The folders of the code that holds this function: the shared object or Python module
+// (dladdr), and the running program (/proc/self/exe: dladdr names the main program by the
+// argv[0] it was started with, which may be a bare name found on PATH). Either may be empty.
+std::vector<std::string> own_dirs() {
+  std::vector<std::string> dirs;
+  Dl_info info{};
+  if (::dladdr(reinterpret_cast<void*>(&own_dirs), &info) != 0) dirs.push_back(real_dir(info.dli_fname));
+  const std::string exe = real_dir("/proc/self/exe");
+  if (!exe.empty() && (dirs.empty() || dirs[0] != exe)) dirs.push_back(exe);
+  return dirs;
 }
 
 // Whether a table file holds a generic table (its first line that is not a comment starts with
@@ -319,11 +329,12 @@ std::vector<std::string> data_search_path() {
   if (const char* env = std::getenv("GRFT_DATA_DIR"); env && *env) dirs.emplace_back(env);
   // share/grft beside the code's own folder, up to four levels up: bin/, lib/, and a Python
   // module's lib/python3.X/dist-packages/ all reach <prefix>/share/grft.
-  std::string d = own_dir();
-  for (int up = 0; up < 4 && !d.empty() && d != "/"; ++up) {
-    d = parent_dir(d);
-    dirs.push_back((d == "/" ? std::string() : d) + "/share/grft");
-  }
+  for (std::string d : own_dirs())
+    for (int up = 0; up < 4 && !d.empty() && d != "/"; ++up) {
+      d = parent_dir(d);
+      const std::string share = (d == "/" ? std::string() : d) + "/share/grft";
+      if (std::find(dirs.begin(), dirs.end(), share) == dirs.end()) dirs.push_back(share);
+    }
 #ifdef GRFT_INSTALL_DATA_DIR
   dirs.emplace_back(GRFT_INSTALL_DATA_DIR);
 #endif

@@ -80,6 +80,14 @@ if(EXISTS ${WORK_DIR}/moved/bin/grft)
     message(FATAL_ERROR "the moved prefix's grft did not find its shipped data by name:\n${out}\n${err}")
   endif()
   message(STATUS "moved prefix: grft table show found tables/only_in_the_moved_prefix.csv")
+  # Started by its bare name from PATH, as users do (argv[0] is then "grft": /proc/self/exe
+  # finds the program's folder).
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env "PATH=${WORK_DIR}/moved/bin:$ENV{PATH}"
+                          grft table show tables/only_in_the_moved_prefix.csv
+                  WORKING_DIRECTORY ${WORK_DIR} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(rc)
+    message(FATAL_ERROR "the moved prefix's grft, started from PATH, did not find its data:\n${out}\n${err}")
+  endif()
 endif()
 file(GLOB pydirs ${WORK_DIR}/moved/lib/python3*/dist-packages)
 if(pydirs AND EXISTS /usr/bin/python3)
