@@ -80,6 +80,24 @@ if(EXISTS ${WORK_DIR}/moved/bin/grft)
     message(FATAL_ERROR "the moved prefix's grft did not find its shipped data by name:\n${out}\n${err}")
   endif()
   message(STATUS "moved prefix: grft table show found tables/only_in_the_moved_prefix.csv")
+  # The README's first examples from the moved prefix, outside the source tree, the shipped
+  # tables by their names.
+  set(readme_examples
+    "force --shape half-cylinder --diameter 0.0254 --length 0.1 --depth 0.04 --json"
+    "sweep-depth --shape cylinder --diameter 0.0254 --from 0.0127 --to 0.08 --step 0.005"
+    "table show tables/wedge_ding2011.csv"
+    "force --body sphere --radius 0.02 --pose 0,0,-0.01 --velocity 0.1,0,0 --model rft3d --json"
+    "force --shape cylinder --diameter 0.0254 --depth 0.04 --model tables/dem_glass_ding2011.csv"
+    "dem collide --speed 0.4")
+  foreach(example IN LISTS readme_examples)
+    separate_arguments(args UNIX_COMMAND "${example}")
+    execute_process(COMMAND ${WORK_DIR}/moved/bin/grft ${args} WORKING_DIRECTORY ${WORK_DIR}
+                    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+    if(rc)
+      message(FATAL_ERROR "the moved prefix's grft ${example} failed (${rc}):\n${out}\n${err}")
+    endif()
+  endforeach()
+  message(STATUS "moved prefix: the README's examples ran")
   # Started by its bare name from PATH, as users do (argv[0] is then "grft": /proc/self/exe
   # finds the program's folder).
   execute_process(COMMAND ${CMAKE_COMMAND} -E env "PATH=${WORK_DIR}/moved/bin:$ENV{PATH}"
