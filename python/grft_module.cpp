@@ -97,7 +97,7 @@ std::string fspath(const py::object& path);
 ModelSpec spec_of(const std::string& model, const py::object& table, std::optional<double> zeta,
                   std::optional<double> rft_density, std::optional<double> rft_mu,
                   std::optional<double> rft_mu_surface, std::optional<double> gravity,
-                  const std::optional<std::string>& tension) {
+                  const std::optional<std::string>& tension, std::optional<double> finite_body_scale = std::nullopt) {
   ModelSpec s;
   s.spelling = Spelling::keyword;
   s.model = model;
@@ -113,24 +113,26 @@ ModelSpec spec_of(const std::string& model, const py::object& table, std::option
   s.rft_mu = rft_mu;
   s.rft_mu_surface = rft_mu_surface;
   s.gravity = gravity;
+  s.finite_body_scale = finite_body_scale;
   return s;
 }
 
 // The keywords of a spec, for pickling: (model, table, zeta, rft_density, rft_mu,
-// rft_mu_surface, gravity, tension), None where unset.
+// rft_mu_surface, gravity, tension, finite_body_scale), None where unset.
 py::tuple spec_args(const ModelSpec& s) {
   const auto opt = [](const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::object(py::none()); };
   py::object table = s.plate ? py::cast(*s.plate) : s.generic ? py::cast(*s.generic)
                      : !s.table.empty() ? py::object(py::str(s.table)) : py::object(py::none());
   return py::make_tuple(s.model, table, opt(s.zeta), opt(s.rft_density), opt(s.rft_mu), opt(s.rft_mu_surface),
-                        opt(s.gravity), s.tension ? py::object(py::str(*s.tension)) : py::object(py::none()));
+                        opt(s.gravity), s.tension ? py::object(py::str(*s.tension)) : py::object(py::none()),
+                        opt(s.finite_body_scale));
 }
 
 // A pickle's medium arguments as a spec. Pickles before the front layer hold every keyword as a
 // number (the law's defaults included): a value equal to the old default is read as unset, so
 // the law's own; those from before the tension rule (7 arguments) had Li as published.
 ModelSpec spec_of_pickle(const py::tuple& a) {
-  if (a.size() < 7 || a.size() > 8) throw py::value_error("Evaluator pickle: expected 7 or 8 medium arguments");
+  if (a.size() < 7 || a.size() > 9) throw py::value_error("Evaluator pickle: expected 7 to 9 medium arguments");
   const auto num = [&](int i, double old_default) -> std::optional<double> {
     if (a[i].is_none()) return std::nullopt;
     const double v = a[i].cast<double>();
@@ -144,8 +146,10 @@ ModelSpec spec_of_pickle(const py::tuple& a) {
   std::optional<double> zeta = a[2].is_none() ? std::nullopt : std::optional<double>(a[2].cast<double>());
   if (model != "li2013") zeta = num(2, Li2013::kZetaGlassBeads);
   const Rft3D::Parameters d;
+  const std::optional<double> finite =
+      a.size() == 9 && !a[8].is_none() ? std::optional<double>(a[8].cast<double>()) : std::nullopt;
   return spec_of(model, a[1], zeta, num(3, d.bulk_density), num(4, d.mu_internal), num(5, d.mu_surface),
-                 num(6, d.gravity), tension);
+                 num(6, d.gravity), tension, finite);
 }
 
 // A str or any os.PathLike (pathlib.Path) as a file name.
@@ -667,8 +671,9 @@ PYBIND11_MODULE(grft, m) {
                        std::optional<double> zeta, std::optional<double> rft_density, std::optional<double> rft_mu,
                        std::optional<double> rft_mu_surface, std::optional<double> gravity, double lead_ramp,
                        bool allow_open, const std::optional<std::string>& tension,
-                       std::optional<double> underside_weight) {
-             const ModelSpec spec = spec_of(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity, tension);
+                       std::optional<double> underside_weight, std::optional<double> finite_body_scale) {
+             const ModelSpec spec =
+                 spec_of(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity, tension, finite_body_scale);
              auto e = std::make_unique<PyEvaluator>(mesh, medium_3d(spec), lead_ramp, allow_open, underside_weight);
              e->args = spec_args(spec);
              return e;
@@ -677,10 +682,13 @@ PYBIND11_MODULE(grft, m) {
            py::arg("rft_density") = py::none(), py::arg("rft_mu") = py::none(), py::arg("rft_mu_surface") = py::none(),
            py::arg("gravity") = py::none(), py::arg("lead_ramp") = 0.0, py::arg("allow_open") = false,
            py::arg("tension") = py::none(), py::arg("underside_weight") = py::none(),
+           py::arg("finite_body_scale") = py::none(),
            "model: the command's names (wedge, table, li2013, rft3d, generic:FILE, generic-leading:FILE, a table "
            "FILE.csv, a shipped one by its name under data/; 'generic' with table=GenericTable). Keywords the law "
            "does not read are refused (ValueError naming the law); None: the law's own (zeta 0.33e6 N/m^3, "
-           "rft_density 1530 kg/m^3, rft_mu 0.36, rft_mu_surface 0.27, gravity 9.81 m/s^2, tension 'clipped')")
+           "rft_density 1530 kg/m^3, rft_mu 0.36, rft_mu_surface 0.27, gravity 9.81 m/s^2, tension 'clipped'). finite_body_scale: the stresses times this "
+           "factor (every law but rft3d), a finite-body correction of laws measured in the plane-strain slab "
+           "(docs/model_error.md); None: none")
       .def_property_readonly("elements", &PyEvaluator::elements)
       .def("evaluate", &PyEvaluator::evaluate, py::arg("R"), py::arg("p"), py::arg("v"),
            py::arg("omega") = py::none(), py::arg("surface_z") = 0.0, py::arg("moment_point") = py::none(),
@@ -776,12 +784,14 @@ PYBIND11_MODULE(grft, m) {
                            const std::optional<CArray>& velocity, double omega,
                            const std::optional<CArray>& moment_point, std::optional<double> underside_weight,
                            bool per_edge, std::optional<double> rft_density, std::optional<double> rft_mu,
-                           std::optional<double> rft_mu_surface, std::optional<double> gravity) -> py::tuple {
+                           std::optional<double> rft_mu_surface, std::optional<double> gravity,
+                           std::optional<double> finite_body_scale) -> py::tuple {
         if (resolution < 3) throw py::value_error("resolution: expected at least 3 segments per turn");
         // The medium keywords of Evaluator too, so a keyword the law does not read gets the
         // same refusal in 2D as in 3D (rft3d's own are refused here with every 2D law).
         const Medium2D med =
-            medium_2d(spec_of(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity, tension));
+            medium_2d(spec_of(model, table, zeta, rft_density, rft_mu, rft_mu_surface, gravity, tension,
+                              finite_body_scale));
         Options2D opt;
         opt.underside_weight = checked_underside_weight(underside_weight, Spelling::keyword);
         if (velocity) {
@@ -842,6 +852,7 @@ PYBIND11_MODULE(grft, m) {
       py::arg("omega") = 0.0, py::arg("moment_point") = py::none(), py::arg("underside_weight") = py::none(),
       py::arg("per_edge") = false, py::arg("rft_density") = py::none(), py::arg("rft_mu") = py::none(),
       py::arg("rft_mu_surface") = py::none(), py::arg("gravity") = py::none(),
+      py::arg("finite_body_scale") = py::none(),
       "(Fx, Fz, My) in N and N m on a long intruder: the section's reference point depth (m) below the surface "
       "at surface_z, a number or an array (then arrays of its shape), extrusion length (m), turned by pitch_rad "
       "counter-clockwise in x-z about the reference point. model and its keywords as grft.Evaluator and the "

@@ -114,6 +114,7 @@ grft::Medium3D medium_of(const grft_medium_params* caller) {
   s.rft_mu = given(GRFT_FIELD(c, d, rft_mu), d.rft_mu);
   s.rft_mu_surface = given(GRFT_FIELD(c, d, rft_mu_surface), d.rft_mu_surface);
   s.gravity = given(GRFT_FIELD(c, d, gravity), d.gravity);
+  s.finite_body_scale = given(GRFT_FIELD(c, d, finite_body_scale), d.finite_body_scale);
   const int tension = GRFT_FIELD(c, d, tension);
   if (tension == GRFT_TENSION_ALLOWED) s.tension = "allowed";
   else if (tension != GRFT_TENSION_CLIPPED)
@@ -222,6 +223,7 @@ void grft_medium_params_default(grft_medium_params* p) {
   p->gravity = q.gravity;
   p->tension = GRFT_TENSION_CLIPPED;
   p->model_name = nullptr;
+  p->finite_body_scale = 1.0;
 }
 
 grft_evaluator* grft_evaluator_from_arrays_ex(const double* vertices, size_t nv, const int* faces, size_t nf,

@@ -63,6 +63,10 @@ typedef struct grft_medium_params {
                               "rft3d", "generic:FILE", "generic-leading:FILE", a table FILE.csv, a
                               shipped table by its name under data/ ("tables/dem_glass_ding2011.csv");
                               model is then not read. */
+  /* Added in the third version: */
+  double finite_body_scale; /* every law but rft3d: the stresses times this factor, a finite-body
+                              correction of laws measured in the plane-strain slab (grft's DEM
+                              tables); 1 (default): none. docs/model_error.md */
 } grft_medium_params;
 
 /* Li 2013's rule where the law pulls a face outward: its outward normal part removed (clipped,
@@ -102,7 +106,7 @@ typedef struct grft_options {
 typedef struct grft_evaluator grft_evaluator;
 
 /* Defaults: the wedge table, zeta = 3.3e5 N/m^3, rho_c = 1530, mu = 0.36, mu_surface = 0.27,
- * gravity = 9.81, tension clipped, no model_name. Start from these and change what you need: fields added later get defaults. */
+ * gravity = 9.81, tension clipped, no model_name, finite_body_scale 1. Start from these and change what you need: fields added later get defaults. */
 void grft_medium_params_default(grft_medium_params* p);
 
 /* From a triangle mesh: vertices (nv x 3, row-major, m, body frame), faces (nf x 3, 0-based).

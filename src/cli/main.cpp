@@ -147,7 +147,7 @@ nlohmann::json shape_json(const ShapeOptions& o) {
 // out stays unset: the law's own value.
 struct ModelOptions {
   ModelSpec spec;
-  std::optional<double> zeta, rft_density, rft_mu, rft_mu_surface, gravity;
+  std::optional<double> zeta, rft_density, rft_mu, rft_mu_surface, gravity, finite_body_scale;
   std::optional<std::string> tension;
   ModelSpec spec_of() const {
     ModelSpec s = spec;
@@ -157,6 +157,7 @@ struct ModelOptions {
     s.rft_mu = rft_mu;
     s.rft_mu_surface = rft_mu_surface;
     s.gravity = gravity;
+    s.finite_body_scale = finite_body_scale;
     s.spelling = Spelling::command;
     return s;
   }
@@ -184,6 +185,10 @@ void add_model_options(CLI::App* app, ModelOptions& o) {
                   "--model rft3d: gravity g in xi_n = rho_c g (...) (m/s^2; default 9.81; 1.62 Moon, 3.71 Mars). The "
                   "plate table, generic tables and li2013 carry the gravity of their measurement in their own scale: "
                   "refused with them");
+  app->add_option("--finite-body-scale", o.finite_body_scale,
+                  "3D, every law but rft3d: the stresses times this factor, a finite-body correction of laws measured "
+                  "in the plane-strain slab (grft's DEM tables; 3D bodies feel 1.5-2 times more, docs/model_error.md); "
+                  "default none");
   group_options(app, before, "Model (2D and 3D)");
 }
 

@@ -201,6 +201,18 @@ ModelName checked(const ModelSpec& s, bool three_d) {
                        format_double(*v));
   };
   positive(s.gravity, "gravity", "m/s^2; 9.81 Earth, 1.62 Moon");
+  if (s.finite_body_scale) {
+    const std::string opt = option_name("finite_body_scale", s.spelling);
+    if (!three_d)
+      throw InputError(opt + " is a 3D correction of the slab's laws: the 2D engine's body is the plane-strain slab "
+                             "the tables were measured in");
+    if (rft)
+      throw InputError(opt + " corrects laws measured in the plane-strain slab; rft3d was calibrated on 3D bodies "
+                             "and does not read it");
+    if (!(std::isfinite(*s.finite_body_scale) && *s.finite_body_scale > 0 && *s.finite_body_scale <= 10))
+      throw InputError(opt + " must be in (0, 10] (a factor on the stresses; 1: none), got " +
+                       format_double(*s.finite_body_scale));
+  }
   positive(s.rft_density, "rft_density", "kg/m^3");
   positive(s.rft_mu, "rft_mu", "internal friction");
   if (s.rft_mu_surface && !(std::isfinite(*s.rft_mu_surface) && *s.rft_mu_surface >= 0))
@@ -239,11 +251,34 @@ Medium2D medium_2d(const ModelSpec& s) {
   }
 }
 
+namespace {
+
+// A table's stresses times f, its metadata saying so (Steffen's and the generic interpolants
+// are homogeneous in the data, so the interpolated law is f times the original's).
+PlateTable scaled(const PlateTable& t, double f) {
+  std::vector<PlateRow> rows = t.rows();
+  for (auto& r : rows) r.sigma_Pa *= f, r.tau_Pa *= f, r.sigma_err_Pa *= f, r.tau_err_Pa *= f;
+  TableMetadata m = t.metadata();
+  m.set("finite_body_scale", format_double(f));
+  return PlateTable(std::move(rows), std::move(m));
+}
+
+GenericTable scaled(const GenericTable& t, double f) {
+  std::vector<GenericRow> rows = t.rows();
+  for (auto& r : rows) r.alpha_x *= f, r.alpha_z *= f, r.alpha_x_err *= f, r.alpha_z_err *= f;
+  TableMetadata m = t.metadata();
+  m.set("finite_body_scale", format_double(f));
+  return GenericTable(std::move(rows), std::move(m), t.interpolant());
+}
+
+}  // namespace
+
 Medium3D medium_3d(const ModelSpec& s) {
   const ModelName n = checked(s, true);
+  const double f = s.finite_body_scale.value_or(1.0);
   switch (n.kind) {
     case LawKind::li2013:
-      return Li3D(Li2013(s.zeta.value_or(Li2013::kZetaGlassBeads), Li2013Coefficients::generic(), tension_of(s)));
+      return Li3D(Li2013(f * s.zeta.value_or(Li2013::kZetaGlassBeads), Li2013Coefficients::generic(), tension_of(s)));
     case LawKind::rft3d: {
       Rft3D::Parameters p;
       p.bulk_density = s.rft_density.value_or(p.bulk_density);
@@ -252,8 +287,8 @@ Medium3D medium_3d(const ModelSpec& s) {
       p.gravity = s.gravity.value_or(p.gravity);
       return Rft3D(p);
     }
-    case LawKind::generic: return Generic3D(generic_of(s, n));
-    default: return PlateTable3D(plate_of(s, n));
+    case LawKind::generic: return Generic3D(f == 1.0 ? generic_of(s, n) : scaled(generic_of(s, n), f));
+    default: return PlateTable3D(f == 1.0 ? plate_of(s, n) : scaled(plate_of(s, n), f));
   }
 }
 
@@ -277,6 +312,7 @@ void add_table_fields(ModelReport& r, const ModelSpec& s, const TableMetadata& m
 
 ModelReport model_report(const ModelSpec& s, const Medium3D& m) {
   ModelReport r{{"model", s.model}};
+  r.emplace_back("finite_body_scale", s.finite_body_scale.value_or(1.0));
   std::visit(
       [&](const auto& law) {
         using L = std::decay_t<decltype(law)>;

@@ -78,9 +78,11 @@ std::vector<GeomSpec> geoms_from_model(const mjModel* m) {
       else if (key == "rft_mu") s.rft_mu = number();
       else if (key == "rft_mu_surface") s.rft_mu_surface = number();
       else if (key == "gravity") s.gravity = number();
+      else if (key == "finite_body_scale") s.finite_body_scale = number();
       else
         throw InputError(where + ": unknown key '" + key +
-                         "'; expected model, table, zeta, tension, rft_density, rft_mu, rft_mu_surface or gravity");
+                         "'; expected model, table, zeta, tension, rft_density, rft_mu, rft_mu_surface, gravity or "
+                         "finite_body_scale");
     }
     require(!s.model.empty(), where + ": no model=...; expected e.g. model=generic:tables/generic_glass_ding2011.csv");
     try {

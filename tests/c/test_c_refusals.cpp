@@ -34,6 +34,7 @@ TEST_CASE("the refusal matrix through the C API (issue 37)", "[c][front]") {
     if (o.contains("gravity")) m.gravity = o["gravity"];
     if (o.contains("rft_density")) m.rft_density = o["rft_density"];
     if (o.contains("rft_mu")) m.rft_mu = o["rft_mu"];
+    if (o.contains("finite_body_scale")) m.finite_body_scale = o["finite_body_scale"];
     if (o.contains("tension")) {
       REQUIRE(o["tension"] == "allowed");
       m.tension = GRFT_TENSION_ALLOWED;
@@ -66,7 +67,7 @@ TEST_CASE("the refusal matrix through the C API (issue 37)", "[c][front]") {
     ++n;
   }
   REQUIRE(chdir(here) == 0);
-  CHECK(n == 14);  // all but the misspelt tension rule, which C's enum cannot spell
+  CHECK(n == 16);  // all but the misspelt tension rule, which C's enum cannot spell
 }
 
 TEST_CASE("C: model_name gives the command's laws, and the enum the same media (issue 37)", "[c][front]") {

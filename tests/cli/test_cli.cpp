@@ -1095,5 +1095,5 @@ TEST_CASE("the refusal matrix through the command (issue 37)", "[cli][errors][fr
     CHECK(lines(r.out) == 1);
     ++n;
   }
-  CHECK(n == 15);
+  CHECK(n == 17);
 }

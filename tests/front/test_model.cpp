@@ -6,6 +6,8 @@
 
 #include "grft/error.hpp"
 #include "grft/front/model.hpp"
+#include "grft/body/evaluator.hpp"
+#include "grft/body/trimesh.hpp"
 #include "grft/plane/integrate2d.hpp"
 #include "grft/plane/section.hpp"
 #include "grft/media/wedge_model.hpp"
@@ -25,6 +27,7 @@ ModelSpec spec_of(const nlohmann::json& c) {
   const auto num = [&](const char* k) { return o.contains(k) ? std::optional<double>(o[k].get<double>()) : std::nullopt; };
   s.zeta = num("zeta");
   s.gravity = num("gravity");
+  s.finite_body_scale = num("finite_body_scale");
   s.rft_density = num("rft_density");
   s.rft_mu = num("rft_mu");
   s.rft_mu_surface = num("rft_mu_surface");
@@ -62,12 +65,13 @@ TEST_CASE("front: the refusal matrix through the library door (issue 37)", "[fro
     } else {
       // The same refusal from the 3D and the 2D builders (rft3d, a 3D law, only in 3D).
       got = message_of([&] { medium_3d(s); });
-      if (s.model != "rft3d") CHECK_THAT(message_of([&] { medium_2d(s); }), Contains(want));
+      if (s.model != "rft3d" && !c.value("three_d_only", false))
+        CHECK_THAT(message_of([&] { medium_2d(s); }), Contains(want));
     }
     CHECK_THAT(got, Contains(want));
     ++n;
   }
-  CHECK(n == 15);
+  CHECK(n == 17);
 }
 
 TEST_CASE("front: each name builds the law it names, with the law's own defaults (issue 37)", "[front]") {
@@ -113,11 +117,13 @@ TEST_CASE("front: each name builds the law it names, with the law's own defaults
   CHECK(std::get<Rft3D>(medium_3d(s)).xi_n() == Approx(Rft3D(d).xi_n() * 1.62 / 9.81).epsilon(1e-14));
   // The report names the law and echoes each parameter.
   const ModelReport r = model_report(s, medium_3d(s));
-  CHECK(std::get<std::string>(r.at(1).second) == "3D-RFT (Agarwal 2023)");
-  bool has_g = false;
-  for (const auto& [k, v] : r)
+  bool has_g = false, named = false;
+  for (const auto& [k, v] : r) {
     if (k == "gravity") has_g = std::get<double>(v) == 1.62;
+    if (k == "law") named = std::get<std::string>(v) == "3D-RFT (Agarwal 2023)";
+  }
   CHECK(has_g);
+  CHECK(named);
 }
 
 TEST_CASE("front: shipped data is found by name, first in $GRFT_DATA_DIR (issue 37)", "[front]") {
@@ -138,4 +144,38 @@ TEST_CASE("front: shipped data is found by name, first in $GRFT_DATA_DIR (issue 
   CHECK(data_search_path().front() == dir);
   ::unsetenv("GRFT_DATA_DIR");
   CHECK(find_data_file(name) == found);
+}
+
+TEST_CASE("front: a finite-body scale multiplies every slab law's 3D force, and only in 3D (issue 35)", "[front]") {
+  // A sphere dragged obliquely under each law: the scaled medium's force is s times the
+  // unscaled one (the interpolants are homogeneous in their data: to rounding, 1e-12).
+  const auto surf = std::make_shared<const Surface>(primitives::sphere(0.02, 32, 17));
+  Pose X;
+  X.p_WB = Eigen::Vector3d(0, 0, -0.04);
+  Twist V;
+  V.v_WB = Eigen::Vector3d(0.1, 0.0, -0.03);
+  Twist H;
+  H.v_WB = Eigen::Vector3d(0.1, 0.0, 0.0);  // the plate table holds horizontal motion only
+  const double s = 1.7;
+  for (const char* model : {"li2013", "generic:tables/generic_glass_ding2011.csv", "tables/dem_glass_ding2011.csv",
+                            "wedge"}) {
+    INFO(model);
+    ModelSpec a;
+    a.model = model;
+    ModelSpec b = a;
+    b.finite_body_scale = s;
+    const Evaluator ea(surf, medium_3d(a)), eb(surf, medium_3d(b));
+    auto wa = ea.make_workspace(), wb = eb.make_workspace();
+    const Twist& T = std::string(model) == "li2013" || std::string(model).rfind("generic", 0) == 0 ? V : H;
+    const Wrench3D fa = ea.evaluate(X, T, {}, wa), fb = eb.evaluate(X, T, {}, wb);
+    CHECK(fa.F.norm() > 0.1);
+    CHECK((fb.F - s * fa.F).norm() <= 1e-12 * fb.F.norm());
+    CHECK((fb.M - s * fa.M).norm() <= 1e-12 * fb.F.norm() * 0.02);
+    // The report says so; the 2D engine refuses it (its body is the slab itself).
+    bool reported = false;
+    for (const auto& [k, v] : model_report(b, medium_3d(b)))
+      if (k == "finite_body_scale") reported = std::get<double>(v) == s;
+    CHECK(reported);
+    CHECK_THROWS_WITH(medium_2d(b), Contains("is a 3D correction of the slab's laws"));
+  }
 }

@@ -474,14 +474,14 @@ def test_the_refusal_matrix_through_python():
                 with pytest.raises(ValueError) as e:
                     grft.Evaluator(sphere, model=c["model"], **kw)
                 assert want in str(e.value), c["name"]
-                if c["model"] != "rft3d":  # the 2D engine: the same words (rft3d is 3D only)
+                if c["model"] != "rft3d" and not c.get("three_d_only"):  # the 2D engine: the same words
                     with pytest.raises(ValueError) as e:
                         grft.integrate_2d(grft.Section.cylinder(0.0254), 0.05, 0.1, model=c["model"], **kw)
                     assert want in str(e.value), c["name"]
             n += 1
     finally:
         os.chdir(here)
-    assert n == 15
+    assert n == 17
 
 
 def test_python_parity_pickles_arrays_and_moment_points():

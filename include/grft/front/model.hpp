@@ -46,6 +46,10 @@ struct ModelSpec {
   std::optional<double> rft_mu;           ///< rft3d: internal friction
   std::optional<double> rft_mu_surface;   ///< rft3d: intruder-medium friction cap
   std::optional<double> gravity;          ///< rft3d: g (m/s^2); the tables and Li carry their measurement's own
+  /// 3D only, every law but rft3d: the stresses times this factor, a finite-body correction of
+  /// laws measured in the plane-strain slab (grft's DEM tables, Li's zeta fitted to them), whose
+  /// 3D bodies feel 1.5-2 times more (docs/model_error.md). Unset: none (1).
+  std::optional<double> finite_body_scale;
   Spelling spelling = Spelling::command;  ///< for the messages
 };
 

@@ -31,7 +31,8 @@ struct GeomSpec {
 /// (grft/front/model.hpp; the command's model names, shipped tables by name):
 ///   <custom><text name="grft:foot" data="model=generic:tables/generic_glass_ding2011.csv"/></custom>
 ///   <custom><text name="grft:leg" data="model=li2013 zeta=3e5 tension=allowed"/></custom>
-/// Keys: model, table, zeta, tension, rft_density, rft_mu, rft_mu_surface, gravity. Throws
+/// Keys: model, table, zeta, tension, rft_density, rft_mu, rft_mu_surface, gravity,
+/// finite_body_scale. Throws
 /// InputError (naming the field) for an unknown key, a word without '=', a geom the model does
 /// not have, or a law the front layer refuses. Empty if the model declares none.
 std::vector<GeomSpec> geoms_from_model(const mjModel* m);
