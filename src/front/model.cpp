@@ -62,10 +62,10 @@ bool is_generic_file(const std::string& path) {
 
 const char* law_words(LawKind k) {
   switch (k) {
-    case LawKind::wedge: return "wedge (the paper's wedge model)";
-    case LawKind::plate_table: return "table (a plate table)";
-    case LawKind::li2013: return "li2013";
-    case LawKind::rft3d: return "rft3d";
+    case LawKind::wedge: return "the paper's wedge model";
+    case LawKind::plate_table: return "a plate table";
+    case LawKind::li2013: return "Li 2013";
+    case LawKind::rft3d: return "3D-RFT";
     case LawKind::generic: return "a generic table";
   }
   return "?";
@@ -86,8 +86,8 @@ std::string readable(const std::string& file, const std::string& what) {
 void refuse_unless(bool reads, const std::optional<double>& v, const char* key, const char* owner, const ModelSpec& s,
                    const ModelName& n, const char* why = "") {
   if (v && !reads)
-    throw InputError(option_name(key, s.spelling) + " is " + owner + "'s parameter: the model " + law_words(n.kind) +
-                     " does not read it (given " + format_double(*v) + ")" + why);
+    throw InputError(option_name(key, s.spelling) + " is " + owner + "'s parameter: the model '" + s.model + "' (" +
+                     law_words(n.kind) + ") does not read it (given " + format_double(*v) + ")" + why);
 }
 
 }  // namespace

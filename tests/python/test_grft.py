@@ -410,6 +410,12 @@ def test_generic_table_in_3d():
         grft.Evaluator(sphere, model="table", table=t)
     with pytest.raises(ValueError, match="generic table object is read by the model generic only"):
         grft.Evaluator(sphere, model="li2013", table=t)
+    # A generic table's file with model "generic": that file's table, as "generic:FILE" (and
+    # its leading-face columns with "generic-leading").
+    by_file = grft.Evaluator(sphere, model="generic", table=pathlib.Path(GENERIC_TABLE))
+    assert np.array_equal(by_file.evaluate(R, p, np.array([0.1, 0.0, 0.0]))["F"], F)
+    lead = grft.Evaluator(sphere, model="generic-leading", table=GENERIC_TABLE).evaluate(R, p, np.array([0.1, 0.0, 0.0]))
+    assert lead["F"][0] != F[0]
     with pytest.raises(TypeError, match="PlateTable, a grft.GenericTable, a file name or None"):
         grft.Evaluator(sphere, model="table", table=3)
 
