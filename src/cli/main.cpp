@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -44,6 +45,22 @@ struct ShapeOptions {
   }
 };
 
+// The --help groups of the two engines' options; an option of one given to the other engine is
+// refused (refuse_group), not ignored.
+constexpr const char* kGroup2D = "2D: a long intruder's cross-section (--shape)";
+constexpr const char* kGroup3D = "3D: a body (--mesh or --body), its pose and motion";
+
+// Refuses every option of `group` given on app's command line, but those in `shared`.
+void refuse_group(const CLI::App* app, const char* group, std::initializer_list<const char*> shared,
+                  const std::string& why) {
+  for (const CLI::Option* o : app->get_options()) {
+    if (o->get_group() != group || o->count() == 0) continue;
+    const std::string name = o->get_name();
+    if (std::find(shared.begin(), shared.end(), name) != shared.end()) continue;
+    throw InputError(name + why);
+  }
+}
+
 // Puts the options added to app since it had `before` of them into the --help group `name`.
 void group_options(CLI::App* app, std::size_t before, const std::string& name) {
   auto opts = app->get_options();
@@ -69,7 +86,7 @@ void add_shape_options(CLI::App* app, ShapeOptions& o) {
   app->add_flag("--flip", o.flip, "half-cylinder: curved side down (default: up, as in the paper)");
   app->add_option("--resolution", o.resolution, "segments per full turn of a curved outline (>= 3)")
       ->capture_default_str();
-  group_options(app, before, "2D: a long intruder's cross-section (--shape)");
+  group_options(app, before, kGroup2D);
 }
 
 // Refuses options that do not belong to the chosen shape and requires those that do.
@@ -675,7 +692,7 @@ void add_body_options(CLI::App* app, Body3DOptions& o) {
                   "law's own rule, whose force jumps where n.v crosses 0 (docs/model.md)")
       ->capture_default_str();
   app->add_option("--vtk", o.vtk, "3D: write the surface with per-element forces (legacy VTK) here");
-  group_options(app, before, "3D: a body (--mesh or --body), its pose and motion");
+  group_options(app, before, kGroup3D);
 }
 
 TriMesh build_body(const Body3DOptions& o, mesh::MeshReport* rep) {
@@ -1016,12 +1033,15 @@ int grft_cli_main(int argc, char** argv) {
     const Method how{so.resolution, reference, tolerance};
     if (*force) {
       if (bo.active()) {
-        for (const auto& g : so.given)
-          if (g.second->count() > 0) throw InputError(g.first + " is a 2D shape option; it does not apply to --mesh/--body");
+        refuse_group(force, kGroup2D, {}, " is a 2D shape option; it does not apply to --mesh/--body");
         if (reference) throw InputError("--reference is a 2D option");
         return cmd_force3d(bo, mo, po, json, tolerance, edges_out);
       }
       if (!bo.vtk.empty()) throw InputError("--vtk needs a 3D body (--mesh or --body)");
+      // The 2D engine reads the motion (--velocity, --omega) of the 3D group, nothing else of it.
+      refuse_group(force, kGroup3D, {"--velocity", "--omega"},
+                   " is a 3D body option; it does not apply to a 2D shape (--shape), which takes the 2D options "
+                   "(force --help)");
       return cmd_force(so, mo, po, how, json, edges_out, bo.velocity, bo.omega);
     }
     if (*mcheck) return cmd_mesh_check(mfile, load_options(mopts), mwrite, mjson);

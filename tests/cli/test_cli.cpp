@@ -1097,3 +1097,25 @@ TEST_CASE("the refusal matrix through the command (issue 37)", "[cli][errors][fr
   }
   CHECK(n == 17);
 }
+
+TEST_CASE("force: each engine refuses the other's options, naming them (issue 37)", "[cli][errors]") {
+  // A 2D shape takes the 3D group's motion (--velocity, --omega) and nothing else of it; a 3D
+  // body takes none of the 2D group. Before, --lead-ramp, --pose or --segments with a --shape,
+  // and --resolution or --shape with a --body, were accepted and ignored.
+  const std::string shape = "force --shape cylinder --diameter 0.0254 --depth 0.04 ";
+  for (const char* opt : {"--lead-ramp 0.1", "--pose 0,0,-0.04", "--segments 32", "--radius 0.02", "--unit mm",
+                          "--size 0.1,0.1,0.1"}) {
+    const Run r = run(shape + opt);
+    INFO(opt);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.out, Contains(std::string(opt).substr(0, std::string(opt).find(' ')) + " is a 3D body option"));
+  }
+  CHECK(run(shape + "--velocity 0.1,0,0 --omega 0,0,0").status == 0);
+  const std::string body = "force --body sphere --radius 0.02 --depth 0.04 ";
+  for (const char* opt : {"--resolution 64", "--shape square", "--flip", "--scale 2", "--diameter 0.03"}) {
+    const Run r = run(body + opt);
+    INFO(opt);
+    CHECK(r.status == 2);
+    CHECK_THAT(r.out, Contains(std::string(opt).substr(0, std::string(opt).find(' ')) + " is a 2D shape option"));
+  }
+}
