@@ -103,12 +103,7 @@ ModelSpec spec_of(const std::string& model, const py::object& table, std::option
   s.model = model;
   if (py::isinstance<PlateTable>(table)) s.plate = table.cast<const PlateTable&>();
   else if (py::isinstance<GenericTable>(table)) s.generic = table.cast<const GenericTable&>();
-  else if (py::isinstance<py::str>(table) || py::hasattr(table, "__fspath__")) {
-    // A file for a generic model is that model's table file: model="generic", table=PATH is
-    // model="generic:PATH" (and generic-leading likewise); for any other model, the plate table.
-    if (model == "generic" || model == "generic-whole" || model == "generic-leading") s.model = model + ":" + fspath(table);
-    else s.table = fspath(table);
-  }
+  else if (py::isinstance<py::str>(table) || py::hasattr(table, "__fspath__")) s.table = fspath(table);
   else if (!table.is_none())
     throw py::type_error("table must be a grft.PlateTable, a grft.GenericTable, a file name or None, not " +
                          std::string(py::str(py::type::of(table).attr("__name__"))));

@@ -81,31 +81,26 @@ grft::Medium3D medium_of(const grft_medium_params* caller) {
   if (!struct_size_ok(*caller, kFirstMediumSize, "grft_medium_params")) throw grft::InputError(g_error);
   const grft_medium_params& c = *caller;
   grft::ModelSpec s;
-  s.spelling = grft::Spelling::keyword;
+  s.spelling = grft::Spelling::c_field;
   const char* name = GRFT_FIELD(c, d, model_name);
   const char* table = GRFT_FIELD(c, d, table_csv);
   const int model = GRFT_FIELD(c, d, model);
+  // The model by the command's name, or by the enum; table_csv is the front layer's table (the
+  // plate table of "table", the file of "generic"; refused where no law reads it).
   if (name) {
     s.model = name;
-    if (table) s.table = table;
   } else {
     switch (model) {
-      case GRFT_MODEL_TABLE:
-        s.model = "table";
-        if (table) s.table = table;
-        break;
+      case GRFT_MODEL_TABLE: s.model = "table"; break;
       case GRFT_MODEL_LI2013: s.model = "li2013"; break;
       case GRFT_MODEL_RFT3D: s.model = "rft3d"; break;
-      case GRFT_MODEL_GENERIC:
-        if (!table) throw grft::InputError("GRFT_MODEL_GENERIC needs table_csv, the generic table's file");
-        s.model = std::string("generic:") + table;
-        break;
+      case GRFT_MODEL_GENERIC: s.model = "generic"; break;
       default:
         throw grft::InputError("unknown model " + std::to_string(model) +
                                "; expected 0 (table), 1 (li2013), 2 (rft3d) or 3 (generic), or a model_name");
     }
-    if (table && model != GRFT_MODEL_TABLE && model != GRFT_MODEL_GENERIC) s.table = table;  // refused below
   }
+  if (table) s.table = table;
   const auto given = [](double v, double dflt) { return v == dflt ? std::optional<double>() : std::optional<double>(v); };
   // Li's zeta is its own parameter: always given to li2013, given to another law if changed.
   const double zeta = GRFT_FIELD(c, d, zeta);

@@ -159,30 +159,14 @@ nlohmann::json shape_json(const ShapeOptions& o) {
 }
 
 // ------------------------------------------------------------------------------ media
-// The law and its options, as the command spells them; the front layer (grft/front/model.hpp)
-// reads the name, refuses options the law does not read and builds the medium. An option left
-// out stays unset: the law's own value.
-struct ModelOptions {
-  ModelSpec spec;
-  std::optional<double> zeta, rft_density, rft_mu, rft_mu_surface, gravity, finite_body_scale;
-  std::optional<std::string> tension;
-  ModelSpec spec_of() const {
-    ModelSpec s = spec;
-    s.zeta = zeta;
-    s.tension = tension;
-    s.rft_density = rft_density;
-    s.rft_mu = rft_mu;
-    s.rft_mu_surface = rft_mu_surface;
-    s.gravity = gravity;
-    s.finite_body_scale = finite_body_scale;
-    s.spelling = Spelling::command;
-    return s;
-  }
-};
+// The law and its options, bound straight to the front layer's spec (grft/front/model.hpp),
+// which reads the name, refuses options the law does not read and builds the medium. An
+// option left out stays unset: the law's own value.
+using ModelOptions = ModelSpec;  // spelling: the command's (the default)
 
 void add_model_options(CLI::App* app, ModelOptions& o) {
   const std::size_t before = app->get_options().size();
-  app->add_option("--model", o.spec.model,
+  app->add_option("--model", o.model,
                   "wedge (the paper's wedge model, its parameters) | table (the plate table of --table; none: the "
                   "wedge model) | li2013 | FILE.csv (a plate table, or a generic table of any direction: grft dem "
                   "generic-sweep; a shipped one by its name under data/, e.g. tables/dem_glass_ding2011.csv) | "
@@ -190,7 +174,7 @@ void add_model_options(CLI::App* app, ModelOptions& o) {
                   "generic-whole:FILE (the same) | generic-leading:FILE | rft3d (3D only); a generic table in 3D by "
                   "Treers' decomposition")
       ->capture_default_str();
-  app->add_option("--table", o.spec.table, "--model table: plate table CSV (default: the wedge model)");
+  app->add_option("--table", o.table, "--model table: plate table CSV (default: the wedge model)");
   app->add_option("--zeta", o.zeta, "li2013: medium scale zeta (N/m^3; default 0.33e6 = 0.33 N/cm^3, glass beads)");
   app->add_option("--tension", o.tension,
                   "li2013: where the law pulls a face outward, clipped (its outward normal part removed; the default, "
@@ -209,7 +193,7 @@ void add_model_options(CLI::App* app, ModelOptions& o) {
   group_options(app, before, "Model (2D and 3D)");
 }
 
-Medium2D build_medium(const ModelOptions& o) { return medium_2d(o.spec_of()); }
+Medium2D build_medium(const ModelOptions& o) { return medium_2d(o); }
 
 // A model report (grft/front/model.hpp) as JSON.
 nlohmann::json report_json(const ModelReport& r) {
@@ -363,7 +347,7 @@ int cmd_force(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions
       j["error_estimate"] = chosen.error_estimate;
     }
     nlohmann::json in = shape_json(so);
-    in.update(report_json(model_report(mo.spec_of(), medium)));
+    in.update(report_json(model_report(mo, medium)));
     in["depth"] = p.depth;
     in["length"] = p.length;
     in["surface"] = p.surface_z;
@@ -728,7 +712,7 @@ TriMesh build_body(const Body3DOptions& o, mesh::MeshReport* rep) {
   return m;
 }
 
-Medium3D build_medium3d(const ModelOptions& mo) { return medium_3d(mo.spec_of()); }
+Medium3D build_medium3d(const ModelOptions& mo) { return medium_3d(mo); }
 
 Pose pose_from(const std::vector<double>& v, double depth, double surface) {
   Pose X;
@@ -829,10 +813,10 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
       j["resolution"] = chosen.resolution;
       j["error_estimate"] = chosen.error_estimate;
     }
-    j["inputs"] = {{"mesh", o.mesh}, {"body", o.body}, {"model", mo.spec.model}, {"pose", o.pose},
+    j["inputs"] = {{"mesh", o.mesh}, {"body", o.body}, {"model", mo.model}, {"pose", o.pose},
                    {"velocity", o.velocity}, {"omega", o.omega}, {"surface", po.surface},
                    {"lead_ramp", o.lead_ramp},
-                   {"medium", report_json(model_report(mo.spec_of(), medium))}};
+                   {"medium", report_json(model_report(mo, medium))}};
     echo_underside(j["inputs"], eo.underside_weight, default_underside_weight(medium));
     std::cout << j.dump(2) << '\n';
   } else {

@@ -93,6 +93,7 @@ void refuse_unless(bool reads, const std::optional<double>& v, const char* key, 
 }  // namespace
 
 std::string option_name(const std::string& keyword, Spelling spelling) {
+  if (spelling == Spelling::c_field) return keyword == "table" ? "table_csv" : keyword == "model" ? "model_name" : keyword;
   if (spelling == Spelling::keyword) return keyword;
   std::string s = "--" + keyword;
   for (char& c : s)
@@ -171,24 +172,26 @@ ModelName checked(const ModelSpec& s, bool three_d) {
   refuse_unless(rft, s.rft_density, "rft_density", "rft3d", s, n);
   refuse_unless(rft, s.rft_mu, "rft_mu", "rft3d", s, n);
   refuse_unless(rft, s.rft_mu_surface, "rft_mu_surface", "rft3d", s, n);
+  // The table option names the file of the model table, or of a generic model given without
+  // one (generic + table FILE is generic:FILE, for every front end).
   const bool takes_generic = n.kind == LawKind::generic && n.file.empty();
-  if (takes_generic && (s.plate || !s.table.empty()))
+  if (takes_generic && s.plate)
     throw InputError("the model " + s.model + " reads a generic table (" + s.model +
-                     ":FILE, or a generic table object), not a plate table");
+                     ":FILE, a table file, or a generic table object), not a plate table object");
   const bool takes_plate = n.kind == LawKind::plate_table && n.file.empty();
-  if ((!s.table.empty() || s.plate) && !takes_plate)
+  if ((!s.table.empty() && !takes_plate && !takes_generic) || (s.plate && !takes_plate))
     throw InputError(option_name("table", s.spelling) + " is the plate table of the model table: the model '" + s.model +
                      "' does not read it" +
                      (n.kind == LawKind::wedge ? std::string(" (wedge is the paper's wedge model; for a plate table give "
                                                              "the model table)")
                                                : std::string()));
-  if (!s.table.empty() && s.plate)
-    throw InputError("give the plate table as a file or as an object, not both");
+  if (!s.table.empty() && (s.plate || s.generic))
+    throw InputError("give the table as a file or as an object, not both");
   if (s.generic && !takes_generic)
     throw InputError("a generic table object is read by the model generic only (the model '" + s.model + "' does not)");
-  if (takes_generic && !s.generic)
-    throw InputError(option_name("model", s.spelling) + " " + s.model + " needs its table: " + s.model +
-                     ":FILE, or a generic table object");
+  if (takes_generic && !s.generic && s.table.empty())
+    throw InputError(option_name("model", s.spelling) + " " + s.model + " needs its table: " + s.model + ":FILE, " +
+                     option_name("table", s.spelling) + " FILE, or a generic table object");
   if (s.generic && s.model != "generic")
     throw InputError("a generic table object holds the columns it was read with (whole or leading): give the model "
                      "generic, not '" + s.model + "'");
@@ -234,6 +237,7 @@ PlateTable plate_of(const ModelSpec& s, const ModelName& n) {
 
 GenericTable generic_of(const ModelSpec& s, const ModelName& n) {
   if (s.generic) return *s.generic;
+  if (n.file.empty()) return GenericTable::read_csv(readable(s.table, option_name("table", s.spelling)), n.face);
   return GenericTable::read_csv(readable(n.file, option_name("model", s.spelling) + " " + s.model), n.face);
 }
 

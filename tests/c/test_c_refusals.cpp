@@ -23,7 +23,7 @@ TEST_CASE("the refusal matrix through the C API (issue 37)", "[c][front]") {
   for (const auto& c : grft_test::refusal_cases()) {
     if (!grft_test::door_takes(c, "c")) continue;
     INFO(c.at("name").get<std::string>());
-    const std::string want = grft_test::expected_refusal(c, grft::Spelling::keyword);
+    const std::string want = grft_test::expected_refusal(c, grft::Spelling::c_field);
     const std::string model = c.at("model");
     const auto& o = c.at("options");
     std::string table;

@@ -102,6 +102,25 @@ TEST_CASE("front: each name builds the law it names, with the law's own defaults
   CHECK(std::holds_alternative<GenericTable>(medium_2d(s)));
   s.model = "generic-leading:" + generic;
   CHECK(std::get<GenericTable>(medium_2d(s)).metadata().get("columns_read") == "leading");
+  // A generic model with the table option: that file, with the model's columns (every front end
+  // spells generic + a table file so: Python's table=PATH, C's GRFT_MODEL_GENERIC + table_csv).
+  for (const char* m : {"generic", "generic-leading"}) {
+    ModelSpec named, split;
+    named.model = std::string(m) + ":" + generic;
+    split.model = m;
+    split.table = generic;
+    const auto a = std::get<GenericTable>(medium_2d(named)), b = std::get<GenericTable>(medium_2d(split));
+    CHECK(a.alpha(0.3, -0.4) == b.alpha(0.3, -0.4));
+    CHECK(a.metadata().get("columns_read") == b.metadata().get("columns_read"));
+  }
+  {
+    ModelSpec g;
+    g.model = "generic";
+    CHECK_THROWS_WITH(medium_3d(g), Contains("needs its table"));
+    g.table = generic;
+    g.plate = PlateTable::read_csv(plate);
+    CHECK_THROWS_WITH(medium_3d(g), Contains("not a plate table object"));
+  }
   // Li and 3D-RFT with nothing given: their published defaults.
   s.model = "li2013";
   const auto li = std::get<Li2013>(medium_2d(s));

@@ -402,7 +402,7 @@ def test_generic_table_in_3d():
     again = pickle.loads(pickle.dumps(ev))
     assert np.array_equal(again.evaluate(R, p, np.array([0.1, 0.0, 0.0]))["F"], F)
     assert "generic table" in repr(ev)
-    with pytest.raises(ValueError, match="reads a generic table .* not a plate table"):
+    with pytest.raises(ValueError, match="reads a generic table .* not a plate table object"):
         grft.Evaluator(sphere, model="generic", table=grft.PlateTable.wedge())
     with pytest.raises(ValueError, match="generic needs its table"):
         grft.Evaluator(sphere, model="generic")

@@ -29,15 +29,17 @@
 
 namespace grft {
 
-/// How a front end spells an option in its messages: the command's --rft-density, or the
-/// keyword (Python) and field (C) rft_density. The words around it are the same.
-enum class Spelling { command, keyword };
+/// How a front end spells an option in its messages: the command's --rft-density, Python's
+/// keyword rft_density, C's field rft_density (and table_csv, model_name for table, model).
+/// The words around it are the same.
+enum class Spelling { command, keyword, c_field };
 
 /// What a front end was given for the law. An unset option takes the law's own value; an option
 /// set for a law that does not read it is refused (InputError naming the law), never ignored.
 struct ModelSpec {
   std::string model = "wedge";
-  std::string table;                      ///< model table: a plate table file ("": the wedge model)
+  std::string table;                      ///< model table: a plate table file ("": the wedge model);
+                                          ///< model generic[-whole|-leading]: the generic table file
   std::optional<PlateTable> plate;        ///< model table: a plate table object instead of the file
   std::optional<GenericTable> generic;    ///< model generic / generic-whole / generic-leading: the table object
   std::optional<double> zeta;             ///< li2013: N/m^3 (default Li2013::kZetaGlassBeads)
