@@ -251,8 +251,7 @@ class PyEvaluator {
         ramp_(lead_ramp),
         under_(underside_weight),
         allow_open_(allow_open) {
-    if (!(std::isfinite(lead_ramp) && lead_ramp >= 0.0 && lead_ramp < 1.0))
-      throw py::value_error("lead_ramp must be in [0, 1) (a width in n.v/|v|; 0 is the law's own rule)");
+    checked_lead_ramp(lead_ramp, Spelling::keyword);
     checked_underside_weight(underside_weight, Spelling::keyword);
   }
 

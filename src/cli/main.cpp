@@ -750,9 +750,7 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
   V.w_WB = Eigen::Vector3d(given.omega[0], given.omega[1], given.omega[2]);
   EvalOptions eo;
   eo.surface_z = po.surface;
-  require(std::isfinite(given.lead_ramp) && given.lead_ramp >= 0.0 && given.lead_ramp < 1.0,
-          "--lead-ramp must be in [0, 1) (a width in n.v/|v|; 0 is the law's own rule)");
-  eo.lead_ramp = given.lead_ramp;
+  eo.lead_ramp = checked_lead_ramp(given.lead_ramp, Spelling::command);
   eo.underside_weight = underside_weight(po);
   if (!po.about.empty()) {
     if (po.about.size() != 3) throw InputError("3D --about takes X,Y,Z");

@@ -141,6 +141,12 @@ ModelName parse_model_name(const std::string& model, Spelling spelling) {
   return n;
 }
 
+double checked_lead_ramp(double w, Spelling spelling) {
+  if (!(std::isfinite(w) && w >= 0.0 && w < 1.0))
+    throw InputError(option_name("lead_ramp", spelling) + " " + kLeadRampRule + ", got " + format_double(w));
+  return w;
+}
+
 std::optional<double> checked_underside_weight(std::optional<double> w, Spelling spelling) {
   if (w && !(std::isfinite(*w) && *w > 0.0 && *w <= 1.0))
     throw InputError(option_name("underside_weight", spelling) + " " + kUndersideWeightRule + ", got " +

@@ -48,12 +48,13 @@ TEST_CASE("the refusal matrix through the C API (issue 37)", "[c][front]") {
       for (const auto& p : c["polygon"]) xz.insert(xz.end(), {p[0].get<double>(), p[1].get<double>()});
       CHECK(grft_evaluator_extrude(xz.data(), xz.size() / 2, 0.1, &m) == nullptr);
       CHECK_THAT(std::string(grft_last_error()), Contains(want));
-    } else if (o.contains("underside_weight")) {
+    } else if (o.contains("underside_weight") || o.contains("lead_ramp")) {
       grft_evaluator* ev = grft_evaluator_sphere(0.02, 16, &m);
       REQUIRE(ev);
       grft_options opt;
       grft_options_default(&opt);
-      opt.underside_weight = o["underside_weight"];
+      if (o.contains("underside_weight")) opt.underside_weight = o["underside_weight"];
+      if (o.contains("lead_ramp")) opt.lead_ramp = o["lead_ramp"];
       const double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, p[3] = {0, 0, -0.05}, v[3] = {0.1, 0, 0}, w[3] = {0, 0, 0};
       grft_wrench out;
       CHECK(grft_evaluate_ex(ev, R, p, v, w, &opt, &out) == GRFT_BAD_OPTION);
@@ -67,7 +68,7 @@ TEST_CASE("the refusal matrix through the C API (issue 37)", "[c][front]") {
     ++n;
   }
   REQUIRE(chdir(here) == 0);
-  CHECK(n == 16);  // all but the misspelt tension rule, which C's enum cannot spell
+  CHECK(n == 17);  // all but the misspelt tension rule, which C's enum cannot spell
 }
 
 TEST_CASE("C: model_name gives the command's laws, and the enum the same media (issue 37)", "[c][front]") {

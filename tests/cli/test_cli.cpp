@@ -1095,7 +1095,7 @@ TEST_CASE("the refusal matrix through the command (issue 37)", "[cli][errors][fr
     CHECK(lines(r.out) == 1);
     ++n;
   }
-  CHECK(n == 17);
+  CHECK(n == 18);
 }
 
 TEST_CASE("force: each engine refuses the other's options, naming them (issue 37)", "[cli][errors]") {

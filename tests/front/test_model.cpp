@@ -60,6 +60,8 @@ TEST_CASE("front: the refusal matrix through the library door (issue 37)", "[fro
       std::vector<Eigen::Vector2d> v;
       for (const auto& p : c["polygon"]) v.emplace_back(p[0].get<double>(), p[1].get<double>());
       got = message_of([&] { CrossSection::polygon(v); });
+    } else if (o.contains("lead_ramp")) {
+      got = message_of([&] { checked_lead_ramp(o["lead_ramp"].get<double>(), Spelling::keyword); });
     } else if (o.contains("underside_weight")) {
       got = message_of([&] { checked_underside_weight(o["underside_weight"].get<double>(), Spelling::keyword); });
     } else {
@@ -71,7 +73,7 @@ TEST_CASE("front: the refusal matrix through the library door (issue 37)", "[fro
     CHECK_THAT(got, Contains(want));
     ++n;
   }
-  CHECK(n == 17);
+  CHECK(n == 18);
 }
 
 TEST_CASE("front: each name builds the law it names, with the law's own defaults (issue 37)", "[front]") {

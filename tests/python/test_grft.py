@@ -487,7 +487,7 @@ def test_the_refusal_matrix_through_python():
             n += 1
     finally:
         os.chdir(here)
-    assert n == 17
+    assert n == 18
 
 
 def test_python_parity_pickles_arrays_and_moment_points():

@@ -84,6 +84,12 @@ std::string option_name(const std::string& keyword, Spelling spelling);
 inline constexpr const char* kUndersideWeightRule =
     "must be in (0, 1] (the fraction of its force a face looking down keeps; 1: the plain sum)";
 
+/// What a lead ramp must be (EvalOptions::lead_ramp), the words of every front end's refusal.
+inline constexpr const char* kLeadRampRule = "must be in [0, 1) (a width in n.v/|v|; 0 is the law's own rule)";
+
+/// The lead ramp, checked for every front end. Throws InputError.
+double checked_lead_ramp(double w, Spelling spelling = Spelling::command);
+
 /// The underside weight, checked for every front end: unset (the law's own) or in (0, 1].
 std::optional<double> checked_underside_weight(std::optional<double> w, Spelling spelling = Spelling::command);
 
