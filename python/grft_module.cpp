@@ -194,6 +194,25 @@ py::dict held_out_dict(const HeldOutScore& h) {
   return d;
 }
 
+// held_out_score under each interpolant t's grid admits, by name ("tensor", "crease").
+py::dict scores_by_interpolant(const GenericTable& t, const std::vector<GenericRow>& points) {
+  py::dict d;
+  for (const GenericInterpolant how : admitted_interpolants(t))
+    d[how == GenericInterpolant::crease ? "crease" : "tensor"] = held_out_dict(held_out_score(t.with_interpolant(how), points));
+  return d;
+}
+
+// Li 2013 through the front layer (its checks of zeta and the tension rule), for the
+// constructor and the pickle alike.
+Li2013 li_of(double zeta, const std::string& tension) {
+  ModelSpec s;
+  s.spelling = Spelling::keyword;
+  s.model = "li2013";
+  s.zeta = zeta;
+  s.tension = tension;
+  return std::get<Li2013>(medium_2d(s));
+}
+
 // A table's provenance as a dict of str.
 py::dict metadata_dict(const TableMetadata& m) {
   py::dict d;
@@ -560,23 +579,14 @@ PYBIND11_MODULE(grft, m) {
       .def("coarsen_check", [](const GenericTable& t, int every) {
              require(t.has_errors(), "coarsen_check: the table has no error columns");
              const Coarsened c = coarsened(t, every);
-             py::dict d;
-             for (const GenericInterpolant how : admitted_interpolants(c.coarse))
-               d[how == GenericInterpolant::crease ? "crease" : "tensor"] =
-                   held_out_dict(held_out_score(c.coarse.with_interpolant(how), c.dropped));
-             return d;
+             return scores_by_interpolant(c.coarse, c.dropped);
            }, py::arg("every"),
            "The table kept at every every-th node in beta and gamma, scored on the independent nodes it drops: for each "
            "interpolant the coarse grid admits, a dict of |error| / (standard error): rms, worst, at (beta, gamma deg), "
            "component, points, above (components beyond 1). grft table coarsen-check --every")
       .def("held_out", [](const GenericTable& t, const py::object& path) {
              const std::string f = fspath(path);
-             const std::vector<GenericRow> off = points_off_grid(t, read_generic_points(find_data_file(f)), f);
-             py::dict d;
-             for (const GenericInterpolant how : admitted_interpolants(t))
-               d[how == GenericInterpolant::crease ? "crease" : "tensor"] =
-                   held_out_dict(held_out_score(t.with_interpolant(how), off));
-             return d;
+             return scores_by_interpolant(t, points_off_grid(t, read_generic_points(find_data_file(f)), f));
            }, py::arg("points_csv"),
            "The table at another file's measured points that are not its nodes (a table or a probes CSV), scored as "
            "coarsen_check does. grft table coarsen-check --every 1 --against")
@@ -589,14 +599,7 @@ PYBIND11_MODULE(grft, m) {
                       }));
 
   py::class_<Li2013>(m, "Li2013", "Li, Zhang & Goldman 2013: any motion in the vertical plane")
-      .def(py::init([](double zeta, const std::string& tension) {
-             ModelSpec s;
-             s.spelling = Spelling::keyword;
-             s.model = "li2013";
-             s.zeta = zeta;
-             s.tension = tension;
-             return std::get<Li2013>(medium_2d(s));
-           }),
+      .def(py::init(&li_of),
            py::arg("zeta") = Li2013::kZetaGlassBeads, py::arg("tension") = "clipped",
            "zeta: the medium's scale (N/m^3); tension: 'clipped' (default) or 'allowed' (as published)")
       .def_property_readonly("zeta", &Li2013::zeta, "N/m^3")
@@ -609,8 +612,7 @@ PYBIND11_MODULE(grft, m) {
           },
           [](const py::tuple& t) {
             if (t.size() != 2) throw py::value_error("Li2013 pickle: expected (zeta, tension)");
-            return Li2013(t[0].cast<double>(), Li2013Coefficients::generic(),
-                          t[1].cast<std::string>() == "allowed" ? TensionRule::allowed : TensionRule::clipped);
+            return li_of(t[0].cast<double>(), t[1].cast<std::string>());
           }))
       .def("__repr__", [](const Li2013& l) { return "<grft.Li2013: zeta " + std::to_string(l.zeta()) + " N/m^3>"; })
       .def("to_table", &Li2013::to_table, py::arg("depth_m"), py::arg("step_deg") = 1.0,
@@ -868,8 +870,11 @@ PYBIND11_MODULE(grft, m) {
                           : shape == "square" ? CrossSection::square(size)
                           : shape == "half-cylinder" ? CrossSection::half_cylinder(size)
                           : throw py::value_error("shape '" + shape + "': expected cylinder, square or half-cylinder");
-        const Medium2D med = table ? Medium2D(*table) : Medium2D(WedgeModel().to_table(1.0));
-        const Wrench2D w = integrate(med, cs.discretise(resolution), Placement2D{depth, length});
+        ModelSpec spec;  // the plate table given, or the wedge model: the front layer's "table"
+        spec.spelling = Spelling::keyword;
+        spec.model = "table";
+        if (table) spec.plate = *table;
+        const Wrench2D w = integrate(medium_2d(spec), cs.discretise(resolution), Placement2D{depth, length});
         return py::make_tuple(w.Fx, w.Fz, w.My);
       }, py::arg("shape"), py::arg("size"), py::arg("depth"), py::arg("length"), py::arg("table") = nullptr,
       py::arg("resolution") = 256, "(Fx, Fz, My) on a long rod, 2D engine (motion +x, surface z = 0)");

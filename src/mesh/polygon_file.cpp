@@ -23,18 +23,16 @@ CrossSection checked_polygon(const std::vector<Eigen::Vector2d>& v, const std::s
   // same words whichever front end it came from; the report counts what it changed.
   CrossSection cs = CrossSection::polygon(v, name);
   if (report) {
-    std::vector<Eigen::Vector2d> u;
-    for (const auto& p : v)
-      if (u.empty() || p != u.back()) u.push_back(p);
-    while (u.size() > 1 && u.front() == u.back()) u.pop_back();
+    // The section has one edge per distinct vertex; repeated vertices add nothing to the
+    // shoelace sum, so the input's signed area is the outline's.
     double a2 = 0;
-    for (std::size_t i = 0; i < u.size(); ++i) {
-      const auto& p = u[i];
-      const auto& q = u[(i + 1) % u.size()];
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const auto& p = v[i];
+      const auto& q = v[(i + 1) % v.size()];
       a2 += p.x() * q.y() - q.x() * p.y();
     }
     report->vertices_read = v.size();
-    report->duplicates_removed = v.size() - u.size();
+    report->duplicates_removed = v.size() - cs.pieces().size();
     report->reversed = a2 < 0;
     report->area = cs.area();
   }

@@ -29,8 +29,8 @@ struct Run {
   int status;
   std::string out;  // stdout and stderr together
 };
-Run run(const std::string& args, bool with_stderr = true) {
-  const std::string cmd = std::string(GRFT_CLI) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null");
+// The output of a shell command line (stdout, and stderr too if asked) and its exit status.
+Run shell(const std::string& cmd) {
   FILE* p = popen(cmd.c_str(), "r");
   REQUIRE(p);
   std::string out;
@@ -39,16 +39,12 @@ Run run(const std::string& args, bool with_stderr = true) {
   const int st = pclose(p);
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
+Run run(const std::string& args, bool with_stderr = true) {
+  return shell(std::string(GRFT_CLI) + " " + args + (with_stderr ? " 2>&1" : " 2>/dev/null"));
+}
 // The command run from the folder dir (not the source tree's).
 Run run_in(const std::string& dir, const std::string& args) {
-  const std::string cmd = "cd '" + dir + "' && " + std::string(GRFT_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+  return shell("cd '" + dir + "' && " + std::string(GRFT_CLI) + " " + args + " 2>&1");
 }
 int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 // `base` with `option` set to each bad value: exit 2 and a message that contains `says`.
