@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -198,5 +199,11 @@ TEST_CASE("front: a finite-body scale multiplies every slab law's 3D force, and 
       if (k == "finite_body_scale") reported = std::get<double>(v) == s;
     CHECK(reported);
     CHECK_THROWS_WITH(medium_2d(b), Contains("is a 3D correction of the slab's laws"));
+  }
+  ModelSpec bad;
+  bad.model = "li2013";
+  for (const double f : {0.0, -1.0, 10.5, std::nan("")}) {
+    bad.finite_body_scale = f;
+    CHECK_THROWS_WITH(medium_3d(bad), Contains("--finite-body-scale must be in (0, 10]"));
   }
 }

@@ -177,3 +177,24 @@ TEST_CASE("polygon: an outline that crosses, touches or folds onto itself is ref
   CHECK(simple > 300);
   CHECK(refused > 300);
 }
+
+TEST_CASE("section: from_pieces gives the section back exactly, and refuses pieces that do not close", "[section]") {
+  for (const CrossSection& cs : {CrossSection::cylinder(0.0254), CrossSection::half_cylinder(0.0254, false),
+                                 CrossSection::plate(0.02, 0.002, 0.5)}) {
+    const CrossSection again = CrossSection::from_pieces(cs.name(), cs.pieces());
+    CHECK(again.area() == cs.area());
+    const Polygon2 a = cs.discretise(64), b = again.discretise(64);
+    REQUIRE(a.vertices.size() == b.vertices.size());
+    for (std::size_t i = 0; i < a.vertices.size(); ++i) CHECK(a.vertices[i] == b.vertices[i]);
+  }
+  auto pieces = CrossSection::square(0.02).pieces();
+  pieces.pop_back();
+  CHECK_THROWS_WITH(CrossSection::from_pieces("open", pieces), Contains("must join into one closed outline"));
+  CHECK_THROWS_WITH(CrossSection::from_pieces("none", {}), Contains("at least one piece"));
+  CHECK_THROWS_WITH(CrossSection::from_pieces("flat", {EllipticArc{{0, 0}, 0.01, 0.0, 0.0, 2 * kPi}}),
+                    Contains("radii must be positive"));
+  CHECK_THROWS_WITH(CrossSection::from_pieces("back", {EllipticArc{{0, 0}, 0.01, 0.01, 1.0, 0.5}}),
+                    Contains("t0 < t1"));
+  CHECK_THROWS_WITH(CrossSection::from_pieces("nan", {Segment{{0, 0}, {std::nan(""), 0}}, Segment{{std::nan(""), 0}, {0, 0}}}),
+                    Contains("finite"));
+}

@@ -572,3 +572,54 @@ def test_table_statistics_match_the_command():
         subprocess.run([GRFT_CLI, "table", "convert", grft.data_path("tables/dem_glass_ding2011.csv"), "--step", "5", "--output", f],
                        capture_output=True, check=True)
         assert np.array_equal(grft.PlateTable.read_csv(f).rows[:, :3], r.rows[:, :3])
+
+
+def test_new_arguments_refuse_bad_values():
+    # Each array or keyword added for parity, given a wrong shape or value: a ValueError naming it,
+    # never a force from a misread input.
+    import pickle
+    sphere = grft.primitives.sphere(0.02, 16)
+    ev = grft.Evaluator(sphere, model="li2013")
+    R = np.stack([np.eye(3)] * 2)
+    p = np.array([[0.0, 0.0, -0.03]] * 2)
+    v = np.array([[0.1, 0.0, 0.0]] * 2)
+    with pytest.raises(ValueError, match="moment_point"):
+        ev.evaluate_batch(R, p, v, moment_point=np.zeros((3, 3)))
+    with pytest.raises(ValueError, match="moment_point"):
+        ev.evaluate_batch(R, p, v, moment_point=np.zeros(2))
+    with pytest.raises(ValueError, match="moment_point"):
+        ev.jacobian(R[0], p[0], v[0], moment_point=np.zeros(4))
+    cyl = grft.Section.cylinder(0.0254)
+    with pytest.raises(ValueError, match="velocity"):
+        grft.integrate_2d(cyl, 0.04, 0.1, model="li2013", velocity=[0.1, 0.0, 0.0])
+    with pytest.raises(ValueError, match="moment_point"):
+        grft.integrate_2d(cyl, 0.04, 0.1, moment_point=[0.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="per_edge=True takes one depth"):
+        grft.integrate_2d(cyl, np.array([0.03, 0.04]), 0.1, per_edge=True)
+    with pytest.raises(ValueError, match="underside_weight must be in"):
+        grft.integrate_2d(cyl, 0.04, 0.1, underside_weight=0.0)
+    with pytest.raises(ValueError, match="lead_ramp must be in"):
+        grft.Evaluator(sphere, lead_ramp=float("nan"))
+    for bad in (float("nan"), 11.0, -1.0):
+        with pytest.raises(ValueError, match="finite_body_scale must be in"):
+            grft.Evaluator(sphere, model="li2013", finite_body_scale=bad)
+    with pytest.raises(ValueError, match="finite_body_scale is a 3D correction"):
+        grft.integrate_2d(cyl, 0.04, 0.1, model="li2013", finite_body_scale=1.5)
+    t = grft.GenericTable.read_csv(GENERIC_TABLE)
+    with pytest.raises(ValueError):  # numpy: shapes that do not broadcast
+        t.alpha(np.zeros(3), np.zeros(4))
+    with pytest.raises(ValueError, match="every must be at least 2"):
+        t.coarsen_check(1)
+    with pytest.raises(ValueError, match="every point is a node"):
+        t.held_out(GENERIC_TABLE)
+    with pytest.raises(ValueError, match="divide"):
+        grft.PlateTable.wedge().resampled(7.0)
+    # Pickles whose contents were tampered with are refused by the constructors' own checks.
+    with pytest.raises(ValueError, match="expected clipped"):
+        pickle.loads(pickle.dumps(grft.Li2013()).replace(b"clipped", b"clapped"))
+    sec = grft.Section.polygon(np.array([[0.0, 0.0], [0.03, 0.0], [0.0, 0.01]]))
+    name, pieces = sec.__getstate__()
+    with pytest.raises(ValueError, match="must join into one closed outline"):
+        grft.Section.__new__(grft.Section).__setstate__((name, pieces[:-1]))
+    with pytest.raises(ValueError, match="a piece is"):
+        grft.Section.__new__(grft.Section).__setstate__((name, [("spline", 0.0)]))
