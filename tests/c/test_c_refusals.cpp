@@ -147,10 +147,11 @@ TEST_CASE("C: the rotation Jacobian turns the body about its own origin, as grft
   };
   // h: the central difference's truncation (h^2/6 times the third derivative) and rounding
   // (1e-16 |F| / h) are below 1e-6 of the block (h = 1e-5 and 1e-6 agree to 1e-9). kFdRel: the
-  // agreement asked, relative to the block's largest entry. The Jacobian takes Treers' speed
-  // fractions in their exact form, the evaluator from their 1025-point table (Li3D's grid), so
-  // its derivative in the angles differs by up to 2.5e-4 of the block here: 1e-3 asked, still
-  // far below the gap to the world-origin reading.
+  // agreement asked, relative to the block's largest entry. The Jacobian differentiates the exact
+  // laws (its own central-difference tests, tests/body/test_gradient3d.cpp, hold 1e-6); the C
+  // evaluation resamples them (Li's speed fractions on 1025 points), whose derivative in the
+  // angles is off by up to 2.5e-4 of the block here (the plate table's 2049-point grid: 5e-4,
+  // tried). 1e-3 asked; the world-origin reading is off by at least 100 times that (checked below).
   const double h = 1e-5, kFdRel = 1e-3;
   double gap = 0, scale = 0;
   for (int axis = 0; axis < 3; ++axis) {
