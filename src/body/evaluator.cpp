@@ -323,6 +323,10 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
   const double px = f.p[0], py = f.p[1], pz = f.p[2], h = f.h, floor2 = f.floor2;
   const double qx = f.q[0], qy = f.q[1], qz = f.q[2];
   const double v0 = f.v[0], v1 = f.v[1], v2 = f.v[2], w0 = f.w[0], w1 = f.w[1], w2 = f.w[2];
+  // Read here, not through f in the loop: a member read under a mask there (moving ? f.lw(...)
+  // : 0) is a masked load GCC cannot vectorise, and the whole loop ran scalar (issue 36).
+  const LeadWeight lw = f.lw;
+  const double under = f.under;
   double Fx = 0, Fy = 0, Fz = 0, Mx = 0, My = 0, Mz = 0;
   std::int64_t lead_n = 0, outside_n = 0, slow_n = 0, clip_n = 0;  // 64-bit: see PlateTable3D::at_diamond
 #pragma omp simd reduction(+ : Fx, Fy, Fz, Mx, My, Mz, lead_n, outside_n, slow_n, clip_n)
@@ -344,7 +348,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const double is = moving ? 1.0 / std::sqrt(moving ? sp2 : 1.0) : 0.0;
     const double vx = ux * is, vy = uy * is, vz = uz * is;
     const double ndv = nx * vx + ny * vy + nz * vz;
-    const double lead = moving ? f.lw(ndv) : 0.0;
+    const double lead = moving ? lw(ndv) : 0.0;
     const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
     // The element's load and body-frame moment; the sums run in the body frame (k_B = R^T k).
     const ElementLoad E = element_load<Band>(LA, R6, R7, R8, h - pz, d, ax, ay, az, i);
@@ -353,7 +357,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const bool on = onw > 0.0;
     // A horizontal-only law gives an element moving out of the horizontal no force (counted).
     const double outside = Law::horizontal_only && std::abs(vz) > kHorizontalTolerance ? 1.0 : 0.0;
-    const double force = onw * (1.0 - outside) * (nz < 0.0 ? f.under : 1.0);
+    const double force = onw * (1.0 - outside) * (nz < 0.0 ? under : 1.0);
     const double kx = force > 0.0 ? force * k.x : 0.0, ky = force > 0.0 ? force * k.y : 0.0,
                  kz = force > 0.0 ? force * k.z : 0.0;
     const double bkx = R0 * kx + R3 * ky + R6 * kz, bky = R1 * kx + R4 * ky + R7 * kz, bkz = R2 * kx + R5 * ky + R8 * kz;
@@ -367,7 +371,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const std::int64_t on_n = on ? 1 : 0;
     lead_n += on_n;
     if (Band) clip_n += cutf > 0.0 ? on_n : 0;
-    if (!Band) slow_n += (!moving && d > -rho[i]) ? 1 : 0;
+    if (!Band) slow_n += moving ? 0 : (d > -rho[i] ? 1 : 0);
     if (Law::horizontal_only) outside_n += outside > 0.0 ? on_n : 0;  // no bool && bool: see below
     // The band pass's span also holds elements the main pass stored: only its own.
     if (Store && (!Band || std::abs(d) < rho[i])) {

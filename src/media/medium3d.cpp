@@ -119,12 +119,12 @@ Li3D::Li3D(const Li2013& law, int grid) : law_(law), fr_(grid), clip_(law.tensio
 
 // ------------------------------------------------------------------ generic table via Treers 2021
 Generic3D::Generic3D(const GenericTable& table, int cells, int fraction_grid)
-    : table_(table), fr_(fraction_grid), alpha_y_(table.alpha(0.0, 0.0)[0]),
-      crease_(table.interpolant() == GenericInterpolant::crease) {
+    : table_(table), fr_(fraction_grid), alpha_y_(table.alpha(0.0, 0.0)[0]) {
   require(cells >= 8 && cells % 2 == 0, "Generic3D: cells per angle must be even and at least 8 (" +
                                             std::to_string(cells) + " given)");
   cells_ = cells;
   last_ = cells - 1;
+  crease_diagonal_ = table.interpolant() == GenericInterpolant::crease ? last_ : -1;
   half_ = 0.5 * cells;
   // Node values at the diamond angles p = 2 k / cells - 1 (exact in binary), k = 0 .. cells.
   const std::size_t n = static_cast<std::size_t>(cells) + 1;

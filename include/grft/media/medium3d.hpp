@@ -446,7 +446,7 @@ class Generic3D {
     // The twist term: bilinear (fb fg), except in the cells the crease gamma = -beta crosses
     // (p_gamma = -p_beta: their anti-diagonal) under the crease interpolant, which are two
     // linear triangles meeting along it (max(0, fb + fg - 1)), so that the kink stays one.
-    const double w = crease_ && ib + ig == last_ ? std::max(0.0, fb + fg - 1.0) : fb * fg;
+    const double w = ib + ig == crease_diagonal_ ? std::max(0.0, fb + fg - 1.0) : fb * fg;
     return {q[c] + fb * q[c + 1] + fg * q[c + 2] + w * q[c + 3], q[c + 4] + fb * q[c + 5] + fg * q[c + 6] + w * q[c + 7]};
   }
   template <class T>
@@ -461,7 +461,10 @@ class Generic3D {
   double alpha_y_;
   std::int64_t cells_, last_;
   double half_;  ///< cells / 2: grid units per unit of p
-  bool crease_;  ///< the table's interpolant is crease: the anti-diagonal cells are two triangles
+  /// ib + ig of the cells that are two triangles: last_ (the anti-diagonal) when the table's
+  /// interpolant is crease, else -1 (none). An index, not a bool: a bool member read in the
+  /// evaluator's loops makes GCC pick byte-wide vectors and give the loop up (issue 36).
+  std::int64_t crease_diagonal_;
   // Cell (ib, ig) at 8 (ig cells + ib): alpha_x's a00, a10 - a00, a01 - a00, a11 - a10 - a01 +
   // a00, then alpha_z's.
   std::vector<double> cell_;
