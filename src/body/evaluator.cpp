@@ -184,14 +184,24 @@ struct Span {
   std::size_t lo, hi;
 };
 // Full: a whole cluster (e = b + kClusterSize), a compile-time trip count with no remainder.
-template <bool Depth, bool Lead, bool Full>
+// Spin: the body rotates, and u is the body-frame motion (spin->v, spin->w: the origin's
+// velocity and the angular velocity); each element's velocity is v + w x c at its centroid c,
+// not a unit vector: an element leads when n . u > lead_lo |u|, and one slower than twice the
+// speed floor stays a candidate (the kernel decides which are at rest, and counts them).
+struct SpinFrame {
+  double v[3], w[3];
+  double floor2;  ///< (2 speed_floor)^2: the two frames' speeds differ by rounding
+};
+template <bool Depth, bool Lead, bool Full, bool Spin>
 GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, double R8, double zc, const double* u,
-                                       double lead_lo, std::size_t b, std::size_t e, std::size_t& first,
-                                       std::size_t& last, Span& near) {
+                                       const SpinFrame* spin, double lead_lo, std::size_t b, std::size_t e,
+                                       std::size_t& first, std::size_t& last, Span& near) {
   const double *cxa = S.cx() + b, *cya = S.cy() + b, *cza = S.cz() + b, *nxa = S.nx() + b, *nya = S.ny() + b,
                *nza = S.nz() + b;
   const double* rho = S.radius() + b;
-  const double u0 = u[0], u1 = u[1], u2 = u[2];
+  const double u0 = Spin ? spin->v[0] : u[0], u1 = Spin ? spin->v[1] : u[1], u2 = Spin ? spin->v[2] : u[2];
+  const double w0 = Spin ? spin->w[0] : 0.0, w1 = Spin ? spin->w[1] : 0.0, w2 = Spin ? spin->w[2] : 0.0;
+  const double floor2 = Spin ? spin->floor2 : 0.0;
   const std::size_t len = Full ? Surface::kClusterSize : e - b;
   std::size_t lo_i = len, hi_i = 0, nlo = len, nhi = 0;
 #pragma omp simd reduction(min : lo_i, nlo) reduction(max : hi_i, nhi)
@@ -200,8 +210,15 @@ GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, d
     const double d = Depth ? zc - (R6 * cxa[i] + R7 * cya[i] + R8 * cza[i]) : 0.0;
     if (Depth) cand = d > -rho[i];
     if (Lead) {
-      const double ndv = nxa[i] * u0 + nya[i] * u1 + nza[i] * u2;
-      const bool lead = ndv > lead_lo;
+      bool lead;
+      if (Spin) {
+        const double cx = cxa[i], cy = cya[i], cz = cza[i];
+        const double ux = u0 + (w1 * cz - w2 * cy), uy = u1 + (w2 * cx - w0 * cz), uz = u2 + (w0 * cy - w1 * cx);
+        const double ndu = nxa[i] * ux + nya[i] * uy + nza[i] * uz, uu = ux * ux + uy * uy + uz * uz;
+        lead = ndu > lead_lo * std::sqrt(uu) || uu <= floor2;
+      } else {
+        lead = nxa[i] * u0 + nya[i] * u1 + nza[i] * u2 > lead_lo;
+      }
       cand = Depth ? cand && lead : lead;
     }
     if (Depth) close = cand && d < rho[i];
@@ -214,14 +231,14 @@ GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, d
   last = b + hi_i;
   near = {b + nlo, b + nhi};
 }
-template <bool Depth, bool Lead>
+template <bool Depth, bool Lead, bool Spin>
 GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, double R8, double zc, const double* u,
-                                       double lead_lo, std::size_t b, std::size_t e, std::size_t& first,
-                                       std::size_t& last, Span& near) {
+                                       const SpinFrame* spin, double lead_lo, std::size_t b, std::size_t e,
+                                       std::size_t& first, std::size_t& last, Span& near) {
   if (e - b == Surface::kClusterSize)
-    candidate_span<Depth, Lead, true>(S, R6, R7, R8, zc, u, lead_lo, b, e, first, last, near);
+    candidate_span<Depth, Lead, true, Spin>(S, R6, R7, R8, zc, u, spin, lead_lo, b, e, first, last, near);
   else
-    candidate_span<Depth, Lead, false>(S, R6, R7, R8, zc, u, lead_lo, b, e, first, last, near);
+    candidate_span<Depth, Lead, false, Spin>(S, R6, R7, R8, zc, u, spin, lead_lo, b, e, first, last, near);
 }
 
 // Pass 1's output: spans of candidates, and spans of the candidates near the surface (the
@@ -252,9 +269,10 @@ GRFT_ALWAYS_INLINE void append_span(std::size_t* begin, std::size_t* end, std::s
   }
 }
 
-// Pass 1: which elements can carry force. Cheap and vectorised: the centroid's depth, and for a
-// pure translation the leading test in the body frame (n_B . R^T v_hat, the same number as
-// n_W . v_hat). A candidate is (partly) submerged and, when translating, leading. Whole
+// Pass 1: which elements can carry force. Cheap and vectorised: the centroid's depth, and the
+// leading test in the body frame (translating: n_B . R^T v_hat, the same number as n_W . v_hat;
+// rotating: n_B . u_B against |u_B| at each centroid, SpinFrame). A candidate is (partly)
+// submerged and leading (or, rotating, nearly at rest). Whole
 // clusters are decided first when they can be: skipped if dry (centre depth + radius <= 0, so
 // every member has d <= -rho) or, translating, facing away (the largest n . u over the normal
 // cone below the prefilter's threshold with a 1e-9 margin); taken whole if wholly submerged
@@ -262,7 +280,8 @@ GRFT_ALWAYS_INLINE void append_span(std::size_t* begin, std::size_t* end, std::s
 // wholly leading. The candidates near the surface (|d| < rho, so in clusters that are not
 // wholly submerged) go to the band pass as well, whose spans are the second list.
 template <bool Rotating>
-Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpanLists& sp, std::size_t quantum) {
+Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpinFrame* spin, const SpanLists& sp,
+              std::size_t quantum) {
   const std::size_t n = S.size();
   const double R6 = f.R[6], R7 = f.R[7], R8 = f.R[8], zc = f.h - f.p[2];
   const double u0 = u_B[0], u1 = u_B[1], u2 = u_B[2];
@@ -280,8 +299,9 @@ Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpanLis
     // Translating, over the normal cone (axis at phi from the motion, half-angle theta): the
     // largest n . u is cos(phi - theta) (the cluster faces away if it is below the
     // prefilter's threshold, with a 1e-9 margin), the smallest cos(phi + theta) when phi,
-    // theta < 90 deg (wholly leading if it is above it). Rotating, classify tests no leading.
-    bool lead_all = Rotating;
+    // theta < 90 deg (wholly leading if it is above it). Rotating, the velocity differs across
+    // the cluster, and each element is tested (candidate_span's Spin).
+    bool lead_all = false;
     if (!Rotating && kc[k] > 0.0) {
       const double cphi = ax[k] * u0 + ay[k] * u1 + az[k] * u2;
       const double sphi = std::sqrt(std::max(0.0, 1.0 - cphi * cphi));
@@ -293,9 +313,9 @@ Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpanLis
     std::size_t first = b, last = e;
     Span near{e, b};
     if (!sub_all || !lead_all) {
-      if (sub_all) candidate_span<false, true>(S, R6, R7, R8, zc, u_B, lo, b, e, first, last, near);
-      else if (lead_all) candidate_span<true, false>(S, R6, R7, R8, zc, u_B, lo, b, e, first, last, near);
-      else candidate_span<true, true>(S, R6, R7, R8, zc, u_B, lo, b, e, first, last, near);
+      if (sub_all) candidate_span<false, true, Rotating>(S, R6, R7, R8, zc, u_B, spin, lo, b, e, first, last, near);
+      else if (lead_all) candidate_span<true, false, false>(S, R6, R7, R8, zc, u_B, spin, lo, b, e, first, last, near);
+      else candidate_span<true, true, Rotating>(S, R6, R7, R8, zc, u_B, spin, lo, b, e, first, last, near);
       if (first >= last) continue;
     }
     append_span(sp.main_begin, sp.main_end, runs.main, first, last, n, quantum);
@@ -600,6 +620,13 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   const double vv = V.v_WB.norm();
   if (vv > 0.0)
     for (int k = 0; k < 3; ++k) u_B[k] = (X.R_WB(0, k) * V.v_WB[0] + X.R_WB(1, k) * V.v_WB[1] + X.R_WB(2, k) * V.v_WB[2]) / vv;
+  // Rotating: the body-frame motion, for the prefilter's leading test at each centroid.
+  SpinFrame spin;
+  for (int k = 0; k < 3; ++k) {
+    spin.v[k] = X.R_WB(0, k) * V.v_WB[0] + X.R_WB(1, k) * V.v_WB[1] + X.R_WB(2, k) * V.v_WB[2];
+    spin.w[k] = X.R_WB(0, k) * V.w_WB[0] + X.R_WB(1, k) * V.w_WB[1] + X.R_WB(2, k) * V.w_WB[2];
+  }
+  spin.floor2 = 4.0 * f.floor2;
   // Translating at (or below) the speed floor: no element moves, nothing carries force. Said
   // here once, so the translating kernels need no at-rest case.
   if (!rotating && !(vv > opt.speed_floor)) {
@@ -617,8 +644,8 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
         const bool motion_frame = !rotating && (L::horizontal_only || f.v[2] == 0.0);
         // Spans in multiples of the kernel's vector length (docs/performance.md).
         const std::size_t quantum = std::is_same_v<L, PlateTable3D> && motion_frame ? kGatherBoundLanes : kLanes;
-        const Runs runs = rotating ? classify<true>(*surface_, f, u_B, sp, quantum)
-                                   : classify<false>(*surface_, f, u_B, sp, quantum);
+        const Runs runs = rotating ? classify<true>(*surface_, f, u_B, &spin, sp, quantum)
+                                   : classify<false>(*surface_, f, u_B, nullptr, sp, quantum);
         // Every main pass, then every band pass (which stores only its own elements' forces
         // over those the main passes stored).
         auto passes = [&](auto&& pass) {

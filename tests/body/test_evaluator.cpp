@@ -257,6 +257,42 @@ TEST_CASE("3D: rotation gives each element its own velocity", "[evaluator][motio
   }
 }
 
+TEST_CASE("3D: a spinning body's elements near its axis are at rest as the plain per-face sum says", "[evaluator][motion]") {
+  // A submerged sphere spun about the vertical through its centre with a speed floor of
+  // 1 mm/s at 1 rad/s: the triangles at the poles have centroids within 1 mm of the axis and
+  // feel nothing, and the state is flagged. The prefilter tests each centroid's velocity in the
+  // body frame, the kernel in the world frame: an element at rest must stay a candidate, so
+  // that the kernel counts it. Reference: wrench_jacobian (every face on its own, no spans),
+  // leading counts and flags exact, the wrench to summation rounding: the 3D-RFT, which the
+  // hot path evaluates without resampling (the culling test's 1e-11).
+  // Li (a strict leading rule) for the counts and flags as well.
+  const TriMesh m = P::sphere(0.02, 100, 51);
+  EvalOptions opt;
+  opt.speed_floor = 1e-3;
+  const Matrix3d R = Eigen::AngleAxisd(0.3, Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  Pose X = at(0, 0, -0.05);
+  for (const Medium3D& med : {Medium3D(Rft3D()), Medium3D(Li3D())})
+  for (const Vector3d& v : {Vector3d(0, 0, 0), Vector3d(0.01, 0, -0.005)}) {
+    INFO("law " << med.index() << ", v = " << v.transpose());
+    const Evaluator ev(std::make_shared<const Surface>(m), med);
+    auto ws = ev.make_workspace();
+    // The axis through the poles in the body frame (the sphere's z), turned with the body.
+    X.R_WB = R;
+    const Twist V = moving(v, R * Vector3d(0, 0, 1.0));
+    const Wrench3D w = ev.evaluate(X, V, opt, ws);
+    const Wrench3D ref = wrench_jacobian(m, med, X, V, opt, false).wrench;
+    CHECK(w.leading == ref.leading);
+    CHECK(w.flags == ref.flags);
+    if (v.norm() == 0.0) CHECK((w.flags & kSpeedBelowFloor));
+    if (std::holds_alternative<Li3D>(med)) continue;
+    // Spinning in place, the elements' forces cancel in F and add up in M: F's scale is then
+    // M over the radius.
+    const double scale_F = std::max(ref.F.norm(), ref.M.norm() / 0.02);
+    CHECK((w.F - ref.F).norm() <= 1e-11 * scale_F);
+    CHECK((w.M - ref.M).norm() <= 1e-11 * ref.M.norm());
+  }
+}
+
 TEST_CASE("3D: degenerate states are flagged, never thrown or NaN", "[evaluator][errors]") {
   const Evaluator ev(std::make_shared<const Surface>(P::sphere(0.01, 16, 9)), Rft3D());
   auto ws = ev.make_workspace();
@@ -341,9 +377,10 @@ TEST_CASE("3D: cluster culling and candidate spans change nothing (against the p
   // and of Li's speed fractions (1025), as in test_gradient3d.cpp, and summation rounding for
   // the 3D-RFT. Translating bodies (the culling by normal cone applies then), at random
   // rotations and at depths from fully submerged (every cluster wholly submerged) to barely
-  // touching; horizontally (every law's motion-frame kernel) and, for Li and the 3D-RFT on the
-  // ellipsoid, with a vertical part (their general kernel; the reference's cost under the
-  // sanitiser build limits it to the smaller mesh).
+  // touching; horizontally (every law's motion-frame kernel) and, for the laws of any motion on
+  // the ellipsoid, with a vertical part and spinning as well (their general kernel, and when
+  // spinning the prefilter's leading test at each centroid; the reference's cost under the
+  // sanitiser build limits these to the smaller mesh).
   // A generic table: its bilinear grid against the Hermite interpolant, per element within
   // Generic3D::kResampleBound of the table's largest |alpha| (test_medium3d.cpp), and so the sums
   // relative to their size where the elements' stresses are near the largest; measured up to
@@ -352,21 +389,28 @@ TEST_CASE("3D: cluster culling and candidate spans change nothing (against the p
   const Medium3D media[4] = {PlateTable3D(wedge()), Li3D(), Rft3D(), Generic3D(test::dem_generic())};
   const TriMesh bodies[2] = {P::sphere(0.02, 100, 51), P::ellipsoid(0.03, 0.02, 0.01, 48, 25)};
   const double depths[3] = {-0.03, -0.004, 0.008};  // body origin's z; the surface is z = 0
-  std::mt19937 rng(11);
+  std::mt19937 rng(11), spin(12);  // spin: its own stream, so the other cases keep their draws
   std::normal_distribution<double> N;
   for (int m = 0; m < 4; ++m)
     for (const TriMesh& mesh : bodies) {
       const Evaluator ev(std::make_shared<const Surface>(mesh), media[m]);
       auto ws = ev.make_workspace();
+      // Spinning, the generic table resampled 4 times finer: its bilinear error falls 16-fold
+      // (measured 13-16 times on these states), so the check isolates the spans and the
+      // prefilter (the default grid's error reached 3.3e-3 of F on one barely wet state).
+      const Evaluator ev_fine(std::make_shared<const Surface>(mesh),
+                              m == 3 ? Medium3D(Generic3D(test::dem_generic(), 384)) : media[m]);
+      auto ws_fine = ev_fine.make_workspace();
       for (double z : depths)
-        for (bool climbing : {false, true}) {
-          if (climbing && (m == 0 || &mesh == &bodies[0])) continue;  // the table is for horizontal motion
-          INFO("law " << m << ", " << mesh.faces.size() << " faces, z = " << z << ", climbing " << climbing);
+        for (int motion : {0, 1, 2}) {  // horizontal, climbing, climbing and spinning
+          if (motion > 0 && (m == 0 || &mesh == &bodies[0])) continue;  // the table is for horizontal motion
+          INFO("law " << m << ", " << mesh.faces.size() << " faces, z = " << z << ", motion " << motion);
           const Matrix3d R = Eigen::Quaterniond(N(rng), N(rng), N(rng), N(rng)).normalized().toRotationMatrix();
           const Pose X = at(0.01 * N(rng), 0.01 * N(rng), z, R);
-          const Twist V = moving({0.1 * N(rng), 0.1 * N(rng), climbing ? 0.03 * N(rng) : 0.0});
-          const Wrench3D w = ev.evaluate(X, V, {}, ws);
-          const Wrench3D ref = wrench_jacobian(mesh, media[m], X, V, {}, false).wrench;
+          const Twist V = moving({0.1 * N(rng), 0.1 * N(rng), motion > 0 ? 0.03 * N(rng) : 0.0},
+                                 motion == 2 ? Vector3d(5 * N(spin), 5 * N(spin), 5 * N(spin)) : Vector3d::Zero());
+          const Wrench3D w = motion == 2 ? ev_fine.evaluate(X, V, {}, ws_fine) : ev.evaluate(X, V, {}, ws);
+          const Wrench3D ref = wrench_jacobian(mesh, ev_fine.medium(), X, V, {}, false).wrench;
           REQUIRE(ref.leading > 0);
           CHECK(w.leading == ref.leading);
           CHECK(w.clipped == ref.clipped);
