@@ -86,13 +86,12 @@ TreersFractions::TreersFractions(int grid) {
   require(grid >= 16, "Treers speed-fraction grid must have at least 16 nodes");
   // f1 odd on [-1, 1]: node j at x = j / (grid - 1) - 1 (exact for these grids), f1(0) = 0.
   const int grid1 = 2 * grid - 1;
-  f1_.resize(grid1);
+  std::vector<double> f1(grid1), f23(grid);
   for (int j = 0; j < grid1; ++j) {
     const double x = double(j) / (grid - 1) - 1.0;
-    f1_[j] = f1_odd_exact(x);
+    f1[j] = f1_odd_exact(x);
   }
-  f23_.resize(grid);
-  for (int i = 0; i < grid; ++i) f23_[i] = f23_exact(double(i) / (grid - 1));
+  for (int i = 0; i < grid; ++i) f23[i] = f23_exact(double(i) / (grid - 1));
   // At the diamond angles q of e2, node j and the next (the last node twice).
   const auto node = [&](int j) {
     const double q = double(std::min(j, grid1 - 1)) / (grid - 1) - 1.0;  // e2 along (1 - |q|, q)
@@ -104,8 +103,8 @@ TreersFractions::TreersFractions(int grid) {
     pq1_.push_back(pack_ends(a[0], b[0]));
     pq23_.push_back(pack_ends(a[1], b[1]));
   }
-  df1_ = differences(f1_);
-  df23_ = differences(f23_);
+  for (int j = 0; j < grid1; ++j) p1_.push_back(pack_ends(f1[j], f1[std::min(j + 1, grid1 - 1)]));
+  for (int i = 0; i < grid; ++i) p23_.push_back(pack_ends(f23[i], f23[std::min(i + 1, grid - 1)]));
   grid_last_ = grid - 1;
   last1_ = grid1 - 2;
   last23_ = grid - 2;
@@ -137,24 +136,22 @@ Generic3D::Generic3D(const GenericTable& table, int cells, int fraction_grid)
       az[j * n + i] = a[1];
     }
   }
-  cell_.resize(8 * static_cast<std::size_t>(cells) * cells);
+  cell_.resize(4 * static_cast<std::size_t>(cells) * cells);
   for (std::size_t j = 0; j + 1 < n; ++j)
     for (std::size_t i = 0; i + 1 < n; ++i) {
-      double* c = cell_.data() + 8 * (j * cells + i);
+      std::uint64_t* c = cell_.data() + 4 * (j * cells + i);
       for (int v = 0; v < 2; ++v) {
         const std::vector<double>& a = v == 0 ? ax : az;
         const double a00 = a[j * n + i], a10 = a[j * n + i + 1], a01 = a[(j + 1) * n + i], a11 = a[(j + 1) * n + i + 1];
-        c[4 * v + 0] = a00;
-        c[4 * v + 1] = a10 - a00;
-        c[4 * v + 2] = a01 - a00;
-        c[4 * v + 3] = a11 - a10 - a01 + a00;
+        c[2 * v + 0] = TreersFractions::pack_ends(a00, a10 - a00);
+        c[2 * v + 1] = TreersFractions::pack_ends(a01 - a00, a11 - a10 - a01 + a00);
       }
     }
   const std::size_t j0 = static_cast<std::size_t>(cells / 2);  // p_gamma = 0
   for (std::size_t i = 0; i < static_cast<std::size_t>(cells); ++i) {
-    const double* c = cell_.data() + 8 * (j0 * cells + i);
-    r_x_.push_back(TreersFractions::pack_ends(c[0], c[0] + c[1]));
-    r_z_.push_back(TreersFractions::pack_ends(c[4], c[4] + c[5]));
+    const std::size_t k = j0 * n + i;
+    r_x_.push_back(TreersFractions::pack_ends(ax[k], ax[k + 1]));
+    r_z_.push_back(TreersFractions::pack_ends(az[k], az[k + 1]));
   }
 }
 

@@ -170,7 +170,10 @@ TEST_CASE("front: shipped data is found by name, first in $GRFT_DATA_DIR (issue 
 
 TEST_CASE("front: a finite-body scale multiplies every slab law's 3D force, and only in 3D (issue 35)", "[front]") {
   // A sphere dragged obliquely under each law: the scaled medium's force is s times the
-  // unscaled one (the interpolants are homogeneous in their data: to rounding, 1e-12).
+  // unscaled one (the interpolants are homogeneous in their data: to rounding, 1e-12; the
+  // generic table's resampled cells and the speed fractions are floats, rounded apart in the
+  // two media: 2^-24 relative per stored value, a few of them per element; measured 2.8e-9,
+  // bound 1e-7).
   const auto surf = std::make_shared<const Surface>(primitives::sphere(0.02, 32, 17));
   Pose X;
   X.p_WB = Eigen::Vector3d(0, 0, -0.04);
@@ -191,8 +194,9 @@ TEST_CASE("front: a finite-body scale multiplies every slab law's 3D force, and 
     const Twist& T = std::string(model) == "li2013" || std::string(model).rfind("generic", 0) == 0 ? V : H;
     const Wrench3D fa = ea.evaluate(X, T, {}, wa), fb = eb.evaluate(X, T, {}, wb);
     CHECK(fa.F.norm() > 0.1);
-    CHECK((fb.F - s * fa.F).norm() <= 1e-12 * fb.F.norm());
-    CHECK((fb.M - s * fa.M).norm() <= 1e-12 * fb.F.norm() * 0.02);
+    const double tol = std::string(model).rfind("generic", 0) == 0 ? 1e-7 : 1e-12;
+    CHECK((fb.F - s * fa.F).norm() <= tol * fb.F.norm());
+    CHECK((fb.M - s * fa.M).norm() <= tol * fb.F.norm() * 0.02);
     // The report says so; the 2D engine refuses it (its body is the slab itself).
     bool reported = false;
     for (const auto& [k, v] : model_report(b, medium_3d(b)))

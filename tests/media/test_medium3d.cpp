@@ -353,7 +353,7 @@ double largest_alpha(const GenericTable& t) {
 TEST_CASE("generic table in 3D: the resampled grid against the table's own interpolant", "[medium3d][generic]") {
   // Generic3D reads alpha_x, alpha_z bilinearly from a grid uniform in the diamond angles of
   // beta and gamma; the reference is the table's Hermite interpolant at the same angles
-  // (GenericTable::alpha). Exact at the grid's nodes (the values are copied); between them
+  // (GenericTable::alpha). At the grid's nodes the values as stored, in float; between them
   // within the stated kResampleBound of the table's largest |alpha|, on Li's smooth form and
   // on the DEM's measured table (steeper: it holds noise).
   const GenericTable li = GenericTable::from_li2013(Li2013(), 15.0);
@@ -370,7 +370,8 @@ TEST_CASE("generic table in 3D: the resampled grid against the table's own inter
         const auto e = t->alpha(Generic3D::angle_of(pb), Generic3D::angle_of(pg));
         at_nodes = std::max({at_nodes, std::abs(a.x - e[0]), std::abs(a.z - e[1])});
       }
-    CHECK(at_nodes <= 1e-14 * scale);
+    // The cells hold floats (Generic3D::cell_): at a node, the node value rounded once.
+    CHECK(at_nodes <= 0x1p-24 * scale);
     std::mt19937 rng(31);
     std::uniform_real_distribution<double> U(-1.0, 1.0);
     double worst = 0;

@@ -172,11 +172,12 @@ class TreersFractions {
 
   /// sgn(s) f1(|s|) (odd, C1 through s = 0) and f23(x), x in [0, 1]: linear in the tabulation
   /// for double; exact, with derivative, for an autodiff scalar (src/body/gradient3d.cpp).
+  /// Each from one gather of a float pair (the node and the next, Ends), not two doubles.
   GRFT_ALWAYS_INLINE double f1_odd(double s) const {
-    return lookup(f1_.data(), df1_.data(), (std::min(std::max(s, -1.0), 1.0) + 1.0) * grid_last_, last1_);
+    return lookup(p1_.data(), (std::min(std::max(s, -1.0), 1.0) + 1.0) * grid_last_, last1_);
   }
   GRFT_ALWAYS_INLINE double f23_at(double x) const {
-    return lookup(f23_.data(), df23_.data(), std::min(std::max(x, 0.0), 1.0) * grid_last_, last23_);
+    return lookup(p23_.data(), std::min(std::max(x, 0.0), 1.0) * grid_last_, last23_);
   }
   template <class T>
   T f1_odd(const T& s) const;
@@ -216,16 +217,17 @@ class TreersFractions {
   static std::uint64_t pack_ends(double lo, double hi);
 
  private:
-  // Linear in the node values v and differences dv at t = x / (node spacing), t >= 0 or just
-  // below (grid units from the first node).
-  GRFT_ALWAYS_INLINE static double lookup(const double* v, const double* dv, double t, std::int64_t last) {
+  // Linear between the node pair w[i] at t = x / (node spacing), t >= 0 or just below (grid
+  // units from the first node).
+  GRFT_ALWAYS_INLINE static double lookup(const std::uint64_t* w, double t, std::int64_t last) {
     const std::int64_t t0 = static_cast<std::int64_t>(t), i = t0 < last ? t0 : last;  // 64-bit: as above
     const double f = t - static_cast<double>(i);
-    return v[i] + f * dv[i];
+    const Ends e = ends(w[i]);
+    return e.lo + f * (e.hi - e.lo);
   }
   // f1's odd extension on [-1, 1] (2 grid - 1 nodes, one at 0) and f23 on [0, 1] (grid nodes),
-  // node values and the differences to the next node, both at spacing 1 / (grid - 1).
-  std::vector<double> f1_, df1_, f23_, df23_;
+  // both at spacing 1 / (grid - 1), each node with the next as pack_ends.
+  std::vector<std::uint64_t> p1_, p23_;
   // f1(e2_y) and f23(|e2_x|) at the diamond angle q in [-1, 1] of a unit horizontal e2, 2 grid -
   // 1 nodes, each as pack_ends(node, next node).
   std::vector<std::uint64_t> pq1_, pq23_;
@@ -441,13 +443,16 @@ class Generic3D {
     const std::int64_t b0 = static_cast<std::int64_t>(tb), ib = b0 < last_ ? b0 : last_;
     const std::int64_t g0 = static_cast<std::int64_t>(tg), ig = g0 < last_ ? g0 : last_;
     const double fb = tb - static_cast<double>(ib), fg = tg - static_cast<double>(ig);
-    const std::int64_t c = 8 * (ig * cells_ + ib);
-    const double* q = cell_.data();
+    const std::int64_t c = 4 * (ig * cells_ + ib);
+    const std::uint64_t* q = cell_.data();
     // The twist term: bilinear (fb fg), except in the cells the crease gamma = -beta crosses
     // (p_gamma = -p_beta: their anti-diagonal) under the crease interpolant, which are two
     // linear triangles meeting along it (max(0, fb + fg - 1)), so that the kink stays one.
     const double w = ib + ig == crease_diagonal_ ? std::max(0.0, fb + fg - 1.0) : fb * fg;
-    return {q[c] + fb * q[c + 1] + fg * q[c + 2] + w * q[c + 3], q[c + 4] + fb * q[c + 5] + fg * q[c + 6] + w * q[c + 7]};
+    using E = TreersFractions::Ends;
+    const E x0 = TreersFractions::ends(q[c]), x1 = TreersFractions::ends(q[c + 1]);
+    const E z0 = TreersFractions::ends(q[c + 2]), z1 = TreersFractions::ends(q[c + 3]);
+    return {x0.lo + fb * x0.hi + fg * x1.lo + w * x1.hi, z0.lo + fb * z0.hi + fg * z1.lo + w * z1.hi};
   }
   template <class T>
   Pair<T> at_diamond(const T& pb, const T& pg) const;
@@ -465,9 +470,11 @@ class Generic3D {
   /// interpolant is crease, else -1 (none). An index, not a bool: a bool member read in the
   /// evaluator's loops makes GCC pick byte-wide vectors and give the loop up (issue 36).
   std::int64_t crease_diagonal_;
-  // Cell (ib, ig) at 8 (ig cells + ib): alpha_x's a00, a10 - a00, a01 - a00, a11 - a10 - a01 +
-  // a00, then alpha_z's.
-  std::vector<double> cell_;
+  // Cell (ib, ig) at 4 (ig cells + ib): alpha_x's (a00, a10 - a00) and (a01 - a00, a11 - a10 -
+  // a01 + a00), then alpha_z's, each pair as two floats (TreersFractions::pack_ends): four
+  // gathers per lookup, not eight (float's 6e-8 relative rounding is far below
+  // kResampleBound).
+  std::vector<std::uint64_t> cell_;
   // The row p_gamma = 0 (the motion frame's): alpha_x and alpha_z at each node p_beta and the
   // next, TreersFractions::pack_ends (one gather each; GCC does not gather from an offset
   // into the interleaved cells).
