@@ -102,14 +102,18 @@ void BM_grft(benchmark::State& st) {
 // motion-frame kernel), 1 moving 45 degrees down, 2 translating and spinning (both the general
 // kernel, where each element's direction gamma differs for the table lookups). The generic
 // table's target (issue 19): at Li's cost, at most 2 ns per element.
+// BM_motion's motions: 0 horizontal, 1 45 degrees down, 2 translating and spinning.
+Twist motion_twist(int motion) {
+  Twist V;
+  V.v_WB = motion == 1 ? Eigen::Vector3d(0.0707, 0.0, -0.0707) : Eigen::Vector3d(0.1, 0.0, 0.0);
+  if (motion == 2) V.w_WB = Eigen::Vector3d(0.5, -2.0, 1.0);
+  return V;
+}
 void BM_motion(benchmark::State& st) {
   const Evaluator ev(sphere(), medium(static_cast<int>(st.range(0))));
   auto ws = ev.make_workspace();
   Pose X;
-  Twist V;
-  const int motion = static_cast<int>(st.range(1));
-  V.v_WB = motion == 1 ? Eigen::Vector3d(0.0707, 0.0, -0.0707) : Eigen::Vector3d(0.1, 0.0, 0.0);
-  if (motion == 2) V.w_WB = Eigen::Vector3d(0.5, -2.0, 1.0);
+  const Twist V = motion_twist(static_cast<int>(st.range(1)));
   for (auto _ : st) benchmark::DoNotOptimize(ev.evaluate(X, V, {}, ws));
   per_element(st);
 }
@@ -286,6 +290,23 @@ void report_agreement() {
   const auto b = bench::wrench(els, p, v, naive);
   std::printf("# li2013, tension allowed: |F_grft - F_straightforward| / |F| = %.2e, |M_grft - M_straightforward| / |M| = %.2e\n",
               (a.F - b[0]).norm() / b[0].norm(), (a.M - b[1]).norm() / b[1].norm());
+  // Every motion BM_motion times, half submerged: the hot path against the per-face evaluation
+  // with the exact laws (wrench_jacobian's value: every face on its own, exact interpolants,
+  // no spans or resampled grids): the resampling error of each law's tables in each kernel.
+  const char* motions[] = {"horizontal", "45 deg down", "translating and spinning"};
+  const char* law_names[] = {"table", "li2013", "rft3d", "generic"};
+  for (int m = 1; m <= 3; ++m)
+    for (int motion = 0; motion < 3; ++motion) {
+      const Evaluator e(sphere(), medium(m));
+      auto w = e.make_workspace();
+      const Pose X0;
+      const Twist V0 = motion_twist(motion);
+      const Wrench3D fast = e.evaluate(X0, V0, {}, w);
+      const Wrench3D exact = wrench_jacobian(sphere_mesh(), medium(m), X0, V0, {}, false).wrench;
+      std::printf("# %s, %s: |F_grft - F_exact| / |F| = %.2e, |M_grft - M_exact| / |M| = %.2e (half submerged)\n",
+                  law_names[m], motions[motion], (fast.F - exact.F).norm() / exact.F.norm(),
+                  (fast.M - exact.M).norm() / exact.M.norm());
+    }
 }
 }  // namespace
 
