@@ -58,6 +58,18 @@ if(TARGET grft)
   catch_discover_tests(grft_cli_tests TEST_PREFIX "cli: " PROPERTIES COST 50)
 endif()
 
+# The 3D hot path's kernel loops are vectorised (a scalar loop is 7 times slower and otherwise
+# silent): an optimised x86 build's evaluator object, read with objdump. For builds for this
+# machine's CPU (GRFT_NATIVE; checked to pass with AVX-512 and AVX2 alike): a portable x86-64
+# build has no gathers, and its kernels with a table lookup run scalar (docs/performance.md).
+find_program(GRFT_OBJDUMP objdump)
+if(GRFT_OBJDUMP AND GRFT_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_test(NAME "core: the evaluator's kernel loops are vectorised (issue 36)"
+    COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GRFT_OBJDUMP} "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:grft_core>,|>"
+            -DOBJECT_NAME=evaluator.cpp.o "-DFUNCTIONS=sweep|classify" -DMIN_PACKED=20
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/body/vectorised.cmake)
+endif()
+
 # Outside projects find the installed package: grft::core with CGAL hidden, and grft::mesh.
 if(GRFT_TEST_PACKAGE)
 add_test(NAME "package: find_package(grft) from an installed tree"

@@ -27,6 +27,20 @@
 
 namespace grft {
 
+namespace detail {
+/// The index type of the tables' lookups on the hot path. 64-bit where the vector unit converts
+/// doubles to 64-bit integers (AVX-512DQ: a 32-bit index there makes GCC vectorise the
+/// evaluator's double loops 16 wide, two registers per value, and spill), 32-bit elsewhere
+/// (AVX2 and SSE2 convert doubles to 32-bit integers only, and with a 64-bit index GCC leaves
+/// every loop with a lookup scalar). The tables' sizes are far below 2^31. Values, not layouts,
+/// depend on it: members stay 64-bit.
+#if defined(__AVX512DQ__)
+using LookupIndex = std::int64_t;
+#else
+using LookupIndex = std::int32_t;
+#endif
+}  // namespace detail
+
 /// n . v tolerance for the leading test (docs/model.md): strict laws need n . v > tol, inclusive
 /// laws n . v >= -tol. The same number as the 2D engine's kGrazingTolerance.
 inline constexpr double kLeadTolerance = kGrazingTolerance;
@@ -135,10 +149,10 @@ class PlateTable3D {
   /// for double; for an autodiff scalar (src/body/gradient3d.cpp) the exact Steffen interpolant and
   /// its derivative.
   GRFT_ALWAYS_INLINE Pair<double> at_diamond(double p) const {
-    // 64-bit index: a 32-bit one makes GCC vectorise the evaluator's double loops 16 wide
-    // (two registers per value, and spills).
+    // The index's width follows the vector unit (detail::LookupIndex).
     const double t = p * scale_;
-    const std::int64_t t0 = static_cast<std::int64_t>(t), i = t0 < last_ ? t0 : last_;
+    using I = detail::LookupIndex;
+    const I t0 = static_cast<I>(t), last = static_cast<I>(last_), i = t0 < last ? t0 : last;
     const double f = t - static_cast<double>(i);
     return {kf_[i] + f * dkf_[i], kz_[i] + f * dkz_[i]};
   }
@@ -198,7 +212,8 @@ class TreersFractions {
   /// The same at the diamond angle q = e2_y / (|e2_x| + |e2_y|) in [-1, 1].
   GRFT_ALWAYS_INLINE Horizontal at_diamond(double q) const {
     const double t = (q + 1.0) * grid_last_;  // >= 0: a slightly negative t truncates to 0
-    const std::int64_t t0 = static_cast<std::int64_t>(t), iq = t0 < last1_ ? t0 : last1_;
+    using I = detail::LookupIndex;
+    const I t0 = static_cast<I>(t), last = static_cast<I>(last1_), iq = t0 < last ? t0 : last;
     const double fq = t - static_cast<double>(iq);
     const Ends a = ends(pq1_[iq]), b = ends(pq23_[iq]);
     return {a.lo + fq * (a.hi - a.lo), b.lo + fq * (b.hi - b.lo)};
@@ -220,7 +235,8 @@ class TreersFractions {
   // Linear between the node pair w[i] at t = x / (node spacing), t >= 0 or just below (grid
   // units from the first node).
   GRFT_ALWAYS_INLINE static double lookup(const std::uint64_t* w, double t, std::int64_t last) {
-    const std::int64_t t0 = static_cast<std::int64_t>(t), i = t0 < last ? t0 : last;  // 64-bit: as above
+    using I = detail::LookupIndex;  // as above
+    const I t0 = static_cast<I>(t), l = static_cast<I>(last), i = t0 < l ? t0 : l;
     const double f = t - static_cast<double>(i);
     const Ends e = ends(w[i]);
     return e.lo + f * (e.hi - e.lo);
@@ -421,7 +437,8 @@ class Generic3D {
     const double sbf = (nz > 0.0 ? -sx : sx) * nh;
     const double pb = sbf * (r * (a * b));
     const double tb = (pb + 1.0) * half_;
-    const std::int64_t t0 = static_cast<std::int64_t>(tb), ib = t0 < last_ ? t0 : last_;
+    using I = detail::LookupIndex;
+    const I t0 = static_cast<I>(tb), last = static_cast<I>(last_), ib = t0 < last ? t0 : last;
     const double fb = tb - static_cast<double>(ib);
     const TreersFractions::Ends x = TreersFractions::ends(r_x_[ib]), z = TreersFractions::ends(r_z_[ib]);
     const double ax = sx * (x.lo + fb * (x.hi - x.lo)), az = z.lo + fb * (z.hi - z.lo);
@@ -440,15 +457,17 @@ class Generic3D {
   /// table's own interpolant with its derivatives.
   GRFT_ALWAYS_INLINE Pair<double> at_diamond(double pb, double pg) const {
     const double tb = (pb + 1.0) * half_, tg = (pg + 1.0) * half_;
-    const std::int64_t b0 = static_cast<std::int64_t>(tb), ib = b0 < last_ ? b0 : last_;
-    const std::int64_t g0 = static_cast<std::int64_t>(tg), ig = g0 < last_ ? g0 : last_;
+    using I = detail::LookupIndex;
+    const I last = static_cast<I>(last_);
+    const I b0 = static_cast<I>(tb), ib = b0 < last ? b0 : last;
+    const I g0 = static_cast<I>(tg), ig = g0 < last ? g0 : last;
     const double fb = tb - static_cast<double>(ib), fg = tg - static_cast<double>(ig);
-    const std::int64_t c = 4 * (ig * cells_ + ib);
+    const I c = 4 * (ig * static_cast<I>(cells_) + ib);
     const std::uint64_t* q = cell_.data();
     // The twist term: bilinear (fb fg), except in the cells the crease gamma = -beta crosses
     // (p_gamma = -p_beta: their anti-diagonal) under the crease interpolant, which are two
     // linear triangles meeting along it (max(0, fb + fg - 1)), so that the kink stays one.
-    const double w = ib + ig == crease_diagonal_ ? std::max(0.0, fb + fg - 1.0) : fb * fg;
+    const double w = ib + ig == static_cast<I>(crease_diagonal_) ? std::max(0.0, fb + fg - 1.0) : fb * fg;
     using E = TreersFractions::Ends;
     const E x0 = TreersFractions::ends(q[c]), x1 = TreersFractions::ends(q[c + 1]);
     const E z0 = TreersFractions::ends(q[c + 2]), z1 = TreersFractions::ends(q[c + 3]);
