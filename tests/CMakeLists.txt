@@ -68,6 +68,12 @@ if(GRFT_OBJDUMP AND GRFT_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAK
     COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GRFT_OBJDUMP} "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:grft_core>,|>"
             -DOBJECT_NAME=evaluator.cpp.o "-DFUNCTIONS=sweep|classify" -DMIN_PACKED=20
             -P ${CMAKE_CURRENT_SOURCE_DIR}/body/vectorised.cmake)
+  # The DEM's pair loop, likewise (its vectorised instantiations hold 92 or more; the lambdas
+  # inside are its scalar per-pair helpers).
+  add_test(NAME "dem: the pair loop's laws are vectorised"
+    COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GRFT_OBJDUMP} "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:grft_dem>,|>"
+            -DOBJECT_NAME=world.cpp.o "-DFUNCTIONS=pair_forces_law<[a-z, ]*>\\(int, bool\\)$" -DMIN_PACKED=20
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/body/vectorised.cmake)
 endif()
 
 # Outside projects find the installed package: grft::core with CGAL hidden, and grft::mesh.
