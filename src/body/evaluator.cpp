@@ -49,6 +49,8 @@ Evaluator::Workspace Evaluator::make_workspace(bool store_elements) const {
   ws.run_end_.assign(surface_->clusters() + 1, 0);
   ws.band_begin_.assign(surface_->clusters() + 1, 0);
   ws.band_end_.assign(surface_->clusters() + 1, 0);
+  ws.wet_cluster_.assign(surface_->clusters(), 0.0);
+  ws.wet_.assign(surface_->size(), 0.0);
   ws.store_ = store_elements;
   if (store_elements) {
     ws.fx_.assign(n, 0.0);
@@ -68,6 +70,7 @@ struct Frame {
   LeadWeight lw;   // the leading weight (the law's rule, or its ramp)
   double lead_lo;  // the prefilter's threshold in n . v_hat: below it no element can lead
   double under;    // EvalOptions::underside_weight: the weight of an element facing down
+  const double* wet = nullptr;  // per element: 1 if classify proved its cluster wholly wet, else 0
 };
 
 struct Sums {
@@ -147,8 +150,9 @@ struct LoadArrays {
 
 // Element i's load w = int max(d, 0) dA and its body-frame first moment about the body origin,
 // l = int y max(d, 0) dA, as both kernels take them. Main pass (Band = false): the elements
-// wholly below the band (d >= rho), w = A d, l = w c - J_B z_B (d linear over the element).
-// Band pass: the elements near the surface, exactly by clip_integrals. sel = 1 when the element
+// wholly below the band (d >= rho, or wet = 1: in a cluster classify proved wholly wet),
+// w = A d, l = w c - J_B z_B (d linear over the element).
+// Band pass: the other elements near the surface (|d| < rho, wet = 0), exactly by clip_integrals. sel = 1 when the element
 // is submerged here, cut = 1 when the surface crosses it. (z0, z1, z2) = z in the body frame,
 // zc = h - p_z, d and c the centroid's depth and body-frame position.
 struct ElementLoad {
@@ -157,16 +161,16 @@ struct ElementLoad {
 
 template <bool Band>
 GRFT_ALWAYS_INLINE ElementLoad element_load(const LoadArrays& L, double z0, double z1, double z2, double zc, double d,
-                                            double cx, double cy, double cz, std::size_t i) {
+                                            double cx, double cy, double cz, std::size_t i, double wet) {
   ElementLoad r;
   if (Band) {
     const ClipIntegrals c = clip_integrals(L.V, L.A[i], z0, z1, z2, zc, i);
-    r.sel = (std::abs(d) < L.rho[i] ? 1.0 : 0.0) * c.wet;
+    r.sel = (std::abs(d) < L.rho[i] ? 1.0 - wet : 0.0) * c.wet;
     r.cut = c.cut;
     r.w = c.I;
     for (int k = 0; k < 3; ++k) r.l[k] = c.G[k];
   } else {
-    r.sel = d >= L.rho[i] ? 1.0 : 0.0;
+    r.sel = std::max(wet, d >= L.rho[i] ? 1.0 : 0.0);
     r.cut = 0.0;
     r.w = L.A[i] * d;
     r.l[0] = r.w * cx - (L.jxx[i] * z0 + L.jxy[i] * z1 + L.jzx[i] * z2);
@@ -242,9 +246,13 @@ GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, d
 }
 
 // Pass 1's output: spans of candidates, and spans of the candidates near the surface (the
-// workspace's arrays, room for one span per cluster each), and how many of each.
+// workspace's arrays, room for one span per cluster each), and how many of each; and which
+// clusters are proven wholly wet.
 struct SpanLists {
   std::size_t *main_begin, *main_end, *band_begin, *band_end;
+  // 1 if proven wholly wet, else 0: per cluster, and per element (Frame::wet; its cluster's
+  // flag, rewritten only where a cluster's flag changes, so a stable pose costs no stores).
+  double *wet_cluster, *wet;
 };
 struct Runs {
   std::size_t main = 0, band = 0;
@@ -289,13 +297,35 @@ Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpinFra
   const double *kx = S.cluster_cx(), *ky = S.cluster_cy(), *kz = S.cluster_cz(), *kr = S.cluster_radius();
   const double *ax = S.cluster_ax(), *ay = S.cluster_ay(), *az = S.cluster_az();
   const double *kc = S.cluster_cos(), *ks = S.cluster_sin();
+  const double* box[9];
+  for (int j = 0; j < 9; ++j) box[j] = S.cluster_box(j);
   Runs runs;
   for (std::size_t k = 0; k < S.clusters(); ++k) {
     const std::size_t b = k * Surface::kClusterSize, e = std::min(n, b + Surface::kClusterSize);
     const double cd = zc - (R6 * kx[k] + R7 * ky[k] + R8 * kz[k]);  // the centre's depth
-    if (cd + kr[k] <= 0.0) continue;                                // dry
+    // The flag, before any cluster is skipped: a skipped cluster's elements may lie in padding.
+    auto flag = [&](bool wet) {
+      const double v = wet ? 1.0 : 0.0;
+      if (sp.wet_cluster[k] != v) std::fill(sp.wet + b, sp.wet + e, sp.wet_cluster[k] = v);
+    };
+    if (cd + kr[k] <= 0.0) {  // dry
+      flag(false);
+      continue;
+    }
     // Wholly submerged: centre depth - radius > 0, so each member has d > 0 > -rho.
     const bool sub_all = cd - kr[k] > 0.0;
+    // Else proven wholly wet by the cluster's box (Surface::cluster_box): every vertex is at
+    // least cd - sum_j |z . a_j| deep. A long face lying deep (a rod's side, a box foot's
+    // sole: rho larger than the depth) then takes the main pass, not the band's clipping: the
+    // kernels read the flag per element (sp.wet), so an element is taken as wet in whichever
+    // span it lies (the spans are padded across clusters).
+    bool wet_all = false;
+    if (!sub_all && cd > 0.0) {
+      double ext = 0.0;
+      for (int j = 0; j < 3; ++j) ext += std::abs(R6 * box[3 * j][k] + R7 * box[3 * j + 1][k] + R8 * box[3 * j + 2][k]);
+      wet_all = cd - ext > 0.0;
+    }
+    flag(wet_all);
     // Translating, over the normal cone (axis at phi from the motion, half-angle theta): the
     // largest n . u is cos(phi - theta) (the cluster faces away if it is below the
     // prefilter's threshold, with a 1e-9 margin), the smallest cos(phi + theta) when phi,
@@ -312,8 +342,8 @@ Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpinFra
     // kernel masks the non-candidates inside the span).
     std::size_t first = b, last = e;
     Span near{e, b};
-    if (!sub_all || !lead_all) {
-      if (sub_all) candidate_span<false, true, Rotating>(S, R6, R7, R8, zc, u_B, spin, lo, b, e, first, last, near);
+    if (!(sub_all || wet_all) || !lead_all) {
+      if (sub_all || wet_all) candidate_span<false, true, Rotating>(S, R6, R7, R8, zc, u_B, spin, lo, b, e, first, last, near);
       else if (lead_all) candidate_span<true, false, false>(S, R6, R7, R8, zc, u_B, spin, lo, b, e, first, last, near);
       else candidate_span<true, true, Rotating>(S, R6, R7, R8, zc, u_B, spin, lo, b, e, first, last, near);
       if (first >= last) continue;
@@ -347,6 +377,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
   // : 0) is a masked load GCC cannot vectorise, and the whole loop ran scalar (issue 36).
   const LeadWeight lw = f.lw;
   const double under = f.under;
+  const double* wet_of = f.wet;  // per element (Frame::wet)
   double Fx = 0, Fy = 0, Fz = 0, Mx = 0, My = 0, Mz = 0;
   std::int64_t lead_n = 0, outside_n = 0, slow_n = 0, clip_n = 0;  // 64-bit: see PlateTable3D::at_diamond
 #pragma omp simd reduction(+ : Fx, Fy, Fz, Mx, My, Mz, lead_n, outside_n, slow_n, clip_n)
@@ -371,7 +402,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const double lead = moving ? lw(ndv) : 0.0;
     const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
     // The element's load and body-frame moment; the sums run in the body frame (k_B = R^T k).
-    const ElementLoad E = element_load<Band>(LA, R6, R7, R8, h - pz, d, ax, ay, az, i);
+    const ElementLoad E = element_load<Band>(LA, R6, R7, R8, h - pz, d, ax, ay, az, i, wet_of[i]);
     const double wgt = E.w, lx = E.l[0], ly = E.l[1], lz = E.l[2], sel = E.sel, cutf = E.cut;
     const double onw = lead * sel;  // the leading weight of a submerged element; doubles: no bool && bool
     const bool on = onw > 0.0;
@@ -394,7 +425,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     if (!Band) slow_n += moving ? 0 : (d > -rho[i] ? 1 : 0);
     if (Law::horizontal_only) outside_n += outside > 0.0 ? on_n : 0;  // no bool && bool: see below
     // The band pass's span also holds elements the main pass stored: only its own.
-    if (Store && (!Band || std::abs(d) < rho[i])) {
+    if (Store && (!Band || (std::abs(d) < rho[i] && wet_of[i] == 0.0))) {
       fxo[i] = fx;
       fyo[i] = fy;
       fzo[i] = fz;
@@ -466,6 +497,7 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
   const double uW0 = m.uW[0], uW1 = m.uW[1], wW0 = m.wW[0], wW1 = m.wW[1];
   const LeadWeight lw = f.lw;
   const double under = f.under;
+  const double* wet_of = f.wet;  // per element (Frame::wet)
   // Out of the horizontal (kHorizontalTolerance): a horizontal-only law gives no force (counted).
   const bool vertical = std::abs(vz) > kHorizontalTolerance * std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
   const double in_model = Law::horizontal_only && vertical ? 0.0 : 1.0;
@@ -477,7 +509,7 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
     const double bx = nxa[i], by = nya[i], bz = nza[i], cx = cxa[i], cy = cya[i], cz = cza[i];
     const double d = zc - (z0 * cx + z1 * cy + z2 * cz);
     // The load and its body-frame moment (element_load: as in sweep()).
-    const ElementLoad E = element_load<Band>(LA, z0, z1, z2, zc, d, cx, cy, cz, i);
+    const ElementLoad E = element_load<Band>(LA, z0, z1, z2, zc, d, cx, cy, cz, i, wet_of[i]);
     const double wgt = E.w, lx = E.l[0], ly = E.l[1], lz = E.l[2], sel = E.sel, cutf = E.cut;
     const double a = bx * u0 + by * u1 + bz * u2, nz = bx * z0 + by * z1 + bz * z2;
     const double b = Law::lateral ? bx * c0 + by * c1 + bz * c2 : 0.0;
@@ -512,7 +544,7 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
     const std::int64_t on_n = on > 0.0 ? 1 : 0;
     lead_n += on_n;
     if (Band) clip_n += cutf > 0.0 ? on_n : 0;
-    if (Store && (!Band || std::abs(d) < rho[i])) {  // as in sweep()
+    if (Store && (!Band || (std::abs(d) < rho[i] && wet_of[i] == 0.0))) {  // as in sweep()
       fxo[i] = wgt * (ka * uW0 + kc * wW0);
       fyo[i] = wgt * (ka * uW1 + kc * wW1);
       fzo[i] = wgt * kb;
@@ -574,7 +606,8 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   const Vector3d q = opt.moment_point.value_or(X.p_WB);
   w.point = q;
   // A workspace made for another evaluator is a non-finite input too (its spans do not fit).
-  if (ws.run_begin_.size() != surface_->clusters() + 1 || ws.band_begin_.size() != surface_->clusters() + 1) {
+  if (ws.run_begin_.size() != surface_->clusters() + 1 || ws.band_begin_.size() != surface_->clusters() + 1 ||
+      ws.wet_cluster_.size() != surface_->clusters() || ws.wet_.size() != surface_->size()) {
     w.flags |= kNonFiniteInput;
     return w;
   }
@@ -639,7 +672,8 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
         using L = std::decay_t<decltype(law)>;
         // Spans of candidates; the full kernel runs on those only (about a quarter of a
         // half-submerged body moving horizontally).
-        const SpanLists sp{ws.run_begin_.data(), ws.run_end_.data(), ws.band_begin_.data(), ws.band_end_.data()};
+        const SpanLists sp{ws.run_begin_.data(), ws.run_end_.data(), ws.band_begin_.data(), ws.band_end_.data(),
+                           ws.wet_cluster_.data(), ws.wet_.data()};
         // Translating horizontally (the table: in any direction), in the motion frame.
         const bool motion_frame = !rotating && (L::horizontal_only || f.v[2] == 0.0);
         // Spans in multiples of the kernel's vector length (docs/performance.md).
@@ -648,9 +682,10 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
                                    : classify<false>(*surface_, f, u_B, nullptr, sp, quantum);
         // Every main pass, then every band pass (which stores only its own elements' forces
         // over those the main passes stored).
+        f.wet = ws.wet_.data();
         auto passes = [&](auto&& pass) {
-          for (std::size_t r = 0; r < runs.main; ++r) pass(sp.main_begin[r], sp.main_end[r], std::false_type{});
-          for (std::size_t r = 0; r < runs.band; ++r) pass(sp.band_begin[r], sp.band_end[r], std::true_type{});
+          for (std::size_t r = 0; r < runs.main; ++r) pass(sp.main_begin[r], sp.main_end[r], std::false_type{}, f);
+          for (std::size_t r = 0; r < runs.band; ++r) pass(sp.band_begin[r], sp.band_end[r], std::true_type{}, f);
         };
         if (motion_frame) {
           // u: the unit horizontal velocity (zero for the table's vertical motion, as in the law).
@@ -668,27 +703,27 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
             mf.vB[k] = u_B[k];
           }
           MotionSums ms;
-          passes([&](std::size_t b, std::size_t e, auto band) {
+          passes([&](std::size_t b, std::size_t e, auto band, const Frame& fr) {
             constexpr bool B = decltype(band)::value;
             if constexpr (std::is_same_v<L, PlateTable3D>) {
-              if (store) sweep_translating_table<true, B>(*surface_, law, f, mf, b, e, fx, fy, fz, s, ms);
-              else sweep_translating_table<false, B>(*surface_, law, f, mf, b, e, nullptr, nullptr, nullptr, s, ms);
+              if (store) sweep_translating_table<true, B>(*surface_, law, fr, mf, b, e, fx, fy, fz, s, ms);
+              else sweep_translating_table<false, B>(*surface_, law, fr, mf, b, e, nullptr, nullptr, nullptr, s, ms);
             } else {
-              if (store) sweep_translating<L, true, B>(*surface_, law, f, mf, b, e, fx, fy, fz, s, ms);
-              else sweep_translating<L, false, B>(*surface_, law, f, mf, b, e, nullptr, nullptr, nullptr, s, ms);
+              if (store) sweep_translating<L, true, B>(*surface_, law, fr, mf, b, e, fx, fy, fz, s, ms);
+              else sweep_translating<L, false, B>(*surface_, law, fr, mf, b, e, nullptr, nullptr, nullptr, s, ms);
             }
           });
           add_motion(f, mf, ms, L::lateral, s);
           return;
         }
-        passes([&](std::size_t b, std::size_t e, auto band) {
+        passes([&](std::size_t b, std::size_t e, auto band, const Frame& fr) {
           constexpr bool B = decltype(band)::value;
           if (rotating) {
-            if (store) sweep<L, true, true, B>(*surface_, law, f, b, e, fx, fy, fz, s);
-            else sweep<L, true, false, B>(*surface_, law, f, b, e, nullptr, nullptr, nullptr, s);
+            if (store) sweep<L, true, true, B>(*surface_, law, fr, b, e, fx, fy, fz, s);
+            else sweep<L, true, false, B>(*surface_, law, fr, b, e, nullptr, nullptr, nullptr, s);
           } else {
-            if (store) sweep<L, false, true, B>(*surface_, law, f, b, e, fx, fy, fz, s);
-            else sweep<L, false, false, B>(*surface_, law, f, b, e, nullptr, nullptr, nullptr, s);
+            if (store) sweep<L, false, true, B>(*surface_, law, fr, b, e, fx, fy, fz, s);
+            else sweep<L, false, false, B>(*surface_, law, fr, b, e, nullptr, nullptr, nullptr, s);
           }
         });
       },

@@ -1,5 +1,6 @@
 #include "grft/body/surface.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -123,6 +124,32 @@ Surface::Surface(const TriMesh& mesh, const SurfaceOptions& opt) {
     cl_az_.push_back(axis.z());
     cl_cos_.push_back(cmin);
     cl_sin_.push_back(cmin > 0.0 ? std::sqrt(std::max(0.0, 1.0 - cmin * cmin)) : 1.0);
+    // The box along the principal axes of the cluster's vertices (the eigenvectors v_j of
+    // their second moment about the centre), half-extents e_j = max_P |v_j . (P - centre)|: any
+    // vertex has z . (P - centre) <= sum_j |z . v_j| e_j for every unit z (the box's support
+    // function), stored as the axes e_j v_j, enlarged by 1e-9 relative and 1e-12 r for the
+    // rounding of the axes' orthonormality. A long cluster lying flat (a rod's side, a box's
+    // face) has a small vertical extent where its bounding sphere is large.
+    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+    for (std::size_t i = b; i < e; ++i)
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d d = Eigen::Vector3d(vx_[k][i], vy_[k][i], vz_[k][i]) - centre;
+        C += d * d.transpose();
+      }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+    const Eigen::Matrix3d V = eig.eigenvectors();
+    Eigen::Vector3d half = Eigen::Vector3d::Zero();
+    for (std::size_t i = b; i < e; ++i)
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d d = Eigen::Vector3d(vx_[k][i], vy_[k][i], vz_[k][i]) - centre;
+        half = half.cwiseMax((V.transpose() * d).cwiseAbs());
+      }
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::Vector3d a = (half[j] * (1 + 1e-9) + 1e-12 * r) * V.col(j);
+      cl_box_[3 * j + 0].push_back(a.x());
+      cl_box_[3 * j + 1].push_back(a.y());
+      cl_box_[3 * j + 2].push_back(a.z());
+    }
   }
 }
 

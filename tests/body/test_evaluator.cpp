@@ -378,18 +378,23 @@ TEST_CASE("3D: cluster culling and candidate spans change nothing (against the p
   // the 3D-RFT. Translating bodies (the culling by normal cone applies then), at random
   // rotations and at depths from fully submerged (every cluster wholly submerged) to barely
   // touching; horizontally (every law's motion-frame kernel) and, for the laws of any motion on
-  // the ellipsoid, with a vertical part and spinning as well (their general kernel, and when
-  // spinning the prefilter's leading test at each centroid; the reference's cost under the
-  // sanitiser build limits these to the smaller mesh).
+  // the ellipsoid and the long-faced bodies, with a vertical part and spinning as well (their
+  // general kernel, and when spinning the prefilter's leading test at each centroid; the
+  // reference's cost under the sanitiser build keeps the sphere out of these).
   // A generic table: its bilinear grid against the Hermite interpolant, per element within
   // Generic3D::kResampleBound of the table's largest |alpha| (test_medium3d.cpp), and so the sums
   // relative to their size where the elements' stresses are near the largest; measured up to
   // 1.05e-3 (the moment on the ellipsoid barely touching, under the crease interpolant).
   const double tol[4] = {2e-5, 2e-6, 1e-11, Generic3D::kResampleBound};
   const Medium3D media[4] = {PlateTable3D(wedge()), Li3D(), Rft3D(), Generic3D(test::dem_generic())};
-  const TriMesh bodies[2] = {P::sphere(0.02, 100, 51), P::ellipsoid(0.03, 0.02, 0.01, 48, 25)};
+  // Also bodies of long faces, whose element radius exceeds their depth (a box of two
+  // triangles per side, a rod of 24 strips): classify proves their clusters wholly wet by the
+  // clusters' boxes, and the main pass takes them without the band's clipping.
+  const TriMesh bodies[4] = {P::sphere(0.02, 100, 51), P::ellipsoid(0.03, 0.02, 0.01, 48, 25),
+                             P::box(0.03, 0.02, 0.012, 0.05), P::cylinder(0.0254, 0.1, 24)};
   const double depths[3] = {-0.03, -0.004, 0.008};  // body origin's z; the surface is z = 0
-  std::mt19937 rng(11), spin(12);  // spin: its own stream, so the other cases keep their draws
+  std::mt19937 rng(11), spin(12), long_faces(13);  // spin, long_faces: streams of their own, so
+                                                    // the other cases keep their draws
   std::normal_distribution<double> N;
   for (int m = 0; m < 4; ++m)
     for (const TriMesh& mesh : bodies) {
@@ -405,9 +410,10 @@ TEST_CASE("3D: cluster culling and candidate spans change nothing (against the p
         for (int motion : {0, 1, 2}) {  // horizontal, climbing, climbing and spinning
           if (motion > 0 && (m == 0 || &mesh == &bodies[0])) continue;  // the table is for horizontal motion
           INFO("law " << m << ", " << mesh.faces.size() << " faces, z = " << z << ", motion " << motion);
-          const Matrix3d R = Eigen::Quaterniond(N(rng), N(rng), N(rng), N(rng)).normalized().toRotationMatrix();
-          const Pose X = at(0.01 * N(rng), 0.01 * N(rng), z, R);
-          const Twist V = moving({0.1 * N(rng), 0.1 * N(rng), motion > 0 ? 0.03 * N(rng) : 0.0},
+          std::mt19937& g = &mesh < &bodies[2] ? rng : long_faces;  // the first bodies keep their draws
+          const Matrix3d R = Eigen::Quaterniond(N(g), N(g), N(g), N(g)).normalized().toRotationMatrix();
+          const Pose X = at(0.01 * N(g), 0.01 * N(g), z, R);
+          const Twist V = moving({0.1 * N(g), 0.1 * N(g), motion > 0 ? 0.03 * N(g) : 0.0},
                                  motion == 2 ? Vector3d(5 * N(spin), 5 * N(spin), 5 * N(spin)) : Vector3d::Zero());
           const Wrench3D w = motion == 2 ? ev_fine.evaluate(X, V, {}, ws_fine) : ev.evaluate(X, V, {}, ws);
           const Wrench3D ref = wrench_jacobian(mesh, ev_fine.medium(), X, V, {}, false).wrench;

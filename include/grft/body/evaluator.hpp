@@ -115,8 +115,11 @@ class Evaluator {
    private:
     friend class Evaluator;
     std::vector<double> fx_, fy_, fz_, scratch_;  // scratch_: the reordering to input index
-    // pass 1: spans that may carry force, and spans of those near the free surface
+    // pass 1: spans that may carry force, and spans of those near the free surface; and 1 if
+    // the cluster is proven wholly wet (by its box: Surface::cluster_box), else 0, per cluster
+    // and per element
     std::vector<std::size_t> run_begin_, run_end_, band_begin_, band_end_;
+    std::vector<double> wet_cluster_, wet_;
     bool store_ = false;
   };
 

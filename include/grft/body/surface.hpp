@@ -86,6 +86,11 @@ class Surface {
   const double* cluster_az() const { return cl_az_.data(); }
   const double* cluster_cos() const { return cl_cos_.data(); }
   const double* cluster_sin() const { return cl_sin_.data(); }
+  /// The cluster's box: three orthogonal half-axes a_j (component c of axis j at
+  /// cluster_box(3 j + c)) such that every vertex P of its elements has z . (P - centre) <=
+  /// sum_j |z . a_j| for every unit z. Along a flat or long cluster's short direction that is
+  /// far below the bounding sphere's radius: the evaluator proves a cluster wholly wet with it.
+  const double* cluster_box(int k) const { return cl_box_[k].data(); }
   /// Vertex k (0..2) of element i, body frame.
   void vertex(std::size_t i, int k, double& x, double& y, double& z) const {
     x = vx_[k][i];
@@ -103,6 +108,7 @@ class Surface {
   std::vector<double> vx_[3], vy_[3], vz_[3];
   std::vector<double> j_[6];
   std::vector<double> cl_cx_, cl_cy_, cl_cz_, cl_r_, cl_ax_, cl_ay_, cl_az_, cl_cos_, cl_sin_;
+  std::vector<double> cl_box_[9];
   std::vector<std::size_t> input_index_;
   std::size_t dropped_ = 0, excluded_ = 0;
   bool open_ = false;
