@@ -50,7 +50,7 @@ Evaluator::Workspace Evaluator::make_workspace(bool store_elements) const {
   ws.band_begin_.assign(surface_->clusters() + 1, 0);
   ws.band_end_.assign(surface_->clusters() + 1, 0);
   ws.wet_cluster_.assign(surface_->clusters(), 0.0);
-  ws.wet_.assign(surface_->size(), 0.0);
+  ws.reach_.assign(surface_->radius(), surface_->radius() + n);
   ws.store_ = store_elements;
   if (store_elements) {
     ws.fx_.assign(n, 0.0);
@@ -70,7 +70,9 @@ struct Frame {
   LeadWeight lw;   // the leading weight (the law's rule, or its ramp)
   double lead_lo;  // the prefilter's threshold in n . v_hat: below it no element can lead
   double under;    // EvalOptions::underside_weight: the weight of an element facing down
-  const double* wet = nullptr;  // per element: 1 if classify proved its cluster wholly wet, else 0
+  // Per element, how near the surface its centroid may be and the element still be cut: its
+  // radius, or 0 in a cluster classify proved wholly wet (the workspace's reach_).
+  const double* reach = nullptr;
 };
 
 struct Sums {
@@ -143,16 +145,17 @@ GRFT_ALWAYS_INLINE ClipIntegrals clip_integrals(const VertexArrays& V, double A,
 struct LoadArrays {
   const double *A, *rho, *jxx, *jyy, *jzz, *jxy, *jyz, *jzx;
   VertexArrays V;
-  explicit LoadArrays(const Surface& S)
-      : A(S.area()), rho(S.radius()), jxx(S.jxx()), jyy(S.jyy()), jzz(S.jzz()), jxy(S.jxy()), jyz(S.jyz()),
+  // reach: the elements' radii as this evaluation takes them (Frame::reach).
+  LoadArrays(const Surface& S, const double* reach)
+      : A(S.area()), rho(reach), jxx(S.jxx()), jyy(S.jyy()), jzz(S.jzz()), jxy(S.jxy()), jyz(S.jyz()),
         jzx(S.jzx()), V(S) {}
 };
 
 // Element i's load w = int max(d, 0) dA and its body-frame first moment about the body origin,
 // l = int y max(d, 0) dA, as both kernels take them. Main pass (Band = false): the elements
-// wholly below the band (d >= rho, or wet = 1: in a cluster classify proved wholly wet),
-// w = A d, l = w c - J_B z_B (d linear over the element).
-// Band pass: the other elements near the surface (|d| < rho, wet = 0), exactly by clip_integrals. sel = 1 when the element
+// wholly below the band (d >= rho, with rho = 0 in a cluster classify proved wholly wet:
+// Frame::reach), w = A d, l = w c - J_B z_B (d linear over the element).
+// Band pass: the elements near the surface (|d| < rho), exactly by clip_integrals. sel = 1 when the element
 // is submerged here, cut = 1 when the surface crosses it. (z0, z1, z2) = z in the body frame,
 // zc = h - p_z, d and c the centroid's depth and body-frame position.
 struct ElementLoad {
@@ -161,16 +164,16 @@ struct ElementLoad {
 
 template <bool Band>
 GRFT_ALWAYS_INLINE ElementLoad element_load(const LoadArrays& L, double z0, double z1, double z2, double zc, double d,
-                                            double cx, double cy, double cz, std::size_t i, double wet) {
+                                            double cx, double cy, double cz, std::size_t i) {
   ElementLoad r;
   if (Band) {
     const ClipIntegrals c = clip_integrals(L.V, L.A[i], z0, z1, z2, zc, i);
-    r.sel = (std::abs(d) < L.rho[i] ? 1.0 - wet : 0.0) * c.wet;
+    r.sel = (std::abs(d) < L.rho[i] ? 1.0 : 0.0) * c.wet;
     r.cut = c.cut;
     r.w = c.I;
     for (int k = 0; k < 3; ++k) r.l[k] = c.G[k];
   } else {
-    r.sel = std::max(wet, d >= L.rho[i] ? 1.0 : 0.0);
+    r.sel = d >= L.rho[i] ? 1.0 : 0.0;
     r.cut = 0.0;
     r.w = L.A[i] * d;
     r.l[0] = r.w * cx - (L.jxx[i] * z0 + L.jxy[i] * z1 + L.jzx[i] * z2);
@@ -250,9 +253,9 @@ GRFT_ALWAYS_INLINE void candidate_span(const Surface& S, double R6, double R7, d
 // clusters are proven wholly wet.
 struct SpanLists {
   std::size_t *main_begin, *main_end, *band_begin, *band_end;
-  // 1 if proven wholly wet, else 0: per cluster, and per element (Frame::wet; its cluster's
-  // flag, rewritten only where a cluster's flag changes, so a stable pose costs no stores).
-  double *wet_cluster, *wet;
+  // 1 if proven wholly wet, else 0, per cluster; and each element's reach (Frame::reach),
+  // rewritten only where a cluster's flag changes, so a stable pose costs no stores.
+  double *wet_cluster, *reach;
 };
 struct Runs {
   std::size_t main = 0, band = 0;
@@ -306,7 +309,10 @@ Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpinFra
     // The flag, before any cluster is skipped: a skipped cluster's elements may lie in padding.
     auto flag = [&](bool wet) {
       const double v = wet ? 1.0 : 0.0;
-      if (sp.wet_cluster[k] != v) std::fill(sp.wet + b, sp.wet + e, sp.wet_cluster[k] = v);
+      if (sp.wet_cluster[k] == v) return;
+      sp.wet_cluster[k] = v;
+      if (wet) std::fill(sp.reach + b, sp.reach + e, 0.0);
+      else std::copy(S.radius() + b, S.radius() + e, sp.reach + b);
     };
     if (cd + kr[k] <= 0.0) {  // dry
       flag(false);
@@ -316,9 +322,9 @@ Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpinFra
     const bool sub_all = cd - kr[k] > 0.0;
     // Else proven wholly wet by the cluster's box (Surface::cluster_box): every vertex is at
     // least cd - sum_j |z . a_j| deep. A long face lying deep (a rod's side, a box foot's
-    // sole: rho larger than the depth) then takes the main pass, not the band's clipping: the
-    // kernels read the flag per element (sp.wet), so an element is taken as wet in whichever
-    // span it lies (the spans are padded across clusters).
+    // sole: rho larger than the depth) then takes the main pass, not the band's clipping: its
+    // elements' reach is 0 (sp.reach), so an element is taken as wet in whichever span it
+    // lies (the spans are padded across clusters).
     bool wet_all = false;
     if (!sub_all && cd > 0.0) {
       double ext = 0.0;
@@ -366,8 +372,8 @@ template <class Law, bool Rotating, bool Store, bool Band>
 void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, std::size_t end, double* fxo,
            double* fyo, double* fzo, Sums& out) {
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
-  const double* rho = S.radius();
-  const LoadArrays LA(S);
+  const double* rho = f.reach;  // the radius, or 0 in a cluster proven wholly wet (Frame::reach)
+  const LoadArrays LA(S, rho);
   const double R0 = f.R[0], R1 = f.R[1], R2 = f.R[2], R3 = f.R[3], R4 = f.R[4], R5 = f.R[5], R6 = f.R[6],
                R7 = f.R[7], R8 = f.R[8];
   const double px = f.p[0], py = f.p[1], pz = f.p[2], h = f.h, floor2 = f.floor2;
@@ -377,7 +383,6 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
   // : 0) is a masked load GCC cannot vectorise, and the whole loop ran scalar (issue 36).
   const LeadWeight lw = f.lw;
   const double under = f.under;
-  const double* wet_of = f.wet;  // per element (Frame::wet)
   double Fx = 0, Fy = 0, Fz = 0, Mx = 0, My = 0, Mz = 0;
   std::int64_t lead_n = 0, outside_n = 0, slow_n = 0, clip_n = 0;  // 64-bit: see PlateTable3D::at_diamond
 #pragma omp simd reduction(+ : Fx, Fy, Fz, Mx, My, Mz, lead_n, outside_n, slow_n, clip_n)
@@ -402,7 +407,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const double lead = moving ? lw(ndv) : 0.0;
     const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
     // The element's load and body-frame moment; the sums run in the body frame (k_B = R^T k).
-    const ElementLoad E = element_load<Band>(LA, R6, R7, R8, h - pz, d, ax, ay, az, i, wet_of[i]);
+    const ElementLoad E = element_load<Band>(LA, R6, R7, R8, h - pz, d, ax, ay, az, i);
     const double wgt = E.w, lx = E.l[0], ly = E.l[1], lz = E.l[2], sel = E.sel, cutf = E.cut;
     const double onw = lead * sel;  // the leading weight of a submerged element; doubles: no bool && bool
     const bool on = onw > 0.0;
@@ -425,7 +430,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     if (!Band) slow_n += moving ? 0 : (d > -rho[i] ? 1 : 0);
     if (Law::horizontal_only) outside_n += outside > 0.0 ? on_n : 0;  // no bool && bool: see below
     // The band pass's span also holds elements the main pass stored: only its own.
-    if (Store && (!Band || (std::abs(d) < rho[i] && wet_of[i] == 0.0))) {
+    if (Store && (!Band || std::abs(d) < rho[i])) {
       fxo[i] = fx;
       fyo[i] = fy;
       fzo[i] = fz;
@@ -487,8 +492,8 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
                                          std::size_t begin, std::size_t end, double* fxo, double* fyo, double* fzo,
                                          Sums& out, MotionSums& ms) {
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
-  const double* rho = S.radius();
-  const LoadArrays LA(S);
+  const double* rho = f.reach;  // the radius, or 0 in a cluster proven wholly wet (Frame::reach)
+  const LoadArrays LA(S, rho);
   const double z0 = f.R[6], z1 = f.R[7], z2 = f.R[8];  // z in the body frame
   const double u0 = m.uB[0], u1 = m.uB[1], u2 = m.uB[2], c0 = m.wB[0], c1 = m.wB[1], c2 = m.wB[2];
   const double v0 = m.vB[0], v1 = m.vB[1], v2 = m.vB[2];
@@ -497,7 +502,6 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
   const double uW0 = m.uW[0], uW1 = m.uW[1], wW0 = m.wW[0], wW1 = m.wW[1];
   const LeadWeight lw = f.lw;
   const double under = f.under;
-  const double* wet_of = f.wet;  // per element (Frame::wet)
   // Out of the horizontal (kHorizontalTolerance): a horizontal-only law gives no force (counted).
   const bool vertical = std::abs(vz) > kHorizontalTolerance * std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
   const double in_model = Law::horizontal_only && vertical ? 0.0 : 1.0;
@@ -509,7 +513,7 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
     const double bx = nxa[i], by = nya[i], bz = nza[i], cx = cxa[i], cy = cya[i], cz = cza[i];
     const double d = zc - (z0 * cx + z1 * cy + z2 * cz);
     // The load and its body-frame moment (element_load: as in sweep()).
-    const ElementLoad E = element_load<Band>(LA, z0, z1, z2, zc, d, cx, cy, cz, i, wet_of[i]);
+    const ElementLoad E = element_load<Band>(LA, z0, z1, z2, zc, d, cx, cy, cz, i);
     const double wgt = E.w, lx = E.l[0], ly = E.l[1], lz = E.l[2], sel = E.sel, cutf = E.cut;
     const double a = bx * u0 + by * u1 + bz * u2, nz = bx * z0 + by * z1 + bz * z2;
     const double b = Law::lateral ? bx * c0 + by * c1 + bz * c2 : 0.0;
@@ -544,7 +548,7 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
     const std::int64_t on_n = on > 0.0 ? 1 : 0;
     lead_n += on_n;
     if (Band) clip_n += cutf > 0.0 ? on_n : 0;
-    if (Store && (!Band || (std::abs(d) < rho[i] && wet_of[i] == 0.0))) {  // as in sweep()
+    if (Store && (!Band || std::abs(d) < rho[i])) {  // as in sweep()
       fxo[i] = wgt * (ka * uW0 + kc * wW0);
       fyo[i] = wgt * (ka * uW1 + kc * wW1);
       fzo[i] = wgt * kb;
@@ -607,7 +611,7 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   w.point = q;
   // A workspace made for another evaluator is a non-finite input too (its spans do not fit).
   if (ws.run_begin_.size() != surface_->clusters() + 1 || ws.band_begin_.size() != surface_->clusters() + 1 ||
-      ws.wet_cluster_.size() != surface_->clusters() || ws.wet_.size() != surface_->size()) {
+      ws.wet_cluster_.size() != surface_->clusters() || ws.reach_.size() != surface_->size()) {
     w.flags |= kNonFiniteInput;
     return w;
   }
@@ -673,7 +677,7 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
         // Spans of candidates; the full kernel runs on those only (about a quarter of a
         // half-submerged body moving horizontally).
         const SpanLists sp{ws.run_begin_.data(), ws.run_end_.data(), ws.band_begin_.data(), ws.band_end_.data(),
-                           ws.wet_cluster_.data(), ws.wet_.data()};
+                           ws.wet_cluster_.data(), ws.reach_.data()};
         // Translating horizontally (the table: in any direction), in the motion frame.
         const bool motion_frame = !rotating && (L::horizontal_only || f.v[2] == 0.0);
         // Spans in multiples of the kernel's vector length (docs/performance.md).
@@ -682,7 +686,7 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
                                    : classify<false>(*surface_, f, u_B, nullptr, sp, quantum);
         // Every main pass, then every band pass (which stores only its own elements' forces
         // over those the main passes stored).
-        f.wet = ws.wet_.data();
+        f.reach = ws.reach_.data();
         auto passes = [&](auto&& pass) {
           for (std::size_t r = 0; r < runs.main; ++r) pass(sp.main_begin[r], sp.main_end[r], std::false_type{}, f);
           for (std::size_t r = 0; r < runs.band; ++r) pass(sp.band_begin[r], sp.band_end[r], std::true_type{}, f);

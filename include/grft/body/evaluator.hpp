@@ -115,11 +115,11 @@ class Evaluator {
    private:
     friend class Evaluator;
     std::vector<double> fx_, fy_, fz_, scratch_;  // scratch_: the reordering to input index
-    // pass 1: spans that may carry force, and spans of those near the free surface; and 1 if
-    // the cluster is proven wholly wet (by its box: Surface::cluster_box), else 0, per cluster
-    // and per element
+    // pass 1: spans that may carry force, and spans of those near the free surface; 1 if the
+    // cluster is proven wholly wet (by its box: Surface::cluster_box), else 0; and each
+    // element's reach, its radius or 0 in a cluster proven wholly wet
     std::vector<std::size_t> run_begin_, run_end_, band_begin_, band_end_;
-    std::vector<double> wet_cluster_, wet_;
+    std::vector<double> wet_cluster_, reach_;
     bool store_ = false;
   };
 
