@@ -90,6 +90,9 @@ target_compile_options(grft_core PRIVATE $<$<CONFIG:Sanitize>:-O1>)
 set_source_files_properties(src/body/evaluator.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>;-fno-trapping-math")
 if(GRFT_NATIVE)
   # Only the hot kernel: the rest of the library (tables, quadrature) stays bit-reproducible.
+  # Not the 3D Jacobian (gradient3d.cpp), though its 21-wide autodiff vectors would gain: Eigen
+  # aligns its fixed-size types to 64 bytes under AVX-512 and to 16 elsewhere, so the Jacobian's
+  # Eigen-typed interface would disagree with its callers' (tried: a heap corruption).
   set_property(SOURCE src/body/evaluator.cpp APPEND PROPERTY COMPILE_OPTIONS -march=native)
 endif()
 
