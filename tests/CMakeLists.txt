@@ -76,6 +76,11 @@ if(GRFT_OBJDUMP AND GRFT_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAK
             -P ${CMAKE_CURRENT_SOURCE_DIR}/body/vectorised.cmake)
 endif()
 
+# docs/architecture.md names only paths that exist (issue 40).
+add_test(NAME "docs: every path docs/architecture.md names exists"
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DDOC=docs/architecture.md
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/paths.cmake)
+
 # Outside projects find the installed package: grft::core with CGAL hidden, and grft::mesh.
 if(GRFT_TEST_PACKAGE)
 add_test(NAME "package: find_package(grft) from an installed tree"
