@@ -24,7 +24,8 @@ using Eigen::Vector2d;
 
 namespace {
 constexpr int kModes = 3, kN = 96;
-constexpr double kPi = 3.14159265358979323846, kD = 0.0254, kDepth = 0.04, kLength = 0.1;
+using grft::kPi;  // grft/angles.hpp
+constexpr double kD = 0.0254, kDepth = 0.04, kLength = 0.1;
 const double kArea = kPi * kD * kD / 4;
 
 struct Shape {

@@ -25,12 +25,13 @@
 #include "grft/media/plate_table.hpp"
 #include "grft/plane/section.hpp"
 #include "grft/media/wedge_model.hpp"
+#include "grft/angles.hpp"
 
 namespace grft::cli {
 
 namespace {
 using namespace grft::dem;
-constexpr double kPi = 3.14159265358979323846;
+using grft::kPi;  // grft/angles.hpp
 
 struct DemState {
   CLI::App *generic = nullptr, *calibrate = nullptr;

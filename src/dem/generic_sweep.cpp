@@ -12,11 +12,12 @@
 #include "grft/io.hpp"
 #include "grft/plane/section.hpp"
 #include "grft_git_commit.h"
+#include "grft/angles.hpp"
 
 namespace grft::dem {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using grft::kPi;  // grft/angles.hpp
 std::string fmt(double x) { return format_double(x); }
 
 // The plate at attack angle beta: CrossSection::plate takes tangent angles in [0, pi], and a

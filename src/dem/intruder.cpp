@@ -8,11 +8,12 @@
 #include "grft/error.hpp"
 #include "grft/plane/section.hpp"
 #include "merge_contacts.hpp"
+#include "grft/angles.hpp"
 
 namespace grft::dem {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using grft::kPi;  // grft/angles.hpp
 
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 

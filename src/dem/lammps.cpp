@@ -15,11 +15,12 @@
 
 #include "grft/io.hpp"
 #include "grft/plane/section.hpp"
+#include "grft/angles.hpp"
 
 namespace grft::dem {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using grft::kPi;  // grft/angles.hpp
 constexpr const char* kSceneFile = "grft-scene.txt";
 constexpr const char* kForcesFile = "forces.txt";
 

@@ -9,11 +9,12 @@
 
 #include "grft/error.hpp"
 #include "grft/io.hpp"
+#include "grft/angles.hpp"
 
 namespace grft::dem {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using grft::kPi;  // grft/angles.hpp
 using nlohmann::json;
 
 class Reader {

@@ -8,11 +8,12 @@
 
 #include "grft/error.hpp"
 #include "merge_contacts.hpp"
+#include "grft/angles.hpp"
 
 namespace grft::dem {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using grft::kPi;  // grft/angles.hpp
 // Largest grid of the face lookup (cells): 64 MB of offsets at most.
 constexpr double kMaxGridCells = 8e6;
 // A candidate list of one grain: features near it (fine meshes put tens of faces within a radius).

@@ -12,11 +12,12 @@
 
 #include "grft/io.hpp"
 #include "grft/plane/section.hpp"
+#include "grft/angles.hpp"
 
 namespace grft::dem {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using grft::kPi;  // grft/angles.hpp
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

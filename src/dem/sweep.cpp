@@ -12,11 +12,12 @@
 #include "grft/io.hpp"
 #include "grft/plane/section.hpp"
 #include "grft_git_commit.h"
+#include "grft/angles.hpp"
 
 namespace grft::dem {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using grft::kPi;  // grft/angles.hpp
 
 bool exists(const std::string& p) {
   struct stat st;

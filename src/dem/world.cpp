@@ -12,11 +12,12 @@
 
 #include "grft/plane/section.hpp"
 #include "team.hpp"
+#include "grft/angles.hpp"
 
 namespace grft::dem {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using grft::kPi;  // grft/angles.hpp
 // Largest neighbour grid (cells): 2e7 cells take 80 MB of counters; the paper's full bed needs 2.4e5.
 constexpr double kMaxCells = 2e7;
 

@@ -9,12 +9,13 @@
 #include "grft/dem/intruder.hpp"
 #include "grft/error.hpp"
 #include "grft/plane/section.hpp"
+#include "grft/angles.hpp"
 
 using namespace grft::dem;
 using grft::CrossSection;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using grft::kPi;  // grft/angles.hpp
 // Closed-form distances and unit normals are exact to a few ulps of the coordinates (1e-2 m).
 constexpr double kGeomTol = 1e-12;
 

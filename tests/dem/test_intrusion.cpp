@@ -9,6 +9,7 @@
 #include "grft/error.hpp"
 #include "grft/plane/section.hpp"
 #include "grft/body/trimesh.hpp"
+#include "grft/angles.hpp"
 
 using namespace grft::dem;
 using grft::CrossSection;
@@ -16,7 +17,7 @@ using grft::test::small_bed;
 using grft::test::SmallBed;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using grft::kPi;  // grft/angles.hpp
 
 // A cup upside down: a 4 PD wide, 2 PD tall block with a 2 PD wide, 1.2 PD deep notch in its
 // bottom (body coordinates: the notch is |x| < 1 PD, -1 PD < z < 0.2 PD).

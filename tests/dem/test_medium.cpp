@@ -7,12 +7,13 @@
 
 #include "grft/dem/medium.hpp"
 #include "grft/error.hpp"
+#include "grft/angles.hpp"
 
 using namespace grft::dem;
 using Catch::Contains;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using grft::kPi;  // grft/angles.hpp
 const std::string kGood = R"({"name": "n", "source": "s",
   "grains": {"diameters_m": [0.003, 0.0034], "number_fractions": [0.5, 0.5], "density_kg_m3": 2470},
   "contact": {"stiffness_k": 2e6, "damping_gn": 15, "friction_grain_grain": 0.1, "friction_grain_intruder": 0.27}})";

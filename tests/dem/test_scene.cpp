@@ -15,12 +15,13 @@
 #include "grft/io.hpp"
 #include "grft/plane/section.hpp"
 #include "grft/media/wedge_model.hpp"
+#include "grft/angles.hpp"
 
 using namespace grft::dem;
 using grft::test::small_bed;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using grft::kPi;  // grft/angles.hpp
 std::string tmp(const std::string& name) { return std::string(GRFT_TEST_TMP) + "/" + name; }
 }  // namespace
 

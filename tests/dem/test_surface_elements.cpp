@@ -11,6 +11,7 @@
 #include "grft/dem/surface_elements.hpp"
 #include "grft/error.hpp"
 #include "grft/plane/section.hpp"
+#include "grft/angles.hpp"
 
 using namespace grft::dem;
 using grft::CrossSection;
@@ -18,7 +19,7 @@ using grft::test::small_bed;
 using grft::test::SmallBed;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+using grft::kPi;  // grft/angles.hpp
 // Lengths and sums of a few hundred pieces of a centimetre outline: rounding of 1e-2 m values.
 constexpr double kGeomTol = 1e-13;
 // The elements' forces and the body's are the same contacts summed in another order: rounding
