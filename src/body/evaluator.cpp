@@ -51,6 +51,7 @@ Evaluator::Workspace Evaluator::make_workspace(bool store_elements) const {
   ws.band_end_.assign(surface_->clusters() + 1, 0);
   ws.wet_cluster_.assign(surface_->clusters(), 0.0);
   ws.reach_.assign(surface_->radius(), surface_->radius() + n);
+  ws.surface_ = surface_.get();
   ws.store_ = store_elements;
   if (store_elements) {
     ws.fx_.assign(n, 0.0);
@@ -155,8 +156,8 @@ struct LoadArrays {
 // l = int y max(d, 0) dA, as both kernels take them. Main pass (Band = false): the elements
 // wholly below the band (d >= rho, with rho = 0 in a cluster classify proved wholly wet:
 // Frame::reach), w = A d, l = w c - J_B z_B (d linear over the element).
-// Band pass: the elements near the surface (|d| < rho), exactly by clip_integrals. sel = 1 when the element
-// is submerged here, cut = 1 when the surface crosses it. (z0, z1, z2) = z in the body frame,
+// Band pass: the elements near the surface (|d| < rho), exactly by clip_integrals. sel = 1
+// when the element is submerged here, cut = 1 when the surface crosses it. (z0, z1, z2) = z in the body frame,
 // zc = h - p_z, d and c the centroid's depth and body-frame position.
 struct ElementLoad {
   double w, l[3], sel, cut;
@@ -609,9 +610,11 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
   Wrench3D w;
   const Vector3d q = opt.moment_point.value_or(X.p_WB);
   w.point = q;
-  // A workspace made for another evaluator is a non-finite input too (its spans do not fit).
-  if (ws.run_begin_.size() != surface_->clusters() + 1 || ws.band_begin_.size() != surface_->clusters() + 1 ||
-      ws.wet_cluster_.size() != surface_->clusters() || ws.reach_.size() != surface_->size()) {
+  // A workspace made for an evaluator of another surface is a non-finite input too (its spans
+  // do not fit, and its copy of the radii is another surface's, even where the sizes agree).
+  if (ws.surface_ != surface_.get() || ws.run_begin_.size() != surface_->clusters() + 1 ||
+      ws.band_begin_.size() != surface_->clusters() + 1 || ws.wet_cluster_.size() != surface_->clusters() ||
+      ws.reach_.size() != surface_->size()) {
     w.flags |= kNonFiniteInput;
     return w;
   }

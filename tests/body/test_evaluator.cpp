@@ -326,6 +326,22 @@ TEST_CASE("3D: degenerate states are flagged, never thrown or NaN", "[evaluator]
   auto wt = et.make_workspace();
   CHECK((et.evaluate(at(0, 0, -0.02), moving({0.1, 0, -0.05}), {}, wt).flags & kOutsideModel));
   CHECK_FALSE((et.evaluate(at(0, 0, -0.02), moving({0.1, 0, 0}), {}, wt).flags & kOutsideModel));
+  // A workspace made for another surface of the same sizes (the sphere scaled: other radii,
+  // which the workspace copies) is refused, not used; evaluators sharing a surface share
+  // workspaces.
+  TriMesh big_sphere = P::sphere(0.01, 16, 9);
+  for (auto& v : big_sphere.vertices) v *= 2.0;
+  const auto shared = std::make_shared<const Surface>(P::sphere(0.01, 16, 9));
+  const Evaluator e_big(std::make_shared<const Surface>(big_sphere), Rft3D()), e_a(shared, Rft3D()),
+      e_b(shared, Li3D());
+  auto w_big = e_big.make_workspace(), w_a = e_a.make_workspace();
+  REQUIRE(e_big.surface().size() == ev.surface().size());
+  const Wrench3D mixed = ev.evaluate(at(0, 0, -0.02), moving({0.1, 0, 0}), {}, w_big);
+  CHECK((mixed.flags & kNonFiniteInput));
+  CHECK(mixed.F.norm() == 0.0);
+  const Wrench3D own = e_b.evaluate(at(0, 0, -0.02), moving({0.1, 0, 0}), {}, w_a);
+  CHECK(own.flags == kEvalOk);
+  CHECK(own.F.norm() > 0.0);
 }
 
 TEST_CASE("3D: torque about another point, per-element output and batch agree", "[evaluator]") {

@@ -121,6 +121,7 @@ class Evaluator {
     std::vector<std::size_t> run_begin_, run_end_, band_begin_, band_end_;
     std::vector<double> wet_cluster_, reach_;
     bool store_ = false;
+    const Surface* surface_ = nullptr;  // the surface it was made for (evaluators may share it)
   };
 
   Evaluator(std::shared_ptr<const Surface> surface, Medium3D medium);
