@@ -375,6 +375,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
   const double* rho = f.reach;  // the radius, or 0 in a cluster proven wholly wet (Frame::reach)
   const LoadArrays LA(S, rho);
+  const double* slack = S.slack();
   const double R0 = f.R[0], R1 = f.R[1], R2 = f.R[2], R3 = f.R[3], R4 = f.R[4], R5 = f.R[5], R6 = f.R[6],
                R7 = f.R[7], R8 = f.R[8];
   const double px = f.p[0], py = f.p[1], pz = f.p[2], h = f.h, floor2 = f.floor2;
@@ -389,7 +390,7 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
 #pragma omp simd reduction(+ : Fx, Fy, Fz, Mx, My, Mz, lead_n, outside_n, slow_n, clip_n)
   for (std::size_t i = begin; i < end; ++i) {
     const double bx = nxa[i], by = nya[i], bz = nza[i];
-    const double nx = R0 * bx + R1 * by + R2 * bz, ny = R3 * bx + R4 * by + R5 * bz, nz = R6 * bx + R7 * by + R8 * bz;
+    const double nx = R0 * bx + R1 * by + R2 * bz, ny = R3 * bx + R4 * by + R5 * bz, nz0 = R6 * bx + R7 * by + R8 * bz;
     const double ax = cxa[i], ay = cya[i], az = cza[i];
     const double rz = R6 * ax + R7 * ay + R8 * az;
     const double d = h - (rz + pz);
@@ -404,8 +405,13 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const bool moving = sp2 > floor2;
     const double is = moving ? 1.0 / std::sqrt(moving ? sp2 : 1.0) : 0.0;
     const double vx = ux * is, vy = uy * is, vz = uz * is;
+    // Within the normal's slack of a tie, at the tie (Surface::slack): a vertical face's n_z is
+    // 0 (at least within kVerticalTolerance, for any mesh), and the leading test is shifted by
+    // the slack, so float32 rounding cannot flip the element's force.
+    const double tau = slack[i];
+    const double nz = std::abs(nz0) <= std::max(tau, kVerticalTolerance) ? 0.0 : nz0;
     const double ndv = nx * vx + ny * vy + nz * vz;
-    const double lead = moving ? lw(ndv) : 0.0;
+    const double lead = moving ? lw(Law::inclusive ? ndv + tau : ndv - tau) : 0.0;
     const Stress3 k = law.stress(nx, ny, nz, vx, vy, vz);
     // The element's load and body-frame moment; the sums run in the body frame (k_B = R^T k).
     const ElementLoad E = element_load<Band>(LA, R6, R7, R8, h - pz, d, ax, ay, az, i);
@@ -495,10 +501,12 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
   const double* rho = f.reach;  // the radius, or 0 in a cluster proven wholly wet (Frame::reach)
   const LoadArrays LA(S, rho);
+  const double* slack = S.slack();
   const double z0 = f.R[6], z1 = f.R[7], z2 = f.R[8];  // z in the body frame
   const double u0 = m.uB[0], u1 = m.uB[1], u2 = m.uB[2], c0 = m.wB[0], c1 = m.wB[1], c2 = m.wB[2];
   const double v0 = m.vB[0], v1 = m.vB[1], v2 = m.vB[2];
   const double zc = f.h - f.p[2], vz = f.v[2];  // moving: evaluate() returned earlier at rest
+  const double vzh = vz / std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
   // read here: a masked load of them in the loop fails
   const double uW0 = m.uW[0], uW1 = m.uW[1], wW0 = m.wW[0], wW1 = m.wW[1];
   const LeadWeight lw = f.lw;
@@ -516,14 +524,17 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
     // The load and its body-frame moment (element_load: as in sweep()).
     const ElementLoad E = element_load<Band>(LA, z0, z1, z2, zc, d, cx, cy, cz, i);
     const double wgt = E.w, lx = E.l[0], ly = E.l[1], lz = E.l[2], sel = E.sel, cutf = E.cut;
-    const double a = bx * u0 + by * u1 + bz * u2, nz = bx * z0 + by * z1 + bz * z2;
+    const double a = bx * u0 + by * u1 + bz * u2, nz0 = bx * z0 + by * z1 + bz * z2;
     const double b = Law::lateral ? bx * c0 + by * c1 + bz * c2 : 0.0;
-    // n . v: the table's velocity may have a vertical part; the other laws come here only
-    // when it has none, and then n . v = a.
-    const double ndv = Law::horizontal_only ? bx * v0 + by * v1 + bz * v2 : a;
+    // The slack, as in sweep().
+    const double tau = slack[i];
+    const double nz = std::abs(nz0) <= std::max(tau, kVerticalTolerance) ? 0.0 : nz0;
+    // n . v: the table's velocity may have a vertical part (vzh, of the unit velocity); the
+    // other laws come here only when it has none, and then n . v = a.
+    const double ndv = Law::horizontal_only ? bx * v0 + by * v1 + bz * v2 + (nz - nz0) * vzh : a;
     // Leading and submerged, as a 0/1 double: "bool && bool" here makes GCC choose byte-wide
     // vectors (factor 64) and give the loop up.
-    const double on = lw(ndv) * sel;
+    const double on = lw(Law::inclusive ? ndv + tau : ndv - tau) * sel;
     // The mask folded into the law's last product (its outputs are finite for any unit normal).
     const Stress3 k = law.along_x(a, b, nz, on * in_model * (nz < 0.0 ? under : 1.0));
     const double ka = k.x, kb = k.z, kc = Law::lateral ? k.y : 0.0;
@@ -642,7 +653,7 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
       [&](const auto& law) {
         using L = std::decay_t<decltype(law)>;
         f.lw = lead_weight<L>(opt.lead_ramp);
-        f.lead_lo = L::inclusive ? -2 * kLeadTolerance - opt.lead_ramp : 0.5 * kLeadTolerance;
+        f.lead_lo = L::inclusive ? -2 * kLeadTolerance - opt.lead_ramp - surface_->max_slack() : 0.5 * kLeadTolerance;
       },
       medium_);
   const bool rotating = V.w_WB.squaredNorm() > 0.0;

@@ -101,6 +101,7 @@ struct State {
   double h, floor2;
   double ramp;   // EvalOptions::lead_ramp
   double under;  // EvalOptions::underside_weight
+  double eps;    // the mesh's coordinate_precision (Surface::slack)
 };
 
 struct FaceResult {
@@ -132,7 +133,12 @@ FaceResult face_wrench(const Law& law, const Eigen::Matrix3d& R0, const Eigen::V
     return out;
   }
   const LeadWeight lw = lead_weight<Law>(s.ramp);
-  const double w0 = lw(crv.normalized().dot(uv.normalized()));
+  // The evaluator's slack (Surface::slack): within it of a tie, at the tie.
+  const double tau = normal_slack(X[0], X[1], X[2], s.eps), shift = Law::inclusive ? tau : -tau;
+  Eigen::Vector3d n0 = crv.normalized();
+  const double vertical = std::max(tau, kVerticalTolerance);
+  if (std::abs(n0.z()) <= vertical) n0.z() = 0.0;
+  const double w0 = lw(n0.dot(uv.normalized()) + shift);
   if (!(w0 > 0.0)) return out;
 
   V3 P[3];
@@ -145,7 +151,8 @@ FaceResult face_wrench(const Law& law, const Eigen::Matrix3d& R0, const Eigen::V
   }
   const V3 cr = cross(P[1] - P[0], P[2] - P[0]);
   const AD inv = AD(1.0) / detail::sqrt0(dot(cr, cr));
-  const V3 n = inv * cr;
+  V3 n = inv * cr;
+  if (std::abs(n.z.value()) <= vertical) n.z = constant(0.0);  // a vertical face (no derivative)
   const AD third(1.0 / 3.0);
   const V3 c = third * (P[0] + P[1] + P[2]);
   const V3 u = s.v + cross(s.w, c - s.p);
@@ -153,7 +160,7 @@ FaceResult face_wrench(const Law& law, const Eigen::Matrix3d& R0, const Eigen::V
   const Stress3T<AD> k0 = law.stress(n.x, n.y, n.z, vh.x, vh.y, vh.z);
   // The leading weight: 1 under the rule and on the ramp's flat part (derivative 0 there), the
   // ramp c + s (n . v_hat) inside it, with its derivatives.
-  AD lwt = s.ramp > 0.0 && w0 < 1.0 ? AD(lw.c) + AD(lw.s) * dot(n, vh) : AD(1.0);
+  AD lwt = s.ramp > 0.0 && w0 < 1.0 ? AD(lw.c) + AD(lw.s) * (dot(n, vh) + constant(shift)) : AD(1.0);
   // A face looking down carries the underside weight (a step in n_z: no derivative but at 0).
   if (n.z.value() < 0.0) lwt = AD(s.under * lwt);
   const Stress3T<AD> k{lwt * k0.x, lwt * k0.y, lwt * k0.z};
@@ -246,6 +253,7 @@ WrenchJacobian3D wrench_jacobian(const TriMesh& mesh, const Medium3D& medium, co
   s.floor2 = opt.speed_floor * opt.speed_floor;
   s.ramp = opt.lead_ramp;
   s.under = opt.underside_weight.value_or(default_underside_weight(medium));
+  s.eps = coordinate_precision(mesh);
 
   WrenchJacobian3D out;
   out.wrench.point = opt.moment_point.value_or(X.p_WB);

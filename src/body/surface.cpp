@@ -52,6 +52,7 @@ Surface::Surface(const TriMesh& mesh, const SurfaceOptions& opt) {
     throw InputError(msg);
   }
   for (const auto& p : topo.pieces) open_ = open_ || !p.closed();
+  const double eps = coordinate_precision(mesh);
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     const auto& t = mesh.faces[f];
     const int piece = topo.piece_of_face[f];
@@ -75,6 +76,8 @@ Surface::Surface(const TriMesh& mesh, const SurfaceOptions& opt) {
     nz_.push_back(n.z());
     area_.push_back(0.5 * a2);
     rho_.push_back(std::max({(a - cen).norm(), (b - cen).norm(), (c - cen).norm()}));
+    slack_.push_back(normal_slack(a, b, c, eps));
+    max_slack_ = std::max(max_slack_, slack_.back());
     const Eigen::Vector3d* abc[3] = {&a, &b, &c};
     for (int k = 0; k < 3; ++k) {
       vx_[k].push_back(abc[k]->x());
@@ -195,7 +198,7 @@ void Surface::order_by_geometry() {
     for (std::size_t k = 0; k < n; ++k) tmp[k] = v[input_index_[k]];
     v.swap(tmp);
   };
-  for (auto* v : {&cx_, &cy_, &cz_, &nx_, &ny_, &nz_, &area_, &rho_}) permute(*v);
+  for (auto* v : {&cx_, &cy_, &cz_, &nx_, &ny_, &nz_, &area_, &rho_, &slack_}) permute(*v);
   for (int k = 0; k < 3; ++k) {
     permute(vx_[k]);
     permute(vy_[k]);

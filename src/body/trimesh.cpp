@@ -22,6 +22,25 @@ double TriMesh::volume() const {
   return v / 6.0;
 }
 
+double coordinate_precision(const TriMesh& mesh) {
+  double largest = 0.0;
+  bool floats = true;
+  for (const auto& v : mesh.vertices)
+    for (int k = 0; k < 3; ++k) {
+      floats = floats && static_cast<double>(static_cast<float>(v[k])) == v[k];
+      largest = std::max(largest, std::abs(v[k]));
+    }
+  return floats ? std::ldexp(largest, -24) : 0.0;
+}
+
+double normal_slack(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double eps) {
+  if (!(eps > 0.0)) return 0.0;
+  const double twice_area = (b - a).cross(c - a).norm();
+  if (!(twice_area > 0.0)) return 0.0;
+  const double perimeter = (b - a).norm() + (c - b).norm() + (a - c).norm();
+  return 2.0 * eps * perimeter / twice_area;
+}
+
 double TriMesh::area() const {
   double a = 0;
   for (const auto& f : faces) a += (vertices[f[1]] - vertices[f[0]]).cross(vertices[f[2]] - vertices[f[0]]).norm();

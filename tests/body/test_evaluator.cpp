@@ -293,6 +293,57 @@ TEST_CASE("3D: a spinning body's elements near its axis are at rest as the plain
   }
 }
 
+TEST_CASE("3D: a turned mesh in float32 (an STL's precision) feels the double mesh's force (issue 38)", "[evaluator][mesh]") {
+  // A box turned 30 deg about z (and tilted 0.2 rad about x), its vertices rounded to float as
+  // an STL or MuJoCo stores them, dragged along its own x axis: its side faces are parallel to
+  // the motion and its front face vertical, both within the rounding's normal error (3-4e-7)
+  // of a tie. Before the slack, the rounding flipped them: Li 2013 and the generic table's
+  // force moved by 31-191% and the 3D-RFT's by up to 41%. Reference: the same turned box in
+  // double. Tolerance 1e-6: the float rounding of the positions (2^-24 relative) moves the
+  // loads and levers by about 2e-8 (measured), and no face may change sides.
+  const TriMesh box = P::box(0.04, 0.04, 0.01, 0.005);
+  for (double tilt : {0.0, 0.2}) {
+    const Matrix3d Rm = (Eigen::AngleAxisd(0.5236, Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt, Vector3d::UnitX())).toRotationMatrix();
+    TriMesh turned = box, turned32 = box;
+    for (std::size_t i = 0; i < box.vertices.size(); ++i) {
+      turned.vertices[i] = Rm * box.vertices[i];
+      for (int k = 0; k < 3; ++k) turned32.vertices[i][k] = static_cast<float>(turned.vertices[i][k]);
+    }
+    CHECK(coordinate_precision(turned) == 0.0);
+    CHECK(coordinate_precision(turned32) > 0.0);
+    const Twist V = moving(Rm * Vector3d(0.1, 0, 0));
+    const Pose X = at(0, 0, -0.02);
+    for (const Medium3D& med : {Medium3D(Li3D()), Medium3D(Rft3D()), Medium3D(Generic3D(test::dem_generic())),
+                                Medium3D(PlateTable3D(wedge()))}) {
+      INFO("tilt " << tilt << ", law " << med.index());
+      const Wrench3D a = run(turned, med, X, V), b = run(turned32, med, X, V);
+      REQUIRE(a.leading > 0);
+      CHECK(a.leading == b.leading);
+      CHECK((a.F - b.F).norm() <= 1e-6 * a.F.norm());
+      CHECK((a.M - b.M).norm() <= 1e-6 * a.M.norm());
+      // The per-face sum (wrench_jacobian's value) takes the same slack.
+      const Wrench3D ref = wrench_jacobian(turned32, med, X, V, {}, false).wrench;
+      CHECK(ref.leading == b.leading);
+    }
+  }
+}
+
+TEST_CASE("3D: the coordinate precision and each face's normal slack", "[evaluator][mesh]") {
+  // Float data: 2^-24 of the largest |coordinate|; double data: 0 (no slack). The slack of a
+  // right triangle of legs L: eps (2 + sqrt 2) L / (L^2 / 2) = 2 (2 + sqrt 2) eps / L.
+  TriMesh m = P::box(0.03, 0.02, 0.01, 0.01);
+  CHECK(coordinate_precision(m) == 0.0);
+  for (auto& v : m.vertices)
+    for (int k = 0; k < 3; ++k) v[k] = static_cast<float>(v[k]);
+  // The box spans +-0.015 m in x, rounded to float.
+  CHECK(coordinate_precision(m) == static_cast<double>(static_cast<float>(0.015)) * 0x1p-24);
+  const double L = 0.002, eps = 1e-9;
+  CHECK(normal_slack(Vector3d(0, 0, 0), Vector3d(L, 0, 0), Vector3d(0, L, 0), eps) ==
+        Approx(2 * (2 + std::sqrt(2.0)) * eps / L).epsilon(1e-12));
+  CHECK(normal_slack(Vector3d(0, 0, 0), Vector3d(L, 0, 0), Vector3d(0, L, 0), 0.0) == 0.0);
+  CHECK(normal_slack(Vector3d(0, 0, 0), Vector3d(L, 0, 0), Vector3d(2 * L, 0, 0), eps) == 0.0);  // no area
+}
+
 TEST_CASE("3D: degenerate states are flagged, never thrown or NaN", "[evaluator][errors]") {
   const Evaluator ev(std::make_shared<const Surface>(P::sphere(0.01, 16, 9)), Rft3D());
   auto ws = ev.make_workspace();

@@ -62,6 +62,12 @@ class Surface {
   const double* nz() const { return nz_.data(); }
   const double* area() const { return area_.data(); }
   const double* radius() const { return rho_.data(); }
+  /// The bound on each element's normal error from the mesh's coordinate precision
+  /// (normal_slack of coordinate_precision: 0 for double data, about 1e-7 to 1e-4 for float
+  /// data): the evaluator takes an element within it of a tie as at the tie (the leading test's
+  /// n . v = 0, a vertical face's n_z = 0), so float32 rounding cannot flip its force.
+  const double* slack() const { return slack_.data(); }
+  double max_slack() const { return max_slack_; }
   /// Second moment of area about the centroid, J = int (r - c)(r - c)^T dA = A/12 sum e_i e_i^T
   /// (e_i = vertex - centroid), body frame, components xx, yy, zz, xy, yz, zx. With depth
   /// linear over the element, int r depth dA = c int depth dA - J z_hat: the exact lever arm.
@@ -109,6 +115,8 @@ class Surface {
   std::vector<double> j_[6];
   std::vector<double> cl_cx_, cl_cy_, cl_cz_, cl_r_, cl_ax_, cl_ay_, cl_az_, cl_cos_, cl_sin_;
   std::vector<double> cl_box_[9];
+  std::vector<double> slack_;
+  double max_slack_ = 0.0;
   std::vector<std::size_t> input_index_;
   std::size_t dropped_ = 0, excluded_ = 0;
   bool open_ = false;

@@ -26,6 +26,18 @@ struct TriMesh {
   double area() const;
 };
 
+/// The precision of the mesh's coordinates (m): 2^-24 of the largest |coordinate| when every
+/// coordinate is exactly a float (an STL's, or MuJoCo's, vertices: float32 rounding of the
+/// source), else 0 (double data: the laws' own tolerances suffice). Faces within their
+/// normal_slack of a tie (parallel to the motion, vertical) are taken at the tie, so that the
+/// rounding cannot flip them (docs/meshes.md, "Float32 meshes").
+double coordinate_precision(const TriMesh& mesh);
+/// A bound on the error of the unit normal of the triangle (a, b, c) whose vertices are each
+/// off by up to eps per coordinate: eps times the perimeter over the area (twice the first-order
+/// bound sqrt(3) eps (|ab| + |ac|) / (2 A), and at least it for every triangle). 0 when eps is 0
+/// or the area is.
+double normal_slack(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, double eps);
+
 /// Writes the mesh as binary STL (float32 coordinates, facet normals from the vertices),
 /// atomically; for other tools (MuJoCo, ParaView, CAD). Throws Error if the file cannot be written.
 void write_stl(const TriMesh& mesh, const std::string& path);

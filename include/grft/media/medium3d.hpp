@@ -45,6 +45,13 @@ using LookupIndex = std::int32_t;
 /// laws n . v >= -tol. The same number as the 2D engine's kGrazingTolerance.
 inline constexpr double kLeadTolerance = kGrazingTolerance;
 
+/// A face with |n_z| at or below this counts as vertical (n_z = +0) wherever a law or the
+/// evaluator decides by the sign of n_z: the 3D-RFT's fit (which jumps there), the generic
+/// table's fold of beta, the underside weight. So the sign of a rounding residue (a turned
+/// mesh's vertical face has |n_z| ~ 1e-16) cannot pick a side. The evaluator widens it per
+/// element by the mesh's coordinate precision (Surface::slack).
+inline constexpr double kVerticalTolerance = 1e-12;
+
 /// Horizontal-only laws (the plate table): an element's motion counts as horizontal when
 /// |v_z| <= kHorizontalTolerance |v| (0.57 degrees). Steeper motion is outside the table: such
 /// a leading element feels nothing (it adds no force, and the evaluator counts it in
@@ -409,8 +416,10 @@ class Generic3D {
     using std::abs;
     const detail::TreersFrame<T> f = detail::treers_frame(nx, ny, nz, vx, vy, vz);
     // beta into [-pi/2, pi/2] (period pi: (cos, sin) -> -(cos, sin) where cos < 0), mirrored
-    // where gamma was folded.
-    const double t = f.cb < 0.0 ? -1.0 : 1.0;
+    // where gamma was folded. A vertical face (|n_z| <= kVerticalTolerance) counts as n_z = +0:
+    // the table's beta = +90 and -90 deg rows differ by its noise, and the sign of a rounding
+    // residue must not pick between them.
+    const double t = f.cb < -kVerticalTolerance ? -1.0 : 1.0;
     const T cbf = t * f.cb, sbf = (t * f.sx) * f.sb;
     const T pb = sbf / T(abs(sbf) + cbf), pg = f.sg / T(abs(f.sg) + f.cg);  // denominators >= 1
     const Pair<T> a = at_diamond(pb, pg);
@@ -434,7 +443,7 @@ class Generic3D {
     const double e2x = use_n ? nx * inh : 1.0, e2y = use_n ? ny * inh : 0.0;  // e1 = (e2y, -e2x)
     // cos beta = -n_z, sin beta = |n_h|; folded (as in stress()): sin -> t sx |n_h|, cos -> |n_z|.
     const double sx = e2x < 0.0 ? -1.0 : 1.0;
-    const double sbf = (nz > 0.0 ? -sx : sx) * nh;
+    const double sbf = (nz > kVerticalTolerance ? -sx : sx) * nh;  // vertical counts as +0 (stress())
     const double pb = sbf * (r * (a * b));
     const double tb = (pb + 1.0) * half_;
     using I = detail::LookupIndex;
@@ -563,7 +572,7 @@ class Rft3D {
     // takes r along n_h) needs no case of its own.
     // The stress is k = c_n n + c_v v_h + c_z z with scalars of n_z, nv = n . v_h, |v_h|, v_z.
     const T vh = sqrt0(T(vx * vx + vy * vy)), nv = nx * vx + ny * vy;
-    const T nze = pick<T>(abs(nz) <= 1e-12, 0.0, nz);
+    const T nze = pick<T>(abs(nz) <= kVerticalTolerance, 0.0, nz);
     const double s = nze >= 0.0 ? -1.0 : 1.0;
     const T cb = abs(nze), sg = -vz;
     const T x1 = sg, x2 = cb, x3 = s * nv + sg * cb;
@@ -588,7 +597,7 @@ class Rft3D {
   /// x1 = 0 and each row of the basis keeps the ten terms without x1.
   static constexpr bool lateral = true;
   GRFT_ALWAYS_INLINE Stress3 along_x(double nx, double ny, double nz, double scale = 1.0) const {
-    const double nze = std::abs(nz) <= 1e-12 ? 0.0 : nz;
+    const double nze = std::abs(nz) <= kVerticalTolerance ? 0.0 : nz;
     const double s = nze >= 0.0 ? -1.0 : 1.0;  // as in stress()
     const double cb = std::abs(nze), x3 = s * nx;
     const double f1 = poly20_x1zero<0>(cb, x3), f2 = poly20_x1zero<1>(cb, x3), f3 = poly20_x1zero<2>(cb, x3);
