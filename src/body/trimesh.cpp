@@ -27,7 +27,8 @@ double coordinate_precision(const TriMesh& mesh) {
   bool floats = true;
   for (const auto& v : mesh.vertices)
     for (int k = 0; k < 3; ++k) {
-      floats = floats && static_cast<double>(static_cast<float>(v[k])) == v[k];
+      // (A value beyond float's range is not a float: the test below would be undefined.)
+      floats = floats && std::abs(v[k]) <= 3.0e38 && static_cast<double>(static_cast<float>(v[k])) == v[k];
       largest = std::max(largest, std::abs(v[k]));
     }
   return floats ? std::ldexp(largest, -24) : 0.0;
