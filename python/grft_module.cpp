@@ -198,7 +198,7 @@ py::dict held_out_dict(const HeldOutScore& h) {
 py::dict scores_by_interpolant(const GenericTable& t, const std::vector<GenericRow>& points) {
   py::dict d;
   for (const GenericInterpolant how : admitted_interpolants(t))
-    d[how == GenericInterpolant::crease ? "crease" : "tensor"] = held_out_dict(held_out_score(t.with_interpolant(how), points));
+    d[interpolant_name(how)] = held_out_dict(held_out_score(t.with_interpolant(how), points));
   return d;
 }
 
@@ -604,11 +604,11 @@ PYBIND11_MODULE(grft, m) {
            "zeta: the medium's scale (N/m^3); tension: 'clipped' (default) or 'allowed' (as published)")
       .def_property_readonly("zeta", &Li2013::zeta, "N/m^3")
       .def_property_readonly("tension", [](const Li2013& l) {
-        return l.tension() == TensionRule::clipped ? "clipped" : "allowed";
+        return tension_name(l.tension());
       })
       .def(py::pickle(
           [](const Li2013& l) {
-            return py::make_tuple(l.zeta(), l.tension() == TensionRule::clipped ? "clipped" : "allowed");
+            return py::make_tuple(l.zeta(), tension_name(l.tension()));
           },
           [](const py::tuple& t) {
             if (t.size() != 2) throw py::value_error("Li2013 pickle: expected (zeta, tension)");

@@ -499,8 +499,6 @@ int cmd_fit_li2013(const std::string& file, bool leading, bool json) {
   return 0;
 }
 
-const char* interpolant_name(GenericInterpolant i) { return i == GenericInterpolant::crease ? "crease" : "tensor"; }
-
 std::string held_out_line(const char* name, const HeldOutScore& h) {
   return std::string("  ") + name + ": rms " + fmt(h.rms, 3) + ", largest " + fmt(h.worst, 3) + " (" + h.component +
          " at beta " + fmt(h.at.beta_deg, 4) + ", gamma " + fmt(h.at.gamma_deg, 4) + " deg); " +

@@ -83,7 +83,7 @@ PlateTable Li2013::to_table(double depth_m, double step_deg) const {
   m.set("model", "Li, Zhang & Goldman 2013 generic coefficients, horizontal motion (gamma = 0)");
   m.set("zeta_N_m3", format_double(zeta_));
   m.set("step_deg", format_double(step_deg));
-  m.set("tension", tension_ == TensionRule::clipped ? "clipped" : "allowed");
+  m.set("tension", tension_name(tension_));
   return PlateTable(std::move(rows), std::move(m));
 }
 

@@ -40,7 +40,7 @@ std::string describe(const Medium2D& m) {
   }
   const auto& li = std::get<Li2013>(m);
   return "Li, Zhang & Goldman 2013 generic RFT (zeta = " + format_double(li.zeta()) + " N/m^3, tension " +
-         (li.tension() == TensionRule::clipped ? "clipped" : "allowed") + ")";
+         tension_name(li.tension()) + ")";
 }
 
 }  // namespace grft

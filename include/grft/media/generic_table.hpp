@@ -78,6 +78,10 @@ inline constexpr double kDemWholeUndersideWeight = 0.85;
 /// How the table interpolates between its nodes (see the file's comment): automatic is crease
 /// on a uniform grid with one step in both angles, tensor otherwise.
 enum class GenericInterpolant { automatic, tensor, crease };
+/// The interpolant's name as every front end spells it: "automatic", "tensor" or "crease".
+inline const char* interpolant_name(GenericInterpolant i) {
+  return i == GenericInterpolant::crease ? "crease" : i == GenericInterpolant::tensor ? "tensor" : "automatic";
+}
 
 class GenericTable {
  public:

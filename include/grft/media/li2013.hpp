@@ -33,6 +33,8 @@ struct Li2013Coefficients {
 /// 45.5% to 38.9% (half B). Dropping the whole element in tension (normal and friction) did as
 /// well on half B and worse on half A (36.3%), and it jumps where f . n crosses 0.
 enum class TensionRule { allowed, clipped };
+/// The rule's name as every front end spells it: "clipped" or "allowed".
+inline const char* tension_name(TensionRule r) { return r == TensionRule::clipped ? "clipped" : "allowed"; }
 
 class Li2013 {
  public:
