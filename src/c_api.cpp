@@ -155,12 +155,12 @@ bool options_of(const grft_options* caller, grft::EvalOptions& o) {
   const double weight = GRFT_FIELD(c, d, underside_weight);
   if (weight != 0.0) o.underside_weight = weight;  // 0: the law's own
   // Out of range: refused in the front layer's words (a NaN is the evaluator's non-finite input).
-  if (std::isfinite(o.lead_ramp) && !(o.lead_ramp >= 0.0 && o.lead_ramp < 1.0)) {
+  if (std::isfinite(o.lead_ramp) && !grft::valid_lead_ramp(o.lead_ramp)) {
     char buf[32];
     std::snprintf(g_error, sizeof g_error, "lead_ramp %s, got %s", grft::kLeadRampRule, number(o.lead_ramp, buf));
     return false;
   }
-  if (weight != 0.0 && !(weight > 0.0 && weight <= 1.0)) {  // the front layer's words, written in place
+  if (weight != 0.0 && !grft::valid_underside_weight(weight)) {  // the front layer's words, written in place
     char buf[32];
     std::snprintf(g_error, sizeof g_error, "underside_weight %s, got %s (0: the law's own)", grft::kUndersideWeightRule,
                   number(weight, buf));

@@ -23,7 +23,7 @@ std::uint32_t state_flags(const Pose& X, const Twist& V, const EvalOptions& opt)
                       (!opt.moment_point || opt.moment_point->allFinite());
   const double under = opt.underside_weight.value_or(1.0);  // unset: the law's, always in range
   if (!finite || !std::isfinite(opt.lead_ramp) || !std::isfinite(under)) return kNonFiniteInput;
-  if (!(opt.speed_floor >= 0.0) || !(opt.lead_ramp >= 0.0 && opt.lead_ramp < 1.0) || !(under > 0.0 && under <= 1.0))
+  if (!(opt.speed_floor >= 0.0) || !valid_lead_ramp(opt.lead_ramp) || !valid_underside_weight(under))
     return kBadOption;
   const double orth = (X.R_WB.transpose() * X.R_WB - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (!(orth <= kRotationTolerance) || !(X.R_WB.determinant() > 0.0)) return kBadRotation;

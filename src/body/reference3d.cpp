@@ -84,7 +84,7 @@ void check_inputs(const Quadrature3DOptions& q) {
   require(q.rel_tol > 0 && q.abs_tol >= 0 && q.limit >= 10,
           "quadrature options: rel_tol > 0, abs_tol >= 0 and limit >= 10 expected");
   const double w = q.underside_weight.value_or(1.0);
-  require(w > 0.0 && w <= 1.0, "quadrature options: underside_weight in (0, 1] expected");
+  require(valid_underside_weight(w), "quadrature options: underside_weight in (0, 1] expected");
 }
 
 Vector3d unit_velocity(const Vector3d& v) {

@@ -142,13 +142,13 @@ ModelName parse_model_name(const std::string& model, Spelling spelling) {
 }
 
 double checked_lead_ramp(double w, Spelling spelling) {
-  if (!(std::isfinite(w) && w >= 0.0 && w < 1.0))
+  if (!valid_lead_ramp(w))
     throw InputError(option_name("lead_ramp", spelling) + " " + kLeadRampRule + ", got " + format_double(w));
   return w;
 }
 
 std::optional<double> checked_underside_weight(std::optional<double> w, Spelling spelling) {
-  if (w && !(std::isfinite(*w) && *w > 0.0 && *w <= 1.0))
+  if (w && !valid_underside_weight(*w))
     throw InputError(option_name("underside_weight", spelling) + " " + kUndersideWeightRule + ", got " +
                      format_double(*w));
   return w;
@@ -333,7 +333,7 @@ ModelReport model_report(const ModelSpec& s, const Medium3D& m) {
         } else if constexpr (std::is_same_v<L, Li3D>) {
           r.emplace_back("law", std::string("Li 2013 (Treers 3D decomposition)"));
           r.emplace_back("zeta", law.law().zeta());
-          r.emplace_back("tension", std::string(law.law().tension() == TensionRule::clipped ? "clipped" : "allowed"));
+          r.emplace_back("tension", std::string(tension_name(law.law().tension())));
         } else if constexpr (std::is_same_v<L, Generic3D>) {
           r.emplace_back("law", std::string("generic table (Treers 3D decomposition)"));
           add_table_fields(r, s, law.table().metadata());
@@ -364,7 +364,7 @@ ModelReport model_report(const ModelSpec& s, const Medium2D& m) {
     const auto& li = std::get<Li2013>(m);
     r.emplace_back("law", std::string("Li 2013"));
     r.emplace_back("zeta", li.zeta());
-    r.emplace_back("tension", std::string(li.tension() == TensionRule::clipped ? "clipped" : "allowed"));
+    r.emplace_back("tension", std::string(tension_name(li.tension())));
   }
   r.emplace_back("medium", describe(m));
   return r;

@@ -13,4 +13,10 @@ namespace grft {
 /// face (|n_x| ~ 1e-17) from switching it. See docs/model.md.
 inline constexpr double kGrazingTolerance = 64 * std::numeric_limits<double>::epsilon();
 
+/// The ranges of the two options of the leading faces' weight, the one test every engine and
+/// front end applies (false for NaN): a lead ramp's width w in [0, 1) (0: the law's own rule),
+/// and an underside weight in (0, 1] (1: the plain sum).
+inline bool valid_lead_ramp(double w) { return w >= 0.0 && w < 1.0; }
+inline bool valid_underside_weight(double w) { return w > 0.0 && w <= 1.0; }
+
 }  // namespace grft
