@@ -238,7 +238,21 @@ CrossSection CrossSection::from_pieces(std::string name, std::vector<Piece> piec
                 format_double(end.y()) + ") but the next starts at (" + format_double(next.x()) + ", " +
                 format_double(next.y()) + "): the pieces must join into one closed outline");
   }
-  return CrossSection(std::move(name), std::move(pieces));
+  // A closed outline that would still give a wrong force: one that crosses itself (checked
+  // exactly for straight pieces, as polygon() does) or runs clockwise (inward normals).
+  if (std::all_of(pieces.begin(), pieces.end(), [](const Piece& p) { return std::holds_alternative<Segment>(p); })) {
+    std::vector<Vector2d> starts;
+    for (const Piece& p : pieces) starts.push_back(std::get<Segment>(p).a);
+    if (const auto x = polygon_self_intersection(starts))
+      throw InputError("section " + name + ": its outline intersects itself (pieces " + std::to_string(x->first + 1) +
+                       " and " + std::to_string(x->second + 1) + " meet); expected one simple closed loop");
+  }
+  CrossSection cs(std::move(name), std::move(pieces));
+  const double a = cs.area();
+  if (!(a > 0.0))
+    throw InputError("section " + cs.name() + ": the outline must run counter-clockwise (outward normals), but its "
+                     "signed area is " + format_double(a) + " m^2");
+  return cs;
 }
 
 bool CrossSection::is_polygonal() const {

@@ -61,7 +61,8 @@ class CrossSection {
   static CrossSection polygon(std::vector<Eigen::Vector2d> vertices, std::string name = "polygon");
   /// A section from its pieces as pieces() gives them (to copy one exactly, e.g. a pickle).
   /// Throws InputError unless every number is finite, every arc has positive radii and
-  /// t1 > t0, and the pieces join end to start into one closed outline (to 1e-9 of its size).
+  /// t1 > t0, and the pieces join end to start into one closed outline (to 1e-9 of its size)
+  /// that runs counter-clockwise and, if every piece is straight, does not cross itself.
   static CrossSection from_pieces(std::string name, std::vector<Piece> pieces);
 
   const std::string& name() const { return name_; }
