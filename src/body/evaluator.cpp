@@ -667,17 +667,18 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
     std::fill(ws.fz_.begin(), ws.fz_.end(), 0.0);
   }
   // Body-frame direction of motion for the translation-only leading test.
-  double u_B[3] = {0, 0, 0};
-  const double vv = V.v_WB.norm();
-  if (vv > 0.0)
-    for (int k = 0; k < 3; ++k) u_B[k] = (X.R_WB(0, k) * V.v_WB[0] + X.R_WB(1, k) * V.v_WB[1] + X.R_WB(2, k) * V.v_WB[2]) / vv;
-  // Rotating: the body-frame motion, for the prefilter's leading test at each centroid.
+  // The body-frame motion (R^T v, R^T w): for the prefilter's leading test at each centroid
+  // when rotating, and, normalised (u_B), for the translation-only leading test.
   SpinFrame spin;
   for (int k = 0; k < 3; ++k) {
     spin.v[k] = X.R_WB(0, k) * V.v_WB[0] + X.R_WB(1, k) * V.v_WB[1] + X.R_WB(2, k) * V.v_WB[2];
     spin.w[k] = X.R_WB(0, k) * V.w_WB[0] + X.R_WB(1, k) * V.w_WB[1] + X.R_WB(2, k) * V.w_WB[2];
   }
   spin.floor2 = 4.0 * f.floor2;
+  double u_B[3] = {0, 0, 0};
+  const double vv = V.v_WB.norm();
+  if (vv > 0.0)
+    for (int k = 0; k < 3; ++k) u_B[k] = spin.v[k] / vv;
   // Translating at (or below) the speed floor: no element moves, nothing carries force. Said
   // here once, so the translating kernels need no at-rest case.
   if (!rotating && !(vv > opt.speed_floor)) {
