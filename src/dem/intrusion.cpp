@@ -540,14 +540,14 @@ SceneSize size_mesh_scene(const TriMesh& mesh, const MeshIntrusionConfig& cfg, c
   return s;
 }
 
-IntrusionResult intrude_mesh(const World& bed, double surface_z, const TriMesh& mesh, const std::string& name,
-                             const MeshIntrusionConfig& cfg, const Progress& progress) {
+MeshScene place_mesh(const World& bed, double surface_z, const TriMesh& mesh, const std::string& name,
+                     const MeshIntrusionConfig& cfg) {
   cfg.validate();
   require(!bed.box().periodic_y,
           "mesh intrusion: the bed is periodic in y; a 3D mesh intruder needs a bed with walls in y (BedConfig::periodic_y "
           "= false; grft dem intruder --mesh makes one)");
-  const auto t0 = std::chrono::steady_clock::now();
-  World w = copy_world(bed);
+  MeshScene sc{copy_world(bed), {}, cfg.rotation, 0, {}, 0};
+  World& w = sc.world;
   auto body = std::make_unique<MeshIntruder>(mesh, name);
   const double d = w.spec().mean_diameter(), R = body->bounding_radius();
   const MeshExtent ext = mesh_extent(*body, cfg);
@@ -578,9 +578,11 @@ IntrusionResult intrude_mesh(const World& bed, double surface_z, const TriMesh& 
         << "] x [0, " << box.ly << "] m: enlarge the bed (--auto-bed sizes it) or shorten the travel";
       throw InputError(m.str());
     }
+    sc.swept_top = hi.z();
   }
   body->position = start;
   body->rotation = cfg.rotation;
+  sc.start = start;
   double vmax = 0.0;
   std::vector<double> durations;
   for (const auto& m : cfg.motion) {
@@ -588,52 +590,75 @@ IntrusionResult intrude_mesh(const World& bed, double surface_z, const TriMesh& 
     durations.push_back(m.duration);
   }
   const Sampling plan = plan_sampling(cfg.sample_steps, vmax, w.dt(), durations);
-  const long per_sample = plan.per_sample, total = plan.total;
-  const std::vector<long>& seg_samples = plan.samples;
+  sc.per_sample = plan.per_sample;
+  sc.samples = plan.samples;
   // Insertion: grains inside the body or touching it are removed; touching is a centre closer
   // to the surface than the radius, a centre on the surface included (contacts() skips that
   // point, which has no normal, and a grain left there would meet the body at full overlap as
   // soon as it moves).
+  Grains& g = w.grains_mut();
+  std::vector<char> rm(g.size(), 0);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const Eigen::Vector3d p = body->to_body(Eigen::Vector3d(g.x[i], g.y[i], g.z[i]));
+    if (p.norm() > R + g.r[i]) continue;
+    if (body->contains(p) || body->surface_distance(p, g.r[i]) < g.r[i]) {
+      rm[i] = 1;
+      ++sc.removed;
+    }
+  }
+  g.erase_if(rm);
+  w.set_mesh_intruder(std::move(body));
+  return sc;
+}
+
+void summarise_mesh_segments(IntrusionResult& res, const MeshIntrusionConfig& cfg, double grain_d) {
+  std::vector<std::vector<double>> resist(cfg.motion.size());
+  for (std::size_t s = 0; s < res.time.size(); ++s) {
+    const MeshMotionSegment& m = cfg.motion[static_cast<std::size_t>(res.segment[s])];
+    const Eigen::Vector3d f(res.lead_fx[s], res.fy[s], res.lead_fz[s]), t(res.mx[s], res.torque[s], res.mz[s]);
+    const double speed = m.velocity.norm();
+    resist[static_cast<std::size_t>(res.segment[s])].push_back(speed > 0.0 ? -f.dot(m.velocity) / speed
+                                                                           : -t.dot(m.omega) / m.omega.norm());
+  }
+  res.segments.assign(cfg.motion.size(), SegmentSummary{});
+  std::size_t first = 0;
+  for (std::size_t k = 0; k < cfg.motion.size(); ++k) {
+    SegmentSummary& sum = res.segments[k];
+    sum.first = first;
+    sum.end = first + resist[k].size();
+    first = sum.end;
+    const MeshMotionSegment& m = cfg.motion[k];
+    const MotionSegment plane{{m.velocity.x(), m.velocity.z()}, m.omega.y(), m.duration};
+    summarise_segment(res, plane, grain_d, sum, &resist[k]);
+  }
+}
+
+IntrusionResult intrude_mesh(const World& bed, double surface_z, const TriMesh& mesh, const std::string& name,
+                             const MeshIntrusionConfig& cfg, const Progress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  MeshScene sc = place_mesh(bed, surface_z, mesh, name, cfg);
+  World& w = sc.world;
+  const double d = w.spec().mean_diameter();
+  const long per_sample = sc.per_sample;
+  long total = 0;
+  for (const long n : sc.samples) total += n * per_sample;
   IntrusionResult res;
   res.intruder = name;
   res.surface_z = surface_z;
   res.per_sample = per_sample;
-  {
-    Grains& g = w.grains_mut();
-    std::vector<char> rm(g.size(), 0);
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      const Eigen::Vector3d p = body->to_body(Eigen::Vector3d(g.x[i], g.y[i], g.z[i]));
-      if (p.norm() > R + g.r[i]) continue;
-      if (body->contains(p) || body->surface_distance(p, g.r[i]) < g.r[i]) {
-        rm[i] = 1;
-        ++res.removed;
-      }
-    }
-    g.erase_if(rm);
-  }
-  w.set_mesh_intruder(std::move(body));
+  res.removed = sc.removed;
   MeshIntruder& in = *w.mesh_intruder();
   res.grains = w.grains().size();
   w.record_contacts(cfg.record_elements);
   ElementRecorder rec;
   if (cfg.record_elements) rec.start(mesh_elements(in.mesh()), res.elements);
-  // The body's highest point over its vertices (for "wholly submerged"), in the world frame.
-  auto top_z = [&] {
-    double z = -std::numeric_limits<double>::infinity();
-    for (const auto& v : in.mesh().vertices) z = std::max(z, (in.rotation * v).z());
-    return in.position.z() + z;
-  };
   double max_ov = 0.0;
   long done = 0;
-  std::vector<std::vector<double>> resist(cfg.motion.size());
   for (std::size_t k = 0; k < cfg.motion.size(); ++k) {
     const MeshMotionSegment& mseg = cfg.motion[k];
     in.velocity = mseg.velocity;
     in.omega = mseg.omega;
-    SegmentSummary summary;
-    summary.first = res.time.size();
-    const double speed = mseg.velocity.norm();
-    for (long s = 0; s < seg_samples[k]; ++s) {
+    for (long s = 0; s < sc.samples[k]; ++s) {
       Eigen::Vector3d f = Eigen::Vector3d::Zero(), t = Eigen::Vector3d::Zero();
       double depth = 0.0, top = 0.0;
       for (long q = 0; q < per_sample; ++q) {
@@ -642,7 +667,7 @@ IntrusionResult intrude_mesh(const World& bed, double surface_z, const TriMesh& 
         f += w.load().force3;
         t += w.load().torque3;
         depth += surface_z - in.position.z();
-        top += surface_z - top_z();
+        top += surface_z - mesh_top_z(in.mesh(), in.position, in.rotation);
         max_ov = std::max(max_ov, w.max_overlap_ratio());
         if (cfg.record_elements) rec.add_mesh_step(w, in, surface_z);
       }
@@ -650,24 +675,9 @@ IntrusionResult intrude_mesh(const World& bed, double surface_z, const TriMesh& 
       const double inv = 1.0 / static_cast<double>(per_sample);
       f *= inv;
       t *= inv;
-      res.time.push_back(w.time());
-      res.x.push_back(in.position.x());
-      res.y.push_back(in.position.y());
-      res.z.push_back(in.position.z());
-      res.angle.push_back(std::acos(std::clamp(0.5 * ((cfg.rotation.transpose() * in.rotation).trace() - 1.0), -1.0, 1.0)));
-      res.depth.push_back(depth * inv);
-      res.top_depth.push_back(top * inv);
-      res.lead_fx.push_back(f.x());
-      res.lead_fz.push_back(f.z());
-      for (auto* v : {&res.trail_fx, &res.trail_fz, &res.edge_fx, &res.edge_fz}) v->push_back(0.0);
-      res.fy.push_back(f.y());
-      res.torque.push_back(t.y());
-      res.mx.push_back(t.x());
-      res.mz.push_back(t.z());
-      res.segment.push_back(static_cast<int>(k));
-      const double wn = mseg.omega.norm();
-      resist[k].push_back(speed > 0.0 ? -f.dot(mseg.velocity) / speed : -t.dot(mseg.omega) / wn);
-      if (progress && (s % 20 == 0 || s + 1 == seg_samples[k])) {
+      push_mesh_sample(res, static_cast<int>(k), w.time(), in.position, cfg.rotation, in.rotation, depth * inv,
+                       top * inv, f, t);
+      if (progress && (s % 20 == 0 || s + 1 == sc.samples[k])) {
         const double el = seconds_since(t0), frac = static_cast<double>(done) / static_cast<double>(total);
         std::ostringstream m;
         m.precision(3);
@@ -678,16 +688,36 @@ IntrusionResult intrude_mesh(const World& bed, double surface_z, const TriMesh& 
         progress(frac, m.str());
       }
     }
-    summary.end = res.time.size();
-    res.segments.push_back(summary);
   }
-  for (std::size_t k = 0; k < cfg.motion.size(); ++k) {
-    const MeshMotionSegment& m = cfg.motion[k];
-    const MotionSegment plane{{m.velocity.x(), m.velocity.z()}, m.omega.y(), m.duration};
-    summarise_segment(res, plane, d, res.segments[k], &resist[k]);
-  }
+  summarise_mesh_segments(res, cfg, d);
   finish_run(res, w, done, max_ov, cfg.snapshot_vtk, t0);
   return res;
+}
+
+double mesh_top_z(const TriMesh& mesh, const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation) {
+  double z = -std::numeric_limits<double>::infinity();
+  for (const auto& v : mesh.vertices) z = std::max(z, (rotation * v).z());
+  return position.z() + z;
+}
+
+void push_mesh_sample(IntrusionResult& res, int segment, double time, const Eigen::Vector3d& position,
+                      const Eigen::Matrix3d& start_rotation, const Eigen::Matrix3d& rotation, double depth,
+                      double top_depth, const Eigen::Vector3d& force, const Eigen::Vector3d& torque) {
+  res.time.push_back(time);
+  res.x.push_back(position.x());
+  res.y.push_back(position.y());
+  res.z.push_back(position.z());
+  res.angle.push_back(std::acos(std::clamp(0.5 * ((start_rotation.transpose() * rotation).trace() - 1.0), -1.0, 1.0)));
+  res.depth.push_back(depth);
+  res.top_depth.push_back(top_depth);
+  res.lead_fx.push_back(force.x());
+  res.lead_fz.push_back(force.z());
+  for (auto* v : {&res.trail_fx, &res.trail_fz, &res.edge_fx, &res.edge_fz}) v->push_back(0.0);
+  res.fy.push_back(force.y());
+  res.torque.push_back(torque.y());
+  res.mx.push_back(torque.x());
+  res.mz.push_back(torque.z());
+  res.segment.push_back(segment);
 }
 
 }  // namespace grft::dem

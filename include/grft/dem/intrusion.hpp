@@ -205,6 +205,34 @@ struct MeshIntrusionConfig {
 /// motion that turns the body takes the bounding sphere.
 SceneSize size_mesh_scene(const TriMesh& mesh, const MeshIntrusionConfig& cfg, const GrainSpec& grains, double& ly);
 
+/// A mesh intruder placed in a copy of a bed, ready to run (what intrude_mesh() runs, and what
+/// an export to another engine writes): the grains it overlapped removed, the body at its start
+/// pose, and the sampling plan (steps per sample, whole samples per segment).
+struct MeshScene {
+  World world;
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();            ///< world position of the origin
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();     ///< body to world at the start
+  long per_sample = 0;
+  std::vector<long> samples;  ///< per motion segment
+  std::size_t removed = 0;
+  double swept_top = 0;       ///< highest z the body's extent reaches over the motion (m)
+};
+/// Throws as intrude_mesh() does for a periodic bed, a bad configuration or a body too close to
+/// a wall or the floor.
+MeshScene place_mesh(const World& bed, double surface_z, const TriMesh& mesh, const std::string& name,
+                     const MeshIntrusionConfig& cfg);
+
+/// The highest z of the mesh's vertices at a pose (world frame).
+double mesh_top_z(const TriMesh& mesh, const Eigen::Vector3d& position, const Eigen::Matrix3d& rotation);
+/// Appends one sample of a mesh intrusion to res's series (F_x, F_z in lead_fx, lead_fz; M_y in
+/// torque; trail and edge zero).
+void push_mesh_sample(IntrusionResult& res, int segment, double time, const Eigen::Vector3d& position,
+                      const Eigen::Matrix3d& start_rotation, const Eigen::Matrix3d& rotation, double depth,
+                      double top_depth, const Eigen::Vector3d& force, const Eigen::Vector3d& torque);
+/// The per-segment statistics of a mesh intrusion's series (res.segment numbers the samples;
+/// the resisting force is -F.v/|v|, or -M.w/|w| for a rotation in place): res.segments.
+void summarise_mesh_segments(IntrusionResult& res, const MeshIntrusionConfig& cfg, double grain_d);
+
 /// Runs a mesh intruder through a copy of a bed with walls in y (grains inside it or touching
 /// it at insertion are removed); statistics per segment as intrude() gives them, with the 3D
 /// force and torque. Throws InputError for a periodic bed, a bad configuration or a body that
