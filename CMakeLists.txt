@@ -99,7 +99,7 @@ endif()
 # ---------------------------------------------------------------- grft::dem
 add_library(grft_dem src/dem/contact.cpp src/dem/intruder.cpp src/dem/mesh_intruder.cpp src/dem/world.cpp src/dem/stats.cpp src/dem/scene.cpp
   src/dem/intrusion.cpp src/dem/surface_elements.cpp src/dem/medium.cpp src/dem/checkpoint.cpp src/dem/collision_reference.cpp src/dem/sweep.cpp src/dem/generic_sweep.cpp
-  src/dem/wedge_fit.cpp src/dem/lammps.cpp)
+  src/dem/wedge_fit.cpp src/dem/lammps.cpp src/dem/liggghts.cpp)
 add_library(grft::dem ALIAS grft_dem)
 set_target_properties(grft_dem PROPERTIES OUTPUT_NAME grft_dem EXPORT_NAME dem)
 # nlohmann-json (header-only) reads the medium files.

@@ -18,6 +18,7 @@
 #include "grft/dem/wedge_fit.hpp"
 #include "grft/plane/integrate2d.hpp"
 #include "grft/io.hpp"
+#include "grft/dem/liggghts.hpp"
 #include "grft/media/medium.hpp"
 #include "grft/mesh/mesh_io.hpp"
 #include "grft/mesh/polygon_file.hpp"
@@ -39,7 +40,8 @@ struct DemState {
   std::vector<std::string> probes;
   double beta_step = 30, gamma_step = 30, settle_pd = 3, window_pd = 6, plate_width_pd = 7.94;
   CLI::App *dem = nullptr, *bed = nullptr, *sweep = nullptr, *intruder = nullptr, *collide = nullptr, *fit = nullptr,
-          *lexport = nullptr, *limport = nullptr;
+          *lexport = nullptr, *limport = nullptr, *dexport = nullptr, *dimport = nullptr;
+  std::string engine;  // dem export: liggghts | lammps
   std::vector<double> alphas;
   double overlap_ref = 0;
   std::string rod;  // export-lammps: a rod scene instead of the plate sweep
@@ -642,8 +644,16 @@ Eigen::Vector3d omega_axis() {
   return a.normalized();
 }
 
-// A mesh intruder (a mesh file, or --shape sphere) in a 3D bed with walls in y.
-int run_mesh_intrusion() {
+// A mesh intruder's scene (a mesh file, or --shape sphere) in a 3D bed with walls in y: what
+// `dem intruder` runs and `dem export` writes for another engine.
+struct MeshSetup {
+  TriMesh mesh;
+  std::string name, sized;
+  MeshIntrusionConfig mc;
+  BedInfo info;
+  World bed;
+};
+MeshSetup mesh_setup() {
   require(S.section_file.empty(), "give --mesh or --section, not both");
   require_outputs_writable();
   TriMesh mesh;
@@ -701,18 +711,25 @@ int run_mesh_intrusion() {
   bc.validate();
   BedInfo info;
   World bed = bed_for(bc, info);
-  const IntrusionResult r = intrude_mesh(bed, info.surface_z, mesh, name, mc, printer());
-  write_elements(r, name);
+  return MeshSetup{std::move(mesh), std::move(name), std::move(sized), std::move(mc), info, std::move(bed)};
+}
+
+// The result of a mesh intrusion, run here or imported from another engine: JSON or text, and
+// the series CSV if asked.
+int print_mesh_result(const IntrusionResult& r, const std::vector<MeshMotionSegment>& motion, const std::string& name,
+                      const std::string& medium_name, double lx, double ly, double surface_z, double dt,
+                      const std::string& sized, const nlohmann::json& engine = nullptr) {
   nlohmann::json j;
   j["intruder"] = name;
   if (!S.elements_file.empty()) j["elements_file"] = S.elements_file;
-  j["medium"] = medium().name;
-  j["bed"] = {{"lx_m", bed.box().lx}, {"ly_m", bed.box().ly}, {"surface_z_m", info.surface_z}, {"grains", r.grains},
-              {"removed", r.removed}, {"dt_s", bed.dt()}, {"walls_in_y", true}, {"sized", sized}};
+  j["medium"] = medium_name;
+  j["bed"] = {{"lx_m", lx}, {"ly_m", ly}, {"surface_z_m", surface_z}, {"grains", r.grains},
+              {"removed", r.removed}, {"dt_s", dt}, {"walls_in_y", true}, {"sized", sized}};
+  if (!engine.is_null()) j["engine"] = engine;
   nlohmann::json segs = nlohmann::json::array();
   for (std::size_t k = 0; k < r.segments.size(); ++k) {
     const SegmentSummary& s = r.segments[k];
-    const MeshMotionSegment& mk = mc.motion[k];
+    const MeshMotionSegment& mk = motion[k];
     nlohmann::json js{{"velocity_m_s", {mk.velocity.x(), mk.velocity.y(), mk.velocity.z()}},
                       {"omega_rad_s", {mk.omega.x(), mk.omega.y(), mk.omega.z()}},
                       {"duration_s", mk.duration}, {"samples", s.end - s.first},
@@ -736,7 +753,7 @@ int run_mesh_intrusion() {
   j["wall_s"] = r.wall_seconds;
   if (!S.series.empty()) {
     write_file_atomic(S.series, [&](std::ostream& o) {
-      o << "# grft dem intruder " << name << " in a 3D bed (" << medium().name
+      o << "# grft dem intruder " << name << " in a 3D bed (" << medium_name
         << "): per sample, the whole body's force (N) and torque about its origin (N m)\n";
       o << "time_s,segment,x_m,y_m,z_m,depth_m,Fx,Fy,Fz,Mx,My,Mz\n" << std::setprecision(10);
       for (std::size_t k = 0; k < r.time.size(); ++k)
@@ -749,7 +766,7 @@ int run_mesh_intrusion() {
     std::cout << j.dump(2) << '\n';
     return 0;
   }
-  std::cout << std::setprecision(4) << name << " in a 3D bed " << bed.box().lx << " x " << bed.box().ly << " m, "
+  std::cout << std::setprecision(4) << name << " in a 3D bed " << lx << " x " << ly << " m, "
             << r.grains << " grains:\n";
   for (std::size_t k = 0; k < r.segments.size(); ++k) {
     const SegmentSummary& s = r.segments[k];
@@ -762,6 +779,51 @@ int run_mesh_intrusion() {
     if (!s.note.empty()) std::cout << "    " << s.note << '\n';
   }
   return 0;
+}
+
+
+int run_mesh_intrusion() {
+  MeshSetup m = mesh_setup();
+  const IntrusionResult r = intrude_mesh(m.bed, m.info.surface_z, m.mesh, m.name, m.mc, printer());
+  write_elements(r, m.name);
+  return print_mesh_result(r, m.mc.motion, m.name, medium().name, m.bed.box().lx, m.bed.box().ly, m.info.surface_z,
+                           m.bed.dt(), m.sized);
+}
+
+// `dem export --engine E`: a `dem intruder` scene written for another engine.
+int run_export() {
+  require(S.engine == "liggghts" || S.engine == "lammps", "--engine '" + S.engine + "': expected liggghts or lammps");
+  require(S.engine == "liggghts",
+          "--engine lammps: a `dem intruder` scene is not written for LAMMPS yet; `grft dem export-lammps` writes the "
+          "plate sweep and the cylinder and square rods, dragged or pressed, and --engine liggghts a mesh intruder with "
+          "any motion");
+  require(!S.mesh_file.empty() || S.shape == "sphere",
+          "--engine liggghts: a section through the periodic slab is not exported (its mesh would cross the periodic "
+          "boundary); give the body as a closed mesh (--mesh, or --shape sphere) in a 3D bed, or export a rod with "
+          "`grft dem export-lammps --rod`");
+  for (const char* o : {"--table", "--series", "--elements", "--vtk", "--surface-bins", "--json"})
+    require(!given(o), std::string(o) + " is for a run here (grft dem intruder); an exported scene runs in the engine "
+                                        "(then grft dem import DIR --series ... reads it back)");
+  MeshSetup m = mesh_setup();
+  const EngineExportReport rep = export_liggghts(m.bed, m.info, m.mesh, m.name, m.mc, medium().name, S.out, S.overlap_ref);
+  std::cout << "wrote " << S.out << " for LIGGGHTS: " << rep.grains << " grains (" << rep.removed
+            << " removed at the body's insertion), " << rep.types << " atom types, " << rep.steps << " steps in "
+            << m.mc.motion.size() << " segment(s)\n";
+  for (const std::string& n : rep.notes) std::cout << "  mapped approximately: " << n << '\n';
+  std::cout << "run: " << S.out << "/run-liggghts [RANKS]; then: grft dem import " << S.out << '\n';
+  return 0;
+}
+
+// `dem import DIR`: the engine's run read back as `dem intruder` reports its own.
+int run_import() {
+  const EngineImport im = import_liggghts(S.bed_file);
+  const nlohmann::json engine{{"name", im.engine}, {"version", im.version}, {"dir", S.bed_file},
+                              {"max_origin_error_m", im.max_origin_error}};
+  if (!S.json && im.max_origin_error > 1e-6)
+    std::cerr << "grft: warning: the engine moved the body's origin up to " << im.max_origin_error
+              << " m from grft's kinematics\n";
+  return print_mesh_result(im.result, im.cfg.motion, im.result.intruder, im.medium, im.lx, im.ly, im.result.surface_z,
+                           im.dt, "", engine);
 }
 
 int run_intruder() {
@@ -1039,6 +1101,59 @@ void add_generic_scene_options(CLI::App* c) {
 }
 }  // namespace
 
+// The options of a `dem intruder` scene: what `dem intruder` runs and `dem export` writes.
+void add_intruder_options(CLI::App* c) {
+  add_scene_options(c, true);
+  c->add_option("--shape", S.shape,
+                         "cylinder | square | half-cylinder | plate | ellipse (prisms through the slab) | sphere (3D)")
+      ->capture_default_str();
+  c->add_option("--size", S.size,
+                         "diameter or side in METRES (the bed's lengths are in PD); plate: width (thickness 0.1 PD); "
+                         "ellipse: width along x")
+      ->capture_default_str();
+  c->add_option("--height", S.height, "--shape ellipse: its height along z (m)");
+  c->add_option("--section", S.section_file, "a polygon file (x z per line, metres; convex or concave)")
+      ->check(CLI::ExistingFile);
+  c->add_option("--mesh", S.mesh_file,
+                         "a closed triangle mesh (STL, OBJ, OFF, PLY) as the intruder, in a 3D bed with walls in y")
+      ->check(CLI::ExistingFile);
+  c->add_option("--mesh-scale", S.mesh_scale, "multiply the mesh's coordinates (0.001 for mm)")->capture_default_str();
+  c->add_option("--unit", S.mesh_unit, "the mesh file's unit, m | cm | mm | in (instead of --mesh-scale)");
+  c->add_option("--section-scale", S.section_scale, "multiply the polygon file's coordinates (e.g. 0.001 for mm)")
+      ->capture_default_str();
+  c->add_option("--velocity", S.velocity, "velocity VX,VZ (m/s) in the xz plane, e.g. 0,-0.05 to press down")
+      ->delimiter(',');
+  c->add_option("--omega", S.omega, "angular velocity about +y (rad/s; > 0 turns +x towards -z)")
+      ->capture_default_str();
+  c->add_option("--omega-axis", S.omega_axis,
+                         "a mesh intruder's axis of --omega (and of --motion's OMEGA) AX,AY,AZ, any direction (default "
+                         "0,1,0; a section through the slab turns about y only)")
+      ->delimiter(',');
+  c->add_option("--duration", S.duration, "duration of the motion (s); default --travel / speed");
+  c->add_option("--motion", S.motion,
+                         "a motion segment VX,VZ,OMEGA,DURATION (m/s, m/s, rad/s, s); repeat for a sequence, e.g. "
+                         "--motion 0,-0.05,0,0.1 --motion 0.1,0,0,0.2 (press, then drag)");
+  c->add_option("--angle", S.angle_deg, "initial rotation of the section about +y (deg)")->capture_default_str();
+  c->add_flag("--auto-bed", S.auto_bed, "size the bed for the intruder and its motion (docs/dem.md margins)");
+  c->add_option("--margin-scale", S.margin_scale,
+                         "multiply --auto-bed's margins (behind, ahead, below, sides) and the planned start's: the "
+                         "sized bed's convergence knob (scripts/dem-convergence --scene)")
+      ->capture_default_str();
+  c->add_option("--alpha", S.alpha, "plate: angle from the motion (deg); sigma, tau of its leading face")->capture_default_str();
+  c->add_option("--table", S.table, "also integrate this plate table over the rod (RFT) for comparison");
+  c->add_flag("--json", S.json, "print JSON");
+  c->add_option("--surface-bins", S.surface_bins, "bins of alpha for the local surface stress (0: off)")
+      ->capture_default_str();
+  c->add_option("--series", S.series, "write the force time series (CSV)");
+  c->add_option("--elements", S.elements_file,
+                         "write the force on each surface element (CSV: outline pieces of a section, faces of a mesh), "
+                         "the mean over each segment's window: the per-element truth RFT laws are compared with");
+  c->add_option("--element-size", S.element_size_pd,
+                         "--elements of a section: the pieces' largest length (PD)")
+      ->capture_default_str();
+  c->add_option("--vtk", S.vtk, "write the grains at the end of the drag (legacy VTK, ParaView)");
+}
+
 void add_dem_commands(CLI::App& app) {
   S.dem = app.add_subcommand("dem", "The reduced DEM: prepare beds, drag plates and rods, make plate stress tables");
   S.dem->require_subcommand(1);
@@ -1074,55 +1189,21 @@ void add_dem_commands(CLI::App& app) {
   S.intruder = S.dem->add_subcommand("intruder",
                                      "Move one intruder (any section: a rod, a plate, a polygon file) through a bed: a "
                                      "drag, a press, any velocity and rotation, segments; measure its force and torque");
-  add_scene_options(S.intruder, true);
-  S.intruder->add_option("--shape", S.shape,
-                         "cylinder | square | half-cylinder | plate | ellipse (prisms through the slab) | sphere (3D)")
+  add_intruder_options(S.intruder);
+  S.dexport = S.dem->add_subcommand(
+      "export", "Write a `dem intruder` scene for another DEM engine: the bed, the deck, the intruder, a run script "
+                "and a cluster recipe (docs/liggghts.md); read its run back with `grft dem import`");
+  add_intruder_options(S.dexport);
+  S.dexport->add_option("--engine", S.engine, "liggghts (a mesh intruder, any motion) | lammps")->required();
+  S.dexport->add_option("--overlap-ref", S.overlap_ref,
+                        "overlap (m) at which the engine's viscous tangential regime is matched to grft's regularised "
+                        "Coulomb law (0: measured in the bed)")
       ->capture_default_str();
-  S.intruder->add_option("--size", S.size,
-                         "diameter or side in METRES (the bed's lengths are in PD); plate: width (thickness 0.1 PD); "
-                         "ellipse: width along x")
-      ->capture_default_str();
-  S.intruder->add_option("--height", S.height, "--shape ellipse: its height along z (m)");
-  S.intruder->add_option("--section", S.section_file, "a polygon file (x z per line, metres; convex or concave)")
-      ->check(CLI::ExistingFile);
-  S.intruder->add_option("--mesh", S.mesh_file,
-                         "a closed triangle mesh (STL, OBJ, OFF, PLY) as the intruder, in a 3D bed with walls in y")
-      ->check(CLI::ExistingFile);
-  S.intruder->add_option("--mesh-scale", S.mesh_scale, "multiply the mesh's coordinates (0.001 for mm)")->capture_default_str();
-  S.intruder->add_option("--unit", S.mesh_unit, "the mesh file's unit, m | cm | mm | in (instead of --mesh-scale)");
-  S.intruder->add_option("--section-scale", S.section_scale, "multiply the polygon file's coordinates (e.g. 0.001 for mm)")
-      ->capture_default_str();
-  S.intruder->add_option("--velocity", S.velocity, "velocity VX,VZ (m/s) in the xz plane, e.g. 0,-0.05 to press down")
-      ->delimiter(',');
-  S.intruder->add_option("--omega", S.omega, "angular velocity about +y (rad/s; > 0 turns +x towards -z)")
-      ->capture_default_str();
-  S.intruder->add_option("--omega-axis", S.omega_axis,
-                         "a mesh intruder's axis of --omega (and of --motion's OMEGA) AX,AY,AZ, any direction (default "
-                         "0,1,0; a section through the slab turns about y only)")
-      ->delimiter(',');
-  S.intruder->add_option("--duration", S.duration, "duration of the motion (s); default --travel / speed");
-  S.intruder->add_option("--motion", S.motion,
-                         "a motion segment VX,VZ,OMEGA,DURATION (m/s, m/s, rad/s, s); repeat for a sequence, e.g. "
-                         "--motion 0,-0.05,0,0.1 --motion 0.1,0,0,0.2 (press, then drag)");
-  S.intruder->add_option("--angle", S.angle_deg, "initial rotation of the section about +y (deg)")->capture_default_str();
-  S.intruder->add_flag("--auto-bed", S.auto_bed, "size the bed for the intruder and its motion (docs/dem.md margins)");
-  S.intruder->add_option("--margin-scale", S.margin_scale,
-                         "multiply --auto-bed's margins (behind, ahead, below, sides) and the planned start's: the "
-                         "sized bed's convergence knob (scripts/dem-convergence --scene)")
-      ->capture_default_str();
-  S.intruder->add_option("--alpha", S.alpha, "plate: angle from the motion (deg); sigma, tau of its leading face")->capture_default_str();
-  S.intruder->add_option("--table", S.table, "also integrate this plate table over the rod (RFT) for comparison");
-  S.intruder->add_flag("--json", S.json, "print JSON");
-  S.intruder->add_option("--surface-bins", S.surface_bins, "bins of alpha for the local surface stress (0: off)")
-      ->capture_default_str();
-  S.intruder->add_option("--series", S.series, "write the force time series (CSV)");
-  S.intruder->add_option("--elements", S.elements_file,
-                         "write the force on each surface element (CSV: outline pieces of a section, faces of a mesh), "
-                         "the mean over each segment's window: the per-element truth RFT laws are compared with");
-  S.intruder->add_option("--element-size", S.element_size_pd,
-                         "--elements of a section: the pieces' largest length (PD)")
-      ->capture_default_str();
-  S.intruder->add_option("--vtk", S.vtk, "write the grains at the end of the drag (legacy VTK, ParaView)");
+  S.dexport->add_option("-o,--output", S.out, "directory to write (created)")->required();
+  S.dimport = S.dem->add_subcommand("import", "Read another engine's run of an exported scene: the same JSON as `dem intruder`");
+  S.dimport->add_option("dir", S.bed_file, "directory written by `grft dem export` and run by the engine")->required();
+  S.dimport->add_option("--series", S.series, "write the force time series (CSV)");
+  S.dimport->add_flag("--json", S.json, "print JSON");
   S.collide = S.dem->add_subcommand("collide", "Restitution and contact time of head-on collisions (DEM step and ODE)");
   S.collide->add_option("--speed", S.collide_speed, "impact speed (m/s)")->capture_default_str();
   S.collide->add_option("--k", S.k, "Hertz stiffness k")->capture_default_str();
@@ -1157,7 +1238,7 @@ void add_dem_commands(CLI::App& app) {
 bool run_dem_commands(int& rc) {
   if (!S.dem || !*S.dem) return false;
   S.medium.reset();
-  for (CLI::App* c : {S.bed, S.sweep, S.generic, S.calibrate, S.intruder, S.lexport})
+  for (CLI::App* c : {S.bed, S.sweep, S.generic, S.calibrate, S.intruder, S.lexport, S.dexport})
     if (*c) S.active = c;
   if (*S.bed) rc = run_bed();
   else if (*S.sweep) rc = run_sweep();
@@ -1168,6 +1249,8 @@ bool run_dem_commands(int& rc) {
   else if (*S.fit) rc = run_fit();
   else if (*S.lexport) rc = run_export_lammps();
   else if (*S.limport) rc = run_import_lammps();
+  else if (*S.dexport) rc = run_export();
+  else if (*S.dimport) rc = run_import();
   else rc = 2;
   return true;
 }

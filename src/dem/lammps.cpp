@@ -16,6 +16,7 @@
 #include "grft/io.hpp"
 #include "grft/plane/section.hpp"
 #include "grft/angles.hpp"
+#include "engine_files.hpp"
 
 namespace grft::dem {
 
@@ -23,47 +24,23 @@ namespace {
 using grft::kPi;  // grft/angles.hpp
 constexpr const char* kSceneFile = "grft-scene.txt";
 constexpr const char* kForcesFile = "forces.txt";
-
-bool exists(const std::string& p) {
-  struct stat st;
-  return ::stat(p.c_str(), &st) == 0;
+using engine::exists;
+using engine::make_dir;
+using engine::num;
+using engine::parse_keys;
+using engine::radii;
+using engine::type_of;
+double key_number(const std::map<std::string, std::string>& m, const std::string& key, const std::string& file) {
+  return engine::key_number(m, key, file, "grft dem export-lammps");
 }
-
-void make_dir(const std::string& d) {
-  if (!exists(d)) require(::mkdir(d.c_str(), 0755) == 0, "cannot create the directory " + d);
-}
-
-std::string num(double x) {
-  std::ostringstream s;
-  s << std::setprecision(17) << x;
-  return s.str();
+void write_data(const std::string& path, const World& w, const std::vector<double>& rs, double zhi) {
+  engine::write_data(path, w, rs, rs.size(), zhi, "grft dem export-lammps");
 }
 
 std::string angle_dir(double a) {
   std::ostringstream s;
   s << "alpha_" << std::fixed << std::setprecision(3) << a;
   return s.str();
-}
-
-// `key: value` lines into a map; later keys win.
-std::map<std::string, std::string> parse_keys(const std::string& text) {
-  std::map<std::string, std::string> m;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto c = line.find(": ");
-    if (c == std::string::npos) continue;
-    m[trim(line.substr(0, c))] = trim(line.substr(c + 2));
-  }
-  return m;
-}
-
-double key_number(const std::map<std::string, std::string>& m, const std::string& key, const std::string& file) {
-  const auto it = m.find(key);
-  require(it != m.end(), file + ": missing key '" + key + "' (was it written by grft dem export-lammps?)");
-  double x = 0;
-  require(parse_double(it->second, x) && std::isfinite(x), file + ": key '" + key + "' is not a number: " + it->second);
-  return x;
 }
 
 // The drag as drag() sets it up: the plate's section, its start position and how many steps.
@@ -108,38 +85,6 @@ Setup setup(const World& bed, double surface_z, const SweepConfig& cfg, double a
   s.per_sample = plan.per_sample;
   s.samples = plan.samples;
   return s;
-}
-
-// Distinct grain radii, ascending: LAMMPS atom types 1..n.
-std::vector<double> radii(const Grains& g) {
-  std::vector<double> r(g.r.begin(), g.r.end());
-  std::sort(r.begin(), r.end());
-  r.erase(std::unique(r.begin(), r.end()), r.end());
-  return r;
-}
-
-int type_of(const std::vector<double>& rs, double r) {
-  return static_cast<int>(std::lower_bound(rs.begin(), rs.end(), r) - rs.begin()) + 1;
-}
-
-void write_data(const std::string& path, const World& w, const std::vector<double>& rs, double zhi) {
-  const Grains& g = w.grains();
-  write_file_atomic(path, [&](std::ostream& o) {
-    o << std::setprecision(17);
-    o << "LAMMPS data file: grft DEM bed (" << g.size() << " grains, SI units), written by grft dem export-lammps\n\n"
-      << g.size() << " atoms\n" << rs.size() << " atom types\n\n"
-      << "0 " << w.box().lx << " xlo xhi\n0 " << w.box().ly << " ylo yhi\n0 " << zhi << " zlo zhi\n\n"
-      << "Atoms # sphere\n\n";
-    for (std::size_t i = 0; i < g.size(); ++i) {
-      const double d = 2 * g.r[i], rho = g.m[i] / (kPi / 6 * d * d * d);
-      o << i + 1 << ' ' << type_of(rs, g.r[i]) << ' ' << d << ' ' << rho << ' ' << g.x[i] << ' ' << g.y[i] << ' '
-        << g.z[i] << '\n';
-    }
-    o << "\nVelocities\n\n";
-    for (std::size_t i = 0; i < g.size(); ++i)
-      o << i + 1 << ' ' << g.vx[i] << ' ' << g.vy[i] << ' ' << g.vz[i] << ' ' << g.wx[i] << ' ' << g.wy[i] << ' '
-        << g.wz[i] << '\n';
-  });
 }
 
 // The largest divisor of per_sample that is at most half a collision time in steps
@@ -283,24 +228,13 @@ std::string scene_text(const SweepConfig& cfg, const BedInfo& info, const World&
 
 // "Loop time of X on P procs for S steps with N atoms" from log.lammps.
 void read_log(const std::string& path, LammpsAngle& a, std::string* version) {
-  if (!exists(path)) return;
-  std::istringstream in(read_file(path));
-  std::string line;
-  bool first = true;
-  while (std::getline(in, line)) {
-    if (first && version) *version = trim(line);
-    first = false;
-    double x = 0, steps = 0, atoms = 0;
-    int p = 0;
-    if (std::sscanf(line.c_str(), "Loop time of %lf on %d procs for %lf steps with %lf atoms", &x, &p, &steps, &atoms) ==
-            4 &&
-        x > 0) {
-      a.wall_seconds = x;
-      a.procs = p;
-      a.atoms = std::lround(atoms);
-      a.particle_steps_per_second = steps * atoms / x;
-    }
-  }
+  const engine::LogRuns r = engine::read_log_runs(path);
+  if (version && !r.first_line.empty()) *version = r.first_line;
+  if (r.seconds <= 0) return;
+  a.wall_seconds = r.seconds;
+  a.procs = r.procs;
+  a.atoms = r.atoms;
+  a.particle_steps_per_second = r.steps * static_cast<double>(r.atoms) / r.seconds;
 }
 
 }  // namespace

@@ -1,0 +1,445 @@
+// A mesh intruder's scene for LIGGGHTS and back (see dem/liggghts.hpp, docs/liggghts.md).
+#include "grft/dem/liggghts.hpp"
+
+#include <sys/stat.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#include "engine_files.hpp"
+#include "grft/dem/lammps.hpp"
+#include "grft/dem/mesh_intruder.hpp"
+#include "grft/error.hpp"
+#include "grft/io.hpp"
+
+namespace grft::dem {
+
+namespace {
+constexpr const char* kSceneFile = "grft-scene.txt";
+constexpr const char* kForcesFile = "forces.txt";
+constexpr const char* kDeck = "in.liggghts";
+constexpr const char* kSamplesFile = "grft-samples.txt";
+constexpr const char* kLog = "log.liggghts";
+constexpr const char* kWriter = "grft dem export --engine liggghts";
+constexpr std::size_t kMaxGrainTypes = 16;
+// Columns of forces.txt after the step: the body's force (3), torque about its origin (3) and
+// the origin as LIGGGHTS moved it (3), each the mean over the sample's steps.
+constexpr std::size_t kColumns = 10;
+// grft-samples.txt: segment, end origin (3), end rotation (9), mean origin (3), depth, top depth.
+constexpr std::size_t kSampleColumns = 18;
+
+using engine::num;
+
+std::string vec(const Eigen::Vector3d& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
+
+double mass_of(double rho, double r) { return rho * 4.0 / 3.0 * kPi * r * r * r; }
+
+// One per-type-pair matrix of the deck: `fix ID all property/global NAME peratomtypepair T ...`,
+// row by row; pairs that never touch (body-body, body-wall, wall-wall) repeat the first
+// grain's value on the body, which LIGGGHTS checks but never uses.
+std::string pair_matrix(const std::string& id, const std::string& property, const std::vector<std::vector<double>>& m) {
+  std::ostringstream o;
+  o << "fix " << id << " all property/global " << property << " peratomtypepair " << m.size();
+  for (const auto& row : m) {
+    o << " &\n   ";
+    for (double x : row) o << ' ' << num(x);
+  }
+  o << '\n';
+  return o.str();
+}
+
+void write_stl(const std::string& path, const TriMesh& mesh, const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
+               const std::string& name) {
+  write_file_atomic(path, [&](std::ostream& o) {
+    o << std::setprecision(17) << "solid grft_intruder\n";
+    for (const auto& f : mesh.faces) {
+      const Eigen::Vector3d a = p + R * mesh.vertices[f[0]], b = p + R * mesh.vertices[f[1]],
+                            c = p + R * mesh.vertices[f[2]];
+      const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+      o << " facet normal " << vec(n) << "\n  outer loop\n   vertex " << vec(a) << "\n   vertex " << vec(b)
+        << "\n   vertex " << vec(c) << "\n  endloop\n endfacet\n";
+    }
+    o << "endsolid grft_intruder\n";
+  });
+  (void)name;
+}
+
+// The body's pose through the motion, as World::step moves it (each step by v dt, and turned
+// about its origin by |w| dt about w): per sample its end pose, its mean origin, and the mean
+// depths of its origin and top below the surface over the sample's steps (what intrude_mesh()
+// records). The export writes these; the import pairs them with the engine's forces.
+struct Pose {
+  Eigen::Vector3d p;
+  Eigen::Matrix3d R;
+};
+struct SampleKinematics {
+  int segment = 0;
+  Pose end;
+  Eigen::Vector3d mean_origin = Eigen::Vector3d::Zero();
+  double depth = 0, top_depth = 0;
+};
+std::vector<SampleKinematics> kinematics(const MeshScene& sc, const MeshIntrusionConfig& cfg, double surface_z) {
+  const TriMesh& mesh = sc.world.mesh_intruder()->mesh();
+  const double dt = sc.world.dt(), inv = 1.0 / static_cast<double>(sc.per_sample);
+  Pose pose{sc.start, sc.rotation};
+  std::vector<SampleKinematics> out;
+  for (std::size_t k = 0; k < cfg.motion.size(); ++k) {
+    const MeshMotionSegment& m = cfg.motion[k];
+    const double wn = m.omega.norm();
+    for (long s = 0; s < sc.samples[k]; ++s) {
+      SampleKinematics sk;
+      sk.segment = static_cast<int>(k);
+      for (long q = 0; q < sc.per_sample; ++q) {
+        pose.p += dt * m.velocity;
+        if (wn > 0.0) pose.R = Eigen::AngleAxisd(wn * dt, m.omega / wn).toRotationMatrix() * pose.R;
+        sk.mean_origin += pose.p;
+        sk.depth += surface_z - pose.p.z();
+        sk.top_depth += surface_z - mesh_top_z(mesh, pose.p, pose.R);
+      }
+      sk.mean_origin *= inv;
+      sk.depth *= inv;
+      sk.top_depth *= inv;
+      sk.end = pose;
+      out.push_back(sk);
+    }
+  }
+  return out;
+}
+
+std::string scene_text(const EngineExportReport& rep, const MeshScene& sc, const MeshIntrusionConfig& cfg,
+                       const BedInfo& info, const World& bed, const std::string& name, const std::string& medium) {
+  std::ostringstream o;
+  o << "# grft dem export --engine liggghts: the scene's identity and what grft dem import reads\n"
+    << "engine: liggghts\nintruder: " << name << "\nmedium: " << medium << "\ndt_s: " << num(bed.dt())
+    << "\nsteps_per_sample: " << sc.per_sample << "\nsegments: " << cfg.motion.size() << '\n';
+  for (std::size_t k = 0; k < cfg.motion.size(); ++k) {
+    const MeshMotionSegment& m = cfg.motion[k];
+    o << "segment_" << k + 1 << ": " << vec(m.velocity) << ' ' << vec(m.omega) << ' ' << num(m.duration) << ' '
+      << sc.samples[k] << '\n';
+  }
+  o << "start_m: " << vec(sc.start) << "\nstart_rotation:";
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) o << ' ' << num(sc.rotation(i, j));
+  o << "\nsurface_z_m: " << num(info.surface_z) << "\nbulk_fraction: " << num(info.bulk_fraction)
+    << "\nbed_seed: " << info.seed << "\nmean_diameter_m: " << num(bed.spec().mean_diameter())
+    << "\nlx_m: " << num(bed.box().lx) << "\nly_m: " << num(bed.box().ly) << "\nzhi_m: " << num(rep.zhi)
+    << "\ngrains: " << rep.grains << "\nremoved: " << rep.removed << "\natom_types: " << rep.types
+    << "\noverlap_ref_m: " << num(rep.overlap_ref) << "\nmesh_faces: " << sc.world.mesh_intruder()->mesh().faces.size()
+    << '\n';
+  return o.str();
+}
+
+// The numeric rows of a whitespace-separated file (comment lines start with #), each with
+// `columns` finite numbers; an InputError names the file and line otherwise.
+std::vector<std::vector<double>> read_rows(const std::string& path, std::size_t columns) {
+  require(engine::exists(path), path + ": missing (has the scene been run? see run-liggghts beside it)");
+  std::istringstream in(read_file(path));
+  std::string line;
+  int lineno = 0;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const std::string t = trim(line);
+    if (t.empty() || t[0] == '#') continue;
+    std::istringstream ls(t);
+    std::vector<double> v;
+    std::string cell;
+    while (ls >> cell) {
+      double x = 0;
+      require(parse_double(cell, x) && std::isfinite(x),
+              path + ":" + std::to_string(lineno) + ": '" + cell + "' is not a finite number");
+      v.push_back(x);
+    }
+    require(v.size() == columns, path + ":" + std::to_string(lineno) + ": expected " + std::to_string(columns) +
+                                     " columns, got " + std::to_string(v.size()));
+    rows.push_back(std::move(v));
+  }
+  return rows;
+}
+
+}  // namespace
+
+LiggghtsPair liggghts_pair(const ContactLaw& law, double mu, double r_i, double m_i, double r_j, double m_j,
+                           double overlap_ref) {
+  require(r_i > 0 && m_i > 0 && r_j >= 0 && m_j >= 0, "liggghts_pair: radii and masses must be positive (0: a wall)");
+  const double R = r_j > 0 ? r_i * r_j / (r_i + r_j) : r_i;
+  const double m = m_j > 0 ? m_i * m_j / (m_i + m_j) : m_i;
+  const double k = law.pair_k(r_i, r_j), sR = std::sqrt(R);
+  LiggghtsPair c;
+  c.kn = k / sR;
+  c.gamman = law.gn / (m * sR);
+  c.mu = mu;
+  if (law.history) {
+    c.kt = law.tangential_ratio * 1.5 * k / sR;
+    c.gammat = c.gamman;
+  } else {
+    require_positive(overlap_ref, "LIGGGHTS tangential matching overlap");
+    c.gammat = mu * k * overlap_ref / (law.slip_speed * m * sR);
+  }
+  return c;
+}
+
+void check_liggghts_law(const ContactLaw& law) {
+  law.validate();
+  require(law.mu_roll == 0.0,
+          "export to LIGGGHTS: the medium has rolling resistance (mu_r = " + num(law.mu_roll) +
+              "); LIGGGHTS's rolling_friction cdt scales with the total normal force and has no slip regularisation, "
+              "grft's with the elastic force, regularised: it is not mapped. Export a medium without "
+              "\"rolling_resistance\", or run the scene in grft (grft dem intruder)");
+  require(law.grain_rotation,
+          "export to LIGGGHTS: the grains are held from turning (--no-rotation); LIGGGHTS integrates every grain's "
+          "spin (fix nve/sphere): run this controlled scene in grft (grft dem intruder)");
+}
+
+EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const TriMesh& mesh, const std::string& name,
+                                   const MeshIntrusionConfig& cfg, const std::string& medium_name,
+                                   const std::string& dir, double overlap_ref) {
+  const ContactLaw& law = bed.law();
+  check_liggghts_law(law);
+  MeshScene sc = place_mesh(bed, info.surface_z, mesh, name, cfg);
+  const World& w = sc.world;
+  const std::vector<double> rs = engine::radii(w.grains());
+  require(rs.size() <= kMaxGrainTypes, "export to LIGGGHTS: the bed has " + std::to_string(rs.size()) +
+                                           " grain sizes; at most " + std::to_string(kMaxGrainTypes) +
+                                           " are written (one atom type each, so each pair's radius and mass are exact)");
+  EngineExportReport rep;
+  rep.grains = w.grains().size();
+  rep.removed = sc.removed;
+  const std::size_t n = rs.size(), body_t = n + 1, wall_t = n + 2;
+  rep.types = static_cast<int>(n + 2);
+  if (!law.history) {
+    rep.overlap_ref = overlap_ref > 0 ? overlap_ref : lammps_overlap_ref(bed, info.surface_z, cfg.depth);
+    rep.notes.push_back("regularised Coulomb: LIGGGHTS's tangential no_history is viscous below the Coulomb bound with "
+                        "slope gammat m sqrt(R delta), grft's mu k delta^{3/2} / v_reg: matched at delta_ref = " +
+                        num(rep.overlap_ref) + " m only");
+  } else {
+    rep.notes.push_back("history spring: LIGGGHTS caps the spring alone at mu |F_n| and adds the tangential damping "
+                        "only while sticking; grft caps the spring and damping together");
+  }
+  const Grains& g = w.grains();
+  double top = 0;
+  for (std::size_t i = 0; i < g.size(); ++i) top = std::max(top, g.z[i] + g.r[i]);
+  const double d = w.spec().mean_diameter();
+  rep.zhi = std::max(top, sc.swept_top) + 10.0 * d;
+  for (const long s : sc.samples) rep.steps += s * sc.per_sample;
+  const std::vector<SampleKinematics> kin = kinematics(sc, cfg, info.surface_z);
+
+  engine::make_dir(dir);
+  const std::string scene = scene_text(rep, sc, cfg, info, bed, name, medium_name), scene_path = dir + "/" + kSceneFile;
+  if (engine::exists(scene_path))
+    require(read_file(scene_path) == scene,
+            dir + " holds an exported scene with other parameters (see its " + kSceneFile + "); use another directory");
+  engine::write_data(dir + "/data.grains", w, rs, n + 2, rep.zhi, kWriter);
+  write_stl(dir + "/intruder.stl", w.mesh_intruder()->mesh(), sc.start, sc.rotation, name);
+  write_checkpoint(dir + "/bed.grftdem", bed, info);
+
+  // Per-type-pair coefficients: grains with grains (mu_pp), with the body (mu_pi), with the
+  // walls (frictionless).
+  const double rho = w.spec().density;
+  std::vector<std::vector<double>> kn(n + 2, std::vector<double>(n + 2)), kt = kn, gamman = kn, gammat = kn, mu = kn;
+  auto put = [&](std::size_t a, std::size_t b, const LiggghtsPair& c) {
+    for (auto [i, j] : {std::pair{a, b}, std::pair{b, a}}) {
+      kn[i][j] = c.kn;
+      kt[i][j] = law.history ? c.kt : c.kn;  // no_history reads no kt; LIGGGHTS requires it positive
+      gamman[i][j] = c.gamman;
+      gammat[i][j] = c.gammat;
+      mu[i][j] = c.mu;
+    }
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i; j < n; ++j)
+      put(i, j, liggghts_pair(law, law.mu_pp, rs[i], mass_of(rho, rs[i]), rs[j], mass_of(rho, rs[j]), rep.overlap_ref));
+    put(i, body_t - 1, liggghts_pair(law, law.mu_pi, rs[i], mass_of(rho, rs[i]), 0, 0, rep.overlap_ref));
+    put(i, wall_t - 1, liggghts_pair(law, 0.0, rs[i], mass_of(rho, rs[i]), 0, 0, rep.overlap_ref));
+  }
+  const LiggghtsPair unused = liggghts_pair(law, law.mu_pi, rs[0], mass_of(rho, rs[0]), 0, 0, rep.overlap_ref);
+  for (std::size_t a : {body_t - 1, wall_t - 1})
+    for (std::size_t b : {body_t - 1, wall_t - 1}) put(a, b, unused);
+
+  const std::string model = std::string("model hertz/stiffness tangential ") + (law.history ? "history" : "no_history");
+  const Box& box = w.box();
+  rep.deck = dir + "/" + kDeck;
+  write_file_atomic(rep.deck, [&](std::ostream& o) {
+    o << std::setprecision(17);
+    o << "# " << kWriter << ": " << name << " in a 3D bed (" << medium_name << "), grft's scene.\n"
+      << "# Run: mpirun -np N liggghts -in in.liggghts -log log.liggghts; then: grft dem import " << dir << "\n"
+      << "# Law mapped term by term in docs/liggghts.md. Atom types 1-" << n << ": grain sizes (radii";
+    for (double r : rs) o << ' ' << r;
+    o << " m); " << body_t << ": the body; " << wall_t << ": the bed's walls.\n"
+      << "# Output: forces.txt, per sample of " << sc.per_sample
+      << " steps, the mean force (N) and torque about the body origin (N m) that the grains exert on the body,\n"
+      << "# and the origin where LIGGGHTS moved it (m).\n\n"
+      << "atom_style granular\natom_modify map array\nboundary f f fm\nnewton off\ncommunicate single vel yes\n"
+      << "units si\nprocessors * * 1\nread_data data.grains\n\n"
+      << "neighbor " << w.numerics().skin * w.spec().d_small << " bin\nneigh_modify delay 0\n\n";
+    o << pair_matrix("m1", "kn", kn) << pair_matrix("m2", "kt", kt) << pair_matrix("m3", "gamman", gamman)
+      << pair_matrix("m4", "gammat", gammat) << pair_matrix("m5", "coefficientFriction", mu);
+    o << "\npair_style gran " << model << " limitForce on\npair_coeff * *\n"
+      << "timestep " << w.dt() << "\nfix gravity all gravity " << w.gravity() << " vector 0.0 0.0 -1.0\n\n"
+      << "# frictionless walls: x = 0, x = lx, y = 0, y = ly, floor z = 0\n";
+    const char* planes[5][2] = {{"xw0", "xplane 0"}, {"xw1", "xplane"}, {"yw0", "yplane 0"}, {"yw1", "yplane"}, {"zw0", "zplane 0"}};
+    for (int k = 0; k < 5; ++k) {
+      o << "fix " << planes[k][0] << " all wall/gran " << model << " limitForce on primitive type " << wall_t << ' '
+        << planes[k][1];
+      if (k == 1) o << ' ' << num(box.lx);
+      if (k == 3) o << ' ' << num(box.ly);
+      o << '\n';
+    }
+    o << "\n# the body\nfix body all mesh/surface/stress file intruder.stl type " << body_t
+      << " stress on reference_point " << vec(sc.start) << "\nfix bodywall all wall/gran " << model
+      << " limitForce on mesh n_meshes 1 meshes body\n\nfix integrate all nve/sphere\n"
+      << "fix forces all ave/time 1 " << sc.per_sample << ' ' << sc.per_sample;
+    for (int c = 1; c <= 9; ++c) o << " f_body[" << c << ']';
+    o << " file " << kForcesFile << "\nthermo_style custom step atoms ke f_body[1] f_body[3]\nthermo "
+      << 20 * sc.per_sample << "\n";
+    Pose pose{sc.start, sc.rotation};
+    std::size_t next = 0;  // the first sample of the segment
+    for (std::size_t k = 0; k < cfg.motion.size(); ++k) {
+      const MeshMotionSegment& m = cfg.motion[k];
+      const long steps = sc.samples[k] * sc.per_sample;
+      const double wn = m.omega.norm();
+      o << "\n# motion segment " << k + 1 << ": v = (" << vec(m.velocity) << ") m/s, omega = (" << vec(m.omega)
+        << ") rad/s, " << sc.samples[k] << " samples\n";
+      const bool moves = m.velocity.squaredNorm() > 0.0, turns = wn > 0.0;
+      // linear first: the rotation's axis then moves with the body (LIGGGHTS superposes movers
+      // in the order they are defined).
+      if (moves) o << "fix lin" << k + 1 << " all move/mesh mesh body linear " << vec(m.velocity) << '\n';
+      if (turns)
+        o << "fix rot" << k + 1 << " all move/mesh mesh body rotate origin " << vec(pose.p) << " axis "
+          << vec(m.omega / wn) << " period " << num(2.0 * kPi / wn) << '\n';
+      o << "run " << steps << '\n';
+      if (turns) o << "unfix rot" << k + 1 << '\n';
+      if (moves) o << "unfix lin" << k + 1 << '\n';
+      next += static_cast<std::size_t>(sc.samples[k]);
+      if (next > 0) pose = kin[next - 1].end;
+    }
+  });
+  write_file_atomic(dir + "/" + kSamplesFile, [&](std::ostream& o) {
+    o << "# " << kWriter << ": grft's kinematics of the body, per sample: its segment, the end pose (origin, "
+      << "rotation row by row), the mean origin, and the mean depth of the origin and of the top below the surface\n"
+      << std::setprecision(17);
+    for (const SampleKinematics& k : kin) {
+      o << k.segment + 1 << ' ' << vec(k.end.p);
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) o << ' ' << k.end.R(i, j);
+      o << ' ' << vec(k.mean_origin) << ' ' << k.depth << ' ' << k.top_depth << '\n';
+    }
+  });
+  write_file_atomic(scene_path, [&](std::ostream& o) { o << scene; });
+  write_file_atomic(dir + "/run-liggghts", [&](std::ostream& o) {
+    o << "#!/usr/bin/env bash\n# Runs the exported scene with LIGGGHTS: run-liggghts [RANKS] (default 2).\n"
+      << "set -euo pipefail\ncd \"$(dirname \"$0\")\"\nranks=${1:-2}\n"
+      << "mpirun --allow-run-as-root --oversubscribe -np \"$ranks\" liggghts -in " << kDeck << " -log " << kLog
+      << " -echo none -screen none\n";
+  });
+  ::chmod((dir + "/run-liggghts").c_str(), 0755);
+  const double core_hours_hint = static_cast<double>(rep.grains) * static_cast<double>(rep.steps) / 1e6 / 3600.0;
+  write_file_atomic(dir + "/slurm.sh", [&](std::ostream& o) {
+    o << "#!/usr/bin/env bash\n# A Slurm job for this scene: sbatch slurm.sh. " << rep.grains << " grains, " << rep.steps
+      << " steps: about " << std::setprecision(3) << core_hours_hint
+      << " core-hours at 1e6 particle-steps per core-second (LIGGGHTS's order on one core; measure yours with\n"
+      << "# a short run first). Keep several thousand grains per rank. A LIGGGHTS run cannot resume a move/mesh\n"
+      << "# segment from a restart file in the middle of a segment here: each segment is one run.\n"
+      << "#SBATCH --job-name=grft-liggghts\n#SBATCH --ntasks=" << std::max<std::size_t>(1, rep.grains / 5000)
+      << "\n#SBATCH --time=" << std::max(1, static_cast<int>(std::ceil(2.0 * core_hours_hint))) << ":00:00\n"
+      << "set -euo pipefail\ncd \"$SLURM_SUBMIT_DIR\"\nsrun liggghts -in " << kDeck << " -log " << kLog
+      << " -echo none -screen none\n";
+  });
+  return rep;
+}
+
+EngineImport import_liggghts(const std::string& dir) {
+  const std::string scene_path = dir + "/" + kSceneFile;
+  require(engine::exists(scene_path), dir + ": no " + kSceneFile + " (not a directory written by " + kWriter + ")");
+  const auto keys = engine::parse_keys(read_file(scene_path));
+  auto number = [&](const std::string& k) { return engine::key_number(keys, k, scene_path, kWriter); };
+  auto numbers = [&](const std::string& k, std::size_t count) {
+    const auto it = keys.find(k);
+    require(it != keys.end(), scene_path + ": missing key '" + k + "'");
+    std::istringstream in(it->second);
+    std::vector<double> v;
+    std::string cell;
+    while (in >> cell) {
+      double x = 0;
+      require(parse_double(cell, x) && std::isfinite(x), scene_path + ": key '" + k + "': '" + cell + "' is not a number");
+      v.push_back(x);
+    }
+    require(v.size() == count, scene_path + ": key '" + k + "' holds " + std::to_string(v.size()) + " numbers, " +
+                                   std::to_string(count) + " expected");
+    return v;
+  };
+  require(keys.count("engine") && keys.at("engine") == "liggghts", scene_path + ": not a LIGGGHTS scene");
+  EngineImport im;
+  im.engine = "liggghts";
+  im.medium = keys.count("medium") ? keys.at("medium") : "";
+  im.dt = number("dt_s");
+  im.lx = number("lx_m");
+  im.ly = number("ly_m");
+  const long per_sample = std::lround(number("steps_per_sample"));
+  const std::size_t nseg = static_cast<std::size_t>(std::lround(number("segments")));
+  require(per_sample > 0 && nseg > 0 && nseg <= 100, scene_path + ": bad steps_per_sample or segments");
+  std::vector<long> samples;
+  for (std::size_t k = 0; k < nseg; ++k) {
+    const std::vector<double> v = numbers("segment_" + std::to_string(k + 1), 8);
+    im.cfg.motion.push_back({{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, v[6]});
+    samples.push_back(std::lround(v[7]));
+  }
+  const std::vector<double> p0 = numbers("start_m", 3), r0 = numbers("start_rotation", 9);
+  Pose pose{{p0[0], p0[1], p0[2]}, Eigen::Matrix3d::Identity()};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) pose.R(i, j) = r0[static_cast<std::size_t>(3 * i + j)];
+  im.cfg.rotation = pose.R;
+  const double surface_z = number("surface_z_m"), grain_d = number("mean_diameter_m");
+
+  // grft's kinematics per sample, as the export computed them.
+  const std::vector<std::vector<double>> kin = read_rows(dir + "/" + kSamplesFile, kSampleColumns);
+  IntrusionResult& res = im.result;
+  res.intruder = keys.count("intruder") ? keys.at("intruder") : "mesh";
+  res.surface_z = surface_z;
+  res.per_sample = per_sample;
+  res.grains = static_cast<std::size_t>(std::lround(number("grains")));
+  res.removed = static_cast<std::size_t>(std::lround(number("removed")));
+  const std::string fpath = dir + "/" + kForcesFile;
+  require(engine::exists(fpath), fpath + ": missing (has the scene been run? " + dir + "/run-liggghts)");
+  const std::vector<std::vector<double>> rows = read_rows(fpath, kColumns);
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    require(std::lround(rows[r][0]) == static_cast<long>(r + 1) * per_sample,
+            fpath + ": row " + std::to_string(r + 1) + " is at step " + num(rows[r][0]) + ", expected " +
+                std::to_string(static_cast<long>(r + 1) * per_sample) + " (one row per sample of " +
+                std::to_string(per_sample) + " steps)");
+  std::size_t expected = 0;
+  for (const long s : samples) expected += static_cast<std::size_t>(s);
+  require(rows.size() == expected, fpath + ": " + std::to_string(rows.size()) + " samples of " +
+                                       std::to_string(expected) + " (did the LIGGGHTS run finish? see " + dir + "/" +
+                                       kLog + ")");
+  require(kin.size() == expected, dir + "/" + kSamplesFile + ": " + std::to_string(kin.size()) + " samples, the scene has " +
+                                      std::to_string(expected));
+  long step = 0;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const std::vector<double>& v = rows[r];
+    const std::vector<double>& k = kin[r];
+    Eigen::Matrix3d R;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) R(i, j) = k[static_cast<std::size_t>(4 + 3 * i + j)];
+    step += per_sample;
+    // The engine's reference point is the body origin as it moved it: its mean over the sample
+    // against grft's kinematics checks the mapping of the motion.
+    im.max_origin_error =
+        std::max(im.max_origin_error, (Eigen::Vector3d(v[7], v[8], v[9]) - Eigen::Vector3d(k[13], k[14], k[15])).norm());
+    push_mesh_sample(res, static_cast<int>(std::lround(k[0])) - 1, static_cast<double>(step) * im.dt,
+                     {k[1], k[2], k[3]}, im.cfg.rotation, R, k[16], k[17], {v[1], v[2], v[3]}, {v[4], v[5], v[6]});
+  }
+  res.steps = step;
+  summarise_mesh_segments(res, im.cfg, grain_d);
+  const engine::LogRuns log = engine::read_log_runs(dir + "/" + kLog);
+  im.version = log.first_line;
+  res.wall_seconds = log.seconds;
+  if (log.seconds > 0) res.particle_steps_per_second = log.steps * static_cast<double>(log.atoms) / log.seconds;
+  return im;
+}
+
+}  // namespace grft::dem
