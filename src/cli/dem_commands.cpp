@@ -225,7 +225,12 @@ void print_bed(const BedReport& r, const World& w, std::ostream& os = std::cout)
 World bed_for(const BedConfig& bc, BedInfo& info) {
   if (!S.bed_file.empty()) {
     World w = read_checkpoint(S.bed_file, info, S.threads);
-    require_bed_matches(w, bc, S.bed_file);
+    // A bed's size is its own unless an option asks for another (a sized or exported scene's bed
+    // then reruns with --bed alone).
+    BedConfig asked = bc;
+    if (!given("--lx") && !S.paper_bed) asked.lx = w.box().lx;
+    if (!given("--ly") && !S.paper_bed) asked.ly = w.box().ly;
+    require_bed_matches(w, asked, S.bed_file);
     w.set_sleep(bc.sleep);
     return w;
   }

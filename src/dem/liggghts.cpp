@@ -283,18 +283,23 @@ EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const 
       << "# frictionless walls: x = 0, x = lx, y = 0, y = ly, floor z = 0\n";
     const char* planes[5][2] = {{"xw0", "xplane 0"}, {"xw1", "xplane"}, {"yw0", "yplane 0"}, {"yw1", "yplane"}, {"zw0", "zplane 0"}};
     for (int k = 0; k < 5; ++k) {
-      o << "fix " << planes[k][0] << " all wall/gran " << model << " limitForce on primitive type " << wall_t << ' '
-        << planes[k][1];
+      o << "fix " << planes[k][0] << " all wall/gran " << model << " primitive type " << wall_t << ' ' << planes[k][1];
       if (k == 1) o << ' ' << num(box.lx);
       if (k == 3) o << ' ' << num(box.ly);
-      o << '\n';
+      o << " limitForce on\n";
     }
     o << "\n# the body\nfix body all mesh/surface/stress file intruder.stl type " << body_t
       << " stress on reference_point " << vec(sc.start) << "\nfix bodywall all wall/gran " << model
-      << " limitForce on mesh n_meshes 1 meshes body\n\nfix integrate all nve/sphere\n"
+      << " mesh n_meshes 1 meshes body limitForce on\n\nfix integrate all nve/sphere\n"
+      << "# each sample's means, printed at full precision (ave/time's own file keeps 6 digits)\n"
       << "fix forces all ave/time 1 " << sc.per_sample << ' ' << sc.per_sample;
     for (int c = 1; c <= 9; ++c) o << " f_body[" << c << ']';
-    o << " file " << kForcesFile << "\nthermo_style custom step atoms ke f_body[1] f_body[3]\nthermo "
+    o << "\nvariable step equal step\n";
+    for (int c = 1; c <= 9; ++c) o << "variable f" << c << " equal f_forces[" << c << "]\n";
+    o << "fix out all print " << sc.per_sample << " \"${step}";
+    for (int c = 1; c <= 9; ++c) o << " ${f" << c << '}';
+    o << "\" file " << kForcesFile << " screen no title \"# step, force (N), torque about the origin (N m), origin (m)\"\n"
+      << "thermo_style custom step atoms ke f_body[1] f_body[3]\nthermo "
       << 20 * sc.per_sample << "\n";
     Pose pose{sc.start, sc.rotation};
     std::size_t next = 0;  // the first sample of the segment
@@ -334,7 +339,7 @@ EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const 
     o << "#!/usr/bin/env bash\n# Runs the exported scene with LIGGGHTS: run-liggghts [RANKS] (default 2).\n"
       << "set -euo pipefail\ncd \"$(dirname \"$0\")\"\nranks=${1:-2}\n"
       << "mpirun --allow-run-as-root --oversubscribe -np \"$ranks\" liggghts -in " << kDeck << " -log " << kLog
-      << " -echo none -screen none\n";
+      << " -echo none > screen.liggghts\n";
   });
   ::chmod((dir + "/run-liggghts").c_str(), 0755);
   const double core_hours_hint = static_cast<double>(rep.grains) * static_cast<double>(rep.steps) / 1e6 / 3600.0;
@@ -347,7 +352,7 @@ EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const 
       << "#SBATCH --job-name=grft-liggghts\n#SBATCH --ntasks=" << std::max<std::size_t>(1, rep.grains / 5000)
       << "\n#SBATCH --time=" << std::max(1, static_cast<int>(std::ceil(2.0 * core_hours_hint))) << ":00:00\n"
       << "set -euo pipefail\ncd \"$SLURM_SUBMIT_DIR\"\nsrun liggghts -in " << kDeck << " -log " << kLog
-      << " -echo none -screen none\n";
+      << " -echo none > screen.liggghts\n";
   });
   return rep;
 }
