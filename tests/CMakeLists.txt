@@ -92,7 +92,7 @@ endif()
 
 # The DEM: small fast scenes (seconds), sharing one small settled bed per binary.
 add_executable(grft_dem_tests dem/test_contact.cpp dem/test_intruder.cpp dem/test_world.cpp dem/test_world_sleep.cpp dem/test_rolling.cpp dem/test_body_friction.cpp dem/test_scene.cpp
-  dem/test_intrusion.cpp dem/test_surface_elements.cpp dem/test_medium.cpp dem/test_mesh_intruder.cpp dem/test_generic_sweep.cpp dem/test_lammps.cpp)
+  dem/test_intrusion.cpp dem/test_surface_elements.cpp dem/test_medium.cpp dem/test_mesh_intruder.cpp dem/test_generic_sweep.cpp dem/test_lammps.cpp dem/test_liggghts.cpp)
 target_link_libraries(grft_dem_tests PRIVATE grft::dem grft_test_main grft_warnings)
 target_include_directories(grft_dem_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/dem)
 target_compile_definitions(grft_dem_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -118,6 +118,19 @@ if(GRFT_LMP AND GRFT_MPIRUN)
   set_tests_properties("dem: LAMMPS runs the exported scene (slow)" PROPERTIES LABELS slow TIMEOUT 600)
 else()
   message(STATUS "lmp or mpirun not found: the slow LAMMPS test is not registered")
+endif()
+
+# LIGGGHTS itself (Debian: liggghts, openmpi-bin): a slow-labelled test as LAMMPS's above.
+find_program(GRFT_LIGGGHTS liggghts)
+if(GRFT_LIGGGHTS AND GRFT_MPIRUN)
+  add_executable(grft_liggghts_run_test dem/test_liggghts_run.cpp)
+  target_link_libraries(grft_liggghts_run_test PRIVATE grft::dem grft_test_main grft_warnings)
+  target_include_directories(grft_liggghts_run_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/dem)
+  target_compile_definitions(grft_liggghts_run_test PRIVATE GRFT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
+  add_test(NAME "dem: LIGGGHTS runs the exported mesh scene (slow)" COMMAND grft_liggghts_run_test)
+  set_tests_properties("dem: LIGGGHTS runs the exported mesh scene (slow)" PROPERTIES LABELS slow TIMEOUT 600)
+else()
+  message(STATUS "liggghts or mpirun not found: the slow LIGGGHTS test is not registered")
 endif()
 
 # The Python module's tests (pytest, Debian's /usr/bin/python3 with python3-numpy).

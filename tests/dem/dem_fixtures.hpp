@@ -35,6 +35,25 @@ inline const SmallBed& small_bed() {
   return bed;
 }
 
+/// A small 3D bed with walls on every side (12 x 8 x 8 PD, about 900 grains), made once per
+/// test binary: the mesh intruders' bed.
+inline const SmallBed& small_bed3() {
+  static const SmallBed bed = [] {
+    dem::BedConfig c;
+    c.lx = 12 * dem::kPD;
+    c.ly = 8 * dem::kPD;
+    c.depth = 8 * dem::kPD;
+    c.periodic_y = false;
+    c.seed = 3;
+    c.settle_speed = 0.01;
+    c.settle_min_time = 0.03;
+    SmallBed b;
+    b.world = std::make_unique<dem::World>(dem::prepare_bed(c, b.report));
+    return b;
+  }();
+  return bed;
+}
+
 /// A drag in the small bed: centre 5 PD deep, starting 1.5 PD from the wall, `travel` PD.
 inline dem::DragConfig small_drag(double travel_pd) {
   dem::DragConfig c;

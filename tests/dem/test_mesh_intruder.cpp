@@ -158,27 +158,8 @@ TEST_CASE("dem world: walls in y bounce a grain with the law's wall restitution"
 }
 
 namespace {
-// A small 3D bed with walls on every side (12 x 8 x 8 PD, about 900 grains), made once.
-struct Bed3 {
-  BedReport report;
-  std::unique_ptr<World> world;
-};
-const Bed3& bed3() {
-  static const Bed3 b = [] {
-    BedConfig c;
-    c.lx = 12 * kPD;
-    c.ly = 8 * kPD;
-    c.depth = 8 * kPD;
-    c.periodic_y = false;
-    c.seed = 3;
-    c.settle_speed = 0.01;
-    c.settle_min_time = 0.03;
-    Bed3 out;
-    out.world = std::make_unique<World>(prepare_bed(c, out.report));
-    return out;
-  }();
-  return b;
-}
+using Bed3 = grft::test::SmallBed;
+const Bed3& bed3() { return grft::test::small_bed3(); }
 }  // namespace
 
 TEST_CASE("dem mesh intrusion: 3D momentum balance of grains, walls, gravity and a turning sphere", "[dem]") {
