@@ -525,7 +525,16 @@ void write_elements(const IntrusionResult& r, const std::string& what) {
   });
 }
 
-int run_general_intrusion() {
+// A section's scene through the periodic slab (any section, any motion): what `dem intruder`
+// runs and `dem export` writes for another engine.
+struct SectionSetup {
+  CrossSection sec;
+  IntrusionConfig ic;
+  std::string sized;
+  BedInfo info;
+  World bed;
+};
+SectionSetup section_setup() {
   // Everything is checked before the bed is prepared.
   require_outputs_writable();
   const CrossSection sec = general_section();
@@ -561,18 +570,23 @@ int run_general_intrusion() {
     plan_start(Box{bc.lx, bc.ly}, bc.grains, bc.depth - bc.grains.mean_diameter(), body, ic);
   BedInfo info;
   World bed = bed_for(bc, info);
-  const IntrusionResult r = intrude(bed, info.surface_z, sec, ic, printer());
-  write_elements(r, r.intruder);
-  const DemMedium med = medium();
+  return SectionSetup{sec, std::move(ic), std::move(sized), info, std::move(bed)};
+}
+
+// The result of a section's intrusion, run here or imported from another engine.
+int print_section_result(const IntrusionResult& r, const IntrusionConfig& ic, const std::string& medium_name, double lx,
+                         double ly, double surface_z, double dt, const std::string& sized,
+                         const nlohmann::json& engine = nullptr) {
   nlohmann::json j;
   j["intruder"] = r.intruder;
-  j["medium"] = med.name;
+  j["medium"] = medium_name;
   j["section_file"] = S.section_file;
   if (!S.elements_file.empty()) j["elements_file"] = S.elements_file;
   j["length_m"] = ic.length;
   j["start_depth_m"] = ic.depth;
-  j["bed"] = {{"lx_m", bed.box().lx}, {"ly_m", bed.box().ly}, {"surface_z_m", info.surface_z},
-              {"grains", r.grains}, {"removed", r.removed}, {"dt_s", bed.dt()}, {"sized", sized}};
+  j["bed"] = {{"lx_m", lx}, {"ly_m", ly}, {"surface_z_m", surface_z},
+              {"grains", r.grains}, {"removed", r.removed}, {"dt_s", dt}, {"sized", sized}};
+  if (!engine.is_null()) j["engine"] = engine;
   nlohmann::json segs = nlohmann::json::array();
   for (std::size_t k = 0; k < r.segments.size(); ++k) {
     const SegmentSummary& s = r.segments[k];
@@ -608,7 +622,7 @@ int run_general_intrusion() {
   j["wall_s"] = r.wall_seconds;
   if (!S.series.empty()) {
     write_file_atomic(S.series, [&](std::ostream& o) {
-      o << "# grft dem intruder " << r.intruder << " in " << med.name << ": per sample, forces per length l = "
+      o << "# grft dem intruder " << r.intruder << " in " << medium_name << ": per sample, forces per length l = "
         << ic.length << " m (N), torque M_y about the body origin (N m)\n";
       o << "time_s,segment,x_m,z_m,angle_rad,depth_m,Fx,Fz,My\n" << std::setprecision(10);
       for (std::size_t k = 0; k < r.time.size(); ++k)
@@ -620,7 +634,7 @@ int run_general_intrusion() {
     std::cout << j.dump(2) << '\n';
     return 0;
   }
-  std::cout << std::setprecision(4) << r.intruder << " in " << med.name << ", l = " << ic.length << " m, start depth "
+  std::cout << std::setprecision(4) << r.intruder << " in " << medium_name << ", l = " << ic.length << " m, start depth "
             << ic.depth << " m (" << ic.depth / kPD << " PD), " << r.grains << " grains:\n";
   for (std::size_t k = 0; k < r.segments.size(); ++k) {
     const SegmentSummary& s = r.segments[k];
@@ -638,6 +652,14 @@ int run_general_intrusion() {
     if (!s.note.empty()) std::cout << "    " << s.note << '\n';
   }
   return 0;
+}
+
+int run_general_intrusion() {
+  SectionSetup m = section_setup();
+  const IntrusionResult r = intrude(m.bed, m.info.surface_z, m.sec, m.ic, printer());
+  write_elements(r, r.intruder);
+  return print_section_result(r, m.ic, medium().name, m.bed.box().lx, m.bed.box().ly, m.info.surface_z, m.bed.dt(),
+                              m.sized);
 }
 
 // The axis of --omega: +y, or --omega-axis (a mesh intruder's, any direction; normalised).
@@ -802,18 +824,26 @@ int run_export() {
           "--engine lammps: a `dem intruder` scene is not written for LAMMPS yet; `grft dem export-lammps` writes the "
           "plate sweep and the cylinder and square rods, dragged or pressed, and --engine liggghts a mesh intruder with "
           "any motion");
-  require(!S.mesh_file.empty() || S.shape == "sphere",
-          "--engine liggghts: a section through the periodic slab is not exported (its mesh would cross the periodic "
-          "boundary); give the body as a closed mesh (--mesh, or --shape sphere) in a 3D bed, or export a rod with "
-          "`grft dem export-lammps --rod`");
   for (const char* o : {"--table", "--series", "--elements", "--vtk", "--surface-bins", "--json"})
     require(!given(o), std::string(o) + " is for a run here (grft dem intruder); an exported scene runs in the engine "
                                         "(then grft dem import DIR --series ... reads it back)");
-  MeshSetup m = mesh_setup();
-  const EngineExportReport rep = export_liggghts(m.bed, m.info, m.mesh, m.name, m.mc, medium().name, S.out, S.overlap_ref);
+  const bool mesh = !S.mesh_file.empty() || S.shape == "sphere";
+  EngineExportReport rep;
+  std::size_t segments = 0;
+  if (mesh) {
+    MeshSetup m = mesh_setup();
+    rep = export_liggghts(m.bed, m.info, m.mesh, m.name, m.mc, medium().name, S.out, S.overlap_ref);
+    segments = m.mc.motion.size();
+  } else {
+    require(!given("--omega-axis"), "--omega-axis is for a mesh intruder: a section through the periodic slab turns "
+                                    "about y only");
+    SectionSetup m = section_setup();
+    rep = export_liggghts(m.bed, m.info, m.sec, m.ic, medium().name, S.out, S.overlap_ref);
+    segments = m.ic.motion.size();
+  }
   std::cout << "wrote " << S.out << " for LIGGGHTS: " << rep.grains << " grains (" << rep.removed
             << " removed at the body's insertion), " << rep.types << " atom types, " << rep.steps << " steps in "
-            << m.mc.motion.size() << " segment(s)\n";
+            << segments << " segment(s)\n";
   for (const std::string& n : rep.notes) std::cout << "  mapped approximately: " << n << '\n';
   std::cout << "run: " << S.out << "/run-liggghts [RANKS]; then: grft dem import " << S.out << '\n';
   return 0;
@@ -827,6 +857,9 @@ int run_import() {
   if (!S.json && im.max_origin_error > 1e-6)
     std::cerr << "grft: warning: the engine moved the body's origin up to " << im.max_origin_error
               << " m from grft's kinematics\n";
+  if (im.section)
+    return print_section_result(im.result, im.section_cfg, im.medium, im.lx, im.ly, im.result.surface_z, im.dt, "",
+                                engine);
   return print_mesh_result(im.result, im.cfg.motion, im.result.intruder, im.medium, im.lx, im.ly, im.result.surface_z,
                            im.dt, "", engine);
 }

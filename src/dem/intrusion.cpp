@@ -344,15 +344,15 @@ void summarise_segment(const IntrusionResult& r, const MotionSegment& m, double 
   s.note = note.str();
 }
 
-IntrusionResult intrude(const World& bed, double surface_z, const CrossSection& section, const IntrusionConfig& cfg,
-                        const Progress& progress, const IntrusionHooks& hooks) {
+SectionScene place_section(const World& bed, double surface_z, const CrossSection& section, const IntrusionConfig& cfg) {
   cfg.validate();
-  const auto t0 = std::chrono::steady_clock::now();
-  World w = copy_world(bed);
+  SectionScene sc{copy_world(bed), {}, cfg.angle, 0, {}, 0};
+  World& w = sc.world;
   auto intr = std::make_unique<Intruder>(section);
   intr->position = plan_start(w, surface_z, *intr, cfg);
   intr->angle = cfg.angle;
   intr->leading_normal = cfg.leading_normal;
+  sc.start = intr->position;
   double vmax = 0.0;
   std::vector<double> durations;
   for (const auto& m : cfg.motion) {
@@ -360,14 +360,27 @@ IntrusionResult intrude(const World& bed, double surface_z, const CrossSection& 
     durations.push_back(m.duration);
   }
   const Sampling plan = plan_sampling(cfg.sample_steps, vmax, w.dt(), durations);
-  const long per_sample = plan.per_sample, total = plan.total;
-  const std::vector<long>& seg_samples = plan.samples;
+  sc.per_sample = plan.per_sample;
+  sc.samples = plan.samples;
+  sc.removed = remove_overlapping(w.grains_mut(), *intr);
+  w.set_intruder(std::move(intr));
+  return sc;
+}
+
+IntrusionResult intrude(const World& bed, double surface_z, const CrossSection& section, const IntrusionConfig& cfg,
+                        const Progress& progress, const IntrusionHooks& hooks) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SectionScene sc = place_section(bed, surface_z, section, cfg);
+  World& w = sc.world;
+  const long per_sample = sc.per_sample;
+  long total = 0;
+  for (const long n : sc.samples) total += n * per_sample;
+  const std::vector<long>& seg_samples = sc.samples;
   IntrusionResult res;
   res.intruder = section.name();
   res.surface_z = surface_z;
   res.per_sample = per_sample;
-  res.removed = remove_overlapping(w.grains_mut(), *intr);
-  w.set_intruder(std::move(intr));
+  res.removed = sc.removed;
   const bool elements = cfg.element_size > 0.0;
   w.record_contacts(cfg.record_contacts || elements);
   Intruder& in = *w.intruder();

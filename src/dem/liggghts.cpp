@@ -8,10 +8,12 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "engine_files.hpp"
 #include "grft/dem/lammps.hpp"
+#include "grft/dem/intruder.hpp"
 #include "grft/dem/mesh_intruder.hpp"
 #include "grft/error.hpp"
 #include "grft/io.hpp"
@@ -29,8 +31,9 @@ constexpr std::size_t kMaxGrainTypes = 16;
 // Columns of forces.txt after the step: the body's force (3), torque about its origin (3) and
 // the origin as LIGGGHTS moved it (3), each the mean over the sample's steps.
 constexpr std::size_t kColumns = 10;
-// grft-samples.txt: segment, end origin (3), end rotation (9), mean origin (3), depth, top depth.
-constexpr std::size_t kSampleColumns = 18;
+// grft-samples.txt: segment, end origin (3), end rotation (9), mean origin (3), depth, top depth,
+// end angle about +y (sections).
+constexpr std::size_t kSampleColumns = 19;
 
 using engine::num;
 
@@ -68,13 +71,33 @@ void write_stl(const std::string& path, const TriMesh& mesh, const Eigen::Vector
   (void)name;
 }
 
+// What the deck and the import need of a scene, mesh or section alike: the placed world, the
+// body (body frame) at its start pose, its motion in 3D, the sampling plan.
+struct Scene3 {
+  const World* world = nullptr;  // grains removed, the intruder set
+  TriMesh mesh;                  // body frame
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  std::vector<MeshMotionSegment> motion;
+  long per_sample = 0;
+  std::vector<long> samples;
+  std::size_t removed = 0;
+  double swept_top = 0;
+  bool section = false;           // a prism through the periodic slab
+  const Intruder* outline = nullptr;  // sections: the exact outline, for the top's height
+  double force_scale = 1.0;       // sections: l / ly (forces per length l)
+  double start_depth = 0;         // m, the origin below the surface at the start
+};
+
 // The body's pose through the motion, as World::step moves it (each step by v dt, and turned
-// about its origin by |w| dt about w): per sample its end pose, its mean origin, and the mean
-// depths of its origin and top below the surface over the sample's steps (what intrude_mesh()
-// records). The export writes these; the import pairs them with the engine's forces.
+// about its origin by |w| dt about w; a section's angle by omega dt): per sample its end pose,
+// its mean origin, and the mean depths of its origin and top below the surface over the
+// sample's steps (what intrude_mesh() and intrude() record). The export writes these; the
+// import pairs them with the engine's forces.
 struct Pose {
   Eigen::Vector3d p;
   Eigen::Matrix3d R;
+  double angle = 0;  // sections: about +y
 };
 struct SampleKinematics {
   int segment = 0;
@@ -82,13 +105,22 @@ struct SampleKinematics {
   Eigen::Vector3d mean_origin = Eigen::Vector3d::Zero();
   double depth = 0, top_depth = 0;
 };
-std::vector<SampleKinematics> kinematics(const MeshScene& sc, const MeshIntrusionConfig& cfg, double surface_z) {
-  const TriMesh& mesh = sc.world.mesh_intruder()->mesh();
-  const double dt = sc.world.dt(), inv = 1.0 / static_cast<double>(sc.per_sample);
-  Pose pose{sc.start, sc.rotation};
+std::vector<SampleKinematics> kinematics(const Scene3& sc, double surface_z) {
+  const double dt = sc.world->dt(), inv = 1.0 / static_cast<double>(sc.per_sample);
+  Pose pose{sc.start, sc.rotation, sc.section ? sc.outline->angle : 0.0};
+  std::optional<Intruder> outline;
+  if (sc.section) outline.emplace(*sc.outline);
+  auto top = [&](const Pose& q) {
+    if (!sc.section) return mesh_top_z(sc.mesh, q.p, q.R);
+    outline->position = {q.p.x(), q.p.z()};
+    outline->angle = q.angle;
+    Eigen::Vector2d lo, hi;
+    outline->world_bounds(lo, hi);
+    return hi.y();
+  };
   std::vector<SampleKinematics> out;
-  for (std::size_t k = 0; k < cfg.motion.size(); ++k) {
-    const MeshMotionSegment& m = cfg.motion[k];
+  for (std::size_t k = 0; k < sc.motion.size(); ++k) {
+    const MeshMotionSegment& m = sc.motion[k];
     const double wn = m.omega.norm();
     for (long s = 0; s < sc.samples[k]; ++s) {
       SampleKinematics sk;
@@ -96,9 +128,10 @@ std::vector<SampleKinematics> kinematics(const MeshScene& sc, const MeshIntrusio
       for (long q = 0; q < sc.per_sample; ++q) {
         pose.p += dt * m.velocity;
         if (wn > 0.0) pose.R = Eigen::AngleAxisd(wn * dt, m.omega / wn).toRotationMatrix() * pose.R;
+        pose.angle += dt * m.omega.y();
         sk.mean_origin += pose.p;
         sk.depth += surface_z - pose.p.z();
-        sk.top_depth += surface_z - mesh_top_z(mesh, pose.p, pose.R);
+        sk.top_depth += surface_z - top(pose);
       }
       sk.mean_origin *= inv;
       sk.depth *= inv;
@@ -110,26 +143,27 @@ std::vector<SampleKinematics> kinematics(const MeshScene& sc, const MeshIntrusio
   return out;
 }
 
-std::string scene_text(const EngineExportReport& rep, const MeshScene& sc, const MeshIntrusionConfig& cfg,
-                       const BedInfo& info, const World& bed, const std::string& name, const std::string& medium) {
+std::string scene_text(const EngineExportReport& rep, const Scene3& sc, const BedInfo& info, const World& bed,
+                       const std::string& name, const std::string& medium) {
   std::ostringstream o;
   o << "# grft dem export --engine liggghts: the scene's identity and what grft dem import reads\n"
-    << "engine: liggghts\nintruder: " << name << "\nmedium: " << medium << "\ndt_s: " << num(bed.dt())
-    << "\nsteps_per_sample: " << sc.per_sample << "\nsegments: " << cfg.motion.size() << '\n';
-  for (std::size_t k = 0; k < cfg.motion.size(); ++k) {
-    const MeshMotionSegment& m = cfg.motion[k];
+    << "engine: liggghts\nkind: " << (sc.section ? "section" : "mesh") << "\nintruder: " << name
+    << "\nmedium: " << medium << "\ndt_s: " << num(bed.dt()) << "\nsteps_per_sample: " << sc.per_sample
+    << "\nsegments: " << sc.motion.size() << '\n';
+  for (std::size_t k = 0; k < sc.motion.size(); ++k) {
+    const MeshMotionSegment& m = sc.motion[k];
     o << "segment_" << k + 1 << ": " << vec(m.velocity) << ' ' << vec(m.omega) << ' ' << num(m.duration) << ' '
       << sc.samples[k] << '\n';
   }
   o << "start_m: " << vec(sc.start) << "\nstart_rotation:";
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) o << ' ' << num(sc.rotation(i, j));
-  o << "\nsurface_z_m: " << num(info.surface_z) << "\nbulk_fraction: " << num(info.bulk_fraction)
+  o << "\nstart_depth_m: " << num(sc.start_depth) << "\nforce_scale: " << num(sc.force_scale)
+    << "\nsurface_z_m: " << num(info.surface_z) << "\nbulk_fraction: " << num(info.bulk_fraction)
     << "\nbed_seed: " << info.seed << "\nmean_diameter_m: " << num(bed.spec().mean_diameter())
     << "\nlx_m: " << num(bed.box().lx) << "\nly_m: " << num(bed.box().ly) << "\nzhi_m: " << num(rep.zhi)
     << "\ngrains: " << rep.grains << "\nremoved: " << rep.removed << "\natom_types: " << rep.types
-    << "\noverlap_ref_m: " << num(rep.overlap_ref) << "\nmesh_faces: " << sc.world.mesh_intruder()->mesh().faces.size()
-    << '\n';
+    << "\noverlap_ref_m: " << num(rep.overlap_ref) << "\nmesh_faces: " << sc.mesh.faces.size() << '\n';
   return o.str();
 }
 
@@ -195,13 +229,11 @@ void check_liggghts_law(const ContactLaw& law) {
           "spin (fix nve/sphere): run this controlled scene in grft (grft dem intruder)");
 }
 
-EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const TriMesh& mesh, const std::string& name,
-                                   const MeshIntrusionConfig& cfg, const std::string& medium_name,
-                                   const std::string& dir, double overlap_ref) {
+namespace {
+EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scene3& sc, const std::string& name,
+                               const std::string& medium_name, const std::string& dir, double overlap_ref) {
   const ContactLaw& law = bed.law();
-  check_liggghts_law(law);
-  MeshScene sc = place_mesh(bed, info.surface_z, mesh, name, cfg);
-  const World& w = sc.world;
+  const World& w = *sc.world;
   const std::vector<double> rs = engine::radii(w.grains());
   require(rs.size() <= kMaxGrainTypes, "export to LIGGGHTS: the bed has " + std::to_string(rs.size()) +
                                            " grain sizes; at most " + std::to_string(kMaxGrainTypes) +
@@ -212,7 +244,7 @@ EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const 
   const std::size_t n = rs.size(), body_t = n + 1, wall_t = n + 2;
   rep.types = static_cast<int>(n + 2);
   if (!law.history) {
-    rep.overlap_ref = overlap_ref > 0 ? overlap_ref : lammps_overlap_ref(bed, info.surface_z, cfg.depth);
+    rep.overlap_ref = overlap_ref > 0 ? overlap_ref : lammps_overlap_ref(bed, info.surface_z, sc.start_depth);
     rep.notes.push_back("regularised Coulomb: LIGGGHTS's tangential no_history is viscous below the Coulomb bound with "
                         "slope gammat m sqrt(R delta), grft's mu k delta^{3/2} / v_reg: matched at delta_ref = " +
                         num(rep.overlap_ref) + " m only");
@@ -226,15 +258,15 @@ EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const 
   const double d = w.spec().mean_diameter();
   rep.zhi = std::max(top, sc.swept_top) + 10.0 * d;
   for (const long s : sc.samples) rep.steps += s * sc.per_sample;
-  const std::vector<SampleKinematics> kin = kinematics(sc, cfg, info.surface_z);
+  const std::vector<SampleKinematics> kin = kinematics(sc, info.surface_z);
 
   engine::make_dir(dir);
-  const std::string scene = scene_text(rep, sc, cfg, info, bed, name, medium_name), scene_path = dir + "/" + kSceneFile;
+  const std::string scene = scene_text(rep, sc, info, bed, name, medium_name), scene_path = dir + "/" + kSceneFile;
   if (engine::exists(scene_path))
     require(read_file(scene_path) == scene,
             dir + " holds an exported scene with other parameters (see its " + kSceneFile + "); use another directory");
   engine::write_data(dir + "/data.grains", w, rs, n + 2, rep.zhi, kWriter);
-  write_stl(dir + "/intruder.stl", w.mesh_intruder()->mesh(), sc.start, sc.rotation, name);
+  write_stl(dir + "/intruder.stl", sc.mesh, sc.start, sc.rotation, name);
   write_checkpoint(dir + "/bed.grftdem", bed, info);
 
   // Per-type-pair coefficients: grains with grains (mu_pp), with the body (mu_pi), with the
@@ -265,7 +297,8 @@ EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const 
   rep.deck = dir + "/" + kDeck;
   write_file_atomic(rep.deck, [&](std::ostream& o) {
     o << std::setprecision(17);
-    o << "# " << kWriter << ": " << name << " in a 3D bed (" << medium_name << "), grft's scene.\n"
+    o << "# " << kWriter << ": " << name << (sc.section ? " through the periodic slab (" : " in a 3D bed (")
+      << medium_name << "), grft's scene.\n"
       << "# Run: mpirun -np N liggghts -in in.liggghts -log log.liggghts; then: grft dem import " << dir << "\n"
       << "# Law mapped term by term in docs/liggghts.md. Atom types 1-" << n << ": grain sizes (radii";
     for (double r : rs) o << ' ' << r;
@@ -273,16 +306,18 @@ EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const 
       << "# Output: forces.txt, per sample of " << sc.per_sample
       << " steps, the mean force (N) and torque about the body origin (N m) that the grains exert on the body,\n"
       << "# and the origin where LIGGGHTS moved it (m).\n\n"
-      << "atom_style granular\natom_modify map array\nboundary f f fm\nnewton off\ncommunicate single vel yes\n"
+      << "atom_style granular\natom_modify map array\nboundary f " << (sc.section ? "p" : "f") << " fm\nnewton off\ncommunicate single vel yes\n"
       << "units si\nprocessors * * 1\nread_data data.grains\n\n"
       << "neighbor " << w.numerics().skin * w.spec().d_small << " bin\nneigh_modify delay 0\n\n";
     o << pair_matrix("m1", "kn", kn) << pair_matrix("m2", "kt", kt) << pair_matrix("m3", "gamman", gamman)
       << pair_matrix("m4", "gammat", gammat) << pair_matrix("m5", "coefficientFriction", mu);
     o << "\npair_style gran " << model << " limitForce on\npair_coeff * *\n"
       << "timestep " << w.dt() << "\nfix gravity all gravity " << w.gravity() << " vector 0.0 0.0 -1.0\n\n"
-      << "# frictionless walls: x = 0, x = lx, y = 0, y = ly, floor z = 0\n";
+      << (sc.section ? "# frictionless walls: x = 0, x = lx, floor z = 0 (periodic in y)\n"
+                     : "# frictionless walls: x = 0, x = lx, y = 0, y = ly, floor z = 0\n");
     const char* planes[5][2] = {{"xw0", "xplane 0"}, {"xw1", "xplane"}, {"yw0", "yplane 0"}, {"yw1", "yplane"}, {"zw0", "zplane 0"}};
     for (int k = 0; k < 5; ++k) {
+      if (sc.section && (k == 2 || k == 3)) continue;  // periodic in y
       o << "fix " << planes[k][0] << " all wall/gran " << model << " primitive type " << wall_t << ' ' << planes[k][1];
       if (k == 1) o << ' ' << num(box.lx);
       if (k == 3) o << ' ' << num(box.ly);
@@ -303,8 +338,8 @@ EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const 
       << 20 * sc.per_sample << "\n";
     Pose pose{sc.start, sc.rotation};
     std::size_t next = 0;  // the first sample of the segment
-    for (std::size_t k = 0; k < cfg.motion.size(); ++k) {
-      const MeshMotionSegment& m = cfg.motion[k];
+    for (std::size_t k = 0; k < sc.motion.size(); ++k) {
+      const MeshMotionSegment& m = sc.motion[k];
       const long steps = sc.samples[k] * sc.per_sample;
       const double wn = m.omega.norm();
       o << "\n# motion segment " << k + 1 << ": v = (" << vec(m.velocity) << ") m/s, omega = (" << vec(m.omega)
@@ -325,13 +360,14 @@ EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const 
   });
   write_file_atomic(dir + "/" + kSamplesFile, [&](std::ostream& o) {
     o << "# " << kWriter << ": grft's kinematics of the body, per sample: its segment, the end pose (origin, "
-      << "rotation row by row), the mean origin, and the mean depth of the origin and of the top below the surface\n"
+      << "rotation row by row), the mean origin, the mean depth of the origin and of the top below the surface, and "
+      << "the end angle about +y\n"
       << std::setprecision(17);
     for (const SampleKinematics& k : kin) {
       o << k.segment + 1 << ' ' << vec(k.end.p);
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) o << ' ' << k.end.R(i, j);
-      o << ' ' << vec(k.mean_origin) << ' ' << k.depth << ' ' << k.top_depth << '\n';
+      o << ' ' << vec(k.mean_origin) << ' ' << k.depth << ' ' << k.top_depth << ' ' << k.end.angle << '\n';
     }
   });
   write_file_atomic(scene_path, [&](std::ostream& o) { o << scene; });
@@ -355,6 +391,68 @@ EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const 
       << " -echo none > screen.liggghts\n";
   });
   return rep;
+}
+}  // namespace
+
+EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const TriMesh& mesh, const std::string& name,
+                                   const MeshIntrusionConfig& cfg, const std::string& medium_name,
+                                   const std::string& dir, double overlap_ref) {
+  check_liggghts_law(bed.law());
+  const MeshScene placed = place_mesh(bed, info.surface_z, mesh, name, cfg);
+  Scene3 sc;
+  sc.world = &placed.world;
+  sc.mesh = placed.world.mesh_intruder()->mesh();
+  sc.start = placed.start;
+  sc.rotation = placed.rotation;
+  sc.motion = cfg.motion;
+  sc.per_sample = placed.per_sample;
+  sc.samples = placed.samples;
+  sc.removed = placed.removed;
+  sc.swept_top = placed.swept_top;
+  sc.start_depth = cfg.depth;
+  return write_scene(bed, info, sc, name, medium_name, dir, overlap_ref);
+}
+
+EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const CrossSection& section,
+                                   const IntrusionConfig& cfg, const std::string& medium_name, const std::string& dir,
+                                   double overlap_ref) {
+  check_liggghts_law(bed.law());
+  require(bed.box().periodic_y, "export to LIGGGHTS: a section runs through the periodic slab; this bed has walls in y "
+                                "(give the body as a mesh for a 3D bed)");
+  const SectionScene placed = place_section(bed, info.surface_z, section, cfg);
+  const Intruder& in = *placed.world.intruder();
+  const double ly = bed.box().ly, d_small = bed.spec().d_small;
+  Scene3 sc;
+  sc.world = &placed.world;
+  sc.section = true;
+  sc.outline = &in;
+  // The prism through the slab, y in [0, ly] (extrude centres it on y = 0), with facets of at
+  // most a tenth of the small grain diameter along curved outlines.
+  const int turn = std::max(64, static_cast<int>(std::ceil(2.0 * kPi * in.bounding_radius() / (0.1 * d_small))));
+  // Its side faces only: the caps lie inside the body on the periodic boundary, where no grain
+  // reaches them, and LIGGGHTS refuses the thin fan of a curved cap as duplicate elements.
+  const TriMesh prism = primitives::extrude(section, ly, turn);
+  sc.mesh.vertices = prism.vertices;
+  for (const auto& f : prism.faces)
+    if (!(prism.vertices[f[0]].y() == prism.vertices[f[1]].y() && prism.vertices[f[1]].y() == prism.vertices[f[2]].y()))
+      sc.mesh.faces.push_back(f);
+  sc.start = {placed.start.x(), 0.5 * ly, placed.start.y()};
+  const double c = std::cos(placed.angle), s = std::sin(placed.angle);
+  sc.rotation << c, 0, s, 0, 1, 0, -s, 0, c;  // about +y: +x towards -z for a positive angle
+  for (const MotionSegment& m : cfg.motion)
+    sc.motion.push_back({{m.velocity.x(), 0.0, m.velocity.y()}, {0.0, m.omega, 0.0}, m.duration});
+  sc.per_sample = placed.per_sample;
+  sc.samples = placed.samples;
+  sc.removed = placed.removed;
+  sc.swept_top = sc.start.z() + in.bounding_radius();
+  Eigen::Vector3d p = sc.start;
+  for (const MeshMotionSegment& m : sc.motion) {
+    p += m.duration * m.velocity;
+    sc.swept_top = std::max(sc.swept_top, p.z() + in.bounding_radius());
+  }
+  sc.force_scale = cfg.length / ly;
+  sc.start_depth = cfg.depth;
+  return write_scene(bed, info, sc, section.name(), medium_name, dir, overlap_ref);
 }
 
 EngineImport import_liggghts(const std::string& dir) {
@@ -399,6 +497,15 @@ EngineImport import_liggghts(const std::string& dir) {
     for (int j = 0; j < 3; ++j) pose.R(i, j) = r0[static_cast<std::size_t>(3 * i + j)];
   im.cfg.rotation = pose.R;
   const double surface_z = number("surface_z_m"), grain_d = number("mean_diameter_m");
+  const double scale = number("force_scale");
+  im.section = keys.count("kind") && keys.at("kind") == "section";
+  if (im.section) {
+    im.length = scale * im.ly;
+    for (const MeshMotionSegment& m : im.cfg.motion)
+      im.section_cfg.motion.push_back({{m.velocity.x(), m.velocity.z()}, m.omega.y(), m.duration});
+    im.section_cfg.length = im.length;
+    im.section_cfg.depth = number("start_depth_m");
+  }
 
   // grft's kinematics per sample, as the export computed them.
   const std::vector<std::vector<double>> kin = read_rows(dir + "/" + kSamplesFile, kSampleColumns);
@@ -435,11 +542,26 @@ EngineImport import_liggghts(const std::string& dir) {
     // against grft's kinematics checks the mapping of the motion.
     im.max_origin_error =
         std::max(im.max_origin_error, (Eigen::Vector3d(v[7], v[8], v[9]) - Eigen::Vector3d(k[13], k[14], k[15])).norm());
-    push_mesh_sample(res, static_cast<int>(std::lround(k[0])) - 1, static_cast<double>(step) * im.dt,
-                     {k[1], k[2], k[3]}, im.cfg.rotation, R, k[16], k[17], {v[1], v[2], v[3]}, {v[4], v[5], v[6]});
+    const int seg = static_cast<int>(std::lround(k[0])) - 1;
+    require(seg >= 0 && static_cast<std::size_t>(seg) < nseg, dir + "/" + kSamplesFile + ": bad segment number");
+    push_mesh_sample(res, seg, static_cast<double>(step) * im.dt, {k[1], k[2], k[3]}, im.cfg.rotation, R, k[16], k[17],
+                     scale * Eigen::Vector3d(v[1], v[2], v[3]), scale * Eigen::Vector3d(v[4], v[5], v[6]));
+    if (im.section) res.angle.back() = k[18];
   }
   res.steps = step;
-  summarise_mesh_segments(res, im.cfg, grain_d);
+  if (im.section) {  // as intrude() summarises a section's run
+    for (auto* v : {&res.fy, &res.mx, &res.mz, &res.y}) v->clear();
+    res.segments.assign(nseg, SegmentSummary{});
+    std::size_t first = 0;
+    for (std::size_t k = 0; k < nseg; ++k) {
+      res.segments[k].first = first;
+      first += static_cast<std::size_t>(samples[k]);
+      res.segments[k].end = first;
+      summarise_segment(res, im.section_cfg.motion[k], grain_d, res.segments[k]);
+    }
+  } else {
+    summarise_mesh_segments(res, im.cfg, grain_d);
+  }
   const engine::LogRuns log = engine::read_log_runs(dir + "/" + kLog);
   im.version = log.first_line;
   res.wall_seconds = log.seconds;

@@ -164,6 +164,19 @@ Eigen::Vector2d plan_start(const World& bed, double surface_z, const Intruder& b
 Eigen::Vector2d plan_start(const Box& box, const GrainSpec& grains, double surface_z, const Intruder& body,
                            const IntrusionConfig& cfg);
 
+/// A section placed in a copy of a bed, ready to run (what intrude() runs, and what an export to
+/// another engine writes): the grains it overlapped removed, the body at its start (plan_start),
+/// and the sampling plan.
+struct SectionScene {
+  World world;
+  Eigen::Vector2d start{0.0, 0.0};  ///< world (x, z) of the origin
+  double angle = 0.0;               ///< rad, about +y
+  long per_sample = 0;
+  std::vector<long> samples;        ///< per motion segment
+  std::size_t removed = 0;
+};
+SectionScene place_section(const World& bed, double surface_z, const CrossSection& section, const IntrusionConfig& cfg);
+
 /// Runs the motion through a copy of the bed (grains overlapping the body at insertion are
 /// removed) and summarises every segment. Throws InputError for a bad configuration,
 /// SimulationError if a check of the DEM fails.

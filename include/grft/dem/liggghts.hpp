@@ -23,6 +23,7 @@
 #include "grft/dem/checkpoint.hpp"
 #include "grft/dem/contact.hpp"
 #include "grft/dem/intrusion.hpp"
+#include "grft/plane/section.hpp"
 
 namespace grft::dem {
 
@@ -68,11 +69,23 @@ EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const 
                                    const MeshIntrusionConfig& cfg, const std::string& medium_name,
                                    const std::string& dir, double overlap_ref = 0.0);
 
+/// The same for a section through the periodic slab (a `dem intruder --section/--shape` scene:
+/// the bed periodic in y): the section as a prism spanning the period, y in [0, ly], its facets
+/// at most a tenth of the small grain diameter along curved outlines, the motion in the xz plane
+/// with the rotation about +y; the engine's forces are scaled to the length cfg.length as
+/// intrude() reports them.
+EngineExportReport export_liggghts(const World& bed, const BedInfo& info, const CrossSection& section,
+                                   const IntrusionConfig& cfg, const std::string& medium_name, const std::string& dir,
+                                   double overlap_ref = 0.0);
+
 /// An imported run: the series and segment statistics as intrude_mesh() gives them, the motion,
 /// and what the scene file and the engine's log say.
 struct EngineImport {
   IntrusionResult result;
-  MeshIntrusionConfig cfg;       ///< the motion (and the start rotation)
+  MeshIntrusionConfig cfg;       ///< the motion in 3D (and the start rotation)
+  bool section = false;          ///< a section through the periodic slab (forces per length l)
+  IntrusionConfig section_cfg;   ///< sections: the motion in the xz plane, l and the start depth
+  double length = 0;             ///< sections: l (m)
   std::string medium, engine, version;
   double lx = 0, ly = 0, dt = 0;
   /// Largest distance between the engine's reference point (the body origin it moved) and
