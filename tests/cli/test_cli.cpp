@@ -471,6 +471,44 @@ TEST_CASE("dem export-lammps and import-lammps: a small scene out and refusals",
   CHECK_THAT(a.out, Contains("[0, 180]"));
 }
 
+TEST_CASE("dem export --engine liggghts and dem import: small scenes out, and refusals", "[cli][dem][liggghts]") {
+  // Every refusal before a bed is prepared; then a tiny mesh scene and a tiny section scene
+  // written (about 900 and 600 grains), and the import of a scene LIGGGHTS has not run.
+  const std::string dir = std::string(GRFT_TEST_TMP) + "/cli_liggghts";
+  std::system(("rm -rf '" + dir + "' '" + dir + "_section'").c_str());
+  refused_before_bed("dem export --quiet -o " + dir, {
+      {"--engine lammps --shape cylinder", "not written for LAMMPS yet"},
+      {"--engine foo", "expected liggghts or lammps"},
+      {"--engine liggghts --series x.csv", "is for a run here"},
+      {"--engine liggghts --json", "is for a run here"},
+      {"--engine liggghts --no-rotation", "turning"},
+      {"--engine liggghts --shape cylinder --omega-axis 0,0,1 --omega 1 --duration 0.1", "turns about y only"},
+  });
+  const std::string rolling = std::string(GRFT_SOURCE_DIR) + "/data/media/glass_ding2011_rolling.json";
+  refused_before_bed("dem export --quiet -o " + dir, {{("--engine liggghts --medium " + rolling).c_str(), "rolling"}});
+  const Run m = run("dem export --engine liggghts --shape sphere --size 0.0096 --lx 12 --ly 8 --fill-depth 8 --depth 3 "
+                    "--travel 0.3 --quiet -o " + dir);
+  INFO(m.out);
+  REQUIRE(m.status == 0);
+  CHECK_THAT(m.out, Contains("wrote " + dir + " for LIGGGHTS") && Contains("mapped approximately"));
+  for (const char* f : {"/in.liggghts", "/data.grains", "/intruder.stl", "/bed.grftdem", "/run-liggghts", "/slurm.sh",
+                        "/grft-scene.txt", "/grft-samples.txt"})
+    CHECK(std::ifstream(dir + f).good());
+  const Run i = run("dem import " + dir);
+  CHECK(i.status == 2);
+  CHECK_THAT(i.out, Contains("forces.txt: missing"));
+  const Run s = run("dem export --engine liggghts --shape cylinder --size 0.0128 --lx 16 --ly 4 --fill-depth 10 "
+                    "--depth 4 --velocity 0.1,0 --travel 0.3 --quiet -o " + dir + "_section");
+  INFO(s.out);
+  REQUIRE(s.status == 0);
+  std::ifstream deck(dir + "_section/in.liggghts");
+  const std::string text((std::istreambuf_iterator<char>(deck)), std::istreambuf_iterator<char>());
+  CHECK_THAT(text, Contains("boundary f p fm") && !Contains("yplane"));
+  const Run n = run("dem import " + dir + "/missing");
+  CHECK(n.status == 2);
+  CHECK_THAT(n.out, Contains("not a directory written by grft dem export --engine liggghts"));
+}
+
 TEST_CASE("dem commands refuse impossible parameters before running anything", "[cli][dem]") {
   const std::string out = std::string(GRFT_TEST_TMP) + "/never_written.grftdem";
   std::remove(out.c_str());

@@ -178,7 +178,7 @@ TEST_CASE("LIGGGHTS export writes the scene, and its import pairs the engine's f
       if (line.empty() || line[0] == '#') continue;
       std::istringstream ls(line);
       std::vector<double> v((std::istream_iterator<double>(ls)), std::istream_iterator<double>());
-      REQUIRE(v.size() == 18);
+      REQUIRE(v.size() == 19);
       origin.push_back({v[13], v[14], v[15]});
     }
     REQUIRE(origin.size() == own.time.size());
