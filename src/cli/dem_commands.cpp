@@ -977,7 +977,7 @@ int run_collide() {
   std::cout << "pair          m_eff_kg    e(DEM dt)  e(ODE)    contact_s   max_overlap/d_small   (v = "
             << S.collide_speed << " m/s, paper's measured e: 0.92 +- 0.05 at 0.4 m/s)\n";
   for (const auto& c : cases) {
-    const HertzCollision hz = hertz_collision(law.k, ms / 2, S.impact);
+    const HertzCollision hz = undamped_collision(law, law.k, ms / 2, S.impact);
     const double dt = hz.duration / S.safety;
     const CollisionResult a = collide_verlet(law, c.m, S.collide_speed, dt), b = collide_ode(law, c.m, S.collide_speed);
     std::cout << std::left << std::setw(14) << c.name << std::right << std::scientific << std::setprecision(3)

@@ -15,10 +15,11 @@ namespace {
 // spring, and its stiffness ratio); version 1 files (20 scalars, always periodic, the paper's
 // law) are still read. Version 3 adds the rolling resistance (version 1 and 2 files: 0);
 // version 4 the grain classes after the scalars (a uint64 count K, then K diameters and K
-// number fractions; K = 0 for one or two sizes or a range). The springs themselves are not
-// stored: a bed is saved at rest.
-constexpr char kMagic[8] = {'G', 'R', 'F', 'T', 'D', 'E', 'M', '4'};
-constexpr std::size_t kScalars = 26;
+// number fractions; K = 0 for one or two sizes or a range); version 5 a scalar for the normal
+// law (1: Hooke's, 0: Hertz's; earlier files: Hertz's). The springs themselves are not stored:
+// a bed is saved at rest.
+constexpr char kMagic[8] = {'G', 'R', 'F', 'T', 'D', 'E', 'M', '5'};
+constexpr std::size_t kScalars = 27;
 constexpr std::size_t kArrays = 11;
 
 template <class T>
@@ -51,7 +52,8 @@ void write_checkpoint(const std::string& path, const World& w, const BedInfo& in
                                nu.impact_speed, nu.dt_safety, nu.skin, nu.max_overlap,
                                w.time(), w.gravity(), info.surface_z, info.bulk_fraction,
                                static_cast<double>(info.seed), b.periodic_y ? 1.0 : 0.0, l.youngs_modulus,
-                               l.poisson_ratio, l.history ? 1.0 : 0.0, l.tangential_ratio, l.mu_roll};
+                               l.poisson_ratio, l.history ? 1.0 : 0.0, l.tangential_ratio, l.mu_roll,
+                               l.hooke ? 1.0 : 0.0};
   s.append(reinterpret_cast<const char*>(sc), sizeof sc);
   const std::uint64_t nk = sp.class_diameters.size();
   put(s, nk);
@@ -73,15 +75,15 @@ World read_checkpoint(const std::string& path, BedInfo& info, int threads) {
 World parse_checkpoint(const std::string& s, const std::string& path, BedInfo& info, int threads) {
   auto fail = [&](const std::string& why) { throw InputError(path + ": not a valid grft DEM checkpoint: " + why); };
   if (s.size() < 16 || std::memcmp(s.data(), kMagic, 7) != 0) fail("missing the GRFTDEM magic bytes");
-  if (s[7] < '1' || s[7] > '4') fail(std::string("version '") + s[7] + "' is not supported (expected 1 to 4)");
-  const std::size_t scalars = s[7] == '1' ? 20 : s[7] == '2' ? 25 : kScalars;
+  if (s[7] < '1' || s[7] > '5') fail(std::string("version '") + s[7] + "' is not supported (expected 1 to 5)");
+  const std::size_t scalars = s[7] == '1' ? 20 : s[7] == '2' ? 25 : s[7] < '5' ? 26 : kScalars;
   std::uint64_t n;
   std::memcpy(&n, s.data() + 8, 8);
   if (n > 100000000ULL) fail("grain count " + std::to_string(n) + " is implausible (> 1e8)");
   // Version 4: the grain classes follow the scalars.
   std::uint64_t nk = 0;
   std::size_t classes_bytes = 0;
-  if (s[7] == '4') {
+  if (s[7] >= '4') {
     if (s.size() < 16 + scalars * 8 + 8) fail("truncated before its grain classes");
     std::memcpy(&nk, s.data() + 16 + scalars * 8, 8);
     if (nk > 1000) fail("grain class count " + std::to_string(nk) + " is implausible (> 1000)");
@@ -119,7 +121,9 @@ World parse_checkpoint(const std::string& s, const std::string& path, BedInfo& i
   Box box{sc[0], sc[1], sc[20] == 1.0};
   GrainSpec spec{sc[2], sc[3], sc[4], sc[5] == -1.0 ? 0.5 : sc[5], sc[5] == -1.0, class_d, class_f};
   if (sc[23] != 0.0 && sc[23] != 1.0) fail("the tangential-law flag is neither 0 nor 1");
+  if (sc[26] != 0.0 && sc[26] != 1.0) fail("the normal-law flag is neither 0 nor 1");
   ContactLaw law{sc[6], sc[7], sc[8], sc[9], sc[10], sc[21], sc[22], sc[23] == 1.0, sc[24], sc[25]};
+  law.hooke = sc[26] == 1.0;
   Numerics num{sc[11], sc[12], sc[13], sc[14], threads};
   info.surface_z = sc[17];
   info.bulk_fraction = sc[18];

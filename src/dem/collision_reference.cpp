@@ -38,7 +38,7 @@ CollisionResult collide_ode(const ContactLaw& law, double m_eff, double v) {
   require_positive(m_eff, "effective mass");
   require_positive(v, "impact speed");
   OdeParams p{&law, m_eff};
-  const HertzCollision hz = hertz_collision(law.k, m_eff, v);
+  const HertzCollision hz = undamped_collision(law, law.k, m_eff, v);
   const double h = hz.duration / 2000.0;  // output step: bracket the separation
   double y[2] = {0.0, v}, t = 0.0, dmax = 0.0;
   for (int k = 0; k < 100000; ++k) {

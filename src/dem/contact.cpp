@@ -21,15 +21,18 @@ void ContactLaw::validate() const {
   require_positive(slip_speed, "contact law slip_speed (Coulomb regularisation speed, m/s)");
   require(std::isfinite(mu_roll) && mu_roll >= 0.0 && mu_roll <= 1.0,
           "contact law mu_roll (rolling resistance) must be in [0, 1] (0: the paper's law, free rolling)");
+  require(!(hooke && material()),
+          "contact law: the Hookean normal law takes its spring constant k (N/m); a Young's modulus gives Hertz's "
+          "stiffness: give one or the other");
 }
 
 double normal_force(const ContactLaw& law, double delta, double delta_dot) {
-  return normal_force(law.k, law.gn, delta, delta_dot);
+  return normal_force(law.k, law.gn, delta, delta_dot, law.hooke);
 }
 
-double normal_force(double k, double gn, double delta, double delta_dot) {
+double normal_force(double k, double gn, double delta, double delta_dot, bool hooke) {
   if (!(delta > 0.0)) return 0.0;
-  const double s = std::sqrt(delta);
+  const double s = hooke ? 1.0 : std::sqrt(delta);
   const double f = k * delta * s + gn * delta_dot * s;
   return f > 0.0 ? f : 0.0;
 }
@@ -54,6 +57,20 @@ HertzCollision hertz_collision(double k, double m_eff, double v) {
   // I = int_0^1 (1 - u^{5/2})^{-1/2} du = (2/5) B(2/5, 1/2) = (2/5) G(2/5) G(1/2) / G(9/10).
   const double I = 0.4 * std::tgamma(0.4) * std::tgamma(0.5) / std::tgamma(0.9);
   return {dmax, 2.0 * dmax / v * I};
+}
+
+double elastic_energy(double k, double delta, bool hooke) {
+  if (!(delta > 0.0)) return 0.0;
+  return hooke ? 0.5 * k * delta * delta : 0.4 * k * delta * delta * std::sqrt(delta);
+}
+
+HertzCollision undamped_collision(const ContactLaw& law, double k, double m_eff, double v) {
+  if (!law.hooke) return hertz_collision(k, m_eff, v);
+  require_positive(k, "Hooke stiffness k");
+  require_positive(m_eff, "effective mass");
+  require_positive(v, "impact speed");
+  const double w = std::sqrt(k / m_eff);
+  return {v / w, 3.14159265358979323846 / w};
 }
 
 CollisionResult collide_verlet(const ContactLaw& law, double m_eff, double v, double dt) {

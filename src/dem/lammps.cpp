@@ -97,8 +97,9 @@ long face_sampling(long per_sample, double dt_safety) {
 }
 
 std::string coeff_args(const LammpsCoeff& c) {
-  return "hertz " + num(c.kn) + " " + num(c.eta_n0) + " damping viscoelastic tangential linear_nohistory " +
-         num(c.x_gamma_t) + " " + num(c.mu) + " limit_damping";
+  return std::string(c.hooke ? "hooke " : "hertz ") + num(c.kn) + " " + num(c.eta_n0) + " damping " +
+         (c.hooke ? "velocity" : "viscoelastic") + " tangential linear_nohistory " + num(c.x_gamma_t) + " " + num(c.mu) +
+         " limit_damping";
 }
 
 void write_deck(const std::string& path, const World& w, const SweepConfig& cfg, double alpha_deg, const Setup& s,
@@ -247,8 +248,10 @@ LammpsCoeff lammps_coeff(const ContactLaw& law, double mu, double r_i, double m_
   const double m = m_j > 0 ? m_i * m_j / (m_i + m_j) : m_i;
   LammpsCoeff c{};
   const double k = law.pair_k(r_i, r_j);  // the paper's k, or the pair's material stiffness
-  c.kn = k / std::sqrt(R);
-  c.eta_n0 = law.gn / (std::sqrt(R) * m);
+  c.hooke = law.hooke;
+  // Hooke: F = k delta + G_n delta' is LAMMPS's hooke k_n with damping velocity (eta_n = eta_n0).
+  c.kn = law.hooke ? k : k / std::sqrt(R);
+  c.eta_n0 = law.hooke ? law.gn : law.gn / (std::sqrt(R) * m);
   c.x_gamma_t = mu > 0 ? mu * k * overlap_ref / (law.gn * law.slip_speed) : 0.0;
   c.mu = mu;
   return c;
@@ -283,7 +286,8 @@ LammpsExportReport export_lammps(const World& bed, const BedInfo& info, const Sw
   cfg.drag.validate();
   require(!bed.law().history,
           "export: the history spring is not exported: LAMMPS's linear_history (constant k_t) and mindlin (k_t = 8 G* a) "
-          "differ from grft's k_t = ratio (3/2) k sqrt(delta); run grft's DEM, or export the paper's regularised law");
+          "differ from grft's k_t = ratio (3/2) k sqrt(delta); run grft's DEM, export the paper's regularised law, or "
+          "export the scene to LIGGGHTS, which maps the history spring (grft dem export --engine liggghts)");
   require(bed.law().grain_rotation, "export: grains without rotation are not exported (LAMMPS's nve/sphere turns them)");
   require(bed.law().mu_roll == 0.0,
           "export: rolling resistance is not exported: grft's is the constant directional torque model, LAMMPS's "

@@ -202,13 +202,15 @@ LiggghtsPair liggghts_pair(const ContactLaw& law, double mu, double r_i, double 
   require(r_i > 0 && m_i > 0 && r_j >= 0 && m_j >= 0, "liggghts_pair: radii and masses must be positive (0: a wall)");
   const double R = r_j > 0 ? r_i * r_j / (r_i + r_j) : r_i;
   const double m = m_j > 0 ? m_i * m_j / (m_i + m_j) : m_i;
-  const double k = law.pair_k(r_i, r_j), sR = std::sqrt(R);
+  // Hertz (hertz/stiffness) scales every coefficient by sqrt(R delta); Hooke (hooke/stiffness)
+  // takes kn, kt as they are and the dampings times m.
+  const double k = law.pair_k(r_i, r_j), sR = law.hooke ? 1.0 : std::sqrt(R);
   LiggghtsPair c;
   c.kn = k / sR;
   c.gamman = law.gn / (m * sR);
   c.mu = mu;
   if (law.history) {
-    c.kt = law.tangential_ratio * 1.5 * k / sR;
+    c.kt = law.tangential_ratio * law.tangent_factor() * k / sR;
     c.gammat = c.gamman;
   } else {
     require_positive(overlap_ref, "LIGGGHTS tangential matching overlap");
@@ -292,7 +294,8 @@ EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scen
   for (std::size_t a : {body_t - 1, wall_t - 1})
     for (std::size_t b : {body_t - 1, wall_t - 1}) put(a, b, unused);
 
-  const std::string model = std::string("model hertz/stiffness tangential ") + (law.history ? "history" : "no_history");
+  const std::string model = std::string(law.hooke ? "model hooke/stiffness" : "model hertz/stiffness") + " tangential " +
+                            (law.history ? "history" : "no_history");
   const Box& box = w.box();
   rep.deck = dir + "/" + kDeck;
   write_file_atomic(rep.deck, [&](std::ostream& o) {

@@ -199,7 +199,13 @@ DemMedium parse_medium(const std::string& text, const std::string& name) {
   const json& c = j.at("contact");
   R.only(c, "contact", {"stiffness_k", "youngs_modulus_Pa", "poisson_ratio", "damping_gn", "restitution",
                         "friction_grain_grain", "friction_grain_intruder", "slip_speed_m_s", "tangential",
-                        "tangential_stiffness_ratio", "rolling_resistance"});
+                        "tangential_stiffness_ratio", "rolling_resistance", "normal"});
+  const std::string normal = c.contains("normal") ? R.text(c, "normal", "contact") : "hertz";
+  if (normal != "hertz" && normal != "hooke")
+    R.fail("contact.normal", "'" + normal +
+                                 "' is not a normal law grft's DEM has: 'hertz' (the paper's, the default) or 'hooke' "
+                                 "(linear spring and dashpot: stiffness_k in N/m, damping_gn in kg/s; dem/contact.hpp)");
+  m.law.hooke = normal == "hooke";
   const std::string tangential = c.contains("tangential") ? R.text(c, "tangential", "contact") : "regularised-coulomb";
   if (tangential != "regularised-coulomb" && tangential != "history-spring")
     R.fail("contact.tangential", "'" + tangential +
@@ -217,6 +223,9 @@ DemMedium parse_medium(const std::string& text, const std::string& name) {
     if (c.contains("poisson_ratio")) R.fail("contact", "'poisson_ratio' goes with 'youngs_modulus_Pa', not 'stiffness_k'");
     m.law.k = R.number(c, "stiffness_k", "contact");
   } else {
+    if (m.law.hooke)
+      R.fail("contact.youngs_modulus_Pa", "gives Hertz's stiffness; the Hookean law (\"normal\": \"hooke\") takes "
+                                          "'stiffness_k' in N/m");
     m.law.youngs_modulus = R.number(c, "youngs_modulus_Pa", "contact");
     m.law.poisson_ratio = R.number(c, "poisson_ratio", "contact");
     // Mindlin's ratio of the material, unless given.

@@ -67,6 +67,7 @@ std::string bed_identity(const BedConfig& b) {
                          : std::string())
     << (b.law.history ? "\ncontact_tangential: history spring, ratio " + format_double(b.law.tangential_ratio)
                       : std::string())
+    << (b.law.hooke ? "\ncontact_normal: hooke" : "")
     << "\ncontact_k: " << b.law.k << "\ncontact_gn: " << b.law.gn << "\nmu_pp: " << b.law.mu_pp
     << "\nmu_pi: " << b.law.mu_pi << "\nslip_speed_m_s: " << b.law.slip_speed
     << (b.law.mu_roll > 0.0 ? "\nmu_roll: " + format_double(b.law.mu_roll) : std::string())
@@ -152,6 +153,7 @@ void require_bed_matches(World& bed, const BedConfig& c, const std::string& name
   cmp("Young's modulus", bed.law().youngs_modulus, c.law.youngs_modulus);
   cmp("Poisson's ratio", bed.law().poisson_ratio, c.law.poisson_ratio);
   cmp("history spring (1: yes)", bed.law().history, c.law.history);
+  cmp("Hookean normal law (1: yes)", bed.law().hooke, c.law.hooke);
   if (c.law.history) cmp("tangential_ratio", bed.law().tangential_ratio, c.law.tangential_ratio);
   cmp("G_n", bed.law().gn, c.law.gn);
   cmp("mu_pp", bed.law().mu_pp, c.law.mu_pp);

@@ -272,7 +272,7 @@ World::World(Box box, GrainSpec spec, ContactLaw law, Numerics num, Grains grain
   }
   // The lightest pair: two small grains, m_eff = m_s / 2.
   const double m_eff = 0.5 * spec_.mass(spec_.d_small);
-  t_collision_ = hertz_collision(law_.pair_k(0.5 * spec_.d_small, 0.5 * spec_.d_small), m_eff, num_.impact_speed).duration;
+  t_collision_ = undamped_collision(law_, law_.pair_k(0.5 * spec_.d_small, 0.5 * spec_.d_small), m_eff, num_.impact_speed).duration;
   dt_ = t_collision_ / num_.dt_safety;
   impl_ = std::make_unique<Impl>(num_.threads);
 }
@@ -714,7 +714,7 @@ void World::freeze_pairs() {
     const std::int8_t sh = w.fp_shift[p];
     const double dx = g_.x[j] - g_.x[i], dy = g_.y[j] + sh * ly - g_.y[i], dz = g_.z[j] - g_.z[i];
     const double d = std::sqrt(dx * dx + dy * dy + dz * dz), delta = g_.r[i] + g_.r[j] - d;
-    const double fn = delta > 0.0 ? normal_force(law_.pair_k(g_.r[i], g_.r[j]), law_.gn, delta, 0.0) / d : 0.0;
+    const double fn = delta > 0.0 ? normal_force(law_.pair_k(g_.r[i], g_.r[j]), law_.gn, delta, 0.0, law_.hooke) / d : 0.0;
     const double fx = -fn * dx, fy = -fn * dy, fz = -fn * dz;  // on i (the normal from i to j is d / |d|)
     w.sx[i] += fx; w.sy[i] += fy; w.sz[i] += fz;
     w.sx[j] -= fx; w.sy[j] -= fy; w.sz[j] -= fz;
@@ -893,7 +893,11 @@ void World::pair_forces_law(int t, bool reference) {
   const double ly = box_.ly;
   const double k = law_.k, gn = law_.gn, mu = law_.mu_pp, vreg = law_.slip_speed;
   const double kE = law_.e_star_43(false);
-  const double ktr = 1.5 * law_.tangential_ratio, dt = dt_, mr = law_.mu_roll;
+  const double ktr = law_.tangent_factor() * law_.tangential_ratio, dt = dt_, mr = law_.mu_roll;
+  // The Hookean law has no delta^{1/2} under its normal law (contact.hpp): s = sqrt(delta) sa + sb,
+  // exactly sqrt(delta) for Hertz (sa = 1, sb = 0) and 1 for Hooke, arithmetic that keeps the
+  // loops below vectorised (a select on the law does not).
+  const double sa = law_.hooke ? 0.0 : 1.0, sb = 1.0 - sa;
   double* HX = w.hx.data(); double* HY = w.hy.data(); double* HZ = w.hz.data();
   const bool adv = w.advance_springs;
   const double* X = g_.x.data(); const double* Y = g_.y.data(); const double* Z = g_.z.data();
@@ -938,7 +942,7 @@ void World::pair_forces_law(int t, bool reference) {
       const double uy = vyi - VY[j] + (az * nx - ax * nz);
       const double uz = vzi - VZ[j] + (ax * ny - ay * nx);
       const double ddot = ux * nx + uy * ny + uz * nz;  // overlap rate
-      const double s = std::sqrt(delta);
+      const double s = std::sqrt(delta) * sa + sb;
       const double kij = kMaterial ? kE * std::sqrt(ri * R[j] / rs) : k;
       double fn = (kij * delta + gn * ddot) * s;
       fn = fn > 0.0 ? fn : 0.0;
@@ -1101,7 +1105,7 @@ void World::pair_forces_law(int t, bool reference) {
       const double uy = tile.vy[u] - VY[j] + (az * nx - ax * nz);
       const double uz = tile.vz[u] - VZ[j] + (ax * ny - ay * nx);
       const double ddot = ux * nx + uy * ny + uz * nz;
-      const double s = std::sqrt(delta > 0.0 ? delta : 0.0);
+      const double s = std::sqrt(delta > 0.0 ? delta : 0.0) * sa + sb;
       const double kij = kMaterial ? kE * std::sqrt(ri * rj / rs) : k;
       double fn = (kij * delta + gn * ddot) * s;
       fn = fn > 0.0 ? fn : 0.0;
@@ -1195,7 +1199,7 @@ void World::compute_forces(bool reference, Kick kick) {
   mesh_contacts_.clear();
   if (intruder_) {
     const Intruder& in = *intruder_;
-    const double mui = law_.mu_pi, ktr = 1.5 * law_.tangential_ratio;
+    const double mui = law_.mu_pi, ktr = law_.tangent_factor() * law_.tangential_ratio;
     const bool convex = in.convex();
     const bool plate = in.leading_normal.squaredNorm() != 0.0;
     OutlineContact oc[kMaxGrainContacts];
@@ -1230,11 +1234,11 @@ void World::compute_forces(bool reference, Kick kick) {
         const double uy = VY[i] - ri * (WZ[i] * nx - WX[i] * nz);
         const double uz = VZ[i] - viz + ri * (WY[i] * nx);
         const double un = ux * nx + uz * nz;
-        const double fn = normal_force(w.kwall[i], law_.gn, delta, -un);
+        const double fn = normal_force(w.kwall[i], law_.gn, delta, -un, law_.hooke);
         const double tx_ = ux - un * nx, ty_ = uy, tz_ = uz - un * nz;
         double ftx, fty, ftz;  // the tangential force on the grain
         if (law_.history) {
-          const double sd = std::sqrt(delta);
+          const double sd = law_.overlap_factor(delta);
           const Eigen::Vector3d ft = body_spring(g_.id[i], nx, 0.0, nz, tx_, ty_, tz_, ktr * w.kwall[i] * sd,
                                                  law_.gn * sd, mui * fn);
           ftx = ft.x(); fty = ft.y(); ftz = ft.z();
@@ -1250,7 +1254,7 @@ void World::compute_forces(bool reference, Kick kick) {
         bty[i] += -ri * (nz * ftx - nx * ftz);
         btz[i] += -ri * (nx * fty - 0.0 * ftx);
         if (law_.mu_roll > 0.0) {  // rolling resistance: a torque on the grain, its opposite on the body
-          const Eigen::Vector3d m = rolling_on_body(law_.mu_roll, vreg, ri, w.kwall[i] * delta * std::sqrt(delta),
+          const Eigen::Vector3d m = rolling_on_body(law_.mu_roll, vreg, ri, w.kwall[i] * delta * law_.overlap_factor(delta),
                                                     {WX[i], WY[i] - in.omega, WZ[i]}, {nx, 0.0, nz});
           btx[i] += m.x(); bty[i] += m.y(); btz[i] += m.z();
           load_.torque -= m.y();
@@ -1318,7 +1322,7 @@ void World::mesh_forces(double& dmax) {
   Impl& w = *impl_;
   const std::size_t n = g_.size();
   const MeshIntruder& in = *mesh_;
-  const double mui = law_.mu_pi, vreg = law_.slip_speed, ktr = 1.5 * law_.tangential_ratio;
+  const double mui = law_.mu_pi, vreg = law_.slip_speed, ktr = law_.tangent_factor() * law_.tangential_ratio;
   MeshContact mc[kMaxGrainContacts];
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), torque = Eigen::Vector3d::Zero();
   int owner = 0;
@@ -1337,11 +1341,11 @@ void World::mesh_forces(double& dmax) {
       // Grain surface velocity at the contact minus the body's there.
       const Eigen::Vector3d u = vg + wg.cross(-ri * nw) - (in.velocity + in.omega.cross(arm));
       const double un = u.dot(nw);
-      const double fn = normal_force(w.kwall[i], law_.gn, delta, -un);
+      const double fn = normal_force(w.kwall[i], law_.gn, delta, -un, law_.hooke);
       const Eigen::Vector3d ut = u - un * nw;
       Eigen::Vector3d ft;
       if (law_.history) {
-        const double sd = std::sqrt(delta);
+        const double sd = law_.overlap_factor(delta);
         ft = body_spring(g_.id[i], nw.x(), nw.y(), nw.z(), ut.x(), ut.y(), ut.z(), ktr * w.kwall[i] * sd, law_.gn * sd,
                          mui * fn);
       } else {
@@ -1350,7 +1354,7 @@ void World::mesh_forces(double& dmax) {
       const Eigen::Vector3d f = fn * nw + ft;  // on the grain
       Eigen::Vector3d tg = (-ri * nw).cross(ft);
       if (law_.mu_roll > 0.0) {  // rolling resistance: a torque on the grain, its opposite on the body
-        const Eigen::Vector3d m = rolling_on_body(law_.mu_roll, vreg, ri, w.kwall[i] * delta * std::sqrt(delta),
+        const Eigen::Vector3d m = rolling_on_body(law_.mu_roll, vreg, ri, w.kwall[i] * delta * law_.overlap_factor(delta),
                                                   wg - in.omega, nw);
         tg += m;
         torque -= m;
@@ -1451,6 +1455,7 @@ void World::finish_pass(int t, std::size_t i0, std::size_t i1) {
   const double* FXo = w.fx_old.data(); const double* FYo = w.fy_old.data(); const double* FZo = w.fz_old.data();
   const double* TXo = w.tx_old.data(); const double* TYo = w.ty_old.data(); const double* TZo = w.tz_old.data();
   const double g = gravity_, lx = box_.lx, ly = box_.ly, gn = law_.gn;
+  const double sa = law_.hooke ? 0.0 : 1.0, sb = 1.0 - sa;  // delta^{1/2} or 1 (pair_forces_law)
   const double* KW = w.kwall.data();
   const bool has_ceiling = std::isfinite(ceiling_);
   const double ceil = has_ceiling ? ceiling_ : std::numeric_limits<double>::max();
@@ -1468,8 +1473,8 @@ void World::finish_pass(int t, std::size_t i0, std::size_t i1) {
     const double x = X[i], z = Z[i], r = R[i];
     // The law's normal force on the wall overlaps (positive) at their overlap rates.
     const double dl0 = r - x, dl1 = x + r - lx, dl2 = r - z, dl3 = z + r - ceil;
-    const double s0 = std::sqrt(dl0 > 0.0 ? dl0 : 0.0), s1 = std::sqrt(dl1 > 0.0 ? dl1 : 0.0);
-    const double s2 = std::sqrt(dl2 > 0.0 ? dl2 : 0.0), s3 = std::sqrt(dl3 > 0.0 ? dl3 : 0.0);
+    const double s0 = std::sqrt(dl0 > 0.0 ? dl0 : 0.0) * sa + sb, s1 = std::sqrt(dl1 > 0.0 ? dl1 : 0.0) * sa + sb;
+    const double s2 = std::sqrt(dl2 > 0.0 ? dl2 : 0.0) * sa + sb, s3 = std::sqrt(dl3 > 0.0 ? dl3 : 0.0) * sa + sb;
     const double k = KW[i];  // the law's k, or the grain's material stiffness on a wall
     const double f0 = k * dl0 * s0 - gn * VX[i] * s0, f1 = k * dl1 * s1 + gn * VX[i] * s1;
     const double f2 = k * dl2 * s2 - gn * VZ[i] * s2, f3 = k * dl3 * s3 + gn * VZ[i] * s3;
@@ -1483,7 +1488,7 @@ void World::finish_pass(int t, std::size_t i0, std::size_t i1) {
     double dl = std::max(std::max(dl0, dl1), std::max(dl2, dl3));
     if constexpr (walls_y) {  // walls at y = 0 and y = ly (3D beds)
       const double y = Y[i], dl4 = r - y, dl5 = y + r - ly;
-      const double s4 = std::sqrt(dl4 > 0.0 ? dl4 : 0.0), s5 = std::sqrt(dl5 > 0.0 ? dl5 : 0.0);
+      const double s4 = std::sqrt(dl4 > 0.0 ? dl4 : 0.0) * sa + sb, s5 = std::sqrt(dl5 > 0.0 ? dl5 : 0.0) * sa + sb;
       const double f4 = k * dl4 * s4 - gn * VY[i] * s4, f5 = k * dl5 * s5 + gn * VY[i] * s5;
       const double wy_ = (dl4 > 0.0 && f4 > 0.0 ? f4 : 0.0) - (dl5 > 0.0 && f5 > 0.0 ? f5 : 0.0);
       wall_y += wy_;
@@ -1632,8 +1637,8 @@ double World::kinetic_energy() const {
 double World::potential_energy() const {
   const std::size_t n = g_.size();
   const double ly = box_.ly;
-  // Elastic energy (2/5) k delta^{5/2} of a contact of stiffness k.
-  auto hertz_k = [](double k, double dl) { return dl > 0.0 ? 0.4 * k * dl * dl * std::sqrt(dl) : 0.0; };
+  // Elastic energy of a contact of stiffness k: (2/5) k delta^{5/2}, or k delta^2 / 2 (Hooke).
+  auto hertz_k = [this](double k, double dl) { return elastic_energy(k, dl, law_.hooke); };
   double e = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double kw = law_.pair_k(g_.r[i], 0.0);

@@ -1,5 +1,6 @@
 #pragma once
 // Small, fast DEM scenes shared by the DEM tests.
+#include <cmath>
 #include <memory>
 
 #include "grft/dem/scene.hpp"
@@ -52,6 +53,22 @@ inline const SmallBed& small_bed3() {
     return b;
   }();
   return bed;
+}
+
+// The Hookean law's damped collision in closed form (m delta'' = -k delta - G delta', delta(0)
+// = 0, delta'(0) = v, underdamped): delta = (v / w_d) e^{-a t} sin(w_d t), a = G / 2m. The force
+// k delta + G delta' reaches 0 while the grains separate, at w_d t* = pi - atan(G w_d / (k - G a));
+// from there they fly apart force-free (the law is never attractive), so the restitution is
+// -delta'(t*) / v and the contact ends a further delta(t*) / |delta'(t*)| later.
+struct HookeClosedForm {
+  double restitution, duration, max_overlap;
+};
+inline HookeClosedForm hooke_closed_form(double k, double G, double m, double v) {
+  const double w0 = std::sqrt(k / m), a = G / (2 * m), wd = std::sqrt(w0 * w0 - a * a);
+  auto delta = [&](double t) { return v / wd * std::exp(-a * t) * std::sin(wd * t); };
+  auto rate = [&](double t) { return v / wd * std::exp(-a * t) * (wd * std::cos(wd * t) - a * std::sin(wd * t)); };
+  const double ts = (M_PI - std::atan(G * wd / (k - G * a))) / wd, tm = std::atan(wd / a) / wd;
+  return {-rate(ts) / v, ts + delta(ts) / -rate(ts), delta(tm)};
 }
 
 /// A drag in the small bed: centre 5 PD deep, starting 1.5 PD from the wall, `travel` PD.

@@ -19,7 +19,7 @@ const Pair kPairs[] = {{"small-small", kMs / 2, 1.5e-3, 1.5e-3, false},
                        {"large-wall", kMl, 1.7e-3, 0, true}};
 
 // Head-on collision of real grains in a World (no gravity): restitution from the velocities.
-double world_restitution(const Pair& p, double v) {
+double world_restitution(const Pair& p, double v, const ContactLaw& law = {}) {
   Grains g;
   if (p.wall) {
     g.add(0.05, 0.006, p.r1 + 1e-9, p.r1, kSpec.mass(2 * p.r1));
@@ -34,9 +34,9 @@ double world_restitution(const Pair& p, double v) {
   }
   Numerics num;
   num.max_overlap = 0.02;  // a 1 m/s small-small impact reaches 1.01% of d_small
-  World w = grft::test::world_of(std::move(g), {}, num);
+  World w = grft::test::world_of(std::move(g), law, num);
   w.set_gravity(0.0);
-  const long n = std::lround(20 * hertz_collision(2e6, p.m_eff, v).duration / w.dt());
+  const long n = std::lround(20 * undamped_collision(law, law.k, p.m_eff, v).duration / w.dt());
   w.step(n);
   const auto& s = w.grains();
   if (p.wall) return s.vz[0] / v;
@@ -180,4 +180,90 @@ TEST_CASE("dem contact: the history spring sticks, then slides at the Coulomb ca
   }
   CHECK(stuck > 100);  // both regimes were run
   CHECK(slid > 100);
+}
+
+
+TEST_CASE("dem contact: the Hookean law's collision against its closed form, in the ODE, the step and a World",
+          "[dem]") {
+  // Silbert et al. 2001's Hookean set on 3.2 mm, 2500 kg/m^3 grains (data/media/silbert2001_hooke.json):
+  // k_n = 2e5 m g / d, G_n = m_eff gamma_n with gamma_n = 50 sqrt(g / d).
+  const double d = 3.2e-3, m = 2500 * M_PI / 6 * d * d * d;
+  ContactLaw law;
+  law.hooke = true;
+  law.k = 2e5 * m * 9.81 / d;
+  law.gn = 0.5 * m * 50 * std::sqrt(9.81 / d);
+  law.validate();
+  for (double v : {0.1, 1.0}) {
+    const grft::test::HookeClosedForm c = grft::test::hooke_closed_form(law.k, law.gn, 0.5 * m, v);
+    const CollisionResult o = collide_ode(law, 0.5 * m, v);
+    INFO("v = " << v << ": e " << o.restitution << " (closed form " << c.restitution << ")");
+    // ODE tolerances 1e-12 and the bisection: 1e-8; the overlap sampled on 2000 output steps.
+    CHECK(o.restitution == Approx(c.restitution).epsilon(1e-8));
+    CHECK(o.duration == Approx(c.duration).epsilon(1e-8));
+    CHECK(o.max_overlap == Approx(c.max_overlap).epsilon(1e-5));
+    // Silbert's 0.88 is the restitution of the same law with an attractive tail (ending at
+    // delta = 0): exp(-pi a / w_d). The clamp at F_n = 0 gives a little more.
+    const double a = law.gn / m, wd = std::sqrt(2 * law.k / m - a * a);
+    CHECK(std::exp(-M_PI * a / wd) == Approx(0.88).margin(5e-3));
+    CHECK(o.restitution > std::exp(-M_PI * a / wd));
+  }
+  // A linear law's restitution does not depend on the speed.
+  CHECK(collide_ode(law, 0.5 * m, 0.1).restitution == Approx(collide_ode(law, 0.5 * m, 1.0).restitution).epsilon(1e-8));
+  // Undamped: a half period of the spring, pi sqrt(m_eff / k), at any speed.
+  ContactLaw elastic = law;
+  elastic.gn = 0;
+  const HertzCollision h = undamped_collision(elastic, elastic.k, 0.5 * m, 0.4);
+  CHECK(h.duration == Approx(M_PI * std::sqrt(0.5 * m / law.k)).epsilon(1e-15));
+  CHECK(collide_ode(elastic, 0.5 * m, 0.4).duration == Approx(h.duration).epsilon(1e-8));
+  CHECK(collide_ode(elastic, 0.5 * m, 0.4).restitution == Approx(1.0).epsilon(1e-8));
+  // The DEM's step and the World (pair loop, walls) on the same law, at the World's time step.
+  const double dt = undamped_collision(law, law.k, 0.5 * m, 0.5).duration / 40.0;
+  const Pair mono[] = {{"pair", 0.5 * m, 0.5 * d, 0.5 * d, false}, {"wall", m, 0.5 * d, 0, true}};
+  for (const Pair& p : mono) {
+    INFO(p.name);
+    const CollisionResult ode = collide_ode(law, p.m_eff, 0.4);
+    const CollisionResult dem = collide_verlet(law, p.m_eff, 0.4, dt), half = collide_verlet(law, p.m_eff, 0.4, dt / 2);
+    // The dashpot's force jumps to G_n v at first touch, inside a step: a first-order error in
+    // e of order (G_n / m_eff) dt (6e-3 here), where Hertz's damping starts from 0 and the step
+    // is second order (the 1e-3 of the test above). Halving dt halves it.
+    const double first_order = p.m_eff > 0 ? law.gn / p.m_eff * dt : 0.0;
+    const double err = std::abs(dem.restitution - ode.restitution), err2 = std::abs(half.restitution - ode.restitution);
+    CHECK(err <= first_order);
+    CHECK(err / err2 == Approx(2.0).margin(0.4));
+    CHECK(std::abs(dem.duration - ode.duration) <= 1e-3 * ode.duration);
+  }
+  // Real grains in a World (the pair loop and the wall loop): within the same first-order bound
+  // of the ODE, at the World's own step (its lightest pair's period over 40).
+  const double mw = kSpec.mass(d), dt_world = undamped_collision(law, law.k, kMs / 2, 0.5).duration / 40.0;
+  const Pair real[] = {{"pair in a World", 0.5 * mw, 0.5 * d, 0.5 * d, false}, {"wall in a World", mw, 0.5 * d, 0, true}};
+  for (const Pair& p : real) {
+    INFO(p.name);
+    CHECK(std::abs(world_restitution(p, 0.4, law) - collide_ode(law, p.m_eff, 0.4).restitution) <=
+          law.gn / p.m_eff * dt_world);
+  }
+  CHECK(normal_force(law, 1e-6, 0.0) == Approx(law.k * 1e-6).epsilon(1e-15));
+  CHECK(normal_force(law, 1e-6, 0.01) == Approx(law.k * 1e-6 + law.gn * 0.01).epsilon(1e-15));
+  CHECK(normal_force(law, 1e-6, -1.0) == 0.0);
+  CHECK(elastic_energy(law.k, 1e-6, true) == Approx(0.5 * law.k * 1e-12).epsilon(1e-15));
+  ContactLaw both = law;
+  both.youngs_modulus = 6.3e10;
+  both.poisson_ratio = 0.2;
+  CHECK_THROWS_WITH(both.validate(), Catch::Contains("Hookean"));
+}
+
+TEST_CASE("dem contact: a grain at rest on the floor under the Hookean law sinks m g / k", "[dem]") {
+  // The wall loop's linear law: the static overlap of the Hookean spring, where Hertz's would be
+  // (m g / k)^{2/3}; settled by its own damping over many periods.
+  ContactLaw law;
+  law.hooke = true;
+  law.k = 2.6e4;
+  law.gn = 0.06;
+  const double r = 1.6e-3, m = GrainSpec{}.mass(2 * r);
+  Grains g;
+  g.add(0.05, 0.006, r, r, m);
+  World w = grft::test::world_of(std::move(g), law);
+  w.step(std::lround(400 * M_PI * std::sqrt(m / law.k) / w.dt()));
+  const double overlap = r - w.grains().z[0];
+  CHECK(overlap == Approx(m * w.gravity() / law.k).epsilon(1e-6));
+  CHECK(std::abs(w.grains().vz[0]) < 1e-9);
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dem_fixtures.hpp"
 #include "grft/dem/medium.hpp"
 #include "grft/error.hpp"
 #include "grft/angles.hpp"
@@ -282,4 +283,44 @@ TEST_CASE("dem medium: the Silbert 2001 preset is Silbert's reduced Hertzian mod
     CHECK(o.duration / tau == Approx(r.duration).epsilon(kCollisionAgreement));
     CHECK(o.max_overlap / d == Approx(r.max_overlap).epsilon(kCollisionAgreement));
   }
+}
+
+TEST_CASE("dem medium: the Silbert 2001 Hookean preset is Silbert's reduced Hookean model at d = 3.2 mm", "[dem]") {
+  const DemMedium m = read_medium(std::string(GRFT_SOURCE_DIR) + "/data/media/silbert2001_hooke.json");
+  const double d = 0.0032, g = 9.81, mass = 2500 * kPi / 6 * d * d * d;
+  REQUIRE(m.grains.d_small == d);
+  REQUIRE(m.law.hooke);
+  REQUIRE(m.law.history);
+  // F_n = k_n delta - m_eff gamma_n v_n: k = k_n = 2e5 m g / d (N/m), G_n = (m / 2) gamma_n with
+  // gamma_n = 50 sqrt(g / d) (kg/s); k_t = (2/7) k_n, grft's ratio times the linear law's k.
+  const double kn = 2e5 * mass * g / d, gamma_n = 50 * std::sqrt(g / d);
+  CHECK(m.law.k == Approx(kn).epsilon(1e-14));
+  CHECK(m.law.gn == Approx(0.5 * mass * gamma_n).epsilon(1e-14));
+  CHECK(m.law.tangential_ratio * m.law.tangent_factor() * m.law.k == Approx(2.0 / 7.0 * kn).epsilon(1e-14));
+  CHECK(m.law.mu_pp == 0.5);
+  // Its collision: the closed form of the damped linear law (tests/dem/dem_fixtures.hpp), at any
+  // speed; Silbert's 0.88 is that law's restitution with an attractive tail, exp(-pi a / w_d).
+  for (const double v : {0.1, 1.0}) {
+    const CollisionResult o = collide_ode(m.law, 0.5 * mass, v);
+    CHECK(o.restitution == Approx(grft::test::hooke_closed_form(m.law.k, m.law.gn, 0.5 * mass, v).restitution).epsilon(1e-8));
+  }
+  const double a = gamma_n / 2, wd = std::sqrt(2 * kn / mass - a * a);
+  CHECK(std::exp(-kPi * a / wd) == Approx(0.88).margin(5e-3));
+}
+
+TEST_CASE("dem medium: the normal law is named, and the Hookean one takes no material", "[dem]") {
+  const std::string base = R"({"name": "n", "source": "s", "grains": {"diameters_m": [0.003], "density_kg_m3": 2470},
+    "contact": {NORMAL"stiffness_k": 2e4, "damping_gn": 0.05, "friction_grain_grain": 0.1, "friction_grain_intruder": 0.27}})";
+  auto with = [&](const std::string& normal) {
+    std::string t = base;
+    t.replace(t.find("NORMAL"), 6, normal);
+    return t;
+  };
+  CHECK_FALSE(parse_medium(with(""), "hertz.json").law.hooke);
+  CHECK(parse_medium(with(R"("normal": "hooke", )"), "hooke.json").law.hooke);
+  CHECK_THROWS_WITH(parse_medium(with(R"("normal": "linear", )"), "bad.json"),
+                    Contains("contact.normal") && Contains("'hertz'") && Contains("'hooke'"));
+  std::string material = with(R"("normal": "hooke", )");
+  material.replace(material.find(R"("stiffness_k": 2e4)"), 18, R"("youngs_modulus_Pa": 6e10, "poisson_ratio": 0.2)");
+  CHECK_THROWS_WITH(parse_medium(material, "material.json"), Contains("youngs_modulus_Pa") && Contains("Hookean"));
 }

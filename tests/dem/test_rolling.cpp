@@ -156,12 +156,13 @@ TEST_CASE("dem rolling resistance: the medium file, the checkpoint and the bed c
   BedInfo info;
   World r = read_checkpoint(path, info);
   CHECK(r.law().mu_roll == 0.04);
-  const std::string v4 = grft::read_file(path);
-  CHECK(v4.substr(0, 8) == "GRFTDEM4");
-  // The same file as versions 3 (26 scalars, no grain classes) and 2 (25 scalars, no rolling
-  // resistance) wrote it still reads: mu_roll kept, and read as 0.
+  const std::string v5 = grft::read_file(path);
+  CHECK(v5.substr(0, 8) == "GRFTDEM5");
+  // The same file as versions 4 (26 scalars, no normal-law flag), 3 (26 scalars, no grain
+  // classes) and 2 (25 scalars, no rolling resistance) wrote it still reads: mu_roll kept, and
+  // read as 0.
   auto older = [&](char version, std::size_t from, std::size_t bytes) {
-    std::string o = v4.substr(0, v4.size() - 8);
+    std::string o = v5.substr(0, v5.size() - 8);
     o[7] = version;
     o.erase(from, bytes);
     const std::uint64_t h = fnv1a64(o.data(), o.size());
@@ -169,10 +170,14 @@ TEST_CASE("dem rolling resistance: the medium file, the checkpoint and the bed c
     BedInfo i2;
     return parse_checkpoint(o, std::string("v") + version, i2);
   };
-  const World v3 = older('3', 16 + 26 * 8, 8);
+  const World v4 = older('4', 16 + 26 * 8, 8);
+  CHECK(v4.law().mu_roll == 0.04);
+  CHECK_FALSE(v4.law().hooke);
+  CHECK(v4.grains().x == w.grains().x);
+  const World v3 = older('3', 16 + 26 * 8, 16);
   CHECK(v3.law().mu_roll == 0.04);
   CHECK(v3.grains().x == w.grains().x);
-  const World v2 = older('2', 16 + 25 * 8, 16);
+  const World v2 = older('2', 16 + 25 * 8, 24);
   CHECK(v2.law().mu_roll == 0.0);
   CHECK(v2.law().mu_pp == w.law().mu_pp);
   CHECK(v2.grains().x == w.grains().x);

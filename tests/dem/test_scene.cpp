@@ -306,7 +306,7 @@ TEST_CASE("dem checkpoint: version 4 keeps grain classes, and a bed check compar
     std::string bytes = grft::read_file(path);
     bytes.resize(bytes.size() - 8);
     const std::uint64_t bad = 5000;
-    std::memcpy(&bytes[16 + 26 * 8], &bad, 8);
+    std::memcpy(&bytes[16 + 27 * 8], &bad, 8);  // after the 27 scalars of version 5
     const std::uint64_t h = fnv1a64(bytes.data(), bytes.size());
     bytes.append(reinterpret_cast<const char*>(&h), 8);
     BedInfo i2;

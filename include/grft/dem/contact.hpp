@@ -6,7 +6,8 @@
 ///
 /// Normal force, with delta >= 0 the overlap and delta_dot its rate (> 0 while approaching):
 ///   F_n = max(0, k delta^{3/2} + G_n delta_dot delta^{1/2})
-/// (the paper writes -G_n v_n delta^{1/2} with v_n the separation rate). The paper is silent on
+/// (the paper writes -G_n v_n delta^{1/2} with v_n the separation rate). ContactLaw::hooke
+/// selects the linear (Hookean) normal law instead. The paper is silent on
 /// two points, which grft fixes here: F_n is never attractive (clamped at 0 while the grains
 /// separate fast), and the Coulomb force F_s = mu F_n opposing the slip velocity v_s at the
 /// contact point is regularised as |v_s| -> 0:
@@ -14,6 +15,8 @@
 /// i.e. full Coulomb above the named slip speed v_reg and a linear (viscous) law below it, so
 /// the force is continuous and the explicit integration stays stable (its effective damping
 /// mu F_n / v_reg must be resolved by the time step). There is no tangential spring.
+
+#include <cmath>
 
 namespace grft::dem {
 
@@ -58,23 +61,41 @@ struct ContactLaw {
   /// on nothing), so every contact slides: the controlled experiment that isolates the grains'
   /// rolling (docs/dem.md, "The paper's claims"). true, the paper's law: solid spheres that turn.
   bool grain_rotation = true;
+  /// The Hookean normal law instead of Hertz's (Silbert et al. 2001's Hookean set, LAMMPS's
+  /// gran/hooke/history, LIGGGHTS's hooke; the law most DEM studies start from):
+  ///   F_n = max(0, k delta + G_n delta_dot),
+  /// k then in N/m and G_n in kg/s, the same for every pair and the walls; the history spring's
+  /// k_t = tangential_ratio k (the linear law's tangent stiffness times the ratio) and its damping
+  /// G_n. Not with a material law (E, nu give Hertz's stiffness).
+  bool hooke = false;
 
   /// Throws InputError naming the parameter unless k > 0, gn >= 0, mu >= 0, slip_speed > 0,
-  /// E >= 0, nu in (-1, 0.5) when E > 0, tangential_ratio in (0, 2] and mu_roll in [0, 1].
+  /// E >= 0, nu in (-1, 0.5) when E > 0, tangential_ratio in (0, 2] and mu_roll in [0, 1], and
+  /// the Hookean law without a material.
   void validate() const;
   bool material() const { return youngs_modulus > 0.0; }
   /// (4/3) E* of a grain-grain pair (r_j > 0) or of a grain on a wall (r_j = 0); 0 for the
   /// paper's law.
   double e_star_43(bool wall) const;
   /// The Hertz stiffness of a contact of radii r_i and r_j (r_j = 0: a wall or the intruder):
-  /// k for the paper's law, (4/3) E* sqrt(R*) for a material law.
+  /// k for the paper's law (and the Hookean one's spring constant), (4/3) E* sqrt(R*) for a
+  /// material law.
   double pair_k(double r_i, double r_j) const;
+  /// The normal law's power of the overlap under its damping, delta^{1/2} (Hertz) or 1 (Hooke):
+  /// F_n = (k delta + G_n delta_dot) * overlap_factor(delta).
+  double overlap_factor(double delta) const { return hooke ? 1.0 : std::sqrt(delta); }
+  /// The normal law's tangent stiffness dF_e/d delta over k overlap_factor(delta), which the
+  /// history spring's stiffness takes times tangential_ratio: 3/2 (Hertz) or 1 (Hooke).
+  double tangent_factor() const { return hooke ? 1.0 : 1.5; }
 };
 
-/// F_n for overlap delta (m) and overlap rate delta_dot (m/s); 0 for delta <= 0. The paper's k.
+/// F_n for overlap delta (m) and overlap rate delta_dot (m/s); 0 for delta <= 0. The law's k
+/// (Hertz or Hooke).
 double normal_force(const ContactLaw& law, double delta, double delta_dot);
-/// The same with the contact's stiffness k (ContactLaw::pair_k).
-double normal_force(double k, double gn, double delta, double delta_dot);
+/// The same with the contact's stiffness k (ContactLaw::pair_k); Hertz's law unless hooke.
+double normal_force(double k, double gn, double delta, double delta_dot, bool hooke = false);
+/// The elastic energy stored at overlap delta: (2/5) k delta^{5/2} (Hertz) or k delta^2 / 2.
+double elastic_energy(double k, double delta, bool hooke);
 
 /// Undamped Hertz collision of effective mass m_eff (kg) at approach speed v (m/s):
 /// maximum overlap (5 m v^2 / 4 k)^{2/5} and duration 2 (delta_max / v) I, with
@@ -84,6 +105,9 @@ struct HertzCollision {
   double duration;      ///< s
 };
 HertzCollision hertz_collision(double k, double m_eff, double v);
+/// The undamped collision under `law`'s normal law with stiffness k: hertz_collision, or for the
+/// Hookean law delta_max = v sqrt(m_eff / k) and duration pi sqrt(m_eff / k) (any speed).
+HertzCollision undamped_collision(const ContactLaw& law, double k, double m_eff, double v);
 
 /// Result of one head-on binary collision.
 struct CollisionResult {

@@ -31,8 +31,11 @@ namespace grft::dem {
 /// material law, where k_n is (4/3) E*, LAMMPS's hertz/material constant).
 /// The first two are exact; the third makes LAMMPS's viscous tangential regime (slope
 /// x_gamma_t eta_n) equal to grft's (mu F_n / v_reg) at the overlap delta_ref only.
+/// The Hookean law (ContactLaw::hooke) maps to `hooke k_n eta_n0 damping velocity` instead, with
+/// k_n = k and eta_n0 = G_n (exact), and the same x_gamma_t.
 struct LammpsCoeff {
   double kn, eta_n0, x_gamma_t, mu;
+  bool hooke = false;
 };
 LammpsCoeff lammps_coeff(const ContactLaw& law, double mu, double r_i, double m_i, double r_j, double m_j,
                          double overlap_ref);

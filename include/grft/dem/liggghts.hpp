@@ -36,7 +36,9 @@ namespace grft::dem {
 ///   kn = k / sqrt(R),  gamman = G_n / (m sqrt(R))                   (exact)
 ///   history:    kt = ratio (3/2) k / sqrt(R),  gammat = gamman      (exact; see the cap below)
 ///   no_history: gammat = mu k delta_ref / (v_reg m sqrt(R))         (grft's slope at delta_ref)
-/// with k = ContactLaw::pair_k(r_i, r_j).
+/// with k = ContactLaw::pair_k(r_i, r_j). The Hookean law (ContactLaw::hooke) is `model
+/// hooke/stiffness`, F_n = kn delta - gamman m v_n, F_t = -(kt xi + gammat m v_t): kn = k, kt =
+/// ratio k, gamman = gammat = G_n / m; no_history: gammat = mu k delta_ref / (v_reg m).
 struct LiggghtsPair {
   double kn = 0, kt = 0, gamman = 0, gammat = 0, mu = 0;
 };

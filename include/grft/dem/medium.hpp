@@ -16,6 +16,8 @@
 ///     "density_kg_m3": 2470
 ///   },
 ///   "contact": {
+///     "normal": "hertz",                      (optional, the default; or "hooke": F_n = k delta +
+///                                             G_n delta_dot, stiffness_k in N/m, damping_gn in kg/s)
 ///     "stiffness_k": 2e6,                     (kg s^-2 m^-1/2), or instead
 ///     "youngs_modulus_Pa": 6.3e10, "poisson_ratio": 0.23,  (Hertz per pair, contact.hpp)
 ///     "damping_gn": 15,                       (kg s^-1 m^-1/2), or instead
