@@ -42,6 +42,22 @@ TEST_CASE("LAMMPS coefficients reproduce the paper's normal law term by term", "
   CHECK_THROWS_AS(lammps_coeff(law, 0.1, 1e-3, 1e-5, 0, 0, 0.0), InputError);
 }
 
+TEST_CASE("LAMMPS coefficients reproduce the Hookean normal law: hooke with damping velocity", "[dem][lammps]") {
+  // LAMMPS hooke + damping velocity: F = k_n d + eta_n0 d' for every pair and the walls; the
+  // viscous tangential slope x_gamma_t eta_n0 is grft's mu k d / v_reg at the matching overlap.
+  ContactLaw law;
+  law.hooke = true;
+  law.k = 2.6e4;
+  law.gn = 0.06;
+  for (const double rj : {1.5e-3, 0.0}) {
+    const LammpsCoeff k = lammps_coeff(law, law.mu_pp, 1.6e-3, 4.3e-5, rj, rj > 0 ? 3.5e-5 : 0.0, 2e-6);
+    CHECK(k.hooke);
+    for (const double d : {1e-7, 3e-5})
+      CHECK(k.kn * d + k.eta_n0 * 0.2 == Approx(normal_force(law, d, 0.2)).epsilon(1e-14));
+    CHECK(k.x_gamma_t * k.eta_n0 == Approx(law.mu_pp * law.k * 2e-6 / law.slip_speed).epsilon(1e-14));
+  }
+}
+
 TEST_CASE("export writes the same grains and a complete deck, and refuses another scene there", "[dem][lammps]") {
   const auto& bed = test::small_bed();
   const SweepConfig cfg = test::lammps_scene({45, 90});

@@ -16,6 +16,7 @@
 #include "grft/body/trimesh.hpp"
 #include "grft/dem/contact.hpp"
 #include "grft/dem/liggghts.hpp"
+#include "grft/dem/medium.hpp"
 #include "grft/error.hpp"
 #include "grft/io.hpp"
 #include "lammps_scene.hpp"
@@ -87,6 +88,41 @@ TEST_CASE("LIGGGHTS hertz/stiffness coefficients give grft's contact law term by
       CHECK(c.mu == mu);
     }
   }
+}
+
+TEST_CASE("LIGGGHTS hooke/stiffness coefficients give grft's Hookean law term by term", "[dem][liggghts]") {
+  // LIGGGHTS hooke/stiffness: F_n = kn delta - gamman m v_n, F_t = -(kt xi + gammat m v_t).
+  const DemMedium silbert = read_medium(std::string(GRFT_SOURCE_DIR) + "/data/media/silbert2001_hooke.json");
+  const ContactLaw& law = silbert.law;
+  REQUIRE(law.hooke);
+  const double r = 1.6e-3, mi = mass(r);
+  for (const double rj : {r, 0.0}) {
+    const double m = rj > 0 ? 0.5 * mi : mi;
+    const LiggghtsPair c = liggghts_pair(law, law.mu_pp, r, mi, rj, rj > 0 ? mi : 0.0, 2e-6);
+    for (const double delta : {1e-8, 1e-6})
+      for (const double rate : {0.0, 0.05, -0.01})
+        CHECK(std::max(0.0, c.kn * delta + c.gamman * m * rate) ==
+              Approx(normal_force(law, delta, rate)).epsilon(kMapTol).margin(1e-300));
+    CHECK(c.kt == Approx(law.tangential_ratio * law.k).epsilon(kMapTol));  // Silbert's 2/7 k_n
+    CHECK(c.gammat * m == Approx(law.gn).epsilon(kMapTol));
+  }
+  // The deck names the model: a few grains on a lattice under the Hookean law, a sphere above.
+  Grains g;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) g.add((i + 1.5) * 3.4e-3, (j + 1.5) * 3.4e-3, 1.7e-3, 1.6e-3, mass(1.6e-3));
+  const World bed(Box{0.03, 0.03, false}, silbert.grains, law, Numerics{}, std::move(g));
+  MeshIntrusionConfig cfg;
+  cfg.depth = -0.01;  // above the grains
+  cfg.start_x = cfg.start_y = 0.015;
+  cfg.wall_margin = 0.0;
+  cfg.motion = {{{0.0, 0.0, -0.05}, {0.0, 0.0, 0.0}, 0.02}};
+  const std::string dir = test::fresh_dir("liggghts_hooke");
+  const EngineExportReport rep =
+      export_liggghts(bed, {0.0034, 0.5, 1}, primitives::sphere(3e-3, 12, 6), "sphere", cfg, "silbert", dir);
+  const std::string deck = slurp(rep.deck);
+  CHECK(deck.find("pair_style gran model hooke/stiffness tangential history limitForce on") != std::string::npos);
+  CHECK(deck.find("hertz") == std::string::npos);
+  CHECK(rep.overlap_ref == 0.0);  // the history law matches nothing
 }
 
 TEST_CASE("LIGGGHTS export refuses a law it cannot take, naming the term and the way forward", "[dem][liggghts]") {

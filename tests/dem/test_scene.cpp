@@ -338,3 +338,30 @@ TEST_CASE("dem checkpoint: version 2 keeps a material law and walls in y", "[dem
   CHECK_FALSE(r.box().periodic_y);
   CHECK(r.dt() == w.dt());
 }
+
+TEST_CASE("dem checkpoint: version 5 keeps the Hookean normal law, and a bed check compares it", "[dem]") {
+  ContactLaw law;
+  law.hooke = true;
+  law.k = 2.6e4;
+  law.gn = 0.06;
+  Grains g;
+  g.add(0.05, 0.006, 0.02, 1.5e-3, GrainSpec{}.mass(3e-3));
+  const World w = grft::test::world_of(std::move(g), law);
+  const std::string path = std::string(GRFT_TEST_TMP) + "/hooke.grftdem";
+  write_checkpoint(path, w, {0.03, 0.6, 5});
+  BedInfo info;
+  World r = read_checkpoint(path, info);
+  CHECK(r.law().hooke);
+  CHECK(r.law().k == law.k);
+  CHECK(r.dt() == w.dt());  // the Hookean period sets the step
+  BedConfig c;
+  c.law = law;
+  c.lx = w.box().lx;
+  c.ly = w.box().ly;
+  CHECK_NOTHROW(require_bed_matches(r, c, path));
+  c.law.hooke = false;
+  CHECK_THROWS_WITH(require_bed_matches(r, c, path), Catch::Contains("Hookean"));
+  CHECK(bed_identity(c).find("contact_normal") == std::string::npos);
+  c.law.hooke = true;
+  CHECK(bed_identity(c).find("contact_normal: hooke") != std::string::npos);
+}
