@@ -105,33 +105,26 @@ catch_discover_tests(grft_dem_tests TEST_PREFIX "dem: " PROPERTIES COST 100)
 add_test(NAME "dem: slow physics checks on wider beds (slow)" COMMAND grft_dem_tests "[slow]")
 set_tests_properties("dem: slow physics checks on wider beds (slow)" PROPERTIES LABELS slow TIMEOUT 900)
 
-# LAMMPS itself (Debian: lammps, openmpi-bin): a slow-labelled test, out of the default presets
-# (`ctest --preset slow` runs it); registered only where lmp and mpirun are found.
-find_program(GRFT_LMP lmp)
+# The other DEM engines themselves (Debian: lammps, liggghts, openmpi-bin): slow-labelled tests,
+# out of the default presets (`ctest --preset slow` runs them); each registered only where its
+# program and mpirun are found.
 find_program(GRFT_MPIRUN mpirun)
-if(GRFT_LMP AND GRFT_MPIRUN)
-  add_executable(grft_lammps_run_test dem/test_lammps_run.cpp)
-  target_link_libraries(grft_lammps_run_test PRIVATE grft::dem grft_test_main grft_warnings)
-  target_include_directories(grft_lammps_run_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/dem)
-  target_compile_definitions(grft_lammps_run_test PRIVATE GRFT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
-  add_test(NAME "dem: LAMMPS runs the exported scene (slow)" COMMAND grft_lammps_run_test)
-  set_tests_properties("dem: LAMMPS runs the exported scene (slow)" PROPERTIES LABELS slow TIMEOUT 600)
-else()
-  message(STATUS "lmp or mpirun not found: the slow LAMMPS test is not registered")
-endif()
-
-# LIGGGHTS itself (Debian: liggghts, openmpi-bin): a slow-labelled test as LAMMPS's above.
-find_program(GRFT_LIGGGHTS liggghts)
-if(GRFT_LIGGGHTS AND GRFT_MPIRUN)
-  add_executable(grft_liggghts_run_test dem/test_liggghts_run.cpp)
-  target_link_libraries(grft_liggghts_run_test PRIVATE grft::dem grft_test_main grft_warnings)
-  target_include_directories(grft_liggghts_run_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/dem)
-  target_compile_definitions(grft_liggghts_run_test PRIVATE GRFT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")
-  add_test(NAME "dem: LIGGGHTS runs the exported mesh scene (slow)" COMMAND grft_liggghts_run_test)
-  set_tests_properties("dem: LIGGGHTS runs the exported mesh scene (slow)" PROPERTIES LABELS slow TIMEOUT 600)
-else()
-  message(STATUS "liggghts or mpirun not found: the slow LIGGGHTS test is not registered")
-endif()
+function(grft_engine_run_test engine program target source)
+  find_program(GRFT_${engine}_PROGRAM ${program})
+  if(GRFT_${engine}_PROGRAM AND GRFT_MPIRUN)
+    add_executable(${target} ${source})
+    target_link_libraries(${target} PRIVATE grft::dem grft_test_main grft_warnings)
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/dem)
+    target_compile_definitions(${target} PRIVATE GRFT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}"
+                                                 GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    add_test(NAME "dem: ${engine} runs the exported scene (slow)" COMMAND ${target})
+    set_tests_properties("dem: ${engine} runs the exported scene (slow)" PROPERTIES LABELS slow TIMEOUT 600)
+  else()
+    message(STATUS "${program} or mpirun not found: the slow ${engine} test is not registered")
+  endif()
+endfunction()
+grft_engine_run_test(LAMMPS lmp grft_lammps_run_test dem/test_lammps_run.cpp)
+grft_engine_run_test(LIGGGHTS liggghts grft_liggghts_run_test dem/test_liggghts_run.cpp)
 
 # The Python module's tests (pytest, Debian's /usr/bin/python3 with python3-numpy).
 if(GRFT_HAVE_PYTHON)

@@ -94,6 +94,35 @@ inline void write_data(const std::string& path, const World& w, const std::vecto
   });
 }
 
+/// The numeric rows of a whitespace-separated file (lines starting with # are comments), each
+/// with `columns` finite numbers (`about` says which, for the message); an InputError names the
+/// file and line otherwise.
+inline std::vector<std::vector<double>> read_rows(const std::string& path, std::size_t columns,
+                                                  const std::string& about) {
+  std::istringstream in(read_file(path));
+  std::string line;
+  int lineno = 0;
+  std::vector<std::vector<double>> rows;
+  while (std::getline(in, line)) {
+    ++lineno;
+    const std::string t = trim(line);
+    if (t.empty() || t[0] == '#') continue;
+    std::istringstream ls(t);
+    std::vector<double> v;
+    std::string cell;
+    while (ls >> cell) {
+      double x = 0;
+      require(parse_double(cell, x) && std::isfinite(x),
+              path + ":" + std::to_string(lineno) + ": '" + cell + "' is not a finite number");
+      v.push_back(x);
+    }
+    require(v.size() == columns, path + ":" + std::to_string(lineno) + ": expected " + std::to_string(columns) +
+                                     " columns (" + about + "), got " + std::to_string(v.size()));
+    rows.push_back(std::move(v));
+  }
+  return rows;
+}
+
 /// The runs of a log: "Loop time of X on P procs for S steps with N atoms" lines, summed.
 struct LogRuns {
   double seconds = 0, steps = 0;

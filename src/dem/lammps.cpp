@@ -391,27 +391,10 @@ std::vector<LammpsAngle> import_lammps(const std::string& dir, std::vector<doubl
     la.rod = rod;
     DragResult& r = la.result;
     r.intruder = rod.empty() ? "plate" : rod;
-    std::istringstream in(read_file(fpath));
-    std::string line;
-    int lineno = 0;
     const double scale = length / ly;
-    while (std::getline(in, line)) {
-      ++lineno;
-      const std::string t = trim(line);
-      if (t.empty() || t[0] == '#') continue;
-      std::istringstream ls(t);
-      std::vector<double> v;
-      std::string cell;
-      while (ls >> cell) {
-        double x = 0;
-        require(parse_double(cell, x) && std::isfinite(x),
-                fpath + ":" + std::to_string(lineno) + ": '" + cell + "' is not a finite number");
-        v.push_back(x);
-      }
-      require(v.size() == ncol, fpath + ":" + std::to_string(lineno) + ": expected " + std::to_string(ncol) +
-                                    " columns (step, then x and z per grain size for " +
-                                    (rod.empty() ? "lead, trail, total" : "all contacts") + "), got " +
-                                    std::to_string(v.size()));
+    const std::string about = std::string("step, then x and z per grain size for ") +
+                              (rod.empty() ? "lead, trail, total" : "all contacts");
+    for (const std::vector<double>& v : engine::read_rows(fpath, ncol, about)) {
       // Columns hold the force on the grains; the plate feels minus it.
       double f[6] = {0, 0, 0, 0, 0, 0};  // lead x z, trail x z, total x z
       for (std::size_t part = 0; part < parts; ++part)

@@ -167,32 +167,9 @@ std::string scene_text(const EngineExportReport& rep, const Scene3& sc, const Be
   return o.str();
 }
 
-// The numeric rows of a whitespace-separated file (comment lines start with #), each with
-// `columns` finite numbers; an InputError names the file and line otherwise.
-std::vector<std::vector<double>> read_rows(const std::string& path, std::size_t columns) {
+std::vector<std::vector<double>> read_rows(const std::string& path, std::size_t columns, const std::string& about) {
   require(engine::exists(path), path + ": missing (has the scene been run? see run-liggghts beside it)");
-  std::istringstream in(read_file(path));
-  std::string line;
-  int lineno = 0;
-  std::vector<std::vector<double>> rows;
-  while (std::getline(in, line)) {
-    ++lineno;
-    const std::string t = trim(line);
-    if (t.empty() || t[0] == '#') continue;
-    std::istringstream ls(t);
-    std::vector<double> v;
-    std::string cell;
-    while (ls >> cell) {
-      double x = 0;
-      require(parse_double(cell, x) && std::isfinite(x),
-              path + ":" + std::to_string(lineno) + ": '" + cell + "' is not a finite number");
-      v.push_back(x);
-    }
-    require(v.size() == columns, path + ":" + std::to_string(lineno) + ": expected " + std::to_string(columns) +
-                                     " columns, got " + std::to_string(v.size()));
-    rows.push_back(std::move(v));
-  }
-  return rows;
+  return engine::read_rows(path, columns, about);
 }
 
 }  // namespace
@@ -511,7 +488,7 @@ EngineImport import_liggghts(const std::string& dir) {
   }
 
   // grft's kinematics per sample, as the export computed them.
-  const std::vector<std::vector<double>> kin = read_rows(dir + "/" + kSamplesFile, kSampleColumns);
+  const std::vector<std::vector<double>> kin = read_rows(dir + "/" + kSamplesFile, kSampleColumns, "segment, end pose, mean origin, depths, angle");
   IntrusionResult& res = im.result;
   res.intruder = keys.count("intruder") ? keys.at("intruder") : "mesh";
   res.surface_z = surface_z;
@@ -520,7 +497,7 @@ EngineImport import_liggghts(const std::string& dir) {
   res.removed = static_cast<std::size_t>(std::lround(number("removed")));
   const std::string fpath = dir + "/" + kForcesFile;
   require(engine::exists(fpath), fpath + ": missing (has the scene been run? " + dir + "/run-liggghts)");
-  const std::vector<std::vector<double>> rows = read_rows(fpath, kColumns);
+  const std::vector<std::vector<double>> rows = read_rows(fpath, kColumns, "step, force, torque, origin");
   for (std::size_t r = 0; r < rows.size(); ++r)
     require(std::lround(rows[r][0]) == static_cast<long>(r + 1) * per_sample,
             fpath + ": row " + std::to_string(r + 1) + " is at step " + num(rows[r][0]) + ", expected " +

@@ -1,6 +1,7 @@
 #pragma once
 // Small, fast DEM scenes shared by the DEM tests.
 #include <cmath>
+#include <cstdint>
 #include <memory>
 
 #include "grft/dem/scene.hpp"
@@ -20,38 +21,29 @@ struct SmallBed {
   dem::BedReport report;
   std::unique_ptr<dem::World> world;
 };
+/// A settled bed of lx x ly x depth PD (seed, walls in y or periodic), quick to settle.
+inline SmallBed settled_bed(double lx_pd, double ly_pd, double depth_pd, std::uint64_t seed, bool periodic_y) {
+  dem::BedConfig c;
+  c.lx = lx_pd * dem::kPD;
+  c.ly = ly_pd * dem::kPD;
+  c.depth = depth_pd * dem::kPD;
+  c.periodic_y = periodic_y;
+  c.seed = seed;
+  c.settle_speed = 0.01;
+  c.settle_min_time = 0.03;
+  SmallBed b;
+  b.world = std::make_unique<dem::World>(dem::prepare_bed(c, b.report));
+  return b;
+}
 inline const SmallBed& small_bed() {
-  static const SmallBed bed = [] {
-    dem::BedConfig c;
-    c.lx = 12 * dem::kPD;
-    c.ly = 3.6 * dem::kPD;
-    c.depth = 12 * dem::kPD;
-    c.seed = 7;
-    c.settle_speed = 0.01;
-    c.settle_min_time = 0.03;
-    SmallBed b;
-    b.world = std::make_unique<dem::World>(dem::prepare_bed(c, b.report));
-    return b;
-  }();
+  static const SmallBed bed = settled_bed(12, 3.6, 12, 7, true);
   return bed;
 }
 
 /// A small 3D bed with walls on every side (12 x 8 x 8 PD, about 900 grains), made once per
 /// test binary: the mesh intruders' bed.
 inline const SmallBed& small_bed3() {
-  static const SmallBed bed = [] {
-    dem::BedConfig c;
-    c.lx = 12 * dem::kPD;
-    c.ly = 8 * dem::kPD;
-    c.depth = 8 * dem::kPD;
-    c.periodic_y = false;
-    c.seed = 3;
-    c.settle_speed = 0.01;
-    c.settle_min_time = 0.03;
-    SmallBed b;
-    b.world = std::make_unique<dem::World>(dem::prepare_bed(c, b.report));
-    return b;
-  }();
+  static const SmallBed bed = settled_bed(12, 8, 8, 3, false);
   return bed;
 }
 
