@@ -200,18 +200,18 @@ DemMedium parse_medium(const std::string& text, const std::string& name) {
   R.only(c, "contact", {"stiffness_k", "youngs_modulus_Pa", "poisson_ratio", "damping_gn", "restitution",
                         "friction_grain_grain", "friction_grain_intruder", "slip_speed_m_s", "tangential",
                         "tangential_stiffness_ratio", "rolling_resistance", "normal"});
-  const std::string normal = c.contains("normal") ? R.text(c, "normal", "contact") : "hertz";
-  if (normal != "hertz" && normal != "hooke")
-    R.fail("contact.normal", "'" + normal +
-                                 "' is not a normal law grft's DEM has: 'hertz' (the paper's, the default) or 'hooke' "
-                                 "(linear spring and dashpot: stiffness_k in N/m, damping_gn in kg/s; dem/contact.hpp)");
-  m.law.hooke = normal == "hooke";
-  const std::string tangential = c.contains("tangential") ? R.text(c, "tangential", "contact") : "regularised-coulomb";
-  if (tangential != "regularised-coulomb" && tangential != "history-spring")
-    R.fail("contact.tangential", "'" + tangential +
-                                     "' is not a tangential law grft's DEM has: 'regularised-coulomb' (the paper's, the "
-                                     "default) or 'history-spring' (Cundall-Strack with a Coulomb cap; dem/contact.hpp)");
-  m.law.history = tangential == "history-spring";
+  // A two-way choice of the law: the key's value (`first` if absent), refused unless one of the two.
+  auto second_of = [&](const char* key, const std::string& first, const std::string& second, const std::string& what) {
+    const std::string v = c.contains(key) ? R.text(c, key, "contact") : first;
+    if (v != first && v != second) R.fail(std::string("contact.") + key, "'" + v + "' is not a " + what);
+    return v == second;
+  };
+  m.law.hooke = second_of("normal", "hertz", "hooke",
+                          "normal law grft's DEM has: 'hertz' (the paper's, the default) or 'hooke' (linear spring and "
+                          "dashpot: stiffness_k in N/m, damping_gn in kg/s; dem/contact.hpp)");
+  m.law.history = second_of("tangential", "regularised-coulomb", "history-spring",
+                            "tangential law grft's DEM has: 'regularised-coulomb' (the paper's, the default) or "
+                            "'history-spring' (Cundall-Strack with a Coulomb cap; dem/contact.hpp)");
   if (c.contains("tangential_stiffness_ratio")) {
     if (!m.law.history) R.fail("contact.tangential_stiffness_ratio", "is for \"tangential\": \"history-spring\"");
     m.law.tangential_ratio = R.number(c, "tangential_stiffness_ratio", "contact");
