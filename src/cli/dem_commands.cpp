@@ -46,7 +46,7 @@ struct DemState {
   double overlap_ref = 0;
   std::string rod;  // export-lammps: a rod scene instead of the plate sweep
   // Scene sizes in PD, as the paper gives them.
-  double lx_pd = 64, ly_pd = 5, depth_pd = 26, fraction = 0.62;
+  double lx_pd = 64, ly_pd = 5, depth_pd = 26, fraction = 0.62, settle_speed = BedConfig{}.settle_speed;
   std::uint64_t seed = 1;
   // The contact law's options: read only when given (medium()); their help defaults are the
   // library's own, not a copy of them.
@@ -116,6 +116,7 @@ BedConfig bed_config() {
   }
   b.target_fraction = S.fraction;
   b.seed = S.seed;
+  b.settle_speed = S.settle_speed;
   const DemMedium m = medium();
   b.grains = m.grains;
   b.law = m.law;
@@ -169,6 +170,10 @@ void add_scene_options(CLI::App* c, bool drag) {
   c->add_flag("--paper-bed", S.paper_bed, "the paper's full bed, 78 x 75 x 55 PD (about 350,000 grains), instead of --lx --ly --fill-depth");
   c->add_option("--fraction", S.fraction, "target volume fraction of the random placement")->capture_default_str();
   c->add_option("--seed", S.seed, "random seed of the placement")->capture_default_str();
+  c->add_option("--settle-speed", S.settle_speed,
+                "the bed is settled when its grains' rms speed falls below this (m/s); a bed of a million grains "
+                "keeps rearranging near 0.01-0.03 m/s for long")
+      ->capture_default_str();
   c->add_option("--medium", S.medium_file,
                  "medium file (JSON, docs/dem.md; data/media/): grains, contact law, gravity (default: the paper's glass beads)")
       ->check(CLI::ExistingFile);
