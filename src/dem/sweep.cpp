@@ -72,7 +72,6 @@ std::string bed_identity(const BedConfig& b) {
     << "\nmu_pi: " << b.law.mu_pi << "\nslip_speed_m_s: " << b.law.slip_speed
     << (b.law.mu_roll > 0.0 ? "\nmu_roll: " + format_double(b.law.mu_roll) : std::string())
     << (b.law.grain_rotation ? "" : "\ngrain_rotation: off")
-    << (b.settle_speed != BedConfig{}.settle_speed ? "\nsettle_speed_m_s: " + format_double(b.settle_speed) : std::string())
     << "\nimpact_speed_m_s: " << b.numerics.impact_speed << "\ndt_safety: " << b.numerics.dt_safety
     << "\nskin: " << b.numerics.skin << "\nmax_overlap: " << b.numerics.max_overlap
     << "\nbed_lx_m: " << b.lx << "\nbed_ly_m: " << b.ly << "\nbed_fill_depth_m: " << b.depth

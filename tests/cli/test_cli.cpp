@@ -562,6 +562,8 @@ TEST_CASE("dem intruder checks every option before it prepares a bed (issue 18)"
       {"--sleep-speed 0.01 --sleep-time -1", "sleep time"},
       {"--sleep-speed 0.01 --sleep-margin -2", "sleep margin"},
       {"--mu-roll 2", "mu_roll"},
+      {"--settle-speed 0", "settle_speed"},
+      {"--settle-speed nan", "settle_speed"},
       {"--mu-roll -0.1", "mu_roll"},
       {"--omega 3 --duration 0.1 --omega-axis 0,0,1", "mesh intruder"},
       {"--shape sphere --omega 3 --duration 0.1 --omega-axis 0,0,0 --auto-bed", "non-zero"},

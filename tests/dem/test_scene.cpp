@@ -364,4 +364,8 @@ TEST_CASE("dem checkpoint: version 5 keeps the Hookean normal law, and a bed che
   CHECK(bed_identity(c).find("contact_normal") == std::string::npos);
   c.law.hooke = true;
   CHECK(bed_identity(c).find("contact_normal: hooke") != std::string::npos);
+  // The settling criterion is part of a bed's identity (--settle-speed).
+  CHECK(bed_identity(c).find("settle_speed_m_s: 0.005") != std::string::npos);
+  c.settle_speed = 0.02;
+  CHECK(bed_identity(c).find("settle_speed_m_s: 0.02") != std::string::npos);
 }
