@@ -358,15 +358,19 @@ EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scen
       << " -echo none > screen.liggghts\n";
   });
   ::chmod((dir + "/run-liggghts").c_str(), 0755);
-  const double core_hours_hint = static_cast<double>(rep.grains) * static_cast<double>(rep.steps) / 1e6 / 3600.0;
+  // LIGGGHTS 3.8.0 measured here: 1.30e7 particle-steps/s on 2 ranks (docs/liggghts.md).
+  constexpr double kLiggghtsPerCore = 6.5e6;
+  const double core_hours_hint =
+      static_cast<double>(rep.grains) * static_cast<double>(rep.steps) / kLiggghtsPerCore / 3600.0;
+  const std::size_t tasks = std::max<std::size_t>(1, rep.grains / 5000);  // several thousand grains per rank
+  const int hours = std::max(1, static_cast<int>(std::ceil(2.0 * core_hours_hint / static_cast<double>(tasks))));
   write_file_atomic(dir + "/slurm.sh", [&](std::ostream& o) {
     o << "#!/usr/bin/env bash\n# A Slurm job for this scene: sbatch slurm.sh. " << rep.grains << " grains, " << rep.steps
-      << " steps: about " << std::setprecision(3) << core_hours_hint
-      << " core-hours at 1e6 particle-steps per core-second (LIGGGHTS's order on one core; measure yours with\n"
-      << "# a short run first). Keep several thousand grains per rank. A LIGGGHTS run cannot resume a move/mesh\n"
-      << "# segment from a restart file in the middle of a segment here: each segment is one run.\n"
-      << "#SBATCH --job-name=grft-liggghts\n#SBATCH --ntasks=" << std::max<std::size_t>(1, rep.grains / 5000)
-      << "\n#SBATCH --time=" << std::max(1, static_cast<int>(std::ceil(2.0 * core_hours_hint))) << ":00:00\n"
+      << " steps: about " << std::setprecision(3) << core_hours_hint << " core-hours at " << kLiggghtsPerCore
+      << " particle-steps per core-second\n# (LIGGGHTS 3.8.0 measured by grft's side by side; measure yours with a "
+      << "short run first), so " << tasks << " ranks and twice\n# the expected wall time. Each motion segment is one "
+      << "run: it cannot resume from a restart in its middle.\n"
+      << "#SBATCH --job-name=grft-liggghts\n#SBATCH --ntasks=" << tasks << "\n#SBATCH --time=" << hours << ":00:00\n"
       << "set -euo pipefail\ncd \"$SLURM_SUBMIT_DIR\"\nsrun liggghts -in " << kDeck << " -log " << kLog
       << " -echo none > screen.liggghts\n";
   });
