@@ -55,8 +55,7 @@ std::string pair_matrix(const std::string& id, const std::string& property, cons
   return o.str();
 }
 
-void write_stl(const std::string& path, const TriMesh& mesh, const Eigen::Vector3d& p, const Eigen::Matrix3d& R,
-               const std::string& name) {
+void write_stl(const std::string& path, const TriMesh& mesh, const Eigen::Vector3d& p, const Eigen::Matrix3d& R) {
   write_file_atomic(path, [&](std::ostream& o) {
     o << std::setprecision(17) << "solid grft_intruder\n";
     for (const auto& f : mesh.faces) {
@@ -68,7 +67,6 @@ void write_stl(const std::string& path, const TriMesh& mesh, const Eigen::Vector
     }
     o << "endsolid grft_intruder\n";
   });
-  (void)name;
 }
 
 // What the deck and the import need of a scene, mesh or section alike: the placed world, the
@@ -224,9 +222,9 @@ EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scen
   rep.types = static_cast<int>(n + 2);
   if (!law.history) {
     rep.overlap_ref = overlap_ref > 0 ? overlap_ref : lammps_overlap_ref(bed, info.surface_z, sc.start_depth);
-    rep.notes.push_back("regularised Coulomb: LIGGGHTS's tangential no_history is viscous below the Coulomb bound with "
-                        "slope gammat m sqrt(R delta), grft's mu k delta^{3/2} / v_reg: matched at delta_ref = " +
-                        num(rep.overlap_ref) + " m only");
+    rep.notes.push_back("regularised Coulomb: below the Coulomb bound LIGGGHTS's tangential no_history is viscous, with a "
+                        "slope equal to grft's mu F_n / v_reg only at the overlap delta_ref = " +
+                        num(rep.overlap_ref) + " m");
   } else {
     rep.notes.push_back("history spring: LIGGGHTS caps the spring alone at mu |F_n| and adds the tangential damping "
                         "only while sticking; grft caps the spring and damping together");
@@ -245,7 +243,7 @@ EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scen
     require(read_file(scene_path) == scene,
             dir + " holds an exported scene with other parameters (see its " + kSceneFile + "); use another directory");
   engine::write_data(dir + "/data.grains", w, rs, n + 2, rep.zhi, kWriter);
-  write_stl(dir + "/intruder.stl", sc.mesh, sc.start, sc.rotation, name);
+  write_stl(dir + "/intruder.stl", sc.mesh, sc.start, sc.rotation);
   write_checkpoint(dir + "/bed.grftdem", bed, info);
 
   // Per-type-pair coefficients: grains with grains (mu_pp), with the body (mu_pi), with the
