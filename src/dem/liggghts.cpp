@@ -356,8 +356,9 @@ EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scen
       << " -echo none > screen.liggghts\n";
   });
   ::chmod((dir + "/run-liggghts").c_str(), 0755);
-  // LIGGGHTS 3.8.0 measured here: 1.30e7 particle-steps/s on 2 ranks (docs/liggghts.md).
-  constexpr double kLiggghtsPerCore = 6.5e6;
+  // LIGGGHTS 3.8.0 measured here on the million-grain foot bed: 1000 steps in 184 s on 2 ranks, 2.8e6
+  // particle-steps per core-second (1.30e7 on 2 ranks for 7,465 grains: small beds run faster; docs/liggghts.md).
+  constexpr double kLiggghtsPerCore = 2.8e6;
   const double core_hours_hint =
       static_cast<double>(rep.grains) * static_cast<double>(rep.steps) / kLiggghtsPerCore / 3600.0;
   const std::size_t tasks = std::max<std::size_t>(1, rep.grains / 5000);  // several thousand grains per rank

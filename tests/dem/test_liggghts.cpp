@@ -178,7 +178,7 @@ TEST_CASE("LIGGGHTS export writes the scene, and its import pairs the engine's f
     CHECK(slurp(dir + "/data.grains").find(std::to_string(rep.grains) + " atoms\n4 atom types") != std::string::npos);
     // The cluster recipe: its expected core-hours, ranks of several thousand grains, a wall time.
     const std::string slurm = slurp(dir + "/slurm.sh");
-    CHECK(slurm.find("core-hours at 6.5e+06 particle-steps per core-second") != std::string::npos);
+    CHECK(slurm.find("core-hours at 2.8e+06 particle-steps per core-second") != std::string::npos);
     CHECK(slurm.find("#SBATCH --ntasks=1\n#SBATCH --time=1:00:00") != std::string::npos);
     CHECK(slurm.find("srun liggghts -in in.liggghts") != std::string::npos);
   }
