@@ -827,8 +827,8 @@ int run_export() {
   require(S.engine == "liggghts" || S.engine == "lammps", "--engine '" + S.engine + "': expected liggghts or lammps");
   require(S.engine == "liggghts",
           "--engine lammps: a `dem intruder` scene is not written for LAMMPS yet; `grft dem export-lammps` writes the "
-          "plate sweep and the cylinder and square rods, dragged or pressed, and --engine liggghts a mesh intruder with "
-          "any motion");
+          "plate sweep and the cylinder and square rods, dragged or pressed, and --engine liggghts any scene (a mesh or "
+          "a section) with any motion");
   check_liggghts_law(medium().law);  // before minutes go into a bed
   for (const char* o : {"--table", "--series", "--elements", "--vtk", "--surface-bins", "--json"})
     require(!given(o), std::string(o) + " is for a run here (grft dem intruder); an exported scene runs in the engine "
