@@ -106,8 +106,7 @@ void write_deck(const std::string& path, const World& w, const SweepConfig& cfg,
                 const std::vector<double>& rs, double overlap_ref, double surface_z, const LammpsRod* rod) {
   const ContactLaw& law = w.law();
   const double a = alpha_deg * kPi / 180.0;
-  const double rho = w.spec().density;
-  auto mass = [&](double r) { return rho * 4.0 / 3.0 * kPi * r * r * r; };
+  auto mass = [&](double r) { return w.spec().mass(2.0 * r); };
   const long steps = s.per_sample * static_cast<long>(s.samples);
   write_file_atomic(path, [&](std::ostream& o) {
     o << std::setprecision(17);

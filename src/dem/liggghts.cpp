@@ -39,8 +39,6 @@ using engine::num;
 
 std::string vec(const Eigen::Vector3d& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
 
-double mass_of(double rho, double r) { return rho * 4.0 / 3.0 * kPi * r * r * r; }
-
 // One per-type-pair matrix of the deck: `fix ID all property/global NAME peratomtypepair T ...`,
 // row by row; pairs that never touch (body-body, body-wall, wall-wall) repeat the first
 // grain's value on the body, which LIGGGHTS checks but never uses.
@@ -119,14 +117,12 @@ std::vector<SampleKinematics> kinematics(const Scene3& sc, double surface_z) {
   std::vector<SampleKinematics> out;
   for (std::size_t k = 0; k < sc.motion.size(); ++k) {
     const MeshMotionSegment& m = sc.motion[k];
-    const double wn = m.omega.norm();
     for (long s = 0; s < sc.samples[k]; ++s) {
       SampleKinematics sk;
       sk.segment = static_cast<int>(k);
       for (long q = 0; q < sc.per_sample; ++q) {
-        pose.p += dt * m.velocity;
-        if (wn > 0.0) pose.R = Eigen::AngleAxisd(wn * dt, m.omega / wn).toRotationMatrix() * pose.R;
-        pose.angle += dt * m.omega.y();
+        advance_pose(pose.p, pose.R, m.velocity, m.omega, dt);  // as World::step
+        pose.angle += dt * m.omega.y();                          // a section's angle, as World::step
         sk.mean_origin += pose.p;
         sk.depth += surface_z - pose.p.z();
         sk.top_depth += surface_z - top(pose);
@@ -248,7 +244,7 @@ EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scen
 
   // Per-type-pair coefficients: grains with grains (mu_pp), with the body (mu_pi), with the
   // walls (frictionless).
-  const double rho = w.spec().density;
+  auto mass_of = [&](double r) { return w.spec().mass(2.0 * r); };  // GrainSpec: the grains' own masses
   std::vector<std::vector<double>> kn(n + 2, std::vector<double>(n + 2)), kt = kn, gamman = kn, gammat = kn, mu = kn;
   auto put = [&](std::size_t a, std::size_t b, const LiggghtsPair& c) {
     for (auto [i, j] : {std::pair{a, b}, std::pair{b, a}}) {
@@ -261,11 +257,11 @@ EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scen
   };
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i; j < n; ++j)
-      put(i, j, liggghts_pair(law, law.mu_pp, rs[i], mass_of(rho, rs[i]), rs[j], mass_of(rho, rs[j]), rep.overlap_ref));
-    put(i, body_t - 1, liggghts_pair(law, law.mu_pi, rs[i], mass_of(rho, rs[i]), 0, 0, rep.overlap_ref));
-    put(i, wall_t - 1, liggghts_pair(law, 0.0, rs[i], mass_of(rho, rs[i]), 0, 0, rep.overlap_ref));
+      put(i, j, liggghts_pair(law, law.mu_pp, rs[i], mass_of(rs[i]), rs[j], mass_of(rs[j]), rep.overlap_ref));
+    put(i, body_t - 1, liggghts_pair(law, law.mu_pi, rs[i], mass_of(rs[i]), 0, 0, rep.overlap_ref));
+    put(i, wall_t - 1, liggghts_pair(law, 0.0, rs[i], mass_of(rs[i]), 0, 0, rep.overlap_ref));
   }
-  const LiggghtsPair unused = liggghts_pair(law, law.mu_pi, rs[0], mass_of(rho, rs[0]), 0, 0, rep.overlap_ref);
+  const LiggghtsPair unused = liggghts_pair(law, law.mu_pi, rs[0], mass_of(rs[0]), 0, 0, rep.overlap_ref);
   for (std::size_t a : {body_t - 1, wall_t - 1})
     for (std::size_t b : {body_t - 1, wall_t - 1}) put(a, b, unused);
 
@@ -481,7 +477,13 @@ EngineImport import_liggghts(const std::string& dir) {
   im.cfg.rotation = pose.R;
   const double surface_z = number("surface_z_m"), grain_d = number("mean_diameter_m");
   const double scale = number("force_scale");
-  im.section = keys.count("kind") && keys.at("kind") == "section";
+  const std::string kind = keys.count("kind") ? keys.at("kind") : "";
+  require(kind == "mesh" || kind == "section", scene_path + ": kind '" + kind + "': expected mesh or section");
+  im.section = kind == "section";
+  // A mesh's forces are the body's; a section's the slab's, scaled to l: a tampered scale would
+  // give a plausible-looking force.
+  require(scale > 0.0 && (im.section || scale == 1.0),
+          scene_path + ": force_scale " + num(scale) + ": expected 1 for a mesh, l / ly > 0 for a section");
   if (im.section) {
     im.length = scale * im.ly;
     for (const MeshMotionSegment& m : im.cfg.motion)

@@ -1593,9 +1593,7 @@ void World::step(long nsteps) {
     }
     double intr_disp = 0.0;
     if (mesh_) {
-      mesh_->position += dt * mesh_->velocity;
-      const double wn = mesh_->omega.norm();
-      if (wn > 0.0) mesh_->rotation = Eigen::AngleAxisd(wn * dt, mesh_->omega / wn).toRotationMatrix() * mesh_->rotation;
+      advance_pose(mesh_->position, mesh_->rotation, mesh_->velocity, mesh_->omega, dt);
       // Rotation since the build: the angle of R0^T R, times the bounding radius.
       const double c = std::clamp(0.5 * ((w.mesh_rot0.transpose() * mesh_->rotation).trace() - 1.0), -1.0, 1.0);
       intr_disp = (mesh_->position - w.mesh0).norm() + std::acos(c) * mesh_->bounding_radius();

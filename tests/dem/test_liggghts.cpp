@@ -270,6 +270,20 @@ TEST_CASE("LIGGGHTS export writes the scene, and its import pairs the engine's f
     shifted.replace(shifted.find('\n') + 1, std::to_string(own.per_sample).size(), "7");
     write(shifted);
     CHECK_THROWS_WITH(import_liggghts(dir), Catch::Contains("expected " + std::to_string(own.per_sample)));
+    // A scene file whose kind or force scale was changed is refused, not read into a scaled force.
+    write(full);
+    const std::string scene = slurp(dir + "/grft-scene.txt");
+    auto scene_with = [&](const std::string& from, const std::string& to) {
+      std::string t = scene;
+      t.replace(t.find(from), from.size(), to);
+      std::ofstream(dir + "/grft-scene.txt") << t;
+    };
+    scene_with("kind: mesh", "kind: prism");
+    CHECK_THROWS_WITH(import_liggghts(dir), Catch::Contains("expected mesh or section"));
+    scene_with("force_scale: 1", "force_scale: 2");
+    CHECK_THROWS_WITH(import_liggghts(dir), Catch::Contains("force_scale"));
+    std::ofstream(dir + "/grft-scene.txt") << scene;
+    CHECK_NOTHROW(import_liggghts(dir));
     ::remove((dir + "/forces.txt").c_str());
     CHECK_THROWS_WITH(import_liggghts(dir), Catch::Contains("missing"));
     CHECK_THROWS_WITH(import_liggghts(dir + "/nowhere"), Catch::Contains("not a directory written by"));

@@ -19,6 +19,7 @@
 /// (volume > 0): the constructor welds vertices closer than 1e-9 of its size (the copies that
 /// primitives and STL files keep per face), then checks it and names the first edge that fails.
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <string>
 #include <vector>
@@ -27,6 +28,16 @@
 #include "grft/body/trimesh.hpp"
 
 namespace grft::dem {
+
+/// One step of a kinematic body's motion, as World::step moves a mesh intruder: its origin by
+/// v dt, then the body turned about its origin by |w| dt about w (world frame). The exports to
+/// other engines replay the same steps for their record of the body's pose.
+inline void advance_pose(Eigen::Vector3d& position, Eigen::Matrix3d& rotation, const Eigen::Vector3d& velocity,
+                         const Eigen::Vector3d& omega, double dt) {
+  position += dt * velocity;
+  const double wn = omega.norm();
+  if (wn > 0.0) rotation = Eigen::AngleAxisd(wn * dt, omega / wn).toRotationMatrix() * rotation;
+}
 
 struct MeshContact {
   Eigen::Vector3d point;   ///< the surface point (body coordinates)
