@@ -65,6 +65,8 @@ add_library(grft_core
   src/body/surface.cpp
   src/media/medium3d.cpp
   src/body/evaluator.cpp
+  src/body/pose_jacobian.cpp
+  src/body/pose_jacobian_kernel.cpp
   src/body/vtk.cpp
   src/front/model.cpp)
 add_library(grft::core ALIAS grft_core)
@@ -88,12 +90,15 @@ target_compile_options(grft_core PRIVATE $<$<CONFIG:Sanitize>:-O1>)
 # The evaluator: -O3, and -fno-trapping-math so GCC may if-convert guarded divisions and
 # square roots (it changes no result, only FP-exception semantics, which grft does not use).
 set_source_files_properties(src/body/evaluator.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>;-fno-trapping-math")
+# Its Jacobian kernel likewise (plain arrays in and out: pose_jacobian.hpp); the wrapper that
+# fills the Eigen blocks, pose_jacobian.cpp, stays portable.
+set_source_files_properties(src/body/pose_jacobian_kernel.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>;-fno-trapping-math")
 if(GRFT_NATIVE)
   # Only the hot kernel: the rest of the library (tables, quadrature) stays bit-reproducible.
   # Not the 3D Jacobian (gradient3d.cpp), though its 21-wide autodiff vectors would gain: Eigen
   # aligns its fixed-size types to 64 bytes under AVX-512 and to 16 elsewhere, so the Jacobian's
   # Eigen-typed interface would disagree with its callers' (tried: a heap corruption).
-  set_property(SOURCE src/body/evaluator.cpp APPEND PROPERTY COMPILE_OPTIONS -march=native)
+  set_property(SOURCE src/body/evaluator.cpp src/body/pose_jacobian_kernel.cpp APPEND PROPERTY COMPILE_OPTIONS -march=native)
 endif()
 
 # ---------------------------------------------------------------- grft::dem

@@ -12,7 +12,7 @@ add_executable(grft_tests
   plane/test_section.cpp plane/test_integrate2d.cpp plane/test_reference2d.cpp plane/test_adaptive2d.cpp
   plane/test_gradient2d.cpp plane/test_motion2d.cpp
   body/test_trimesh.cpp body/test_mesh_topology.cpp body/test_evaluator.cpp body/test_adaptive3d.cpp
-  body/test_gradient3d.cpp front/test_model.cpp)
+  body/test_gradient3d.cpp body/test_pose_jacobian.cpp front/test_model.cpp)
 target_link_libraries(grft_tests PRIVATE grft::core grft_test_main grft_warnings GSL::gsl nlohmann_json::nlohmann_json)
 target_include_directories(grft_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(grft_tests PRIVATE GRFT_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GRFT_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}")

@@ -44,7 +44,7 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace grft;
 
-TEST_CASE("evaluator: evaluate() allocates nothing, for every law, moving and rotating, clipped", "[evaluator][noalloc]") {
+TEST_CASE("evaluator: evaluate() and jacobian() allocate nothing, for every law, moving and rotating, clipped", "[evaluator][noalloc]") {
   auto surf = std::make_shared<const Surface>(primitives::sphere(0.02, 64, 33));
   const Generic3D generic(GenericTable::from_li2013(Li2013(), 15.0));
   for (const Medium3D& med : {Medium3D(PlateTable3D(WedgeModel().to_table(1.0))), Medium3D(Li3D()), Medium3D(Rft3D()),
@@ -62,10 +62,15 @@ TEST_CASE("evaluator: evaluate() allocates nothing, for every law, moving and ro
     Eigen::internal::set_is_malloc_allowed(false);
     Wrench3D w;
     for (int k = 0; k < 10; ++k) w = ev.evaluate(X, V, o, ws);
+    // Its Jacobian (issue 36) too.
+    PoseTwistJacobian J;
+    for (int k = 0; k < 3; ++k) J = ev.jacobian(X, V, o);
     Eigen::internal::set_is_malloc_allowed(true);
     CHECK(g_news.load() == before);
     CHECK(w.clipped > 0);
     CHECK(w.F.norm() > 0);
+    CHECK(J.wrench.clipped == w.clipped);
+    CHECK(J.velocity.norm() > 0);
   }
 }
 

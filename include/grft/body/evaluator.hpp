@@ -100,6 +100,21 @@ struct EvalOptions {
 /// either flag both return a zero wrench (and zero derivatives), never an exception.
 std::uint32_t state_flags(const Pose& X_WB, const Twist& V_WB, const EvalOptions& opt);
 
+/// Rows of every derivative block: (F_x, F_y, F_z, M_x, M_y, M_z), world frame, N and N m.
+using WrenchJacobianBlock = Eigen::Matrix<double, 6, 3>;
+
+/// The wrench and its derivatives with respect to the pose and the twist (Evaluator::jacobian;
+/// the blocks as in WrenchJacobian3D, gradient3d.hpp).
+struct PoseTwistJacobian {
+  Wrench3D wrench;
+  WrenchJacobianBlock position;  ///< d/d p_WB (per m)
+  /// d/d theta for R_WB = exp([theta]x) R_WB0 at theta = 0, p_WB held fixed: a small rotation
+  /// about world-frame axes through the body origin (rad).
+  WrenchJacobianBlock rotation;
+  WrenchJacobianBlock velocity;  ///< d/d v_WB (per m/s)
+  WrenchJacobianBlock omega;     ///< d/d w_WB (per rad/s)
+};
+
 class Evaluator {
  public:
   /// Per-thread scratch, sized for one evaluator's surface. Optional per-element output.
@@ -132,6 +147,19 @@ class Evaluator {
   /// The wrench on the body. noexcept; no allocation; inputs that are not finite give a zero
   /// wrench with kNonFiniteInput set.
   Wrench3D evaluate(const Pose& X_WB, const Twist& V_WB, const EvalOptions& opt, Workspace& ws) const noexcept;
+
+  /// The wrench and its derivatives with respect to the pose and the twist, from the hot
+  /// path's own arithmetic: forward-mode dual numbers (12 tangents) through the same leading
+  /// rule, lead ramp, normal slack, laws on their resampled tables, load and free-surface clip
+  /// as evaluate(). The wrench is evaluate()'s: to rounding for a turning body or one moving out
+  /// of the horizontal, to the laws' resampling error for a body translating horizontally
+  /// (evaluate() then takes the motion-frame form of the law). The derivatives are exact within
+  /// each table interval and one-sided where an element changes interval, leading state or
+  /// wetness (gradient3d.hpp lists the laws' own kinks). Torque about opt.moment_point (fixed)
+  /// or p_WB (moving with it), as wrench_jacobian. Flags as evaluate(); with kNonFiniteInput,
+  /// kBadRotation, kBadOption or kOverflow every block is zero. noexcept, no allocation, one
+  /// thread; about docs/performance.md's figure of evaluations per call.
+  PoseTwistJacobian jacobian(const Pose& X_WB, const Twist& V_WB, const EvalOptions& opt) const noexcept;
 
   /// Many states at once (a trajectory, or several bodies sharing this surface), on all cores
   /// (TBB). out must have room for n wrenches. surface_z: one free-surface height per state

@@ -33,9 +33,6 @@
 
 namespace grft {
 
-/// Rows of every block: (F_x, F_y, F_z, M_x, M_y, M_z), world frame, N and N m.
-using WrenchJacobianBlock = Eigen::Matrix<double, 6, 3>;
-
 struct WrenchJacobian3D {
   Wrench3D wrench;                 ///< the value (exact laws; counts and flags as the evaluator's)
   WrenchJacobianBlock position;    ///< d/d p_WB (per m)
