@@ -358,8 +358,7 @@ int grft_jacobian(const grft_evaluator* ev, const double R[9], const double p[3]
     g_error[0] = '\0';
     grft::EvalOptions o;
     if (!options_of(options, o)) return -1;
-    const grft::WrenchJacobian3D J =
-        grft::wrench_jacobian(ev->mesh, ev->ev.medium(), pose_of(R, p), twist_of(v, w), o, false);
+    const grft::PoseTwistJacobian J = ev->ev.jacobian(pose_of(R, p), twist_of(v, w), o);
     if (value)
       for (int k = 0; k < 3; ++k) value[k] = J.wrench.F[k], value[3 + k] = J.wrench.M[k];
     const auto put = [](double* d, const grft::WrenchJacobianBlock& b) {

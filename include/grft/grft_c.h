@@ -159,12 +159,13 @@ int grft_evaluate_ex(grft_evaluator* ev, const double R[9], const double p[3], c
 int grft_evaluate_batch(const grft_evaluator* ev, size_t n, const double* R, const double* p, const double* v,
                         const double* w, const double* surface_z, const grft_options* options, grft_wrench* out);
 
-/* The wrench and its derivatives (grft::wrench_jacobian, the laws' exact forms): value (6: F,
- * M), and 6 x 3 row-major blocks d(F, M)/d(position), d/d(rotation: R -> exp([theta]x) R,
- * a small rotation theta about world-frame axes through the body origin, p held fixed),
- * d/d(v), d/d(w); any block pointer may be NULL.
- * Not for the hot path (it allocates; some 200 times an evaluation). Returns the status bits, or
- * -1 for a NULL argument or a failure (grft_last_error). */
+/* The wrench and its derivatives (grft::Evaluator::jacobian: the evaluation's own arithmetic,
+ * so value is grft_evaluate's and the blocks are its derivatives): value (6: F, M), and 6 x 3
+ * row-major blocks d(F, M)/d(position), d/d(rotation: R -> exp([theta]x) R, a small rotation
+ * theta about world-frame axes through the body origin, p held fixed), d/d(v), d/d(w); any
+ * block pointer may be NULL. Allocates nothing; costs some 13 to 35 evaluations
+ * (docs/performance.md). Returns the status bits, or -1 for a NULL argument or a failure
+ * (grft_last_error). */
 int grft_jacobian(const grft_evaluator* ev, const double R[9], const double p[3], const double v[3], const double w[3],
                   const grft_options* options, double value[6], double d_position[18], double d_rotation[18],
                   double d_velocity[18], double d_omega[18]);

@@ -34,13 +34,13 @@ using L6 = detail::Dual<kLawSlots>;
 // gradients in double (one pass, not a dual product per term).
 namespace detail {
 template <>
-L6 sqrt0<L6>(const L6& x) {
+GRFT_ALWAYS_INLINE L6 sqrt0<L6>(const L6& x) {
   return sqrt_dual(x);
 }
 }  // namespace detail
 
 namespace {
-L6 with_slope(double value, double slope, const L6& x) {
+GRFT_ALWAYS_INLINE L6 with_slope(double value, double slope, const L6& x) {
   L6 r(value);
   for (int k = 0; k < kLawSlots; ++k) r.d[k] = slope * x.d[k];
   return r;
@@ -59,7 +59,7 @@ GRFT_ALWAYS_INLINE Lookup pair_lookup(const std::uint64_t* w, double t, std::int
 }  // namespace
 
 template <>
-PlateTable3D::Pair<L6> PlateTable3D::at_diamond<L6>(const L6& p) const {
+GRFT_ALWAYS_INLINE PlateTable3D::Pair<L6> PlateTable3D::at_diamond<L6>(const L6& p) const {
   const double t = p.v * scale_;
   using I = detail::LookupIndex;
   const I t0 = static_cast<I>(t), last = static_cast<I>(last_), i = t0 < last ? t0 : last;
@@ -68,21 +68,21 @@ PlateTable3D::Pair<L6> PlateTable3D::at_diamond<L6>(const L6& p) const {
 }
 
 template <>
-L6 TreersFractions::f1_odd<L6>(const L6& s) const {
+GRFT_ALWAYS_INLINE L6 TreersFractions::f1_odd<L6>(const L6& s) const {
   const double c = std::min(std::max(s.v, -1.0), 1.0);
   const Lookup l = pair_lookup(p1_.data(), (c + 1.0) * grid_last_, last1_);
   return with_slope(l.value, c == s.v ? l.slope * grid_last_ : 0.0, s);
 }
 
 template <>
-L6 TreersFractions::f23_at<L6>(const L6& x) const {
+GRFT_ALWAYS_INLINE L6 TreersFractions::f23_at<L6>(const L6& x) const {
   const double c = std::min(std::max(x.v, 0.0), 1.0);
   const Lookup l = pair_lookup(p23_.data(), c * grid_last_, last23_);
   return with_slope(l.value, c == x.v ? l.slope * grid_last_ : 0.0, x);
 }
 
 template <>
-Generic3D::Pair<L6> Generic3D::at_diamond<L6>(const L6& pb, const L6& pg) const {
+GRFT_ALWAYS_INLINE Generic3D::Pair<L6> Generic3D::at_diamond<L6>(const L6& pb, const L6& pg) const {
   const double tb = (pb.v + 1.0) * half_, tg = (pg.v + 1.0) * half_;
   using I = detail::LookupIndex;
   const I last = static_cast<I>(last_);
@@ -134,15 +134,15 @@ GRFT_ALWAYS_INLINE L6 rft_poly(const L6& X1, const L6& X2, const L6& X3) {
 }  // namespace
 
 template <>
-L6 Rft3D::poly20<0, L6>(const L6& x1, const L6& x2, const L6& x3) {
+GRFT_ALWAYS_INLINE L6 Rft3D::poly20<0, L6>(const L6& x1, const L6& x2, const L6& x3) {
   return rft_poly<0>(x1, x2, x3);
 }
 template <>
-L6 Rft3D::poly20<1, L6>(const L6& x1, const L6& x2, const L6& x3) {
+GRFT_ALWAYS_INLINE L6 Rft3D::poly20<1, L6>(const L6& x1, const L6& x2, const L6& x3) {
   return rft_poly<1>(x1, x2, x3);
 }
 template <>
-L6 Rft3D::poly20<2, L6>(const L6& x1, const L6& x2, const L6& x3) {
+GRFT_ALWAYS_INLINE L6 Rft3D::poly20<2, L6>(const L6& x1, const L6& x2, const L6& x3) {
   return rft_poly<2>(x1, x2, x3);
 }
 
