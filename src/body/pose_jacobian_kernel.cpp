@@ -21,7 +21,6 @@ namespace grft {
 namespace {
 // The sums' tangents (pose_jacobian.hpp): 0-2 p_WB, 3-5 theta, 6-8 v_WB, 9-11 w_WB.
 constexpr int kSlots = detail::kJacobianSlots, kP = 0, kTheta = 3, kV = 6, kW = 9;
-using D = detail::Dual<kSlots>;
 // The law's tangents: the normal turning about world axis j (0-2: n' = e_j x n) and the
 // centroid's velocity moving along e_j (3-5: v_hat' = (e_j - v_hat v_hat_j) / |u|); the law
 // reads (n, v_hat) only, so 6 tangents give all 12 by the chain rule.
@@ -148,28 +147,27 @@ GRFT_ALWAYS_INLINE L6 Rft3D::poly20<2, L6>(const L6& x1, const L6& x2, const L6&
 
 namespace {
 
-struct V3D {
-  D x, y, z;
-};
-GRFT_ALWAYS_INLINE V3D cross(const V3D& a, const V3D& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-// A world vector a (value) turning with the body: its derivative along theta_j is e_j x a.
-GRFT_ALWAYS_INLINE V3D turning(double ax, double ay, double az) {
-  V3D r{D(ax), D(ay), D(az)};
-  r.y.d[kTheta + 0] = -az, r.z.d[kTheta + 0] = ay;  // e_x x a = (0, -a_z, a_y)
-  r.x.d[kTheta + 1] = az, r.z.d[kTheta + 1] = -ax;  // e_y x a = (a_z, 0, -a_x)
-  r.x.d[kTheta + 2] = -ay, r.y.d[kTheta + 2] = ax;  // e_z x a = (-a_y, a_x, 0)
-  return r;
-}
+// The load's tangents: zc = h - p_z and the body-frame up z_B = R^T z depend on the state
+// through p_z and the turns about world x and y only (z_B turns by -R^T (theta x z), so
+// d z_B / d theta_j = R^T (z x e_j): (R_1., -R_0., 0)): 3 tangents, (p_z, theta_x, theta_y).
+using L3 = detail::Dual<3>;
 
 struct Sums {
-  D F[3], M[3];
+  // Per row (F_x, F_y, F_z, M_x, M_y, M_z): the value and its 12 derivatives.
+  double y[6][1 + kSlots] = {};
 };
 
+GRFT_ALWAYS_INLINE void cross3(const double* a, const double* b, double* r) {
+  r[0] = a[1] * b[2] - a[2] * b[1];
+  r[1] = a[2] * b[0] - a[0] * b[2];
+  r[2] = a[0] * b[1] - a[1] * b[0];
+}
+
 // Every element of the surface, one at a time: the double tests first (dry, at rest, not
-// leading, outside a horizontal-only law, not wet after the clip), then the dual arithmetic
-// for the ones that carry force.
+// leading, outside a horizontal-only law, not wet after the clip), then the law on 6 tangents
+// and the element's force and torque with their 12 derivatives, written out by block (each
+// factor's derivative is zero in most slots: the load in p_z, theta_x, theta_y only, the
+// stress not in p, the lever not in v and w).
 template <class Law>
 void jacobian_sweep(const Surface& S, const Law& law, const detail::JacobianFrame& f, Sums& out,
                     detail::JacobianSums& counts) {
@@ -179,23 +177,18 @@ void jacobian_sweep(const Surface& S, const Law& law, const detail::JacobianFram
   const detail::VertexArrays VA(S);
   const LeadWeight lwf = lead_weight<Law>(f.ramp);
   const double* R = f.R;
-  // The body-frame up z_B = R^T z and zc = h - p_z as duals: z_B turns by -R^T (theta x z),
-  // d z_B / d theta_j = R^T (z x e_j): (R_1., -R_0., 0).
-  D zB[3], zc(f.h - f.p[2]);
-  for (int k = 0; k < 3; ++k) {
-    zB[k] = D(R[6 + k]);
-    zB[k].d[kTheta + 0] = R[3 + k];
-    zB[k].d[kTheta + 1] = -R[k];
-  }
-  zc.d[kP + 2] = -1.0;
-  // The lever's offset P = p - q: zero about p_WB, else moving with p.
-  V3D P{D(0.0), D(0.0), D(0.0)};
-  if (f.fixed_point) {
-    P = V3D{D(f.p[0] - f.q[0]), D(f.p[1] - f.q[1]), D(f.p[2] - f.q[2])};
-    P.x.d[kP + 0] = P.y.d[kP + 1] = P.z.d[kP + 2] = 1.0;
-  }
-  const double w0 = f.w[0], w1 = f.w[1], w2 = f.w[2];
   const double R0 = R[0], R1 = R[1], R2 = R[2], R3 = R[3], R4 = R[4], R5 = R[5], R6 = R[6], R7 = R[7], R8 = R[8];
+  L3 zB[3], zc(f.h - f.p[2]);
+  double dzB[2][3];  // d z_B / d theta_x, d theta_y
+  for (int k = 0; k < 3; ++k) {
+    zB[k] = L3(R[6 + k]);
+    zB[k].d[1] = dzB[0][k] = R[3 + k];
+    zB[k].d[2] = dzB[1][k] = -R[k];
+  }
+  zc.d[0] = -1.0;
+  const double Pq[3] = {f.p[0] - f.q[0], f.p[1] - f.q[1], f.p[2] - f.q[2]};  // p - q (fixed point)
+  const double w0 = f.w[0], w1 = f.w[1], w2 = f.w[2];
+  double(&y)[6][1 + kSlots] = out.y;
   for (std::size_t i = 0; i < S.size(); ++i) {
     const double ax = cxa[i], ay = cya[i], az = cza[i];
     const double rx = R0 * ax + R1 * ay + R2 * az, ry = R3 * ax + R4 * ay + R5 * az, rz = R6 * ax + R7 * ay + R8 * az;
@@ -218,20 +211,34 @@ void jacobian_sweep(const Surface& S, const Law& law, const detail::JacobianFram
     const double shift = Law::inclusive ? tau : -tau;
     const double lead = lwf(nx * vx + ny * vy + nz * vz + shift);
     if (!(lead > 0.0)) continue;
-    // The load, exactly: the whole element below the band, else its wet part.
-    D w, lB[3];
+    // The load w = int max(d, 0) dA and the body-frame lever l_B = int y max(d, 0) dA, exactly
+    // (the whole element below the band, else its wet part), with their derivatives in
+    // (p_z, theta_x, theta_y).
+    double w, dw[3], l[3], dl[3][3];
     double cut = 0.0;
     if (d < rho[i]) {
-      const detail::ClipIntegralsT<D> c = detail::clip_integrals(VA, A[i], zB[0], zB[1], zB[2], zc, i);
+      const detail::ClipIntegralsT<L3> c = detail::clip_integrals(VA, A[i], zB[0], zB[1], zB[2], zc, i);
       if (!(c.wet > 0.0)) continue;
-      w = c.I;
-      for (int k = 0; k < 3; ++k) lB[k] = c.G[k];
+      w = c.I.v;
+      for (int t = 0; t < 3; ++t) dw[t] = c.I.d[t];
+      for (int k = 0; k < 3; ++k) {
+        l[k] = c.G[k].v;
+        for (int t = 0; t < 3; ++t) dl[k][t] = c.G[k].d[t];
+      }
       cut = c.cut;
     } else {
-      w = A[i] * (zc - (zB[0] * ax + zB[1] * ay + zB[2] * az));
-      lB[0] = w * ax - (jxx[i] * zB[0] + jxy[i] * zB[1] + jzx[i] * zB[2]);
-      lB[1] = w * ay - (jxy[i] * zB[0] + jyy[i] * zB[1] + jyz[i] * zB[2]);
-      lB[2] = w * az - (jzx[i] * zB[0] + jyz[i] * zB[1] + jzz[i] * zB[2]);
+      const double Ai = A[i], a[3] = {ax, ay, az};
+      const double zb[3] = {R6, R7, R8};
+      const double J[3][3] = {{jxx[i], jxy[i], jzx[i]}, {jxy[i], jyy[i], jyz[i]}, {jzx[i], jyz[i], jzz[i]}};
+      w = Ai * (zc.v - (zb[0] * ax + zb[1] * ay + zb[2] * az));
+      dw[0] = -Ai;
+      for (int t = 0; t < 2; ++t) dw[1 + t] = -Ai * (dzB[t][0] * ax + dzB[t][1] * ay + dzB[t][2] * az);
+      for (int k = 0; k < 3; ++k) {
+        l[k] = w * a[k] - (J[k][0] * zb[0] + J[k][1] * zb[1] + J[k][2] * zb[2]);
+        dl[k][0] = dw[0] * a[k];
+        for (int t = 0; t < 2; ++t)
+          dl[k][1 + t] = dw[1 + t] * a[k] - (J[k][0] * dzB[t][0] + J[k][1] * dzB[t][1] + J[k][2] * dzB[t][2]);
+      }
     }
     ++counts.leading;
     if (cut > 0.0) ++counts.clipped;
@@ -239,8 +246,8 @@ void jacobian_sweep(const Surface& S, const Law& law, const detail::JacobianFram
       ++counts.outside;  // counted, no force (as evaluate())
       continue;
     }
-    // The law on the 6 tangents: n' = e_j x n (a vertical face keeps n_z = +0 with no
-    // derivative, as evaluate()), v_hat' = (e_j - v_hat v_hat_j) / |u|.
+    // The law on 6 tangents: n' = e_j x n (a vertical face keeps n_z = +0 with no derivative,
+    // as evaluate()), v_hat' = (e_j - v_hat v_hat_j) / |u|.
     L6 n6[3] = {L6(nx), L6(ny), L6(nz)}, v6[3] = {L6(vx), L6(vy), L6(vz)};
     n6[1].d[0] = -nz0, n6[2].d[0] = ny;
     n6[0].d[1] = nz0, n6[2].d[1] = -nx;
@@ -257,47 +264,76 @@ void jacobian_sweep(const Surface& S, const Law& law, const detail::JacobianFram
       weight = lwf.c + lwf.s * (n6[0] * v6[0] + n6[1] * v6[1] + n6[2] * v6[2] + shift);
     if (nz < 0.0) weight *= f.under;
     const L6 kw[3] = {weight * k6.x, weight * k6.y, weight * k6.z};
-    // The 12 tangents by the chain rule: u' = e_j (v), e_j x r (w), w x (e_j x r) (theta).
+    // The stress's derivatives in theta, v, w by the chain rule: u' = w x (e_j x r) (theta),
+    // e_j (v), e_j x r (w). K[c][slot - 3].
     const double Er[3][3] = {{0.0, -rz, ry}, {rz, 0.0, -rx}, {-ry, rx, 0.0}};  // e_j x r
     double Gr[3][3];                                                            // w x (e_j x r)
-    for (int j = 0; j < 3; ++j) {
-      Gr[j][0] = w1 * Er[j][2] - w2 * Er[j][1];
-      Gr[j][1] = w2 * Er[j][0] - w0 * Er[j][2];
-      Gr[j][2] = w0 * Er[j][1] - w1 * Er[j][0];
-    }
-    V3D ke;
-    D* kc[3] = {&ke.x, &ke.y, &ke.z};
+    for (int j = 0; j < 3; ++j) cross3(f.w, Er[j], Gr[j]);
+    double kv[3], K[3][9];
     for (int c = 0; c < 3; ++c) {
-      D& y = *kc[c];
-      y = D(kw[c].v);
+      kv[c] = kw[c].v;
       const double* Ku = kw[c].d.data() + 3;
       for (int j = 0; j < 3; ++j) {
-        y.d[kV + j] = Ku[j];
-        y.d[kW + j] = Ku[0] * Er[j][0] + Ku[1] * Er[j][1] + Ku[2] * Er[j][2];
-        y.d[kTheta + j] = kw[c].d[j] + Ku[0] * Gr[j][0] + Ku[1] * Gr[j][1] + Ku[2] * Gr[j][2];
+        K[c][j] = kw[c].d[j] + Ku[0] * Gr[j][0] + Ku[1] * Gr[j][1] + Ku[2] * Gr[j][2];
+        K[c][3 + j] = Ku[j];
+        K[c][6 + j] = Ku[0] * Er[j][0] + Ku[1] * Er[j][1] + Ku[2] * Er[j][2];
       }
     }
-    const V3D fe{w * ke.x, w * ke.y, w * ke.z};
-    // The lever m = R l_B + w P (world), turning with the body: m_j' = e_j x (R l_B) + R l_B'.
-    V3D m = turning(R0 * lB[0].v + R1 * lB[1].v + R2 * lB[2].v, R3 * lB[0].v + R4 * lB[1].v + R5 * lB[2].v,
-                    R6 * lB[0].v + R7 * lB[1].v + R8 * lB[2].v);
-    for (int s = 0; s < kSlots; ++s) {
-      m.x.d[s] += R0 * lB[0].d[s] + R1 * lB[1].d[s] + R2 * lB[2].d[s];
-      m.y.d[s] += R3 * lB[0].d[s] + R4 * lB[1].d[s] + R5 * lB[2].d[s];
-      m.z.d[s] += R6 * lB[0].d[s] + R7 * lB[1].d[s] + R8 * lB[2].d[s];
+    // The force w k: p_z and theta through w, theta, v, w through k.
+    for (int c = 0; c < 3; ++c) {
+      double* Y = y[c];
+      Y[0] += w * kv[c];
+      Y[1 + kP + 2] += dw[0] * kv[c];
+      for (int j = 0; j < 9; ++j) Y[1 + kTheta + j] += w * K[c][j];
+      Y[1 + kTheta + 0] += dw[1] * kv[c];
+      Y[1 + kTheta + 1] += dw[2] * kv[c];
+    }
+    // The lever m = R l_B (+ w (p - q) about a fixed point), world frame, turning with the body:
+    // m' = e_j x m0 + R l_B' (theta), R l_B' (p_z), and w e_j + w' (p - q) about a fixed point.
+    double m[3], dm[6][3];  // dm: p_x, p_y, p_z, theta_x, theta_y, theta_z
+    const double Rl[3] = {R0 * l[0] + R1 * l[1] + R2 * l[2], R3 * l[0] + R4 * l[1] + R5 * l[2],
+                          R6 * l[0] + R7 * l[1] + R8 * l[2]};
+    double Rdl[3][3];  // R dl / d (p_z, theta_x, theta_y)
+    for (int t = 0; t < 3; ++t) {
+      Rdl[t][0] = R0 * dl[0][t] + R1 * dl[1][t] + R2 * dl[2][t];
+      Rdl[t][1] = R3 * dl[0][t] + R4 * dl[1][t] + R5 * dl[2][t];
+      Rdl[t][2] = R6 * dl[0][t] + R7 * dl[1][t] + R8 * dl[2][t];
+    }
+    for (int k = 0; k < 3; ++k) {
+      m[k] = Rl[k];
+      dm[0][k] = dm[1][k] = 0.0;
+      dm[2][k] = Rdl[0][k];
+    }
+    for (int j = 0; j < 3; ++j) {
+      const double e[3] = {j == 0 ? 1.0 : 0.0, j == 1 ? 1.0 : 0.0, j == 2 ? 1.0 : 0.0};
+      cross3(e, Rl, dm[3 + j]);
+    }
+    for (int k = 0; k < 3; ++k) {
+      dm[3][k] += Rdl[1][k];
+      dm[4][k] += Rdl[2][k];
     }
     if (f.fixed_point) {
-      m.x += w * P.x;
-      m.y += w * P.y;
-      m.z += w * P.z;
+      for (int k = 0; k < 3; ++k) {
+        m[k] += w * Pq[k];
+        dm[k][k] += w;
+        dm[2][k] += dw[0] * Pq[k];
+        dm[3][k] += dw[1] * Pq[k];
+        dm[4][k] += dw[2] * Pq[k];
+      }
     }
-    const V3D me = cross(m, ke);
-    out.F[0] += fe.x;
-    out.F[1] += fe.y;
-    out.F[2] += fe.z;
-    out.M[0] += me.x;
-    out.M[1] += me.y;
-    out.M[2] += me.z;
+    // The torque m x k.
+    double t3[3];
+    cross3(m, kv, t3);
+    for (int c = 0; c < 3; ++c) y[3 + c][0] += t3[c];
+    for (int s = 0; s < 6; ++s) {  // p and theta through m
+      cross3(dm[s], kv, t3);
+      for (int c = 0; c < 3; ++c) y[3 + c][1 + s] += t3[c];
+    }
+    for (int j = 0; j < 9; ++j) {  // theta, v, w through k
+      const double kj[3] = {K[0][j], K[1][j], K[2][j]};
+      cross3(m, kj, t3);
+      for (int c = 0; c < 3; ++c) y[3 + c][1 + kTheta + j] += t3[c];
+    }
   }
 }
 
@@ -306,11 +342,8 @@ void jacobian_sweep(const Surface& S, const Law& law, const detail::JacobianFram
 void detail::pose_jacobian_sweep(const Surface& S, const Medium3D& medium, const JacobianFrame& f, JacobianSums& out) {
   Sums s;
   std::visit([&](const auto& law) { jacobian_sweep(S, law, f, s, out); }, medium);
-  for (int r = 0; r < 6; ++r) {
-    const D& y = r < 3 ? s.F[r] : s.M[r - 3];
-    out.y[r][0] = y.v;
-    for (int k = 0; k < kSlots; ++k) out.y[r][1 + k] = y.d[k];
-  }
+  for (int r = 0; r < 6; ++r)
+    for (int k = 0; k <= kSlots; ++k) out.y[r][k] = s.y[r][k];
 }
 
 }  // namespace grft
