@@ -267,6 +267,31 @@ void BM_pose_jacobian(benchmark::State& st) {
   st.counters["evaluations"] = tj / te;
 }
 
+// The same with the vertex block (issue 36: at most 30 evaluations): range as BM_pose_jacobian.
+void BM_vertex_jacobian(benchmark::State& st) {
+  using clock = std::chrono::steady_clock;
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
+  const Evaluator ev(sphere(), medium(static_cast<int>(st.range(0))));
+  auto ws = ev.make_workspace();
+  const Pose X;
+  const Twist V = motion_twist(static_cast<int>(st.range(1)));
+  Eigen::Matrix<double, 6, Eigen::Dynamic> vertices(6, 3 * static_cast<Eigen::Index>(sphere()->mesh_vertices()));
+  double te = 0, tj = 0;
+  for (auto _ : st) {
+    const auto t0 = clock::now();
+    for (int r = 0; r < 4; ++r) benchmark::DoNotOptimize(ev.evaluate(X, V, {}, ws));
+    const auto t1 = clock::now();
+    benchmark::DoNotOptimize(ev.jacobian(X, V, {}, vertices));
+    const auto t2 = clock::now();
+    te += std::chrono::duration<double, std::nano>(t1 - t0).count() / 4;
+    tj += std::chrono::duration<double, std::nano>(t2 - t1).count();
+  }
+  const double per = static_cast<double>(st.iterations()) * static_cast<double>(sphere()->size());
+  st.counters["evaluate"] = te / per;
+  st.counters["jacobian"] = tj / per;
+  st.counters["evaluations"] = tj / te;
+}
+
 void BM_batch(benchmark::State& st) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(st.range(0)));
   const Evaluator ev(sphere(), Rft3D());
@@ -346,6 +371,7 @@ BENCHMARK(BM_straightforward)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"mode
 BENCHMARK(BM_speedup)->Arg(0)->Arg(1)->Arg(2)->ArgName("model");
 BENCHMARK(BM_jacobian)->ArgsProduct({{0, 1, 2, 3}, {0, 1}})->ArgNames({"model", "vertices"});
 BENCHMARK(BM_pose_jacobian)->Args({0, 0})->ArgsProduct({{1, 2, 3}, {0, 1, 2}})->ArgNames({"model", "motion"});
+BENCHMARK(BM_vertex_jacobian)->Args({0, 0})->ArgsProduct({{1, 2, 3}, {0, 1, 2}})->ArgNames({"model", "motion"});
 BENCHMARK(BM_batch)->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime();
 
 int main(int argc, char** argv) {

@@ -338,10 +338,8 @@ class PyEvaluator {
            ">";
   }
 
-  // Value and derivatives: 6 x 3 blocks with rows (Fx, Fy, Fz, Mx, My, Mz), and 6 x
-  // 3n_vertices when vertices is true. Without vertices, the evaluator's own Jacobian
-  // (Evaluator::jacobian: evaluate()'s arithmetic, no allocation); with them, wrench_jacobian
-  // (every block from the laws' exact forms).
+  // Value and derivatives, the evaluator's own (Evaluator::jacobian: evaluate()'s arithmetic):
+  // 6 x 3 blocks with rows (Fx, Fy, Fz, Mx, My, Mz), and 6 x 3n_vertices when vertices is true.
   py::dict jacobian(const CArray& R, const CArray& p, const CArray& v, const CArray& w, double surface_z,
                     bool vertices, const std::optional<CArray>& moment_point) {
     const auto [X, V] = state(R, p, v, w);
@@ -353,16 +351,13 @@ class PyEvaluator {
     WrenchJacobian3D J;
     {
       py::gil_scoped_release free;
-      if (vertices) {
-        J = wrench_jacobian(mesh_, ev_.medium(), X, V, o, true);
-      } else {
-        const PoseTwistJacobian P = ev_.jacobian(X, V, o);
-        J.wrench = P.wrench;
-        J.position = P.position;
-        J.rotation = P.rotation;
-        J.velocity = P.velocity;
-        J.omega = P.omega;
-      }
+      if (vertices) J.vertices.resize(6, 3 * static_cast<Eigen::Index>(ev_.surface().mesh_vertices()));
+      const PoseTwistJacobian P = vertices ? ev_.jacobian(X, V, o, J.vertices) : ev_.jacobian(X, V, o);
+      J.wrench = P.wrench;
+      J.position = P.position;
+      J.rotation = P.rotation;
+      J.velocity = P.velocity;
+      J.omega = P.omega;
     }
     if (ev_.surface().open()) J.wrench.flags |= kOpenSurface;
     py::dict d = wrench_dict(J.wrench);
@@ -734,8 +729,7 @@ PYBIND11_MODULE(grft, m) {
            py::arg("omega") = CArray(3, std::array<double, 3>{0, 0, 0}.data()), py::arg("surface_z") = 0.0,
            py::arg("vertices") = true, py::arg("moment_point") = py::none(),
            "Wrench and its derivatives (dict adds position, rotation, velocity, omega: 6 x 3, rows Fx..Mz; "
-           "vertices: 6 x 3n). vertices=False: the evaluator's own Jacobian (evaluate()'s arithmetic, 13-35 "
-           "evaluations); vertices=True: every block from the laws' exact forms (wrench_jacobian). Rotation: R -> exp([theta]x) R with p fixed, theta about world-frame axes through the body origin. moment_point (3,): the fixed world point of M and its derivatives (default p, which moves with the body).")
+           "vertices: 6 x 3n): the derivatives of evaluate() itself (its laws on their tables, its clip; Evaluator::jacobian). Rotation: R -> exp([theta]x) R with p fixed, theta about world-frame axes through the body origin. moment_point (3,): the fixed world point of M and its derivatives (default p, which moves with the body).")
       .def("evaluate_batch", &PyEvaluator::evaluate_batch, py::arg("R"), py::arg("p"), py::arg("v"),
            py::arg("omega") = py::none(), py::arg("surface_z") = 0.0, py::arg("moment_point") = py::none(),
            "(F (n, 3) N, M (n, 3) N m about each p (or moment_point: (3,) one world point, (n, 3) one per state), flags (n,) uint32 of grft.Flags bits) for n states: R (n, 3, "

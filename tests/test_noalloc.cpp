@@ -62,12 +62,19 @@ TEST_CASE("evaluator: evaluate() and jacobian() allocate nothing, for every law,
     Eigen::internal::set_is_malloc_allowed(false);
     Wrench3D w;
     for (int k = 0; k < 10; ++k) w = ev.evaluate(X, V, o, ws);
-    // Its Jacobian (issue 36) too.
+    // Its Jacobian (issue 36) too, with the vertex block in a matrix sized before.
+    Eigen::internal::set_is_malloc_allowed(true);
+    Eigen::Matrix<double, 6, Eigen::Dynamic> Jv(6, 3 * static_cast<Eigen::Index>(surf->mesh_vertices()));
+    const long before_jacobian = g_news.load();
+    Eigen::internal::set_is_malloc_allowed(false);
     PoseTwistJacobian J;
     for (int k = 0; k < 3; ++k) J = ev.jacobian(X, V, o);
+    for (int k = 0; k < 2; ++k) J = ev.jacobian(X, V, o, Jv);
     Eigen::internal::set_is_malloc_allowed(true);
     CHECK(g_news.load() == before);
+    CHECK(g_news.load() == before_jacobian);
     CHECK(w.clipped > 0);
+    CHECK(Jv.norm() > 0);
     CHECK(w.F.norm() > 0);
     CHECK(J.wrench.clipped == w.clipped);
     CHECK(J.velocity.norm() > 0);

@@ -39,13 +39,14 @@ struct ClipIntegralsT {
   double cut, wet;  // wet = 1 when some vertex is submerged (d >= 0)
 };
 
-template <class T>
-GRFT_ALWAYS_INLINE ClipIntegralsT<T> clip_integrals(const VertexArrays& V, double A, const T& z0, const T& z1,
-                                                    const T& z2, const T& zc, std::size_t i) {
-  double P[3][3], s[3];
+// The core on the element's vertices P (body frame; double, or duals for shape derivatives) and
+// area A (the same type, or double).
+template <class T, class PT, class AT>
+GRFT_ALWAYS_INLINE ClipIntegralsT<T> clip_integrals_at(const PT (&P)[3][3], const AT& A, const T& z0, const T& z1,
+                                                       const T& z2, const T& zc) {
+  double s[3];
   T d[3];
   for (int k = 0; k < 3; ++k) {
-    P[k][0] = V.x[k][i], P[k][1] = V.y[k][i], P[k][2] = V.z[k][i];
     d[k] = zc - (z0 * P[k][0] + z1 * P[k][1] + z2 * P[k][2]);
     s[k] = value_of(d[k]) >= 0.0 ? 1.0 : 0.0;
   }
@@ -66,9 +67,9 @@ GRFT_ALWAYS_INLINE ClipIntegralsT<T> clip_integrals(const VertexArrays& V, doubl
   ClipIntegralsT<T> r;
   r.I = kw * (A * sd * kThird) + kc * Ic;
   for (int c = 0; c < 3; ++c) {
-    const double Pa = odd[0] * P[0][c] + odd[1] * P[1][c] + odd[2] * P[2][c];
-    const double Pb = odd[0] * P[1][c] + odd[1] * P[2][c] + odd[2] * P[0][c];
-    const double Pc = odd[0] * P[2][c] + odd[1] * P[0][c] + odd[2] * P[1][c];
+    const PT Pa = odd[0] * P[0][c] + odd[1] * P[1][c] + odd[2] * P[2][c];
+    const PT Pb = odd[0] * P[1][c] + odd[1] * P[2][c] + odd[2] * P[0][c];
+    const PT Pc = odd[0] * P[2][c] + odd[1] * P[0][c] + odd[2] * P[1][c];
     const T Gw = A * kTwelfth * (P[0][c] * d[0] + P[1][c] * d[1] + P[2][c] * d[2] + (P[0][c] + P[1][c] + P[2][c]) * sd);
     const T Gc = Ac * da * kTwelfth * (4.0 * Pa + tb * (Pb - Pa) + tc * (Pc - Pa));
     r.G[c] = kw * Gw + kc * Gc;
@@ -76,6 +77,15 @@ GRFT_ALWAYS_INLINE ClipIntegralsT<T> clip_integrals(const VertexArrays& V, doubl
   r.cut = corner;
   r.wet = wet > 0.0 ? 1.0 : 0.0;
   return r;
+}
+
+// Element i of the evaluator's arrays.
+template <class T>
+GRFT_ALWAYS_INLINE ClipIntegralsT<T> clip_integrals(const VertexArrays& V, double A, const T& z0, const T& z1,
+                                                    const T& z2, const T& zc, std::size_t i) {
+  const double P[3][3] = {{V.x[0][i], V.y[0][i], V.z[0][i]}, {V.x[1][i], V.y[1][i], V.z[1][i]},
+                          {V.x[2][i], V.y[2][i], V.z[2][i]}};
+  return clip_integrals_at(P, A, z0, z1, z2, zc);
 }
 
 }  // namespace grft::detail

@@ -9,7 +9,41 @@
 
 namespace grft {
 
+namespace {
+PoseTwistJacobian run(const Surface& surface, const Medium3D& medium, const Pose& X, const Twist& V,
+                      const EvalOptions& opt, double* vertices);
+}  // namespace
+
 PoseTwistJacobian Evaluator::jacobian(const Pose& X, const Twist& V, const EvalOptions& opt) const noexcept {
+  return run(*surface_, medium_, X, V, opt, nullptr);
+}
+
+PoseTwistJacobian Evaluator::jacobian(const Pose& X, const Twist& V, const EvalOptions& opt,
+                                      Eigen::Matrix<double, 6, Eigen::Dynamic>& vertices) const noexcept {
+  if (vertices.cols() != static_cast<Eigen::Index>(3 * surface_->mesh_vertices())) {
+    PoseTwistJacobian J;
+    J.wrench.point = opt.moment_point.value_or(X.p_WB);
+    for (auto* b : {&J.position, &J.rotation, &J.velocity, &J.omega}) b->setZero();
+    vertices.setZero();
+    J.wrench.flags |= kBadOption;
+    return J;
+  }
+  vertices.setZero();
+  PoseTwistJacobian J = run(*surface_, medium_, X, V, opt, vertices.data());
+  if (J.wrench.flags & (kNonFiniteInput | kBadRotation | kBadOption | kOverflow)) vertices.setZero();
+  else if (!vertices.allFinite()) {
+    vertices.setZero();
+    J.wrench.F.setZero();
+    J.wrench.M.setZero();
+    for (auto* b : {&J.position, &J.rotation, &J.velocity, &J.omega}) b->setZero();
+    J.wrench.flags |= kOverflow;
+  }
+  return J;
+}
+
+namespace {
+PoseTwistJacobian run(const Surface& surface, const Medium3D& medium, const Pose& X, const Twist& V,
+                      const EvalOptions& opt, double* vertices) {
   PoseTwistJacobian J;
   J.wrench.point = opt.moment_point.value_or(X.p_WB);
   for (auto* b : {&J.position, &J.rotation, &J.velocity, &J.omega}) b->setZero();
@@ -32,11 +66,12 @@ PoseTwistJacobian Evaluator::jacobian(const Pose& X, const Twist& V, const EvalO
   }
   f.h = opt.surface_z;
   f.floor2 = opt.speed_floor * opt.speed_floor;
-  f.under = opt.underside_weight.value_or(default_underside_weight(medium_));
+  f.under = opt.underside_weight.value_or(default_underside_weight(medium));
   f.ramp = opt.lead_ramp;
   f.fixed_point = opt.moment_point.has_value();
   detail::JacobianSums s;
-  detail::pose_jacobian_sweep(*surface_, medium_, f, s);
+  s.vertices = vertices;
+  detail::pose_jacobian_sweep(surface, medium, f, s);
   bool finite = true;
   WrenchJacobianBlock* blocks[4] = {&J.position, &J.rotation, &J.velocity, &J.omega};
   for (int r = 0; r < 6; ++r) {
@@ -57,8 +92,9 @@ PoseTwistJacobian Evaluator::jacobian(const Pose& X, const Twist& V, const EvalO
   J.wrench.outside_model = s.outside;
   if (s.outside) J.wrench.flags |= kOutsideModel;
   if (s.slow) J.wrench.flags |= kSpeedBelowFloor;
-  if (surface_->open()) J.wrench.flags |= kOpenSurface;
+  if (surface.open()) J.wrench.flags |= kOpenSurface;
   return J;
 }
+}  // namespace
 
 }  // namespace grft

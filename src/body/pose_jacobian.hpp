@@ -22,6 +22,9 @@ struct JacobianSums {
   // Per row (F_x, F_y, F_z, M_x, M_y, M_z): the value, then its 12 derivatives.
   double y[6][1 + kJacobianSlots] = {};
   int leading = 0, clipped = 0, outside = 0, slow = 0;
+  /// In: 6 x 3 n_vertices, column-major and zeroed, for the derivatives with respect to the
+  /// mesh's vertices (Surface::vertex_id), added into it; or null for none.
+  double* vertices = nullptr;
 };
 
 void pose_jacobian_sweep(const Surface& S, const Medium3D& medium, const JacobianFrame& f, JacobianSums& out);

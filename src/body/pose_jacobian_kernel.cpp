@@ -151,6 +151,9 @@ namespace {
 // through p_z and the turns about world x and y only (z_B turns by -R^T (theta x z), so
 // d z_B / d theta_j = R^T (z x e_j): (R_1., -R_0., 0)): 3 tangents, (p_z, theta_x, theta_y).
 using L3 = detail::Dual<3>;
+// With shape derivatives: the same 3 and the element's 9 vertex coordinates (3 + 3 k + a:
+// vertex k, coordinate a).
+using L12 = detail::Dual<12>;
 
 struct Sums {
   // Per row (F_x, F_y, F_z, M_x, M_y, M_z): the value and its 12 derivatives.
@@ -168,13 +171,15 @@ GRFT_ALWAYS_INLINE void cross3(const double* a, const double* b, double* r) {
 // and the element's force and torque with their 12 derivatives, written out by block (each
 // factor's derivative is zero in most slots: the load in p_z, theta_x, theta_y only, the
 // stress not in p, the lever not in v and w).
-template <class Law>
+template <class Law, bool Vertices>
 void jacobian_sweep(const Surface& S, const Law& law, const detail::JacobianFrame& f, Sums& out,
                     detail::JacobianSums& counts) {
   const double *cxa = S.cx(), *cya = S.cy(), *cza = S.cz(), *nxa = S.nx(), *nya = S.ny(), *nza = S.nz();
   const double *A = S.area(), *rho = S.radius(), *slack = S.slack();
   const double *jxx = S.jxx(), *jyy = S.jyy(), *jzz = S.jzz(), *jxy = S.jxy(), *jyz = S.jyz(), *jzx = S.jzx();
   const detail::VertexArrays VA(S);
+  const std::uint32_t* vid[3] = {S.vertex_id(0), S.vertex_id(1), S.vertex_id(2)};
+  double* vcols = counts.vertices;  // 6 x 3 n_vertices, column-major (Vertices only)
   const LeadWeight lwf = lead_weight<Law>(f.ramp);
   const double* R = f.R;
   const double R0 = R[0], R1 = R[1], R2 = R[2], R3 = R[3], R4 = R[4], R5 = R[5], R6 = R[6], R7 = R[7], R8 = R[8];
@@ -216,6 +221,67 @@ void jacobian_sweep(const Surface& S, const Law& law, const detail::JacobianFram
     // (p_z, theta_x, theta_y).
     double w, dw[3], l[3], dl[3][3];
     double cut = 0.0;
+    // With shape derivatives, per vertex coordinate (s9 = 3 k + a: vertex k, coordinate a): the
+    // body-frame normal and centroid, the load and the lever. Moving P_k by e_a turns the
+    // cross product cr = (P_1 - P_0) x (P_2 - P_0) by e_a x g_k, g_k = P_{k+1} - P_{k+2}; the
+    // wet part of an element near the surface through the clip on dual vertices, the rest in
+    // closed form (the whole triangle: w = A sum d / 3, l = A/12 (sum P_j d_j + sum P_j sum d)).
+    double vdn[9][3], vdc[9][3], vdw[9], vdl[9][3];
+    if constexpr (Vertices) {
+      double P[3][3];
+      for (int k = 0; k < 3; ++k) P[k][0] = VA.x[k][i], P[k][1] = VA.y[k][i], P[k][2] = VA.z[k][i];
+      const double nb[3] = {bx, by, bz}, len = 2.0 * A[i];
+      const bool near = d < rho[i];
+      L12 lv12[3], w12;
+      if (near) {
+        L12 Pd[3][3], zB12[3], zc12(zc.v);
+        for (int k = 0; k < 3; ++k) {
+          for (int c = 0; c < 3; ++c) Pd[k][c] = L12::seed(P[k][c], 3 + 3 * k + c);
+          zB12[k] = L12(zB[k].v);
+        }
+        L12 A12(A[i]);
+        const detail::ClipIntegralsT<L12> ci = detail::clip_integrals_at(Pd, A12, zB12[0], zB12[1], zB12[2], zc12);
+        if (!(ci.wet > 0.0)) continue;
+        w12 = ci.I;
+        for (int c = 0; c < 3; ++c) lv12[c] = ci.G[c];
+      }
+      // The whole element (the clip's I and G are linear in A: their A-derivative is (I, G) / A).
+      const double sdv = 3.0 * (zc.v - (R6 * ax + R7 * ay + R8 * az));  // sum d_k (whole element)
+      const double zb[3] = {R6, R7, R8};
+      double Gw[3];
+      for (int c = 0; c < 3; ++c) {
+        double t = 0.0;
+        for (int j = 0; j < 3; ++j) t += P[j][c] * (zc.v - (zb[0] * P[j][0] + zb[1] * P[j][1] + zb[2] * P[j][2]));
+        Gw[c] = A[i] * detail::kTwelfth * (t + (P[0][c] + P[1][c] + P[2][c]) * sdv);
+      }
+      for (int k = 0; k < 3; ++k) {
+        const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+        const double g[3] = {P[k1][0] - P[k2][0], P[k1][1] - P[k2][1], P[k1][2] - P[k2][2]};
+        const double dk_ = zc.v - (zb[0] * P[k][0] + zb[1] * P[k][1] + zb[2] * P[k][2]);
+        for (int a2 = 0; a2 < 3; ++a2) {
+          const int s9 = 3 * k + a2;
+          const double e[3] = {a2 == 0 ? 1.0 : 0.0, a2 == 1 ? 1.0 : 0.0, a2 == 2 ? 1.0 : 0.0};
+          double dcr[3];
+          cross3(e, g, dcr);
+          const double ndc = nb[0] * dcr[0] + nb[1] * dcr[1] + nb[2] * dcr[2];
+          for (int c = 0; c < 3; ++c) {
+            vdn[s9][c] = (dcr[c] - nb[c] * ndc) / len;
+            vdc[s9][c] = e[c] * detail::kThird;
+          }
+          const double dA = 0.5 * ndc;
+          if (near) {
+            vdw[s9] = w12.d[3 + s9] + dA / A[i] * w12.v;
+            for (int c = 0; c < 3; ++c) vdl[s9][c] = lv12[c].d[3 + s9] + dA / A[i] * lv12[c].v;
+          } else {
+            vdw[s9] = dA * sdv * detail::kThird - A[i] * zb[a2] * detail::kThird;
+            for (int c = 0; c < 3; ++c)
+              vdl[s9][c] = dA / A[i] * Gw[c] +
+                           A[i] * detail::kTwelfth *
+                               (e[c] * (dk_ + sdv) - (P[k][c] + P[0][c] + P[1][c] + P[2][c]) * zb[a2]);
+          }
+        }
+      }
+    }
     if (d < rho[i]) {
       const detail::ClipIntegralsT<L3> c = detail::clip_integrals(VA, A[i], zB[0], zB[1], zB[2], zc, i);
       if (!(c.wet > 0.0)) continue;
@@ -334,6 +400,42 @@ void jacobian_sweep(const Surface& S, const Law& law, const detail::JacobianFram
       cross3(m, kj, t3);
       for (int c = 0; c < 3; ++c) y[3 + c][1 + kTheta + j] += t3[c];
     }
+    if constexpr (Vertices) {
+      // Each vertex coordinate moves the normal (the law sees n' = phi x n with phi = n x n',
+      // so k' = K_theta phi: the 6 law tangents cover it), the centroid (u' = w x R c_B'), the
+      // load and the lever. The element's 6 x 9 block lands on its vertices' columns.
+      for (int s9 = 0; s9 < 9; ++s9) {
+        const double* dnB = vdn[s9];
+        const double* dcB = vdc[s9];
+        const double dn[3] = {R0 * dnB[0] + R1 * dnB[1] + R2 * dnB[2], R3 * dnB[0] + R4 * dnB[1] + R5 * dnB[2],
+                              R6 * dnB[0] + R7 * dnB[1] + R8 * dnB[2]};
+        const double dr[3] = {R0 * dcB[0] + R1 * dcB[1] + R2 * dcB[2], R3 * dcB[0] + R4 * dcB[1] + R5 * dcB[2],
+                              R6 * dcB[0] + R7 * dcB[1] + R8 * dcB[2]};
+        const double nw[3] = {nx, ny, nz0};
+        double phi[3], du[3];
+        cross3(nw, dn, phi);
+        cross3(f.w, dr, du);
+        double dk[3];
+        for (int c = 0; c < 3; ++c) {
+          const double* Kt = kw[c].d.data();
+          dk[c] = Kt[0] * phi[0] + Kt[1] * phi[1] + Kt[2] * phi[2] + Kt[3] * du[0] + Kt[4] * du[1] + Kt[5] * du[2];
+        }
+        const double dwv = vdw[s9];
+        const double* dlB = vdl[s9];
+        double dmv[3] = {R0 * dlB[0] + R1 * dlB[1] + R2 * dlB[2], R3 * dlB[0] + R4 * dlB[1] + R5 * dlB[2],
+                         R6 * dlB[0] + R7 * dlB[1] + R8 * dlB[2]};
+        if (f.fixed_point)
+          for (int k = 0; k < 3; ++k) dmv[k] += dwv * Pq[k];
+        double tA[3], tB[3];
+        cross3(dmv, kv, tA);
+        cross3(m, dk, tB);
+        double* col = vcols + 6 * (3 * static_cast<std::size_t>(vid[s9 / 3][i]) + s9 % 3);
+        for (int c = 0; c < 3; ++c) {
+          col[c] += dwv * kv[c] + w * dk[c];
+          col[3 + c] += tA[c] + tB[c];
+        }
+      }
+    }
   }
 }
 
@@ -341,7 +443,13 @@ void jacobian_sweep(const Surface& S, const Law& law, const detail::JacobianFram
 
 void detail::pose_jacobian_sweep(const Surface& S, const Medium3D& medium, const JacobianFrame& f, JacobianSums& out) {
   Sums s;
-  std::visit([&](const auto& law) { jacobian_sweep(S, law, f, s, out); }, medium);
+  std::visit(
+      [&](const auto& law) {
+        using L = std::decay_t<decltype(law)>;
+        if (out.vertices) jacobian_sweep<L, true>(S, law, f, s, out);
+        else jacobian_sweep<L, false>(S, law, f, s, out);
+      },
+      medium);
   for (int r = 0; r < 6; ++r)
     for (int k = 0; k <= kSlots; ++k) out.y[r][k] = s.y[r][k];
 }

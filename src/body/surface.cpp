@@ -83,6 +83,7 @@ Surface::Surface(const TriMesh& mesh, const SurfaceOptions& opt) {
       vx_[k].push_back(abc[k]->x());
       vy_[k].push_back(abc[k]->y());
       vz_[k].push_back(abc[k]->z());
+      vid_[k].push_back(static_cast<std::uint32_t>(t[k]));
     }
     Eigen::Matrix3d J = Eigen::Matrix3d::Zero();
     for (const auto* p : {&a, &b, &c}) J += (*p - cen) * (*p - cen).transpose();
@@ -91,6 +92,7 @@ Surface::Surface(const TriMesh& mesh, const SurfaceOptions& opt) {
     for (int k = 0; k < 6; ++k) j_[k].push_back(js[k]);
   }
   require(!area_.empty(), "mesh has only zero-area faces");
+  mesh_vertices_ = mesh.vertices.size();
   order_by_geometry();
   // Clusters of consecutive elements. The centre is the midpoint of the centroids' box; the
   // radius bounds |c_i - centre| + rho_i (so every vertex), enlarged by 1e-12 relative to cover
@@ -203,6 +205,9 @@ void Surface::order_by_geometry() {
     permute(vx_[k]);
     permute(vy_[k]);
     permute(vz_[k]);
+    std::vector<std::uint32_t> ids(n);
+    for (std::size_t i = 0; i < n; ++i) ids[i] = vid_[k][input_index_[i]];
+    vid_[k].swap(ids);
   }
   for (auto& v : j_) permute(v);
 }

@@ -236,3 +236,75 @@ TEST_CASE("evaluator Jacobian: a bad state is flagged as evaluate() flags it, wi
     for (const WrenchJacobianBlock* b : {&J.position, &J.rotation, &J.velocity, &J.omega}) CHECK(b->norm() == 0.0);
   }
 }
+
+TEST_CASE("evaluator Jacobian: vertex derivatives against central differences of evaluate()",
+          "[evaluator][jacobian][vertices]") {
+  // Every vertex coordinate of a coarse sphere, tilted, translating and spinning, cut by the
+  // surface: the mesh moved by +-h (1e-8 m on a 2 cm body, and h / 3 where h's quotient
+  // straddles a kink, as above), a Surface and an evaluator built for each, evaluate() at the
+  // same state. Tolerance kFdTol as above. The 3D-RFT has no tables: its block is also the
+  // exact-law wrench_jacobian's to rounding (kSumRounding, 1e-9 of the block).
+  const double kFdTol = 1e-6, kSumRounding = 1e-9;
+  std::mt19937 rng(41);
+  const TriMesh mesh = P::sphere(0.02, 10, 6);
+  const Eigen::Index cols = 3 * static_cast<Eigen::Index>(mesh.vertices.size());
+  int checked = 0;
+  for (int which = 0; which < kLaws; ++which) {
+    INFO(law_name(which));
+    const Scene s = random_scene(rng, which, which % 2 == 0);
+    const Medium3D med = law(which);
+    const Evaluator ev(std::make_shared<const Surface>(mesh), med);
+    Eigen::Matrix<double, 6, Eigen::Dynamic> Jv(6, cols);
+    const PoseTwistJacobian J = ev.jacobian(s.X, s.V, s.opt, Jv);
+    REQUIRE(J.wrench.flags == kEvalOk);
+    REQUIRE(J.wrench.clipped > 0);
+    // The pose and twist blocks are those of the call without vertices (another instantiation
+    // of the same code: the compiler may contract its products differently, kSumRounding).
+    const PoseTwistJacobian J0 = ev.jacobian(s.X, s.V, s.opt);
+    CHECK((J.velocity - J0.velocity).norm() <= kSumRounding * J0.velocity.norm());
+    CHECK((J.wrench.F - J0.wrench.F).norm() <= kSumRounding * J0.wrench.F.norm());
+    const auto moved = [&](Eigen::Index col, double h) {
+      TriMesh m = mesh;
+      m.vertices[static_cast<std::size_t>(col / 3)][col % 3] += h;
+      const Evaluator e(std::make_shared<const Surface>(m), med);
+      auto ws = e.make_workspace();
+      return stack(e.evaluate(s.X, s.V, s.opt, ws));
+    };
+    // The differences at both steps, the block's scale taken from them (not from the block
+    // checked, which a wrong entry could inflate).
+    Eigen::Matrix<double, 6, Eigen::Dynamic> fd1(6, cols), fd3(6, cols);
+    for (Eigen::Index col = 0; col < cols; ++col) {
+      fd1.col(col) = (moved(col, 1e-8) - moved(col, -1e-8)) / 2e-8;
+      fd3.col(col) = (moved(col, 1e-8 / 3) - moved(col, -1e-8 / 3)) / (2e-8 / 3);
+    }
+    const double big = fd1.cwiseAbs().maxCoeff();
+    REQUIRE(big > 0.0);
+    for (Eigen::Index col = 0; col < cols; ++col) {
+      const double err =
+          std::min((Jv.col(col) - fd1.col(col)).cwiseAbs().maxCoeff(), (Jv.col(col) - fd3.col(col)).cwiseAbs().maxCoeff());
+      INFO("column " << col << "\nanalytic " << Jv.col(col).transpose() << "\ncentral  " << fd1.col(col).transpose());
+      CHECK(err <= kFdTol * big);
+      ++checked;
+    }
+    if (which == 2) {
+      const WrenchJacobian3D E = wrench_jacobian(mesh, med, s.X, s.V, s.opt, true);
+      CHECK((Jv - E.vertices).cwiseAbs().maxCoeff() <= kSumRounding * big);
+    }
+  }
+  CHECK(checked == kLaws * 3 * static_cast<int>(mesh.vertices.size()));
+}
+
+TEST_CASE("evaluator Jacobian: a vertex block of the wrong size is refused", "[evaluator][jacobian][vertices]") {
+  const TriMesh mesh = P::sphere(0.02, 8, 5);
+  const Evaluator ev(std::make_shared<const Surface>(mesh), Rft3D());
+  Pose X;
+  X.p_WB.z() = -0.01;
+  const Twist V{Vector3d(0.1, 0, 0), Vector3d::Zero()};
+  Eigen::Matrix<double, 6, Eigen::Dynamic> wrong(6, 3 * static_cast<Eigen::Index>(mesh.vertices.size()) - 3);
+  wrong.setOnes();
+  const PoseTwistJacobian J = ev.jacobian(X, V, {}, wrong);
+  CHECK((J.wrench.flags & kBadOption) != 0);
+  CHECK(J.velocity.norm() == 0.0);
+  CHECK(wrong.norm() == 0.0);
+  CHECK(ev.surface().mesh_vertices() == mesh.vertices.size());
+}

@@ -160,6 +160,14 @@ class Evaluator {
   /// kBadRotation, kBadOption or kOverflow every block is zero. noexcept, no allocation, one
   /// thread; about docs/performance.md's figure of evaluations per call.
   PoseTwistJacobian jacobian(const Pose& X_WB, const Twist& V_WB, const EvalOptions& opt) const noexcept;
+  /// The same, and the derivatives with respect to every body-frame vertex coordinate of the
+  /// mesh the surface was built from (shape optimisation; the columns of WrenchJacobian3D's
+  /// `vertices`: x_0, y_0, z_0, x_1, ...), written into `vertices`, which must be 6 x 3
+  /// Surface::mesh_vertices() (sized by the caller, so the call allocates nothing). A matrix of
+  /// another size gets kBadOption and zero blocks. Each element's vertices move its normal,
+  /// area, centroid and wet part; the slack of a float mesh's normals (Surface::slack) is held.
+  PoseTwistJacobian jacobian(const Pose& X_WB, const Twist& V_WB, const EvalOptions& opt,
+                             Eigen::Matrix<double, 6, Eigen::Dynamic>& vertices) const noexcept;
 
   /// Many states at once (a trajectory, or several bodies sharing this surface), on all cores
   /// (TBB). out must have room for n wrenches. surface_z: one free-surface height per state

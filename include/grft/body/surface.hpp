@@ -2,6 +2,7 @@
 /// \file body/surface.hpp
 /// The immutable element arrays the hot path reads (structure of arrays, body frame).
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "grft/body/trimesh.hpp"
@@ -108,10 +109,17 @@ class Surface {
   const double* vertex_x(int k) const { return vx_[k].data(); }
   const double* vertex_y(int k) const { return vy_[k].data(); }
   const double* vertex_z(int k) const { return vz_[k].data(); }
+  /// Vertex k's index in the mesh the surface was built from, per element (length size()):
+  /// where a shape derivative of element i lands (Evaluator::jacobian with vertices).
+  const std::uint32_t* vertex_id(int k) const { return vid_[k].data(); }
+  /// The number of vertices of that mesh (the vertex Jacobian has 3 columns per vertex).
+  std::size_t mesh_vertices() const { return mesh_vertices_; }
 
  private:
   std::vector<double> cx_, cy_, cz_, nx_, ny_, nz_, area_, rho_;
   std::vector<double> vx_[3], vy_[3], vz_[3];
+  std::vector<std::uint32_t> vid_[3];
+  std::size_t mesh_vertices_ = 0;
   std::vector<double> j_[6];
   std::vector<double> cl_cx_, cl_cy_, cl_cz_, cl_r_, cl_ax_, cl_ay_, cl_az_, cl_cos_, cl_sin_;
   std::vector<double> cl_box_[9];
