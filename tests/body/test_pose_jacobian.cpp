@@ -280,8 +280,8 @@ TEST_CASE("evaluator Jacobian: vertex derivatives against central differences of
     const double big = fd1.cwiseAbs().maxCoeff();
     REQUIRE(big > 0.0);
     for (Eigen::Index col = 0; col < cols; ++col) {
-      const double err =
-          std::min((Jv.col(col) - fd1.col(col)).cwiseAbs().maxCoeff(), (Jv.col(col) - fd3.col(col)).cwiseAbs().maxCoeff());
+      const double err = std::min((Jv.col(col) - fd1.col(col)).cwiseAbs().maxCoeff(),
+                                  (Jv.col(col) - fd3.col(col)).cwiseAbs().maxCoeff());
       INFO("column " << col << "\nanalytic " << Jv.col(col).transpose() << "\ncentral  " << fd1.col(col).transpose());
       CHECK(err <= kFdTol * big);
       ++checked;
