@@ -102,7 +102,8 @@ if(GRFT_NATIVE)
 endif()
 
 # ---------------------------------------------------------------- grft::dem
-add_library(grft_dem src/dem/contact.cpp src/dem/intruder.cpp src/dem/mesh_intruder.cpp src/dem/world.cpp src/dem/stats.cpp src/dem/scene.cpp
+add_library(grft_dem src/dem/contact.cpp src/dem/intruder.cpp src/dem/mesh_intruder.cpp src/dem/world.cpp src/dem/world_neighbours.cpp
+  src/dem/world_pairs.cpp src/dem/world_bodies.cpp src/dem/world_integrate.cpp src/dem/stats.cpp src/dem/scene.cpp
   src/dem/intrusion.cpp src/dem/surface_elements.cpp src/dem/medium.cpp src/dem/checkpoint.cpp src/dem/collision_reference.cpp src/dem/sweep.cpp src/dem/generic_sweep.cpp
   src/dem/wedge_fit.cpp src/dem/lammps.cpp src/dem/liggghts.cpp)
 add_library(grft::dem ALIAS grft_dem)
@@ -122,14 +123,17 @@ add_dependencies(grft_dem grft_git_commit)
 target_include_directories(grft_dem PRIVATE ${PROJECT_BINARY_DIR}/generated)
 target_compile_definitions(grft_dem PRIVATE GRFT_VERSION="${PROJECT_VERSION}")
 target_compile_options(grft_dem PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-fno-math-errno> $<$<CONFIG:Sanitize>:-O1>)
-# The pair loop: -O3, `omp simd` honoured, and guarded square roots and selects if-converted
-# (-fno-trapping-math changes no result, only FP-exception semantics, which grft does not use).
-# The intruder's contact geometry runs inside the step and is compiled the same way (its
-# rounding is the step's: moving it out of world.cpp changed no bit of a run).
-set_source_files_properties(src/dem/world.cpp src/dem/intruder.cpp src/dem/mesh_intruder.cpp PROPERTIES COMPILE_OPTIONS
+# The world (its files: src/dem/world_impl.hpp) and the pair loop: -O3, `omp simd` honoured,
+# and guarded square roots and selects if-converted (-fno-trapping-math changes no result, only
+# FP-exception semantics, which grft does not use). The intruder's contact geometry runs inside
+# the step and is compiled the same way (its rounding is the step's: moving it out of world.cpp
+# changed no bit of a run).
+set(GRFT_DEM_STEP_SOURCES src/dem/world.cpp src/dem/world_neighbours.cpp src/dem/world_pairs.cpp
+  src/dem/world_bodies.cpp src/dem/world_integrate.cpp src/dem/intruder.cpp src/dem/mesh_intruder.cpp)
+set_source_files_properties(${GRFT_DEM_STEP_SOURCES} PROPERTIES COMPILE_OPTIONS
   "$<$<CONFIG:Release>:-O3>;-fopenmp-simd;-fno-trapping-math")
 if(GRFT_NATIVE)
-  set_property(SOURCE src/dem/world.cpp src/dem/intruder.cpp src/dem/mesh_intruder.cpp APPEND PROPERTY COMPILE_OPTIONS -march=native)
+  set_property(SOURCE ${GRFT_DEM_STEP_SOURCES} APPEND PROPERTY COMPILE_OPTIONS -march=native)
 endif()
 
 # ---------------------------------------------------------------- grft::c (the C API, grft_c.h)

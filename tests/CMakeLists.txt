@@ -72,7 +72,7 @@ if(GRFT_OBJDUMP AND GRFT_NATIVE AND CMAKE_BUILD_TYPE STREQUAL "Release" AND CMAK
   # inside are its scalar per-pair helpers).
   add_test(NAME "dem: the pair loop's laws are vectorised"
     COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${GRFT_OBJDUMP} "-DOBJECTS=$<JOIN:$<TARGET_OBJECTS:grft_dem>,|>"
-            -DOBJECT_NAME=world.cpp.o "-DFUNCTIONS=pair_forces_law<[a-z, ]*>\\(int, bool\\)$" -DMIN_PACKED=20
+            -DOBJECT_NAME=world_pairs.cpp.o "-DFUNCTIONS=pair_forces_law<[a-z, ]*>\\(int, bool\\)$" -DMIN_PACKED=20
             -P ${CMAKE_CURRENT_SOURCE_DIR}/body/vectorised.cmake)
 endif()
 
