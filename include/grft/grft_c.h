@@ -163,7 +163,7 @@ int grft_evaluate_batch(const grft_evaluator* ev, size_t n, const double* R, con
  * so value is grft_evaluate's and the blocks are its derivatives): value (6: F, M), and 6 x 3
  * row-major blocks d(F, M)/d(position), d/d(rotation: R -> exp([theta]x) R, a small rotation
  * theta about world-frame axes through the body origin, p held fixed), d/d(v), d/d(w); any
- * block pointer may be NULL. Allocates nothing; costs some 13 to 35 evaluations
+ * block pointer may be NULL. Allocates nothing; costs some 10 to 35 evaluations
  * (docs/performance.md). Returns the status bits, or -1 for a NULL argument or a failure
  * (grft_last_error). */
 int grft_jacobian(const grft_evaluator* ev, const double R[9], const double p[3], const double v[3], const double w[3],

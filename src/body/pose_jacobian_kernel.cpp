@@ -1,5 +1,6 @@
-// Evaluator::jacobian: the wrench and its derivatives with respect to the pose and the twist,
-// by forward-mode dual numbers (dual.hpp) through the evaluator's own per-element arithmetic:
+// Evaluator::jacobian: the wrench and its derivatives with respect to the pose, the twist and
+// (with the vertex block) the mesh's vertices, by forward-mode dual numbers (dual.hpp) through
+// the evaluator's own per-element arithmetic:
 // the same leading rule and ramp, the same normal slack, the laws' stress() templates on their
 // resampled tables, the same load and lever (the exact free-surface clip, clip.hpp). So the
 // value is evaluate()'s (to rounding; for a body translating without turning evaluate() takes
