@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
                         {"half-cylinder", CrossSection::half_cylinder(D), 0.04},
                         {"half-cylinder-flipped", CrossSection::half_cylinder(D, false), 0.04},
                         {"ellipse", CrossSection::ellipse(0.04, 0.015), 0.03}};
-  std::printf("shape,depth_m,N,edges,rel_err_Fx,rel_err_Fz,Fx_N,Fz_N,ns_per_eval,reference_ns_over_eval,runs,machine\n");
+  std::printf(
+      "shape,depth_m,N,edges,rel_err_Fx,rel_err_Fz,Fx_N,Fz_N,ns_per_eval,reference_ns_over_eval,runs,machine\n");
   const std::string mach = grft::bench::machine();
   volatile double sink = 0;
   for (const auto& c : cases) {

@@ -3,10 +3,9 @@
 // evaluator against a straightforward per-element-trigonometry version of the same law,
 // timed in the same run; time per element is reported as the counter "per_element".
 // Model 3 is the shipped DEM generic table (Generic3D); BM_motion times every law but the
-// plate table in three motions. BM_face_order: the same sphere with its faces shuffled or reordered (issue 17's target).
-// Also the batch call (64 states) on 1 and 2 threads, and BM_speedup: grft and the
-// straightforward wrench alternated within each iteration (the ratio least exposed to the
-// shared machine's drifts).
+// plate table in three motions. BM_face_order: the same sphere with its faces shuffled or reordered (issue 17's
+// target). Also the batch call (64 states) on 1 and 2 threads, and BM_speedup: grft and the straightforward wrench
+// alternated within each iteration (the ratio least exposed to the shared machine's drifts).
 //   build/release/bench/grft_bench_evaluator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
@@ -38,7 +37,8 @@ const PlateTable& table() {
 // The shipped DEM generic table (model 3): Li's decomposition with a measured table instead of
 // Li's series.
 const Generic3D& generic() {
-  static const Generic3D g(GenericTable::read_csv(std::string(GRFT_SOURCE_DIR) + "/data/tables/generic_glass_ding2011.csv"));
+  static const Generic3D g(
+      GenericTable::read_csv(std::string(GRFT_SOURCE_DIR) + "/data/tables/generic_glass_ding2011.csv"));
   return g;
 }
 Medium3D medium(int m) {
@@ -48,8 +48,9 @@ Medium3D medium(int m) {
   return Rft3D();
 }
 void per_element(benchmark::State& st) {
-  st.counters["per_element"] = benchmark::Counter(static_cast<double>(sphere()->size()),
-                                                  benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  st.counters["per_element"] =
+      benchmark::Counter(static_cast<double>(sphere()->size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 // The sphere's faces in another order: range(1) = 0 as generated (rings), 1 shuffled
@@ -84,8 +85,8 @@ void BM_face_order(benchmark::State& st) {
   Twist V;
   V.v_WB = Eigen::Vector3d(0.1, 0.0, 0.0);
   for (auto _ : st) benchmark::DoNotOptimize(ev.evaluate(X, V, {}, ws));
-  st.counters["per_element"] = benchmark::Counter(static_cast<double>(S->size()),
-                                                  benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  st.counters["per_element"] = benchmark::Counter(
+      static_cast<double>(S->size()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void BM_grft(benchmark::State& st) {
@@ -175,10 +176,14 @@ void BM_straightforward(benchmark::State& st) {
   const bench::RftNaive rn;
   for (auto _ : st) {
     if (torque) {
-      const auto w = m == 0 ? bench::wrench(els, p, v, tn) : m == 1 ? bench::wrench(els, p, v, ln) : bench::wrench(els, p, v, rn);
+      const auto w = m == 0   ? bench::wrench(els, p, v, tn)
+                     : m == 1 ? bench::wrench(els, p, v, ln)
+                              : bench::wrench(els, p, v, rn);
       benchmark::DoNotOptimize(w);
     } else {
-      const Eigen::Vector3d F = m == 0 ? bench::drag(els, p, v, tn) : m == 1 ? bench::drag(els, p, v, ln) : bench::drag(els, p, v, rn);
+      const Eigen::Vector3d F = m == 0   ? bench::drag(els, p, v, tn)
+                                : m == 1 ? bench::drag(els, p, v, ln)
+                                         : bench::drag(els, p, v, rn);
       benchmark::DoNotOptimize(F);
     }
   }
@@ -208,10 +213,14 @@ void BM_speedup(benchmark::State& st) {
     const auto t0 = clock::now();
     for (int r = 0; r < kGrftCalls; ++r) benchmark::DoNotOptimize(ev.evaluate(X, V, {}, ws));
     const auto t1 = clock::now();
-    const auto w = m == 0 ? bench::wrench(els, p, v, tn) : m == 1 ? bench::wrench(els, p, v, ln) : bench::wrench(els, p, v, rn);
+    const auto w = m == 0   ? bench::wrench(els, p, v, tn)
+                   : m == 1 ? bench::wrench(els, p, v, ln)
+                            : bench::wrench(els, p, v, rn);
     benchmark::DoNotOptimize(w);
     const auto t2 = clock::now();
-    const auto F = m == 0 ? bench::drag(els, p, v, tn) : m == 1 ? bench::drag(els, p, v, ln) : bench::drag(els, p, v, rn);
+    const auto F = m == 0   ? bench::drag(els, p, v, tn)
+                   : m == 1 ? bench::drag(els, p, v, ln)
+                            : bench::drag(els, p, v, rn);
     benchmark::DoNotOptimize(F);
     const auto t3 = clock::now();
     tg += std::chrono::duration<double, std::nano>(t1 - t0).count() / kGrftCalls;
@@ -306,8 +315,9 @@ void BM_batch(benchmark::State& st) {
     ev.evaluate_batch(X.data(), V.data(), 64, {}, out.data());
     benchmark::DoNotOptimize(out.data());
   }
-  st.counters["per_element"] = benchmark::Counter(64.0 * static_cast<double>(sphere()->size()),
-                                                  benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  st.counters["per_element"] =
+      benchmark::Counter(64.0 * static_cast<double>(sphere()->size()),
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 // Agreement of the two versions (printed once): the fast kernels' resampling and the exact
@@ -329,8 +339,10 @@ void report_agreement() {
                             : bench::wrench(els, p, v, bench::RftNaive());
     // The torque differs also by the exact lever of the depth-weighted load (grft) against the
     // centroid's (the straightforward sum): a term of the elements' second moments.
-    std::printf("# %s: |F_grft - F_straightforward| / |F| = %.2e, |M_grft - M_straightforward| / |M| = %.2e (sphere fully submerged)\n",
-                names[m], (a.F - b[0]).norm() / b[0].norm(), (a.M - b[1]).norm() / b[1].norm());
+    std::printf(
+        "# %s: |F_grft - F_straightforward| / |F| = %.2e, |M_grft - M_straightforward| / |M| = %.2e (sphere fully "
+        "submerged)\n",
+        names[m], (a.F - b[0]).norm() / b[0].norm(), (a.M - b[1]).norm() / b[1].norm());
   }
   // Li 2013 with tension allowed on both sides: the same comparison without the rule.
   const Li2013 allowed(Li2013::kZetaGlassBeads, Li2013Coefficients::generic(), TensionRule::allowed);
@@ -340,8 +352,10 @@ void report_agreement() {
   bench::LiNaive naive;
   naive.li = allowed;
   const auto b = bench::wrench(els, p, v, naive);
-  std::printf("# li2013, tension allowed: |F_grft - F_straightforward| / |F| = %.2e, |M_grft - M_straightforward| / |M| = %.2e\n",
-              (a.F - b[0]).norm() / b[0].norm(), (a.M - b[1]).norm() / b[1].norm());
+  std::printf(
+      "# li2013, tension allowed: |F_grft - F_straightforward| / |F| = %.2e, |M_grft - M_straightforward| / |M| = "
+      "%.2e\n",
+      (a.F - b[0]).norm() / b[0].norm(), (a.M - b[1]).norm() / b[1].norm());
   // Every motion BM_motion times, half submerged: the hot path against the per-face evaluation
   // with the exact laws (wrench_jacobian's value: every face on its own, exact interpolants,
   // no spans or resampled grids): the resampling error of each law's tables in each kernel.

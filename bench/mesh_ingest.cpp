@@ -96,8 +96,9 @@ int main(int argc, char** argv) {
   const std::string mach = grft::bench::machine();
   const char* tunables = std::getenv("GLIBC_TUNABLES");
   const bool huge = tunables != nullptr && std::string(tunables).find("glibc.malloc.hugetlb=1") != std::string::npos;
-  std::printf("triangles,check,median_s,min_s,peak_rss_MB,read_bytes_s,load_over_read,evaluation_ns,load_over_evaluation,"
-              "huge_pages,runs,machine\n");
+  std::printf(
+      "triangles,check,median_s,min_s,peak_rss_MB,read_bytes_s,load_over_read,evaluation_ns,load_over_evaluation,"
+      "huge_pages,runs,machine\n");
   for (const Case& c : cases) {
     const std::string path = dir + "/grft_ingest_" + std::to_string(c.segments) + ".stl";
     std::size_t triangles = 0;
@@ -133,8 +134,8 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "mesh_ingest: the child for %zu triangles failed\n", triangles);
         return 1;
       }
-      std::printf("%zu,%s,%.4g,%.4g,%.0f,%.3g,%.3g,%.4g,%.4g,%s,%d,%s\n", triangles, light ? "light" : "full", r.median_s,
-                  r.min_s, r.rss_mb, r.read_s, r.median_s / r.read_s, r.eval_ns,
+      std::printf("%zu,%s,%.4g,%.4g,%.0f,%.3g,%.3g,%.4g,%.4g,%s,%d,%s\n", triangles, light ? "light" : "full",
+                  r.median_s, r.min_s, r.rss_mb, r.read_s, r.median_s / r.read_s, r.eval_ns,
                   r.eval_ns > 0 ? r.median_s * 1e9 / r.eval_ns : 0.0, huge ? "yes" : "no", c.runs, mach.c_str());
       std::fflush(stdout);
     }

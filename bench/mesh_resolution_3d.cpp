@@ -38,7 +38,8 @@ Vector3d box_force(const Medium3D& law, const Vector3d& size, const Matrix3d& R,
       if (!leads(law, n.dot(vh))) continue;
       const double area = size[(ax + 1) % 3] * size[(ax + 2) % 3];
       const double d = depth - (0.5 * size[ax] * n).z();
-      const Stress3 k = std::visit([&](const auto& l) { return l.stress(n.x(), n.y(), n.z(), vh.x(), vh.y(), vh.z()); }, law);
+      const Stress3 k =
+          std::visit([&](const auto& l) { return l.stress(n.x(), n.y(), n.z(), vh.x(), vh.y(), vh.z()); }, law);
       F += Vector3d(k.x, k.y, k.z) * d * area;
     }
   return F;
@@ -70,8 +71,8 @@ int main(int argc, char** argv) {
     const double ns = bench::median_ns([&] { sink = sink + ev.evaluate(X, V, {}, ws).F.x(); }, reps);
     std::printf("%s,%s,%d,%zu,%.3e,%.3e,%.3e,%.1e,%.6f,%.6f,%.0f,%.2f,%d,%s\n", body, model, seg, n,
                 std::abs(w.F.x() - ref.x()) / std::abs(ref.x()), std::abs(w.F.z() - ref.z()) / std::abs(ref.z()),
-                (w.F - ref).norm() / ref.norm(), ref_err / ref.norm(), w.F.x(), w.F.z(), ns, ns / double(n), bench::kRuns,
-                mach.c_str());
+                (w.F - ref).norm() / ref.norm(), ref_err / ref.norm(), w.F.x(), w.F.z(), ns, ns / double(n),
+                bench::kRuns, mach.c_str());
     std::fflush(stdout);
   };
   const double R = 0.02, D = 0.0254, L = 0.1;

@@ -40,8 +40,9 @@ int main() {
       const Wrench2D ref = integrate(Medium2D(full), rod.poly, at);
       const Wrench2D w = integrate(coarse, rod.poly, at);
       const double ns = median_ns([&] { sink = sink + integrate(coarse, rod.poly, at).Fz; }, 400);
-      std::printf("%d,%zu,%s,%.3e,%.3e,%.0f,%d,%s\n", step, rows.size(), rod.name, std::abs(w.Fx - ref.Fx) / std::abs(ref.Fx),
-                  std::abs(w.Fz - ref.Fz) / std::abs(ref.Fz), ns, grft::bench::kRuns, mach.c_str());
+      std::printf("%d,%zu,%s,%.3e,%.3e,%.0f,%d,%s\n", step, rows.size(), rod.name,
+                  std::abs(w.Fx - ref.Fx) / std::abs(ref.Fx), std::abs(w.Fz - ref.Fz) / std::abs(ref.Fz), ns,
+                  grft::bench::kRuns, mach.c_str());
     }
   }
   return 0;

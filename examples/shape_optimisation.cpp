@@ -54,7 +54,8 @@ Shape make_shape(const std::vector<double>& c) {
   for (int i = 0; i < kN; ++i) {
     const int j = (i + 1) % kN;
     area += 0.5 * (u[i].x() * u[j].y() - u[j].x() * u[i].y());
-    darea += 0.5 * (du[i].row(0) * u[j].y() + u[i].x() * du[j].row(1) - du[j].row(0) * u[i].y() - u[j].x() * du[i].row(1));
+    darea +=
+        0.5 * (du[i].row(0) * u[j].y() + u[i].x() * du[j].row(1) - du[j].row(0) * u[i].y() - u[j].x() * du[i].row(1));
   }
   const double s = std::sqrt(kArea / area);
   const Eigen::Matrix<double, 1, 2 * kModes> ds = -0.5 * s / area * darea;
@@ -152,7 +153,8 @@ int main(int argc, char** argv) {
   write_file_atomic(dir + "/shapes.svg", [&](std::ostream& o) {
     const double sc = 6000, cx = 200, cy = 150;
     o << "<svg xmlns='http://www.w3.org/2000/svg' width='400' height='300'>\n"
-      << "<text x='10' y='20' font-size='12'>max lift at fixed area, 12.5 PD, wedge model; motion to the right</text>\n";
+      << "<text x='10' y='20' font-size='12'>max lift at fixed area, 12.5 PD, wedge model; motion to the "
+         "right</text>\n";
     const char* colours[] = {"black", "red", "blue"};
     const Polygon2 shapes[] = {make_shape(c0).poly, make_shape(runs[0].c).poly, make_shape(runs[1].c).poly};
     const char* names[] = {"cylinder", runs[0].name, runs[1].name};

@@ -50,9 +50,11 @@ TriMesh mesh_from_arrays(const CArray& vertices, const py::array& face_array) {
   const char kind = face_array.dtype().kind();
   if (kind != 'i' && kind != 'u')
     throw py::value_error("faces: expected integer vertex indices, got an array of dtype " +
-                          py::str(face_array.dtype()).cast<std::string>() + " (use faces.astype(int) if they are whole)");
+                          py::str(face_array.dtype()).cast<std::string>() +
+                          " (use faces.astype(int) if they are whole)");
   const auto faces = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(face_array);
-  if (faces.ndim() != 2 || faces.shape(1) != 3) throw py::value_error("faces: expected an integer array of shape (m, 3)");
+  if (faces.ndim() != 2 || faces.shape(1) != 3)
+    throw py::value_error("faces: expected an integer array of shape (m, 3)");
   TriMesh m;
   const auto V = vertices.unchecked<2>();
   const auto F = faces.unchecked<2>();
@@ -62,8 +64,8 @@ TriMesh mesh_from_arrays(const CArray& vertices, const py::array& face_array) {
     for (int k = 0; k < 3; ++k) {
       const long long v = F(i, k);
       if (v < 0 || v >= V.shape(0))
-        throw py::value_error("faces[" + std::to_string(i) + "] refers to vertex " + std::to_string(v) + "; there are " +
-                              std::to_string(V.shape(0)) + " vertices");
+        throw py::value_error("faces[" + std::to_string(i) + "] refers to vertex " + std::to_string(v) +
+                              "; there are " + std::to_string(V.shape(0)) + " vertices");
       f[k] = static_cast<int>(v);
     }
     m.faces.push_back(f);
@@ -120,7 +122,9 @@ ModelSpec spec_of(const std::string& model, const py::object& table, std::option
 // The keywords of a spec, for pickling: (model, table, zeta, rft_density, rft_mu,
 // rft_mu_surface, gravity, tension, finite_body_scale), None where unset.
 py::tuple spec_args(const ModelSpec& s) {
-  const auto opt = [](const std::optional<double>& v) { return v ? py::object(py::float_(*v)) : py::object(py::none()); };
+  const auto opt = [](const std::optional<double>& v) {
+    return v ? py::object(py::float_(*v)) : py::object(py::none());
+  };
   py::object table = s.plate ? py::cast(*s.plate) : s.generic ? py::cast(*s.generic)
                      : !s.table.empty() ? py::object(py::str(s.table)) : py::object(py::none());
   return py::make_tuple(s.model, table, opt(s.zeta), opt(s.rft_density), opt(s.rft_mu), opt(s.rft_mu_surface),
@@ -331,10 +335,11 @@ class PyEvaluator {
         ev_.medium());
     return "<grft.Evaluator: " + std::to_string(ev_.surface().size()) + " elements, " + law +
            (ramp_ > 0.0 ? ", lead_ramp " + std::to_string(ramp_) : std::string()) +
-           (under_ ? ", underside_weight " + std::to_string(*under_)
-                   : (default_underside_weight(ev_.medium()) != 1.0
-                          ? ", underside_weight " + std::to_string(default_underside_weight(ev_.medium())) + " (the law's)"
-                          : std::string())) +
+           (under_
+                ? ", underside_weight " + std::to_string(*under_)
+                : (default_underside_weight(ev_.medium()) != 1.0
+                       ? ", underside_weight " + std::to_string(default_underside_weight(ev_.medium())) + " (the law's)"
+                       : std::string())) +
            ">";
   }
 
@@ -506,14 +511,17 @@ PYBIND11_MODULE(grft, m) {
   py::register_exception<NumericalError>(m, "NumericalError", PyExc_ArithmeticError);
 
   py::class_<PlateTable>(m, "PlateTable", "Plate stresses sigma(alpha), tau(alpha) at a reference depth")
-      .def_static("read_csv", [](const py::object& path) { return PlateTable::read_csv(fspath(path)); },
-                  py::arg("path"), "Read a plate table CSV (str or path-like); docs/model.md has the format")
-      .def("__repr__", [](const PlateTable& t) {
-        return "<grft.PlateTable: " + std::to_string(t.rows().size()) + " rows, depth " + std::to_string(t.depth()) +
-               " m, source " + t.metadata().get("source") + ">";
-      })
-      .def_static("wedge", [] { return WedgeModel().to_table(1.0); },
-                  "The paper's wedge model (default parameters) tabulated every degree")
+      .def_static(
+          "read_csv", [](const py::object& path) { return PlateTable::read_csv(fspath(path)); }, py::arg("path"),
+          "Read a plate table CSV (str or path-like); docs/model.md has the format")
+      .def("__repr__",
+           [](const PlateTable& t) {
+             return "<grft.PlateTable: " + std::to_string(t.rows().size()) + " rows, depth " +
+                    std::to_string(t.depth()) + " m, source " + t.metadata().get("source") + ">";
+           })
+      .def_static(
+          "wedge", [] { return WedgeModel().to_table(1.0); },
+          "The paper's wedge model (default parameters) tabulated every degree")
       .def_static("from_arrays", &table_from_arrays, py::arg("alpha_deg"), py::arg("sigma_Pa"), py::arg("tau_Pa"),
                   py::arg("metadata"), py::arg("sigma_err_Pa") = py::none(), py::arg("tau_err_Pa") = py::none(),
                   "A table from arrays: alpha (deg, 0 to 180), sigma and tau (Pa) at the reference depth, and a "
@@ -521,83 +529,106 @@ PYBIND11_MODULE(grft, m) {
       .def_property_readonly("depth", &PlateTable::depth, "reference depth d (m)")
       .def_property_readonly("rows", &table_rows,
                              "(n, 5) array: alpha_deg, sigma_Pa, tau_Pa, sigma_err_Pa, tau_err_Pa (NaN: none)")
-      .def_property_readonly("metadata", [](const PlateTable& t) { return metadata_dict(t.metadata()); },
-                             "the provenance, key to value (str)")
-      .def("sigma", [](const PlateTable& t, const py::object& a) { return elementwise(a, [&](double x) { return t.sigma(x); }); },
-           py::arg("alpha_rad"), "normal stress (Pa) at the reference depth; alpha (rad), a number or an array")
-      .def("tau", [](const PlateTable& t, const py::object& a) { return elementwise(a, [&](double x) { return t.tau(x); }); },
-           py::arg("alpha_rad"), "tangential stress (Pa) at the reference depth; alpha (rad), a number or an array")
+      .def_property_readonly(
+          "metadata", [](const PlateTable& t) { return metadata_dict(t.metadata()); },
+          "the provenance, key to value (str)")
+      .def(
+          "sigma",
+          [](const PlateTable& t, const py::object& a) { return elementwise(a, [&](double x) { return t.sigma(x); }); },
+          py::arg("alpha_rad"), "normal stress (Pa) at the reference depth; alpha (rad), a number or an array")
+      .def(
+          "tau",
+          [](const PlateTable& t, const py::object& a) { return elementwise(a, [&](double x) { return t.tau(x); }); },
+          py::arg("alpha_rad"), "tangential stress (Pa) at the reference depth; alpha (rad), a number or an array")
       .def("resampled", &resampled, py::arg("step_deg"),
            "The table's interpolant sampled every step_deg degrees over [0, 180] (grft table convert)")
-      .def("write_csv", [](const PlateTable& t, const py::object& path) { t.write_csv(fspath(path)); }, py::arg("path"),
-           "Write the table as CSV (atomically)")
+      .def(
+          "write_csv", [](const PlateTable& t, const py::object& path) { t.write_csv(fspath(path)); }, py::arg("path"),
+          "Write the table as CSV (atomically)")
       .def(py::pickle([](const PlateTable& t) { return py::make_tuple(table_rows(t), metadata_dict(t.metadata())); },
                       [](const py::tuple& st) {
                         const auto rows = st[0].cast<CArray>();
                         require_shape(rows, {-1, 5}, "PlateTable pickle rows");
                         const auto R = rows.unchecked<2>();
                         std::vector<PlateRow> v;
-                        for (py::ssize_t i = 0; i < R.shape(0); ++i) v.push_back({R(i, 0), R(i, 1), R(i, 2), R(i, 3), R(i, 4)});
+                        for (py::ssize_t i = 0; i < R.shape(0); ++i)
+                          v.push_back({R(i, 0), R(i, 1), R(i, 2), R(i, 3), R(i, 4)});
                         return PlateTable(std::move(v), metadata_of(st[1].cast<py::dict>()));
                       }));
 
   py::class_<GenericTable>(m, "GenericTable",
                            "Generic plate stresses alpha_x, alpha_z(beta, gamma) for any direction of motion (N/m^3, "
                            "Li 2013's frame; grft dem generic-sweep makes them); Evaluator(model='generic', table=...)")
-      .def_static("read_csv", [](const py::object& path, bool leading) {
-                    return GenericTable::read_csv(fspath(path), leading ? GenericFace::leading : GenericFace::whole);
-                  }, py::arg("path"), py::arg("leading") = false,
-                  "Read a generic table CSV (str or path-like; docs/model.md section 6): its whole-plate columns, or "
-                  "with leading=True its leading-face columns")
-      .def_static("li2013", [](double zeta, double step_deg) { return GenericTable::from_li2013(Li2013(zeta), step_deg); },
-                  py::arg("zeta") = Li2013::kZetaGlassBeads, py::arg("step_deg") = 15.0,
-                  "Li 2013's fit sampled every step_deg degrees (a divisor of 90)")
-      .def("__repr__", [](const GenericTable& t) {
-        return "<grft.GenericTable: " + std::to_string(t.betas_deg().size()) + " x " +
-               std::to_string(t.gammas_deg().size()) + " nodes, source " + t.metadata().get("source") + ">";
-      })
-      .def("alpha", [](const GenericTable& t, const py::object& beta, const py::object& gamma) -> py::tuple {
-             const bool scalar = (py::isinstance<py::float_>(beta) || py::isinstance<py::int_>(beta)) &&
-                                 (py::isinstance<py::float_>(gamma) || py::isinstance<py::int_>(gamma));
-             if (scalar) {
-               const auto a = t.alpha(beta.cast<double>(), gamma.cast<double>());
-               return py::make_tuple(a[0], a[1]);
-             }
-             // Arrays broadcast against each other, as numpy does.
-             const py::module_ np = py::module_::import("numpy");
-             const py::tuple bg = np.attr("broadcast_arrays")(np.attr("asarray")(beta, "float64"),
-                                                              np.attr("asarray")(gamma, "float64"));
-             const CArray b = np.attr("ascontiguousarray")(bg[0]).cast<CArray>();
-             const CArray g = np.attr("ascontiguousarray")(bg[1]).cast<CArray>();
-             const std::vector<py::ssize_t> shape(b.shape(), b.shape() + b.ndim());
-             py::array_t<double> ax(shape), az(shape);
-             for (py::ssize_t i = 0; i < b.size(); ++i) {
-               const auto a = t.alpha(b.data()[i], g.data()[i]);
-               ax.mutable_data()[i] = a[0];
-               az.mutable_data()[i] = a[1];
-             }
-             return py::make_tuple(ax, az);
-           }, py::arg("beta_rad"), py::arg("gamma_rad"),
-           "(alpha_x, alpha_z) in N/m^3 at attack angle beta and direction gamma (rad, any: folded into the "
-           "domain); numbers, or arrays that broadcast (then two arrays of their shape)")
-      .def_property_readonly("metadata", [](const GenericTable& t) { return metadata_dict(t.metadata()); },
-                             "the provenance, key to value (str)")
-      .def("coarsen_check", [](const GenericTable& t, int every) {
-             require(t.has_errors(), "coarsen_check: the table has no error columns");
-             const Coarsened c = coarsened(t, every);
-             return scores_by_interpolant(c.coarse, c.dropped);
-           }, py::arg("every"),
-           "The table kept at every every-th node in beta and gamma, scored on the independent nodes it drops: for each "
-           "interpolant the coarse grid admits, a dict of |error| / (standard error): rms, worst, at (beta, gamma deg), "
-           "component, points, above (components beyond 1). grft table coarsen-check --every")
-      .def("held_out", [](const GenericTable& t, const py::object& path) {
-             const std::string f = fspath(path);
-             return scores_by_interpolant(t, points_off_grid(t, read_generic_points(find_data_file(f)), f));
-           }, py::arg("points_csv"),
-           "The table at another file's measured points that are not its nodes (a table or a probes CSV), scored as "
-           "coarsen_check does. grft table coarsen-check --every 1 --against")
-      .def("write_csv", [](const GenericTable& t, const py::object& path) { t.write_csv(fspath(path)); }, py::arg("path"),
-           "Write the table as CSV (atomically)")
+      .def_static(
+          "read_csv",
+          [](const py::object& path, bool leading) {
+            return GenericTable::read_csv(fspath(path), leading ? GenericFace::leading : GenericFace::whole);
+          },
+          py::arg("path"), py::arg("leading") = false,
+          "Read a generic table CSV (str or path-like; docs/model.md section 6): its whole-plate columns, or "
+          "with leading=True its leading-face columns")
+      .def_static(
+          "li2013", [](double zeta, double step_deg) { return GenericTable::from_li2013(Li2013(zeta), step_deg); },
+          py::arg("zeta") = Li2013::kZetaGlassBeads, py::arg("step_deg") = 15.0,
+          "Li 2013's fit sampled every step_deg degrees (a divisor of 90)")
+      .def("__repr__",
+           [](const GenericTable& t) {
+             return "<grft.GenericTable: " + std::to_string(t.betas_deg().size()) + " x " +
+                    std::to_string(t.gammas_deg().size()) + " nodes, source " + t.metadata().get("source") + ">";
+           })
+      .def(
+          "alpha",
+          [](const GenericTable& t, const py::object& beta, const py::object& gamma) -> py::tuple {
+            const bool scalar = (py::isinstance<py::float_>(beta) || py::isinstance<py::int_>(beta)) &&
+                                (py::isinstance<py::float_>(gamma) || py::isinstance<py::int_>(gamma));
+            if (scalar) {
+              const auto a = t.alpha(beta.cast<double>(), gamma.cast<double>());
+              return py::make_tuple(a[0], a[1]);
+            }
+            // Arrays broadcast against each other, as numpy does.
+            const py::module_ np = py::module_::import("numpy");
+            const py::tuple bg =
+                np.attr("broadcast_arrays")(np.attr("asarray")(beta, "float64"), np.attr("asarray")(gamma, "float64"));
+            const CArray b = np.attr("ascontiguousarray")(bg[0]).cast<CArray>();
+            const CArray g = np.attr("ascontiguousarray")(bg[1]).cast<CArray>();
+            const std::vector<py::ssize_t> shape(b.shape(), b.shape() + b.ndim());
+            py::array_t<double> ax(shape), az(shape);
+            for (py::ssize_t i = 0; i < b.size(); ++i) {
+              const auto a = t.alpha(b.data()[i], g.data()[i]);
+              ax.mutable_data()[i] = a[0];
+              az.mutable_data()[i] = a[1];
+            }
+            return py::make_tuple(ax, az);
+          },
+          py::arg("beta_rad"), py::arg("gamma_rad"),
+          "(alpha_x, alpha_z) in N/m^3 at attack angle beta and direction gamma (rad, any: folded into the "
+          "domain); numbers, or arrays that broadcast (then two arrays of their shape)")
+      .def_property_readonly(
+          "metadata", [](const GenericTable& t) { return metadata_dict(t.metadata()); },
+          "the provenance, key to value (str)")
+      .def(
+          "coarsen_check",
+          [](const GenericTable& t, int every) {
+            require(t.has_errors(), "coarsen_check: the table has no error columns");
+            const Coarsened c = coarsened(t, every);
+            return scores_by_interpolant(c.coarse, c.dropped);
+          },
+          py::arg("every"),
+          "The table kept at every every-th node in beta and gamma, scored on the independent nodes it drops: for each "
+          "interpolant the coarse grid admits, a dict of |error| / (standard error): rms, worst, at (beta, gamma deg), "
+          "component, points, above (components beyond 1). grft table coarsen-check --every")
+      .def(
+          "held_out",
+          [](const GenericTable& t, const py::object& path) {
+            const std::string f = fspath(path);
+            return scores_by_interpolant(t, points_off_grid(t, read_generic_points(find_data_file(f)), f));
+          },
+          py::arg("points_csv"),
+          "The table at another file's measured points that are not its nodes (a table or a probes CSV), scored as "
+          "coarsen_check does. grft table coarsen-check --every 1 --against")
+      .def(
+          "write_csv", [](const GenericTable& t, const py::object& path) { t.write_csv(fspath(path)); },
+          py::arg("path"), "Write the table as CSV (atomically)")
       .def(py::pickle([](const GenericTable& t) { return py::make_tuple(t.to_csv()); },
                       [](const py::tuple& st) {
                         if (st.size() != 1) throw py::value_error("GenericTable pickle: expected (csv text,)");
@@ -649,13 +680,18 @@ PYBIND11_MODULE(grft, m) {
   prim.def("cylinder", [](double d, double l, int seg) { return primitives::cylinder(d, l, seg); },
            py::arg("diameter"), py::arg("length"), py::arg("segments") = 64,
            "Rod of diameter d and length l (m) along y, centred, with end caps");
-  prim.def("half_cylinder", [](double d, double l, int seg, bool up) { return primitives::half_cylinder(d, l, seg, up); },
-           py::arg("diameter"), py::arg("length"), py::arg("segments") = 64, py::arg("curved_side_up") = true,
-           "Half rod (the paper's half cylinder) of diameter d and length l (m) along y");
-  prim.def("cone", [](double r, double h, int seg) { return primitives::cone(r, h, seg); }, py::arg("radius"),
-           py::arg("height"), py::arg("segments") = 64, "Cone, axis along z, apex up, base cap down, centred on its mid-height (m)");
-  prim.def("ellipsoid", [](double a, double b, double c, int seg) { return primitives::ellipsoid(a, b, c, seg, seg / 2 + 1); },
-           py::arg("a"), py::arg("b"), py::arg("c"), py::arg("segments") = 64, "Ellipsoid with semi-axes a, b, c (m)");
+  prim.def(
+      "half_cylinder", [](double d, double l, int seg, bool up) { return primitives::half_cylinder(d, l, seg, up); },
+      py::arg("diameter"), py::arg("length"), py::arg("segments") = 64, py::arg("curved_side_up") = true,
+      "Half rod (the paper's half cylinder) of diameter d and length l (m) along y");
+  prim.def(
+      "cone", [](double r, double h, int seg) { return primitives::cone(r, h, seg); }, py::arg("radius"),
+      py::arg("height"), py::arg("segments") = 64,
+      "Cone, axis along z, apex up, base cap down, centred on its mid-height (m)");
+  prim.def(
+      "ellipsoid",
+      [](double a, double b, double c, int seg) { return primitives::ellipsoid(a, b, c, seg, seg / 2 + 1); },
+      py::arg("a"), py::arg("b"), py::arg("c"), py::arg("segments") = 64, "Ellipsoid with semi-axes a, b, c (m)");
   prim.def("plate", &primitives::plate, py::arg("width"), py::arg("length"), py::arg("thickness"),
            py::arg("alpha_rad"), py::arg("cell"), "Plate at tangent angle alpha from +x (m, rad)");
   prim.def("extrude", [](const CArray& xz, double length, int segments) {
@@ -673,7 +709,11 @@ PYBIND11_MODULE(grft, m) {
         return mesh::load_mesh(fspath(path), o);
       }, py::arg("path"), py::arg("scale") = 1.0, "Read and check an STL, OBJ, OFF or PLY file (CGAL repair)");
 
-  py::class_<PyEvaluator>(m, "Evaluator", "The 3D hot path, built once for a body and a medium. The mesh is checked as a body (closed, consistently and outward wound, finite; inner shells and cavities left out): a ValueError says what is wrong and where. allow_open=True accepts holes and flags every result OPEN_SURFACE")
+  py::class_<PyEvaluator>(
+      m, "Evaluator",
+      "The 3D hot path, built once for a body and a medium. The mesh is checked as a body (closed, consistently and "
+      "outward wound, finite; inner shells and cavities left out): a ValueError says what is wrong and where. "
+      "allow_open=True accepts holes and flags every result OPEN_SURFACE")
       .def(py::init([](const TriMesh& mesh, const std::string& model, const py::object& table,
                        std::optional<double> zeta, std::optional<double> rft_density, std::optional<double> rft_mu,
                        std::optional<double> rft_mu_surface, std::optional<double> gravity, double lead_ramp,
@@ -693,13 +733,13 @@ PYBIND11_MODULE(grft, m) {
            "model: the command's names (wedge, table, li2013, rft3d, generic:FILE, generic-leading:FILE, a table "
            "FILE.csv, a shipped one by its name under data/; 'generic' with table=GenericTable). Keywords the law "
            "does not read are refused (ValueError naming the law); None: the law's own (zeta 0.33e6 N/m^3, "
-           "rft_density 1530 kg/m^3, rft_mu 0.36, rft_mu_surface 0.27, gravity 9.81 m/s^2, tension 'clipped'). finite_body_scale: the stresses times this "
+           "rft_density 1530 kg/m^3, rft_mu 0.36, rft_mu_surface 0.27, gravity 9.81 m/s^2, tension 'clipped'). "
+           "finite_body_scale: the stresses times this "
            "factor (every law but rft3d), a finite-body correction of laws measured in the plane-strain slab "
            "(docs/model_error.md); None: none")
       .def_property_readonly("elements", &PyEvaluator::elements)
-      .def("evaluate", &PyEvaluator::evaluate, py::arg("R"), py::arg("p"), py::arg("v"),
-           py::arg("omega") = py::none(), py::arg("surface_z") = 0.0, py::arg("moment_point") = py::none(),
-           py::arg("per_element") = false,
+      .def("evaluate", &PyEvaluator::evaluate, py::arg("R"), py::arg("p"), py::arg("v"), py::arg("omega") = py::none(),
+           py::arg("surface_z") = 0.0, py::arg("moment_point") = py::none(), py::arg("per_element") = false,
            "Wrench on the body for one state. R (3, 3) body to world; p (3,) body origin (m); v (3,) its "
            "velocity (m/s); omega (3,) angular velocity (rad/s, default 0); surface_z the free surface's height "
            "(m); moment_point (3,) the world point of the torque (m, default p). Returns a dict: F (N), M (N m) "
@@ -711,10 +751,13 @@ PYBIND11_MODULE(grft, m) {
            "Write the surface at this state with per-element forces (N), stresses (Pa), normals and depths (m) as "
            "legacy VTK for ParaView (str or path-like), atomically")
       .def(py::pickle(
-          [](const PyEvaluator& e) { return py::make_tuple(e.mesh(), e.args, e.ramp(), e.allow_open(), e.underside()); },
+          [](const PyEvaluator& e) {
+            return py::make_tuple(e.mesh(), e.args, e.ramp(), e.allow_open(), e.underside());
+          },
           [](const py::tuple& t) {
             if (t.size() < 3 || t.size() > 5)
-              throw py::value_error("Evaluator pickle: expected (mesh, medium args, lead_ramp[, allow_open[, underside_weight]])");
+              throw py::value_error(
+                  "Evaluator pickle: expected (mesh, medium args, lead_ramp[, allow_open[, underside_weight]])");
             const py::tuple a = t[1].cast<py::tuple>();
             auto e = std::make_unique<PyEvaluator>(
                 t[0].cast<TriMesh>(),
@@ -729,15 +772,20 @@ PYBIND11_MODULE(grft, m) {
            py::arg("omega") = CArray(3, std::array<double, 3>{0, 0, 0}.data()), py::arg("surface_z") = 0.0,
            py::arg("vertices") = true, py::arg("moment_point") = py::none(),
            "Wrench and its derivatives (dict adds position, rotation, velocity, omega: 6 x 3, rows Fx..Mz; "
-           "vertices: 6 x 3n): the derivatives of evaluate() itself (its laws on their tables, its clip; Evaluator::jacobian). Rotation: R -> exp([theta]x) R with p fixed, theta about world-frame axes through the body origin. moment_point (3,): the fixed world point of M and its derivatives (default p, which moves with the body).")
+           "vertices: 6 x 3n): the derivatives of evaluate() itself (its laws on their tables, its clip; "
+           "Evaluator::jacobian). Rotation: R -> exp([theta]x) R with p fixed, theta about world-frame axes through "
+           "the body origin. moment_point (3,): the fixed world point of M and its derivatives (default p, which moves "
+           "with the body).")
       .def("evaluate_batch", &PyEvaluator::evaluate_batch, py::arg("R"), py::arg("p"), py::arg("v"),
            py::arg("omega") = py::none(), py::arg("surface_z") = 0.0, py::arg("moment_point") = py::none(),
-           "(F (n, 3) N, M (n, 3) N m about each p (or moment_point: (3,) one world point, (n, 3) one per state), flags (n,) uint32 of grft.Flags bits) for n states: R (n, 3, "
+           "(F (n, 3) N, M (n, 3) N m about each p (or moment_point: (3,) one world point, (n, 3) one per state), "
+           "flags (n,) uint32 of grft.Flags bits) for n states: R (n, 3, "
            "3), p, v, omega (n, 3; omega default 0), surface_z a number or (n,) heights (m). On all cores, GIL "
            "released");
 
-  py::class_<CrossSection>(m, "Section", "A long intruder's exact cross-section in the x-z plane (m), reference point at "
-                                          "its bounding-box centre")
+  py::class_<CrossSection>(m, "Section",
+                           "A long intruder's exact cross-section in the x-z plane (m), reference point at "
+                           "its bounding-box centre")
       .def_static("cylinder", &CrossSection::cylinder, py::arg("diameter"), "circle of diameter d (m)")
       .def_static("square", &CrossSection::square, py::arg("side"), "square of the given side (m), faces along x and z")
       .def_static("half_cylinder", &CrossSection::half_cylinder, py::arg("diameter"), py::arg("curved_side_up") = true,
@@ -746,13 +794,16 @@ PYBIND11_MODULE(grft, m) {
                   "A flat plate of width w in the plane of motion and thickness (0: a slit) at tangent angle alpha")
       .def_static("ellipse", &CrossSection::ellipse, py::arg("width"), py::arg("height"),
                   "ellipse of extent width along x and height along z (m)")
-      .def_static("polygon", [](const CArray& xz) {
-        require_shape(xz, {-1, 2}, "xz");
-        std::vector<Eigen::Vector2d> pts;
-        const auto A = xz.unchecked<2>();
-        for (py::ssize_t i = 0; i < A.shape(0); ++i) pts.emplace_back(A(i, 0), A(i, 1));
-        return CrossSection::polygon(std::move(pts));
-      }, py::arg("xz"), "A simple polygon from an (n, 2) array of x, z vertices (m)")
+      .def_static(
+          "polygon",
+          [](const CArray& xz) {
+            require_shape(xz, {-1, 2}, "xz");
+            std::vector<Eigen::Vector2d> pts;
+            const auto A = xz.unchecked<2>();
+            for (py::ssize_t i = 0; i < A.shape(0); ++i) pts.emplace_back(A(i, 0), A(i, 1));
+            return CrossSection::polygon(std::move(pts));
+          },
+          py::arg("xz"), "A simple polygon from an (n, 2) array of x, z vertices (m)")
       .def(py::pickle(
           [](const CrossSection& c) {
             py::list pieces;
@@ -773,9 +824,13 @@ PYBIND11_MODULE(grft, m) {
               const py::tuple q = item.cast<py::tuple>();
               const std::string kind = q[0].cast<std::string>();
               const auto d = [&](int i) { return q[i].cast<double>(); };
-              if (kind == "segment" && q.size() == 5) pieces.emplace_back(Segment{{d(1), d(2)}, {d(3), d(4)}});
-              else if (kind == "arc" && q.size() == 7) pieces.emplace_back(EllipticArc{{d(1), d(2)}, d(3), d(4), d(5), d(6)});
-              else throw py::value_error("Section pickle: a piece is ('segment', ax, az, bx, bz) or ('arc', cx, cz, rx, rz, t0, t1)");
+              if (kind == "segment" && q.size() == 5)
+                pieces.emplace_back(Segment{{d(1), d(2)}, {d(3), d(4)}});
+              else if (kind == "arc" && q.size() == 7)
+                pieces.emplace_back(EllipticArc{{d(1), d(2)}, d(3), d(4), d(5), d(6)});
+              else
+                throw py::value_error(
+                    "Section pickle: a piece is ('segment', ax, az, bx, bz) or ('arc', cx, cz, rx, rz, t0, t1)");
             }
             return CrossSection::from_pieces(t[0].cast<std::string>(), std::move(pieces));
           }))
@@ -785,14 +840,14 @@ PYBIND11_MODULE(grft, m) {
         return "<grft.Section " + c.name() + ": area " + std::to_string(c.area()) + " m^2>";
       });
 
-  m.def("integrate_2d", [](const CrossSection& cs, const py::object& depth, double length, const std::string& model,
-                           const py::object& table, std::optional<double> zeta, double pitch, int resolution,
-                           double surface_z, const std::optional<std::string>& tension,
-                           const std::optional<CArray>& velocity, double omega,
-                           const std::optional<CArray>& moment_point, std::optional<double> underside_weight,
-                           bool per_edge, std::optional<double> rft_density, std::optional<double> rft_mu,
-                           std::optional<double> rft_mu_surface, std::optional<double> gravity,
-                           std::optional<double> finite_body_scale) -> py::tuple {
+  m.def(
+      "integrate_2d",
+      [](const CrossSection& cs, const py::object& depth, double length, const std::string& model,
+         const py::object& table, std::optional<double> zeta, double pitch, int resolution, double surface_z,
+         const std::optional<std::string>& tension, const std::optional<CArray>& velocity, double omega,
+         const std::optional<CArray>& moment_point, std::optional<double> underside_weight, bool per_edge,
+         std::optional<double> rft_density, std::optional<double> rft_mu, std::optional<double> rft_mu_surface,
+         std::optional<double> gravity, std::optional<double> finite_body_scale) -> py::tuple {
         if (resolution < 3) throw py::value_error("resolution: expected at least 3 segments per turn");
         // The medium keywords of Evaluator too, so a keyword the law does not read gets the
         // same refusal in 2D as in 3D (rft3d's own are refused here with every 2D law).
@@ -853,12 +908,13 @@ PYBIND11_MODULE(grft, m) {
           my.mutable_data()[i] = w.My;
         }
         return py::make_tuple(fx, fz, my);
-      }, py::arg("section"), py::arg("depth"), py::arg("length"), py::arg("model") = "wedge", py::arg("table") = py::none(),
-      py::arg("zeta") = py::none(), py::arg("pitch_rad") = 0.0, py::arg("resolution") = 256,
-      py::arg("surface_z") = 0.0, py::arg("tension") = py::none(), py::arg("velocity") = py::none(),
-      py::arg("omega") = 0.0, py::arg("moment_point") = py::none(), py::arg("underside_weight") = py::none(),
-      py::arg("per_edge") = false, py::arg("rft_density") = py::none(), py::arg("rft_mu") = py::none(),
-      py::arg("rft_mu_surface") = py::none(), py::arg("gravity") = py::none(),
+      },
+      py::arg("section"), py::arg("depth"), py::arg("length"), py::arg("model") = "wedge",
+      py::arg("table") = py::none(), py::arg("zeta") = py::none(), py::arg("pitch_rad") = 0.0,
+      py::arg("resolution") = 256, py::arg("surface_z") = 0.0, py::arg("tension") = py::none(),
+      py::arg("velocity") = py::none(), py::arg("omega") = 0.0, py::arg("moment_point") = py::none(),
+      py::arg("underside_weight") = py::none(), py::arg("per_edge") = false, py::arg("rft_density") = py::none(),
+      py::arg("rft_mu") = py::none(), py::arg("rft_mu_surface") = py::none(), py::arg("gravity") = py::none(),
       py::arg("finite_body_scale") = py::none(),
       "(Fx, Fz, My) in N and N m on a long intruder: the section's reference point depth (m) below the surface "
       "at surface_z, a number or an array (then arrays of its shape), extrusion length (m), turned by pitch_rad "

@@ -49,8 +49,9 @@ const char* number(double x, char (&buf)[32]) {
 // is read through GRFT_FIELD, so an older caller's struct gives that field's default.
 constexpr std::size_t kFirstMediumSize = offsetof(grft_medium_params, tension);
 constexpr std::size_t kFirstOptionsSize = sizeof(grft_options);
-#define GRFT_FIELD(caller, defaults, f) \
-  (offsetof(std::remove_reference_t<decltype(caller)>, f) + sizeof((caller).f) <= (caller).struct_size ? (caller).f : (defaults).f)
+#define GRFT_FIELD(caller, defaults, f)                                                                             \
+  (offsetof(std::remove_reference_t<decltype(caller)>, f) + sizeof((caller).f) <= (caller).struct_size ? (caller).f \
+                                                                                                       : (defaults).f)
 
 // Whether the caller's struct_size is one this library reads; if not, the thread's error says
 // what is wrong with it (written in place: no allocation).
@@ -58,8 +59,8 @@ template <class S>
 bool struct_size_ok(const S& c, std::size_t first, const char* name) {
   if (c.struct_size >= first && c.struct_size <= sizeof(S)) return true;
   if (c.struct_size == 0)
-    std::snprintf(g_error, sizeof g_error, "%s.struct_size is 0: start the struct from %s_default(), then change fields",
-                  name, name);
+    std::snprintf(g_error, sizeof g_error,
+                  "%s.struct_size is 0: start the struct from %s_default(), then change fields", name, name);
   else if (c.struct_size < first)
     std::snprintf(g_error, sizeof g_error,
                   "%s.struct_size %zu is below the first version's %zu: not a %s (start it from %s_default())", name,
@@ -102,7 +103,9 @@ grft::Medium3D medium_of(const grft_medium_params* caller) {
     }
   }
   if (table) s.table = table;
-  const auto given = [](double v, double dflt) { return v == dflt ? std::optional<double>() : std::optional<double>(v); };
+  const auto given = [](double v, double dflt) {
+    return v == dflt ? std::optional<double>() : std::optional<double>(v);
+  };
   // Li's zeta is its own parameter: always given to li2013, given to another law if changed.
   const double zeta = GRFT_FIELD(c, d, zeta);
   s.zeta = s.model == "li2013" ? std::optional<double>(zeta) : given(zeta, d.zeta);
@@ -233,7 +236,8 @@ grft_evaluator* grft_evaluator_from_arrays_ex(const double* vertices, size_t nv,
   return guarded([&] {
     if (!vertices || !faces) throw grft::InputError("vertices and faces must not be NULL");
     if (accept & ~static_cast<unsigned>(GRFT_ALLOW_OPEN))
-      throw grft::InputError("accept: unknown bits " + std::to_string(accept & ~static_cast<unsigned>(GRFT_ALLOW_OPEN)) +
+      throw grft::InputError("accept: unknown bits " +
+                             std::to_string(accept & ~static_cast<unsigned>(GRFT_ALLOW_OPEN)) +
                              " (expected 0 or GRFT_ALLOW_OPEN)");
     grft::TriMesh m;
     for (size_t i = 0; i < nv; ++i) m.vertices.emplace_back(vertices[3 * i], vertices[3 * i + 1], vertices[3 * i + 2]);

@@ -20,7 +20,8 @@ const PlateTable& wedge() { return test::wedge_table(); }
 // A table whose stress does not vanish at 0 and 180 degrees (as a DEM table need not).
 const PlateTable& open_ends() {
   static const PlateTable t = PlateTable::parse_csv(
-      "# depth_m: 0.04\n# source: file\nalpha_deg,sigma_Pa,tau_Pa\n0,500,-135\n45,4000,-300\n90,3800,500\n135,1400,380\n180,300,81\n");
+      "# depth_m: 0.04\n# source: "
+      "file\nalpha_deg,sigma_Pa,tau_Pa\n0,500,-135\n45,4000,-300\n90,3800,500\n135,1400,380\n180,300,81\n");
   return t;
 }
 Wrench3D run3d(const TriMesh& m, const Medium3D& med, const Vector3d& p, const Vector3d& v) {
@@ -147,7 +148,8 @@ TEST_CASE("hard: near-zero and huge speeds", "[hard][speed]") {
   // same, and at or below the 1e-9 m/s floor it is zero and flagged.
   const TriMesh m = primitives::sphere(0.01, 24, 13);
   const Vector3d ref = run3d(m, Li3D(), {0, 0, -0.02}, {1.0, 0, 0}).F;
-  for (double s : {1e-8, 1e-3, 1e3}) CHECK((run3d(m, Li3D(), {0, 0, -0.02}, {s, 0, 0}).F - ref).norm() <= 1e-12 * ref.norm());
+  for (double s : {1e-8, 1e-3, 1e3})
+    CHECK((run3d(m, Li3D(), {0, 0, -0.02}, {s, 0, 0}).F - ref).norm() <= 1e-12 * ref.norm());
   const Wrench3D w = run3d(m, Li3D(), {0, 0, -0.02}, {1e-10, 0, 0});
   CHECK(w.F.norm() == 0.0);
   CHECK((w.flags & kSpeedBelowFloor));

@@ -44,7 +44,8 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace grft;
 
-TEST_CASE("evaluator: evaluate() and jacobian() allocate nothing, for every law, moving and rotating, clipped", "[evaluator][noalloc]") {
+TEST_CASE("evaluator: evaluate() and jacobian() allocate nothing, for every law, moving and rotating, clipped",
+          "[evaluator][noalloc]") {
   auto surf = std::make_shared<const Surface>(primitives::sphere(0.02, 64, 33));
   const Generic3D generic(GenericTable::from_li2013(Li2013(), 15.0));
   for (const Medium3D& med : {Medium3D(PlateTable3D(WedgeModel().to_table(1.0))), Medium3D(Li3D()), Medium3D(Rft3D()),
@@ -124,7 +125,8 @@ TEST_CASE("C: grft_evaluate_ex allocates nothing, refusals of its options includ
   CHECK(d == GRFT_BAD_OPTION);
   CHECK(msg_zero.find("grft_options.struct_size is 0") != std::string::npos);
   CHECK(msg_newer.find("newer grft_c.h") != std::string::npos);
-  CHECK(msg_weight.find(std::string("underside_weight ") + grft::kUndersideWeightRule + ", got 1.5") != std::string::npos);
+  CHECK(msg_weight.find(std::string("underside_weight ") + grft::kUndersideWeightRule + ", got 1.5") !=
+        std::string::npos);
   grft_evaluator_free(ev);
 }
 
@@ -176,7 +178,8 @@ TEST_CASE("dem: World::step allocates nothing once its lists have grown, rebuild
 #if GRFT_COUNT_NEW
 // (Not registered under the sanitizers, where operator new is not counted: the sleeping paths
 // are exercised there by tests/dem/test_world_sleep.cpp.)
-TEST_CASE("dem: World::step allocates nothing with sleeping grains, waking and extra pairs included", "[dem][noalloc]") {
+TEST_CASE("dem: World::step allocates nothing with sleeping grains, waking and extra pairs included",
+          "[dem][noalloc]") {
   // A settled bed (tests/dem's small bed: about 600 grains) falls asleep; a grain dropped onto it
   // wakes grains between builds (their pairs with sleeping grains become extra pairs) and the
   // bed falls asleep again. The counted pass replays the same run from the same grains: every

@@ -106,7 +106,8 @@ typedef struct grft_options {
 typedef struct grft_evaluator grft_evaluator;
 
 /* Defaults: the wedge table, zeta = 3.3e5 N/m^3, rho_c = 1530, mu = 0.36, mu_surface = 0.27,
- * gravity = 9.81, tension clipped, no model_name, finite_body_scale 1. Start from these and change what you need: fields added later get defaults. */
+ * gravity = 9.81, tension clipped, no model_name, finite_body_scale 1. Start from these and change what you need:
+ * fields added later get defaults. */
 void grft_medium_params_default(grft_medium_params* p);
 
 /* From a triangle mesh: vertices (nv x 3, row-major, m, body frame), faces (nf x 3, 0-based).

@@ -296,7 +296,8 @@ Runs classify(const Surface& S, const Frame& f, const double* u_B, const SpinFra
     std::size_t first = b, last = e;
     Span near{e, b};
     if (!(sub_all || wet_all) || !lead_all) {
-      if (sub_all || wet_all) candidate_span<false, true, Rotating>(S, R6, R7, R8, zc, u_B, spin, lo, b, e, first, last, near);
+      if (sub_all || wet_all)
+        candidate_span<false, true, Rotating>(S, R6, R7, R8, zc, u_B, spin, lo, b, e, first, last, near);
       else if (lead_all) candidate_span<true, false, false>(S, R6, R7, R8, zc, u_B, spin, lo, b, e, first, last, near);
       else candidate_span<true, true, Rotating>(S, R6, R7, R8, zc, u_B, spin, lo, b, e, first, last, near);
       if (first >= last) continue;
@@ -369,7 +370,8 @@ void sweep(const Surface& S, const Law& law, const Frame& f, std::size_t begin, 
     const double force = onw * (1.0 - outside) * (nz < 0.0 ? under : 1.0);
     const double kx = force > 0.0 ? force * k.x : 0.0, ky = force > 0.0 ? force * k.y : 0.0,
                  kz = force > 0.0 ? force * k.z : 0.0;
-    const double bkx = R0 * kx + R3 * ky + R6 * kz, bky = R1 * kx + R4 * ky + R7 * kz, bkz = R2 * kx + R5 * ky + R8 * kz;
+    const double bkx = R0 * kx + R3 * ky + R6 * kz, bky = R1 * kx + R4 * ky + R7 * kz,
+                 bkz = R2 * kx + R5 * ky + R8 * kz;
     Fx += wgt * bkx;
     Fy += wgt * bky;
     Fz += wgt * bkz;
@@ -458,7 +460,8 @@ GRFT_ALWAYS_INLINE void translating_pass(const Surface& S, const Law& law, const
   const LeadWeight lw = f.lw;
   const double under = f.under;
   // Out of the horizontal (kHorizontalTolerance): a horizontal-only law gives no force (counted).
-  const bool vertical = std::abs(vz) > kHorizontalTolerance * std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
+  const bool vertical =
+      std::abs(vz) > kHorizontalTolerance * std::sqrt(f.v[0] * f.v[0] + f.v[1] * f.v[1] + f.v[2] * f.v[2]);
   const double in_model = Law::horizontal_only && vertical ? 0.0 : 1.0;
   double Wa = 0, Wb = 0, Sa0 = 0, Sa1 = 0, Sa2 = 0, Sb0 = 0, Sb1 = 0, Sb2 = 0;  // the table
   double Fx = 0, Fy = 0, Fz = 0, Mx = 0, My = 0, Mz = 0;                          // lateral laws

@@ -145,7 +145,8 @@ MeshTopology analyse_topology(const TriMesh& m, const TopologyOptions& opt) {
       return p.x != q.x ? p.x < q.x : (p.y != q.y ? p.y < q.y : (p.z != q.z ? p.z < q.z : p.i < q.i));
     });
     for (std::size_t i = 0; i < order.size(); ++i) {
-      const bool same = i > 0 && order[i].x == order[i - 1].x && order[i].y == order[i - 1].y && order[i].z == order[i - 1].z;
+      const bool same =
+          i > 0 && order[i].x == order[i - 1].x && order[i].y == order[i - 1].y && order[i].z == order[i - 1].z;
       same_as[order[i].i] = same ? same_as[order[i - 1].i] : order[i].i;
     }
   }
@@ -188,7 +189,8 @@ MeshTopology analyse_topology(const TriMesh& m, const TopologyOptions& opt) {
     }
     for (std::size_t v = 0; v < m.vertices.size(); ++v)
       for (std::uint32_t i = start[v] + 1; i < start[v + 1]; ++i)
-        for (std::uint32_t k = i; k > start[v] && sorted[k - 1].key > sorted[k].key; --k) std::swap(sorted[k - 1], sorted[k]);
+        for (std::uint32_t k = i; k > start[v] && sorted[k - 1].key > sorted[k].key; --k)
+          std::swap(sorted[k - 1], sorted[k]);
     he.swap(sorted);
   }
 
@@ -199,7 +201,8 @@ MeshTopology analyse_topology(const TriMesh& m, const TopologyOptions& opt) {
   std::vector<char> border(3 * static_cast<std::size_t>(nf), 0);
   UnionFind pieces(static_cast<std::size_t>(nf));
   const auto link = [&](const HalfEdge& x, const HalfEdge& y) {
-    const std::size_t i = 3 * static_cast<std::size_t>(x.face) + x.slot, j = 3 * static_cast<std::size_t>(y.face) + y.slot;
+    const std::size_t i = 3 * static_cast<std::size_t>(x.face) + x.slot,
+                      j = 3 * static_cast<std::size_t>(y.face) + y.slot;
     partner[i] = static_cast<int>(j);
     partner[j] = static_cast<int>(i);
     same[i] = same[j] = x.up == y.up;
@@ -457,7 +460,8 @@ std::vector<int> orient_open_pieces(const TriMesh& mesh, MeshTopology& topo, int
       n /= a2;
       if (topo.flip[f]) n = -n;
       const Vector3d c = (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0;
-      level += 0.5 * a2 * (winding(mesh, all, c + offset * n, &topo.flip) + winding(mesh, all, c - offset * n, &topo.flip));
+      level +=
+          0.5 * a2 * (winding(mesh, all, c + offset * n, &topo.flip) + winding(mesh, all, c - offset * n, &topo.flip));
     }
     if (level < 0) {
       for (int f : mine) topo.flip[f] ^= 1;
@@ -489,8 +493,8 @@ std::vector<std::string> body_problems(const TriMesh& mesh, const MeshTopology& 
           f = e.face;
           break;
         }
-      out.push_back(head + std::to_string(piece.non_manifold_edges) + " edges shared by more than two faces (first at " +
-                    at(f) + ")");
+      out.push_back(head + std::to_string(piece.non_manifold_edges) +
+                    " edges shared by more than two faces (first at " + at(f) + ")");
     }
     if (piece.inconsistent_edges)
       out.push_back(head + "cannot be wound consistently (" + std::to_string(piece.inconsistent_edges) +
@@ -516,7 +520,8 @@ std::vector<std::string> body_problems(const TriMesh& mesh, const MeshTopology& 
       out.push_back(h.str());
     }
     if (piece.closed() && piece.volume < 0 && !against)
-      out.push_back(head + "wound inward (signed volume " + std::to_string(piece.volume) + " m^3): its normals point into the body");
+      out.push_back(head + "wound inward (signed volume " + std::to_string(piece.volume) +
+                    " m^3): its normals point into the body");
   }
   return out;
 }

@@ -46,10 +46,10 @@ double integrate(const std::function<double(double)>& f, std::vector<double> pts
     const int st = gsl_integration_qag(&F, pts[i], pts[i + 1], q.abs_tol, q.rel_tol, q.limit, GSL_INTEG_GAUSS61, ws,
                                        &r, &e);
     // Roundoff (GSL_EROUND: bisection stopped reducing the error, at a kink no break point
-    // names: the 3D-RFT law turns steeply near grazing) is accepted when GSL's estimate is at most 1e-3 of the integral of |f| over
-    // the piece (a 64-point midpoint sum; relative to |f|, not to r, since a component that
-    // cancels by symmetry has r ~ 0). The estimates are summed into *err, so a caller sees the
-    // reference's own error beside the error it measures with it.
+    // names: the 3D-RFT law turns steeply near grazing) is accepted when GSL's estimate is at most 1e-3 of the integral
+    // of |f| over the piece (a 64-point midpoint sum; relative to |f|, not to r, since a component that cancels by
+    // symmetry has r ~ 0). The estimates are summed into *err, so a caller sees the reference's own error beside the
+    // error it measures with it.
     if (st == GSL_EROUND) {
       double mass = 0;
       for (int k = 0; k < 64; ++k) mass += std::abs(f(pts[i] + (k + 0.5) / 64.0 * (pts[i + 1] - pts[i])));

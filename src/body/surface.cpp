@@ -33,8 +33,9 @@ Surface::Surface(const TriMesh& mesh, const SurfaceOptions& opt) {
     const Eigen::Vector3d& v = mesh.vertices[i];
     if (!v.allFinite()) throw InputError("mesh vertex " + std::to_string(i) + " has a non-finite coordinate");
     if (!(v.cwiseAbs().maxCoeff() <= kMaxCoordinate))
-      throw InputError("mesh vertex " + std::to_string(i) + " = (" + std::to_string(v.x()) + ", " + std::to_string(v.y()) +
-                       ", " + std::to_string(v.z()) + ") m lies beyond 1e6 m: not a body in metres (a unit error, or "
+      throw InputError("mesh vertex " + std::to_string(i) + " = (" + std::to_string(v.x()) + ", " +
+                       std::to_string(v.y()) + ", " + std::to_string(v.z()) +
+                       ") m lies beyond 1e6 m: not a body in metres (a unit error, or "
                        "a corrupt vertex)");
   }
   for (std::size_t f = 0; f < mesh.faces.size(); ++f)
@@ -110,7 +111,8 @@ Surface::Surface(const TriMesh& mesh, const SurfaceOptions& opt) {
     }
     const Eigen::Vector3d centre = 0.5 * (lo + hi);
     double r = 0.0;
-    for (std::size_t i = b; i < e; ++i) r = std::max(r, (Eigen::Vector3d(cx_[i], cy_[i], cz_[i]) - centre).norm() + rho_[i]);
+    for (std::size_t i = b; i < e; ++i)
+      r = std::max(r, (Eigen::Vector3d(cx_[i], cy_[i], cz_[i]) - centre).norm() + rho_[i]);
     double cmin = -1.0;
     if (axis.norm() > 1e-9) {
       axis.normalize();

@@ -181,7 +181,8 @@ TriMesh extrude(const CrossSection& section, double length, int segments_per_tur
   need_size(2.0 * segments_per_turn * (along + 1), "this extrusion");
   const Polygon2 poly = section.discretise(segments_per_turn);
   const int n = static_cast<int>(poly.vertices.size());
-  require(n >= 3 && section.area() > 0.0, "extrusion needs a cross-section with area (a zero-thickness plate cannot be extruded)");
+  require(n >= 3 && section.area() > 0.0,
+          "extrusion needs a cross-section with area (a zero-thickness plate cannot be extruded)");
   TriMesh m;
   // Section point (x, z) -> (x, y, z). A counter-clockwise outline in (x right, z up) is
   // counter-clockwise seen from -y, so the y = -L/2 cap keeps the outline's order and the side

@@ -61,7 +61,8 @@ void write_vtk(const std::string& path, const Evaluator& ev, const Pose& X, cons
 
 void write_elements_csv(const std::string& path, const Evaluator& ev, const Pose& X, const Evaluator::Workspace& ws,
                         double surface_z) {
-  require(ws.stores_elements(), "write_elements_csv needs a workspace that stores per-element forces (make_workspace(true))");
+  require(ws.stores_elements(),
+          "write_elements_csv needs a workspace that stores per-element forces (make_workspace(true))");
   const Surface& S = ev.surface();
   const std::size_t n = S.size();
   const std::vector<std::size_t> at = input_order(S);

@@ -167,21 +167,24 @@ void add_scene_options(CLI::App* c, bool drag) {
   c->add_option("--lx", S.lx_pd, "bed length along the motion (PD = 3.2 mm)")->capture_default_str();
   c->add_option("--ly", S.ly_pd, "bed thickness along the periodic axis (PD)")->capture_default_str();
   c->add_option("--fill-depth", S.depth_pd, "fill height before settling (PD)")->capture_default_str();
-  c->add_flag("--paper-bed", S.paper_bed, "the paper's full bed, 78 x 75 x 55 PD (about 350,000 grains), instead of --lx --ly --fill-depth");
+  c->add_flag("--paper-bed", S.paper_bed,
+              "the paper's full bed, 78 x 75 x 55 PD (about 350,000 grains), instead of --lx --ly --fill-depth");
   c->add_option("--fraction", S.fraction, "target volume fraction of the random placement")->capture_default_str();
   c->add_option("--seed", S.seed, "random seed of the placement")->capture_default_str();
   c->add_option("--settle-speed", S.settle_speed,
                 "the bed is settled when its grains' rms speed falls below this (m/s); a bed of a million grains "
                 "keeps rearranging near 0.01-0.03 m/s for long")
       ->capture_default_str();
-  c->add_option("--medium", S.medium_file,
-                 "medium file (JSON, docs/dem.md; data/media/): grains, contact law, gravity (default: the paper's glass beads)")
+  c->add_option(
+       "--medium", S.medium_file,
+       "medium file (JSON, docs/dem.md; data/media/): grains, contact law, gravity (default: the paper's glass beads)")
       ->check(CLI::ExistingFile);
   c->add_option("--k", S.k, "Hertz stiffness k (kg s^-2 m^-1/2); overrides the medium's")->capture_default_str();
   c->add_option("--gn", S.gn, "normal damping G_n (kg s^-1 m^-1/2); overrides the medium's")->capture_default_str();
   c->add_option("--mu-pp", S.mu_pp, "grain-grain friction; overrides the medium's")->capture_default_str();
   c->add_option("--mu-pi", S.mu_pi, "grain-intruder friction; overrides the medium's")->capture_default_str();
-  c->add_option("--slip-speed", S.slip, "Coulomb regularisation speed v_reg (m/s); overrides the medium's")->capture_default_str();
+  c->add_option("--slip-speed", S.slip, "Coulomb regularisation speed v_reg (m/s); overrides the medium's")
+      ->capture_default_str();
   c->add_option("--mu-roll", S.mu_roll,
                 "rolling resistance mu_r (constant directional torque, docs/dem.md); 0: free rolling, the paper's; "
                 "overrides the medium's")
@@ -192,7 +195,8 @@ void add_scene_options(CLI::App* c, bool drag) {
   c->add_option("--gravity", S.gravity, "gravity (m/s^2); overrides the medium's")->capture_default_str();
   c->add_option("--impact-speed", S.impact, "largest expected impact speed, sets dt (m/s)")->capture_default_str();
   c->add_option("--dt-safety", S.safety, "time steps per Hertz collision time")->capture_default_str();
-  c->add_option("--max-overlap", S.max_overlap, "overlap bound / small diameter; exceeded: the run stops")->capture_default_str();
+  c->add_option("--max-overlap", S.max_overlap, "overlap bound / small diameter; exceeded: the run stops")
+      ->capture_default_str();
   c->add_option("--threads", S.threads, "worker threads")->capture_default_str();
   c->add_option("--sleep-speed", S.sleep_speed,
                 "sleeping grains: a grain at rest below this speed (m/s) far from the intruder stops being integrated "
@@ -210,7 +214,9 @@ void add_scene_options(CLI::App* c, bool drag) {
   if (drag) {
     c->add_option("--bed", S.bed_file, "use this prepared bed checkpoint (grft dem bed -o FILE)");
     c->add_option("--speed", S.speed, "drag speed along +x (m/s)")->capture_default_str();
-    c->add_option("--depth", S.drag_depth_pd, "depth of the intruder centre below the settled surface (PD; < 0: above it)")->capture_default_str();
+    c->add_option("--depth", S.drag_depth_pd,
+                  "depth of the intruder centre below the settled surface (PD; < 0: above it)")
+        ->capture_default_str();
     c->add_option("--travel", S.travel_pd, "distance dragged (PD)")->capture_default_str();
     c->add_option("--length", S.length_pd, "intruder length l the forces are reported for (PD)")->capture_default_str();
   }
@@ -370,20 +376,21 @@ int run_calibrate() {
   const Calibration r = calibrate_zeta(c, printer());
   const GenericPoint& p = r.node;
   if (S.json) {
-    nlohmann::json j{{"zeta_N_m3", r.zeta},
-                     {"zeta_err_N_m3", r.zeta_err},
-                     {"zeta_N_cm3", r.zeta * 1e-6},
-                     {"lead_alpha_z_N_m3", p.lead_az},
-                     {"slope_alpha_z_N_m3", std::isfinite(p.slope_az) ? nlohmann::json(p.slope_az) : nlohmann::json()},
-                     {"slope_alpha_z_err_N_m3", std::isfinite(p.slope_az_err) ? nlohmann::json(p.slope_az_err) : nlohmann::json()},
-                     {"alpha_x_N_m3", p.ax},
-                     {"max_overlap_of_d_small", p.max_overlap},
-                     {"depth_m", c.depth},
-                     {"grains", r.grains},
-                     {"bed_s", r.bed_seconds},
-                     {"total_s", r.total_seconds},
-                     {"bed", r.bed_report},
-                     {"medium", medium().name}};
+    nlohmann::json j{
+        {"zeta_N_m3", r.zeta},
+        {"zeta_err_N_m3", r.zeta_err},
+        {"zeta_N_cm3", r.zeta * 1e-6},
+        {"lead_alpha_z_N_m3", p.lead_az},
+        {"slope_alpha_z_N_m3", std::isfinite(p.slope_az) ? nlohmann::json(p.slope_az) : nlohmann::json()},
+        {"slope_alpha_z_err_N_m3", std::isfinite(p.slope_az_err) ? nlohmann::json(p.slope_az_err) : nlohmann::json()},
+        {"alpha_x_N_m3", p.ax},
+        {"max_overlap_of_d_small", p.max_overlap},
+        {"depth_m", c.depth},
+        {"grains", r.grains},
+        {"bed_s", r.bed_seconds},
+        {"total_s", r.total_seconds},
+        {"bed", r.bed_report},
+        {"medium", medium().name}};
     std::cout << j.dump(2) << '\n';
     return 0;
   }
@@ -462,7 +469,8 @@ std::vector<MotionSegment> general_motion() {
             "--speed, the drag speed, must be positive and finite (m/s), got " + format_double(S.speed));
   if (given("--velocity"))
     for (double x : S.velocity) require(std::isfinite(x), "--velocity must be finite (m/s), got " + format_double(x));
-  if (given("--omega")) require(std::isfinite(S.omega), "--omega must be finite (rad/s), got " + format_double(S.omega));
+  if (given("--omega"))
+    require(std::isfinite(S.omega), "--omega must be finite (rad/s), got " + format_double(S.omega));
   if (given("--duration"))
     require(std::isfinite(S.duration) && S.duration > 0.0,
             "--duration must be positive and finite (s), got " + format_double(S.duration));
@@ -563,7 +571,8 @@ SectionSetup section_setup() {
   std::string sized;
   if (S.auto_bed) {
     require(S.bed_file.empty(), "--auto-bed sizes a new bed; it cannot be used with --bed");
-    require(!given("--lx") && !given("--fill-depth") && !S.paper_bed, "--auto-bed sets the bed's length and fill height");
+    require(!given("--lx") && !given("--fill-depth") && !S.paper_bed,
+            "--auto-bed sets the bed's length and fill height");
     const SceneSize sz = size_scene(sec, ic, bc.grains);
     bc.lx = sz.lx;
     bc.depth = sz.fill_depth;
@@ -639,8 +648,8 @@ int print_section_result(const IntrusionResult& r, const IntrusionConfig& ic, co
     std::cout << j.dump(2) << '\n';
     return 0;
   }
-  std::cout << std::setprecision(4) << r.intruder << " in " << medium_name << ", l = " << ic.length << " m, start depth "
-            << ic.depth << " m (" << ic.depth / kPD << " PD), " << r.grains << " grains:\n";
+  std::cout << std::setprecision(4) << r.intruder << " in " << medium_name << ", l = " << ic.length
+            << " m, start depth " << ic.depth << " m (" << ic.depth / kPD << " PD), " << r.grains << " grains:\n";
   for (std::size_t k = 0; k < r.segments.size(); ++k) {
     const SegmentSummary& s = r.segments[k];
     const MotionSegment& m = ic.motion[k];
@@ -651,9 +660,9 @@ int print_section_result(const IntrusionResult& r, const IntrusionConfig& ic, co
                 << " N/m, dFx/ddepth = " << s.fit.fx.slope << " +- " << s.fit.fx.slope_err << " N/m (depth "
                 << s.fit.depth_from << " to " << s.fit.depth_to << " m)\n";
     else if (s.has_stats)
-      std::cout << "    Fx = " << s.fx.mean << " +- " << s.fx.stderr_ << " N, Fz = " << s.fz.mean << " +- " << s.fz.stderr_
-                << " N, My = " << s.torque.mean << " +- " << s.torque.stderr_ << " N m (drift " << s.drift
-                << (s.steady ? ", steady" : "") << ")\n";
+      std::cout << "    Fx = " << s.fx.mean << " +- " << s.fx.stderr_ << " N, Fz = " << s.fz.mean << " +- "
+                << s.fz.stderr_ << " N, My = " << s.torque.mean << " +- " << s.torque.stderr_ << " N m (drift "
+                << s.drift << (s.steady ? ", steady" : "") << ")\n";
     if (!s.note.empty()) std::cout << "    " << s.note << '\n';
   }
   return 0;
@@ -738,7 +747,8 @@ MeshSetup mesh_setup() {
     if (!S.quiet) std::cerr << sized << '\n';
   } else {
     require(given("--ly") || !S.bed_file.empty(),
-            "a mesh intruder needs a 3D bed: give --auto-bed (sized for the body and its motion) or --lx --ly --fill-depth");
+            "a mesh intruder needs a 3D bed: give --auto-bed (sized for the body and its motion) or --lx --ly "
+            "--fill-depth");
   }
   bc.validate();
   BedInfo info;
@@ -803,7 +813,8 @@ int print_mesh_result(const IntrusionResult& r, const std::vector<MeshMotionSegm
   for (std::size_t k = 0; k < r.segments.size(); ++k) {
     const SegmentSummary& s = r.segments[k];
     if (s.has_fit)
-      std::cout << "  segment " << k + 1 << ": dFz/ddepth = " << s.fit.fz.slope << " +- " << s.fit.fz.slope_err << " N/m\n";
+      std::cout << "  segment " << k + 1 << ": dFz/ddepth = " << s.fit.fz.slope << " +- " << s.fit.fz.slope_err
+                << " N/m\n";
     else if (s.has_stats)
       std::cout << "  segment " << k + 1 << ": F = (" << s.fx.mean << " +- " << s.fx.stderr_ << ", " << s.fy.mean
                 << " +- " << s.fy.stderr_ << ", " << s.fz.mean << " +- " << s.fz.stderr_ << ") N (drift " << s.drift
@@ -825,10 +836,11 @@ int run_mesh_intrusion() {
 // `dem export --engine E`: a `dem intruder` scene written for another engine.
 int run_export() {
   require(S.engine == "liggghts" || S.engine == "lammps", "--engine '" + S.engine + "': expected liggghts or lammps");
-  require(S.engine == "liggghts",
-          "--engine lammps: a `dem intruder` scene is not written for LAMMPS yet; `grft dem export-lammps` writes the "
-          "plate sweep and the cylinder and square rods, dragged or pressed, and --engine liggghts any scene (a mesh or "
-          "a section) with any motion");
+  require(
+      S.engine == "liggghts",
+      "--engine lammps: a `dem intruder` scene is not written for LAMMPS yet; `grft dem export-lammps` writes the "
+      "plate sweep and the cylinder and square rods, dragged or pressed, and --engine liggghts any scene (a mesh or "
+      "a section) with any motion");
   check_liggghts_law(medium().law);  // before minutes go into a bed
   for (const char* o : {"--table", "--series", "--elements", "--vtk", "--surface-bins", "--json"})
     require(!given(o), std::string(o) + " is for a run here (grft dem intruder); an exported scene runs in the engine "
@@ -871,7 +883,8 @@ int run_import() {
 }
 
 int run_intruder() {
-  require(!given("--margin-scale") || S.auto_bed, "--margin-scale scales the margins of the bed --auto-bed sizes: give --auto-bed");
+  require(!given("--margin-scale") || S.auto_bed,
+          "--margin-scale scales the margins of the bed --auto-bed sizes: give --auto-bed");
   if (!S.mesh_file.empty() || S.shape == "sphere") return run_mesh_intrusion();
   require(!given("--omega-axis"), "--omega-axis is for a mesh intruder (--mesh or --shape sphere): a section through "
                                   "the periodic slab turns about y only");
@@ -888,7 +901,8 @@ int run_intruder() {
   dc.snapshot_vtk = S.vtk;
   dc.surface_bins = S.surface_bins;
   const double a = S.alpha * kPi / 180;
-  const Eigen::Vector2d lead = S.shape == "plate" ? Eigen::Vector2d(std::sin(a), -std::cos(a)) : Eigen::Vector2d::Zero();
+  const Eigen::Vector2d lead =
+      S.shape == "plate" ? Eigen::Vector2d(std::sin(a), -std::cos(a)) : Eigen::Vector2d::Zero();
   const DragResult r = drag(bed, info.surface_z, sec, lead, dc, printer());
   nlohmann::json j;
   j["shape"] = S.shape;
@@ -1030,7 +1044,8 @@ int run_export_lammps() {
   require(S.overlap_ref >= 0 && std::isfinite(S.overlap_ref), "--overlap-ref must be >= 0 (0: measured in the bed)");
   // Checked before a bed is prepared (that takes a while).
   for (double a : c.alpha_deg)
-    require(std::isfinite(a) && a >= 0 && a <= 180, "--alphas: plate angles must be in [0, 180] degrees, got " + format_double(a));
+    require(std::isfinite(a) && a >= 0 && a <= 180,
+            "--alphas: plate angles must be in [0, 180] degrees, got " + format_double(a));
   LammpsRod rod{S.rod, S.size, S.press};
   require(!S.press || !S.rod.empty(), "--press is for a --rod scene");
   if (!S.rod.empty()) {
@@ -1075,8 +1090,8 @@ int run_import_lammps() {
       std::cout << j.dump(2) << '\n';
     else
       std::cout << std::setprecision(4) << a.rod << " pressed (LAMMPS): dFz/ddepth = " << a.fit_z.slope << " +- "
-                << a.fit_z.slope_err << " N/m, dFx/ddepth = " << a.fit_x.slope << " +- " << a.fit_x.slope_err << " N/m, "
-                << a.particle_steps_per_second << " particle-steps/s on " << a.procs << " rank(s)\n";
+                << a.fit_z.slope_err << " N/m, dFx/ddepth = " << a.fit_x.slope << " +- " << a.fit_x.slope_err
+                << " N/m, " << a.particle_steps_per_second << " particle-steps/s on " << a.procs << " rank(s)\n";
     require(S.out.empty(), "-o: a rod scene has no plate table");
     return 0;
   }
@@ -1091,10 +1106,11 @@ int run_import_lammps() {
                        .dump(2)
                 << '\n';
     } else {
-      std::cout << std::setprecision(4) << angles.front().rod << " (LAMMPS): Fx = " << r.fx.mean << " +- " << r.fx.stderr_
-                << " N, Fz = " << r.fz.mean << " +- " << r.fz.stderr_ << " N (drift " << r.drift << ", steady from "
-                << r.travel[r.steady_from] / kPD << " PD), " << angles.front().particle_steps_per_second
-                << " particle-steps/s on " << angles.front().procs << " rank(s)\n";
+      std::cout << std::setprecision(4) << angles.front().rod << " (LAMMPS): Fx = " << r.fx.mean << " +- "
+                << r.fx.stderr_ << " N, Fz = " << r.fz.mean << " +- " << r.fz.stderr_ << " N (drift " << r.drift
+                << ", steady from " << r.travel[r.steady_from] / kPD << " PD), "
+                << angles.front().particle_steps_per_second << " particle-steps/s on " << angles.front().procs
+                << " rank(s)\n";
     }
     require(S.out.empty(), "-o: a rod scene has no plate table");
     return 0;
@@ -1125,7 +1141,8 @@ int run_import_lammps() {
     std::cerr << " deg\n";
   }
   if (!S.out.empty()) {
-    require(missing.empty(), "-o: " + std::to_string(missing.size()) + " angle(s) have no forces.txt; a table needs all");
+    require(missing.empty(),
+            "-o: " + std::to_string(missing.size()) + " angle(s) have no forces.txt; a table needs all");
     lammps_table(S.bed_file, angles).write_csv(S.out);
     std::cerr << "wrote " << S.out << '\n';
   }
@@ -1183,7 +1200,8 @@ void add_intruder_options(CLI::App* c) {
                          "multiply --auto-bed's margins (behind, ahead, below, sides) and the planned start's: the "
                          "sized bed's convergence knob (scripts/dem-convergence --scene)")
       ->capture_default_str();
-  c->add_option("--alpha", S.alpha, "plate: angle from the motion (deg); sigma, tau of its leading face")->capture_default_str();
+  c->add_option("--alpha", S.alpha, "plate: angle from the motion (deg); sigma, tau of its leading face")
+      ->capture_default_str();
   c->add_option("--table", S.table, "also integrate this plate table over the rod (RFT) for comparison");
   c->add_flag("--json", S.json, "print JSON");
   c->add_option("--surface-bins", S.surface_bins, "bins of alpha for the local surface stress (0: off)")
@@ -1201,13 +1219,17 @@ void add_intruder_options(CLI::App* c) {
 void add_dem_commands(CLI::App& app) {
   S.dem = app.add_subcommand("dem", "The reduced DEM: prepare beds, drag plates and rods, make plate stress tables");
   S.dem->require_subcommand(1);
-  S.bed = S.dem->add_subcommand("bed", "Prepare a settled bed (random placement, overlap removal, settling) and save it");
+  S.bed =
+      S.dem->add_subcommand("bed", "Prepare a settled bed (random placement, overlap removal, settling) and save it");
   add_scene_options(S.bed, false);
   S.bed->add_option("-o,--output", S.out, "checkpoint file to write")->required();
-  S.sweep = S.dem->add_subcommand("plate-sweep", "Drag a plate at every angle of a grid; write a PlateTable CSV (resumable)");
+  S.sweep =
+      S.dem->add_subcommand("plate-sweep", "Drag a plate at every angle of a grid; write a PlateTable CSV (resumable)");
   add_scene_options(S.sweep, true);
   S.sweep->add_option("--alpha-step", S.alpha_step, "angle step (deg), dividing 180")->capture_default_str();
-  S.sweep->add_option("--alphas", S.alphas, "these angles instead (deg, including 0 and 180), e.g. --alphas 0,45,90,135,180")
+  S.sweep
+      ->add_option("--alphas", S.alphas,
+                   "these angles instead (deg, including 0 and 180), e.g. --alphas 0,45,90,135,180")
       ->delimiter(',');
   S.sweep->add_option("-o,--output", S.out, "table CSV to write (work kept in OUTPUT.parts/)")->required();
   S.generic = S.dem->add_subcommand(
@@ -1221,7 +1243,8 @@ void add_dem_commands(CLI::App& app) {
       ->capture_default_str();
   S.generic->add_option("--betas", S.betas, "these attack angles instead (deg, from -90 to 90, symmetric about 0)")
       ->delimiter(',');
-  S.generic->add_option("--gammas", S.gammas, "these directions instead (deg, from -90 to 90; > 0 down)")->delimiter(',');
+  S.generic->add_option("--gammas", S.gammas, "these directions instead (deg, from -90 to 90; > 0 down)")
+      ->delimiter(',');
   S.generic->add_option("--probe", S.probes,
                         "BETA,GAMMA (deg): after the sweep, run this node off the grid and compare it with the table's "
                         "interpolation (repeat; OUTPUT.probes.csv)");
@@ -1230,9 +1253,10 @@ void add_dem_commands(CLI::App& app) {
       "calibrate", "Li 2013's zeta for a medium in one run: a horizontal plate pushed straight down (Li's recipe)");
   add_generic_scene_options(S.calibrate);
   S.calibrate->add_flag("--json", S.json, "print JSON");
-  S.intruder = S.dem->add_subcommand("intruder",
-                                     "Move one intruder (any section: a rod, a plate, a polygon file) through a bed: a "
-                                     "drag, a press, any velocity and rotation, segments; measure its force and torque");
+  S.intruder =
+      S.dem->add_subcommand("intruder",
+                            "Move one intruder (any section: a rod, a plate, a polygon file) through a bed: a "
+                            "drag, a press, any velocity and rotation, segments; measure its force and torque");
   add_intruder_options(S.intruder);
   S.dexport = S.dem->add_subcommand(
       "export", "Write a `dem intruder` scene for another DEM engine: the bed, the deck, the intruder, a run script "
@@ -1244,7 +1268,8 @@ void add_dem_commands(CLI::App& app) {
                         "Coulomb law (0: measured in the bed)")
       ->capture_default_str();
   S.dexport->add_option("-o,--output", S.out, "directory to write (created)")->required();
-  S.dimport = S.dem->add_subcommand("import", "Read another engine's run of an exported scene: the same JSON as `dem intruder`");
+  S.dimport = S.dem->add_subcommand("import",
+                                    "Read another engine's run of an exported scene: the same JSON as `dem intruder`");
   S.dimport->add_option("dir", S.bed_file, "directory written by `grft dem export` and run by the engine")->required();
   S.dimport->add_option("--series", S.series, "write the force time series (CSV)");
   S.dimport->add_flag("--json", S.json, "print JSON");
@@ -1257,7 +1282,8 @@ void add_dem_commands(CLI::App& app) {
   S.lexport = S.dem->add_subcommand("export-lammps",
                                     "Write the plate-drag scene (per angle: data file, input deck) for LAMMPS");
   add_scene_options(S.lexport, true);
-  S.lexport->add_option("--alpha-step", S.alpha_step, "angle step (deg), dividing 180 (the whole sweep)")->capture_default_str();
+  S.lexport->add_option("--alpha-step", S.alpha_step, "angle step (deg), dividing 180 (the whole sweep)")
+      ->capture_default_str();
   S.lexport->add_option("--alphas", S.alphas, "these angles only (deg), e.g. --alphas 45,90")->delimiter(',');
   S.lexport->add_option("--rod", S.rod, "a rod scene instead: cylinder | square (with --size)");
   S.lexport->add_option("--size", S.size, "--rod: diameter or side (m)")->capture_default_str();
@@ -1268,8 +1294,8 @@ void add_dem_commands(CLI::App& app) {
                         "overlap (m) at which LAMMPS's tangential regime is matched to grft's (0: measured)")
       ->capture_default_str();
   S.lexport->add_option("-o,--output", S.out, "directory to write (created)")->required();
-  S.limport = S.dem->add_subcommand("import-lammps",
-                                    "Read LAMMPS's plate forces from an exported directory: sigma, tau per angle, the table");
+  S.limport = S.dem->add_subcommand(
+      "import-lammps", "Read LAMMPS's plate forces from an exported directory: sigma, tau per angle, the table");
   S.limport->add_option("dir", S.bed_file, "directory written by export-lammps and run by LAMMPS")->required();
   S.limport->add_option("-o,--output", S.out, "write the PlateTable CSV (needs every angle from 0 to 180)");
   S.limport->add_flag("--json", S.json, "print JSON");

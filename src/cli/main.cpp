@@ -73,13 +73,16 @@ void add_shape_options(CLI::App* app, ShapeOptions& o) {
       ->check(CLI::IsMember({"cylinder", "square", "half-cylinder", "plate", "ellipse", "polygon"}))
       ->capture_default_str();
   // force and sweep-depth share one ShapeOptions: keep both subcommands' options.
-  o.given.insert(o.given.end(), {
-      {"--diameter", app->add_option("--diameter", o.diameter, "cylinder, half-cylinder: diameter (m)")},
-      {"--side", app->add_option("--side", o.side, "square: side (m)")},
-      {"--width", app->add_option("--width", o.width, "plate: width in the plane of motion (m); ellipse: extent along x (m)")},
-      {"--height", app->add_option("--height", o.height, "ellipse: extent along z (m)")},
-      {"--thickness", app->add_option("--thickness", o.thickness, "plate: thickness (m), 0 allowed (default 0)")},
-      {"--angle", app->add_option("--angle", o.angle_deg, "plate: tangent angle alpha from the motion, [0, 180] (deg)")}});
+  o.given.insert(
+      o.given.end(),
+      {{"--diameter", app->add_option("--diameter", o.diameter, "cylinder, half-cylinder: diameter (m)")},
+       {"--side", app->add_option("--side", o.side, "square: side (m)")},
+       {"--width",
+        app->add_option("--width", o.width, "plate: width in the plane of motion (m); ellipse: extent along x (m)")},
+       {"--height", app->add_option("--height", o.height, "ellipse: extent along z (m)")},
+       {"--thickness", app->add_option("--thickness", o.thickness, "plate: thickness (m), 0 allowed (default 0)")},
+       {"--angle",
+        app->add_option("--angle", o.angle_deg, "plate: tangent angle alpha from the motion, [0, 180] (deg)")}});
   app->add_option("--polygon", o.polygon, "polygon: file of 'x z' vertex lines (m)");
   app->add_option("--scale", o.scale, "polygon: factor applied to the file's coordinates (1e-3 for mm)")
       ->capture_default_str();
@@ -134,7 +137,8 @@ CrossSection build_shape(const ShapeOptions& o) {
     require_non_negative(t, "--thickness");
     if (!o.has("--angle")) throw InputError("--shape plate needs --angle (degrees)");
     require_finite(o.angle_deg, "--angle");
-    require(o.angle_deg >= 0 && o.angle_deg <= 180, "--angle must be in [0, 180] degrees, got " + format_double(o.angle_deg));
+    require(o.angle_deg >= 0 && o.angle_deg <= 180,
+            "--angle must be in [0, 180] degrees, got " + format_double(o.angle_deg));
     return CrossSection::plate(need(o.width, "--width"), t, deg2rad(o.angle_deg));
   }
   uses({});
@@ -264,8 +268,9 @@ Wrench2D evaluate(const Medium2D& m, const CrossSection& cs, const Placement2D& 
   if (how.tolerance > 0.0) {
     const AdaptiveResult2D a = integrate_to_tolerance(m, cs, p, how.tolerance, opt);
     if (!a.converged)
-      throw NumericalError("--tolerance " + format_double(how.tolerance) + " not reached up to 2^20 segments per turn (estimate " +
-                           format_double(a.error_estimate) + ")");
+      throw NumericalError("--tolerance " + format_double(how.tolerance) +
+                           " not reached up to 2^20 segments per turn (estimate " + format_double(a.error_estimate) +
+                           ")");
     if (adaptive) *adaptive = a;
     if (edges) return integrate(m, cs.discretise(std::max(3, a.segments)), p, opt, edges);
     return a.wrench;
@@ -291,7 +296,8 @@ std::string underside_line(const std::optional<double>& given, double law_defaul
   const double w = given.value_or(law_default);
   if (w == 1.0) return {};
   return "underside weight " + fmt(w) + " (faces looking down; " +
-         (given ? std::string("--underside-weight") : std::string("the law's default, --underside-weight 1 for the plain sum")) +
+         (given ? std::string("--underside-weight")
+                : std::string("the law's default, --underside-weight 1 for the plain sum")) +
          ")\n";
 }
 
@@ -302,7 +308,8 @@ void motion_2d(const std::vector<double>& v, const std::vector<double>& w, Optio
   require(v.size() == 3 && w.size() == 3, "--velocity and --omega take three components");
   for (double x : v) require_finite(x, "--velocity");
   for (double x : w) require_finite(x, "--omega");
-  require(v[1] == 0.0, "a 2D shape moves in the x-z plane: give --velocity VX,0,VZ (VY = " + format_double(v[1]) + " asked)");
+  require(v[1] == 0.0,
+          "a 2D shape moves in the x-z plane: give --velocity VX,0,VZ (VY = " + format_double(v[1]) + " asked)");
   require(w[0] == 0.0 && w[2] == 0.0,
           "a 2D shape turns about y only: give --omega 0,WY,0 (WX, WZ = " + format_double(w[0]) + ", " +
               format_double(w[2]) + " asked)");
@@ -359,19 +366,18 @@ int cmd_force(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions
   } else {
     std::cout << cs.name() << ", " << describe(medium) << ", centre " << fmt(p.depth) << " m deep, length "
               << fmt(p.length) << " m (" << (reference ? "quadrature reference" : "mesh sum") << ")\n"
-              << (opt.horizontal_drag() ? std::string()
-                                        : "moving at (" + fmt(opt.velocity.x()) + ", " + fmt(opt.velocity.y()) +
-                                              ") m/s in x, z" +
-                                              (opt.omega != 0.0 ? ", turning at " + fmt(opt.omega) + " rad/s about y"
-                                                                : std::string()) +
-                                              "\n")
+              << (opt.horizontal_drag()
+                      ? std::string()
+                      : "moving at (" + fmt(opt.velocity.x()) + ", " + fmt(opt.velocity.y()) + ") m/s in x, z" +
+                            (opt.omega != 0.0 ? ", turning at " + fmt(opt.omega) + " rad/s about y" : std::string()) +
+                            "\n")
               << (how.tolerance > 0.0
-                      ? "resolution " + std::to_string(chosen.segments) + " segments per turn, estimated error of |F| " +
-                            fmt(chosen.error_estimate, 3) + "\n"
+                      ? "resolution " + std::to_string(chosen.segments) +
+                            " segments per turn, estimated error of |F| " + fmt(chosen.error_estimate, 3) + "\n"
                       : std::string())
-              << underside_line(opt.underside_weight, default_underside_weight(medium))
-              << "Fx = " << fmt(w.Fx) << " N\nFz = " << fmt(w.Fz) << " N\nMy = " << fmt(w.My)
-              << " N m about (x, z) = (" << fmt(w.point.x()) << ", " << fmt(w.point.y()) << ") m\n";
+              << underside_line(opt.underside_weight, default_underside_weight(medium)) << "Fx = " << fmt(w.Fx)
+              << " N\nFz = " << fmt(w.Fz) << " N\nMy = " << fmt(w.My) << " N m about (x, z) = (" << fmt(w.point.x())
+              << ", " << fmt(w.point.y()) << ") m\n";
   }
   return 0;
 }
@@ -400,7 +406,9 @@ int cmd_sweep(const ShapeOptions& so, const ModelOptions& mo, const PlaceOptions
   std::ostringstream s;
   s << "# shape: " << cs.name() << "\n# medium: " << describe(medium) << "\n# length_m: " << format_double(po.length)
     << "\n# method: " << (reference ? "quadrature" : "mesh, resolution " + std::to_string(so.resolution))
-    << "\n# My about " << (po.about.empty() ? std::string("the centre at each depth") : "(" + format_double(po.about[0]) + ", " + format_double(po.about[1]) + ")")
+    << "\n# My about "
+    << (po.about.empty() ? std::string("the centre at each depth")
+                         : "(" + format_double(po.about[0]) + ", " + format_double(po.about[1]) + ")")
     << "\ndepth_m,Fx_N,Fz_N,My_Nm\n";
   for (double d : depths) {
     const Wrench2D w = evaluate(medium, cs, placement(po, d), moment_options(po), how);
@@ -438,7 +446,8 @@ int cmd_rods(const ModelOptions& mo, double size, double length, double depth, i
   for (int k = 0; k <= 8; ++k) {
     const double d = size / 2 + (2 * depth - size / 2) * k / 8.0;
     std::printf("  %9.4f", d);
-    for (const auto& r : rods) std::printf(" %10.4f", integrate(medium, r.discretise(resolution), Placement2D{d, length}).Fz);
+    for (const auto& r : rods)
+      std::printf(" %10.4f", integrate(medium, r.discretise(resolution), Placement2D{d, length}).Fz);
     std::printf("\n");
   }
   return 0;
@@ -458,7 +467,8 @@ void print_table_summary(const PlateTable& t, const std::string& name) {
 
 // ------------------------------------------------------------------------------ generic fits
 int cmd_fit_li2013(const std::string& file, bool leading, bool json) {
-  const GenericTable t = GenericTable::read_csv(file, leading ? GenericFace::leading : GenericFace::whole);  // Li's: whole
+  const GenericTable t =
+      GenericTable::read_csv(file, leading ? GenericFace::leading : GenericFace::whole);  // Li's: whole
   const Li2013Fit f = fit_li2013(t);
   const Li2013Coefficients li = Li2013Coefficients::generic();
   const char* names[] = {"A00", "A10", "B11", "B01", "B-11", "C11", "C01", "C-11", "D10"};
@@ -493,7 +503,8 @@ int cmd_fit_li2013(const std::string& file, bool leading, bool json) {
     std::cout << row.str();
   }
   std::cout << "  rms residual alpha_x " << fmt(f.rms_x * 1e-6, 3) << ", alpha_z " << fmt(f.rms_z * 1e-6, 3)
-            << " N/cm^3; chi^2/dof " << (std::isfinite(f.chi2_dof) ? fmt(f.chi2_dof, 3) : std::string("n/a (no errors)"))
+            << " N/cm^3; chi^2/dof "
+            << (std::isfinite(f.chi2_dof) ? fmt(f.chi2_dof, 3) : std::string("n/a (no errors)"))
             << "\n  shape: the table over its own alpha_z(0, 90 deg) against Li's published generic maps, rms "
             << fmt(d_pub, 3) << " (against its own fit " << fmt(d_fit, 3) << ")\n";
   return 0;
@@ -610,11 +621,13 @@ void add_mesh_options(CLI::App* app, MeshOptions& o) {
   app->add_flag("--split-non-manifold", l.split_non_manifold, "pair the faces around edges with more than two faces");
   app->add_option("--fill-holes", l.fill_holes, "fill holes up to this fraction of their piece's size (CGAL, faired)");
   app->add_flag("--union", l.union_overlaps, "unite closed pieces that overlap (CGAL corefinement)");
-  o.wrap_opt = app->add_option("--wrap", o.wrap_text,
-                               "the last resort for any mesh (self-intersecting, finned, open, overlapping pieces): replace "
-                               "the surface by CGAL's 3D alpha wrap, --wrap=F bridging gaps up to F of the box's diagonal "
-                               "(bare: " + format_double(mesh::kWrapRelative) + ")")
-                   ->expected(0, 1);
+  o.wrap_opt =
+      app->add_option("--wrap", o.wrap_text,
+                      "the last resort for any mesh (self-intersecting, finned, open, overlapping pieces): replace "
+                      "the surface by CGAL's 3D alpha wrap, --wrap=F bridging gaps up to F of the box's diagonal "
+                      "(bare: " +
+                          format_double(mesh::kWrapRelative) + ")")
+          ->expected(0, 1);
   app->add_flag("--open-surface", l.open_surface,
                 "use an open surface as it is, oriented by the winding number; every result is flagged");
   app->add_flag_function("--light", [&l](std::int64_t) { l.check_intersections = false; },
@@ -641,7 +654,8 @@ mesh::MeshLoadOptions load_options(const MeshOptions& o) {
     l.drop_small = fraction(o.drop_text, "--drop-small", mesh::kSmallPieceFraction);
   if (o.wrap_opt && o.wrap_opt->count() > 0) l.wrap = fraction(o.wrap_text, "--wrap", mesh::kWrapRelative);
   l.scale = mesh_scale_of(o.mesh_scale, o.unit, l.unit_stated);
-  require(!o.remesh_given || (std::isfinite(o.remesh) && o.remesh > 0.0), "--remesh must be a positive edge length (m)");
+  require(!o.remesh_given || (std::isfinite(o.remesh) && o.remesh > 0.0),
+          "--remesh must be a positive edge length (m)");
   l.remesh_size = o.remesh;
   l.feature_angle_deg = o.feature_angle;
   return l;
@@ -661,7 +675,8 @@ void add_body_options(CLI::App* app, Body3DOptions& o) {
   app->add_option("--axes", o.axes, "3D: ellipsoid semi-axes A,B,C (m)")->expected(3)->delimiter(',');
   app->add_option("--segments", o.segments, "3D: segments around curved primitives")->capture_default_str();
   app->add_option("--cell", o.cell, "3D: box cell size (m; default a tenth of the smallest side)");
-  app->add_option("--pose", o.pose, "3D: X,Y,Z[,ROLL,PITCH,YAW] of the body origin (m, deg; z up, surface at --surface)")
+  app->add_option("--pose", o.pose,
+                  "3D: X,Y,Z[,ROLL,PITCH,YAW] of the body origin (m, deg; z up, surface at --surface)")
       ->expected(3, 6)
       ->delimiter(',');
   app->add_option("--velocity", o.velocity,
@@ -694,7 +709,8 @@ TriMesh build_body(const Body3DOptions& o, mesh::MeshReport* rep) {
     m = primitives::cylinder(need(o.diameter, "--body-diameter"), need(o.length, "--body-length"), o.segments);
   else if (o.body == "half-cylinder")
     m = primitives::half_cylinder(need(o.diameter, "--body-diameter"), need(o.length, "--body-length"), o.segments);
-  else if (o.body == "cone") m = primitives::cone(need(o.radius, "--radius"), need(o.height, "--body-height"), o.segments);
+  else if (o.body == "cone")
+    m = primitives::cone(need(o.radius, "--radius"), need(o.height, "--body-height"), o.segments);
   else if (o.body == "ellipsoid") {
     if (o.axes.size() != 3) throw InputError("--body ellipsoid needs --axes A,B,C");
     m = primitives::ellipsoid(need(o.axes[0], "--axes A"), need(o.axes[1], "--axes B"), need(o.axes[2], "--axes C"),
@@ -761,7 +777,8 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
   AdaptiveResult3D chosen;
   if (tolerance > 0.0) {
     if (!o.mesh.empty())
-      throw InputError("--tolerance refines a primitive (--body); a mesh file has a fixed resolution (try --remesh SIZE)");
+      throw InputError(
+          "--tolerance refines a primitive (--body); a mesh file has a fixed resolution (try --remesh SIZE)");
     if (o.mo.remesh > 0) throw InputError("--tolerance and --remesh exclude each other");
     const bool box = o.body == "box";
     const auto mesh_at = [&](int n) {
@@ -773,7 +790,8 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
     chosen = evaluate_to_tolerance(mesh_at, medium, X, V, eo, tolerance, box ? 1 : 16, box ? 256 : 2048);
     if (!chosen.converged)
       throw NumericalError("--tolerance " + format_double(tolerance) + " not reached up to resolution " +
-                           std::to_string(chosen.resolution) + " (estimate " + format_double(chosen.error_estimate) + ")");
+                           std::to_string(chosen.resolution) + " (estimate " + format_double(chosen.error_estimate) +
+                           ")");
     if (box) o.cell = box_cell(o, chosen.resolution);
     else o.segments = chosen.resolution;
   }
@@ -791,7 +809,8 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
   if (!o.vtk.empty()) write_vtk(o.vtk, ev, X, ws, po.surface);
   if (!elements_out.empty()) write_elements_csv(elements_out, ev, X, ws, po.surface);
   if (json) {
-    nlohmann::json j{{"Fx", w.F.x()}, {"Fy", w.F.y()}, {"Fz", w.F.z()}, {"Mx", w.M.x()}, {"My", w.M.y()}, {"Mz", w.M.z()}};
+    nlohmann::json j{{"Fx", w.F.x()}, {"Fy", w.F.y()}, {"Fz", w.F.z()},
+                     {"Mx", w.M.x()}, {"My", w.M.y()}, {"Mz", w.M.z()}};
     j["units"] = {{"F", "N"}, {"M", "N m"}};
     j["moment_point"] = {w.point.x(), w.point.y(), w.point.z()};
     j["elements"] = ev.surface().size();
@@ -828,7 +847,8 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
               << fmt(w.point.x()) << ", " << fmt(w.point.y()) << ", " << fmt(w.point.z()) << ") m\n";
     if (w.flags & kSpeedBelowFloor) std::cout << "note: some elements were at rest and felt nothing\n";
     if (w.flags & kOpenSurface)
-      std::cout << "flag: OPEN SURFACE: the body has holes (--open-surface); its faces as oriented by the winding number\n";
+      std::cout
+          << "flag: OPEN SURFACE: the body has holes (--open-surface); its faces as oriented by the winding number\n";
     for (const auto& r : rep.repairs)
       if (r.name != "weld") std::cout << "mesh repaired: " << r.name << ": " << r.detail << "\n";
   }
@@ -838,7 +858,8 @@ int cmd_force3d(const Body3DOptions& given, const ModelOptions& mo, const PlaceO
 // grft mesh check: the report (also of a refused mesh), then the verdict.
 int cmd_mesh_check(const std::string& file, const mesh::MeshLoadOptions& opt, const std::string& write, bool json) {
   if (!write.empty()) {
-    const std::string e = write.substr(write.find_last_of('.') == std::string::npos ? write.size() : write.find_last_of('.'));
+    const std::string e =
+        write.substr(write.find_last_of('.') == std::string::npos ? write.size() : write.find_last_of('.'));
     require(e == ".stl" || e == ".obj" || e == ".off", "--write " + write + ": expected a .stl, .obj or .off file");
   }
   mesh::MeshReport rep;
@@ -885,8 +906,10 @@ int grft_cli_main(int argc, char** argv) {
   force->add_flag("--json", json, "print a JSON object {Fx, Fz, My, ..., inputs}");
   double tolerance = 0.0;
   force->add_option("--tolerance", tolerance,
-                    "pick the cheapest resolution (2D: segments; 3D --body: segments, or cells for a box) whose estimated relative error of |F| is below this");
-  force->add_option("--edges", edges_out, "write per-edge contributions (2D), or per-element forces of a 3D body, to this CSV file");
+                    "pick the cheapest resolution (2D: segments; 3D --body: segments, or cells for a box) whose "
+                    "estimated relative error of |F| is below this");
+  force->add_option("--edges", edges_out,
+                    "write per-edge contributions (2D), or per-element forces of a 3D body, to this CSV file");
 
   double from = kNaN, to = kNaN, step = kNaN;
   std::vector<double> depths;
@@ -982,7 +1005,8 @@ int grft_cli_main(int argc, char** argv) {
   if (argc > 1 && argv[1][0] != '-') {
     const std::string c = argv[1];
     if (c != "force" && c != "sweep-depth" && c != "rods" && c != "table" && c != "mesh" && c != "dem") {
-      std::cerr << "grft: error: unknown command '" << c << "'; expected force, sweep-depth, rods, table, mesh or dem (see grft --help)\n";
+      std::cerr << "grft: error: unknown command '" << c
+                << "'; expected force, sweep-depth, rods, table, mesh or dem (see grft --help)\n";
       return 2;
     }
   }

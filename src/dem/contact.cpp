@@ -10,7 +10,8 @@ namespace grft::dem {
 
 void ContactLaw::validate() const {
   require_positive(k, "contact law k");
-  require(std::isfinite(youngs_modulus) && youngs_modulus >= 0.0, "contact law Young's modulus must be >= 0 Pa (0: the paper's k)");
+  require(std::isfinite(youngs_modulus) && youngs_modulus >= 0.0,
+          "contact law Young's modulus must be >= 0 Pa (0: the paper's k)");
   require(!material() || (std::isfinite(poisson_ratio) && poisson_ratio > -1.0 && poisson_ratio < 0.5),
           "contact law Poisson's ratio must be in (-1, 0.5)");
   require(std::isfinite(tangential_ratio) && tangential_ratio > 0.0 && tangential_ratio <= 2.0,

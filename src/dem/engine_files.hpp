@@ -141,8 +141,8 @@ inline LogRuns read_log_runs(const std::string& path) {
     first = false;
     double x = 0, steps = 0, atoms = 0;
     int p = 0;
-    if (std::sscanf(line.c_str(), "Loop time of %lf on %d procs for %lf steps with %lf atoms", &x, &p, &steps, &atoms) ==
-            4 &&
+    if (std::sscanf(line.c_str(), "Loop time of %lf on %d procs for %lf steps with %lf atoms", &x, &p, &steps,
+                    &atoms) == 4 &&
         x > 0) {
       r.seconds += x;
       r.steps += steps;

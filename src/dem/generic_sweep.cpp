@@ -138,10 +138,10 @@ void GenericSweepConfig::validate() const {
   // Straight down is the shallowest start: the plate must begin wholly below the surface.
   const double d = bed.grains.mean_diameter();
   const double shallowest = depth - (settle_travel + 0.5 * window_travel) - 0.5 * plate_width;
-  require(shallowest >= d, "generic sweep: moving straight down, the plate would start " + fmt(shallowest / d) +
-                               " grain diameters below the surface (at least 1 needed): deepen the reference depth to " +
-                               fmt((settle_travel + 0.5 * window_travel + 0.5 * plate_width + d) / kPD) +
-                               " PD or shorten the travels");
+  require(shallowest >= d,
+          "generic sweep: moving straight down, the plate would start " + fmt(shallowest / d) +
+              " grain diameters below the surface (at least 1 needed): deepen the reference depth to " +
+              fmt((settle_travel + 0.5 * window_travel + 0.5 * plate_width + d) / kPD) + " PD or shorten the travels");
 }
 
 IntrusionConfig generic_motion(const GenericSweepConfig& c, double beta_deg, double gamma_deg) {
@@ -345,7 +345,8 @@ std::vector<GenericPoint> generic_sweep(const GenericSweepConfig& cfg, const std
     if (const std::string pp = finished_part(dir, b, g); !pp.empty()) {
       pts.push_back(parse_part(pp));
       ++done_runs;
-      if (progress) progress(double(done_runs) / double(runs), "beta " + fmt(b) + ", gamma " + fmt(g) + " deg: kept from " + pp);
+      if (progress)
+        progress(double(done_runs) / double(runs), "beta " + fmt(b) + ", gamma " + fmt(g) + " deg: kept from " + pp);
       continue;
     }
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -40,7 +40,9 @@ Intruder::Intruder(const CrossSection& section) : name_(section.name()) {
       continue;
     }
     const auto& e = std::get<EllipticArc>(piece);
-    auto at = [&](double t) { return Eigen::Vector2d(e.centre + Eigen::Vector2d(e.rx * std::cos(t), e.rz * std::sin(t))); };
+    auto at = [&](double t) {
+      return Eigen::Vector2d(e.centre + Eigen::Vector2d(e.rx * std::cos(t), e.rz * std::sin(t)));
+    };
     if (std::abs(e.rx - e.rz) <= 1e-12 * std::max(e.rx, e.rz)) {
       arcs_.push_back({e.centre, e.rx, e.t0, e.t1});
       const Eigen::Vector2d a = at(e.t0), b = at(e.t1);

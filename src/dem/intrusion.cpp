@@ -48,8 +48,8 @@ void swept(const Intruder& body, const IntrusionConfig& cfg, const Eigen::Vector
            Eigen::Vector2d& hi) {
   Eigen::Vector2d p = start;
   double a = cfg.angle;
-  const bool turning = cfg.rotation() != 0.0 ||
-                       std::any_of(cfg.motion.begin(), cfg.motion.end(), [](const MotionSegment& m) { return m.omega != 0.0; });
+  const bool turning = cfg.rotation() != 0.0 || std::any_of(cfg.motion.begin(), cfg.motion.end(),
+                                                            [](const MotionSegment& m) { return m.omega != 0.0; });
   bounds_at(body, p, a, turning, lo, hi);
   for (const auto& m : cfg.motion) {
     p += m.duration * m.velocity;
@@ -169,7 +169,8 @@ void IntrusionConfig::validate() const {
   for (std::size_t k = 0; k < motion.size(); ++k) {
     const MotionSegment& m = motion[k];
     require(m.velocity.allFinite() && m.velocity.norm() <= 2.0,
-            seg_name(k) + ": the velocity must be finite and at most 2 m/s (the paper's quasi-static regime is <= 0.4 m/s)");
+            seg_name(k) +
+                ": the velocity must be finite and at most 2 m/s (the paper's quasi-static regime is <= 0.4 m/s)");
     require(std::isfinite(m.omega) && std::abs(m.omega) <= 500.0, seg_name(k) + ": |omega| must be at most 500 rad/s");
     require(std::isfinite(m.duration) && m.duration > 0.0, seg_name(k) + ": the duration must be > 0 s");
     require(m.velocity.norm() > 0.0 || m.omega != 0.0,
@@ -263,8 +264,9 @@ Eigen::Vector2d plan_start(const Box& box, const GrainSpec& grains, double surfa
   std::ostringstream m;
   m.precision(4);
   if (lo.y() < wall) {
-    m << "intrusion: the body's bottom comes within " << std::max(0.0, lo.y()) / d << " grain diameters of the floor (at least "
-      << wall / d << " needed): deepen the bed by " << (wall - lo.y()) << " m or shorten the downward motion";
+    m << "intrusion: the body's bottom comes within " << std::max(0.0, lo.y()) / d
+      << " grain diameters of the floor (at least " << wall / d << " needed): deepen the bed by " << (wall - lo.y())
+      << " m or shorten the downward motion";
     throw InputError(m.str());
   }
   if (lo.x() < wall || hi.x() > box.lx - wall) {
@@ -344,7 +346,8 @@ void summarise_segment(const IntrusionResult& r, const MotionSegment& m, double 
   s.note = note.str();
 }
 
-SectionScene place_section(const World& bed, double surface_z, const CrossSection& section, const IntrusionConfig& cfg) {
+SectionScene place_section(const World& bed, double surface_z, const CrossSection& section,
+                           const IntrusionConfig& cfg) {
   cfg.validate();
   SectionScene sc{copy_world(bed), {}, cfg.angle, 0, {}, 0};
   World& w = sc.world;
@@ -461,7 +464,8 @@ void MeshIntrusionConfig::validate() const {
   require(!motion.empty() && motion.size() <= 100, "mesh intrusion: give 1 to 100 motion segments");
   for (std::size_t k = 0; k < motion.size(); ++k) {
     const MeshMotionSegment& m = motion[k];
-    require(m.velocity.allFinite() && m.velocity.norm() <= 2.0, seg_name(k) + ": the velocity must be finite and at most 2 m/s");
+    require(m.velocity.allFinite() && m.velocity.norm() <= 2.0,
+            seg_name(k) + ": the velocity must be finite and at most 2 m/s");
     require(m.omega.allFinite() && m.omega.norm() <= 500.0, seg_name(k) + ": |omega| must be at most 500 rad/s");
     require(std::isfinite(m.duration) && m.duration > 0.0, seg_name(k) + ": the duration must be > 0 s");
     require(m.velocity.norm() > 0.0 || m.omega.norm() > 0.0, seg_name(k) + ": the body does not move");
@@ -556,9 +560,10 @@ SceneSize size_mesh_scene(const TriMesh& mesh, const MeshIntrusionConfig& cfg, c
 MeshScene place_mesh(const World& bed, double surface_z, const TriMesh& mesh, const std::string& name,
                      const MeshIntrusionConfig& cfg) {
   cfg.validate();
-  require(!bed.box().periodic_y,
-          "mesh intrusion: the bed is periodic in y; a 3D mesh intruder needs a bed with walls in y (BedConfig::periodic_y "
-          "= false; grft dem intruder --mesh makes one)");
+  require(
+      !bed.box().periodic_y,
+      "mesh intrusion: the bed is periodic in y; a 3D mesh intruder needs a bed with walls in y (BedConfig::periodic_y "
+      "= false; grft dem intruder --mesh makes one)");
   MeshScene sc{copy_world(bed), {}, cfg.rotation, 0, {}, 0};
   World& w = sc.world;
   auto body = std::make_unique<MeshIntruder>(mesh, name);

@@ -98,8 +98,8 @@ long face_sampling(long per_sample, double dt_safety) {
 
 std::string coeff_args(const LammpsCoeff& c) {
   return std::string(c.hooke ? "hooke " : "hertz ") + num(c.kn) + " " + num(c.eta_n0) + " damping " +
-         (c.hooke ? "velocity" : "viscoelastic") + " tangential linear_nohistory " + num(c.x_gamma_t) + " " + num(c.mu) +
-         " limit_damping";
+         (c.hooke ? "velocity" : "viscoelastic") + " tangential linear_nohistory " + num(c.x_gamma_t) + " " +
+         num(c.mu) + " limit_damping";
 }
 
 void write_deck(const std::string& path, const World& w, const SweepConfig& cfg, double alpha_deg, const Setup& s,
@@ -179,7 +179,8 @@ void write_deck(const std::string& path, const World& w, const SweepConfig& cfg,
     std::string cols;
     for (std::size_t t = 0; t < rs.size(); ++t)
       cols += " f_plate_t" + std::to_string(t + 1) + "[2] f_plate_t" + std::to_string(t + 1) + "[4]";
-    const std::vector<const char*> parts = rod ? std::vector<const char*>{"total"} : std::vector<const char*>{"lead", "trail", "total"};
+    const std::vector<const char*> parts =
+        rod ? std::vector<const char*>{"total"} : std::vector<const char*>{"lead", "trail", "total"};
     if (!rod) {
       o << "\n# the faces: the leading face's outward normal is (sin a, 0, -cos a), body -z\n";
       side_region("lead_face", -ht - reach, -ht);
@@ -220,9 +221,9 @@ std::string scene_text(const SweepConfig& cfg, const BedInfo& info, const World&
     for (double a : cfg.alpha_deg) o << ' ' << num(a);
   }
   o << "\ndt_s: " << num(bed.dt()) << "\nsteps_per_sample: " << s.per_sample << "\nsamples: " << s.samples
-    << "\ngrain_types: " << radii(bed.grains()).size() << "\nslab_ly_m: " << num(bed.box().ly) << "\nsurface_z_m: " << num(info.surface_z)
-    << "\nbulk_fraction: " << num(info.bulk_fraction) << "\nbed_grains: " << bed.grains().size()
-    << "\noverlap_ref_m: " << num(overlap_ref) << "\n";
+    << "\ngrain_types: " << radii(bed.grains()).size() << "\nslab_ly_m: " << num(bed.box().ly)
+    << "\nsurface_z_m: " << num(info.surface_z) << "\nbulk_fraction: " << num(info.bulk_fraction)
+    << "\nbed_grains: " << bed.grains().size() << "\noverlap_ref_m: " << num(overlap_ref) << "\n";
   return o.str();
 }
 
@@ -283,11 +284,13 @@ double lammps_overlap_ref(const World& bed, double surface_z, double depth) {
 LammpsExportReport export_lammps(const World& bed, const BedInfo& info, const SweepConfig& cfg, const std::string& dir,
                                  double overlap_ref, const LammpsRod* rod) {
   cfg.drag.validate();
-  require(!bed.law().history,
-          "export: the history spring is not exported: LAMMPS's linear_history (constant k_t) and mindlin (k_t = 8 G* a) "
-          "differ from grft's k_t = ratio (3/2) k sqrt(delta); run grft's DEM, export the paper's regularised law, or "
-          "export the scene to LIGGGHTS, which maps the history spring (grft dem export --engine liggghts)");
-  require(bed.law().grain_rotation, "export: grains without rotation are not exported (LAMMPS's nve/sphere turns them)");
+  require(
+      !bed.law().history,
+      "export: the history spring is not exported: LAMMPS's linear_history (constant k_t) and mindlin (k_t = 8 G* a) "
+      "differ from grft's k_t = ratio (3/2) k sqrt(delta); run grft's DEM, export the paper's regularised law, or "
+      "export the scene to LIGGGHTS, which maps the history spring (grft dem export --engine liggghts)");
+  require(bed.law().grain_rotation,
+          "export: grains without rotation are not exported (LAMMPS's nve/sphere turns them)");
   require(bed.law().mu_roll == 0.0,
           "export: rolling resistance is not exported: grft's is the constant directional torque model, LAMMPS's "
           "granular style has only 'rolling sds' (a spring-dashpot-slider); export with --mu-roll 0");
@@ -418,7 +421,8 @@ std::vector<LammpsAngle> import_lammps(const std::string& dir, std::vector<doubl
     r.steps = std::lround(r.travel.back() / (speed * dt));
     if (keys.count("rod_press")) {
       // Depth of the centre at each sample's middle; the fit over the wholly submerged samples.
-      const double z0 = key_number(keys, "rod_start_z_m", scene_path), surface = key_number(keys, "surface_z_m", scene_path);
+      const double z0 = key_number(keys, "rod_start_z_m", scene_path),
+                   surface = key_number(keys, "surface_z_m", scene_path);
       const double half = 0.5 * key_number(keys, "rod_size_m", scene_path);
       std::vector<double> dep, fx, fz;
       for (std::size_t k = 0; k < r.travel.size(); ++k) {

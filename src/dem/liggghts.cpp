@@ -208,9 +208,10 @@ EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scen
   const ContactLaw& law = bed.law();
   const World& w = *sc.world;
   const std::vector<double> rs = engine::radii(w.grains());
-  require(rs.size() <= kMaxGrainTypes, "export to LIGGGHTS: the bed has " + std::to_string(rs.size()) +
-                                           " grain sizes; at most " + std::to_string(kMaxGrainTypes) +
-                                           " are written (one atom type each, so each pair's radius and mass are exact)");
+  require(rs.size() <= kMaxGrainTypes,
+          "export to LIGGGHTS: the bed has " + std::to_string(rs.size()) + " grain sizes; at most " +
+              std::to_string(kMaxGrainTypes) +
+              " are written (one atom type each, so each pair's radius and mass are exact)");
   EngineExportReport rep;
   rep.grains = w.grains().size();
   rep.removed = sc.removed;
@@ -218,9 +219,10 @@ EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scen
   rep.types = static_cast<int>(n + 2);
   if (!law.history) {
     rep.overlap_ref = overlap_ref > 0 ? overlap_ref : lammps_overlap_ref(bed, info.surface_z, sc.start_depth);
-    rep.notes.push_back("regularised Coulomb: below the Coulomb bound LIGGGHTS's tangential no_history is viscous, with a "
-                        "slope equal to grft's mu F_n / v_reg only at the overlap delta_ref = " +
-                        num(rep.overlap_ref) + " m");
+    rep.notes.push_back(
+        "regularised Coulomb: below the Coulomb bound LIGGGHTS's tangential no_history is viscous, with a "
+        "slope equal to grft's mu F_n / v_reg only at the overlap delta_ref = " +
+        num(rep.overlap_ref) + " m");
   } else {
     rep.notes.push_back("history spring: LIGGGHTS caps the spring alone at mu |F_n| and adds the tangential damping "
                         "only while sticking; grft caps the spring and damping together");
@@ -265,8 +267,8 @@ EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scen
   for (std::size_t a : {body_t - 1, wall_t - 1})
     for (std::size_t b : {body_t - 1, wall_t - 1}) put(a, b, unused);
 
-  const std::string model = std::string(law.hooke ? "model hooke/stiffness" : "model hertz/stiffness") + " tangential " +
-                            (law.history ? "history" : "no_history");
+  const std::string model = std::string(law.hooke ? "model hooke/stiffness" : "model hertz/stiffness") +
+                            " tangential " + (law.history ? "history" : "no_history");
   const Box& box = w.box();
   rep.deck = dir + "/" + kDeck;
   write_file_atomic(rep.deck, [&](std::ostream& o) {
@@ -280,7 +282,8 @@ EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scen
       << "# Output: forces.txt, per sample of " << sc.per_sample
       << " steps, the mean force (N) and torque about the body origin (N m) that the grains exert on the body,\n"
       << "# and the origin where LIGGGHTS moved it (m).\n\n"
-      << "atom_style granular\natom_modify map array\nboundary f " << (sc.section ? "p" : "f") << " fm\nnewton off\ncommunicate single vel yes\n"
+      << "atom_style granular\natom_modify map array\nboundary f " << (sc.section ? "p" : "f")
+      << " fm\nnewton off\ncommunicate single vel yes\n"
       << "units si\nprocessors * * 1\nread_data data.grains\n\n"
       << "neighbor " << w.numerics().skin * w.spec().d_small << " bin\nneigh_modify delay 0\n\n";
     o << pair_matrix("m1", "kn", kn) << pair_matrix("m2", "kt", kt) << pair_matrix("m3", "gamman", gamman)
@@ -289,7 +292,8 @@ EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scen
       << "timestep " << w.dt() << "\nfix gravity all gravity " << w.gravity() << " vector 0.0 0.0 -1.0\n\n"
       << (sc.section ? "# frictionless walls: x = 0, x = lx, floor z = 0 (periodic in y)\n"
                      : "# frictionless walls: x = 0, x = lx, y = 0, y = ly, floor z = 0\n");
-    const char* planes[5][2] = {{"xw0", "xplane 0"}, {"xw1", "xplane"}, {"yw0", "yplane 0"}, {"yw1", "yplane"}, {"zw0", "zplane 0"}};
+    const char* planes[5][2] = {
+        {"xw0", "xplane 0"}, {"xw1", "xplane"}, {"yw0", "yplane 0"}, {"yw1", "yplane"}, {"zw0", "zplane 0"}};
     for (int k = 0; k < 5; ++k) {
       if (sc.section && (k == 2 || k == 3)) continue;  // periodic in y
       o << "fix " << planes[k][0] << " all wall/gran " << model << " primitive type " << wall_t << ' ' << planes[k][1];
@@ -307,9 +311,9 @@ EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scen
     for (int c = 1; c <= 9; ++c) o << "variable f" << c << " equal f_forces[" << c << "]\n";
     o << "fix out all print " << sc.per_sample << " \"${step}";
     for (int c = 1; c <= 9; ++c) o << " ${f" << c << '}';
-    o << "\" file " << kForcesFile << " screen no title \"# step, force (N), torque about the origin (N m), origin (m)\"\n"
-      << "thermo_style custom step atoms ke f_body[1] f_body[3]\nthermo "
-      << 20 * sc.per_sample << "\n";
+    o << "\" file " << kForcesFile
+      << " screen no title \"# step, force (N), torque about the origin (N m), origin (m)\"\n"
+      << "thermo_style custom step atoms ke f_body[1] f_body[3]\nthermo " << 20 * sc.per_sample << "\n";
     Pose pose{sc.start, sc.rotation};
     std::size_t next = 0;  // the first sample of the segment
     for (std::size_t k = 0; k < sc.motion.size(); ++k) {
@@ -360,8 +364,9 @@ EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scen
   const std::size_t tasks = std::max<std::size_t>(1, rep.grains / 5000);  // several thousand grains per rank
   const int hours = std::max(1, static_cast<int>(std::ceil(2.0 * core_hours_hint / static_cast<double>(tasks))));
   write_file_atomic(dir + "/slurm.sh", [&](std::ostream& o) {
-    o << "#!/usr/bin/env bash\n# A Slurm job for this scene: sbatch slurm.sh. " << rep.grains << " grains, " << rep.steps
-      << " steps: about " << std::setprecision(3) << core_hours_hint << " core-hours at " << kLiggghtsPerCore
+    o << "#!/usr/bin/env bash\n# A Slurm job for this scene: sbatch slurm.sh. " << rep.grains << " grains, "
+      << rep.steps << " steps: about " << std::setprecision(3) << core_hours_hint << " core-hours at "
+      << kLiggghtsPerCore
       << " particle-steps per core-second\n# (LIGGGHTS 3.8.0 measured by grft's side by side; measure yours with a "
       << "short run first), so " << tasks << " ranks and twice\n# the expected wall time. Each motion segment is one "
       << "run: it cannot resume from a restart in its middle.\n"
@@ -447,7 +452,8 @@ EngineImport import_liggghts(const std::string& dir) {
     std::string cell;
     while (in >> cell) {
       double x = 0;
-      require(parse_double(cell, x) && std::isfinite(x), scene_path + ": key '" + k + "': '" + cell + "' is not a number");
+      require(parse_double(cell, x) && std::isfinite(x),
+              scene_path + ": key '" + k + "': '" + cell + "' is not a number");
       v.push_back(x);
     }
     require(v.size() == count, scene_path + ": key '" + k + "' holds " + std::to_string(v.size()) + " numbers, " +
@@ -493,7 +499,8 @@ EngineImport import_liggghts(const std::string& dir) {
   }
 
   // grft's kinematics per sample, as the export computed them.
-  const std::vector<std::vector<double>> kin = read_rows(dir + "/" + kSamplesFile, kSampleColumns, "segment, end pose, mean origin, depths, angle");
+  const std::vector<std::vector<double>> kin =
+      read_rows(dir + "/" + kSamplesFile, kSampleColumns, "segment, end pose, mean origin, depths, angle");
   IntrusionResult& res = im.result;
   res.intruder = keys.count("intruder") ? keys.at("intruder") : "mesh";
   res.surface_z = surface_z;
@@ -513,8 +520,8 @@ EngineImport import_liggghts(const std::string& dir) {
   require(rows.size() == expected, fpath + ": " + std::to_string(rows.size()) + " samples of " +
                                        std::to_string(expected) + " (did the LIGGGHTS run finish? see " + dir + "/" +
                                        kLog + ")");
-  require(kin.size() == expected, dir + "/" + kSamplesFile + ": " + std::to_string(kin.size()) + " samples, the scene has " +
-                                      std::to_string(expected));
+  require(kin.size() == expected, dir + "/" + kSamplesFile + ": " + std::to_string(kin.size()) +
+                                      " samples, the scene has " + std::to_string(expected));
   long step = 0;
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const std::vector<double>& v = rows[r];
@@ -525,8 +532,8 @@ EngineImport import_liggghts(const std::string& dir) {
     step += per_sample;
     // The engine's reference point is the body origin as it moved it: its mean over the sample
     // against grft's kinematics checks the mapping of the motion.
-    im.max_origin_error =
-        std::max(im.max_origin_error, (Eigen::Vector3d(v[7], v[8], v[9]) - Eigen::Vector3d(k[13], k[14], k[15])).norm());
+    im.max_origin_error = std::max(im.max_origin_error,
+                                   (Eigen::Vector3d(v[7], v[8], v[9]) - Eigen::Vector3d(k[13], k[14], k[15])).norm());
     const int seg = static_cast<int>(std::lround(k[0])) - 1;
     require(seg >= 0 && static_cast<std::size_t>(seg) < nseg, dir + "/" + kSamplesFile + ": bad segment number");
     push_mesh_sample(res, seg, static_cast<double>(step) * im.dt, {k[1], k[2], k[3]}, im.cfg.rotation, R, k[16], k[17],

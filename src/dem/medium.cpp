@@ -46,7 +46,8 @@ class Reader {
     if (!v.is_array() || v.empty()) fail(where + "." + key, "must be a non-empty array of numbers");
     std::vector<double> out;
     for (const auto& e : v) {
-      if (!e.is_number() || !std::isfinite(e.get<double>())) fail(where + "." + key, "must hold finite numbers, got " + e.dump());
+      if (!e.is_number() || !std::isfinite(e.get<double>()))
+        fail(where + "." + key, "must hold finite numbers, got " + e.dump());
       out.push_back(e.get<double>());
     }
     return out;
@@ -153,7 +154,8 @@ DemMedium parse_medium(const std::string& text, const std::string& name) {
     const std::string count = n == 2 ? "two" : std::to_string(n);
     std::vector<double> f(n, 1.0);
     if (n == 1) {
-      if (g.contains("number_fractions") || g.contains("mass_fractions")) R.fail("grains", "one size takes no fractions");
+      if (g.contains("number_fractions") || g.contains("mass_fractions"))
+        R.fail("grains", "one size takes no fractions");
     } else {  // by number (mass fractions converted: n_k proportional to m_k / d_k^3), ascending in size
       if (!g.contains("number_fractions") && !g.contains("mass_fractions"))
         R.fail("grains", count + " sizes need number_fractions or mass_fractions");
@@ -220,7 +222,8 @@ DemMedium parse_medium(const std::string& text, const std::string& name) {
     R.fail("contact", "give either 'stiffness_k' (the paper's one Hertz constant) or 'youngs_modulus_Pa' with "
                       "'poisson_ratio' (Hertz per pair from the material)");
   if (c.contains("stiffness_k")) {
-    if (c.contains("poisson_ratio")) R.fail("contact", "'poisson_ratio' goes with 'youngs_modulus_Pa', not 'stiffness_k'");
+    if (c.contains("poisson_ratio"))
+      R.fail("contact", "'poisson_ratio' goes with 'youngs_modulus_Pa', not 'stiffness_k'");
     m.law.k = R.number(c, "stiffness_k", "contact");
   } else {
     if (m.law.hooke)

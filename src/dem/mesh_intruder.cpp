@@ -293,7 +293,9 @@ MeshIntruder::Nearest MeshIntruder::nearest(const Eigen::Vector3d& p, double rea
   return best;
 }
 
-double MeshIntruder::surface_distance(const Eigen::Vector3d& p, double reach) const { return nearest(p, reach).distance; }
+double MeshIntruder::surface_distance(const Eigen::Vector3d& p, double reach) const {
+  return nearest(p, reach).distance;
+}
 
 bool MeshIntruder::inside_near_surface(const Eigen::Vector3d& p, double reach) const {
   const Nearest b = nearest(p, reach);

@@ -132,7 +132,8 @@ void BedConfig::validate() const {
   require(std::isfinite(gravity) && gravity > 0.0 && gravity <= 100.0,
           "bed gravity must be in (0, 100] m/s^2 (Earth 9.81, Moon 1.62, Mars 3.71); a bed needs gravity to settle");
   require_non_negative(settle_min_time, "bed settle_min_time");
-  require(std::isfinite(settle_max_time) && settle_max_time >= settle_min_time, "bed settle_max_time must be >= settle_min_time");
+  require(std::isfinite(settle_max_time) && settle_max_time >= settle_min_time,
+          "bed settle_max_time must be >= settle_min_time");
 }
 
 World prepare_bed(const BedConfig& cfg, BedReport& rep, const Progress& progress) {

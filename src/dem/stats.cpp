@@ -41,9 +41,9 @@ std::size_t mser_truncation(const std::vector<double>& x, std::size_t batch) {
 
 BlockMean block_mean(const std::vector<double>& x, std::size_t from, std::size_t blocks) {
   require(blocks >= 2, "block_mean: need at least 2 blocks");
-  require(from < x.size() && x.size() - from >= blocks,
-          "block_mean: the window has fewer samples than blocks (" + std::to_string(x.size() - std::min(from, x.size())) +
-              " < " + std::to_string(blocks) + ")");
+  require(from < x.size() && x.size() - from >= blocks, "block_mean: the window has fewer samples than blocks (" +
+                                                            std::to_string(x.size() - std::min(from, x.size())) +
+                                                            " < " + std::to_string(blocks) + ")");
   const std::size_t n = x.size() - from, len = n / blocks;
   double sum = 0.0, sum2 = 0.0;
   for (std::size_t b = 0; b < blocks; ++b) {

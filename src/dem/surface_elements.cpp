@@ -38,8 +38,9 @@ std::size_t SurfaceElements::nearest_piece(double x, double z) const {
 }
 
 SurfaceElements outline_elements(const CrossSection& section, double max_length) {
-  require(std::isfinite(max_length) && max_length > 0.0,
-          "surface elements: the largest piece length must be positive and finite (m), got " + std::to_string(max_length));
+  require(
+      std::isfinite(max_length) && max_length > 0.0,
+      "surface elements: the largest piece length must be positive and finite (m), got " + std::to_string(max_length));
   const auto [lo, hi] = section.bounds();
   const double reach = std::max(lo.norm(), hi.norm());
   // Arcs at about max_length a step (a turn of the bounding radius), at least 16 a turn.
@@ -55,7 +56,8 @@ SurfaceElements outline_elements(const CrossSection& section, double max_length)
     const int parts = std::max(1, static_cast<int>(std::ceil(len / max_length - 1e-9)));
     const Eigen::Vector3d n(e.y() / len, 0.0, -e.x() / len);  // outward for a counter-clockwise outline
     for (int k = 0; k < parts; ++k) {
-      const Eigen::Vector2d s = p + e * (static_cast<double>(k) / parts), t = p + e * (static_cast<double>(k + 1) / parts);
+      const Eigen::Vector2d s = p + e * (static_cast<double>(k) / parts),
+                            t = p + e * (static_cast<double>(k + 1) / parts);
       el.a.emplace_back(s.x(), 0.0, s.y());
       el.b.emplace_back(t.x(), 0.0, t.y());
       el.centroid.emplace_back(0.5 * (s.x() + t.x()), 0.0, 0.5 * (s.y() + t.y()));

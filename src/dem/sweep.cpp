@@ -137,13 +137,16 @@ void require_bed_matches(World& bed, const BedConfig& c, const std::string& name
   bed.set_max_overlap(c.numerics.max_overlap);
   std::string diff;
   auto cmp = [&](const char* what, double file, double asked) {
-    if (file != asked) diff += std::string(diff.empty() ? "" : "; ") + what + " is " + fmt(file) + " in the bed, " + fmt(asked) + " asked";
+    if (file != asked)
+      diff +=
+          std::string(diff.empty() ? "" : "; ") + what + " is " + fmt(file) + " in the bed, " + fmt(asked) + " asked";
   };
   cmp("d_small", bed.spec().d_small, c.grains.d_small);
   cmp("d_large", bed.spec().d_large, c.grains.d_large);
   cmp("density", bed.spec().density, c.grains.density);
   cmp("uniform size range (1: yes)", bed.spec().uniform, c.grains.uniform);
-  if (!c.grains.uniform && !c.grains.classes()) cmp("fraction_small", bed.spec().fraction_small, c.grains.fraction_small);
+  if (!c.grains.uniform && !c.grains.classes())
+    cmp("fraction_small", bed.spec().fraction_small, c.grains.fraction_small);
   if (grain_classes(bed.spec()) != grain_classes(c.grains))
     diff += std::string(diff.empty() ? "" : "; ") + "grain classes (d:fraction) are '" + grain_classes(bed.spec()) +
             "' in the bed, '" + grain_classes(c.grains) + "' asked";
@@ -173,7 +176,8 @@ void SweepConfig::validate() const {
   drag.validate();
   require(alpha_deg.size() >= 3, "sweep: need at least 3 angles");
   for (std::size_t i = 0; i < alpha_deg.size(); ++i) {
-    require(std::isfinite(alpha_deg[i]) && alpha_deg[i] >= 0 && alpha_deg[i] <= 180, "sweep: angles must be in [0, 180] degrees");
+    require(std::isfinite(alpha_deg[i]) && alpha_deg[i] >= 0 && alpha_deg[i] <= 180,
+            "sweep: angles must be in [0, 180] degrees");
     if (i) require(alpha_deg[i] > alpha_deg[i - 1], "sweep: angles must increase");
   }
   require(alpha_deg.front() == 0.0 && alpha_deg.back() == 180.0,
@@ -233,8 +237,9 @@ World open_sweep_workdir(const std::string& dir, const std::string& ident, const
   if (!exists(dir)) require(::mkdir(dir.c_str(), 0755) == 0, "cannot create the work directory " + dir);
   const std::string ident_path = dir + "/parameters.txt";
   if (exists(ident_path)) {
-    require(read_file(ident_path) == ident,
-            dir + " holds a sweep with other parameters (see its parameters.txt); remove it or repeat the same options");
+    require(
+        read_file(ident_path) == ident,
+        dir + " holds a sweep with other parameters (see its parameters.txt); remove it or repeat the same options");
   } else {
     write_file_atomic(ident_path, [&](std::ostream& o) { o << ident; });
   }

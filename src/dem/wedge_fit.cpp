@@ -63,7 +63,8 @@ std::vector<FlowRow> read_flow_csv(const std::string& path) {
     const std::string t = trim(line);
     if (t.empty() || t[0] == '#') continue;
     if (!header) {
-      require(t.rfind("alpha_deg,W_N,psi_deg", 0) == 0, path + ":" + std::to_string(ln) + ": expected the header 'alpha_deg,W_N,psi_deg,...'");
+      require(t.rfind("alpha_deg,W_N,psi_deg", 0) == 0,
+              path + ":" + std::to_string(ln) + ": expected the header 'alpha_deg,W_N,psi_deg,...'");
       header = true;
       continue;
     }

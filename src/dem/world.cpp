@@ -155,7 +155,9 @@ World::World(Box box, GrainSpec spec, ContactLaw law, Numerics num, Grains grain
   }
   // The lightest pair: two small grains, m_eff = m_s / 2.
   const double m_eff = 0.5 * spec_.mass(spec_.d_small);
-  t_collision_ = undamped_collision(law_, law_.pair_k(0.5 * spec_.d_small, 0.5 * spec_.d_small), m_eff, num_.impact_speed).duration;
+  t_collision_ =
+      undamped_collision(law_, law_.pair_k(0.5 * spec_.d_small, 0.5 * spec_.d_small), m_eff, num_.impact_speed)
+          .duration;
   dt_ = t_collision_ / num_.dt_safety;
   impl_ = std::make_unique<Impl>(num_.threads);
 }

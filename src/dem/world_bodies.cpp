@@ -80,8 +80,8 @@ void World::mesh_forces(double& dmax) {
       const Eigen::Vector3d f = fn * nw + ft;  // on the grain
       Eigen::Vector3d tg = (-ri * nw).cross(ft);
       if (law_.mu_roll > 0.0) {  // rolling resistance: a torque on the grain, its opposite on the body
-        const Eigen::Vector3d m = rolling_on_body(law_.mu_roll, vreg, ri, w.kwall[i] * delta * law_.overlap_factor(delta),
-                                                  wg - in.omega, nw);
+        const Eigen::Vector3d m =
+            rolling_on_body(law_.mu_roll, vreg, ri, w.kwall[i] * delta * law_.overlap_factor(delta), wg - in.omega, nw);
         tg += m;
         torque -= m;
       }

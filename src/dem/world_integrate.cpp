@@ -163,9 +163,9 @@ void World::open_pass(int t, std::size_t i0, std::size_t i1) {
   const bool sleeping = sleep_.on() && w.aw.size() == g_.size();
   for (std::size_t i = i0; i < i1; ++i)
     if (!sleeping || w.aw[i] != 0.0)
-      open_grain(g_.x[i], g_.y[i], g_.z[i], g_.vx[i], g_.vy[i], g_.vz[i], g_.wx[i], g_.wy[i], g_.wz[i], w.fx[i], w.fy[i],
-               w.fz[i], w.tx[i], w.ty[i], w.tz[i], h * w.inv_m[i], h * w.inv_i[i], dt, w.x0[i], w.y0[i], w.z0[i], dmax2,
-               sum);
+      open_grain(g_.x[i], g_.y[i], g_.z[i], g_.vx[i], g_.vy[i], g_.vz[i], g_.wx[i], g_.wy[i], g_.wz[i], w.fx[i],
+                 w.fy[i], w.fz[i], w.tx[i], w.ty[i], w.tz[i], h * w.inv_m[i], h * w.inv_i[i], dt, w.x0[i], w.y0[i],
+                 w.z0[i], dmax2, sum);
   w.thread_max_disp[t] = dmax2;
   w.thread_sum[t] = sum;
 }
@@ -250,8 +250,9 @@ void World::compute_forces(bool reference, Kick kick) {
         bty[i] += -ri * (nz * ftx - nx * ftz);
         btz[i] += -ri * (nx * fty - 0.0 * ftx);
         if (law_.mu_roll > 0.0) {  // rolling resistance: a torque on the grain, its opposite on the body
-          const Eigen::Vector3d m = rolling_on_body(law_.mu_roll, vreg, ri, w.kwall[i] * delta * law_.overlap_factor(delta),
-                                                    {WX[i], WY[i] - in.omega, WZ[i]}, {nx, 0.0, nz});
+          const Eigen::Vector3d m =
+              rolling_on_body(law_.mu_roll, vreg, ri, w.kwall[i] * delta * law_.overlap_factor(delta),
+                              {WX[i], WY[i] - in.omega, WZ[i]}, {nx, 0.0, nz});
           btx[i] += m.x(); bty[i] += m.y(); btz[i] += m.z();
           load_.torque -= m.y();
         }

@@ -341,7 +341,8 @@ void World::rebuild(bool in_step) {
   w.written_hi.assign(T, 0);
   for (int t = 0; t < T; ++t) {
     std::int32_t hi = w.ranges[t + 1];
-    for (std::int32_t q = w.nb_start[w.ranges[t]]; q < w.nb_start[w.ranges[t + 1]]; ++q) hi = std::max(hi, w.nb_j[q] + 1);
+    for (std::int32_t q = w.nb_start[w.ranges[t]]; q < w.nb_start[w.ranges[t + 1]]; ++q)
+      hi = std::max(hi, w.nb_j[q] + 1);
     w.written_hi[t] = hi;
   }
   w.buf.resize(T);
@@ -386,7 +387,8 @@ void World::freeze_pairs() {
     const std::int8_t sh = w.fp_shift[p];
     const double dx = g_.x[j] - g_.x[i], dy = g_.y[j] + sh * ly - g_.y[i], dz = g_.z[j] - g_.z[i];
     const double d = std::sqrt(dx * dx + dy * dy + dz * dz), delta = g_.r[i] + g_.r[j] - d;
-    const double fn = delta > 0.0 ? normal_force(law_.pair_k(g_.r[i], g_.r[j]), law_.gn, delta, 0.0, law_.hooke) / d : 0.0;
+    const double fn =
+        delta > 0.0 ? normal_force(law_.pair_k(g_.r[i], g_.r[j]), law_.gn, delta, 0.0, law_.hooke) / d : 0.0;
     const double fx = -fn * dx, fy = -fn * dy, fz = -fn * dz;  // on i (the normal from i to j is d / |d|)
     w.sx[i] += fx; w.sy[i] += fy; w.sz[i] += fz;
     w.sx[j] -= fx; w.sy[j] -= fy; w.sz[j] -= fz;

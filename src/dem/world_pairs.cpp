@@ -92,11 +92,15 @@ void World::advance_body_springs() {
 void World::pair_forces(int t, bool reference) {
   const bool material = law_.material(), rolling = law_.mu_roll > 0.0;
   if (law_.history) {
-    if (rolling) material ? pair_forces_law<true, true, true>(t, reference) : pair_forces_law<false, true, true>(t, reference);
-    else material ? pair_forces_law<true, true, false>(t, reference) : pair_forces_law<false, true, false>(t, reference);
+    if (rolling)
+      material ? pair_forces_law<true, true, true>(t, reference) : pair_forces_law<false, true, true>(t, reference);
+    else
+      material ? pair_forces_law<true, true, false>(t, reference) : pair_forces_law<false, true, false>(t, reference);
   } else {
-    if (rolling) material ? pair_forces_law<true, false, true>(t, reference) : pair_forces_law<false, false, true>(t, reference);
-    else material ? pair_forces_law<true, false, false>(t, reference) : pair_forces_law<false, false, false>(t, reference);
+    if (rolling)
+      material ? pair_forces_law<true, false, true>(t, reference) : pair_forces_law<false, false, true>(t, reference);
+    else
+      material ? pair_forces_law<true, false, false>(t, reference) : pair_forces_law<false, false, false>(t, reference);
   }
 }
 
@@ -218,7 +222,8 @@ void World::pair_forces_law(int t, bool reference) {
   // returns their count. A third of a dense bed's entries are within the skin but not in
   // contact: the law's arithmetic skips them. Lanes past qb (the list's padding or the next
   // grains' entries) are masked: they read no grain and are never packed.
-  auto touching_entries = [&](std::int32_t qa, std::int32_t qb, Impl::Tile& tl) __attribute__((always_inline)) -> std::int32_t {
+  auto touching_entries = [&](std::int32_t qa, std::int32_t qb,
+                              Impl::Tile& tl) __attribute__((always_inline)) -> std::int32_t {
     std::int32_t m = 0;
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__AVX512DQ__)
     const __m512d vly = _mm512_set1_pd(ly);
@@ -242,22 +247,30 @@ void World::pair_forces_law(int t, bool reference) {
       const std::int32_t i0 = NI[q], span = NI[q + nlive - 1] - i0;
       const __m512i rel = _mm512_maskz_cvtepi32_epi64(0xFF, _mm256_sub_epi32(vi, _mm256_set1_epi32(i0)));
       const __mmask8 lo_k = nn - i0 >= 8 ? __mmask8(0xFF) : __mmask8((1u << (nn - i0)) - 1u);
-      const __mmask8 hi_k = nn - i0 >= 16 ? __mmask8(0xFF) : nn - i0 <= 8 ? __mmask8(0) : __mmask8((1u << (nn - i0 - 8)) - 1u);
+      const __mmask8 hi_k = nn - i0 >= 16  ? __mmask8(0xFF)
+                            : nn - i0 <= 8 ? __mmask8(0)
+                                           : __mmask8((1u << (nn - i0 - 8)) - 1u);
       const bool near = span < 16;
       auto at_i = [&](const double* A) __attribute__((always_inline)) {
-        return near ? _mm512_permutex2var_pd(_mm512_maskz_loadu_pd(lo_k, A + i0), rel, _mm512_maskz_loadu_pd(hi_k, A + i0 + 8))
+        return near ? _mm512_permutex2var_pd(_mm512_maskz_loadu_pd(lo_k, A + i0), rel,
+                                             _mm512_maskz_loadu_pd(hi_k, A + i0 + 8))
                     : gather(live, vi, A);
       };
-      const __m512d sh = _mm512_cvtepi64_pd(_mm512_maskz_cvtepi8_epi64(0xFF, _mm_loadl_epi64(reinterpret_cast<const __m128i*>(SH + q))));
+      const __m512d sh = _mm512_cvtepi64_pd(
+          _mm512_maskz_cvtepi8_epi64(0xFF, _mm_loadl_epi64(reinterpret_cast<const __m128i*>(SH + q))));
       const __m512d dx = _mm512_sub_pd(gather(live, vj, X), at_i(X));
       const __m512d dy = _mm512_sub_pd(_mm512_add_pd(gather(live, vj, Y), _mm512_mul_pd(sh, vly)), at_i(Y));
       const __m512d dz = _mm512_sub_pd(gather(live, vj, Z), at_i(Z));
       const __m512d ri = at_i(R), rj = gather(live, vj, R);
       const __m512d rs = _mm512_add_pd(ri, rj);
-      const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+      const __m512d d2 =
+          _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
       const __mmask8 touch = _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(rs, rs), _CMP_LT_OQ);
       if (touch == 0) continue;
-      store(tl.gx + m, touch, dx); store(tl.gy + m, touch, dy); store(tl.gz + m, touch, dz); store(tl.g2 + m, touch, d2);
+      store(tl.gx + m, touch, dx);
+      store(tl.gy + m, touch, dy);
+      store(tl.gz + m, touch, dz);
+      store(tl.g2 + m, touch, d2);
       store(tl.ri + m, touch, ri); store(tl.rj + m, touch, rj);
       store(tl.vx + m, touch, at_i(VX)); store(tl.vy + m, touch, at_i(VY)); store(tl.vz + m, touch, at_i(VZ));
       store(tl.wx + m, touch, at_i(WX)); store(tl.wy + m, touch, at_i(WY)); store(tl.wz + m, touch, at_i(WZ));
@@ -320,7 +333,8 @@ void World::pair_forces_law(int t, bool reference) {
       const double delta = rs - d;
       const double inv = 1.0 / d;
       const double nx = dx * inv, ny = dy * inv, nz = dz * inv;
-      const double ax = ri * tile.wx[u] + rj * WX[j], ay = ri * tile.wy[u] + rj * WY[j], az = ri * tile.wz[u] + rj * WZ[j];
+      const double ax = ri * tile.wx[u] + rj * WX[j], ay = ri * tile.wy[u] + rj * WY[j],
+                   az = ri * tile.wz[u] + rj * WZ[j];
       const double ux = tile.vx[u] - VX[j] + (ay * nz - az * ny);
       const double uy = tile.vy[u] - VY[j] + (az * nx - ax * nz);
       const double uz = tile.vz[u] - VZ[j] + (ax * ny - ay * nx);

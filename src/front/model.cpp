@@ -93,7 +93,8 @@ void refuse_unless(bool reads, const std::optional<double>& v, const char* key, 
 }  // namespace
 
 std::string option_name(const std::string& keyword, Spelling spelling) {
-  if (spelling == Spelling::c_field) return keyword == "table" ? "table_csv" : keyword == "model" ? "model_name" : keyword;
+  if (spelling == Spelling::c_field)
+    return keyword == "table" ? "table_csv" : keyword == "model" ? "model_name" : keyword;
   if (spelling == Spelling::keyword) return keyword;
   std::string s = "--" + keyword;
   for (char& c : s)
@@ -161,10 +162,10 @@ ModelName checked(const ModelSpec& s, bool three_d) {
   const ModelName n = parse_model_name(s.model, s.spelling);
   const bool li = n.kind == LawKind::li2013, rft = n.kind == LawKind::rft3d;
   if (rft && !three_d)
-    throw InputError(option_name("model", s.spelling) +
-                     " rft3d is a 3D law: the 2D engine (a section) takes " + model_names_2d() +
-                     "; for rft3d give the body in 3D (" +
-                     (s.spelling == Spelling::command ? "--body or --mesh" : "an Evaluator of a primitive or a mesh") + ")");
+    throw InputError(option_name("model", s.spelling) + " rft3d is a 3D law: the 2D engine (a section) takes " +
+                     model_names_2d() + "; for rft3d give the body in 3D (" +
+                     (s.spelling == Spelling::command ? "--body or --mesh" : "an Evaluator of a primitive or a mesh") +
+                     ")");
   refuse_unless(li, s.zeta, "zeta", "Li 2013", s, n);
   if (s.tension && !li)
     throw InputError(option_name("tension", s.spelling) + " is Li 2013's rule: give it with the model li2013 (not '" +
@@ -186,11 +187,12 @@ ModelName checked(const ModelSpec& s, bool three_d) {
                      ":FILE, a table file, or a generic table object), not a plate table object");
   const bool takes_plate = n.kind == LawKind::plate_table && n.file.empty();
   if ((!s.table.empty() && !takes_plate && !takes_generic) || (s.plate && !takes_plate))
-    throw InputError(option_name("table", s.spelling) + " is the plate table of the model table: the model '" + s.model +
-                     "' does not read it" +
-                     (n.kind == LawKind::wedge ? std::string(" (wedge is the paper's wedge model; for a plate table give "
-                                                             "the model table)")
-                                               : std::string()));
+    throw InputError(option_name("table", s.spelling) + " is the plate table of the model table: the model '" +
+                     s.model + "' does not read it" +
+                     (n.kind == LawKind::wedge
+                          ? std::string(" (wedge is the paper's wedge model; for a plate table give "
+                                        "the model table)")
+                          : std::string()));
   if (!s.table.empty() && (s.plate || s.generic))
     throw InputError("give the table as a file or as an object, not both");
   if (s.generic && !takes_generic)
@@ -202,8 +204,8 @@ ModelName checked(const ModelSpec& s, bool three_d) {
     throw InputError("a generic table object holds the columns it was read with (whole or leading): give the model "
                      "generic, not '" + s.model + "'");
   if (s.zeta && !(std::isfinite(*s.zeta) && *s.zeta > 0))
-    throw InputError(option_name("zeta", s.spelling) + " must be positive and finite (N/m^3; 0.33e6 for glass beads), got " +
-                     format_double(*s.zeta));
+    throw InputError(option_name("zeta", s.spelling) +
+                     " must be positive and finite (N/m^3; 0.33e6 for glass beads), got " + format_double(*s.zeta));
   const auto positive = [&](const std::optional<double>& v, const char* key, const char* what) {
     if (v && !(std::isfinite(*v) && *v > 0))
       throw InputError(option_name(key, s.spelling) + " must be positive and finite (" + what + "), got " +

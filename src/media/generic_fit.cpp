@@ -34,7 +34,8 @@ LinearFit least_squares(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, cons
   using M = std::unique_ptr<gsl_matrix, void (*)(gsl_matrix*)>;
   using V = std::unique_ptr<gsl_vector, void (*)(gsl_vector*)>;
   M gx(gsl_matrix_alloc(n, k), gsl_matrix_free), gc(gsl_matrix_alloc(k, k), gsl_matrix_free);
-  V gy(gsl_vector_alloc(n), gsl_vector_free), gw(gsl_vector_alloc(n), gsl_vector_free), gp(gsl_vector_alloc(k), gsl_vector_free);
+  V gy(gsl_vector_alloc(n), gsl_vector_free), gw(gsl_vector_alloc(n), gsl_vector_free),
+      gp(gsl_vector_alloc(k), gsl_vector_free);
   std::unique_ptr<gsl_multifit_linear_workspace, void (*)(gsl_multifit_linear_workspace*)> ws(
       gsl_multifit_linear_alloc(n, k), gsl_multifit_linear_free);
   for (std::size_t i = 0; i < n; ++i) {
@@ -49,7 +50,8 @@ LinearFit least_squares(const Eigen::MatrixXd& X, const Eigen::VectorXd& y, cons
   f.cov.resize(static_cast<long>(k), static_cast<long>(k));
   for (std::size_t j = 0; j < k; ++j) {
     f.p(static_cast<long>(j)) = gsl_vector_get(gp.get(), j);
-    for (std::size_t m = 0; m < k; ++m) f.cov(static_cast<long>(j), static_cast<long>(m)) = gsl_matrix_get(gc.get(), j, m);
+    for (std::size_t m = 0; m < k; ++m)
+      f.cov(static_cast<long>(j), static_cast<long>(m)) = gsl_matrix_get(gc.get(), j, m);
   }
   return f;
 }
@@ -86,9 +88,10 @@ Li2013Fit fit_li2013(const GenericTable& t) {
   // form's misfit as well as the noise.
   // A node given a zero error (allowed in a table) leaves chi^2 undefined.
   const bool chi2 = errs && ez.minCoeff() > 0.0 && ex.minCoeff() > 0.0;
-  out.chi2_dof = chi2 ? ((Xz * fz.p - yz).cwiseQuotient(ez).squaredNorm() + (Xx * fx.p - yx).cwiseQuotient(ex).squaredNorm()) /
-                            static_cast<double>(2 * n - 9)
-                      : std::nan("");
+  out.chi2_dof =
+      chi2 ? ((Xz * fz.p - yz).cwiseQuotient(ez).squaredNorm() + (Xx * fx.p - yx).cwiseQuotient(ex).squaredNorm()) /
+                 static_cast<double>(2 * n - 9)
+           : std::nan("");
   const Eigen::MatrixXd cz = fz.cov * ((Xz * fz.p - yz).squaredNorm() / static_cast<double>(n - 5));
   const Eigen::MatrixXd cx = fx.cov * ((Xx * fx.p - yx).squaredNorm() / static_cast<double>(n - 4));
   // zeta = alpha_z(0, pi/2) = A00 + A10 + B11 + B01 + B-11.
@@ -127,7 +130,8 @@ Li2013Fit fit_li2013(const GenericTable& t) {
     const auto p = published.generic(deg2rad(r.beta_deg), deg2rad(r.gamma_deg));
     const double x = r.alpha_x / out.zeta_table, z = r.alpha_z / out.zeta_table;
     d_pub += (x - p[0]) * (x - p[0]) + (z - p[1]) * (z - p[1]);
-    const double rx = (Xx.row(i).dot(fx.p) - r.alpha_x) / out.zeta_table, rz = (Xz.row(i).dot(fz.p) - r.alpha_z) / out.zeta_table;
+    const double rx = (Xx.row(i).dot(fx.p) - r.alpha_x) / out.zeta_table,
+                 rz = (Xz.row(i).dot(fz.p) - r.alpha_z) / out.zeta_table;
     d_fit += rx * rx + rz * rz;
   }
   out.shape_rms_published = std::sqrt(d_pub / (2.0 * static_cast<double>(n)));

@@ -31,7 +31,8 @@ double hermite(double x0, double x1, double y0, double y1, double m0, double m1,
 // Its derivative in x.
 double hermite_slope(double x0, double x1, double y0, double y1, double m0, double m1, double x) {
   const double h = x1 - x0, t = (x - x0) / h, t2 = t * t;
-  return ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * h * m0 + (-6 * t2 + 6 * t) * y1 + (3 * t2 - 2 * t) * h * m1) / h;
+  return ((6 * t2 - 6 * t) * y0 + (3 * t2 - 4 * t + 1) * h * m0 + (-6 * t2 + 6 * t) * y1 + (3 * t2 - 2 * t) * h * m1) /
+         h;
 }
 }  // namespace
 
@@ -124,7 +125,8 @@ GenericTable::GenericTable(std::vector<GenericRow> rows, TableMetadata meta, Gen
   if (nb < 3 || ng < 3)
     throw InputError("generic table has " + std::to_string(nb) + " beta and " + std::to_string(ng) +
                      " gamma nodes; each needs at least 3, from -90 to 90 degrees");
-  for (const auto& [grid, what] : {std::pair<const std::vector<double>*, const char*>{&betas, "beta"}, {&gammas, "gamma"}})
+  for (const auto& [grid, what] :
+       {std::pair<const std::vector<double>*, const char*>{&betas, "beta"}, {&gammas, "gamma"}})
     if (std::abs(grid->front() + 90.0) > kGridToleranceDeg || std::abs(grid->back() - 90.0) > kGridToleranceDeg)
       throw InputError(std::string("generic table: the ") + what + " grid runs from " + format_double(grid->front()) +
                        " to " + format_double(grid->back()) + " deg; it must span [-90, 90]");
@@ -214,7 +216,8 @@ GenericTable::GenericTable(std::vector<GenericRow> rows, TableMetadata meta, Gen
         }
         ii = ((ii % N) + N) % N;
         const GenericRow& r = row_at(static_cast<std::size_t>(ii), static_cast<std::size_t>(jj));
-        const std::size_t at = static_cast<std::size_t>(ku + 1) * static_cast<std::size_t>(N + 3) + static_cast<std::size_t>(i + 1);
+        const std::size_t at =
+            static_cast<std::size_t>(ku + 1) * static_cast<std::size_t>(N + 3) + static_cast<std::size_t>(i + 1);
         impl->cx[at] = sx * r.alpha_x;
         impl->cz[at] = r.alpha_z;
       }

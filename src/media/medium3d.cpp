@@ -111,7 +111,8 @@ TreersFractions::TreersFractions(int grid) {
 }
 
 // ------------------------------------------------------------------ Li 2013 via Treers 2021
-Li3D::Li3D(const Li2013& law, int grid) : law_(law), fr_(grid), clip_(law.tension() == TensionRule::clipped ? 1.0 : 0.0) {
+Li3D::Li3D(const Li2013& law, int grid)
+    : law_(law), fr_(grid), clip_(law.tension() == TensionRule::clipped ? 1.0 : 0.0) {
   const Li2013 unit(1.0, law.coefficients());
   alpha_y_ = unit.generic(0.0, 0.0)[0];
 }

@@ -27,7 +27,8 @@ std::vector<double> alpha_grid_deg(double step_deg, const std::string& what) {
   if (!(n >= 2 && std::abs(nd - static_cast<double>(n)) < 1e-9 * nd))
     throw InputError(what + " " + format_double(step_deg) + " must divide 180 degrees into at least 2 whole steps");
   std::vector<double> a(static_cast<std::size_t>(n) + 1);
-  for (long i = 0; i <= n; ++i) a[static_cast<std::size_t>(i)] = 180.0 * static_cast<double>(i) / static_cast<double>(n);
+  for (long i = 0; i <= n; ++i)
+    a[static_cast<std::size_t>(i)] = 180.0 * static_cast<double>(i) / static_cast<double>(n);
   return a;
 }
 

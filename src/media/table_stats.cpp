@@ -59,7 +59,8 @@ Coarsened coarsened(const GenericTable& t, int every) {
   const auto e = static_cast<std::size_t>(every);
   require((B.size() - 1) % e == 0 && (G.size() - 1) % e == 0,
           "coarsening: every " + std::to_string(every) + " must divide the " + std::to_string(B.size() - 1) +
-              " beta and " + std::to_string(G.size() - 1) + " gamma intervals, so that the coarse grid still spans [-90, 90]");
+              " beta and " + std::to_string(G.size() - 1) +
+              " gamma intervals, so that the coarse grid still spans [-90, 90]");
   std::vector<GenericRow> rows, dropped;
   for (std::size_t j = 0; j < G.size(); ++j)
     for (std::size_t i = 0; i < B.size(); ++i) {
@@ -72,7 +73,8 @@ Coarsened coarsened(const GenericTable& t, int every) {
   return {GenericTable(rows, m, GenericInterpolant::tensor), std::move(dropped)};
 }
 
-std::vector<GenericRow> points_off_grid(const GenericTable& t, const std::vector<GenericRow>& pts, const std::string& what) {
+std::vector<GenericRow> points_off_grid(const GenericTable& t, const std::vector<GenericRow>& pts,
+                                        const std::string& what) {
   const auto& B = t.betas_deg();
   const auto& G = t.gammas_deg();
   std::vector<GenericRow> off;

@@ -114,7 +114,8 @@ std::vector<Node> build(const std::vector<FBox>& boxes, std::vector<int>& order)
   // odd one out goes up as it is. The root is the last node.
   for (std::size_t b = 0; b < n; b += kLeaf) {
     Node nd{boxes[static_cast<std::size_t>(order[b])], static_cast<int>(b), static_cast<int>(std::min(n, b + kLeaf))};
-    for (int i = nd.begin + 1; i < nd.end; ++i) grow(nd.box, boxes[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]);
+    for (int i = nd.begin + 1; i < nd.end; ++i)
+      grow(nd.box, boxes[static_cast<std::size_t>(order[static_cast<std::size_t>(i)])]);
     nodes.push_back(nd);
   }
   std::vector<int> level(nodes.size()), up;
@@ -145,7 +146,8 @@ bool separated(const TriMesh& m, const std::array<int, 3>& s, const std::array<i
   const Eigen::Vector3d o = m.vertices[static_cast<std::size_t>(s[0])];
   const Eigen::Vector3d p[3] = {Eigen::Vector3d::Zero(), m.vertices[static_cast<std::size_t>(s[1])] - o,
                                 m.vertices[static_cast<std::size_t>(s[2])] - o};
-  const Eigen::Vector3d q[3] = {m.vertices[static_cast<std::size_t>(t[0])] - o, m.vertices[static_cast<std::size_t>(t[1])] - o,
+  const Eigen::Vector3d q[3] = {m.vertices[static_cast<std::size_t>(t[0])] - o,
+                                m.vertices[static_cast<std::size_t>(t[1])] - o,
                                 m.vertices[static_cast<std::size_t>(t[2])] - o};
   // Lengths as 1-norms (no square roots; they bound the 2-norms, so the margin only grows).
   double reach = 0;
@@ -162,7 +164,8 @@ bool separated(const TriMesh& m, const std::array<int, 3>& s, const std::array<i
     const double margin = kAxisMargin * axis.lpNorm<1>() * reach;
     return phi + margin < qlo || qhi + margin < plo;
   };
-  const Eigen::Vector3d ep[3] = {p[1] - p[0], p[2] - p[1], p[0] - p[2]}, eq[3] = {q[1] - q[0], q[2] - q[1], q[0] - q[2]};
+  const Eigen::Vector3d ep[3] = {p[1] - p[0], p[2] - p[1], p[0] - p[2]},
+                        eq[3] = {q[1] - q[0], q[2] - q[1], q[0] - q[2]};
   if (apart(ep[0].cross(ep[1])) || apart(eq[0].cross(eq[1]))) return true;
   for (const auto& a : ep)
     for (const auto& b : eq)
@@ -173,7 +176,8 @@ bool separated(const TriMesh& m, const std::array<int, 3>& s, const std::array<i
 // Whether the rays from c to the chain's vertices, projected along `normal`, make sectors that
 // all turn counterclockwise, clearly (margins above the projection's rounding), and together
 // cover the plane once (a cycle: the last ray is the first) or less than once (a path).
-bool covers_once(const TriMesh& m, const Eigen::Vector3d& c, const std::vector<int>& chain, bool cycle, Eigen::Vector3d normal) {
+bool covers_once(const TriMesh& m, const Eigen::Vector3d& c, const std::vector<int>& chain, bool cycle,
+                 Eigen::Vector3d normal) {
   const double nn = normal.norm();
   if (!(nn > 0) || !std::isfinite(nn)) return false;
   normal /= nn;
@@ -215,7 +219,8 @@ std::vector<char> fan_vertices(const TriMesh& m, const std::vector<int>& faces) 
   {
     std::vector<int> fill(start.begin(), start.end() - 1);
     for (int f : faces)
-      for (int v : m.faces[static_cast<std::size_t>(f)]) around[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] = f;
+      for (int v : m.faces[static_cast<std::size_t>(f)])
+        around[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] = f;
   }
   std::vector<char> ok(nv, 0);
   // Per vertex: each face is a rim edge {a, b} (its two other corners). The fan passes if the
@@ -306,7 +311,8 @@ std::vector<char> fan_vertices(const TriMesh& m, const std::vector<int>& faces) 
     const bool cycle = open_ends == 0;
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
     for (std::size_t i = 0; i + 1 < chain.size(); ++i)
-      normal += (m.vertices[static_cast<std::size_t>(chain[i])] - c).cross(m.vertices[static_cast<std::size_t>(chain[i + 1])] - c);
+      normal += (m.vertices[static_cast<std::size_t>(chain[i])] - c)
+                    .cross(m.vertices[static_cast<std::size_t>(chain[i + 1])] - c);
     if (covers_once(m, c, chain, cycle, normal)) {
       ok[w] = 1;
       continue;
@@ -331,7 +337,8 @@ void visit_face_pairs(const TriMesh& m, const std::vector<int>& faces, const std
     const auto& t = m.faces[static_cast<std::size_t>(faces[i])];
     FBox& b = boxes[i];
     for (int k = 0; k < 3; ++k) {
-      const double x0 = m.vertices[static_cast<std::size_t>(t[0])][k], x1 = m.vertices[static_cast<std::size_t>(t[1])][k],
+      const double x0 = m.vertices[static_cast<std::size_t>(t[0])][k],
+                   x1 = m.vertices[static_cast<std::size_t>(t[1])][k],
                    x2 = m.vertices[static_cast<std::size_t>(t[2])][k];
       b.lo[k] = down(std::min({x0, x1, x2}));
       b.hi[k] = up(std::max({x0, x1, x2}));
@@ -407,7 +414,9 @@ void visit_face_pairs(const TriMesh& m, const std::vector<int>& faces, const std
   // Node pairs whose boxes overlap (a == b: the node against itself), children tested before
   // they are pushed. The first levels are expanded here; the pairs they leave are traversed
   // in parallel.
-  const auto meets = [&](int a, int b) { return overlap(nodes[static_cast<std::size_t>(a)].box, nodes[static_cast<std::size_t>(b)].box); };
+  const auto meets = [&](int a, int b) {
+    return overlap(nodes[static_cast<std::size_t>(a)].box, nodes[static_cast<std::size_t>(b)].box);
+  };
   const auto step = [&](int ia, int ib, Pairs& next) {
     const Node &a = nodes[static_cast<std::size_t>(ia)], &b = nodes[static_cast<std::size_t>(ib)];
     if (ia == ib) {

@@ -84,7 +84,8 @@ void read_ply(const std::string& path, Soup& soup) {
   if (!ok) throw InputError(path + ": not a valid ply file (CGAL's PLY reader stopped; grft reads ASCII and binary PLY "
                                    "with a vertex element x, y, z and a face element of index lists)");
   for (const auto& p : pts) soup.points.emplace_back(p.x(), p.y(), p.z());
-  for (std::size_t i = 0; i < polys.size(); ++i) soup.add(polys[i].data(), polys[i].data() + polys[i].size(), static_cast<long>(i + 1));
+  for (std::size_t i = 0; i < polys.size(); ++i)
+    soup.add(polys[i].data(), polys[i].data() + polys[i].size(), static_cast<long>(i + 1));
 }
 
 namespace {
@@ -119,14 +120,16 @@ bool meet(const std::vector<Point>& pts, const TriMesh& m, int f, int g) {
     // Sharing a vertex: they intersect if the edge opposite it in one meets the other. An
     // edge whose ends lie strictly on one side of the other's plane cannot (one filtered
     // orientation each).
-    const Point &s1 = pts[s[(si + 1) % 3]], &s2 = pts[s[(si + 2) % 3]], &t1 = pts[t[(ti + 1) % 3]], &t2 = pts[t[(ti + 2) % 3]];
+    const Point &s1 = pts[s[(si + 1) % 3]], &s2 = pts[s[(si + 2) % 3]], &t1 = pts[t[(ti + 1) % 3]],
+                &t2 = pts[t[(ti + 2) % 3]];
     const Point& w = pts[s[si]];
     const CGAL::Orientation a1 = CGAL::orientation(w, s1, s2, t1), a2 = CGAL::orientation(w, s1, s2, t2);
     const CGAL::Orientation b1 = CGAL::orientation(w, t1, t2, s1), b2 = CGAL::orientation(w, t1, t2, s2);
     const bool t_clear = a1 == a2 && a1 != CGAL::COPLANAR, s_clear = b1 == b2 && b1 != CGAL::COPLANAR;
     if (t_clear && s_clear) return false;
     const K::Triangle_3 ts(pts[s[0]], pts[s[1]], pts[s[2]]), tt(pts[t[0]], pts[t[1]], pts[t[2]]);
-    return (!t_clear && CGAL::do_intersect(ts, K::Segment_3(t1, t2))) || (!s_clear && CGAL::do_intersect(tt, K::Segment_3(s1, s2)));
+    return (!t_clear && CGAL::do_intersect(ts, K::Segment_3(t1, t2))) ||
+           (!s_clear && CGAL::do_intersect(tt, K::Segment_3(s1, s2)));
   }
   // Disjoint corners: no intersection if one lies wholly on one side of the other's plane.
   const auto side = [&](const std::array<int, 3>& p, const std::array<int, 3>& q) {
@@ -135,7 +138,8 @@ bool meet(const std::vector<Point>& pts, const TriMesh& m, int f, int g) {
            CGAL::orientation(pts[p[0]], pts[p[1]], pts[p[2]], pts[q[2]]) == o0;
   };
   return !side(s, t) && !side(t, s) &&
-         CGAL::do_intersect(K::Triangle_3(pts[s[0]], pts[s[1]], pts[s[2]]), K::Triangle_3(pts[t[0]], pts[t[1]], pts[t[2]]));
+         CGAL::do_intersect(K::Triangle_3(pts[s[0]], pts[s[1]], pts[s[2]]),
+                            K::Triangle_3(pts[t[0]], pts[t[1]], pts[t[2]]));
 }
 
 std::vector<Point> points(const TriMesh& m) {
@@ -290,7 +294,8 @@ TriMesh alpha_wrap(const TriMesh& soup, double alpha, double offset, bool projec
     if (pairs.empty()) break;
     for (const auto& [f, g] : pairs)
       for (const int face : {f, g})
-        for (const int v : w.faces[static_cast<std::size_t>(face)]) w.vertices[static_cast<std::size_t>(v)] = wrapped[static_cast<std::size_t>(v)];
+        for (const int v : w.faces[static_cast<std::size_t>(face)])
+          w.vertices[static_cast<std::size_t>(v)] = wrapped[static_cast<std::size_t>(v)];
   }
   return w;
 }

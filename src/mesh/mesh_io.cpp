@@ -154,7 +154,8 @@ void triangulate(const std::vector<Vector3d>& pts, const std::vector<std::size_t
   Vector3d normal = Vector3d::Zero();
   for (std::size_t i = 0; i < n; ++i) {
     const Vector3d &a = pts[poly[i]], &b = pts[poly[(i + 1) % n]];
-    normal += Vector3d((a.y() - b.y()) * (a.z() + b.z()), (a.z() - b.z()) * (a.x() + b.x()), (a.x() - b.x()) * (a.y() + b.y()));
+    normal += Vector3d((a.y() - b.y()) * (a.z() + b.z()), (a.z() - b.z()) * (a.x() + b.x()),
+                       (a.x() - b.x()) * (a.y() + b.y()));
   }
   const auto fan = [&] {
     for (std::size_t i = 1; i + 1 < n; ++i)
@@ -234,7 +235,8 @@ void triangulate(const std::vector<Vector3d>& pts, const std::vector<std::size_t
         }
     }
   }
-  for (const auto& t : tris) out.push_back({static_cast<int>(poly[t[0]]), static_cast<int>(poly[t[1]]), static_cast<int>(poly[t[2]])});
+  for (const auto& t : tris)
+    out.push_back({static_cast<int>(poly[t[0]]), static_cast<int>(poly[t[1]]), static_cast<int>(poly[t[2]])});
 }
 
 }  // namespace detail
@@ -274,7 +276,8 @@ struct Measures {
 Measures measure(const TriMesh& m) { return {m.faces.size(), m.area(), m.volume()}; }
 Measures measure(const Work& w) { return measure(w.mesh); }
 
-MeshRepair make_repair(const std::string& name, const std::string& detail, const Measures& before, const Measures& after) {
+MeshRepair make_repair(const std::string& name, const std::string& detail, const Measures& before,
+                       const Measures& after) {
   MeshRepair r;
   r.name = name;
   r.detail = detail;
@@ -385,26 +388,29 @@ class Pipeline {
     rep_.polygons_read = soup_.polygons();
     rep_.scale = opt_.scale;
     rep_.unit_stated = opt_.unit_stated;
-    if (soup_.points.empty() || soup_.polygons() == 0) throw InputError(name_ + ": the mesh is empty (no points or no faces)");
+    if (soup_.points.empty() || soup_.polygons() == 0)
+      throw InputError(name_ + ": the mesh is empty (no points or no faces)");
     std::size_t bad = 0, first = 0;
     for (std::size_t i = 0; i < soup_.points.size(); ++i)
       if (!soup_.points[i].allFinite() && bad++ == 0) first = i;
     if (bad)
-      throw InputError(name_ + ": " + std::to_string(bad) + " points have non-finite (NaN or infinite) coordinates (the first: point " +
+      throw InputError(name_ + ": " + std::to_string(bad) +
+                       " points have non-finite (NaN or infinite) coordinates (the first: point " +
                        std::to_string(first + 1) + " of " + std::to_string(soup_.points.size()) + ")");
     for (std::size_t p = 0; p < soup_.polygons(); ++p)
       for (std::size_t k = soup_.start[p]; k < soup_.start[p + 1]; ++k)
         if (soup_.index[k] >= soup_.points.size())
-          throw InputError(name_ + ": face " + std::to_string(p) + " refers to point " + std::to_string(soup_.index[k]) +
-                           " of " + std::to_string(soup_.points.size()));
+          throw InputError(name_ + ": face " + std::to_string(p) + " refers to point " +
+                           std::to_string(soup_.index[k]) + " of " + std::to_string(soup_.points.size()));
     for (std::size_t i = 0; i < soup_.points.size(); ++i) {
       Vector3d& p = soup_.points[i];
       p *= opt_.scale;
       if (p.cwiseAbs().maxCoeff() > kMaxCoordinate) {
         std::ostringstream m;
-        m << name_ << ": point " << i + 1 << " of " << soup_.points.size() << " = " << point_text(p) << " m (after the scale "
-          << opt_.scale << ") lies beyond " << kMaxCoordinate
-          << " m: no body is that large; a corrupt vertex, or a unit error (--unit mm or --mesh-scale 1e-3 reads millimetres)";
+        m << name_ << ": point " << i + 1 << " of " << soup_.points.size() << " = " << point_text(p)
+          << " m (after the scale " << opt_.scale << ") lies beyond " << kMaxCoordinate
+          << " m: no body is that large; a corrupt vertex, or a unit error (--unit mm or --mesh-scale 1e-3 reads "
+             "millimetres)";
         throw InputError(m.str());
       }
     }
@@ -418,7 +424,8 @@ class Pipeline {
       throw InputError("--wrap must be a fraction of the box's diagonal in (0, 1) (the largest gap the wrap bridges)");
     if (opt_.fill_holes < 0 || !std::isfinite(opt_.fill_holes))
       throw InputError("--fill-holes must be a positive fraction of the piece's size");
-    if (opt_.remesh_size < 0 || !std::isfinite(opt_.remesh_size)) throw InputError("--remesh must be a positive edge length (m)");
+    if (opt_.remesh_size < 0 || !std::isfinite(opt_.remesh_size))
+      throw InputError("--remesh must be a positive edge length (m)");
     if (!(opt_.feature_angle_deg > 0 && opt_.feature_angle_deg < 180))
       throw InputError("--feature-angle must be in (0, 180) degrees");
     progress("read " + std::to_string(soup_.polygons()) + " polygons");
@@ -472,8 +479,8 @@ class Pipeline {
     if (degenerate + repeated || duplicates) {
       MeshRepair r;
       r.name = "drop_degenerate";
-      r.detail = std::to_string(degenerate + repeated) + " faces with a repeated corner and " + std::to_string(duplicates) +
-                 " repeats of another face dropped (no area, or counted twice)";
+      r.detail = std::to_string(degenerate + repeated) + " faces with a repeated corner and " +
+                 std::to_string(duplicates) + " repeats of another face dropped (no area, or counted twice)";
       r.faces_before = faces0;
       r.faces_after = w_.mesh.faces.size();
       rep_.repairs.push_back(r);
@@ -509,7 +516,8 @@ class Pipeline {
       std::sort(t.begin(), t.end());
       keys.push_back({t, f});
     }
-    std::sort(keys.begin(), keys.end(), [](const Key& a, const Key& b) { return a.v != b.v ? a.v < b.v : a.face < b.face; });
+    std::sort(keys.begin(), keys.end(),
+              [](const Key& a, const Key& b) { return a.v != b.v ? a.v < b.v : a.face < b.face; });
     for (std::size_t i = 1; i < keys.size(); ++i)
       if (keys[i].v == keys[i - 1].v) {
         keep[keys[i].face] = 0;
@@ -548,9 +556,9 @@ class Pipeline {
       d.kind = "near_duplicates";
       d.count = n_near - n_round;
       d.at = pts[first];
-      d.message = std::to_string(d.count) + " points on the borders of holes lie within " + format_double(near_tol) + " m (" +
-                  format_double(kNearDuplicateRelative) + " of the diagonal) of another without being one, first at " +
-                  point_text(pts[first]);
+      d.message = std::to_string(d.count) + " points on the borders of holes lie within " + format_double(near_tol) +
+                  " m (" + format_double(kNearDuplicateRelative) +
+                  " of the diagonal) of another without being one, first at " + point_text(pts[first]);
       d.fix = "--merge-vertices (or --repair) merges them";
       near_dups_ = true;
       rep_.defects.push_back(d);
@@ -563,8 +571,9 @@ class Pipeline {
     const std::string what = merging() ? "merge_vertices" : "weld";
     rep_.repairs.push_back(repair(what,
                                   std::to_string(merged) + " points on the borders of holes within " +
-                                      format_double(merging() ? near_tol : kWeldRelative * diag) + " m of another merged; " +
-                                      std::to_string(repeated + duplicates) + " faces that collapsed dropped",
+                                      format_double(merging() ? near_tol : kWeldRelative * diag) +
+                                      " m of another merged; " + std::to_string(repeated + duplicates) +
+                                      " faces that collapsed dropped",
                                   before));
     return true;
   }
@@ -612,7 +621,8 @@ class Pipeline {
   std::vector<std::vector<int>> faces_by_piece() const {
     std::vector<std::vector<int>> out(topo_.pieces.size());
     for (std::size_t f = 0; f < w_.mesh.faces.size(); ++f)
-      if (topo_.piece_of_face[f] >= 0) out[static_cast<std::size_t>(topo_.piece_of_face[f])].push_back(static_cast<int>(f));
+      if (topo_.piece_of_face[f] >= 0)
+        out[static_cast<std::size_t>(topo_.piece_of_face[f])].push_back(static_cast<int>(f));
     return out;
   }
   void keep_faces(const std::vector<char>& keep) {
@@ -645,11 +655,13 @@ class Pipeline {
     if (!dropped) return false;
     const Measures before = measure(w_);
     keep_faces(keep);
-    rep_.repairs.push_back(repair("drop_small", std::to_string(dropped) + " pieces with less than " + format_double(frac) +
-                                                    " of the total area dropped",
-                                  before));
+    rep_.repairs.push_back(
+        repair("drop_small",
+               std::to_string(dropped) + " pieces with less than " + format_double(frac) + " of the total area dropped",
+               before));
     for (std::size_t p = 0; p < read_topo_.pieces.size(); ++p)
-      if (read_topo_.pieces[p].area < frac * read_topo_.total_area && (opt_.drop_small > 0 || !read_topo_.pieces[p].closed()))
+      if (read_topo_.pieces[p].area < frac * read_topo_.total_area &&
+          (opt_.drop_small > 0 || !read_topo_.pieces[p].closed()))
         rep_.pieces[p].role = "dropped";
     return true;
   }
@@ -768,7 +780,8 @@ class Pipeline {
   void resort() {
     std::vector<std::size_t> order(w_.mesh.faces.size());
     std::iota(order.begin(), order.end(), 0);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return w_.source[a] < w_.source[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return w_.source[a] < w_.source[b]; });
     Work n;
     n.mesh.vertices = w_.mesh.vertices;
     for (std::size_t i : order) {
@@ -797,7 +810,8 @@ class Pipeline {
     std::map<int, std::vector<int>> self;                     // piece -> faces
     std::map<std::pair<int, int>, std::vector<int>> overlap;  // pieces -> faces
     for (const auto& [f, g] : pairs) {
-      const int p = topo_.piece_of_face[static_cast<std::size_t>(f)], q = topo_.piece_of_face[static_cast<std::size_t>(g)];
+      const int p = topo_.piece_of_face[static_cast<std::size_t>(f)],
+                q = topo_.piece_of_face[static_cast<std::size_t>(g)];
       if (p == q) {
         auto& v = self[p];
         if (v.size() < 2 * kListed) v.insert(v.end(), {f, g});
@@ -816,10 +830,12 @@ class Pipeline {
                                          topo_.piece_of_face[static_cast<std::size_t>(pr.second)] == p;
       d.count = n;
       locate(d, fs);
-      d.message = "piece " + std::to_string(d.piece) + " intersects itself (" + std::to_string(n) + " pairs of faces), at " + point_text(d.at);
+      d.message = "piece " + std::to_string(d.piece) + " intersects itself (" + std::to_string(n) +
+                  " pairs of faces), at " + point_text(d.at);
       d.fix = topo_.pieces[static_cast<std::size_t>(p)].area < kSmallPieceFraction * topo_.total_area
                   ? "the piece is small: --drop-small removes it"
-                  : "--wrap (the last resort: a closed body wrapped around it, docs/meshes.md), or repair it in a mesh editor";
+                  : "--wrap (the last resort: a closed body wrapped around it, docs/meshes.md), or repair it in a mesh "
+                    "editor";
       rep_.defects.push_back(d);
     }
     if (overlap.empty()) return false;
@@ -836,18 +852,21 @@ class Pipeline {
         d.blocking = true;
         std::size_t n = 0;
         for (const auto& pr : pairs) {
-          const int a = topo_.piece_of_face[static_cast<std::size_t>(pr.first)], b = topo_.piece_of_face[static_cast<std::size_t>(pr.second)];
+          const int a = topo_.piece_of_face[static_cast<std::size_t>(pr.first)],
+                    b = topo_.piece_of_face[static_cast<std::size_t>(pr.second)];
           n += std::minmax(a, b) == std::minmax(pq.first, pq.second);
         }
         d.count = n;
         locate(d, fs);
-        const auto name = [](int piece) { return piece < 0 ? std::string("a piece the repairs made") : "piece " + std::to_string(piece); };
-        d.message = (d.piece == d.other && d.piece >= 0 ? "two parts of piece " + std::to_string(d.piece) + " (split at its "
-                                                                                              "non-manifold edges)"
-                                                         : name(d.piece) + " and " + name(d.other)) +
-                    " overlap (" + std::to_string(n) +
-                    " pairs of faces cross; each piece is clean on its own), at " + point_text(d.at) +
-                    ": the faces inside the other would feel the medium";
+        const auto name = [](int piece) {
+          return piece < 0 ? std::string("a piece the repairs made") : "piece " + std::to_string(piece);
+        };
+        d.message = (d.piece == d.other && d.piece >= 0 ? "two parts of piece " + std::to_string(d.piece) +
+                                                              " (split at its "
+                                                              "non-manifold edges)"
+                                                        : name(d.piece) + " and " + name(d.other)) +
+                    " overlap (" + std::to_string(n) + " pairs of faces cross; each piece is clean on its own), at " +
+                    point_text(d.at) + ": the faces inside the other would feel the medium";
         const bool closed = topo_.pieces[static_cast<std::size_t>(pq.first)].closed() &&
                             topo_.pieces[static_cast<std::size_t>(pq.second)].closed();
         d.fix = closed ? "--union merges them into one body (or --wrap wraps one body around them)"
@@ -912,8 +931,9 @@ class Pipeline {
     }
     w_ = std::move(n);
     resort();
-    rep_.repairs.push_back(repair("union", std::to_string(merged + united.size()) + " overlapping closed pieces united into " +
-                                               std::to_string(united.size()) + " (CGAL corefinement)",
+    rep_.repairs.push_back(repair("union",
+                                  std::to_string(merged + united.size()) + " overlapping closed pieces united into " +
+                                      std::to_string(united.size()) + " (CGAL corefinement)",
                                   before));
     return true;
   }
@@ -939,9 +959,11 @@ class Pipeline {
                       ? -1
                       : read_piece(by_piece[static_cast<std::size_t>(piece.enclosed_by)].front());
         d.count = piece.faces;
-        d.message = std::string(piece.cavity() ? "a cavity" : "a piece") + " (" + std::to_string(piece.faces) +
-                    " faces) inside " + (d.other < 0 ? std::string("another piece (one the repairs made)") : "piece " + std::to_string(d.other)) +
-                    ": it never touches the medium and is left out of the body";
+        d.message =
+            std::string(piece.cavity() ? "a cavity" : "a piece") + " (" + std::to_string(piece.faces) +
+            " faces) inside " +
+            (d.other < 0 ? std::string("another piece (one the repairs made)") : "piece " + std::to_string(d.other)) +
+            ": it never touches the medium and is left out of the body";
         rep_.defects.push_back(d);
         if (rp >= 0) rep_.pieces[static_cast<std::size_t>(rp)].role = piece.cavity() ? "cavity" : "inner_shell";
         continue;
@@ -953,11 +975,14 @@ class Pipeline {
         MeshDefect d = defect("non_manifold_edge", true, at);
         d.count = piece.non_manifold_edges;
         d.message = "piece " + std::to_string(rp) + ": " + std::to_string(piece.non_manifold_edges) +
-                    " edges are shared by more than two faces (solids touching along an edge, or a fin), first at " + point_text(d.at);
-        d.fix = splitting() ? "the faces around these edges do not pair into closed solids (a fin, or a sheet through a solid): "
-                              "--wrap wraps one body around them, or remove the extra faces in a mesh editor"
-                            : "--split-non-manifold (or --repair) pairs the faces around each such edge, or --wrap wraps one body "
-                              "around them";
+                    " edges are shared by more than two faces (solids touching along an edge, or a fin), first at " +
+                    point_text(d.at);
+        d.fix =
+            splitting()
+                ? "the faces around these edges do not pair into closed solids (a fin, or a sheet through a solid): "
+                  "--wrap wraps one body around them, or remove the extra faces in a mesh editor"
+                : "--split-non-manifold (or --repair) pairs the faces around each such edge, or --wrap wraps one body "
+                  "around them";
         rep_.defects.push_back(d);
       }
       if (piece.inconsistent_edges) {
@@ -973,18 +998,20 @@ class Pipeline {
         MeshDefect d = defect("open", !opt_.open_surface, {big->face});
         d.count = piece.holes.size();
         std::ostringstream m;
-        m << "piece " << rp << " is open: " << piece.holes.size() << (piece.holes.size() == 1 ? " hole" : " holes") << " ("
-          << piece.border_edges << (piece.border_edges == 1 ? " border edge" : " border edges") << "); the largest has "
-          << big->edges << (big->edges == 1 ? " edge" : " edges") << " and is " << big->size()
-          << " m across (" << big->size() / std::max(piece.size(), 1e-300) << " of the piece), at " << point_text(big->lo)
-          << " to " << point_text(big->hi);
+        m << "piece " << rp << " is open: " << piece.holes.size() << (piece.holes.size() == 1 ? " hole" : " holes")
+          << " (" << piece.border_edges << (piece.border_edges == 1 ? " border edge" : " border edges")
+          << "); the largest has " << big->edges << (big->edges == 1 ? " edge" : " edges") << " and is " << big->size()
+          << " m across (" << big->size() / std::max(piece.size(), 1e-300) << " of the piece), at "
+          << point_text(big->lo) << " to " << point_text(big->hi);
         d.message = m.str();
         std::vector<std::string> helps;
         if (near_dups_) helps.emplace_back("--merge-vertices (near-duplicate points may be the seams)");
-        if (piece.area < kSmallPieceFraction * topo_.total_area) helps.emplace_back("--drop-small (the piece is small)");
+        if (piece.area < kSmallPieceFraction * topo_.total_area)
+          helps.emplace_back("--drop-small (the piece is small)");
         const double fraction = std::ceil(100 * big->size() / std::max(piece.size(), 1e-300)) / 100;
         if (fraction <= 0.5)
-          helps.emplace_back("--fill-holes " + format_double(fraction) + " (fills holes up to that fraction of the piece)");
+          helps.emplace_back("--fill-holes " + format_double(fraction) +
+                             " (fills holes up to that fraction of the piece)");
         helps.emplace_back("--open-surface (use it open, flagged)");
         helps.emplace_back("--wrap (a closed body wrapped around it)");
         d.fix = "";
@@ -1014,7 +1041,8 @@ class Pipeline {
     std::vector<int> open_flipped;
     if (opt_.open_surface) open_flipped = orient_open_pieces(w_.mesh, topo_);
     const Measures before = measure(w_);
-    const bool inner = std::any_of(topo_.pieces.begin(), topo_.pieces.end(), [](const MeshPiece& p) { return p.depth > 0; });
+    const bool inner =
+        std::any_of(topo_.pieces.begin(), topo_.pieces.end(), [](const MeshPiece& p) { return p.depth > 0; });
     TriMesh body = outer_body(w_.mesh, topo_);
     const Measures after_orient = measure(body);
     const auto record = [&](const std::string& n, const std::string& detail) {
@@ -1022,12 +1050,14 @@ class Pipeline {
     };
     if (agreed) record("orient", std::to_string(agreed) + " faces wound against their neighbours turned to agree");
     if (outward) record("outward", std::to_string(outward) + " closed pieces wound inward reversed");
-    if (!open_flipped.empty()) record("orient_open", std::to_string(open_flipped.size()) + " open pieces reversed to face out (winding number)");
+    if (!open_flipped.empty())
+      record("orient_open", std::to_string(open_flipped.size()) + " open pieces reversed to face out (winding number)");
     if (inner) record("drop_inner", "inner shells and cavities left out of the body");
     for (const auto& p : topo_.pieces) rep_.open_surface = rep_.open_surface || (p.depth == 0 && !p.closed());
     if (rep_.open_surface)
-      rep_.warnings.push_back("the body is open (open-surface mode): its faces are oriented by the winding number, the medium's "
-                              "reach through the holes is not modelled, and every result is flagged");
+      rep_.warnings.push_back(
+          "the body is open (open-surface mode): its faces are oriented by the winding number, the medium's "
+          "reach through the holes is not modelled, and every result is flagged");
     TriMesh out = compact(body);
     if (opt_.remesh_size > 0) {
       if (rep_.open_surface) throw InputError(name_ + ": --remesh needs a closed body (not open-surface mode)");
@@ -1074,7 +1104,8 @@ class Pipeline {
 
 namespace {
 // The pipeline on a soup; the report goes to `report` whether the mesh is accepted or refused.
-TriMesh run_pipeline(Soup soup, const std::string& name, const MeshLoadOptions& opt, MeshReport& rep, MeshReport* report) {
+TriMesh run_pipeline(Soup soup, const std::string& name, const MeshLoadOptions& opt, MeshReport& rep,
+                     MeshReport* report) {
   try {
     TriMesh out = Pipeline(std::move(soup), name, opt, rep).run();
     if (report) *report = rep;
@@ -1118,7 +1149,8 @@ TriMesh check_mesh(const TriMesh& in, const std::string& name, const MeshLoadOpt
   for (const auto& f : in.faces) {
     for (int i : f)
       if (i < 0) throw InputError(name + ": a face refers to a negative vertex index");
-    const std::size_t tri[3] = {static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]), static_cast<std::size_t>(f[2])};
+    const std::size_t tri[3] = {static_cast<std::size_t>(f[0]), static_cast<std::size_t>(f[1]),
+                                static_cast<std::size_t>(f[2])};
     soup.add(tri, tri + 3, 0);
   }
   return run_pipeline(std::move(soup), name, opt, rep, report);

@@ -51,7 +51,8 @@ std::string slurp(const std::string& path) {
 void read_off(const std::string& path, Soup& soup) {
   const std::string text = slurp(path);
   const auto bad = [&](const std::string& what, std::size_t line = 0) {
-    throw InputError(path + (line ? ":" + std::to_string(line) : std::string()) + ": not a valid off file (" + what + ")");
+    throw InputError(path + (line ? ":" + std::to_string(line) : std::string()) + ": not a valid off file (" + what +
+                     ")");
   };
   if (text.find('\0') != std::string::npos) bad("it contains NUL bytes; grft reads plain ASCII OFF");
   std::istringstream s(text);
@@ -72,7 +73,8 @@ void read_off(const std::string& path, Soup& soup) {
     if (!t.empty()) lines.push_back({std::move(t), number});  // \f or \v only: blank as well (fuzz find)
   }
   if (lines.empty() || lines[0].words[0] != "OFF")
-    bad("grft reads plain ASCII OFF; the first word must be OFF (convert COFF/NOFF/binary files to plain OFF, STL or PLY)");
+    bad("grft reads plain ASCII OFF; the first word must be OFF (convert COFF/NOFF/binary files to plain OFF, STL or "
+        "PLY)");
   std::vector<std::string> counts(lines[0].words.begin() + 1, lines[0].words.end());
   std::size_t next = 1;
   if (counts.empty()) {
@@ -188,7 +190,8 @@ void check_ply_counts(const std::string& path) {
   const auto read_count = [&](int size) -> long long {
     if (at + static_cast<std::size_t>(size) > data.size()) return -1;
     unsigned char b[8] = {0};
-    for (int k = 0; k < size; ++k) b[k] = static_cast<unsigned char>(data[at + static_cast<std::size_t>(swap ? size - 1 - k : k)]);
+    for (int k = 0; k < size; ++k)
+      b[k] = static_cast<unsigned char>(data[at + static_cast<std::size_t>(swap ? size - 1 - k : k)]);
     long long v = 0;
     for (int k = size - 1; k >= 0; --k) v = (v << 8) | b[k];
     at += static_cast<std::size_t>(size);
@@ -222,7 +225,8 @@ void read_obj(const std::string& path, Soup& soup) {
   const std::string text = slurp(path);
   std::size_t lineno = 0;  // 0: the file as a whole
   const auto bad = [&](const std::string& what) {
-    throw InputError(path + (lineno ? ":" + std::to_string(lineno) : std::string()) + ": not a valid obj file (" + what + ")");
+    throw InputError(path + (lineno ? ":" + std::to_string(lineno) : std::string()) + ": not a valid obj file (" +
+                     what + ")");
   };
   // Positive indices may name vertices defined further down: checked at the end, with the line.
   struct Pending {
@@ -246,7 +250,8 @@ void read_obj(const std::string& path, Soup& soup) {
     for (std::string w; ts >> w;) t.push_back(w);
     if (key == "v") {
       double c[3];
-      if (t.size() != 3 && t.size() != 4 && t.size() != 6) bad("a vertex line must be 'v x y z' (3 numbers, then a weight or a colour)");
+      if (t.size() != 3 && t.size() != 4 && t.size() != 6)
+        bad("a vertex line must be 'v x y z' (3 numbers, then a weight or a colour)");
       for (int k = 0; k < 3; ++k)
         if (!parse_double(t[static_cast<std::size_t>(k)], c[k]) || !std::isfinite(c[k]))
           bad("vertex " + std::to_string(soup.points.size() + 1) + ": coordinate '" + t[static_cast<std::size_t>(k)] +
@@ -285,7 +290,8 @@ void read_obj(const std::string& path, Soup& soup) {
   for (const Pending& f : forward)
     if (f.index > static_cast<long long>(soup.points.size())) {
       lineno = f.line;
-      bad("face index " + std::to_string(f.index) + ", but the file has " + std::to_string(soup.points.size()) + " vertices");
+      bad("face index " + std::to_string(f.index) + ", but the file has " + std::to_string(soup.points.size()) +
+          " vertices");
     }
   if (soup.polygons() == 0) {
     lineno = 0;
@@ -324,10 +330,12 @@ void read_stl(const std::string& path, Soup& soup) {
   }
   std::size_t lineno = 0;
   const auto bad = [&](const std::string& what) {
-    throw InputError(path + (lineno ? ":" + std::to_string(lineno) : std::string()) + ": not a valid stl file (" + what + ")");
+    throw InputError(path + (lineno ? ":" + std::to_string(lineno) : std::string()) + ": not a valid stl file (" +
+                     what + ")");
   };
   if (data.find('\0') != std::string::npos)
-    bad("binary STL must be 84 + 50 n bytes for the n triangles its header announces; this file is neither that nor ASCII");
+    bad("binary STL must be 84 + 50 n bytes for the n triangles its header announces; this file is neither that nor "
+        "ASCII");
   std::istringstream s(data);
   std::string line;
   bool solid = false, in_facet = false, in_loop = false;

@@ -25,8 +25,8 @@ std::string MeshReport::summary() const {
   s << pieces.size() << (pieces.size() == 1 ? " piece" : " pieces") << " as read:\n";
   for (std::size_t p = 0; p < pieces.size(); ++p) {
     const PieceReport& r = pieces[p];
-    s << "  piece " << p << ": " << r.faces << " faces, box " << point_text(r.lo) << " to " << point_text(r.hi) << " m, area "
-      << r.area << " m^2";
+    s << "  piece " << p << ": " << r.faces << " faces, box " << point_text(r.lo) << " to " << point_text(r.hi)
+      << " m, area " << r.area << " m^2";
     if (r.closed) s << ", closed, volume " << r.volume << " m^3";
     else {
       s << ", not closed (" << r.holes << (r.holes == 1 ? " hole, " : " holes, ") << r.border_edges << " border edges";
@@ -100,9 +100,14 @@ std::string MeshReport::json() const {
                             {"message", d.message}, {"fix", d.fix}});
   j["repairs"] = json::array();
   for (const auto& r : repairs)
-    j["repairs"].push_back({{"name", r.name}, {"detail", r.detail}, {"faces_before", r.faces_before},
-                            {"faces_after", r.faces_after}, {"area_before", r.area_before}, {"area_after", r.area_after},
-                            {"volume_before", r.volume_before}, {"volume_after", r.volume_after}});
+    j["repairs"].push_back({{"name", r.name},
+                            {"detail", r.detail},
+                            {"faces_before", r.faces_before},
+                            {"faces_after", r.faces_after},
+                            {"area_before", r.area_before},
+                            {"area_after", r.area_after},
+                            {"volume_before", r.volume_before},
+                            {"volume_after", r.volume_after}});
   j["warnings"] = warnings;
   if (accepted)
     j["result"] = {{"vertices", vertices}, {"faces", faces}, {"area", area}, {"volume", volume},
@@ -142,8 +147,8 @@ void write_mesh(const TriMesh& mesh, const std::string& path) {
       std::string why;
       for (const auto& d : err.report().defects)
         if (d.blocking) why += (why.empty() ? "" : "; ") + d.kind + ": " + d.message;
-      throw InputError(path + ": not written: the body rounded to STL's float32 coordinates would read back refused (" + why +
-                       "); write it as .obj or .off, which keep full precision");
+      throw InputError(path + ": not written: the body rounded to STL's float32 coordinates would read back refused (" +
+                       why + "); write it as .obj or .off, which keep full precision");
     }
     return write_stl(mesh, path);
   }

@@ -57,7 +57,8 @@ std::vector<Eigen::Vector2d> parse_polygon_text(const std::string& text, const s
     while (ls >> t) tok.push_back(t);
     if (tok.empty()) continue;
     const std::string where = name + ":" + std::to_string(lineno) + ": ";
-    if (tok.size() != 2) throw InputError(where + "expected two numbers 'x z', got " + std::to_string(tok.size()) + " fields");
+    if (tok.size() != 2)
+      throw InputError(where + "expected two numbers 'x z', got " + std::to_string(tok.size()) + " fields");
     double x = 0, z = 0;
     if (!parse_double(tok[0], x) || !parse_double(tok[1], z))
       throw InputError(where + "'" + tok[0] + " " + tok[1] + "' is not a pair of numbers");

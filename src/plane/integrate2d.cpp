@@ -210,7 +210,8 @@ Options2D resolve_underside(const Medium2D& medium, Options2D opt) {
     return opt;
   }
   const double w = *opt.underside_weight;
-  require(valid_underside_weight(w), "the underside weight must be in (0, 1] (1: the plain sum), got " + format_double(w));
+  require(valid_underside_weight(w),
+          "the underside weight must be in (0, 1] (1: the plain sum), got " + format_double(w));
   return opt;
 }
 

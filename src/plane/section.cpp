@@ -212,7 +212,9 @@ CrossSection CrossSection::from_pieces(std::string name, std::vector<Piece> piec
   const auto ends = [](const Piece& p) {
     if (const auto* s = std::get_if<Segment>(&p)) return std::pair<Vector2d, Vector2d>(s->a, s->b);
     const auto& e = std::get<EllipticArc>(p);
-    const auto at = [&](double t) { return Vector2d(e.centre.x() + e.rx * std::cos(t), e.centre.y() + e.rz * std::sin(t)); };
+    const auto at = [&](double t) {
+      return Vector2d(e.centre.x() + e.rx * std::cos(t), e.centre.y() + e.rz * std::sin(t));
+    };
     return std::pair<Vector2d, Vector2d>(at(e.t0), at(e.t1));
   };
   double size = 0;
@@ -286,7 +288,9 @@ std::pair<Vector2d, Vector2d> CrossSection::bounds() const {
       add(s->b);
     } else {
       const auto& e = std::get<EllipticArc>(p);
-      const auto at = [&](double t) { return Vector2d(e.centre.x() + e.rx * std::cos(t), e.centre.y() + e.rz * std::sin(t)); };
+      const auto at = [&](double t) {
+        return Vector2d(e.centre.x() + e.rx * std::cos(t), e.centre.y() + e.rz * std::sin(t));
+      };
       add(at(e.t0));
       add(at(e.t1));
       for (int k = -4; k <= 8; ++k) {  // axis extremes at multiples of pi/2 inside the arc

@@ -67,9 +67,11 @@ TEST_CASE("3D: a long rod meshed in 3D gives the 2D engine's result times its le
   }
 }
 
-TEST_CASE("3D: horizontal shifts and turns about the vertical move the wrench with the body", "[evaluator][invariance]") {
+TEST_CASE("3D: horizontal shifts and turns about the vertical move the wrench with the body",
+          "[evaluator][invariance]") {
   const TriMesh m = P::cone(0.02, 0.05, 48, 6);
-  Matrix3d tilt = (Eigen::AngleAxisd(0.4, Vector3d::UnitX()) * Eigen::AngleAxisd(-0.3, Vector3d::UnitY())).toRotationMatrix();
+  Matrix3d tilt =
+      (Eigen::AngleAxisd(0.4, Vector3d::UnitX()) * Eigen::AngleAxisd(-0.3, Vector3d::UnitY())).toRotationMatrix();
   const Medium3D media[] = {PlateTable3D(wedge()), Li3D(), Rft3D(), Generic3D(test::dem_generic())};
   std::mt19937 g(2);
   std::uniform_real_distribution<double> u(-1, 1);
@@ -90,12 +92,14 @@ TEST_CASE("3D: horizontal shifts and turns about the vertical move the wrench wi
 
 TEST_CASE("3D: mirror across the vertical plane of motion flips F_y, M_x, M_z only", "[evaluator][invariance]") {
   TriMesh m = P::ellipsoid(0.03, 0.015, 0.01, 48, 24);
-  const Matrix3d R = (Eigen::AngleAxisd(0.5, Vector3d::UnitZ()) * Eigen::AngleAxisd(0.3, Vector3d::UnitX())).toRotationMatrix();
+  const Matrix3d R =
+      (Eigen::AngleAxisd(0.5, Vector3d::UnitZ()) * Eigen::AngleAxisd(0.3, Vector3d::UnitX())).toRotationMatrix();
   for (auto& v : m.vertices) v = R * v;
   TriMesh mm = m;  // mirror y -> -y; reverse faces to stay outward
   for (auto& v : mm.vertices) v.y() = -v.y();
   for (auto& f : mm.faces) std::swap(f[1], f[2]);
-  for (const Medium3D& med : {Medium3D(PlateTable3D(wedge())), Medium3D(Li3D()), Medium3D(Rft3D()), Medium3D(Generic3D(test::dem_generic()))}) {
+  for (const Medium3D& med : {Medium3D(PlateTable3D(wedge())), Medium3D(Li3D()), Medium3D(Rft3D()),
+                              Medium3D(Generic3D(test::dem_generic()))}) {
     const Wrench3D a = run(m, med, at(0, 0, -0.005), moving({0.1, 0, 0}));
     const Wrench3D b = run(mm, med, at(0, 0, -0.005), moving({0.1, 0, 0}));
     const double s = a.F.norm();
@@ -117,7 +121,8 @@ TEST_CASE("3D: a half-submerged sphere converges to quadrature over the exact sp
   const double R = 0.02;
   const Rft3D rft;
   const Li3D li;
-  const Vector3d ref_rft = reference_sphere_force(rft, R, 0.0, {0.1, 0, 0}), ref_li = reference_sphere_force(li, R, 0.0, {0.1, 0, 0});
+  const Vector3d ref_rft = reference_sphere_force(rft, R, 0.0, {0.1, 0, 0}),
+                 ref_li = reference_sphere_force(li, R, 0.0, {0.1, 0, 0});
   REQUIRE(ref_rft.allFinite());
   REQUIRE(ref_li.allFinite());
   double prev_rft = 1, prev_li = 1;
@@ -137,7 +142,8 @@ TEST_CASE("3D: a half-submerged sphere converges to quadrature over the exact sp
   CHECK(prev_li < 2e-3);
 }
 
-TEST_CASE("3D: the cylinder quadrature reference against the 2D quadrature and the mesh sum", "[evaluator][reference]") {
+TEST_CASE("3D: the cylinder quadrature reference against the 2D quadrature and the mesh sum",
+          "[evaluator][reference]") {
   const double D = 0.0254, L = 0.1, depth = 0.05;
   // Axis along y, motion along x, plate-table law: the caps (n = +-y) do not lead, so the 3D
   // quadrature over the exact side is the 2D quadrature over the exact circle times L. Both are
@@ -155,7 +161,8 @@ TEST_CASE("3D: the cylinder quadrature reference against the 2D quadrature and t
   // fraction is steep next to that boundary and 3D-RFT jumps at the rim n_z = 0. Named floor:
   // over three doublings (32 -> 256) the error must fall at least 5x (first order gives 8x; the
   // measured ratios are 8.4x for 3D-RFT, 18x Li, 44x table), and end below 1e-3.
-  const Matrix3d R = (Eigen::AngleAxisd(0.4, Vector3d::UnitZ()) * Eigen::AngleAxisd(0.5, Vector3d::UnitX())).toRotationMatrix();
+  const Matrix3d R =
+      (Eigen::AngleAxisd(0.4, Vector3d::UnitZ()) * Eigen::AngleAxisd(0.5, Vector3d::UnitX())).toRotationMatrix();
   const Vector3d axis = R * Vector3d::UnitY();
   for (const Medium3D& law : {Medium3D(table), Medium3D(Li3D()), Medium3D(Rft3D())}) {
     Vector3d ref_err;
@@ -169,7 +176,8 @@ TEST_CASE("3D: the cylinder quadrature reference against the 2D quadrature and t
       const Wrench3D w = ev.evaluate(at(0, 0, -depth, R), moving({0.1, 0, 0}), {}, ws);
       e.push_back((w.F - ref).norm() / ref.norm());
     }
-    INFO("law " << law.index() << ": rel. errors at 32..256 segments " << e[0] << ' ' << e[1] << ' ' << e[2] << ' ' << e[3]);
+    INFO("law " << law.index() << ": rel. errors at 32..256 segments " << e[0] << ' ' << e[1] << ' ' << e[2] << ' '
+                << e[3]);
     CHECK(e[3] < e[0] / 5);
     CHECK(e[3] < 1e-3);
   }
@@ -179,7 +187,8 @@ TEST_CASE("3D: the cylinder quadrature reference against the 2D quadrature and t
   CHECK_THROWS_AS(reference_sphere_force(table, 0.01, -0.02, {0.1, 0, 0}), InputError);
 }
 
-TEST_CASE("3D: the sphere reference, deeper than the radius, against the fully submerged mesh", "[evaluator][reference]") {
+TEST_CASE("3D: the sphere reference, deeper than the radius, against the fully submerged mesh",
+          "[evaluator][reference]") {
   // Once the sphere is wholly under the surface the depth is affine in the centre depth d at
   // every point, so F(d) is affine: the second difference over three submerged depths is zero
   // to the quadrature tolerance (1e-7 per integral; 1e-6 allows their sum). This checks the
@@ -204,7 +213,8 @@ TEST_CASE("3D: the sphere reference, deeper than the radius, against the fully s
   for (int i = 0; i <= 200; ++i)
     for (int j = 0; j <= 400; ++j) {
       const double phi = kPi / 2 * i / 200, psi = 2 * kPi * j / 400;
-      const Stress3 k = li.stress(std::cos(phi), std::sin(phi) * std::cos(psi), std::sin(phi) * std::sin(psi), 1.0, 0.0, 0.0);
+      const Stress3 k =
+          li.stress(std::cos(phi), std::sin(phi) * std::cos(psi), std::sin(phi) * std::sin(psi), 1.0, 0.0, 0.0);
       kmax = std::max(kmax, std::sqrt(k.x * k.x + k.y * k.y + k.z * k.z));
     }
   CHECK(f0.x() < lin.x());
@@ -257,7 +267,8 @@ TEST_CASE("3D: rotation gives each element its own velocity", "[evaluator][motio
   }
 }
 
-TEST_CASE("3D: a spinning body's elements near its axis are at rest as the plain per-face sum says", "[evaluator][motion]") {
+TEST_CASE("3D: a spinning body's elements near its axis are at rest as the plain per-face sum says",
+          "[evaluator][motion]") {
   // A submerged sphere spun about the vertical through its centre with a speed floor of
   // 1 mm/s at 1 rad/s: the triangles at the poles have centroids within 1 mm of the axis and
   // feel nothing, and the state is flagged. The prefilter tests each centroid's velocity in the
@@ -293,7 +304,8 @@ TEST_CASE("3D: a spinning body's elements near its axis are at rest as the plain
   }
 }
 
-TEST_CASE("3D: a turned mesh in float32 (an STL's precision) feels the double mesh's force (issue 38)", "[evaluator][mesh]") {
+TEST_CASE("3D: a turned mesh in float32 (an STL's precision) feels the double mesh's force (issue 38)",
+          "[evaluator][mesh]") {
   // A box turned 30 deg about z (and tilted 0.2 rad about x), its vertices rounded to float as
   // an STL or MuJoCo stores them, dragged along its own x axis: its side faces are parallel to
   // the motion and its front face vertical, both within the rounding's normal error (3-4e-7)
@@ -303,7 +315,8 @@ TEST_CASE("3D: a turned mesh in float32 (an STL's precision) feels the double me
   // loads and levers by about 2e-8 (measured), and no face may change sides.
   const TriMesh box = P::box(0.04, 0.04, 0.01, 0.005);
   for (double tilt : {0.0, 0.2}) {
-    const Matrix3d Rm = (Eigen::AngleAxisd(0.5236, Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt, Vector3d::UnitX())).toRotationMatrix();
+    const Matrix3d Rm =
+        (Eigen::AngleAxisd(0.5236, Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt, Vector3d::UnitX())).toRotationMatrix();
     TriMesh turned = box, turned32 = box;
     for (std::size_t i = 0; i < box.vertices.size(); ++i) {
       turned.vertices[i] = Rm * box.vertices[i];
@@ -436,7 +449,8 @@ TEST_CASE("3D: torque about another point, per-element output and batch agree", 
   }
 }
 
-TEST_CASE("3D: cluster culling and candidate spans change nothing (against the plain per-face sum)", "[evaluator][culling]") {
+TEST_CASE("3D: cluster culling and candidate spans change nothing (against the plain per-face sum)",
+          "[evaluator][culling]") {
   // The evaluator skips clusters that are dry or face away, takes wholly submerged, wholly
   // leading clusters without a per-element test, and sweeps per-cluster candidate spans.
   // Reference: wrench_jacobian's value, which decides every face on its own with no clusters,
@@ -625,7 +639,8 @@ TEST_CASE("3D: the face order of a mesh changes neither the wrench nor the per-e
   for (std::size_t k = 0; k < perm.size(); ++k) shuffled.faces[k] = m.faces[perm[k]];
   const Surface S(m);
   REQUIRE(S.dropped_faces() == 0);
-  for (const Medium3D& med : {Medium3D(PlateTable3D(wedge())), Medium3D(Li3D()), Medium3D(Rft3D()), Medium3D(Generic3D(test::dem_generic()))}) {
+  for (const Medium3D& med : {Medium3D(PlateTable3D(wedge())), Medium3D(Li3D()), Medium3D(Rft3D()),
+                              Medium3D(Generic3D(test::dem_generic()))}) {
     const Evaluator a(std::make_shared<const Surface>(m), med), b(std::make_shared<const Surface>(shuffled), med);
     auto wa = a.make_workspace(true), wb = b.make_workspace(true);
     for (const double z : {0.0, -0.011}) {
@@ -656,7 +671,8 @@ TEST_CASE("3D: a leading ramp makes the force continuous where n . v crosses 0 (
   const Pose X = at(0, 0, -0.03);
   EvalOptions ramp;
   ramp.lead_ramp = 0.05;
-  for (const Medium3D& med : {Medium3D(Li3D()), Medium3D(PlateTable3D(test::dem_table())), Medium3D(Rft3D()), Medium3D(Generic3D(test::dem_generic()))}) {
+  for (const Medium3D& med : {Medium3D(Li3D()), Medium3D(PlateTable3D(test::dem_table())), Medium3D(Rft3D()),
+                              Medium3D(Generic3D(test::dem_generic()))}) {
     const Evaluator ev(std::make_shared<const Surface>(foot), med);
     auto ws = ev.make_workspace();
     const Wrench3D a = ev.evaluate(X, moving({0.1, 0, 0}), ramp, ws);
@@ -716,8 +732,10 @@ TEST_CASE("3D: an underside weight scales the faces looking down, against the sp
     }
     // Pressed down, every leading face looks down: exactly w times the plain sum; pulled up,
     // none does: the plain sum.
-    const Wrench3D dn = run(m, med, at(0, 0, -d), moving({0, 0, -0.1}), o), dn1 = run(m, med, at(0, 0, -d), moving({0, 0, -0.1}), o1);
-    const Wrench3D up = run(m, med, at(0, 0, -d), moving({0, 0, 0.1}), o), up1 = run(m, med, at(0, 0, -d), moving({0, 0, 0.1}), o1);
+    const Wrench3D dn = run(m, med, at(0, 0, -d), moving({0, 0, -0.1}), o),
+                   dn1 = run(m, med, at(0, 0, -d), moving({0, 0, -0.1}), o1);
+    const Wrench3D up = run(m, med, at(0, 0, -d), moving({0, 0, 0.1}), o),
+                   up1 = run(m, med, at(0, 0, -d), moving({0, 0, 0.1}), o1);
     CHECK((dn.F - w * dn1.F).norm() <= 1e-12 * dn1.F.norm());
     CHECK((dn.M - w * dn1.M).norm() <= 1e-12 * dn1.F.norm() * R);
     CHECK((up.F - up1.F).norm() <= 1e-12 * up1.F.norm());
@@ -758,7 +776,8 @@ TEST_CASE("3D: with no underside weight given, each law takes its own default (i
     given.underside_weight = default_underside_weight(med);
     for (const Vector3d& v : {Vector3d(0.1, 0, 0), Vector3d(0.1, 0.02, -0.05)}) {
       if (std::holds_alternative<PlateTable3D>(med) && v.z() != 0.0) continue;  // horizontal drag only
-      const Wrench3D a = run(m, med, at(0, 0, -d), moving(v, {0, 0.5, 0})), b = run(m, med, at(0, 0, -d), moving(v, {0, 0.5, 0}), given);
+      const Wrench3D a = run(m, med, at(0, 0, -d), moving(v, {0, 0.5, 0})),
+                     b = run(m, med, at(0, 0, -d), moving(v, {0, 0.5, 0}), given);
       CHECK(a.F == b.F);
       CHECK(a.M == b.M);
     }
@@ -766,7 +785,8 @@ TEST_CASE("3D: with no underside weight given, each law takes its own default (i
   EvalOptions plain;
   plain.underside_weight = 1.0;
   const double w = kDemWholeUndersideWeight;
-  const Wrench3D dn = run(m, dem, at(0, 0, -d), moving({0, 0, -0.1})), dn1 = run(m, dem, at(0, 0, -d), moving({0, 0, -0.1}), plain);
+  const Wrench3D dn = run(m, dem, at(0, 0, -d), moving({0, 0, -0.1})),
+                 dn1 = run(m, dem, at(0, 0, -d), moving({0, 0, -0.1}), plain);
   CHECK((dn.F - w * dn1.F).norm() <= 1e-12 * dn1.F.norm());
   // The Jacobian (its value from the exact table, not the evaluator's grid): pressed down, 0.85
   // of its own plain sum.
@@ -780,7 +800,8 @@ TEST_CASE("3D: with no underside weight given, each law takes its own default (i
   q.rel_tol = q85.rel_tol = q1.rel_tol = 1e-6;
   q85.underside_weight = w;
   q1.underside_weight = 1.0;
-  const Vector3d r = reference_sphere_force(dem, R, d, {0.1, 0, 0}, q), r85 = reference_sphere_force(dem, R, d, {0.1, 0, 0}, q85);
+  const Vector3d r = reference_sphere_force(dem, R, d, {0.1, 0, 0}, q),
+                 r85 = reference_sphere_force(dem, R, d, {0.1, 0, 0}, q85);
   CHECK(r == r85);
   CHECK((r - reference_sphere_force(dem, R, d, {0.1, 0, 0}, q1)).norm() > 0.02 * r.norm());
 }

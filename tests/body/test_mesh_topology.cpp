@@ -204,8 +204,8 @@ TEST_CASE("topology: arrays wound inward or inconsistently are refused (issue 16
   for (int i = 0; i < n; ++i) {
     const double u = 2 * kPi * i / n;
     for (double s : {-0.005, 0.005})
-      strip.vertices.emplace_back((0.02 + s * std::cos(u / 2)) * std::cos(u), (0.02 + s * std::cos(u / 2)) * std::sin(u),
-                                  s * std::sin(u / 2));
+      strip.vertices.emplace_back((0.02 + s * std::cos(u / 2)) * std::cos(u),
+                                  (0.02 + s * std::cos(u / 2)) * std::sin(u), s * std::sin(u / 2));
   }
   for (int i = 0; i < n; ++i) {
     const int a = 2 * i, b = 2 * i + 1;

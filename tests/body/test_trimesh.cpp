@@ -21,8 +21,11 @@ TEST_CASE("primitives: closed, outward, with the right volume and area", "[trime
   CHECK(P::half_cylinder(0.0254, 0.1, 256).volume() == Approx(kPi * 0.0127 * 0.0127 * 0.05).epsilon(1e-3));
   CHECK(P::cone(0.02, 0.05, 256).volume() == Approx(kPi * 0.0004 * 0.05 / 3).epsilon(1e-3));
   CHECK(P::plate(0.03, 0.1, 0.002, deg2rad(40), 0.01).volume() == Approx(0.03 * 0.1 * 0.002).epsilon(1e-12));
-  const TriMesh poly = P::extrude(CrossSection::polygon({{0, 0}, {0.02, -0.01}, {0.03, 0.01}, {0.015, 0.002}, {0.01, 0.02}}), 0.1, 16);
-  CHECK(poly.volume() == Approx(CrossSection::polygon({{0, 0}, {0.02, -0.01}, {0.03, 0.01}, {0.015, 0.002}, {0.01, 0.02}}).area() * 0.1).epsilon(1e-12));
+  const TriMesh poly =
+      P::extrude(CrossSection::polygon({{0, 0}, {0.02, -0.01}, {0.03, 0.01}, {0.015, 0.002}, {0.01, 0.02}}), 0.1, 16);
+  CHECK(poly.volume() ==
+        Approx(CrossSection::polygon({{0, 0}, {0.02, -0.01}, {0.03, 0.01}, {0.015, 0.002}, {0.01, 0.02}}).area() * 0.1)
+            .epsilon(1e-12));
 }
 
 TEST_CASE("surface: element arrays, dropped faces and refusals", "[surface][errors]") {

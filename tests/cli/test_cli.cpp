@@ -98,7 +98,8 @@ TEST_CASE("the mesh sum and --reference agree, and a shipped table and 'wedge' a
 
 TEST_CASE("the --about option moves the torque point by the r x F rule", "[cli]") {
   const auto j0 = nlohmann::json::parse(run("force --shape square --side 0.02 --depth 0.03 --json").out);
-  const auto j1 = nlohmann::json::parse(run("force --shape square --side 0.02 --depth 0.03 --about 0.1,0.02 --json").out);
+  const auto j1 =
+      nlohmann::json::parse(run("force --shape square --side 0.02 --depth 0.03 --about 0.1,0.02 --json").out);
   Wrench2D w;
   w.Fx = j0.at("Fx").get<double>();
   w.Fz = j0.at("Fz").get<double>();
@@ -110,10 +111,11 @@ TEST_CASE("the --about option moves the torque point by the r x F rule", "[cli]"
 }
 
 TEST_CASE("every shape runs", "[cli]") {
-  for (const std::string& a : std::vector<std::string>{"--shape square --side 0.02", "--shape plate --width 0.02 --angle 45",
-                              "--shape plate --width 0.02 --thickness 0.001 --angle 120",
-                              "--shape ellipse --width 0.03 --height 0.01", "--shape half-cylinder --diameter 0.02 --flip",
-                              "--shape polygon --polygon " + test::source_path("data/shapes/wedge_nose.txt")}) {
+  for (const std::string& a : std::vector<std::string>{
+           "--shape square --side 0.02", "--shape plate --width 0.02 --angle 45",
+           "--shape plate --width 0.02 --thickness 0.001 --angle 120", "--shape ellipse --width 0.03 --height 0.01",
+           "--shape half-cylinder --diameter 0.02 --flip",
+           "--shape polygon --polygon " + test::source_path("data/shapes/wedge_nose.txt")}) {
     INFO(a);
     const Run r = run("force " + a + " --depth 0.05 --json");
     CHECK(r.status == 0);
@@ -165,7 +167,9 @@ TEST_CASE("bad input gives one line naming the culprit and a non-zero exit", "[c
     std::string args, expect;
   };
   const std::string bad_table = std::string(GRFT_TEST_TMP) + "/bad_table.csv";
-  write_file_atomic(bad_table, [](std::ostream& o) { o << "# depth_m: 0.04\n# source: file\nalpha_deg,sigma_Pa,tau_Pa\n0,1,0\n90,-1,0\n180,0,0\n"; });
+  write_file_atomic(bad_table, [](std::ostream& o) {
+    o << "# depth_m: 0.04\n# source: file\nalpha_deg,sigma_Pa,tau_Pa\n0,1,0\n90,-1,0\n180,0,0\n";
+  });
   const Case cases[] = {
       {"force --shape cylinder --diameter -1 --depth 0.04", "--diameter must be > 0"},
       {"force --shape cylinder --diameter nan --depth 0.04", "--diameter must be a finite number"},
@@ -179,7 +183,8 @@ TEST_CASE("bad input gives one line naming the culprit and a non-zero exit", "[c
       {"force --shape cylinder --diameter abc --depth 0.04", "--diameter"},
       {"force --shape plate --width 0.02 --angle 200 --depth 0.04", "--angle must be in [0, 180]"},
       {"force --shape polygon --polygon /nonexistent.txt --depth 0.04", "cannot open '/nonexistent.txt'"},
-      {"force --shape cylinder --diameter 0.02 --depth 0.04 --model /nonexistent.csv", "cannot open '/nonexistent.csv'"},
+      {"force --shape cylinder --diameter 0.02 --depth 0.04 --model /nonexistent.csv",
+       "cannot open '/nonexistent.csv'"},
       {"force --shape cylinder --diameter 0.02 --depth 0.04 --model " + bad_table, "row 2: sigma_Pa -1 is negative"},
       {"force --shape cylinder --diameter 0.02 --depth 0.04 --resolution 2", "at least 3 segments"},
       {"sweep-depth --shape square --side 0.02 --from 0.1 --to 0 --step 0.01", "--to must be >= --from"},
@@ -233,7 +238,10 @@ TEST_CASE("3D: per-element CSV (--edges) adds up to the body's force", "[cli][3d
   // order: rounding, 1e-12 of |F|), and the inactive rows carry nothing.
   const std::string csv = std::string(GRFT_TEST_TMP) + "/sphere_elements.csv";
   std::remove(csv.c_str());
-  const Run r = run("force --body sphere --radius 0.02 --segments 24 --depth 0.05 --velocity 0.1,0,-0.05 --model li2013 --json --edges " + csv);
+  const Run r =
+      run("force --body sphere --radius 0.02 --segments 24 --depth 0.05 --velocity 0.1,0,-0.05 --model li2013 --json "
+          "--edges " +
+          csv);
   REQUIRE(r.status == 0);
   const auto j = nlohmann::json::parse(r.out);
   std::istringstream in(read_file(csv));
@@ -281,7 +289,8 @@ TEST_CASE("mesh options: --merge-vertices and --drop-small take their whole valu
   const Run ref = run("force --mesh " + clean + force, false);
   REQUIRE(ref.status == 0);
   CHECK(run("force --mesh " + seam + force).status == 2);  // open: refused, advising the merge
-  for (const char* opt : {"--merge-vertices", "--merge-vertices=1e-5", "--merge-vertices=0.00001", "--merge-vertices 2e-6"}) {
+  for (const char* opt :
+       {"--merge-vertices", "--merge-vertices=1e-5", "--merge-vertices=0.00001", "--merge-vertices 2e-6"}) {
     INFO(opt);
     const Run r = run("force --mesh " + seam + force + " " + opt, false);
     REQUIRE(r.status == 0);
@@ -315,7 +324,8 @@ TEST_CASE("3D: a force from the light check says what it skipped", "[cli][3d]") 
   write_file_atomic(two, [](std::ostream& o) {
     o << "OFF\n16 12 0\n";
     for (double dx : {0.0, 0.01})
-      for (int k = 0; k < 8; ++k) o << dx + 0.02 * (k & 1) << ' ' << 0.02 * ((k >> 1) & 1) << ' ' << 0.02 * (k >> 2) << '\n';
+      for (int k = 0; k < 8; ++k)
+        o << dx + 0.02 * (k & 1) << ' ' << 0.02 * ((k >> 1) & 1) << ' ' << 0.02 * (k >> 2) << '\n';
     for (int b : {0, 8})
       for (const char* q : {"0 2 3 1", "4 5 7 6", "0 1 5 4", "2 6 7 3", "0 4 6 2", "1 3 7 5"}) {
         std::istringstream in(q);
@@ -333,7 +343,8 @@ TEST_CASE("3D: a force from the light check says what it skipped", "[cli][3d]") 
   CHECK_FALSE(j.at("intersections_checked").get<bool>());
   REQUIRE(j.at("warnings").size() >= 1);
   CHECK_THAT(j.at("warnings").dump(), Contains("not checked") && Contains("count twice"));
-  CHECK_THAT(run("force --mesh " + two + " --unit m --depth 0.05 --light").out, Contains("warning: self-intersections"));
+  CHECK_THAT(run("force --mesh " + two + " --unit m --depth 0.05 --light").out,
+             Contains("warning: self-intersections"));
   // The refusal names the way forward, and --wrap takes it: one body around both boxes.
   CHECK_THAT(full.out, Contains("--wrap"));
   const Run wrapped = run("force --mesh " + two + " --unit m --depth 0.05 --json --wrap=0.05", false);
@@ -365,12 +376,15 @@ TEST_CASE("3D: vtk output, mesh check, and refusals", "[cli][3d][errors]") {
   CHECK_THAT(t.out, Contains("horizontal motion only"));
   CHECK_FALSE(std::ifstream(vtk).good());
   const std::string off = std::string(GRFT_TEST_TMP) + "/tet.off";
-  write_file_atomic(off, [](std::ostream& o) { o << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"; });
+  write_file_atomic(off, [](std::ostream& o) {
+    o << "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  });
   const Run c = run("mesh check " + off + " --unit m");
   CHECK(c.status == 0);
   CHECK_THAT(c.out, Contains("closed, consistently and outward wound") && Contains("piece 0: 4 faces"));
   const std::string open = std::string(GRFT_TEST_TMP) + "/open.off";
-  write_file_atomic(open, [](std::ostream& o) { o << "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n"; });
+  write_file_atomic(
+      open, [](std::ostream& o) { o << "OFF\n4 3 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n"; });
   // A refusal prints the report (the piece, the hole and what would help), then the error.
   const Run b = run("mesh check " + open);
   CHECK(b.status == 2);
@@ -384,14 +398,17 @@ TEST_CASE("3D: vtk output, mesh check, and refusals", "[cli][3d][errors]") {
   CHECK((hole_line >= 7 && hole_line <= 9));
   // Accepted open, flagged; and the force command says so.
   CHECK(run("mesh check " + open + " --open-surface").status == 0);
-  const Run fo = run("force --mesh " + open + " --unit m --open-surface --pose 0,0,-0.5 --velocity 0.1,0,0 --model rft3d");
+  const Run fo =
+      run("force --mesh " + open + " --unit m --open-surface --pose 0,0,-0.5 --velocity 0.1,0,0 --model rft3d");
   CHECK(fo.status == 0);
   CHECK_THAT(fo.out, Contains("OPEN SURFACE"));
   CHECK(run("mesh check " + open + " --fill-holes -1").status == 2);
   CHECK(run("mesh check " + open + " --write " + open + ".xyz").status == 2);
-  for (const std::string a : {"force --body sphere --depth 0.05", "force --body box --size 1,2 --depth 0.1",
-                              "force --body sphere --radius 0.01 --pose 0,0", "force --body sphere --radius 0.01 --depth 0.1 --model nope",
-                              "force --mesh /nonexistent.stl --depth 0.1", "force --body sphere --radius 0.01 --depth 0.1 --velocity 1,nan,0"}) {
+  for (const std::string a :
+       {"force --body sphere --depth 0.05", "force --body box --size 1,2 --depth 0.1",
+        "force --body sphere --radius 0.01 --pose 0,0", "force --body sphere --radius 0.01 --depth 0.1 --model nope",
+        "force --mesh /nonexistent.stl --depth 0.1",
+        "force --body sphere --radius 0.01 --depth 0.1 --velocity 1,nan,0"}) {
     INFO(a);
     const Run e = run(a);
     CHECK(e.status != 0);
@@ -406,7 +423,8 @@ TEST_CASE("the --tolerance option picks a resolution whose estimate meets the ta
   CHECK(j.at("error_estimate").get<double>() <= 1e-4);
   const int n = j.at("segments").get<int>();
   CHECK(n >= 64);
-  const auto ref = nlohmann::json::parse(run("force --shape half-cylinder --diameter 0.0254 --depth 0.04 --reference --json").out);
+  const auto ref =
+      nlohmann::json::parse(run("force --shape half-cylinder --diameter 0.0254 --depth 0.04 --reference --json").out);
   const double err = std::hypot(j.at("Fx").get<double>() - ref.at("Fx").get<double>(),
                                 j.at("Fz").get<double>() - ref.at("Fz").get<double>()) /
                      std::hypot(ref.at("Fx").get<double>(), ref.at("Fz").get<double>());
@@ -417,7 +435,8 @@ TEST_CASE("the --tolerance option picks a resolution whose estimate meets the ta
 
 TEST_CASE("3D --tolerance refines a primitive and meets the target against the quadrature", "[cli][tolerance]") {
   const auto j = nlohmann::json::parse(
-      run("force --body sphere --radius 0.02 --depth 0.05 --model li2013 --velocity 0.1,0,0 --tolerance 1e-2 --json").out);
+      run("force --body sphere --radius 0.02 --depth 0.05 --model li2013 --velocity 0.1,0,0 --tolerance 1e-2 --json")
+          .out);
   CHECK(j.at("error_estimate").get<double>() <= 1e-2);
   const int n = j.at("resolution").get<int>();
   CHECK(n >= 32);
@@ -454,7 +473,8 @@ TEST_CASE("dem export-lammps and import-lammps: a small scene out and refusals",
   // scene LAMMPS has not run names what is missing, and impossible inputs are refused.
   const std::string dir = std::string(GRFT_TEST_TMP) + "/cli_lammps";
   std::system(("rm -rf '" + dir + "'").c_str());
-  const Run e = run("dem export-lammps --lx 24 --ly 4 --fill-depth 14 --depth 6 --travel 2 --alphas 90 --quiet -o " + dir);
+  const Run e =
+      run("dem export-lammps --lx 24 --ly 4 --fill-depth 14 --depth 6 --travel 2 --alphas 90 --quiet -o " + dir);
   REQUIRE(e.status == 0);
   CHECK_THAT(e.out, Contains("exported 1 plate angle(s)"));
   CHECK(std::ifstream(dir + "/alpha_90.000/in.drag").good());
@@ -611,7 +631,8 @@ TEST_CASE("dem generic-sweep refuses grids and paths that cannot make a table, b
                                                {"--bed /nonexistent.grftdem", "--fill-depth"}});
 }
 
-TEST_CASE("dem: the medium preset runs the paper's scene to the bit, and progress leaves stderr's format alone", "[cli][dem]") {
+TEST_CASE("dem: the medium preset runs the paper's scene to the bit, and progress leaves stderr's format alone",
+          "[cli][dem]") {
   // One bed, made with progress on: the bed's report after the progress lines keeps its own
   // number format (the time step in seconds, not "0.0000").
   const std::string bed = std::string(GRFT_TEST_TMP) + "/fmt_bed.grftdem";
@@ -625,7 +646,8 @@ TEST_CASE("dem: the medium preset runs the paper's scene to the bit, and progres
   const std::string scene = "dem intruder" + box + " --bed " + bed + " --depth 2.5 --travel 1 --shape square "
                             "--size 0.005 --json --threads 2";
   const Run a = run(scene + " --quiet", false);
-  const Run b = run(scene + " --quiet --medium " + std::string(GRFT_SOURCE_DIR) + "/data/media/glass_ding2011.json", false);
+  const Run b =
+      run(scene + " --quiet --medium " + std::string(GRFT_SOURCE_DIR) + "/data/media/glass_ding2011.json", false);
   REQUIRE(a.status == 0);
   REQUIRE(b.status == 0);
   auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
@@ -701,7 +723,8 @@ TEST_CASE("dem plate-sweep killed with SIGKILL at several points and resumed end
   std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
   const std::string scene = "--lx 20 --ly 3.6 --fill-depth 14 --seed 7 --quiet --threads 1";
   REQUIRE(run("dem bed " + scene + " -o " + bed).status == 0);
-  const std::string sweep = "dem plate-sweep " + scene + " --bed " + bed + " --depth 5 --travel 1 --alphas 0,90,180 -o ";
+  const std::string sweep =
+      "dem plate-sweep " + scene + " --bed " + bed + " --depth 5 --travel 1 --alphas 0,90,180 -o ";
   const auto t0 = std::chrono::steady_clock::now();
   REQUIRE(run(sweep + dir + "/whole.csv").status == 0);
   const double angle_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / 3;
@@ -727,7 +750,8 @@ TEST_CASE("force: a 2D shape in any direction and turning, with li2013 and a gen
           "(issue 19)", "[cli]") {
   const std::string gen = std::string(GRFT_TEST_TMP) + "/generic_li.csv";
   GenericTable::from_li2013(Li2013(), 15.0).write_csv(gen);
-  const std::string base = "force --shape cylinder --diameter 0.0254 --depth 0.04 --json --velocity 0.05,0,-0.1 --omega 0,4,0";
+  const std::string base =
+      "force --shape cylinder --diameter 0.0254 --depth 0.04 --json --velocity 0.05,0,-0.1 --omega 0,4,0";
   Options2D o;
   o.velocity = {0.05, -0.1};
   o.omega = 4.0;
@@ -768,7 +792,8 @@ TEST_CASE("force: Li 2013's tension rule, clipped by default, published with --t
     INFO(flag << "\n" << r.out);
     REQUIRE(r.status == 0);
     const auto j = nlohmann::json::parse(r.out);
-    const Wrench2D w = integrate(Li2013(Li2013::kZetaGlassBeads, Li2013Coefficients::generic(), rule), poly, {0.04, 0.1});
+    const Wrench2D w =
+        integrate(Li2013(Li2013::kZetaGlassBeads, Li2013Coefficients::generic(), rule), poly, {0.04, 0.1});
     CHECK(j.at("Fx").get<double>() == w.Fx);
     CHECK(j.at("Fz").get<double>() == w.Fz);
     CHECK(j.at("inputs").at("tension").get<std::string>() == (rule == TensionRule::clipped ? "clipped" : "allowed"));
@@ -787,8 +812,10 @@ TEST_CASE("force: a 3D body under a generic table, as the library gives it, and 
   // --model generic:FILE (and a generic table's bare file name) on a 3D body: Generic3D of the
   // same table, to the bit (the same code path); the JSON names the law and its table.
   const std::string gen = test::source_path("data/tables/generic_glass_ding2011.csv");
-  const std::string base = "force --body sphere --radius 0.02 --segments 32 --pose 0,0,-0.01 --json --velocity 0.06,0.02,-0.08";
-  const Evaluator ev(std::make_shared<const Surface>(primitives::sphere(0.02, 32, 17)), Generic3D(GenericTable::read_csv(gen)));
+  const std::string base =
+      "force --body sphere --radius 0.02 --segments 32 --pose 0,0,-0.01 --json --velocity 0.06,0.02,-0.08";
+  const Evaluator ev(std::make_shared<const Surface>(primitives::sphere(0.02, 32, 17)),
+                     Generic3D(GenericTable::read_csv(gen)));
   auto ws = ev.make_workspace();
   Pose X;
   X.p_WB = Eigen::Vector3d(0, 0, -0.01);
@@ -957,7 +984,8 @@ TEST_CASE("3D: gravity is a medium parameter, and the JSON echoes every medium p
   CHECK(m.at("rft_mu").get<double>() == 0.36);
   CHECK(m.at("rft_mu_surface").get<double>() == 0.27);
   CHECK(m.at("xi_n").get<double>() == Approx(Rft3D(Rft3D::Parameters{1530.0, 0.36, 0.27, 1.62}).xi_n()));
-  const auto li = nlohmann::json::parse(run("force --body sphere --radius 0.02 --pose 0,0,-0.03 --model li2013 --json").out);
+  const auto li =
+      nlohmann::json::parse(run("force --body sphere --radius 0.02 --pose 0,0,-0.03 --model li2013 --json").out);
   CHECK(li.at("inputs").at("medium").at("zeta").get<double>() == Li2013::kZetaGlassBeads);
   const auto tb = nlohmann::json::parse(run("force --body sphere --radius 0.02 --pose 0,0,-0.03 --json").out);
   CHECK(tb.at("inputs").at("medium").at("table_source") == "wedge");
@@ -977,15 +1005,20 @@ TEST_CASE("3D: --lead-ramp is validated, echoed and makes the force continuous (
   check_refused(foot, "--lead-ramp", {"-0.1", "1", "nan"}, "--lead-ramp");
 }
 
-TEST_CASE("the underside weight option in 2D and 3D: validated, echoed, and exactly w times a pressed body's force (issue 20)",
-          "[cli][underside]") {
+TEST_CASE(
+    "the underside weight option in 2D and 3D: validated, echoed, and exactly w times a pressed body's force (issue "
+    "20)",
+    "[cli][underside]") {
   // Pressed down, every leading face of a cylinder or sphere looks down: the force is w times
   // the plain one (to the JSON's digits).
-  const std::string rod = "force --shape cylinder --diameter 0.0254 --depth 0.04 --velocity 0,0,-0.1 --model li2013 --json";
-  const std::string ball = "force --body sphere --radius 0.0127 --pose 0,0,-0.04 --velocity 0,0,-0.1 --model li2013 --json";
+  const std::string rod =
+      "force --shape cylinder --diameter 0.0254 --depth 0.04 --velocity 0,0,-0.1 --model li2013 --json";
+  const std::string ball =
+      "force --body sphere --radius 0.0127 --pose 0,0,-0.04 --velocity 0,0,-0.1 --model li2013 --json";
   for (const std::string& base : {rod, ball}) {
     INFO(base);
-    const auto j1 = nlohmann::json::parse(run(base).out), j9 = nlohmann::json::parse(run(base + " --underside-weight 0.9").out);
+    const auto j1 = nlohmann::json::parse(run(base).out),
+               j9 = nlohmann::json::parse(run(base + " --underside-weight 0.9").out);
     CHECK(j9.at("Fz").get<double>() == Approx(0.9 * j1.at("Fz").get<double>()).epsilon(1e-12));
     CHECK(j9.at("inputs").at("underside_weight").get<double>() == 0.9);
     CHECK(j1.at("inputs").at("underside_weight").get<double>() == 1.0);
@@ -1001,7 +1034,8 @@ TEST_CASE("the underside weight option in 2D and 3D: validated, echoed, and exac
     INFO(g);
     const auto d = nlohmann::json::parse(run(g + " --json").out);
     const auto p = nlohmann::json::parse(run(g + " --json --underside-weight 1").out);
-    const auto l = nlohmann::json::parse(run(base.substr(0, base.find(" --model")) + " --model generic-leading:" + gen + " --json").out);
+    const auto l = nlohmann::json::parse(
+        run(base.substr(0, base.find(" --model")) + " --model generic-leading:" + gen + " --json").out);
     CHECK(d.at("inputs").at("underside_weight").get<double>() == 0.85);
     CHECK(d.at("inputs").at("underside_weight_from") == "law default");
     CHECK(d.at("Fz").get<double>() == Approx(0.85 * p.at("Fz").get<double>()).epsilon(1e-12));
@@ -1010,7 +1044,8 @@ TEST_CASE("the underside weight option in 2D and 3D: validated, echoed, and exac
   }
 }
 
-TEST_CASE("meshes in other units: --unit, a size warning, and refusals (issue 16, defects 2 and 7)", "[cli][3d][errors]") {
+TEST_CASE("meshes in other units: --unit, a size warning, and refusals (issue 16, defects 2 and 7)",
+          "[cli][3d][errors]") {
   // A 40 mm cube written in millimetres: read as metres it is a 40 m body. grft says so on
   // stderr and in the JSON, and --unit mm (or --mesh-scale 1e-3) reads it right.
   const std::string mm = std::string(GRFT_TEST_TMP) + "/cube_mm.off";
@@ -1061,7 +1096,8 @@ TEST_CASE("dem intruder: a mesh intruder turns about any axis (--omega-axis, iss
   dem::Grains g;
   for (int i = 0; i < 5; ++i)
     for (int j = 0; j < 5; ++j)
-      for (int k = 0; k < 9; ++k) g.add((i + 0.5) * lx / 5, (j + 0.5) * ly / 5, r + k * 2.05 * r, r, dem::GrainSpec{}.mass(2 * r));
+      for (int k = 0; k < 9; ++k)
+        g.add((i + 0.5) * lx / 5, (j + 0.5) * ly / 5, r + k * 2.05 * r, r, dem::GrainSpec{}.mass(2 * r));
   const dem::World w(dem::Box{lx, ly, false}, dem::GrainSpec{}, dem::ContactLaw{}, dem::Numerics{}, std::move(g));
   dem::write_checkpoint(bed, w, {(2 + 8 * 2.05) * r, 0.5, 1});  // the surface: the top layer's tops
   const std::string series = dir + "/spin_series.csv";

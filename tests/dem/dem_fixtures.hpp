@@ -12,7 +12,8 @@ namespace grft::test {
 inline dem::Box small_box() { return {0.1, 0.012}; }
 
 /// A World holding the given grains with the paper's law (or `law`), no intruder.
-inline dem::World world_of(dem::Grains g, dem::ContactLaw law = {}, dem::Numerics num = {}, dem::Box box = small_box()) {
+inline dem::World world_of(dem::Grains g, dem::ContactLaw law = {}, dem::Numerics num = {},
+                           dem::Box box = small_box()) {
   return dem::World(box, dem::GrainSpec{}, law, num, std::move(g));
 }
 

@@ -152,7 +152,8 @@ TEST_CASE("dem contact: the history spring sticks, then slides at the Coulomb ca
   g.vz[1] = u;
   World w(grft::test::small_box(), GrainSpec{}, law, Numerics{}, std::move(g));
   w.set_gravity(0.0);
-  const double s = std::sqrt(delta), fn = law.k * delta * s, kt = law.tangential_ratio * 1.5 * law.k * s, gt = law.gn * s;
+  const double s = std::sqrt(delta), fn = law.k * delta * s, kt = law.tangential_ratio * 1.5 * law.k * s,
+               gt = law.gn * s;
   const double dt = w.dt();
   w.step(0);  // the evaluation at t = 0 reads the (empty) spring and stores nothing
   int stuck = 0, slid = 0;
@@ -235,7 +236,8 @@ TEST_CASE("dem contact: the Hookean law's collision against its closed form, in 
   // Real grains in a World (the pair loop and the wall loop): within the same first-order bound
   // of the ODE, at the World's own step (its lightest pair's period over 40).
   const double mw = kSpec.mass(d), dt_world = undamped_collision(law, law.k, kMs / 2, 0.5).duration / 40.0;
-  const Pair real[] = {{"pair in a World", 0.5 * mw, 0.5 * d, 0.5 * d, false}, {"wall in a World", mw, 0.5 * d, 0, true}};
+  const Pair real[] = {{"pair in a World", 0.5 * mw, 0.5 * d, 0.5 * d, false},
+                       {"wall in a World", mw, 0.5 * d, 0, true}};
   for (const Pair& p : real) {
     INFO(p.name);
     CHECK(std::abs(world_restitution(p, 0.4, law) - collide_ode(law, p.m_eff, 0.4).restitution) <=

@@ -82,8 +82,9 @@ TEST_CASE("dem generic sweep: a plate pushed down, pulled up and dragged, the re
   {
     BedInfo info;
     const World w = read_checkpoint(bed, info, c.bed.numerics.threads);
-    const IntrusionResult r = intrude(w, info.surface_z, grft::CrossSection::plate(c.plate_width, c.plate_thickness, M_PI / 2),
-                                      generic_motion(c, 90, 0));
+    const IntrusionResult r =
+        intrude(w, info.surface_z, grft::CrossSection::plate(c.plate_width, c.plate_thickness, M_PI / 2),
+                generic_motion(c, 90, 0));
     const SegmentSummary& win = r.segments.at(1);
     std::vector<double> fx;
     for (std::size_t s = win.first; s < win.end; ++s) fx.push_back(-r.fx_at(s));
@@ -108,7 +109,8 @@ TEST_CASE("dem generic sweep: a plate pushed down, pulled up and dragged, the re
   // The table: read back with both faces; the fold lines hold exactly.
   const GenericTable whole = GenericTable::read_csv(out, GenericFace::whole),
                      lead = GenericTable::read_csv(out, GenericFace::leading);
-  CHECK(GenericTable::read_csv(out).metadata().get("columns_read") == "whole");  // the default, by evidence (docs/model_error.md)
+  CHECK(GenericTable::read_csv(out).metadata().get("columns_read") ==
+        "whole");  // the default, by evidence (docs/model_error.md)
   CHECK(whole.alpha(0.0, M_PI / 2)[1] == Approx(down.az));
   CHECK(lead.alpha(M_PI / 2, 0.0)[0] == Approx(drag.lead_ax));
   CHECK(whole.metadata().get("source") == "dem");

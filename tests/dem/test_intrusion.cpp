@@ -38,7 +38,8 @@ TEST_CASE("dem intrusion: bad motions and impossible starts are refused before a
   c.motion = {{{0.1, 0.0}, 0.0, -1.0}};
   CHECK_THROWS_WITH(intrude(*bed.world, bed.report.surface_z, cyl, c), Catch::Contains("segment 1: the duration"));
   c.motion = {{{0.1, 0.0}, 0.0, 0.01}, {{0.0, 0.0}, 0.0, 0.01}};
-  CHECK_THROWS_WITH(intrude(*bed.world, bed.report.surface_z, cyl, c), Catch::Contains("segment 2: the body does not move"));
+  CHECK_THROWS_WITH(intrude(*bed.world, bed.report.surface_z, cyl, c),
+                    Catch::Contains("segment 2: the body does not move"));
   c.motion = {{{std::nan(""), 0.0}, 0.0, 0.01}};
   CHECK_THROWS_WITH(intrude(*bed.world, bed.report.surface_z, cyl, c), Catch::Contains("finite"));
   // Pressed through the floor: refused, naming the floor and by how much to deepen the bed.
@@ -67,7 +68,8 @@ TEST_CASE("dem intrusion: a scene sized for the intruder holds its motion with t
   IntrusionConfig wide = c;
   wide.margin_scale = 1.5;
   const SceneSize w = size_scene(cyl, wide, g);
-  CHECK(w.lx == Approx(0.02 + 0.0254 + 1.5 * (kAheadDepths * deepest + std::max(kBehindGrains * d, 0.0254))).epsilon(1e-12));
+  CHECK(w.lx ==
+        Approx(0.02 + 0.0254 + 1.5 * (kAheadDepths * deepest + std::max(kBehindGrains * d, 0.0254))).epsilon(1e-12));
   CHECK(w.fill_depth == Approx(deepest + 1.5 * kBelowWidths * 0.0254 + d).epsilon(1e-12));
   CHECK(w.start_x == Approx(s.start_x + 0.5 * std::max(kBehindGrains * d, 0.0254)).epsilon(1e-12));
   wide.margin_scale = 0.1;

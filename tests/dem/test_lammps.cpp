@@ -86,7 +86,8 @@ TEST_CASE("export writes the same grains and a complete deck, and refuses anothe
       CHECK_THAT(deck, Contains(must));
     // One run of the whole drag: per_sample x samples steps, as grft's drag() takes.
     const long per = std::lround(cfg.drag.sample_travel / cfg.drag.speed / bed.world->dt());
-    const long n = static_cast<long>(std::floor(cfg.drag.travel / (static_cast<double>(per) * bed.world->dt() * cfg.drag.speed)));
+    const long n =
+        static_cast<long>(std::floor(cfg.drag.travel / (static_cast<double>(per) * bed.world->dt() * cfg.drag.speed)));
     CHECK_THAT(deck, Contains("\nrun " + std::to_string(per * n) + "\n"));
   }
   // The same scene again is fine; another scene in the same directory is refused.

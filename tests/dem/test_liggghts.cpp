@@ -74,7 +74,8 @@ TEST_CASE("LIGGGHTS hertz/stiffness coefficients give grft's contact law term by
           CHECK(liggghts_fn(c, R, m, delta, rate) == Approx(want).epsilon(kMapTol).margin(1e-300));
           if (law->history) {
             // the spring k_t = ratio (3/2) k sqrt(delta) and the damping G_n sqrt(delta)
-            CHECK(c.kt * std::sqrt(R * delta) == Approx(law->tangential_ratio * 1.5 * k * std::sqrt(delta)).epsilon(kMapTol));
+            CHECK(c.kt * std::sqrt(R * delta) ==
+                  Approx(law->tangential_ratio * 1.5 * k * std::sqrt(delta)).epsilon(kMapTol));
             CHECK(c.gammat * m * std::sqrt(R * delta) == Approx(law->gn * std::sqrt(delta)).epsilon(kMapTol));
           }
         }

@@ -42,7 +42,8 @@ TEST_CASE("LIGGGHTS runs an exported mesh scene: a drag, then a turn, as grft's 
   REQUIRE(turn.has_stats);
   INFO("drag: LIGGGHTS F_x " << drag.fx.mean << " +- " << drag.fx.stderr_ << ", grft " << own_drag.fx.mean << " +- "
                              << own_drag.fx.stderr_ << "; turn: M_y " << turn.torque.mean << " +- "
-                             << turn.torque.stderr_ << ", grft " << own_turn.torque.mean << " +- " << own_turn.torque.stderr_);
+                             << turn.torque.stderr_ << ", grft " << own_turn.torque.mean << " +- "
+                             << own_turn.torque.stderr_);
   // Physics: the grains resist the drag (F_x < 0) and the turn (M_y against omega_y > 0).
   CHECK(drag.fx.mean < -3 * drag.fx.stderr_);
   CHECK(turn.torque.mean < -3 * turn.torque.stderr_);

@@ -74,9 +74,9 @@ TEST_CASE("dem medium: mass fractions, one size and a uniform range", "[dem]") {
   CHECK(one.grains.d_small == 0.002);
   CHECK(one.grains.d_large == 0.002);
   CHECK(one.grains.mean_diameter() == 0.002);
-  const DemMedium u = parse_medium(
-      with(R"("diameters_m": [0.003, 0.0034], "number_fractions": [0.5, 0.5])", R"("diameter_range_m": [0.002, 0.004])"),
-      "t");
+  const DemMedium u = parse_medium(with(R"("diameters_m": [0.003, 0.0034], "number_fractions": [0.5, 0.5])",
+                                        R"("diameter_range_m": [0.002, 0.004])"),
+                                   "t");
   REQUIRE(u.grains.uniform);
   // Closed forms over d uniform in [2, 4] mm: mean d^3 = (4^4 - 2^4) / (4 * 2) mm^3 = 30 mm^3.
   CHECK(u.grains.mean_volume() == Approx(kPi / 6 * 30e-9).epsilon(1e-12));
@@ -193,7 +193,8 @@ TEST_CASE("dem medium: malformed files are refused with the key and what was exp
           "either 'damping_gn' or 'restitution'");
   refused(with(R"("damping_gn": 15)", R"("damping_gn": 15, "tangential": "mindlin")"), "not a tangential law");
   refused(with(R"("damping_gn": 15)", R"("damping_gn": 15, "tangential_stiffness_ratio": 0.8)"), "history-spring");
-  refused(with(R"("damping_gn": 15)", R"("damping_gn": 15, "tangential": "history-spring", "tangential_stiffness_ratio": 3)"),
+  refused(with(R"("damping_gn": 15)",
+               R"("damping_gn": 15, "tangential": "history-spring", "tangential_stiffness_ratio": 3)"),
           "tangential_ratio");
   refused(with(R"("damping_gn": 15)", R"("damping_gn": 15, "slip_speed_m_s": 0)"), "slip_speed");
   refused(with(R"("stiffness_k": 2e6, )", ""), "either 'stiffness_k'");
@@ -302,7 +303,8 @@ TEST_CASE("dem medium: the Silbert 2001 Hookean preset is Silbert's reduced Hook
   // speed; Silbert's 0.88 is that law's restitution with an attractive tail, exp(-pi a / w_d).
   for (const double v : {0.1, 1.0}) {
     const CollisionResult o = collide_ode(m.law, 0.5 * mass, v);
-    CHECK(o.restitution == Approx(grft::test::hooke_closed_form(m.law.k, m.law.gn, 0.5 * mass, v).restitution).epsilon(1e-8));
+    CHECK(o.restitution ==
+          Approx(grft::test::hooke_closed_form(m.law.k, m.law.gn, 0.5 * mass, v).restitution).epsilon(1e-8));
   }
   const double a = gamma_n / 2, wd = std::sqrt(2 * kn / mass - a * a);
   CHECK(std::exp(-kPi * a / wd) == Approx(0.88).margin(5e-3));

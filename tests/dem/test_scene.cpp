@@ -194,7 +194,8 @@ TEST_CASE("dem sweep: a tiny sweep writes a valid table, resumes, and refuses ot
   CHECK(t.rows()[1].sigma_Pa > 0);
   // Resume: every angle is kept (no DEM run: the rows are read back exactly).
   int kept = 0;
-  const auto again = plate_sweep(c, out, [&](double, const std::string& s) { kept += s.find("kept") != std::string::npos; });
+  const auto again =
+      plate_sweep(c, out, [&](double, const std::string& s) { kept += s.find("kept") != std::string::npos; });
   CHECK(kept == 3);
   CHECK(again[1].stress.sigma == rows[1].stress.sigma);
   // Other parameters into the same work directory are refused.

@@ -119,7 +119,8 @@ TEST_CASE("dem surface elements: a tilted or turning body's pieces follow it", "
   // force and each piece is loaded from outside.
   const SmallBed& bed = small_bed();
   const double u = kPD;
-  const CrossSection bar = CrossSection::polygon({{-1.5 * u, -0.5 * u}, {1.5 * u, -0.5 * u}, {1.5 * u, 0.5 * u}, {-1.5 * u, 0.5 * u}}, "bar");
+  const CrossSection bar = CrossSection::polygon(
+      {{-1.5 * u, -0.5 * u}, {1.5 * u, -0.5 * u}, {1.5 * u, 0.5 * u}, {-1.5 * u, 0.5 * u}}, "bar");
   const bool turning = GENERATE(false, true);
   IntrusionConfig c;
   c.depth = 4 * kPD;

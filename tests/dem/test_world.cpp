@@ -346,7 +346,8 @@ TEST_CASE("dem world: a sparse gas of grains gets the reference forces", "[dem]"
         scale = std::max(scale, std::abs(ref[c][i]));
         worst = std::max(worst, std::abs(fast[c][i] - ref[c][i]));
       }
-    INFO("threads " << threads << ": " << pairs << " pairs in contact; largest difference " << worst << " of " << scale);
+    INFO("threads " << threads << ": " << pairs << " pairs in contact; largest difference " << worst << " of "
+                    << scale);
     REQUIRE(scale > 0.0);
     CHECK(worst <= 1e-12 * scale);
   }

@@ -25,7 +25,9 @@ ModelSpec spec_of(const nlohmann::json& c) {
   s.spelling = Spelling::keyword;
   s.model = c.at("model");
   const auto& o = c.at("options");
-  const auto num = [&](const char* k) { return o.contains(k) ? std::optional<double>(o[k].get<double>()) : std::nullopt; };
+  const auto num = [&](const char* k) {
+    return o.contains(k) ? std::optional<double>(o[k].get<double>()) : std::nullopt;
+  };
   s.zeta = num("zeta");
   s.gravity = num("gravity");
   s.finite_body_scale = num("finite_body_scale");

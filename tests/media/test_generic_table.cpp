@@ -26,7 +26,9 @@ namespace {
 // h * 4/27 (the largest of |t (1 - t)^2| and |t^2 (1 - t)|). The beta interpolants feed the gamma
 // one through weights whose absolute sum is at most 1.25 (Catmull-Rom's), hence the factor.
 double hermite_bound(double h, double M3, double M4, double G3, double G4) {
-  const auto along = [h](double m3, double m4) { return 4.0 / 27.0 * h * h * h / 6.0 * m3 + h * h * h * h / 384.0 * m4; };
+  const auto along = [h](double m3, double m4) {
+    return 4.0 / 27.0 * h * h * h / 6.0 * m3 + h * h * h * h / 384.0 * m4;
+  };
   return 1.25 * along(M3, M4) + along(G3, G4);
 }
 
@@ -419,7 +421,8 @@ TEST_CASE("generic table: the shipped 10-degree table repeats the 15-degree one 
   CHECK(c.largest < 4.0);
 }
 
-TEST_CASE("generic table: the shipped refined table reads, and its probes file holds its own interpolation", "[generic]") {
+TEST_CASE("generic table: the shipped refined table reads, and its probes file holds its own interpolation",
+          "[generic]") {
   // data/tables/generic_refined_glass_ding2011.csv: the 15-degree grid plus +-37.5 and +-52.5
   // degrees on both axes (17 x 17 nodes), and beside it the DEM probes off the grid with the
   // table's interpolation there, as the sweep wrote them. Reading the table and interpolating
@@ -499,7 +502,8 @@ TEST_CASE("generic table: the crease interpolant keeps the kink along gamma = -b
   }
   // with_interpolant keeps the rows; crease on a grid that is not uniform alike is refused.
   CHECK(tensor.with_interpolant(GenericInterpolant::crease).alpha(0.4, -0.1) == crease.alpha(0.4, -0.1));
-  const GenericTable refined = GenericTable::read_csv(test::source_path("data/tables/generic_refined_glass_ding2011.csv"));
+  const GenericTable refined =
+      GenericTable::read_csv(test::source_path("data/tables/generic_refined_glass_ding2011.csv"));
   CHECK(refined.interpolant() == GenericInterpolant::tensor);
   CHECK_THROWS_WITH(refined.with_interpolant(GenericInterpolant::crease),
                     Contains("crease interpolant needs a uniform grid with the same step"));

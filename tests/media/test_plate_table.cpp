@@ -14,7 +14,9 @@ using Catch::Contains;
 
 namespace {
 const std::string kHead = "# depth_m: 0.04\n# source: file\nalpha_deg,sigma_Pa,tau_Pa\n";
-PlateTable parse(const std::string& body, const std::string& head = kHead) { return PlateTable::parse_csv(head + body, "t.csv"); }
+PlateTable parse(const std::string& body, const std::string& head = kHead) {
+  return PlateTable::parse_csv(head + body, "t.csv");
+}
 }  // namespace
 
 TEST_CASE("plate table: CSV round trip is exact, with and without error columns", "[plate_table]") {
@@ -106,9 +108,10 @@ TEST_CASE("plate table: each class of bad input is refused with the row and the 
   CHECK_THROWS_WITH(parse("", "# depth_m: 0.04\n# depth_m: 0.05\n# source: file\nalpha_deg,sigma_Pa,tau_Pa\n"),
                     Contains("given twice"));
   CHECK_THROWS_WITH(PlateTable::parse_csv("# depth_m: 0.04\n# source: file\n", "t.csv"), Contains("no column header"));
-  CHECK_THROWS_WITH(PlateTable::parse_csv("# depth_m: 0.04\n# source: dem\nalpha_deg,sigma_Pa,tau_Pa,sigma_err_Pa,tau_err_Pa\n"
-                                          "0,1,0,0.1,-0.1\n90,3,0,1,1\n180,0,0,1,1\n"),
-                    Contains("row 1") && Contains("tau_err_Pa"));
+  CHECK_THROWS_WITH(
+      PlateTable::parse_csv("# depth_m: 0.04\n# source: dem\nalpha_deg,sigma_Pa,tau_Pa,sigma_err_Pa,tau_err_Pa\n"
+                            "0,1,0,0.1,-0.1\n90,3,0,1,1\n180,0,0,1,1\n"),
+      Contains("row 1") && Contains("tau_err_Pa"));
   CHECK_THROWS_AS(PlateTable::read_csv("/nonexistent/table.csv"), InputError);
 }
 

@@ -39,7 +39,8 @@ TEST_CASE("table statistics: the held-out score is |error| / sigma, exactly, and
   CHECK(c.coarse.gammas_deg().size() == 7);
   std::size_t independent_dropped = 0;
   for (const auto& r : rows)
-    if (independent_node(r) && (std::fmod(std::abs(r.beta_deg), 30.0) != 0.0 || std::fmod(std::abs(r.gamma_deg), 30.0) != 0.0))
+    if (independent_node(r) &&
+        (std::fmod(std::abs(r.beta_deg), 30.0) != 0.0 || std::fmod(std::abs(r.gamma_deg), 30.0) != 0.0))
       ++independent_dropped;
   CHECK(c.dropped.size() == independent_dropped);
   CHECK_THROWS_WITH(coarsened(t, 5), Catch::Contains("must divide"));

@@ -29,7 +29,9 @@ std::vector<int> all_faces(const TriMesh& m) {
   return f;
 }
 
-std::size_t passed(const std::vector<char>& ok) { return static_cast<std::size_t>(std::count(ok.begin(), ok.end(), 1)); }
+std::size_t passed(const std::vector<char>& ok) {
+  return static_cast<std::size_t>(std::count(ok.begin(), ok.end(), 1));
+}
 
 // A flat n x n grid of unit squares, two triangles each, in the plane z = 0, wound upward.
 TriMesh grid(int n) {
@@ -95,7 +97,8 @@ TEST_CASE("fan certificate: every vertex of clean closed and open surfaces passe
   CHECK(check_against_all_pairs(mixed) == 0);
 }
 
-TEST_CASE("fan certificate refuses fans that overlap themselves, and the exact test finds them", "[mesh][intersections]") {
+TEST_CASE("fan certificate refuses fans that overlap themselves, and the exact test finds them",
+          "[mesh][intersections]") {
   SECTION("a fan winding twice around its vertex (six sectors of 120 degrees)") {
     TriMesh m;
     m.vertices.emplace_back(0, 0, 0);
@@ -152,7 +155,8 @@ TEST_CASE("intersecting faces: the broad phase finds what testing every pair fin
     CHECK(check_against_all_pairs(m) > 0);
   }
   SECTION("two overlapping spheres and one large triangle through both (mixed sizes)") {
-    TriMesh m = test::joined(primitives::sphere(1.0, 40, 21), test::moved(primitives::sphere(1.0, 24, 13), Vector3d(1.2, 0.3, 0.1)));
+    TriMesh m = test::joined(primitives::sphere(1.0, 40, 21),
+                             test::moved(primitives::sphere(1.0, 24, 13), Vector3d(1.2, 0.3, 0.1)));
     const int n = static_cast<int>(m.vertices.size());
     m.vertices.insert(m.vertices.end(), {Vector3d(-3, -3, 0.05), Vector3d(5, -3, 0.05), Vector3d(0.5, 5, 0.05)});
     m.faces.push_back({n, n + 1, n + 2});

@@ -63,24 +63,30 @@ void binary_stl(const std::string& path, const TriMesh& m) {
 
 std::string off(const TriMesh& m) {
   std::string s = "OFF\n" + std::to_string(m.vertices.size()) + " " + std::to_string(m.faces.size()) + " 0\n";
-  for (const auto& v : m.vertices) s += std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
-  for (const auto& f : m.faces) s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
+  for (const auto& v : m.vertices)
+    s += std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+  for (const auto& f : m.faces)
+    s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
   return s;
 }
 
 std::string obj(const TriMesh& m) {
   std::string s;
-  for (const auto& v : m.vertices) s += "v " + std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
-  for (const auto& f : m.faces) s += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
+  for (const auto& v : m.vertices)
+    s += "v " + std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+  for (const auto& f : m.faces)
+    s += "f " + std::to_string(f[0] + 1) + " " + std::to_string(f[1] + 1) + " " + std::to_string(f[2] + 1) + "\n";
   return s;
 }
 
 std::string ply(const TriMesh& m) {
   std::string s = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(m.vertices.size()) +
-                  "\nproperty float x\nproperty float y\nproperty float z\nelement face " + std::to_string(m.faces.size()) +
-                  "\nproperty list uchar int vertex_indices\nend_header\n";
-  for (const auto& v : m.vertices) s += std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
-  for (const auto& f : m.faces) s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
+                  "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+                  std::to_string(m.faces.size()) + "\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& v : m.vertices)
+    s += std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+  for (const auto& f : m.faces)
+    s += "3 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + "\n";
   return s;
 }
 }  // namespace
@@ -150,8 +156,8 @@ TEST_CASE("meshes: each broken class gets its own clear error", "[mesh][io][erro
   for (auto& v : shifted.vertices) two.vertices.push_back(v + Eigen::Vector3d(0.004, 0.003, 0.002));
   for (auto f : shifted.faces) two.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
   // Two clean pieces crossing each other overlap; that is not a self-intersection (defect 5).
-  CHECK_THROWS_WITH(mesh::check_mesh(two, "two"), Contains("overlap") && Contains("pairs of faces") && Contains("--union") &&
-                                                      !Contains("intersects itself"));
+  CHECK_THROWS_WITH(mesh::check_mesh(two, "two"), Contains("overlap") && Contains("pairs of faces") &&
+                                                      Contains("--union") && !Contains("intersects itself"));
   TriMesh nan = cube();
   nan.vertices[0].x() = std::nan("");
   CHECK_THROWS_WITH(mesh::check_mesh(nan, "nan"), Contains("1 points have non-finite"));
@@ -196,7 +202,8 @@ TEST_CASE("meshes: isotropic remeshing keeps the shape and the force", "[mesh][r
 TEST_CASE("meshes: a vertex beyond 1000 km is refused, never a force (issue 16, defect 6)", "[mesh][io][errors]") {
   // A tetrahedron with one vertex at 1e308: its face areas overflow. It was accepted ("area
   // inf"), then the evaluator dropped the infinite faces and returned a plausible force.
-  write_text(kDir + "/big.off", "OFF\n4 4 0\n0 0 0\n0.01 0 0\n0 0.01 0\n0 0 1e308\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  write_text(kDir + "/big.off",
+             "OFF\n4 4 0\n0 0 0\n0.01 0 0\n0 0.01 0\n0 0 1e308\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
   CHECK_THROWS_WITH(mesh::load_mesh(kDir + "/big.off"), Contains("point 4 of 4") && Contains("beyond"));
   // A millimetre mesh read as metres stays accepted here (a 2 m body is possible); at a scale
   // that puts it beyond 1e6 m it is refused, naming the scale.

@@ -101,7 +101,8 @@ TEST_CASE("repair: edges with four faces are named, and split into two closed so
   CHECK_FALSE(found(r, "open"));  // it was called open with 48 border edges
   CHECK(r.pieces.at(0).holes == 0);
   mesh::MeshReport rep;
-  const TriMesh body = mesh::check_mesh(two, "two", with([](mesh::MeshLoadOptions& o) { o.split_non_manifold = true; }), &rep);
+  const TriMesh body =
+      mesh::check_mesh(two, "two", with([](mesh::MeshLoadOptions& o) { o.split_non_manifold = true; }), &rep);
   CHECK(repaired(rep, "split_non_manifold"));
   CHECK(body.volume() == Approx(2e-6).epsilon(1e-9));
   // The force is the two cubes' own, summed.
@@ -121,7 +122,8 @@ TEST_CASE("repair: overlapping clean pieces are an overlap, and --union unites t
   CHECK_THAT(d->fix, Contains("--union"));
   CHECK(d->faces.size() >= 2);
   mesh::MeshReport rep;
-  const TriMesh body = mesh::check_mesh(two, "two", with([](mesh::MeshLoadOptions& o) { o.union_overlaps = true; }), &rep);
+  const TriMesh body =
+      mesh::check_mesh(two, "two", with([](mesh::MeshLoadOptions& o) { o.union_overlaps = true; }), &rep);
   CHECK(repaired(rep, "union"));
   // Two 1 cm cubes overlapping in a 6 x 7 x 8 mm box: the union's volume in closed form.
   CHECK(body.volume() == Approx(2e-6 - 0.006 * 0.007 * 0.008).epsilon(1e-9));
@@ -140,11 +142,13 @@ TEST_CASE("repair: points a rounding apart are welded, near duplicates found and
   for (auto& f : pole.faces)
     for (int& v : f)
       if (v == north) {
-        pole.vertices.push_back(pole.vertices[north] + Vector3d(1e-18 * static_cast<double>(pole.vertices.size() % 3), 0, 0));
+        pole.vertices.push_back(pole.vertices[north] +
+                                Vector3d(1e-18 * static_cast<double>(pole.vertices.size() % 3), 0, 0));
         v = static_cast<int>(pole.vertices.size()) - 1;
       }
   mesh::MeshReport rep;
-  CHECK(mesh::check_mesh(pole, "pole", {}, &rep).volume() == Approx(primitives::sphere(0.02, 16, 9).volume()).epsilon(1e-12));
+  CHECK(mesh::check_mesh(pole, "pole", {}, &rep).volume() ==
+        Approx(primitives::sphere(0.02, 16, 9).volume()).epsilon(1e-12));
   CHECK(repaired(rep, "weld"));
   // A seam whose two sides are 1e-8 m apart (5e-7 of the box): not the same point, so the
   // sphere is open; the report names the near duplicates and the option.
@@ -207,7 +211,8 @@ TEST_CASE("repair: holes are filled on request, and open surfaces used only in o
   CHECK(found(r, "open")->count == 1);
   CHECK_THAT(found(r, "open")->fix, Contains("--fill-holes") && Contains("--open-surface"));
   mesh::MeshReport rep;
-  const TriMesh filled = mesh::check_mesh(holed, "holed", with([](mesh::MeshLoadOptions& o) { o.fill_holes = 0.5; }), &rep);
+  const TriMesh filled =
+      mesh::check_mesh(holed, "holed", with([](mesh::MeshLoadOptions& o) { o.fill_holes = 0.5; }), &rep);
   REQUIRE(repaired(rep, "fill_holes"));
   // The faired fill restores the missing cap (24 of 288 faces, 1.7% of the area) to within 1%
   // of the sphere's volume and area.
@@ -217,7 +222,8 @@ TEST_CASE("repair: holes are filled on request, and open surfaces used only in o
   // A holed surface used as it is: flagged, oriented by the winding number even when given
   // inward.
   mesh::MeshReport open;
-  const TriMesh used = mesh::check_mesh(reversed(holed), "holed", with([](mesh::MeshLoadOptions& o) { o.open_surface = true; }), &open);
+  const TriMesh used =
+      mesh::check_mesh(reversed(holed), "holed", with([](mesh::MeshLoadOptions& o) { o.open_surface = true; }), &open);
   CHECK(open.open_surface);
   CHECK(repaired(open, "orient_open"));
   CHECK_FALSE(open.warnings.empty());
@@ -264,12 +270,13 @@ TEST_CASE("repair: remeshing keeps sharp features (defect 8)", "[mesh][repair][r
 
 TEST_CASE("repair: each repair option refuses a bad value", "[mesh][repair][errors]") {
   const TriMesh c = primitives::box(0.01, 0.01, 0.01, 1.0);
-  for (auto set : {+[](mesh::MeshLoadOptions& o) { o.merge_vertices = -1; },
-                   +[](mesh::MeshLoadOptions& o) { o.merge_vertices = 1e-20; },  // below the weld: the grid would overflow
-                   +[](mesh::MeshLoadOptions& o) { o.drop_small = 1.5; },
-                   +[](mesh::MeshLoadOptions& o) { o.fill_holes = std::nan(""); },
-                   +[](mesh::MeshLoadOptions& o) { o.feature_angle_deg = 0; },
-                   +[](mesh::MeshLoadOptions& o) { o.remesh_size = -0.1; }}) {
+  for (auto set :
+       {+[](mesh::MeshLoadOptions& o) { o.merge_vertices = -1; },
+        +[](mesh::MeshLoadOptions& o) { o.merge_vertices = 1e-20; },  // below the weld: the grid would overflow
+        +[](mesh::MeshLoadOptions& o) { o.drop_small = 1.5; },
+        +[](mesh::MeshLoadOptions& o) { o.fill_holes = std::nan(""); },
+        +[](mesh::MeshLoadOptions& o) { o.feature_angle_deg = 0; },
+        +[](mesh::MeshLoadOptions& o) { o.remesh_size = -0.1; }}) {
     mesh::MeshLoadOptions o;
     set(o);
     CHECK_THROWS_AS(mesh::check_mesh(c, "c", o), InputError);
@@ -355,7 +362,8 @@ TEST_CASE("repair: dropping repeated faces counts triangles before and after, no
   CHECK(body.faces.size() == 12);
 }
 
-TEST_CASE("repair: the wrap gives a body for overlapping pieces, a fin and a self-crossing surface (issue 38)", "[mesh][repair]") {
+TEST_CASE("repair: the wrap gives a body for overlapping pieces, a fin and a self-crossing surface (issue 38)",
+          "[mesh][repair]") {
   // Two 2 cm cubes overlapping by half their side are, as a body, the 3 x 2 x 2 cm box: the wrap
   // (alpha 2% of the diagonal: a quarter of the default's faces, for the suite's time) gives that
   // box's area, volume and RFT force. The
@@ -429,7 +437,8 @@ TEST_CASE("repair: a fill that bulges a flat hole is flagged (issue 38)", "[mesh
     }
     REQUIRE(holed.faces.size() < box.faces.size());
     mesh::MeshReport rep;
-    const TriMesh filled = mesh::check_mesh(holed, "holed box", with([](mesh::MeshLoadOptions& o) { o.fill_holes = 2.0; }), &rep);
+    const TriMesh filled =
+        mesh::check_mesh(holed, "holed box", with([](mesh::MeshLoadOptions& o) { o.fill_holes = 2.0; }), &rep);
     REQUIRE(repaired(rep, "fill_holes"));
     const double dv = filled.volume() / box.volume() - 1.0;
     bool warned = false;

@@ -10,7 +10,8 @@ using Catch::Contains;
 
 TEST_CASE("polygon files: parsing, repair and the report", "[mesh][polygon]") {
   // Clockwise square in millimetres, comma and space separated, with comments and a closing copy.
-  const std::string text = "# a square rod, mm\n-12.7 -12.7\n-12.7, 12.7  # left\n12.7 12.7\n\n12.7,-12.7\n-12.7 -12.7\n";
+  const std::string text =
+      "# a square rod, mm\n-12.7 -12.7\n-12.7, 12.7  # left\n12.7 12.7\n\n12.7,-12.7\n-12.7 -12.7\n";
   mesh::PolygonReport rep;
   const CrossSection s = mesh::checked_polygon(mesh::parse_polygon_text(text, "sq.txt", 1e-3), "sq.txt", &rep);
   CHECK(rep.vertices_read == 5);

@@ -50,7 +50,8 @@ TEST_CASE("triangulate: a planar polygon gets its Delaunay triangulation, in any
     for (const auto& t : tris) total += area(pts, t);
     // (the polygon's own area, to rounding: the triangles cover it once)
     double polygon = 0;
-    for (std::size_t i = 0; i < 6; ++i) polygon += 0.5 * (flat[i].x() * flat[(i + 1) % 6].y() - flat[(i + 1) % 6].x() * flat[i].y());
+    for (std::size_t i = 0; i < 6; ++i)
+      polygon += 0.5 * (flat[i].x() * flat[(i + 1) % 6].y() - flat[(i + 1) % 6].x() * flat[i].y());
     CHECK(total == Approx(polygon).epsilon(1e-12));
     // Empty circles: no corner of the polygon lies inside any triangle's circumcircle
     // (margin 1e-9 of the squared radius: a cocircular corner is on the circle, not inside).
@@ -58,8 +59,11 @@ TEST_CASE("triangulate: a planar polygon gets its Delaunay triangulation, in any
       const Vector2d &a = flat[static_cast<std::size_t>(t[0])], &b = flat[static_cast<std::size_t>(t[1])],
                      &c = flat[static_cast<std::size_t>(t[2])];
       const double d = 2 * (a.x() * (b.y() - c.y()) + b.x() * (c.y() - a.y()) + c.x() * (a.y() - b.y()));
-      const Vector2d centre((a.squaredNorm() * (b.y() - c.y()) + b.squaredNorm() * (c.y() - a.y()) + c.squaredNorm() * (a.y() - b.y())) / d,
-                            (a.squaredNorm() * (c.x() - b.x()) + b.squaredNorm() * (a.x() - c.x()) + c.squaredNorm() * (b.x() - a.x())) / d);
+      const Vector2d centre(
+          (a.squaredNorm() * (b.y() - c.y()) + b.squaredNorm() * (c.y() - a.y()) + c.squaredNorm() * (a.y() - b.y())) /
+              d,
+          (a.squaredNorm() * (c.x() - b.x()) + b.squaredNorm() * (a.x() - c.x()) + c.squaredNorm() * (b.x() - a.x())) /
+              d);
       const double r2 = (a - centre).squaredNorm();
       for (std::size_t k = 0; k < 6; ++k) {
         if (static_cast<int>(k) == t[0] || static_cast<int>(k) == t[1] || static_cast<int>(k) == t[2]) continue;
@@ -74,8 +78,8 @@ TEST_CASE("triangulate: a corner lying in an edge never makes a triangle of no a
   // CAD files are: M is on the line to rounding, and the sign of its computed turn depends on
   // the orientation. M comes first in the polygon (ear clipping tries it first). 500 random
   // orientations.
-  const std::vector<Vector3d> base = {{0.0, 0.0, 0.0}, {0.012, 0.0, 0.0}, {0.012, 0.005106, 0.0}, {0.012, 0.010212, 0.0},
-                                      {0.0, 0.01, 0.0}};
+  const std::vector<Vector3d> base = {
+      {0.0, 0.0, 0.0}, {0.012, 0.0, 0.0}, {0.012, 0.005106, 0.0}, {0.012, 0.010212, 0.0}, {0.0, 0.01, 0.0}};
   std::mt19937 rng(6);
   int degenerate = 0;
   for (int trial = 0; trial < 500; ++trial) {

@@ -29,11 +29,12 @@ std::string write_scene(const std::string& dir, const std::string& custom = "",
   write_file_atomic(xml, [&](std::ostream& o) {
     o << "<mujoco model='grft drag'>\n  <option timestep='2e-4'/>\n";
     if (!custom.empty()) o << "  <custom>" << custom << "</custom>\n";
-    o << "  <asset><mesh name='rod' file='" << stl
-      << "'/></asset>\n  <worldbody>\n    <body name='intruder' pos='0 0 " << -kDepth << "'>\n"
+    o << "  <asset><mesh name='rod' file='" << stl << "'/></asset>\n  <worldbody>\n    <body name='intruder' pos='0 0 "
+      << -kDepth << "'>\n"
       << "      <joint name='x' type='slide' axis='1 0 0'/>\n"
       << "      <geom name='rod' type='mesh' mesh='rod' density='8000' contype='0' conaffinity='0'/>\n"
-      << "    </body>\n  </worldbody>\n  <actuator><velocity name='drive' joint='x' kv='2000'/></actuator>\n</mujoco>\n";
+      << "    </body>\n  </worldbody>\n  <actuator><velocity name='drive' joint='x' "
+         "kv='2000'/></actuator>\n</mujoco>\n";
   });
   return xml;
 }
@@ -56,8 +57,9 @@ struct Model {
 
 TEST_CASE("MuJoCo: the applied wrench is grft's on the same state, and the steady drag is grft's", "[mujoco]") {
   // The paper's plate table, and the shipped DEM generic table (any direction of motion).
-  const Medium3D media[2] = {PlateTable3D(WedgeModel().to_table(1.0)),
-                             Generic3D(GenericTable::read_csv(GRFT_SOURCE_DIR "/data/tables/generic_glass_ding2011.csv"))};
+  const Medium3D media[2] = {
+      PlateTable3D(WedgeModel().to_table(1.0)),
+      Generic3D(GenericTable::read_csv(GRFT_SOURCE_DIR "/data/tables/generic_glass_ding2011.csv"))};
   for (const Medium3D& medium : media) {
     INFO("law " << medium.index());
     Model sim(write_scene(GRFT_TEST_TMP));
@@ -172,7 +174,8 @@ TEST_CASE("MuJoCo: XML-declared laws are read by the front layer, and refused in
     }
     return std::string("(accepted)");
   };
-  CHECK_THAT(refused("model=li2013 gravity=1.62"), Catch::Contains("custom text 'grft:rod': gravity is rft3d's parameter"));
+  CHECK_THAT(refused("model=li2013 gravity=1.62"),
+             Catch::Contains("custom text 'grft:rod': gravity is rft3d's parameter"));
   CHECK_THAT(refused("model=li2013 colour=red"), Catch::Contains("unknown key 'colour'"));
   CHECK_THAT(refused("model=li2013 zeta=lots"), Catch::Contains("zeta=lots is not a number"));
   CHECK_THAT(refused("li2013"), Catch::Contains("'li2013' is not key=value"));

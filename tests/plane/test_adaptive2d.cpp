@@ -38,8 +38,10 @@ TEST_CASE("tolerance: polygonal sections are exact in one evaluation, bad target
   CHECK(a.segments == 0);
   CHECK(a.error_estimate == 0.0);
   CHECK(a.wrench.Fx == integrate(m, CrossSection::square(0.02).discretise(4), {0.04, 0.1}).Fx);
-  CHECK_THROWS_WITH(integrate_to_tolerance(m, CrossSection::cylinder(0.02), {0.04, 0.1}, 0.0), Catch::Contains("tolerance"));
-  CHECK_THROWS_WITH(integrate_to_tolerance(m, CrossSection::cylinder(0.02), {0.04, 0.1}, 2.0), Catch::Contains("below 1"));
+  CHECK_THROWS_WITH(integrate_to_tolerance(m, CrossSection::cylinder(0.02), {0.04, 0.1}, 0.0),
+                    Catch::Contains("tolerance"));
+  CHECK_THROWS_WITH(integrate_to_tolerance(m, CrossSection::cylinder(0.02), {0.04, 0.1}, 2.0),
+                    Catch::Contains("below 1"));
   // An unreachable target within the cap says so instead of pretending.
   const AdaptiveResult2D b = integrate_to_tolerance(m, CrossSection::cylinder(0.02), {0.04, 0.1}, 1e-15, {}, 64);
   CHECK_FALSE(b.converged);

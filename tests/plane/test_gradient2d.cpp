@@ -37,7 +37,8 @@ TEST_CASE("gradient: vertex, depth and pitch derivatives against central differe
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(-1, 1);
   int checked = 0;
-  for (const auto& cs : {CrossSection::cylinder(D), CrossSection::half_cylinder(D), CrossSection::ellipse(0.04, 0.015)}) {
+  for (const auto& cs :
+       {CrossSection::cylinder(D), CrossSection::half_cylinder(D), CrossSection::ellipse(0.04, 0.015)}) {
     Polygon2 p = cs.discretise(48);
     for (auto& v : p.vertices) v += Vector2d(U(rng), U(rng)) * 2e-4;  // generic: no edge exactly vertical
     for (double depth : {0.04, 0.3 * D}) {  // submerged, and cut by the free surface
@@ -65,7 +66,8 @@ TEST_CASE("gradient: vertex, depth and pitch derivatives against central differe
       CHECK((g.dF_ddepth - fdd).cwiseAbs().maxCoeff() < 1e-6 * g.dF_ddepth.norm() + 1e-8);
       auto turned = [&](double t) {
         Polygon2 q = p;
-        for (auto& v : q.vertices) v = Vector2d(std::cos(t) * v.x() - std::sin(t) * v.y(), std::sin(t) * v.x() + std::cos(t) * v.y());
+        for (auto& v : q.vertices)
+          v = Vector2d(std::cos(t) * v.x() - std::sin(t) * v.y(), std::sin(t) * v.x() + std::cos(t) * v.y());
         return force(q, at);
       };
       const double ht = 1e-6;  // rad

@@ -112,7 +112,8 @@ TEST_CASE("2D engine: a horizontal shift changes no force, torque moves by r x F
   const Medium2D m = wedge_table();
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (const auto& s : {CrossSection::cylinder(kD), CrossSection::half_cylinder(kD), CrossSection::ellipse(0.03, 0.012)}) {
+  for (const auto& s :
+       {CrossSection::cylinder(kD), CrossSection::half_cylinder(kD), CrossSection::ellipse(0.03, 0.012)}) {
     const Polygon2 poly = s.discretise(200);
     for (double depth : {0.004, 0.04}) {
       const Wrench2D w0 = integrate(m, poly, {depth, kL});

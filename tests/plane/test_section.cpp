@@ -195,8 +195,9 @@ TEST_CASE("section: from_pieces gives the section back exactly, and refuses piec
                     Contains("radii must be positive"));
   CHECK_THROWS_WITH(CrossSection::from_pieces("back", {EllipticArc{{0, 0}, 0.01, 0.01, 1.0, 0.5}}),
                     Contains("t0 < t1"));
-  CHECK_THROWS_WITH(CrossSection::from_pieces("nan", {Segment{{0, 0}, {std::nan(""), 0}}, Segment{{std::nan(""), 0}, {0, 0}}}),
-                    Contains("finite"));
+  CHECK_THROWS_WITH(
+      CrossSection::from_pieces("nan", {Segment{{0, 0}, {std::nan(""), 0}}, Segment{{std::nan(""), 0}, {0, 0}}}),
+      Contains("finite"));
   // Pieces that close but would give a wrong force: a clockwise outline (its normals point
   // inward), and a bow-tie (it crosses itself), as CrossSection::polygon refuses them.
   std::vector<Piece> clockwise;
@@ -207,6 +208,7 @@ TEST_CASE("section: from_pieces gives the section back exactly, and refuses piec
   }
   CHECK_THROWS_WITH(CrossSection::from_pieces("cw", clockwise), Contains("counter-clockwise"));
   const Eigen::Vector2d p0(0, 0), p1(0.02, 0.02), p2(0.02, 0), p3(0, 0.02);
-  CHECK_THROWS_WITH(CrossSection::from_pieces("bowtie", {Segment{p0, p1}, Segment{p1, p2}, Segment{p2, p3}, Segment{p3, p0}}),
-                    Contains("intersects itself"));
+  CHECK_THROWS_WITH(
+      CrossSection::from_pieces("bowtie", {Segment{p0, p1}, Segment{p1, p2}, Segment{p2, p3}, Segment{p3, p0}}),
+      Contains("intersects itself"));
 }

@@ -151,14 +151,13 @@ class Evaluator {
   /// The wrench and its derivatives with respect to the pose and the twist, from the hot
   /// path's own arithmetic: forward-mode dual numbers (the law on 6 tangents, the chain rule to
   /// the 12 of the pose and twist) through the same leading rule, lead ramp, normal slack, laws
-  /// on their resampled tables, load and free-surface clip as evaluate(). The wrench is evaluate()'s: to rounding for a turning body or one moving out
-  /// of the horizontal, to the laws' resampling error for a body translating horizontally
-  /// (evaluate() then takes the motion-frame form of the law). The derivatives are exact within
-  /// each table interval and one-sided where an element changes interval, leading state or
-  /// wetness (gradient3d.hpp lists the laws' own kinks). Torque about opt.moment_point (fixed)
-  /// or p_WB (moving with it), as wrench_jacobian. Flags as evaluate(); with kNonFiniteInput,
-  /// kBadRotation, kBadOption or kOverflow every block is zero. noexcept, no allocation, one
-  /// thread; its cost in evaluations per call: docs/performance.md (session 24).
+  /// on their resampled tables, load and free-surface clip as evaluate(). The wrench is evaluate()'s: to rounding for a
+  /// turning body or one moving out of the horizontal, to the laws' resampling error for a body translating
+  /// horizontally (evaluate() then takes the motion-frame form of the law). The derivatives are exact within each table
+  /// interval and one-sided where an element changes interval, leading state or wetness (gradient3d.hpp lists the laws'
+  /// own kinks). Torque about opt.moment_point (fixed) or p_WB (moving with it), as wrench_jacobian. Flags as
+  /// evaluate(); with kNonFiniteInput, kBadRotation, kBadOption or kOverflow every block is zero. noexcept, no
+  /// allocation, one thread; its cost in evaluations per call: docs/performance.md (session 24).
   PoseTwistJacobian jacobian(const Pose& X_WB, const Twist& V_WB, const EvalOptions& opt) const noexcept;
   /// The same, and the derivatives with respect to every body-frame vertex coordinate of the
   /// mesh the surface was built from (shape optimisation; the columns of WrenchJacobian3D's
