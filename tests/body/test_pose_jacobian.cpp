@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "grft/angles.hpp"
 #include "grft/body/evaluator.hpp"
 #include "grft/body/gradient3d.hpp"
 #include "test_common.hpp"
@@ -307,4 +308,32 @@ TEST_CASE("evaluator Jacobian: a vertex block of the wrong size is refused", "[e
   CHECK(J.velocity.norm() == 0.0);
   CHECK(wrong.norm() == 0.0);
   CHECK(ev.surface().mesh_vertices() == mesh.vertices.size());
+}
+
+TEST_CASE("evaluator Jacobian: a submerged box dragged along x, in closed form", "[evaluator][jacobian]") {
+  // The hard case of faces exactly parallel to the motion (n . v = 0: the sides, top and bottom,
+  // at the strict rule's switch) and exactly vertical (n_z = 0: the front face, at the plate
+  // table's kink alpha = 90 deg, a node of its grid, so the resampled stress is the table's).
+  // Only the front face (n = +x, area ly lz) leads, with k = (k_f, k_z) the table's horizontal
+  // stress per depth at alpha = 90 deg and depth d = -z: F = A d k, dF/dp_z = -A k, dF/dv_x = 0
+  // (speed does not matter), dF_y/dv_y = A d k_f / |v| (the direction u = v / |v| turns), and a
+  // horizontal shift changes nothing. Named tolerance: the sum of a few dozen elements, kTol.
+  const double lx = 0.03, ly = 0.02, lz = 0.01, z = -0.05, speed = 0.2;
+  const Evaluator ev(std::make_shared<const Surface>(P::box(lx, ly, lz, 0.005)), law(0));
+  Pose X;
+  X.p_WB = Vector3d(0, 0, z);
+  const Twist V{Vector3d(speed, 0, 0), Vector3d::Zero()};
+  const PoseTwistJacobian J = ev.jacobian(X, V, {});
+  const auto k = test::wedge_table().horizontal_per_depth(kPi / 2);
+  const double A = ly * lz, d = -z;
+  const double kTol = 1e-12;
+  REQUIRE(J.wrench.flags == kEvalOk);
+  CHECK(J.wrench.F.x() == Approx(A * d * k[0]).epsilon(kTol));
+  CHECK(J.wrench.F.z() == Approx(A * d * k[1]).epsilon(kTol));
+  CHECK(J.position(0, 2) == Approx(-A * k[0]).epsilon(kTol));
+  CHECK(J.position(2, 2) == Approx(-A * k[1]).epsilon(kTol));
+  CHECK(std::abs(J.velocity(0, 0)) <= kTol * A * d * std::abs(k[0]) / speed);
+  CHECK(J.velocity(1, 1) == Approx(A * d * k[0] / speed).epsilon(kTol));
+  CHECK(std::abs(J.position(0, 0)) <= kTol * A * std::abs(k[0]));
+  CHECK(std::abs(J.position(1, 1)) <= kTol * A * std::abs(k[0]));
 }
