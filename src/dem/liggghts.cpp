@@ -223,6 +223,13 @@ EngineExportReport write_scene(const World& bed, const BedInfo& info, const Scen
         "regularised Coulomb: below the Coulomb bound LIGGGHTS's tangential no_history is viscous, with a "
         "slope equal to grft's mu F_n / v_reg only at the overlap delta_ref = " +
         num(rep.overlap_ref) + " m");
+    bool turns = false;
+    for (const MeshMotionSegment& m : sc.motion) turns = turns || m.omega.squaredNorm() > 0.0;
+    if (turns)
+      rep.notes.push_back(
+          "the body turns: with this law a turning body's forces differed by 8-15% between the engines in the side "
+          "by side, and agreed with a history-spring medium (docs/liggghts.md); to compare engines, export with "
+          "one (--medium data/media/silbert2001_hertz.json)");
   } else {
     rep.notes.push_back("history spring: LIGGGHTS caps the spring alone at mu |F_n| and adds the tangential damping "
                         "only while sticking; grft caps the spring and damping together");

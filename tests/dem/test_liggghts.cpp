@@ -154,6 +154,21 @@ TEST_CASE("LIGGGHTS export writes the scene, and its import pairs the engine's f
   CHECK(rep.removed == sc.removed);
   CHECK(rep.types == 4);  // two grain sizes, the body, the walls
   CHECK(rep.overlap_ref > 0);
+  // The scene turns under the regularised law: the report says what that did in the side by
+  // side and names the way to compare (session 24's probes); a scene that only translates does not.
+  const auto says = [](const EngineExportReport& r, const char* what) {
+    for (const std::string& n : r.notes)
+      if (n.find(what) != std::string::npos) return true;
+    return false;
+  };
+  CHECK(says(rep, "the body turns"));
+  CHECK(says(rep, "silbert2001_hertz.json"));
+  MeshIntrusionConfig drag = cfg;
+  drag.motion.resize(1);
+  const EngineExportReport dr =
+      export_liggghts(bed, info, sphere, "sphere", drag, "glass", test::fresh_dir("liggghts_export_drag"));
+  CHECK(says(dr, "regularised Coulomb"));
+  CHECK_FALSE(says(dr, "the body turns"));
   long steps = 0;
   for (long s : sc.samples) steps += s * sc.per_sample;
   CHECK(rep.steps == steps);
