@@ -13,6 +13,7 @@
 
 #include "grft/error.hpp"
 #include "clip.hpp"
+#include "kernel_state.hpp"
 
 namespace grft {
 
@@ -65,13 +66,11 @@ Evaluator::Workspace Evaluator::make_workspace(bool store_elements) const {
 
 namespace {
 
-struct Frame {
-  double R[9];  // row-major R_WB
-  double p[3], v[3], w[3], q[3];
-  double h, floor2;
+// The state (R, p, v, w, q, h, floor2, and the underside weight of an element facing down)
+// and what the kernels add to it.
+struct Frame : detail::KernelState {
   LeadWeight lw;   // the leading weight (the law's rule, or its ramp)
   double lead_lo;  // the prefilter's threshold in n . v_hat: below it no element can lead
-  double under;    // EvalOptions::underside_weight: the weight of an element facing down
   // Per element, how near the surface its centroid may be and the element still be cut: its
   // radius, or 0 in a cluster classify proved wholly wet (the workspace's reach_).
   const double* reach = nullptr;
@@ -585,17 +584,7 @@ Wrench3D Evaluator::evaluate(const Pose& X, const Twist& V, const EvalOptions& o
     return w;
   }
   Frame f;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) f.R[3 * r + c] = X.R_WB(r, c);
-  for (int k = 0; k < 3; ++k) {
-    f.p[k] = X.p_WB[k];
-    f.v[k] = V.v_WB[k];
-    f.w[k] = V.w_WB[k];
-    f.q[k] = q[k];
-  }
-  f.h = opt.surface_z;
-  f.floor2 = opt.speed_floor * opt.speed_floor;
-  f.under = opt.underside_weight.value_or(default_underside_weight(medium_));
+  detail::fill_kernel_state(f, X, V, opt, q, opt.underside_weight.value_or(default_underside_weight(medium_)));
   // The prefilter's threshold (with margins for the body-frame rounding of n . v): the rule's,
   // or the ramp's lower end.
   std::visit(

@@ -56,17 +56,8 @@ PoseTwistJacobian run(const Surface& surface, const Medium3D& medium, const Pose
     return J;
   }
   detail::JacobianFrame f;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) f.R[3 * r + c] = X.R_WB(r, c);
-  for (int k = 0; k < 3; ++k) {
-    f.p[k] = X.p_WB[k];
-    f.v[k] = V.v_WB[k];
-    f.w[k] = V.w_WB[k];
-    f.q[k] = J.wrench.point[k];
-  }
-  f.h = opt.surface_z;
-  f.floor2 = opt.speed_floor * opt.speed_floor;
-  f.under = opt.underside_weight.value_or(default_underside_weight(medium));
+  detail::fill_kernel_state(f, X, V, opt, J.wrench.point,
+                            opt.underside_weight.value_or(default_underside_weight(medium)));
   f.ramp = opt.lead_ramp;
   f.fixed_point = opt.moment_point.has_value();
   detail::JacobianSums s;

@@ -7,14 +7,14 @@
 /// rotation about world axes through the body origin), 6-8 v_WB, 9-11 w_WB.
 #include "grft/body/surface.hpp"
 #include "grft/media/medium3d.hpp"
+#include "kernel_state.hpp"
 
 namespace grft::detail {
 
 inline constexpr int kJacobianSlots = 12;
 
-struct JacobianFrame {
-  double R[9], p[3], v[3], w[3], q[3];  // R row-major; q the torque's point
-  double h, floor2, under, ramp;
+struct JacobianFrame : KernelState {
+  double ramp;       // EvalOptions::lead_ramp
   bool fixed_point;  // the torque about a fixed world point (moment_point), else about p_WB
 };
 

@@ -20,8 +20,8 @@
 namespace grft {
 
 namespace {
-// The sums' tangents (pose_jacobian.hpp): 0-2 p_WB, 3-5 theta, 6-8 v_WB, 9-11 w_WB.
-constexpr int kSlots = detail::kJacobianSlots, kP = 0, kTheta = 3, kV = 6, kW = 9;
+// The sums' tangents (pose_jacobian.hpp): 0-2 p_WB, 3-5 theta, then v_WB and w_WB.
+constexpr int kSlots = detail::kJacobianSlots, kP = 0, kTheta = 3;
 // The law's tangents: the normal turning about world axis j (0-2: n' = e_j x n) and the
 // centroid's velocity moving along e_j (3-5: v_hat' = (e_j - v_hat v_hat_j) / |u|); the law
 // reads (n, v_hat) only, so 6 tangents give all 12 by the chain rule.
@@ -45,26 +45,23 @@ GRFT_ALWAYS_INLINE L6 with_slope(double value, double slope, const L6& x) {
   for (int k = 0; k < kLawSlots; ++k) r.d[k] = slope * x.d[k];
   return r;
 }
-// A float-pair table read as TreersFractions::lookup does, with its interval's slope per unit t.
+// A float-pair table read as TreersFractions::lookup does (the same interval), with its slope
+// per unit t.
 struct Lookup {
   double value, slope;
 };
 GRFT_ALWAYS_INLINE Lookup pair_lookup(const std::uint64_t* w, double t, std::int64_t last) {
-  using I = detail::LookupIndex;
-  const I t0 = static_cast<I>(t), l = static_cast<I>(last), i = t0 < l ? t0 : l;
-  const double f = t - static_cast<double>(i);
-  const TreersFractions::Ends e = TreersFractions::ends(w[i]);
-  return {e.lo + f * (e.hi - e.lo), e.hi - e.lo};
+  const detail::Interval v = detail::interval(t, last);
+  const TreersFractions::Ends e = TreersFractions::ends(w[v.i]);
+  return {e.lo + v.f * (e.hi - e.lo), e.hi - e.lo};
 }
 }  // namespace
 
 template <>
 GRFT_ALWAYS_INLINE PlateTable3D::Pair<L6> PlateTable3D::at_diamond<L6>(const L6& p) const {
-  const double t = p.v * scale_;
-  using I = detail::LookupIndex;
-  const I t0 = static_cast<I>(t), last = static_cast<I>(last_), i = t0 < last ? t0 : last;
-  const double f = t - static_cast<double>(i);
-  return {with_slope(kf_[i] + f * dkf_[i], dkf_[i] * scale_, p), with_slope(kz_[i] + f * dkz_[i], dkz_[i] * scale_, p)};
+  const detail::Interval v = detail::interval(p.v * scale_, last_);  // as the double form
+  return {with_slope(kf_[v.i] + v.f * dkf_[v.i], dkf_[v.i] * scale_, p),
+          with_slope(kz_[v.i] + v.f * dkz_[v.i], dkz_[v.i] * scale_, p)};
 }
 
 template <>
@@ -83,27 +80,18 @@ GRFT_ALWAYS_INLINE L6 TreersFractions::f23_at<L6>(const L6& x) const {
 
 template <>
 GRFT_ALWAYS_INLINE Generic3D::Pair<L6> Generic3D::at_diamond<L6>(const L6& pb, const L6& pg) const {
-  const double tb = (pb.v + 1.0) * half_, tg = (pg.v + 1.0) * half_;
-  using I = detail::LookupIndex;
-  const I last = static_cast<I>(last_);
-  const I b0 = static_cast<I>(tb), ib = b0 < last ? b0 : last;
-  const I g0 = static_cast<I>(tg), ig = g0 < last ? g0 : last;
-  const double fb = tb - static_cast<double>(ib), fg = tg - static_cast<double>(ig);
-  const I c = 4 * (ig * static_cast<I>(cells_) + ib);
+  const Cell k = cell(pb.v, pg.v);  // as the double form, with the twist term's slopes
   const std::uint64_t* q = cell_.data();
-  // The twist term as in the double form, and its slopes in (fb, fg).
-  const bool tri = ib + ig == static_cast<I>(crease_diagonal_);
-  const double w = tri ? std::max(0.0, fb + fg - 1.0) : fb * fg;
-  const double wb = tri ? (fb + fg - 1.0 > 0.0 ? 1.0 : 0.0) : fg, wg = tri ? wb : fb;
   using E = TreersFractions::Ends;
-  const E x0 = TreersFractions::ends(q[c]), x1 = TreersFractions::ends(q[c + 1]);
-  const E z0 = TreersFractions::ends(q[c + 2]), z1 = TreersFractions::ends(q[c + 3]);
-  Pair<L6> r{L6(x0.lo + fb * x0.hi + fg * x1.lo + w * x1.hi), L6(z0.lo + fb * z0.hi + fg * z1.lo + w * z1.hi)};
-  const double xb = half_ * (x0.hi + wb * x1.hi), xg = half_ * (x1.lo + wg * x1.hi);
-  const double zb = half_ * (z0.hi + wb * z1.hi), zg = half_ * (z1.lo + wg * z1.hi);
-  for (int k = 0; k < kLawSlots; ++k) {
-    r.x.d[k] = xb * pb.d[k] + xg * pg.d[k];
-    r.z.d[k] = zb * pb.d[k] + zg * pg.d[k];
+  const E x0 = TreersFractions::ends(q[k.c]), x1 = TreersFractions::ends(q[k.c + 1]);
+  const E z0 = TreersFractions::ends(q[k.c + 2]), z1 = TreersFractions::ends(q[k.c + 3]);
+  Pair<L6> r{L6(x0.lo + k.fb * x0.hi + k.fg * x1.lo + k.w * x1.hi),
+             L6(z0.lo + k.fb * z0.hi + k.fg * z1.lo + k.w * z1.hi)};
+  const double xb = half_ * (x0.hi + k.wb * x1.hi), xg = half_ * (x1.lo + k.wg * x1.hi);
+  const double zb = half_ * (z0.hi + k.wb * z1.hi), zg = half_ * (z1.lo + k.wg * z1.hi);
+  for (int j = 0; j < kLawSlots; ++j) {
+    r.x.d[j] = xb * pb.d[j] + xg * pg.d[j];
+    r.z.d[j] = zb * pb.d[j] + zg * pg.d[j];
   }
   return r;
 }
@@ -156,11 +144,6 @@ using L3 = detail::Dual<3>;
 // vertex k, coordinate a) after those 3.
 using L12 = detail::Dual<12>;
 
-struct Sums {
-  // Per row (F_x, F_y, F_z, M_x, M_y, M_z): the value and its 12 derivatives.
-  double y[6][1 + kSlots] = {};
-};
-
 GRFT_ALWAYS_INLINE void cross3(const double* a, const double* b, double* r) {
   r[0] = a[1] * b[2] - a[2] * b[1];
   r[1] = a[2] * b[0] - a[0] * b[2];
@@ -177,13 +160,12 @@ struct Context {
   const detail::JacobianFrame& f;
   detail::VertexArrays VA;
   L3 zB[3], zc;
-  double dzB[2][3];  // d z_B / d theta_x, d theta_y
   double Pq[3];      // p - q (the torque about a fixed point)
   Context(const Surface& s, const detail::JacobianFrame& fr) : S(s), f(fr), VA(s), zc(fr.h - fr.p[2]) {
     for (int k = 0; k < 3; ++k) {
       zB[k] = L3(f.R[6 + k]);
-      zB[k].d[1] = dzB[0][k] = f.R[3 + k];
-      zB[k].d[2] = dzB[1][k] = -f.R[k];
+      zB[k].d[1] = f.R[3 + k];  // theta_x
+      zB[k].d[2] = -f.R[k];     // theta_y
       Pq[k] = f.p[k] - f.q[k];
     }
     zc.d[0] = -1.0;
@@ -259,12 +241,15 @@ GRFT_ALWAYS_INLINE bool element_load(const Context& c, const Element& e, Load& L
                           {S.jzx()[i], S.jyz()[i], S.jzz()[i]}};
   L.w = Ai * (c.zc.v - (zb[0] * a[0] + zb[1] * a[1] + zb[2] * a[2]));
   L.dw[0] = -Ai;
-  for (int t = 0; t < 2; ++t) L.dw[1 + t] = -Ai * (c.dzB[t][0] * a[0] + c.dzB[t][1] * a[1] + c.dzB[t][2] * a[2]);
+  double dzB[2][3];  // d z_B / d theta_x, d theta_y
+  for (int t = 0; t < 2; ++t)
+    for (int k = 0; k < 3; ++k) dzB[t][k] = c.zB[k].d[1 + t];
+  for (int t = 0; t < 2; ++t) L.dw[1 + t] = -Ai * (dzB[t][0] * a[0] + dzB[t][1] * a[1] + dzB[t][2] * a[2]);
   for (int k = 0; k < 3; ++k) {
     L.l[k] = L.w * a[k] - (J[k][0] * zb[0] + J[k][1] * zb[1] + J[k][2] * zb[2]);
     L.dl[k][0] = L.dw[0] * a[k];
     for (int t = 0; t < 2; ++t)
-      L.dl[k][1 + t] = L.dw[1 + t] * a[k] - (J[k][0] * c.dzB[t][0] + J[k][1] * c.dzB[t][1] + J[k][2] * c.dzB[t][2]);
+      L.dl[k][1 + t] = L.dw[1 + t] * a[k] - (J[k][0] * dzB[t][0] + J[k][1] * dzB[t][1] + J[k][2] * dzB[t][2]);
   }
   return true;
 }
@@ -316,7 +301,8 @@ GRFT_ALWAYS_INLINE void element_stress(const Law& law, const Context& c, const E
 // not in p, the lever not in v and w). m: the lever R l_B (+ w (p - q) about a fixed point),
 // world frame, turning with the body: m' = e_j x m0 + R l_B' (theta), R l_B' (p_z), and w e_j +
 // w' (p - q) about a fixed point. Returns m for the vertex block.
-GRFT_ALWAYS_INLINE void add_wrench(const Context& c, const Load& L, const Stress& s, double* m, Sums& out) {
+GRFT_ALWAYS_INLINE void add_wrench(const Context& c, const Load& L, const Stress& s, double* m,
+                                   detail::JacobianSums& out) {
   double(&y)[6][1 + kSlots] = out.y;
   for (int a = 0; a < 3; ++a) {
     double* Y = y[a];
@@ -458,19 +444,18 @@ GRFT_ALWAYS_INLINE void add_vertex_block(const Context& c, const Element& e, con
 // leading, not wet after the clip, outside a horizontal-only law), then the law on 6 tangents
 // and the element's force and torque with their derivatives.
 template <class Law, bool Vertices>
-void jacobian_sweep(const Surface& S, const Law& law, const detail::JacobianFrame& f, Sums& out,
-                    detail::JacobianSums& counts) {
+void jacobian_sweep(const Surface& S, const Law& law, const detail::JacobianFrame& f, detail::JacobianSums& out) {
   const Context c(S, f);
   const LeadWeight lw = lead_weight<Law>(f.ramp);
   for (std::size_t i = 0; i < S.size(); ++i) {
     Element e;
-    if (!element_state<Law>(c, lw, i, e, counts)) continue;
+    if (!element_state<Law>(c, lw, i, e, out)) continue;
     Load L;
     if (!element_load(c, e, L)) continue;
-    ++counts.leading;
-    if (L.cut > 0.0) ++counts.clipped;
+    ++out.leading;
+    if (L.cut > 0.0) ++out.clipped;
     if (Law::horizontal_only && std::abs(e.v[2]) > kHorizontalTolerance) {
-      ++counts.outside;  // counted, no force (as evaluate())
+      ++out.outside;  // counted, no force (as evaluate())
       continue;
     }
     Stress s;
@@ -480,7 +465,7 @@ void jacobian_sweep(const Surface& S, const Law& law, const detail::JacobianFram
     if constexpr (Vertices) {
       Shape T;
       shape_tangents(c, e, T);
-      add_vertex_block(c, e, L, T, s, m, counts.vertices);
+      add_vertex_block(c, e, L, T, s, m, out.vertices);
     }
   }
 }
@@ -488,16 +473,13 @@ void jacobian_sweep(const Surface& S, const Law& law, const detail::JacobianFram
 }  // namespace
 
 void detail::pose_jacobian_sweep(const Surface& S, const Medium3D& medium, const JacobianFrame& f, JacobianSums& out) {
-  Sums s;
   std::visit(
       [&](const auto& law) {
         using L = std::decay_t<decltype(law)>;
-        if (out.vertices) jacobian_sweep<L, true>(S, law, f, s, out);
-        else jacobian_sweep<L, false>(S, law, f, s, out);
+        if (out.vertices) jacobian_sweep<L, true>(S, law, f, out);
+        else jacobian_sweep<L, false>(S, law, f, out);
       },
       medium);
-  for (int r = 0; r < 6; ++r)
-    for (int k = 0; k <= kSlots; ++k) out.y[r][k] = s.y[r][k];
 }
 
 }  // namespace grft

@@ -39,6 +39,17 @@ using LookupIndex = std::int64_t;
 #else
 using LookupIndex = std::int32_t;
 #endif
+/// The interval of a uniform table that t (in intervals from the first node, >= 0 or just
+/// below: it truncates to 0) falls in, clamped to the last one, and the fraction f into it: every
+/// lookup of the 3D laws, and the dual forms of the Jacobian (src/body/pose_jacobian_kernel.cpp).
+struct Interval {
+  LookupIndex i;
+  double f;
+};
+GRFT_ALWAYS_INLINE Interval interval(double t, std::int64_t last) {
+  const LookupIndex t0 = static_cast<LookupIndex>(t), l = static_cast<LookupIndex>(last), i = t0 < l ? t0 : l;
+  return {i, t - static_cast<double>(i)};
+}
 }  // namespace detail
 
 /// n . v tolerance for the leading test (docs/model.md): strict laws need n . v > tol, inclusive
@@ -157,11 +168,8 @@ class PlateTable3D {
   /// its derivative.
   GRFT_ALWAYS_INLINE Pair<double> at_diamond(double p) const {
     // The index's width follows the vector unit (detail::LookupIndex).
-    const double t = p * scale_;
-    using I = detail::LookupIndex;
-    const I t0 = static_cast<I>(t), last = static_cast<I>(last_), i = t0 < last ? t0 : last;
-    const double f = t - static_cast<double>(i);
-    return {kf_[i] + f * dkf_[i], kz_[i] + f * dkz_[i]};
+    const detail::Interval v = detail::interval(p * scale_, last_);
+    return {kf_[v.i] + v.f * dkf_[v.i], kz_[v.i] + v.f * dkz_[v.i]};
   }
   template <class T>
   Pair<T> at_diamond(const T& p) const;
@@ -218,12 +226,9 @@ class TreersFractions {
   }
   /// The same at the diamond angle q = e2_y / (|e2_x| + |e2_y|) in [-1, 1].
   GRFT_ALWAYS_INLINE Horizontal at_diamond(double q) const {
-    const double t = (q + 1.0) * grid_last_;  // >= 0: a slightly negative t truncates to 0
-    using I = detail::LookupIndex;
-    const I t0 = static_cast<I>(t), last = static_cast<I>(last1_), iq = t0 < last ? t0 : last;
-    const double fq = t - static_cast<double>(iq);
-    const Ends a = ends(pq1_[iq]), b = ends(pq23_[iq]);
-    return {a.lo + fq * (a.hi - a.lo), b.lo + fq * (b.hi - b.lo)};
+    const detail::Interval v = detail::interval((q + 1.0) * grid_last_, last1_);  // t >= 0 (or just below)
+    const Ends a = ends(pq1_[v.i]), b = ends(pq23_[v.i]);
+    return {a.lo + v.f * (a.hi - a.lo), b.lo + v.f * (b.hi - b.lo)};
   }
 
   /// A node's value and the next node's, as two floats in one 64-bit word: one gather gives
@@ -242,11 +247,9 @@ class TreersFractions {
   // Linear between the node pair w[i] at t = x / (node spacing), t >= 0 or just below (grid
   // units from the first node).
   GRFT_ALWAYS_INLINE static double lookup(const std::uint64_t* w, double t, std::int64_t last) {
-    using I = detail::LookupIndex;  // as above
-    const I t0 = static_cast<I>(t), l = static_cast<I>(last), i = t0 < l ? t0 : l;
-    const double f = t - static_cast<double>(i);
-    const Ends e = ends(w[i]);
-    return e.lo + f * (e.hi - e.lo);
+    const detail::Interval v = detail::interval(t, last);
+    const Ends e = ends(w[v.i]);
+    return e.lo + v.f * (e.hi - e.lo);
   }
   // f1's odd extension on [-1, 1] (2 grid - 1 nodes, one at 0) and f23 on [0, 1] (grid nodes),
   // both at spacing 1 / (grid - 1), each node with the next as pack_ends.
@@ -445,10 +448,9 @@ class Generic3D {
     const double sx = e2x < 0.0 ? -1.0 : 1.0;
     const double sbf = (nz > kVerticalTolerance ? -sx : sx) * nh;  // vertical counts as +0 (stress())
     const double pb = sbf * (r * (a * b));
-    const double tb = (pb + 1.0) * half_;
-    using I = detail::LookupIndex;
-    const I t0 = static_cast<I>(tb), last = static_cast<I>(last_), ib = t0 < last ? t0 : last;
-    const double fb = tb - static_cast<double>(ib);
+    const detail::Interval vb = detail::interval((pb + 1.0) * half_, last_);
+    const detail::LookupIndex ib = vb.i;
+    const double fb = vb.f;
     const TreersFractions::Ends x = TreersFractions::ends(r_x_[ib]), z = TreersFractions::ends(r_z_[ib]);
     const double ax = sx * (x.lo + fb * (x.hi - x.lo)), az = z.lo + fb * (z.hi - z.lo);
     const TreersFractions::Horizontal h = fr_.at_diamond(use_n ? ny * (r * (a * c)) : 0.0);
@@ -465,22 +467,30 @@ class Generic3D {
   /// bilinear in the resampled grid for double; for an autodiff scalar (src/body/gradient3d.cpp) the
   /// table's own interpolant with its derivatives.
   GRFT_ALWAYS_INLINE Pair<double> at_diamond(double pb, double pg) const {
-    const double tb = (pb + 1.0) * half_, tg = (pg + 1.0) * half_;
-    using I = detail::LookupIndex;
-    const I last = static_cast<I>(last_);
-    const I b0 = static_cast<I>(tb), ib = b0 < last ? b0 : last;
-    const I g0 = static_cast<I>(tg), ig = g0 < last ? g0 : last;
-    const double fb = tb - static_cast<double>(ib), fg = tg - static_cast<double>(ig);
-    const I c = 4 * (ig * static_cast<I>(cells_) + ib);
+    const Cell k = cell(pb, pg);
     const std::uint64_t* q = cell_.data();
-    // The twist term: bilinear (fb fg), except in the cells the crease gamma = -beta crosses
-    // (p_gamma = -p_beta: their anti-diagonal) under the crease interpolant, which are two
-    // linear triangles meeting along it (max(0, fb + fg - 1)), so that the kink stays one.
-    const double w = ib + ig == static_cast<I>(crease_diagonal_) ? std::max(0.0, fb + fg - 1.0) : fb * fg;
     using E = TreersFractions::Ends;
-    const E x0 = TreersFractions::ends(q[c]), x1 = TreersFractions::ends(q[c + 1]);
-    const E z0 = TreersFractions::ends(q[c + 2]), z1 = TreersFractions::ends(q[c + 3]);
-    return {x0.lo + fb * x0.hi + fg * x1.lo + w * x1.hi, z0.lo + fb * z0.hi + fg * z1.lo + w * z1.hi};
+    const E x0 = TreersFractions::ends(q[k.c]), x1 = TreersFractions::ends(q[k.c + 1]);
+    const E z0 = TreersFractions::ends(q[k.c + 2]), z1 = TreersFractions::ends(q[k.c + 3]);
+    return {x0.lo + k.fb * x0.hi + k.fg * x1.lo + k.w * x1.hi, z0.lo + k.fb * z0.hi + k.fg * z1.lo + k.w * z1.hi};
+  }
+  /// The grid cell at diamond angles (p_beta, p_gamma): its first word's index c, the fractions
+  /// (fb, fg) into it, and the twist term w with its slopes (wb, wg) in fb and fg (the dual form
+  /// reads them). The twist term is bilinear (fb fg), except in the cells the crease gamma = -beta
+  /// crosses (p_gamma = -p_beta: their anti-diagonal) under the crease interpolant, which are two
+  /// linear triangles meeting along it (max(0, fb + fg - 1)), so that the kink stays one.
+  struct Cell {
+    detail::LookupIndex c;
+    double fb, fg, w, wb, wg;
+  };
+  GRFT_ALWAYS_INLINE Cell cell(double pb, double pg) const {
+    const detail::Interval b = detail::interval((pb + 1.0) * half_, last_);
+    const detail::Interval g = detail::interval((pg + 1.0) * half_, last_);
+    using I = detail::LookupIndex;
+    const bool tri = b.i + g.i == static_cast<I>(crease_diagonal_);
+    const double up = b.f + g.f - 1.0 > 0.0 ? 1.0 : 0.0;
+    return {4 * (g.i * static_cast<I>(cells_) + b.i), b.f, g.f, tri ? std::max(0.0, b.f + g.f - 1.0) : b.f * g.f,
+            tri ? up : g.f, tri ? up : b.f};
   }
   template <class T>
   Pair<T> at_diamond(const T& pb, const T& pg) const;
