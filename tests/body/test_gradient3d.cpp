@@ -10,35 +10,22 @@
 #include "grft/angles.hpp"
 #include "grft/error.hpp"
 #include "grft/body/gradient3d.hpp"
+#include "laws3d.hpp"
 #include "test_common.hpp"
 
 using namespace grft;
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 namespace P = grft::primitives;
-using Vec6 = Eigen::Matrix<double, 6, 1>;
+using test::Vec6;
 
 namespace {
 
-Medium3D law(int which) {
-  switch (which) {
-    case 0: return PlateTable3D(test::wedge_table());
-    case 1: return Li3D();
-    case 2: return Rft3D();
-    default: return Generic3D(test::dem_generic());
-  }
-}
-constexpr int kLaws = 4;  // table, li2013, rft3d, generic (the shipped DEM generic table)
-const char* law_name(int which) {
-  static const char* const names[kLaws] = {"table", "li2013", "rft3d", "generic"};
-  return names[which];
-}
-
-Vec6 stack(const Wrench3D& w) {
-  Vec6 y;
-  y << w.F, w.M;
-  return y;
-}
+// The four laws and the 6-vector wrench: laws3d.hpp.
+using test::stack;
+constexpr int kLaws = test::kLaws3D;
+Medium3D law(int which) { return test::law3d(which); }
+const char* law_name(int which) { return test::law3d_name(which); }
 Vec6 hot_path(const TriMesh& m, const Medium3D& med, const Pose& X, const Twist& V, const EvalOptions& o) {
   const Evaluator ev(std::make_shared<const Surface>(m), med);
   auto ws = ev.make_workspace();

@@ -4,40 +4,28 @@
 
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cmath>
 #include <random>
 
 #include "grft/angles.hpp"
 #include "grft/body/evaluator.hpp"
 #include "grft/body/gradient3d.hpp"
+#include "laws3d.hpp"
 #include "test_common.hpp"
 
 using namespace grft;
 using Eigen::Vector3d;
 namespace P = grft::primitives;
-using Vec6 = Eigen::Matrix<double, 6, 1>;
+using test::Vec6;
 
 namespace {
 
-Medium3D law(int which) {
-  switch (which) {
-    case 0: return PlateTable3D(test::wedge_table());
-    case 1: return Li3D();
-    case 2: return Rft3D();
-    default: return Generic3D(test::dem_generic());
-  }
-}
-constexpr int kLaws = 4;
-const char* law_name(int which) {
-  static const char* const names[kLaws] = {"table", "li2013", "rft3d", "generic"};
-  return names[which];
-}
-
-Vec6 stack(const Wrench3D& w) {
-  Vec6 y;
-  y << w.F, w.M;
-  return y;
-}
+// The four laws and the 6-vector wrench: laws3d.hpp.
+using test::stack;
+constexpr int kLaws = test::kLaws3D;
+Medium3D law(int which) { return test::law3d(which); }
+const char* law_name(int which) { return test::law3d_name(which); }
 
 struct Scene {
   Pose X;
@@ -186,27 +174,48 @@ TEST_CASE("evaluator Jacobian: a lead ramp and an underside weight are different
   }
 }
 
-TEST_CASE("evaluator Jacobian: the exact-law Jacobian agrees to the laws' resampling", "[evaluator][jacobian]") {
+TEST_CASE("evaluator Jacobian: it converges to the exact-law Jacobian as the laws' tables refine",
+          "[evaluator][jacobian]") {
   // wrench_jacobian differentiates the exact laws (Steffen, tanh); the hot path's are linear
-  // between 2049 (table) or 1025 (Li's speed fractions) nodes, whose slopes differ from the
-  // exact ones by about the node spacing times the curvature: a few 1e-3 of the block, so
-  // kResampledSlope = 1e-2. The 3D-RFT has no table: to rounding of the sum (kSumRounding).
-  const double kResampledSlope = 1e-2, kSumRounding = 1e-9;
+  // between their nodes, whose slopes differ from the exact ones by O(node spacing): measured at
+  // the default grids (2049 for the table, 1025 for Li's speed fractions) up to 1.0% of the
+  // rotation block here (2.5% in other seeded scenes: elements near the table's kink at n_z = 0,
+  // Li's f23 steep near 1) and 0.1-0.7% of the twist blocks. The reference is the exact Jacobian,
+  // the check its convergence: with four times the nodes every block that differs by more than
+  // kFloor must come at least kConvergence times closer (first order gives 4; measured 5.7 to
+  // 28), the others stay below kFloor, and the default grids' difference is bounded by kDefault.
+  // The 3D-RFT has no table: to the sum's rounding, kSumRounding.
+  const double kFloor = 1e-3, kConvergence = 2.0, kDefault = 5e-2, kSumRounding = 1e-9;
   std::mt19937 rng(29);
   const TriMesh m = P::sphere(0.02, 24, 13);
-  for (int which = 0; which < 3; ++which) {
-    INFO(law_name(which));
-    const Scene s = random_scene(rng, which, false);
-    const Medium3D med = law(which);
-    const Evaluator ev(std::make_shared<const Surface>(m), med);
-    const PoseTwistJacobian J = ev.jacobian(s.X, s.V, s.opt);
-    const WrenchJacobian3D E = wrench_jacobian(m, med, s.X, s.V, s.opt, false);
-    const double tol = which == 2 ? kSumRounding : kResampledSlope;
-    CHECK((J.position - E.position).cwiseAbs().maxCoeff() <= tol * largest(E.position));
-    CHECK((J.rotation - E.rotation).cwiseAbs().maxCoeff() <= tol * largest(E.rotation));
-    CHECK((J.velocity - E.velocity).cwiseAbs().maxCoeff() <= tol * largest(E.velocity));
-    CHECK((J.omega - E.omega).cwiseAbs().maxCoeff() <= tol * largest(E.omega));
-  }
+  const auto worst = [](const PoseTwistJacobian& J, const WrenchJacobian3D& E) {
+    const WrenchJacobianBlock* a[4] = {&J.position, &J.rotation, &J.velocity, &J.omega};
+    const WrenchJacobianBlock* b[4] = {&E.position, &E.rotation, &E.velocity, &E.omega};
+    std::array<double, 4> r{};
+    for (int k = 0; k < 4; ++k) r[k] = (*a[k] - *b[k]).cwiseAbs().maxCoeff() / largest(*b[k]);
+    return r;
+  };
+  for (int trial = 0; trial < 2; ++trial)
+    for (int which = 0; which < 3; ++which) {
+      INFO(law_name(which) << " trial " << trial);
+      const Scene s = random_scene(rng, which, trial == 0);
+      const Medium3D med = law(which);
+      const WrenchJacobian3D E = wrench_jacobian(m, med, s.X, s.V, s.opt, false);
+      const auto coarse = worst(Evaluator(std::make_shared<const Surface>(m), med).jacobian(s.X, s.V, s.opt), E);
+      if (which == 2) {
+        for (double e : coarse) CHECK(e <= kSumRounding);
+        continue;
+      }
+      const Medium3D fine = which == 0 ? Medium3D(PlateTable3D(test::wedge_table(), 4 * 2048 + 1))
+                                       : Medium3D(Li3D(Li2013(), 4 * 1024 + 1));
+      const auto refined = worst(Evaluator(std::make_shared<const Surface>(m), fine).jacobian(s.X, s.V, s.opt), E);
+      for (int k = 0; k < 4; ++k) {
+        INFO("block " << k << ": " << coarse[k] << " at the default grid, " << refined[k] << " refined");
+        CHECK(coarse[k] <= kDefault);
+        if (coarse[k] > kFloor) CHECK(refined[k] * kConvergence <= coarse[k]);
+        else CHECK(refined[k] <= kFloor);
+      }
+    }
 }
 
 TEST_CASE("evaluator Jacobian: a bad state is flagged as evaluate() flags it, with zero blocks",
