@@ -249,35 +249,11 @@ void BM_jacobian(benchmark::State& st) {
   per_element(st);
 }
 
-// The evaluator's own Jacobian (issue 36: at most 15 evaluations for pose and twist), timed
-// alternately with evaluate() on the same state within every iteration (the shared machine's
-// drifts fall on both): counters evaluate and jacobian (ns per element) and evaluations, their
-// ratio. range(0) the model, range(1) the motion (BM_motion's).
-void BM_pose_jacobian(benchmark::State& st) {
-  using clock = std::chrono::steady_clock;
-  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
-  const Evaluator ev(sphere(), medium(static_cast<int>(st.range(0))));
-  auto ws = ev.make_workspace();
-  const Pose X;
-  const Twist V = motion_twist(static_cast<int>(st.range(1)));
-  double te = 0, tj = 0;
-  for (auto _ : st) {
-    const auto t0 = clock::now();
-    for (int r = 0; r < 4; ++r) benchmark::DoNotOptimize(ev.evaluate(X, V, {}, ws));
-    const auto t1 = clock::now();
-    benchmark::DoNotOptimize(ev.jacobian(X, V, {}));
-    const auto t2 = clock::now();
-    te += std::chrono::duration<double, std::nano>(t1 - t0).count() / 4;
-    tj += std::chrono::duration<double, std::nano>(t2 - t1).count();
-  }
-  const double per = static_cast<double>(st.iterations()) * static_cast<double>(sphere()->size());
-  st.counters["evaluate"] = te / per;
-  st.counters["jacobian"] = tj / per;
-  st.counters["evaluations"] = tj / te;
-}
-
-// The same with the vertex block (issue 36: at most 30 evaluations): range as BM_pose_jacobian.
-void BM_vertex_jacobian(benchmark::State& st) {
+// The evaluator's own Jacobian (issue 36: at most 15 evaluations for pose and twist, 30 with
+// the vertex block), timed alternately with evaluate() on the same state within every iteration
+// (the shared machine's drifts fall on both): counters evaluate and jacobian (ns per element)
+// and evaluations, their ratio. range(0) the model, range(1) the motion (BM_motion's).
+void jacobian_against_evaluate(benchmark::State& st, bool with_vertices) {
   using clock = std::chrono::steady_clock;
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 1);
   const Evaluator ev(sphere(), medium(static_cast<int>(st.range(0))));
@@ -290,7 +266,8 @@ void BM_vertex_jacobian(benchmark::State& st) {
     const auto t0 = clock::now();
     for (int r = 0; r < 4; ++r) benchmark::DoNotOptimize(ev.evaluate(X, V, {}, ws));
     const auto t1 = clock::now();
-    benchmark::DoNotOptimize(ev.jacobian(X, V, {}, vertices));
+    if (with_vertices) benchmark::DoNotOptimize(ev.jacobian(X, V, {}, vertices));
+    else benchmark::DoNotOptimize(ev.jacobian(X, V, {}));
     const auto t2 = clock::now();
     te += std::chrono::duration<double, std::nano>(t1 - t0).count() / 4;
     tj += std::chrono::duration<double, std::nano>(t2 - t1).count();
@@ -300,6 +277,8 @@ void BM_vertex_jacobian(benchmark::State& st) {
   st.counters["jacobian"] = tj / per;
   st.counters["evaluations"] = tj / te;
 }
+void BM_pose_jacobian(benchmark::State& st) { jacobian_against_evaluate(st, false); }
+void BM_vertex_jacobian(benchmark::State& st) { jacobian_against_evaluate(st, true); }
 
 void BM_batch(benchmark::State& st) {
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(st.range(0)));
